@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.20)
+# The one place the version number lives; version.h and the package config read it.
+project(pullbounds VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+include(CTest)
+option(PULLBOUNDS_BUILD_PIPELINE "Build the core library and pipeline stages (CGAL, yaml-cpp, OpenMP)" ON)
+option(PULLBOUNDS_BUILD_BENCH "Build benchmarks (Google Benchmark)" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_subdirectory(lib/runtime)
+if(PULLBOUNDS_BUILD_PIPELINE)
+  find_package(yaml-cpp REQUIRED)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  find_package(CGAL REQUIRED)
+  add_subdirectory(lib/core)
+  add_subdirectory(pipeline)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
+  if(PULLBOUNDS_BUILD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,31 @@
+# pullbounds::core — configs, geometry, mechanics, solvers, sweep, fit and
+# table writers. CGAL is confined to geometry/polygon_validity.cpp and
+# solve/reference_solver.cpp.
+add_library(pullbounds_core STATIC
+  config/config.cpp
+  config/yaml_reader.cpp
+  geometry/discretize.cpp
+  geometry/npod.cpp
+  geometry/polygon.cpp
+  geometry/polygon_validity.cpp
+  geometry/shapes.cpp
+  io/atomic_output.cpp
+  io/sha256.cpp
+  mechanics/bound_class.cpp
+  mechanics/support_set.cpp
+  model/object_model.cpp
+  solve/bound_result.cpp
+  solve/cor_breakpoints.cpp
+  solve/fast_solver.cpp
+  solve/frame_problem.cpp
+  solve/reference_solver.cpp
+  solve/solve_bound.cpp
+  solve/three_row_simplex.cpp
+  table/discretization_file.cpp
+  table/geometry_writer.cpp
+)
+add_library(pullbounds::core ALIAS pullbounds_core)
+target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pullbounds_core
+  PUBLIC pullbounds::runtime Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX pullbounds_runtime_internal
+  PRIVATE CGAL::CGAL)

@@ -1,0 +1,78 @@
+#pragma once
+// A pullbounds config, parsed and validated: every object resolved to its
+// outline, contacts and CoPs (body frame, metres) before any work starts.
+// See configs/README.md for the YAML keys.
+//
+// Bad input throws ConfigError whose what() is one line:
+//   FILE:LINE: key.path = value: what is wrong
+
+#include "geometry/polygon.h"
+#include "mechanics/bound_class.h"
+#include "mechanics/support_set.h"
+#include "solve/bound_result.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pullbounds::config {
+
+using geometry::Region;
+using geometry::Vec2;
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class CopRule { Centroid, Point, PressPull };
+const char* to_string(CopRule rule);
+
+struct ObjectSpec {
+  std::string name;
+  std::string outline_type;   // polygon, csv, rectangle, ellipse, regular_polygon, npod
+  Region outline;             // body frame, counter-clockwise
+  double grid_spacing = 0.0;  // h, metres
+  CopRule cop_rule = CopRule::Centroid;
+  double press_pull_weight = 0.0;  // w for PressPull
+  std::vector<Vec2> contacts;      // body frame
+  std::vector<Vec2> cops;          // one per contact
+  mechanics::PeshkinDisc peshkin;
+  int config_line = 0;             // where the object is defined (for messages)
+};
+
+enum class FitMethod { LeastSquares, Conservative };
+const char* to_string(FitMethod method);
+FitMethod parse_fit_method(const std::string& text);  // throws std::invalid_argument
+
+struct FitOptions {
+  FitMethod method = FitMethod::Conservative;
+  double tolerance = 0.02;   // worst |fit - sample| allowed, rad/m; K grows until met
+  int min_order = 2;
+  int max_order = 30;
+  int check_factor = 4;      // check grid is this many times denser than the samples
+};
+
+struct SolverOptions {
+  solve::SolverMethod method = solve::SolverMethod::Fast;
+  double tolerance = 1e-10;  // rad/m, per bound end
+};
+
+struct Config {
+  std::string path;          // as given
+  std::string name;          // table name
+  std::string text;          // the full YAML text, stored in tables
+  std::vector<ObjectSpec> objects;
+  std::vector<double> rho;   // radians, increasing
+  std::vector<mechanics::BoundClass> classes;
+  SolverOptions solver;
+  FitOptions fit;
+
+  const ObjectSpec* find_object(const std::string& name) const;
+};
+
+Config load_config(const std::string& path);
+// `path` is used for messages and to resolve relative CSV paths.
+Config parse_config(const std::string& text, const std::string& path);
+
+}  // namespace pullbounds::config

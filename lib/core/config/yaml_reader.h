@@ -1,0 +1,45 @@
+#pragma once
+// Checked access to yaml-cpp nodes: every failure becomes a ConfigError of the
+// form "FILE:LINE: key.path = value: rule". Unknown map keys are rejected with
+// the nearest allowed key suggested. Internal to the config module.
+
+#include "config/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace pullbounds::config {
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const { return file_; }
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key_path,
+                         const std::string& rule) const;
+  void check_keys(const YAML::Node& map, const std::string& key_path,
+                  std::initializer_list<const char*> allowed) const;
+  void require_map(const YAML::Node& node, const std::string& key_path) const;
+  void require_sequence(const YAML::Node& node, const std::string& key_path) const;
+
+  double number(const YAML::Node& node, const std::string& key_path) const;  // finite
+  double positive(const YAML::Node& node, const std::string& key_path) const;
+  long integer(const YAML::Node& node, const std::string& key_path, long min, long max) const;
+  std::string string(const YAML::Node& node, const std::string& key_path) const;
+  Vec2 point(const YAML::Node& node, const std::string& key_path) const;
+  std::vector<Vec2> points(const YAML::Node& node, const std::string& key_path) const;
+
+  static int line(const YAML::Node& node);  // 1-based, 0 when unknown
+  static std::string show(const YAML::Node& node);
+
+ private:
+  std::string file_;
+};
+
+// Levenshtein distance, for "did you mean" suggestions.
+size_t edit_distance(const std::string& a, const std::string& b);
+
+}  // namespace pullbounds::config

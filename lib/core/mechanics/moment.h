@@ -1,0 +1,39 @@
+#pragma once
+// The friction moment about the contact (SPEC sections 2-4), contact frame,
+// mu = 1, unit pressure. The body twist at the contact is (0, 1, omega); a
+// body point x moves with v(x) = (-omega x2, 1 + omega x1) and
+//
+//   g(x; omega)      = -(x1 + omega |x|^2) / |v(x)|
+//   dg/domega (x)    = -x2^2 / |v(x)|^3
+//
+// with |v|^2 = 1 + 2 omega x1 + omega^2 |x|^2. At the rotation centre
+// (x_r, 0), x_r = -1/omega, |v| = 0 and the moment is set-valued in
+// [-|x_r|, |x_r|]; there we return value 0 and derivative 0 and the solvers
+// add the two explicit COR points instead (SPEC section 3).
+// Pure functions: thread-safe.
+
+#include <cmath>
+
+namespace pullbounds::mechanics {
+
+// Below this speed (metres per metre of travel) a point counts as the COR itself.
+inline constexpr double kCorSpeedEpsilon = 1e-12;
+
+struct MomentValue {
+  double g;       // metres (moment per unit normal force)
+  double dg;      // d g / d omega, metres^2 per radian
+};
+
+inline MomentValue moment(double x1, double x2, double omega) {
+  // Cross-product form -(x1 v2 - x2 v1) / |v|: no cancellation near the COR.
+  const double v1 = -omega * x2, v2 = 1.0 + omega * x1;
+  const double speed2 = v1 * v1 + v2 * v2;
+  const double speed = std::sqrt(speed2);
+  if (speed < kCorSpeedEpsilon) return {0.0, 0.0};
+  return {-(x1 * v2 - x2 * v1) / speed, -x2 * x2 / (speed2 * speed)};
+}
+
+// Rotation-centre abscissa x_r = -1/omega (contact frame), +-inf at omega = 0.
+inline double rotation_centre(double omega) { return -1.0 / omega; }
+
+}  // namespace pullbounds::mechanics

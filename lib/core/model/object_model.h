@@ -1,0 +1,22 @@
+#pragma once
+// A configured object made ready to solve: its discretised support and, per
+// (contact, class), the SupportSet a solver takes.
+
+#include "config/config.h"
+#include "mechanics/support_set.h"
+
+#include <vector>
+
+namespace pullbounds::model {
+
+struct ObjectModel {
+  const config::ObjectSpec* spec = nullptr;
+  std::vector<geometry::Vec2> support;  // body frame, SPEC 3 discretisation
+
+  mechanics::SupportSet support_set(size_t contact, const mechanics::BoundClass& bound_class) const;
+};
+
+ObjectModel build_model(const config::ObjectSpec& spec);
+std::vector<ObjectModel> build_models(const config::Config& config);
+
+}  // namespace pullbounds::model

@@ -1,0 +1,33 @@
+#include "solve/bound_result.h"
+
+#include <stdexcept>
+
+namespace pullbounds::solve {
+
+const char* to_string(BoundStatus status) {
+  switch (status) {
+    case BoundStatus::Ok: return "ok";
+    case BoundStatus::InfeasibleClass: return "infeasible_class";
+    case BoundStatus::Failed: return "failed";
+  }
+  return "?";
+}
+
+BoundStatus parse_bound_status(const std::string& text) {
+  if (text == "ok") return BoundStatus::Ok;
+  if (text == "infeasible_class") return BoundStatus::InfeasibleClass;
+  if (text == "failed") return BoundStatus::Failed;
+  throw std::invalid_argument("'" + text + "': status must be ok, infeasible_class or failed");
+}
+
+const char* to_string(SolverMethod method) {
+  return method == SolverMethod::Reference ? "reference" : "fast";
+}
+
+SolverMethod parse_solver_method(const std::string& text) {
+  if (text == "reference") return SolverMethod::Reference;
+  if (text == "fast") return SolverMethod::Fast;
+  throw std::invalid_argument("'" + text + "': solver must be reference or fast");
+}
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,30 @@
+#pragma once
+// Result of one bound computation: Omega = [omega_lo, omega_hi] in radians per
+// metre of contact travel (SPEC 2), counter-clockwise positive.
+
+#include <string>
+
+namespace pullbounds::solve {
+
+enum class BoundStatus {
+  Ok,               // omega_lo <= omega_hi are valid
+  InfeasibleClass,  // no distribution of the class has the requested CoP (SPEC 3)
+  Failed,           // numerical failure (message says why); never silent
+};
+
+const char* to_string(BoundStatus status);
+BoundStatus parse_bound_status(const std::string& text);  // throws std::invalid_argument
+
+struct BoundResult {
+  BoundStatus status = BoundStatus::Ok;
+  double omega_lo = 0.0;  // rad/m
+  double omega_hi = 0.0;  // rad/m
+  int evaluations = 0;    // moment-function evaluations (LP solves or hull tests), both ends
+  std::string message;    // empty when Ok
+};
+
+enum class SolverMethod { Reference, Fast };
+const char* to_string(SolverMethod method);
+SolverMethod parse_solver_method(const std::string& text);  // throws std::invalid_argument
+
+}  // namespace pullbounds::solve

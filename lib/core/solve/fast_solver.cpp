@@ -1,0 +1,262 @@
+#include "solve/fast_solver.h"
+
+#include "mechanics/moment.h"
+#include "solve/cor_breakpoints.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pullbounds::solve {
+namespace {
+// Newton is abandoned for bisection when a step is not at least this much
+// shorter than the step two iterations before (guaranteed linear progress).
+constexpr double kNewtonContraction = 0.5;
+// Straddle: a converged Newton step is lengthened by this share of the tolerance.
+constexpr double kStraddleShare = 0.25;
+}  // namespace
+
+void FastSolver::reset() {
+  lower_ = End{};
+  upper_ = End{};
+  last_set_ = nullptr;
+  last_size_ = 0;
+  total_evaluations_ = 0;
+  total_ends_ = 0;
+}
+
+FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem& fp,
+                                      double w) {
+  const int n = fp.size();
+  const double sign = which == Which::Lower ? 1.0 : -1.0;  // minimise sign * g
+  for (int j = 0; j < n; ++j) {
+    const mechanics::MomentValue m = mechanics::moment(fp.x1[j], fp.x2[j], w);
+    cost_[j] = sign * m.g;
+    dcost_[j] = sign * m.dg;
+  }
+  // The two COR columns (moments -|x_r| and +|x_r|) exist only while the COR is inside.
+  double dxr = 0.0;
+  if (fp.cor_inside(w / fp.scale)) {
+    const double xr = mechanics::rotation_centre(w);
+    dxr = 1.0 / (w * w);
+    const double dabs = -std::copysign(1.0, w) / (w * w);  // d|x_r|/dw
+    for (int k = 0; k < 2; ++k) {
+      const double s = k == 0 ? -1.0 : 1.0;
+      x_[n + k] = xr;
+      y_[n + k] = 0.0;
+      cap_[n + k] = fp.mass_cap;
+      cost_[n + k] = sign * s * std::abs(xr);
+      dcost_[n + k] = sign * s * dabs;
+    }
+  } else {
+    for (int k = 0; k < 2; ++k) {
+      x_[n + k] = 0.0;
+      y_[n + k] = 0.0;
+      cap_[n + k] = 0.0;
+      cost_[n + k] = 0.0;
+      dcost_[n + k] = 0.0;
+    }
+  }
+  const ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + 2};
+  const auto status = end.lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+  if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
+  if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
+  double d = 0.0;
+  const double pi1 = end.lp.duals()[1];
+  for (const auto& e : end.lp.support()) {
+    d += e.value * dcost_[e.column];
+    if (e.column >= n) d -= e.value * pi1 * dxr;  // moving COR column: -pi . dA/dw p
+  }
+  return {true, false, sign * end.lp.objective(), sign * d};
+}
+
+double FastSolver::find_root(End& end, Which which, const FrameProblem& fp, double a, double b,
+                             bool a_known, bool b_known, int& evaluations, BoundStatus& failure,
+                             std::string& message) {
+  const double tol = options_.tolerance * fp.scale;
+  const double wend = b - a;
+  double w = 0.5 * (a + b);
+  if (end.has_root) {
+    const double guess = end.last_root * fp.scale;
+    if (guess > a && guess < b) w = guess;
+  }
+  double step_old = b - a, step_older = b - a;
+  int expansions = 0;
+  int local_evals = 0;
+  for (;;) {
+    if (local_evals >= options_.max_evaluations) {
+      failure = BoundStatus::Failed;
+      message = "root finding did not converge within max_evaluations";
+      return 0.0;
+    }
+    const Eval e = evaluate(end, which, fp, w);
+    ++local_evals;
+    ++evaluations;
+    if (!e.ok) {
+      failure = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
+      message = e.infeasible ? "no distribution of the class has this CoP"
+                             : "LP iteration limit reached";
+      return 0.0;
+    }
+    if (e.value > 0) {
+      a = w;
+      a_known = true;
+    } else if (e.value < 0) {
+      b = w;
+      b_known = true;
+    } else {
+      a = b = w;
+      a_known = b_known = true;
+    }
+    if (b - a <= tol) {
+      if (a_known && b_known) break;
+      // The root sits at an end of the bisector bracket: confirm that end's sign,
+      // and expand outwards if the bracket was wrong (never seen; kept honest).
+      const double unknown = a_known ? b : a;
+      if (++expansions > options_.max_bracket_expansions) {
+        failure = BoundStatus::Failed;
+        message = "bisector bracket could not be confirmed";
+        return 0.0;
+      }
+      const Eval c = evaluate(end, which, fp, unknown);
+      ++local_evals;
+      ++evaluations;
+      if (!c.ok) {
+        failure = BoundStatus::Failed;
+        message = "LP failed while confirming the bracket";
+        return 0.0;
+      }
+      const double width = std::abs(wend);
+      if (!a_known) {
+        if (c.value >= 0) { a_known = true; break; }
+        b = a; b_known = true; a = a - width;  // root left of the old bracket
+      } else {
+        if (c.value <= 0) { b_known = true; break; }
+        a = b; a_known = true; b = b + width;
+      }
+      w = 0.5 * (a + b);
+      continue;
+    }
+    double next = e.derivative < 0 ? w - e.value / e.derivative : NAN;
+    const double step = next - w;
+    if (!(next > a && next < b) || std::abs(step) > kNewtonContraction * std::abs(step_older)) {
+      next = 0.5 * (a + b);
+    } else if (std::abs(step) < 0.5 * tol) {
+      next = w + step + std::copysign(kStraddleShare * tol, step);
+      if (!(next > a && next < b)) next = 0.5 * (a + b);
+    }
+    step_older = step_old;
+    step_old = next - w;
+    w = next;
+  }
+  end.last_root = 0.5 * (a + b) / fp.scale;
+  end.has_root = true;
+  return which == Which::Lower ? a : b;
+}
+
+double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int& evaluations,
+                             BoundStatus& failure, std::string& message) {
+  const double wend = fp.bracket_end() * fp.scale;
+  const double A = std::min(0.0, wend), B = std::max(0.0, wend);
+  // F(0) = -c_x exactly (all g_i = -x1_i): the zero end is known analytically.
+  double r = find_root(end, which, fp, A, B, A == 0.0, B == 0.0, evaluations, failure, message);
+  if (failure != BoundStatus::Ok) return 0.0;
+  ++total_ends_;
+  // Outermost root over the monotone pieces between COR breakpoints
+  // (cor_breakpoints.h): scan the pieces beyond r from the far end inwards.
+  std::vector<double> bps = cor_breakpoints(fp, A / fp.scale, B / fp.scale);
+  for (double& bp : bps) bp *= fp.scale;
+  const double delta = kStraddleShare * options_.tolerance * fp.scale;
+  auto value_at = [&](double w, double& v) {
+    const Eval e = evaluate(end, which, fp, w);
+    ++evaluations;
+    if (!e.ok) {
+      failure = BoundStatus::Failed;
+      message = "LP failed while scanning COR pieces";
+      return false;
+    }
+    v = e.value;
+    return true;
+  };
+  if (which == Which::Upper) {
+    for (size_t i = bps.size(); i-- > 0;) {
+      if (bps[i] <= r) break;
+      double v;
+      if (!value_at(bps[i] + delta, v)) return 0.0;
+      if (v < 0) continue;
+      // The root lies in [bps[i], right]; right = the next breakpoint or B.
+      const bool last = i + 1 == bps.size();
+      const double right = last ? B : bps[i + 1] - delta;
+      if (!last) {
+        double vr;
+        if (!value_at(right, vr)) return 0.0;
+        if (vr >= 0) return bps[i + 1] + delta;  // F jumps down at the next breakpoint
+      }
+      return find_root(end, which, fp, bps[i] + delta, right, true, true, evaluations, failure, message);
+    }
+  } else {
+    for (size_t i = 0; i < bps.size(); ++i) {
+      if (bps[i] >= r) break;
+      double v;
+      if (!value_at(bps[i] - delta, v)) return 0.0;
+      if (v > 0) continue;
+      const bool first = i == 0;
+      const double left = first ? A : bps[i - 1] + delta;
+      if (!first) {
+        double vl;
+        if (!value_at(left, vl)) return 0.0;
+        if (vl <= 0) return bps[i - 1] - delta;
+      }
+      return find_root(end, which, fp, left, bps[i] - delta, true, true, evaluations, failure, message);
+    }
+  }
+  return r;
+}
+
+BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
+  if (&set != last_set_ || set.points.size() != last_size_) {
+    lower_ = End{};
+    upper_ = End{};
+    last_set_ = &set;
+    last_size_ = set.points.size();
+    const size_t n = set.points.size() + 2;
+    x_.assign(n, 0.0);
+    y_.assign(n, 0.0);
+    cap_.assign(n, set.mass_cap);
+    cost_.assign(n, 0.0);
+    dcost_.assign(n, 0.0);
+  }
+  const FrameProblem fp = make_frame_problem(set, rho);
+  std::copy(fp.x1.begin(), fp.x1.end(), x_.begin());
+  std::copy(fp.x2.begin(), fp.x2.end(), y_.begin());
+  BoundResult result;
+  if (fp.cop_x1 == 0.0) {
+    // CoP on the pull line: Omega = {0} when the class is non-empty.
+    const Eval e = evaluate(lower_, Which::Lower, fp, 0.0);
+    result.evaluations = 1;
+    total_evaluations_ += 1;
+    if (!e.ok) {
+      result.status = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
+      result.message = e.infeasible ? "no distribution of class " + set.bound_class.to_string() +
+                                          " has this CoP"
+                                    : "LP iteration limit reached";
+    }
+    return result;
+  }
+  BoundStatus failure = BoundStatus::Ok;
+  const double lo = solve_end(lower_, Which::Lower, fp, result.evaluations, failure, result.message);
+  double hi = 0.0;
+  if (failure == BoundStatus::Ok)
+    hi = solve_end(upper_, Which::Upper, fp, result.evaluations, failure, result.message);
+  total_evaluations_ += result.evaluations;
+  if (failure != BoundStatus::Ok) {
+    result.status = failure;
+    if (failure == BoundStatus::InfeasibleClass)
+      result.message = "no distribution of class " + set.bound_class.to_string() + " has this CoP";
+    return result;
+  }
+  result.omega_lo = lo / fp.scale;
+  result.omega_hi = hi / fp.scale;
+  return result;
+}
+
+}  // namespace pullbounds::solve

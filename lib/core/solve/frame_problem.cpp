@@ -1,0 +1,57 @@
+#include "solve/frame_problem.h"
+
+#include "mechanics/moment.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pullbounds::solve {
+namespace {
+// |sin rho| at or below this puts the CoP on the pull line (a few ulps of pi).
+constexpr double kPullLineSine = 1e-15;
+}  // namespace
+
+FrameProblem make_frame_problem(const mechanics::SupportSet& set, double rho) {
+  FrameProblem fp;
+  fp.set = &set;
+  fp.mass_cap = set.mass_cap;
+  fp.frame = mechanics::contact_frame(set.contact, set.cop, rho);
+  const size_t n = set.points.size();
+  fp.x1.resize(n);
+  fp.x2.resize(n);
+  double scale = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    const geometry::Vec2 q = fp.frame.to_frame(set.points[i]);
+    fp.x1[i] = q.x();
+    fp.x2[i] = q.y();
+    scale = std::max(scale, q.norm());
+  }
+  // The CoP in the frame is exactly d (sin rho, -cos rho); use that form, not
+  // the rotated vector, so that rho = 0 gives c_x = 0 exactly.
+  const double d = (set.cop - set.contact).norm();
+  scale = std::max(scale, d);
+  fp.scale = scale;
+  for (size_t i = 0; i < n; ++i) {
+    fp.x1[i] /= scale;
+    fp.x2[i] /= scale;
+  }
+  // rho = +-pi as doubles (sin = 1.2e-16) is the unstable pose: snap c_x to 0
+  // so that both solvers return {0} there instead of a 1e-16-wide problem.
+  const double s = std::sin(rho);
+  fp.cop_x1 = std::abs(s) <= kPullLineSine ? 0.0 : d * s / scale;
+  fp.cop_x2 = -d * std::cos(rho) / scale;
+  return fp;
+}
+
+double FrameProblem::bracket_end() const {
+  const double c2 = cop_x1 * cop_x1 + cop_x2 * cop_x2;
+  return -2.0 * cop_x1 / c2 / scale;
+}
+
+bool FrameProblem::cor_inside(double omega) const {
+  if (omega == 0.0) return false;
+  const geometry::Vec2 cor_body = frame.to_body(geometry::Vec2(mechanics::rotation_centre(omega), 0.0));
+  return geometry::contains(set->cor_region, cor_body);
+}
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,32 @@
+#pragma once
+// One (support set, rho) in the contact frame: the data every solver works on.
+//
+// Points are stored scaled by 1/L (L = largest |x_i| in the frame), so the
+// LP rows (1, x1, x2) are O(1); omega scales by L and moments by 1/L
+// (g is homogeneous: g(x/L; omega L) = g(x; omega) / L). `scale` = L.
+
+#include "mechanics/support_set.h"
+
+#include <vector>
+
+namespace pullbounds::solve {
+
+struct FrameProblem {
+  std::vector<double> x1, x2;  // scaled contact-frame support points
+  double cop_x1 = 0, cop_x2 = 0;  // scaled contact-frame CoP
+  double scale = 1.0;          // L, metres
+  double mass_cap;             // U (inf = none)
+  const mechanics::SupportSet* set = nullptr;
+  mechanics::ContactFrame frame;
+
+  int size() const { return static_cast<int>(x1.size()); }
+  // The bisector bracket of SPEC 4 in unscaled omega: [min(0,w), max(0,w)],
+  // w = -2 c_x / |c|^2.
+  double bracket_end() const;
+  // Whether the rotation centre for (unscaled) omega lies inside the COR region.
+  bool cor_inside(double omega) const;
+};
+
+FrameProblem make_frame_problem(const mechanics::SupportSet& set, double rho);
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,36 @@
+#pragma once
+// The paper's Algorithm 1 (Huang et al. 2017; SPEC section 4), kept simple and
+// obviously correct as the yardstick for every faster method:
+//   1. find a feasible distribution p0 of the class (exact LP, CGAL);
+//   2. find its rotation centre omega0: the root of sum p0_i g_i(omega);
+//   3. bisect between omega0 and 0 for the end on zero's side, and double
+//      omega0 until infeasible then bisect for the other end;
+// each candidate omega tested by "is (c, 0) in conv{(x_i, g_i(omega))}"
+// (CGAL 3-D hull; exact LP when the hull is flat) for class C and Peshkin,
+// and by exact LP feasibility for class K_f.
+//   4. where the COR-inside rule splits the feasible set (cor_breakpoints.h),
+//      extend each end to the outermost piece by one-sided bisection
+//      ("m_max >= 0": (c,0) in hull with (c,-1) added; LP with >= row).
+// Each returned end is the infeasible side of its final bracket, so the
+// returned interval contains the true one (up to the hull/LP predicates).
+// Thread-safe: no shared state.
+
+#include "solve/bound_result.h"
+#include "mechanics/support_set.h"
+
+namespace pullbounds::solve {
+
+struct ReferenceOptions {
+  double tolerance = 1e-7;  // bisection bracket width, rad/m (the paper's)
+  int max_doublings = 60;
+};
+
+BoundResult solve_reference(const mechanics::SupportSet& set, double rho,
+                            const ReferenceOptions& options = {});
+
+// Exact LP test used by the reference solver, exposed for tests: is there a
+// p of the class (bounds 0 <= p <= U) with sum p = 1, sum p x = c and
+// sum p g(omega) = 0? (COR points included when the COR is inside.)
+bool reference_feasible(const mechanics::SupportSet& set, double rho, double omega);
+
+}  // namespace pullbounds::solve

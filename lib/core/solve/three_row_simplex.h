@@ -1,0 +1,105 @@
+#pragma once
+// Bounded-variable primal simplex specialised to three equality rows:
+//
+//   minimise  sum_j cost_j p_j
+//   subject to sum_j p_j = b0, sum_j x_j p_j = b1, sum_j y_j p_j = b2,
+//              0 <= p_j <= upper_j   (upper_j may be +inf; 0 fixes p_j at 0)
+//
+// Column j is (1, x_j, y_j). A basis has three columns, so pricing and the
+// ratio test cost O(n) and the 3x3 basis inverse is refreshed directly each
+// pivot (no drift to accumulate).
+//
+// Warm start: the basis and the bound status of every column are kept between
+// calls. When the columns or costs change (a new omega, a new rho) the old basis
+// is re-factorised and reused if it is still primal feasible; otherwise phase 1
+// starts from an artificial basis. The constraint rows do not depend on omega
+// or rho in the body frame, so reuse is the rule and phase 1 the exception.
+//
+// Degenerate and near-singular cases, the explicit rule:
+// - a pivot element must exceed kPivotTolerance (relative to the column);
+//   among ratio-test ties the largest pivot wins (duplicate points give equal
+//   columns: the tie rule picks one, never a singular basis);
+// - after kDegenerateLimit consecutive degenerate pivots the entering and
+//   leaving choices switch to Bland's smallest-index rule until a pivot makes
+//   progress, which rules out cycling (CoP on the outline and collinear
+//   points make such vertices);
+// - a basis whose determinant falls below kSingularTolerance is dropped and
+//   phase 1 restarts; rank-deficient rows (all points collinear) leave an
+//   artificial basic at level 0 with its bounds fixed to [0, 0];
+// - a hard iteration cap returns Status::IterationLimit, never a loop.
+// Callers scale the data to O(1) (see FrameProblem).
+// Not thread-safe: one instance per thread.
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <vector>
+
+namespace pullbounds::solve {
+
+class ThreeRowSimplex {
+ public:
+  enum class Status { Optimal, Infeasible, IterationLimit };
+
+  static constexpr double kFeasibilityTolerance = 1e-9;
+  static constexpr double kOptimalityTolerance = 1e-12;
+  static constexpr double kPivotTolerance = 1e-9;
+  static constexpr double kSingularTolerance = 1e-13;
+  static constexpr int kDegenerateLimit = 20;
+
+  struct Columns {
+    const double* x;
+    const double* y;
+    const double* upper;
+    int n;
+  };
+
+  // Solves with the given columns, costs (length n) and right-hand side.
+  Status solve(const Columns& columns, const double* cost, const Eigen::Vector3d& b);
+  // Forget the basis: the next solve starts cold.
+  void reset() { basis_valid_ = false; }
+
+  // After Status::Optimal: the objective and the primal solution, as the list
+  // of columns with p_j > 0 (basic columns and those at their upper bound).
+  double objective() const { return objective_; }
+  struct Entry {
+    int column;
+    double value;
+  };
+  const std::vector<Entry>& support() const { return support_; }
+  Eigen::Vector3d duals() const { return duals_; }
+  int iterations() const { return iterations_; }
+  bool warm_started() const { return warm_started_; }
+
+ private:
+  enum : int8_t { kLower = 0, kUpper = 1, kBasic = 2 };
+  // Columns n..n+2 are the artificials (sign_k e_k, only in phase 1).
+  Eigen::Vector3d column(int j) const;
+  double upper(int j) const;
+  bool refactor();
+  void cold_start(const Eigen::Vector3d& b);
+  Status iterate(const double* cost, bool phase_one);
+  double cost_of(int j, const double* cost, bool phase_one) const;
+  void recompute_rhs(const Eigen::Vector3d& b);
+  void finish(const double* cost);
+
+  Columns cols_{};
+  int n_ = -1;
+  bool basis_valid_ = false;
+  bool warm_started_ = false;
+  std::vector<int8_t> status_;
+  int basis_[3] = {0, 0, 0};
+  Eigen::Vector3d artificial_sign_ = Eigen::Vector3d::Ones();
+  bool artificial_fixed_ = false;  // after phase 1: artificials bounded to [0, 0]
+  Eigen::Matrix3d binv_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d rhs_ = Eigen::Vector3d::Zero();  // b - sum_{j at upper} upper_j a_j
+  Eigen::Vector3d xb_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d duals_ = Eigen::Vector3d::Zero();
+  double objective_ = 0.0;
+  int iterations_ = 0;
+  std::vector<Entry> support_;
+};
+
+const char* to_string(ThreeRowSimplex::Status status);
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,61 @@
+# pullbounds::runtime — the tiny library planners link: HDF5 (private) and Eigen only.
+# It must never depend on CGAL, yaml-cpp or OpenMP.
+configure_file(version.h.in ${PROJECT_BINARY_DIR}/generated/pullbounds/version.h @ONLY)
+add_custom_target(pullbounds_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/pullbounds/git_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_git_commit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/pullbounds/git_commit.h
+  COMMENT "Recording git commit")
+
+add_library(pullbounds_runtime SHARED
+  src/fourier.cpp
+  src/h5io.cpp
+  src/version.cpp
+)
+add_library(pullbounds::runtime ALIAS pullbounds_runtime)
+add_dependencies(pullbounds_runtime pullbounds_git_commit)
+set_target_properties(pullbounds_runtime PROPERTIES
+  OUTPUT_NAME pullbounds_runtime
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}
+  EXPORT_NAME runtime)
+target_include_directories(pullbounds_runtime
+  PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+target_link_libraries(pullbounds_runtime
+  PUBLIC Eigen3::Eigen
+  PRIVATE ${HDF5_C_LIBRARIES})
+target_include_directories(pullbounds_runtime SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(pullbounds_runtime PRIVATE ${HDF5_C_DEFINITIONS})
+
+# The internal HDF5 helpers are shared with the core library's writers (one schema, one codec).
+add_library(pullbounds_runtime_internal INTERFACE)
+target_include_directories(pullbounds_runtime_internal INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR}/internal ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(pullbounds_runtime_internal INTERFACE pullbounds_runtime ${HDF5_C_LIBRARIES})
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS pullbounds_runtime EXPORT pullboundsTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/pullbounds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${PROJECT_BINARY_DIR}/generated/pullbounds/version.h
+              ${PROJECT_BINARY_DIR}/generated/pullbounds/git_commit.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pullbounds)
+install(EXPORT pullboundsTargets NAMESPACE pullbounds::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pullbounds)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/pullboundsConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/pullboundsConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pullbounds)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pullboundsConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pullboundsConfig.cmake
+              ${PROJECT_BINARY_DIR}/pullboundsConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pullbounds)

@@ -1,0 +1,74 @@
+#pragma once
+// Names and version of the HDF5 table layout, shared by the writer (core) and
+// the reader (runtime) so that both speak one schema. tables/SCHEMA.md is the
+// prose version of this header; change both together and bump the version:
+// minor for additions a reader may ignore, major for anything else.
+
+namespace pullbounds::schema {
+
+inline constexpr int kMajor = 1;
+inline constexpr int kMinor = 0;
+
+inline constexpr const char* kFormatTable = "pullbounds-table";
+inline constexpr const char* kFormatDiscretization = "pullbounds-discretization";
+inline constexpr const char* kFormatSweep = "pullbounds-sweep";
+
+// Root attributes.
+inline constexpr const char* kAttrFormat = "format";
+inline constexpr const char* kAttrSchemaMajor = "schema_major";
+inline constexpr const char* kAttrSchemaMinor = "schema_minor";
+inline constexpr const char* kAttrGenerator = "generator_version";
+inline constexpr const char* kAttrGitCommit = "git_commit";
+inline constexpr const char* kAttrConfigName = "config_name";
+inline constexpr const char* kAttrConfigSha256 = "config_sha256";
+inline constexpr const char* kAttrUnits = "units";
+inline constexpr const char* kAttrConventions = "conventions";
+inline constexpr const char* kAttrClasses = "classes";  // comma-separated class keys
+inline constexpr const char* kAttrShard = "shard";      // "k/n" in partial sweep files
+
+inline constexpr const char* kUnits =
+    "length m; angle rad; omega rad per metre of contact travel, counter-clockwise positive";
+inline constexpr const char* kConventions =
+    "body frame: object coordinates. contact frame at rho: contact at origin, pull along +y, "
+    "CoP at d (sin rho, -cos rho); rho = 0 stable, rho = pi unstable. world: theta = angle of "
+    "contact->CoP, phi = pull heading, rho = wrap(theta - phi + pi), theta' = omega(rho). "
+    "alpha = omega_hi (upper), beta = omega_lo (lower).";
+
+// Datasets and groups.
+inline constexpr const char* kConfigText = "config_text";
+inline constexpr const char* kObjects = "objects";
+inline constexpr const char* kOutlineVertices = "outline_vertices";  // (V, 2)
+inline constexpr const char* kOutlineOffsets = "outline_offsets";    // (P + 1,) int32
+inline constexpr const char* kSupport = "support";                   // (N, 2)
+inline constexpr const char* kContacts = "contacts";                 // (K, 2)
+inline constexpr const char* kCops = "cops";                         // (K, 2)
+inline constexpr const char* kContactPrefix = "contact_";            // contact_000 ...
+inline constexpr const char* kRho = "rho";                           // (S,)
+inline constexpr const char* kOmegaLo = "omega_lo";                  // (S,)
+inline constexpr const char* kOmegaHi = "omega_hi";                  // (S,)
+inline constexpr const char* kStatus = "status";                     // (S,) int32: 0 ok, 1 infeasible, 2 failed
+inline constexpr const char* kUpper = "upper";                       // fit group of alpha
+inline constexpr const char* kLower = "lower";                       // fit group of beta
+inline constexpr const char* kCoeffA = "a";                          // (K + 1,)
+inline constexpr const char* kCoeffB = "b";                          // (K + 1,)
+
+// Object attributes.
+inline constexpr const char* kAttrGridSpacing = "grid_spacing";
+inline constexpr const char* kAttrOutlineType = "outline_type";
+inline constexpr const char* kAttrCopRule = "cop_rule";
+inline constexpr const char* kAttrPressPullWeight = "press_pull_weight";
+inline constexpr const char* kAttrPeshkinDiscVertices = "peshkin_disc_vertices";
+inline constexpr const char* kAttrPeshkinGridSpacing = "peshkin_grid_spacing";
+// Class-group attributes.
+inline constexpr const char* kAttrFeasible = "feasible";   // 1 if every rho solved, 0 if class empty
+inline constexpr const char* kAttrNPoints = "n_points";
+inline constexpr const char* kAttrMassCap = "mass_cap";
+// Fit-group attributes.
+inline constexpr const char* kAttrOrder = "order";
+inline constexpr const char* kAttrFitMethod = "method";
+inline constexpr const char* kAttrErrorSamples = "max_error_samples";  // rad/m
+inline constexpr const char* kAttrErrorCheck = "max_error_check";      // rad/m
+inline constexpr const char* kAttrCheckPoints = "check_points";
+inline constexpr const char* kAttrViolationCheck = "max_violation_check";  // rad/m, conservative side
+
+}  // namespace pullbounds::schema

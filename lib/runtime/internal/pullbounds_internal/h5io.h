@@ -1,0 +1,89 @@
+#pragma once
+// Thin RAII layer over the HDF5 C API, shared by the runtime reader and the
+// core writers so that both speak one codec. Not installed; never include it
+// from a public header.
+//
+// Every failure throws std::runtime_error naming the file and the object path.
+// Objects are written without modification times so that identical content
+// gives bit-identical files.
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pullbounds::h5 {
+
+// Owns one hid_t and closes it with the matching H5*close.
+class Handle {
+ public:
+  enum class Kind { File, Group, Dataset, Dataspace, Attribute, Plist, Datatype };
+  Handle() = default;
+  Handle(hid_t id, Kind kind) : id_(id), kind_(kind) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_), kind_(o.kind_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept;
+  ~Handle();
+  hid_t id() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_ = -1;
+  Kind kind_ = Kind::File;
+};
+
+// A node in a file: the file itself or a group, remembering its path for messages.
+struct Node {
+  hid_t id;
+  std::string file;  // file path, for messages
+  std::string path;  // object path inside the file, e.g. "/objects/rect1"
+  std::string where(const std::string& child) const;
+};
+
+class File {
+ public:
+  static File create(const std::string& path);  // truncates
+  static File open_read(const std::string& path);
+  Node root() const { return Node{handle_.id(), path_, ""}; }
+  const std::string& path() const { return path_; }
+  void close();
+
+ private:
+  Handle handle_;
+  std::string path_;
+};
+
+// Groups: `create_group` returns an owning handle; keep it alive while writing below it.
+Handle create_group(const Node& parent, const std::string& name);
+Handle open_group(const Node& parent, const std::string& name);
+bool exists(const Node& parent, const std::string& name);
+std::vector<std::string> children(const Node& parent);  // sorted by name
+
+// Datasets of doubles or 32-bit ints, row-major, 1-D or 2-D (dims as given);
+// compressed with deflate + shuffle when large enough to gain from it.
+void write_doubles(const Node& parent, const std::string& name, const std::vector<double>& data,
+                   const std::vector<hsize_t>& dims);
+void write_ints(const Node& parent, const std::string& name, const std::vector<int32_t>& data,
+                const std::vector<hsize_t>& dims);
+void write_string_dataset(const Node& parent, const std::string& name, const std::string& text);
+
+// Reads check the rank and, where given, the dims (0 = any); a mismatch throws
+// naming the dataset and both shapes.
+std::vector<double> read_doubles(const Node& parent, const std::string& name,
+                                 std::vector<hsize_t>* dims_out = nullptr);
+std::vector<int32_t> read_ints(const Node& parent, const std::string& name,
+                               std::vector<hsize_t>* dims_out = nullptr);
+std::string read_string_dataset(const Node& parent, const std::string& name);
+
+// Attributes on a node (file root or group).
+void write_attr(const Node& node, const std::string& name, const std::string& value);
+void write_attr(const Node& node, const std::string& name, int64_t value);
+void write_attr(const Node& node, const std::string& name, double value);
+bool has_attr(const Node& node, const std::string& name);
+std::string read_attr_string(const Node& node, const std::string& name);
+int64_t read_attr_int(const Node& node, const std::string& name);
+double read_attr_double(const Node& node, const std::string& name);
+
+}  // namespace pullbounds::h5

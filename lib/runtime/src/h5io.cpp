@@ -1,0 +1,313 @@
+#include "pullbounds_internal/h5io.h"
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+namespace pullbounds::h5 {
+namespace {
+
+// Datasets smaller than this are stored contiguous: chunking costs more than it saves.
+constexpr hsize_t kMinElementsToCompress = 64;
+constexpr unsigned kDeflateLevel = 6;
+
+void silence_hdf5_once() {
+  static std::once_flag flag;
+  std::call_once(flag, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+[[noreturn]] void fail(const std::string& where, const std::string& what) {
+  throw std::runtime_error(where + ": " + what);
+}
+
+std::string shape_string(const std::vector<hsize_t>& dims) {
+  std::ostringstream os;
+  os << "(";
+  for (size_t i = 0; i < dims.size(); ++i) os << (i ? ", " : "") << dims[i];
+  os << ")";
+  return os.str();
+}
+
+Handle dataset_create_plist(const std::vector<hsize_t>& dims) {
+  Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::Kind::Plist);
+  H5Pset_obj_track_times(plist.id(), false);
+  hsize_t total = 1;
+  for (hsize_t d : dims) total *= d;
+  if (total >= kMinElementsToCompress && !dims.empty()) {
+    std::vector<hsize_t> chunk(dims);
+    // Chunk = whole dataset up to ~1 MiB of doubles per chunk along the first axis.
+    const hsize_t row = total / std::max<hsize_t>(dims[0], 1);
+    const hsize_t max_rows = std::max<hsize_t>(1, (1u << 17) / std::max<hsize_t>(row, 1));
+    chunk[0] = std::min(dims[0], max_rows);
+    H5Pset_chunk(plist.id(), static_cast<int>(chunk.size()), chunk.data());
+    H5Pset_shuffle(plist.id());
+    H5Pset_deflate(plist.id(), kDeflateLevel);
+  }
+  return plist;
+}
+
+template <typename T>
+void write_array(const Node& parent, const std::string& name, const std::vector<T>& data,
+                 const std::vector<hsize_t>& dims, hid_t file_type, hid_t mem_type) {
+  hsize_t total = 1;
+  for (hsize_t d : dims) total *= d;
+  if (total != data.size())
+    fail(parent.where(name), "internal: data size " + std::to_string(data.size()) +
+                                 " does not match shape " + shape_string(dims));
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+               Handle::Kind::Dataspace);
+  Handle plist = dataset_create_plist(dims);
+  Handle ds(H5Dcreate2(parent.id, name.c_str(), file_type, space.id(), H5P_DEFAULT, plist.id(),
+                       H5P_DEFAULT),
+            Handle::Kind::Dataset);
+  if (!ds.valid()) fail(parent.where(name), "cannot create dataset");
+  if (total > 0 && H5Dwrite(ds.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
+    fail(parent.where(name), "cannot write dataset");
+}
+
+template <typename T>
+std::vector<T> read_array(const Node& parent, const std::string& name, hid_t mem_type,
+                          H5T_class_t expected_class, std::vector<hsize_t>* dims_out) {
+  if (!exists(parent, name)) fail(parent.where(name), "missing dataset");
+  Handle ds(H5Dopen2(parent.id, name.c_str(), H5P_DEFAULT), Handle::Kind::Dataset);
+  if (!ds.valid()) fail(parent.where(name), "not a dataset");
+  Handle type(H5Dget_type(ds.id()), Handle::Kind::Datatype);
+  if (H5Tget_class(type.id()) != expected_class)
+    fail(parent.where(name), expected_class == H5T_FLOAT ? "expected a floating-point dataset"
+                                                         : "expected an integer dataset");
+  Handle space(H5Dget_space(ds.id()), Handle::Kind::Dataspace);
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0) fail(parent.where(name), "unreadable dataspace");
+  std::vector<hsize_t> dims(static_cast<size_t>(rank));
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  hsize_t total = 1;
+  for (hsize_t d : dims) total *= d;
+  std::vector<T> out(total);
+  if (total > 0 && H5Dread(ds.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+    fail(parent.where(name), "cannot read dataset (truncated or corrupt file?)");
+  if (dims_out) *dims_out = dims;
+  return out;
+}
+
+Handle open_attr(const Node& node, const std::string& name) {
+  if (!has_attr(node, name)) fail(node.where("@" + name), "missing attribute");
+  Handle a(H5Aopen(node.id, name.c_str(), H5P_DEFAULT), Handle::Kind::Attribute);
+  if (!a.valid()) fail(node.where("@" + name), "cannot open attribute");
+  return a;
+}
+
+void write_scalar_attr(const Node& node, const std::string& name, hid_t type, const void* value) {
+  if (has_attr(node, name)) H5Adelete(node.id, name.c_str());
+  Handle space(H5Screate(H5S_SCALAR), Handle::Kind::Dataspace);
+  Handle a(H5Acreate2(node.id, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+           Handle::Kind::Attribute);
+  if (!a.valid() || H5Awrite(a.id(), type, value) < 0)
+    fail(node.where("@" + name), "cannot write attribute");
+}
+
+Handle string_type(size_t length) {
+  Handle t(H5Tcopy(H5T_C_S1), Handle::Kind::Datatype);
+  H5Tset_size(t.id(), std::max<size_t>(length, 1));
+  H5Tset_strpad(t.id(), H5T_STR_NULLPAD);
+  H5Tset_cset(t.id(), H5T_CSET_UTF8);
+  return t;
+}
+
+std::string read_string_from(hid_t obj, bool is_attr, const std::string& where) {
+  Handle type(is_attr ? H5Aget_type(obj) : H5Dget_type(obj), Handle::Kind::Datatype);
+  if (H5Tget_class(type.id()) != H5T_STRING) fail(where, "expected a string");
+  if (H5Tis_variable_str(type.id()) > 0) {
+    Handle mem(H5Tcopy(H5T_C_S1), Handle::Kind::Datatype);
+    H5Tset_size(mem.id(), H5T_VARIABLE);
+    char* buf = nullptr;
+    const herr_t rc = is_attr ? H5Aread(obj, mem.id(), &buf)
+                              : H5Dread(obj, mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &buf);
+    if (rc < 0) fail(where, "cannot read string");
+    std::string s = buf ? buf : "";
+    H5free_memory(buf);
+    return s;
+  }
+  const size_t size = H5Tget_size(type.id());
+  std::string s(size, '\0');
+  Handle mem = string_type(size);
+  const herr_t rc = is_attr ? H5Aread(obj, mem.id(), s.data())
+                            : H5Dread(obj, mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
+  if (rc < 0) fail(where, "cannot read string");
+  s.resize(std::strlen(s.c_str()));
+  return s;
+}
+
+}  // namespace
+
+Handle& Handle::operator=(Handle&& o) noexcept {
+  if (this != &o) {
+    this->~Handle();
+    id_ = o.id_;
+    kind_ = o.kind_;
+    o.id_ = -1;
+  }
+  return *this;
+}
+
+Handle::~Handle() {
+  if (id_ < 0) return;
+  switch (kind_) {
+    case Kind::File: H5Fclose(id_); break;
+    case Kind::Group: H5Gclose(id_); break;
+    case Kind::Dataset: H5Dclose(id_); break;
+    case Kind::Dataspace: H5Sclose(id_); break;
+    case Kind::Attribute: H5Aclose(id_); break;
+    case Kind::Plist: H5Pclose(id_); break;
+    case Kind::Datatype: H5Tclose(id_); break;
+  }
+  id_ = -1;
+}
+
+std::string Node::where(const std::string& child) const {
+  return file + ":" + path + "/" + child;
+}
+
+File File::create(const std::string& path) {
+  silence_hdf5_once();
+  File f;
+  f.path_ = path;
+  Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::Plist);
+  H5Pset_link_creation_order(fcpl.id(), 0);
+  f.handle_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT),
+                     Handle::Kind::File);
+  if (!f.handle_.valid()) fail(path, "cannot create HDF5 file");
+  return f;
+}
+
+File File::open_read(const std::string& path) {
+  silence_hdf5_once();
+  File f;
+  f.path_ = path;
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "not an HDF5 file (missing, truncated or corrupt)");
+  f.handle_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::Kind::File);
+  if (!f.handle_.valid()) fail(path, "cannot open HDF5 file (truncated or corrupt?)");
+  return f;
+}
+
+void File::close() {
+  if (handle_.valid() && H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) fail(path_, "cannot flush");
+  handle_ = Handle();
+}
+
+Handle create_group(const Node& parent, const std::string& name) {
+  Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), Handle::Kind::Plist);
+  H5Pset_obj_track_times(gcpl.id(), false);
+  Handle g(H5Gcreate2(parent.id, name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT),
+           Handle::Kind::Group);
+  if (!g.valid()) fail(parent.where(name), "cannot create group");
+  return g;
+}
+
+Handle open_group(const Node& parent, const std::string& name) {
+  if (!exists(parent, name)) fail(parent.where(name), "missing group");
+  Handle g(H5Gopen2(parent.id, name.c_str(), H5P_DEFAULT), Handle::Kind::Group);
+  if (!g.valid()) fail(parent.where(name), "not a group");
+  return g;
+}
+
+bool exists(const Node& parent, const std::string& name) {
+  if (name.empty() || name.find('/') != std::string::npos) return false;
+  return H5Lexists(parent.id, name.c_str(), H5P_DEFAULT) > 0;
+}
+
+std::vector<std::string> children(const Node& parent) {
+  std::vector<std::string> names;
+  H5Literate(
+      parent.id, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+        static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+        return 0;
+      },
+      &names);
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void write_doubles(const Node& parent, const std::string& name, const std::vector<double>& data,
+                   const std::vector<hsize_t>& dims) {
+  write_array(parent, name, data, dims, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE);
+}
+
+void write_ints(const Node& parent, const std::string& name, const std::vector<int32_t>& data,
+                const std::vector<hsize_t>& dims) {
+  write_array(parent, name, data, dims, H5T_STD_I32LE, H5T_NATIVE_INT32);
+}
+
+void write_string_dataset(const Node& parent, const std::string& name, const std::string& text) {
+  Handle type = string_type(text.size());
+  Handle space(H5Screate(H5S_SCALAR), Handle::Kind::Dataspace);
+  Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::Kind::Plist);
+  H5Pset_obj_track_times(plist.id(), false);
+  Handle ds(H5Dcreate2(parent.id, name.c_str(), type.id(), space.id(), H5P_DEFAULT, plist.id(),
+                       H5P_DEFAULT),
+            Handle::Kind::Dataset);
+  if (!ds.valid()) fail(parent.where(name), "cannot create dataset");
+  std::string padded = text.empty() ? std::string(1, '\0') : text;
+  if (H5Dwrite(ds.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, padded.data()) < 0)
+    fail(parent.where(name), "cannot write dataset");
+}
+
+std::vector<double> read_doubles(const Node& parent, const std::string& name,
+                                 std::vector<hsize_t>* dims_out) {
+  return read_array<double>(parent, name, H5T_NATIVE_DOUBLE, H5T_FLOAT, dims_out);
+}
+
+std::vector<int32_t> read_ints(const Node& parent, const std::string& name,
+                               std::vector<hsize_t>* dims_out) {
+  return read_array<int32_t>(parent, name, H5T_NATIVE_INT32, H5T_INTEGER, dims_out);
+}
+
+std::string read_string_dataset(const Node& parent, const std::string& name) {
+  if (!exists(parent, name)) fail(parent.where(name), "missing dataset");
+  Handle ds(H5Dopen2(parent.id, name.c_str(), H5P_DEFAULT), Handle::Kind::Dataset);
+  if (!ds.valid()) fail(parent.where(name), "not a dataset");
+  return read_string_from(ds.id(), false, parent.where(name));
+}
+
+void write_attr(const Node& node, const std::string& name, const std::string& value) {
+  Handle type = string_type(value.size());
+  std::string padded = value.empty() ? std::string(1, '\0') : value;
+  write_scalar_attr(node, name, type.id(), padded.data());
+}
+
+void write_attr(const Node& node, const std::string& name, int64_t value) {
+  write_scalar_attr(node, name, H5T_NATIVE_INT64, &value);
+}
+
+void write_attr(const Node& node, const std::string& name, double value) {
+  write_scalar_attr(node, name, H5T_NATIVE_DOUBLE, &value);
+}
+
+bool has_attr(const Node& node, const std::string& name) {
+  return H5Aexists(node.id, name.c_str()) > 0;
+}
+
+std::string read_attr_string(const Node& node, const std::string& name) {
+  Handle a = open_attr(node, name);
+  return read_string_from(a.id(), true, node.where("@" + name));
+}
+
+int64_t read_attr_int(const Node& node, const std::string& name) {
+  Handle a = open_attr(node, name);
+  Handle type(H5Aget_type(a.id()), Handle::Kind::Datatype);
+  if (H5Tget_class(type.id()) != H5T_INTEGER) fail(node.where("@" + name), "expected an integer");
+  int64_t v = 0;
+  if (H5Aread(a.id(), H5T_NATIVE_INT64, &v) < 0) fail(node.where("@" + name), "cannot read");
+  return v;
+}
+
+double read_attr_double(const Node& node, const std::string& name) {
+  Handle a = open_attr(node, name);
+  double v = 0;
+  if (H5Aread(a.id(), H5T_NATIVE_DOUBLE, &v) < 0) fail(node.where("@" + name), "cannot read");
+  return v;
+}
+
+}  // namespace pullbounds::h5

@@ -1,0 +1,11 @@
+# One thin main per stage binary; the work lives in pullbounds::core.
+add_library(pullbounds_cli STATIC cli.cpp)
+target_include_directories(pullbounds_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(pullbounds_add_stage name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE pullbounds::core pullbounds_cli)
+endfunction()
+
+pullbounds_add_stage(pullbounds-discretize discretize_main.cpp)
+pullbounds_add_stage(pullbounds-query query_main.cpp)

@@ -1,0 +1,108 @@
+#include "cli.h"
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <sstream>
+
+namespace pullbounds::cli {
+
+Args::Args(int argc, char** argv, std::set<std::string> valued, std::set<std::string> switches) {
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.size() > 2 && a.rfind("--", 0) == 0) {
+      std::string name = a, value;
+      bool inline_value = false;
+      if (const auto eq = a.find('='); eq != std::string::npos) {
+        name = a.substr(0, eq);
+        value = a.substr(eq + 1);
+        inline_value = true;
+      }
+      if (valued.count(name)) {
+        if (!inline_value) {
+          if (i + 1 >= argc) throw UsageError(name + " needs a value");
+          value = argv[++i];
+        }
+        values_[name] = value;
+      } else if (switches.count(name) && !inline_value) {
+        switches_.insert(name);
+      } else {
+        throw UsageError("unknown option " + name);
+      }
+    } else if (a == "-o") {
+      if (!valued.count("-o")) throw UsageError("unknown option -o");
+      if (i + 1 >= argc) throw UsageError("-o needs a value");
+      values_["-o"] = argv[++i];
+    } else {
+      positionals_.push_back(a);
+    }
+  }
+}
+
+std::optional<std::string> Args::get(const std::string& flag) const {
+  auto it = values_.find(flag);
+  if (it == values_.end()) return std::nullopt;
+  return it->second;
+}
+
+std::string Args::require(const std::string& flag) const {
+  auto v = get(flag);
+  if (!v) throw UsageError("missing required option " + flag);
+  return *v;
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    throw UsageError(what + " = '" + text + "': must be a finite number");
+  }
+}
+
+std::vector<double> parse_numbers(const std::string& text, size_t count, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(parse_number(item, what));
+  if (out.size() != count)
+    throw UsageError(what + " = '" + text + "': expected " + std::to_string(count) + " comma-separated numbers");
+  return out;
+}
+
+double Args::number(const std::string& flag, std::optional<double> fallback) const {
+  auto v = get(flag);
+  if (!v) {
+    if (fallback) return *fallback;
+    throw UsageError("missing required option " + flag);
+  }
+  return parse_number(*v, flag);
+}
+
+long Args::integer(const std::string& flag, std::optional<long> fallback) const {
+  const double v = number(flag, fallback ? std::optional<double>(static_cast<double>(*fallback)) : std::nullopt);
+  if (v != std::floor(v)) throw UsageError(flag + " = '" + *get(flag) + "': must be a whole number");
+  return static_cast<long>(v);
+}
+
+int run(const char* program, const std::string& usage, int argc, char** argv,
+        const std::function<int()>& body) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      std::cout << usage << "\n";
+      return 0;
+    }
+  try {
+    return body();
+  } catch (const UsageError& e) {
+    std::cerr << program << ": error: " << e.what() << "\n" << usage << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace pullbounds::cli

@@ -1,0 +1,47 @@
+#pragma once
+// Minimal command-line handling shared by the stage binaries: --flag VALUE,
+// --flag=VALUE, boolean --flag, positionals; unknown flags are an error.
+// Usage errors print one line and exit 2; run() maps exceptions from the
+// library to one line and exit 1.
+
+#include <functional>
+#include <stdexcept>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace pullbounds::cli {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Args {
+ public:
+  // `valued` flags take a value; `switches` do not. Names include the dashes.
+  Args(int argc, char** argv, std::set<std::string> valued, std::set<std::string> switches);
+  std::optional<std::string> get(const std::string& flag) const;
+  std::string require(const std::string& flag) const;
+  bool has(const std::string& flag) const { return switches_.count(flag) > 0; }
+  const std::vector<std::string>& positionals() const { return positionals_; }
+  double number(const std::string& flag, std::optional<double> fallback = std::nullopt) const;
+  long integer(const std::string& flag, std::optional<long> fallback = std::nullopt) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::set<std::string> switches_;
+  std::vector<std::string> positionals_;
+};
+
+double parse_number(const std::string& text, const std::string& what);
+std::vector<double> parse_numbers(const std::string& text, size_t count, const std::string& what);
+
+// Runs body(); prints "PROGRAM: error: MESSAGE" and returns 2 for usage
+// errors, 1 for any other exception; `usage` is printed for --help and usage errors.
+int run(const char* program, const std::string& usage, int argc, char** argv,
+        const std::function<int()>& body);
+
+}  // namespace pullbounds::cli

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(pullbounds_test_support STATIC support/random_cases.cpp support/bound_checks.cpp)
+target_include_directories(pullbounds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pullbounds_test_support PUBLIC pullbounds::core GTest::gtest)
+
+# One *_test.cpp per unit: pullbounds_add_test(NAME) builds NAME.cpp.
+function(pullbounds_add_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE pullbounds_test_support pullbounds_runtime_internal GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PULLBOUNDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PULLBOUNDS_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+pullbounds_add_test(geometry_test)
+pullbounds_add_test(config_test)
+pullbounds_add_test(moment_test)
+pullbounds_add_test(simplex_test)
+pullbounds_add_test(solver_properties_test)
+pullbounds_add_test(fast_vs_reference_test)
+pullbounds_add_test(cli_test)

@@ -1,0 +1,112 @@
+// The stage binaries as other tools call them: exit codes, one-line errors,
+// the query JSON keys, atomic outputs.
+#include "pullbounds_internal/h5io.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <algorithm>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+struct RunResult {
+  int code;
+  std::string out;
+};
+
+RunResult run(const std::string& cmd) {
+  std::array<char, 4096> buf{};
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string bin(const std::string& name) { return std::string(PULLBOUNDS_BIN_DIR) + "/" + name; }
+std::string src(const std::string& rel) { return std::string(PULLBOUNDS_SOURCE_DIR) + "/" + rel; }
+
+std::filesystem::path temp_dir() {
+  auto d = std::filesystem::temp_directory_path() / ("pullbounds_cli_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+}  // namespace
+
+TEST(QueryCli, PrintsOneJsonLineWithTheContractKeys) {
+  const auto d = temp_dir();
+  const std::string csv = (d / "support.csv").string();
+  const RunResult r = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                    " --object square --contact 1 --rho 0.7 --class exact --support-csv " + csv);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1);
+  for (const char* key : {"\"omega_lo\":", "\"omega_hi\":", "\"n_points\":", "\"cop\":[", "\"contact\":[", "\"seconds\":"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+  std::ifstream f(csv);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header, "x,y");
+  int lines = 0;
+  for (std::string l; std::getline(f, l);) ++lines;
+  const auto pos = r.out.find("\"n_points\":");
+  EXPECT_EQ(lines, std::stoi(r.out.substr(pos + 11)));
+}
+
+TEST(QueryCli, ReferenceSolverIsSelectable) {
+  const RunResult r = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                    " --object tri1 --contact 0 --rho -1.1 --class fraction:0.5 --solver reference");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"solver\":\"reference\""), std::string::npos);
+}
+
+TEST(QueryCli, BadArgumentsGiveOneLineAndExitTwo) {
+  const RunResult r = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                    " --object nosuch --contact 0 --rho 0 --class exact");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out.rfind("pullbounds-query: error: --object 'nosuch': no such object", 0), 0u) << r.out;
+  const RunResult c = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                    " --object square --contact 0 --rho 0 --class fraction:2");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_NE(c.out.find("fraction must lie in (0, 1]"), std::string::npos) << c.out;
+}
+
+TEST(DiscretizeCli, WritesTheGeometryAndLeavesNothingOnFailure) {
+  const auto d = temp_dir();
+  const std::string out = (d / "smoke.h5").string();
+  const RunResult ok = run(bin("pullbounds-discretize") + " " + src("configs/smoke.yaml") + " -o " + out);
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  {
+    auto f = pullbounds::h5::File::open_read(out);
+    auto objects = pullbounds::h5::open_group(f.root(), "objects");
+    const pullbounds::h5::Node on{objects.id(), out, "/objects"};
+    EXPECT_EQ(pullbounds::h5::children(on), (std::vector<std::string>{"square", "tri1", "tripod"}));
+    auto sq = pullbounds::h5::open_group(on, "square");
+    std::vector<hsize_t> dims;
+    pullbounds::h5::read_doubles({sq.id(), out, "/objects/square"}, "support", &dims);
+    ASSERT_EQ(dims.size(), 2u);
+    EXPECT_EQ(dims[1], 2u);
+  }
+  // A bad config: exit 1, one line naming file:line, no output file written.
+  const std::string bad = (d / "bad.yaml").string();
+  {
+    std::ifstream in(src("configs/smoke.yaml"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("grid_spacing: 0.012"), 19, "grid_spacing: -0.012");
+    std::ofstream(bad) << text;
+  }
+  const std::string out2 = (d / "bad.h5").string();
+  const RunResult fail = run(bin("pullbounds-discretize") + " " + bad + " -o " + out2);
+  EXPECT_EQ(fail.code, 1);
+  EXPECT_NE(fail.out.find(bad + ":"), std::string::npos) << fail.out;
+  EXPECT_NE(fail.out.find("defaults.grid_spacing = -0.012: must be > 0"), std::string::npos) << fail.out;
+  EXPECT_EQ(std::count(fail.out.begin(), fail.out.end(), '\n'), 1);
+  EXPECT_FALSE(std::filesystem::exists(out2));
+  for (const auto& e : std::filesystem::directory_iterator(d))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+}

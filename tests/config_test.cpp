@@ -1,0 +1,158 @@
+#include "config/config.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace pc = pullbounds::config;
+
+namespace {
+std::string source(const std::string& rel) { return std::string(PULLBOUNDS_SOURCE_DIR) + "/" + rel; }
+
+const char* kGood = R"(name: t
+rho: {count: 5}
+classes: [exact, "fraction:0.5", peshkin]
+defaults:
+  grid_spacing: 0.01
+  cop: {rule: centroid}
+  contacts: {rule: arc_length, count: 4}
+objects:
+  - name: sq
+    outline: {type: rectangle, width: 0.09, height: 0.09}
+)";
+
+// Replaces the first occurrence of `from` in kGood.
+std::string good_with(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+std::string error_of(const std::string& text, const std::string& path = "mem.yaml") {
+  try {
+    pc::parse_config(text, path);
+  } catch (const pc::ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(Config, EveryShippedConfigValidates) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(source("configs"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const pc::Config cfg = pc::load_config(entry.path().string());
+    EXPECT_FALSE(cfg.objects.empty());
+    for (const auto& o : cfg.objects) EXPECT_EQ(o.contacts.size(), o.cops.size());
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+TEST(Config, MitFollowsTheProtocol) {
+  const pc::Config cfg = pc::load_config(source("configs/mit.yaml"));
+  ASSERT_EQ(cfg.objects.size(), 11u);
+  EXPECT_EQ(cfg.rho.size(), 201u);
+  EXPECT_DOUBLE_EQ(cfg.rho.front(), -M_PI);
+  EXPECT_DOUBLE_EQ(cfg.rho.back(), M_PI);
+  ASSERT_EQ(cfg.classes.size(), 3u);
+  for (const auto& o : cfg.objects) {
+    EXPECT_EQ(o.contacts.size(), 10u) << o.name;
+    EXPECT_DOUBLE_EQ(o.grid_spacing, 0.004);
+    EXPECT_EQ(o.peshkin.vertices, 100);
+    // press-pull: CoP = 2/3 centroid + 1/3 contact
+    const auto c = pullbounds::geometry::area_centroid(o.outline);
+    for (size_t k = 0; k < o.contacts.size(); ++k)
+      EXPECT_NEAR((o.cops[k] - (2.0 / 3.0 * c + 1.0 / 3.0 * o.contacts[k])).norm(), 0, 1e-15);
+  }
+  const auto* butter = cfg.find_object("butter");
+  ASSERT_NE(butter, nullptr);
+  EXPECT_EQ(butter->outline[0].vertices.size(), 636u);  // 637 rows, last repeats first
+  EXPECT_NEAR(pullbounds::geometry::area(butter->outline), 0.0115974, 1e-6);
+}
+
+TEST(Config, UnknownKeySuggestsTheNearest) {
+  const std::string e = error_of(good_with("grid_spacing: 0.01", "grid_spacng: 0.01"));
+  EXPECT_EQ(e, "mem.yaml:5: defaults.grid_spacng = 0.01: unknown key (did you mean 'grid_spacing'?)");
+}
+
+TEST(Config, NonPositiveSpacingNamesLineAndKey) {
+  EXPECT_EQ(error_of(good_with("grid_spacing: 0.01", "grid_spacing: -0.004")),
+            "mem.yaml:5: defaults.grid_spacing = -0.004: must be > 0");
+}
+
+TEST(Config, RejectsNaNAndInf) {
+  EXPECT_NE(error_of(good_with("width: 0.09", "width: .nan")).find("objects[0].outline.width = .nan: must be a finite number"),
+            std::string::npos);
+  EXPECT_NE(error_of(good_with("width: 0.09", "width: .inf")).find("must be a finite number"), std::string::npos);
+}
+
+TEST(Config, RejectsFractionOutsideUnitInterval) {
+  EXPECT_NE(error_of(good_with("\"fraction:0.5\"", "\"fraction:1.5\"")).find("classes[1] = fraction:1.5: 'fraction:1.5': fraction must lie in (0, 1]"),
+            std::string::npos);
+  EXPECT_NE(error_of(good_with("\"fraction:0.5\"", "\"fraction:0\"")).find("must lie in (0, 1]"), std::string::npos);
+}
+
+TEST(Config, RejectsFractionWithTooFewPoints) {
+  const std::string e = error_of(good_with("\"fraction:0.5\"", "\"fraction:0.0001\""));
+  EXPECT_NE(e.find("classes[1] = fraction:0.0001: f * N < 1"), std::string::npos) << e;
+}
+
+TEST(Config, RejectsCopOutsideHull) {
+  const std::string e = error_of(good_with("cop: {rule: centroid}", "cop: {rule: point, point: [0.2, 0.0]}"));
+  EXPECT_NE(e.find("mem.yaml:6: defaults.cop = {...}: CoP lies outside the support's convex hull"), std::string::npos) << e;
+}
+
+TEST(Config, RejectsNonSimplePolygon) {
+  const std::string e = error_of(good_with("{type: rectangle, width: 0.09, height: 0.09}",
+                                           "{type: polygon, vertices: [[0,0],[0.1,0.1],[0.1,0],[0,0.1]]}"));
+  EXPECT_NE(e.find("objects[0].outline.vertices = [...]: polygon is not simple"), std::string::npos) << e;
+}
+
+TEST(Config, RejectsMissingCsv) {
+  const std::string e = error_of(good_with("{type: rectangle, width: 0.09, height: 0.09}",
+                                           "{type: csv, file: nowhere.csv}"),
+                                 "/tmp/x/mem.yaml");
+  EXPECT_NE(e.find("/tmp/x/mem.yaml:10: objects[0].outline.file = nowhere.csv: cannot open CSV file /tmp/x/nowhere.csv"),
+            std::string::npos)
+      << e;
+}
+
+TEST(Config, RejectsBadRhoAndClasses) {
+  EXPECT_NE(error_of(good_with("rho: {count: 5}", "rho: {count: 1}")).find("rho.count = 1: must lie in [2"), std::string::npos);
+  EXPECT_NE(error_of(good_with("rho: {count: 5}", "rho: {values: [0.1, 0.0]}")).find("values must increase strictly"),
+            std::string::npos);
+  EXPECT_NE(error_of(good_with("peshkin]", "peshkn]")).find("class must be exact, fraction:F or peshkin"), std::string::npos);
+}
+
+TEST(Config, RejectsDuplicateNamesAndBadContacts) {
+  std::string twice = std::string(kGood) + "  - name: sq\n    outline: {type: rectangle, width: 0.05, height: 0.05}\n";
+  EXPECT_NE(error_of(twice).find("is used twice"), std::string::npos);
+  EXPECT_NE(error_of(good_with("{rule: arc_length, count: 4}", "{rule: points, points: [[0.3, 0]]}"))
+                .find("contact lies outside the object"),
+            std::string::npos);
+  EXPECT_NE(error_of(good_with("{rule: arc_length, count: 4}", "{rule: foot, foot: 0}"))
+                .find("foot contacts need an npod outline"),
+            std::string::npos);
+}
+
+TEST(Config, YamlSyntaxErrorHasALine) {
+  const std::string e = error_of("name: [unclosed\n");
+  EXPECT_EQ(e.rfind("mem.yaml:", 0), 0u) << e;
+}
+
+TEST(Config, NpodFamilyExpandsDeterministically) {
+  const std::string text = good_with("  - name: sq\n    outline: {type: rectangle, width: 0.09, height: 0.09}\n",
+                                     "  - name: pod\n    count: 3\n    outline: {type: npod, feet: 3, seed: 4}\n"
+                                     "    contacts: {rule: foot, foot: random}\n");
+  const pc::Config a = pc::parse_config(text, "mem.yaml"), b = pc::parse_config(text, "mem.yaml");
+  ASSERT_EQ(a.objects.size(), 3u);
+  EXPECT_EQ(a.objects[2].name, "pod_02");
+  EXPECT_EQ(a.objects[1].contacts[0], b.objects[1].contacts[0]);
+  EXPECT_NE(a.objects[0].outline[0].vertices[0], a.objects[1].outline[0].vertices[0]);
+}

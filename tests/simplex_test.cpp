@@ -1,0 +1,158 @@
+// ThreeRowSimplex against exhaustive vertex enumeration on small problems.
+#include "geometry/random.h"
+#include "solve/three_row_simplex.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <algorithm>
+#include <functional>
+
+using pullbounds::solve::ThreeRowSimplex;
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Problem {
+  std::vector<double> x, y, u, c;
+  Eigen::Vector3d b;
+};
+
+// Minimum over every vertex candidate: up to three free columns solved by
+// least squares, every other column at 0 or at its (finite) upper bound.
+std::optional<double> brute_force(const Problem& p) {
+  const int n = static_cast<int>(p.x.size());
+  std::optional<double> best;
+  auto col = [&](int j) { return Eigen::Vector3d(1.0, p.x[j], p.y[j]); };
+  std::vector<int> free;
+  std::function<void(int)> choose = [&](int start) {
+    // Evaluate this free set with all bound assignments of the others.
+    std::vector<int> others;
+    for (int j = 0; j < n; ++j)
+      if (std::find(free.begin(), free.end(), j) == free.end()) others.push_back(j);
+    std::vector<int> at_upper_choices;
+    const int m = static_cast<int>(others.size());
+    for (long mask = 0; mask < (1L << m); ++mask) {
+      bool ok = true;
+      Eigen::Vector3d rhs = p.b;
+      double obj = 0;
+      for (int k = 0; k < m && ok; ++k)
+        if (mask >> k & 1) {
+          if (!std::isfinite(p.u[others[k]])) ok = false;
+          rhs -= p.u[others[k]] * col(others[k]);
+          obj += p.c[others[k]] * p.u[others[k]];
+        }
+      if (!ok) continue;
+      Eigen::MatrixXd A(3, free.size());
+      for (size_t k = 0; k < free.size(); ++k) A.col(k) = col(free[k]);
+      Eigen::VectorXd z = free.empty() ? Eigen::VectorXd() : Eigen::VectorXd(A.colPivHouseholderQr().solve(rhs));
+      const Eigen::Vector3d resid = (free.empty() ? rhs : Eigen::Vector3d(rhs - A * z));
+      if (resid.norm() > 1e-10) continue;
+      for (size_t k = 0; k < free.size() && ok; ++k) {
+        if (z[k] < -1e-10 || z[k] > p.u[free[k]] + 1e-10) ok = false;
+        obj += p.c[free[k]] * z[k];
+      }
+      if (ok && (!best || obj < *best)) best = obj;
+    }
+    if (free.size() == 3) return;
+    for (int j = start; j < n; ++j) {
+      free.push_back(j);
+      choose(j + 1);
+      free.pop_back();
+    }
+  };
+  choose(0);
+  return best;
+}
+
+Problem random_problem(pullbounds::geometry::Random& rng, int n, bool capped, bool degenerate) {
+  Problem p;
+  for (int j = 0; j < n; ++j) {
+    p.x.push_back(rng.uniform(-1, 1));
+    p.y.push_back(degenerate && j % 3 == 0 ? p.x.back() * 0.5 : rng.uniform(-1, 1));
+    if (degenerate && j == n - 1) {  // a duplicate point
+      p.x.back() = p.x[0];
+      p.y.back() = p.y[0];
+    }
+    p.c.push_back(rng.uniform(-1, 1));
+    p.u.push_back(capped ? 1.0 / (0.6 * n) : kInf);
+  }
+  // b = a random convex combination (feasible for the uncapped class).
+  Eigen::Vector3d b(1, 0, 0);
+  double total = 0;
+  std::vector<double> w(n);
+  for (int j = 0; j < n; ++j) total += (w[j] = rng.uniform());
+  for (int j = 0; j < n; ++j) {
+    b[1] += w[j] / total * p.x[j];
+    b[2] += w[j] / total * p.y[j];
+  }
+  p.b = b;
+  return p;
+}
+}  // namespace
+
+TEST(ThreeRowSimplex, MatchesVertexEnumeration) {
+  pullbounds::geometry::Random rng(7);
+  int feasible = 0, infeasible = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 4 + trial % 5;
+    const Problem p = random_problem(rng, n, trial % 2 == 1, trial % 4 >= 2);
+    ThreeRowSimplex lp;
+    const auto status = lp.solve({p.x.data(), p.y.data(), p.u.data(), n}, p.c.data(), p.b);
+    const auto expected = brute_force(p);
+    if (!expected) {
+      EXPECT_EQ(status, ThreeRowSimplex::Status::Infeasible) << trial;
+      ++infeasible;
+      continue;
+    }
+    ++feasible;
+    ASSERT_EQ(status, ThreeRowSimplex::Status::Optimal) << trial;
+    EXPECT_NEAR(lp.objective(), *expected, 1e-9) << trial;
+    // The reported support reproduces the constraints.
+    Eigen::Vector3d ap = Eigen::Vector3d::Zero();
+    for (const auto& e : lp.support()) {
+      EXPECT_GE(e.value, 0.0);
+      EXPECT_LE(e.value, p.u[e.column] + 1e-12);
+      ap += e.value * Eigen::Vector3d(1, p.x[e.column], p.y[e.column]);
+    }
+    EXPECT_NEAR((ap - p.b).norm(), 0, 1e-9) << trial;
+  }
+  EXPECT_GT(feasible, 300);
+  EXPECT_GT(infeasible, 5);  // the capped class is sometimes empty
+}
+
+TEST(ThreeRowSimplex, WarmStartAgreesWithColdStart) {
+  pullbounds::geometry::Random rng(8);
+  const int n = 60;
+  Problem p = random_problem(rng, n, true, false);
+  ThreeRowSimplex warm;
+  int warm_hits = 0;
+  for (int step = 0; step < 200; ++step) {
+    for (int j = 0; j < n; ++j) p.c[j] = std::sin(0.05 * step * (j + 1)) + 0.1 * p.x[j];
+    ThreeRowSimplex cold;
+    const auto sc = cold.solve({p.x.data(), p.y.data(), p.u.data(), n}, p.c.data(), p.b);
+    const auto sw = warm.solve({p.x.data(), p.y.data(), p.u.data(), n}, p.c.data(), p.b);
+    ASSERT_EQ(sc, sw);
+    if (sc != ThreeRowSimplex::Status::Optimal) continue;
+    warm_hits += warm.warm_started();
+    EXPECT_NEAR(cold.objective(), warm.objective(), 1e-12);
+  }
+  EXPECT_GT(warm_hits, 150);
+}
+
+TEST(ThreeRowSimplex, CollinearPointsLeaveARedundantRow) {
+  // All points on the line y = 2x: the third row is implied by the second.
+  std::vector<double> x{-1, -0.5, 0, 0.5, 1}, y, u(5, kInf), c{3, 1, 0, 2, 5};
+  for (double v : x) y.push_back(2 * v);
+  ThreeRowSimplex lp;
+  ASSERT_EQ(lp.solve({x.data(), y.data(), u.data(), 5}, c.data(), Eigen::Vector3d(1, 0.25, 0.5)),
+            ThreeRowSimplex::Status::Optimal);
+  // min over p with mean 0.25 on the points: mix 0 and 0.5 equally -> (0 + 2) / 2 = 1.
+  EXPECT_NEAR(lp.objective(), 1.0, 1e-12);
+  // Off the line: infeasible.
+  EXPECT_EQ(lp.solve({x.data(), y.data(), u.data(), 5}, c.data(), Eigen::Vector3d(1, 0.25, 0.6)),
+            ThreeRowSimplex::Status::Infeasible);
+}

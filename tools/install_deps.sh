@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages pullbounds needs, only those missing.
+# Idempotent: a second run installs nothing. Uses sudo when not root.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libeigen3-dev libhdf5-dev hdf5-tools libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-numpy python3-h5py python3-matplotlib
+)
+missing=()
+for p in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+  [[ "$status" == "install ok installed" ]] || missing+=("$p")
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
