@@ -41,13 +41,14 @@ struct MomentCloud {
   std::vector<double> x1, x2, g;
 };
 
-// The exact LP's cost grows with the bit length of its data; moments with
-// full 53-bit mantissas of mixed exponents make GMP numbers explode (minutes
-// per solve). Moments are rounded to a multiple of kMomentQuantum (scaled
-// units, 2^-40 ~ 1e-12 of the object size) before they enter the LP: a
-// perturbation of the moment far below the 1e-7 bisection tolerance.
-constexpr double kMomentQuantum = 0x1.0p-40;
-double snap_moment(double g) { return std::nearbyint(g / kMomentQuantum) * kMomentQuantum; }
+// The exact LP's cost grows with the bit length of its data: doubles with full
+// 53-bit mantissas of mixed exponents make its GMP numbers explode (minutes
+// per solve). Every LP datum (positions and CoP in metres, moments in scaled
+// units) is rounded to a multiple of kLpQuantum = 2^-40 (~1e-12) first: a
+// perturbation far below the 1e-7 bisection tolerance, applied to points and
+// CoP alike, so a CoP exactly on an axis-aligned edge stays on it.
+constexpr double kLpQuantum = 0x1.0p-40;
+double snap(double v) { return std::nearbyint(v / kLpQuantum) * kLpQuantum; }
 
 MomentCloud moment_cloud(const FrameProblem& fp, double omega) {
   MomentCloud c;
@@ -88,13 +89,13 @@ std::optional<std::vector<double>> lp_feasible(const FrameProblem& fp, const Mom
   Program lp(CGAL::EQUAL, true, 0.0, std::isfinite(fp.mass_cap), fp.mass_cap);
   for (size_t j = 0; j < n; ++j) {
     lp.set_a(static_cast<int>(j), 0, 1.0);
-    lp.set_a(static_cast<int>(j), 1, x1[j]);
-    lp.set_a(static_cast<int>(j), 2, x2[j]);
-    if (cloud) lp.set_a(static_cast<int>(j), 3, snap_moment(cloud->g[j]));
+    lp.set_a(static_cast<int>(j), 1, snap(x1[j]));
+    lp.set_a(static_cast<int>(j), 2, snap(x2[j]));
+    if (cloud) lp.set_a(static_cast<int>(j), 3, snap(cloud->g[j]));
   }
   lp.set_b(0, 1.0);
-  lp.set_b(1, fp.set->cop.x());
-  lp.set_b(2, fp.set->cop.y());
+  lp.set_b(1, snap(fp.set->cop.x()));
+  lp.set_b(2, snap(fp.set->cop.y()));
   if (cloud) {
     lp.set_b(3, 0.0);
     lp.set_r(3, relation);

@@ -56,15 +56,25 @@ void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
     if (status_[j] == kUpper) rhs_ -= cols_.upper[j] * column(j);
 }
 
-void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b) {
-  status_.assign(static_cast<size_t>(n_ + 3), kLower);
+void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
+  // keep_bounds: a failed warm start keeps every nonbasic column at the bound
+  // it was at (hundreds sit at U in class K_f); only the three old basic
+  // columns drop to 0, so phase 1 repairs a small residual in a few pivots
+  // instead of flipping the whole capped set back one column at a time.
+  if (keep_bounds && static_cast<int>(status_.size()) == n_ + 3) {
+    for (int j = 0; j < n_ + 3; ++j)
+      if (status_[j] == kBasic || j >= n_ || (status_[j] == kUpper && !std::isfinite(cols_.upper[j])))
+        status_[j] = kLower;
+  } else {
+    status_.assign(static_cast<size_t>(n_ + 3), kLower);
+  }
   artificial_fixed_ = false;
+  recompute_rhs(b);
   for (int k = 0; k < 3; ++k) {
-    artificial_sign_[k] = b[k] < 0 ? -1.0 : 1.0;
+    artificial_sign_[k] = rhs_[k] < 0 ? -1.0 : 1.0;
     basis_[k] = n_ + k;
     status_[n_ + k] = kBasic;
   }
-  rhs_ = b;
   refactor();  // identity up to signs: never singular
 }
 
@@ -152,6 +162,31 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
         rhs_ += u * a_enter;
       }
       xb_ = binv_ * rhs_;
+      // Batched bound flips: the basis (so pi and every reduced cost) is
+      // unchanged, so in the same O(n) pass flip every other improving column
+      // whose full flip keeps the basic variables within their bounds. Each is
+      // a valid improving simplex step; in class K_f many capped columns
+      // change sides between neighbouring omegas.
+      for (int j = 0; j < n_; ++j) {
+        const int8_t s = status_[j];
+        if (s == kBasic || j == enter) continue;
+        const double u = cols_.upper[j];
+        if (!(u > 0.0) || !std::isfinite(u)) continue;
+        const Eigen::Vector3d a = column(j);
+        const double d = cost_of(j, cost, phase_one) - pi.dot(a);
+        const double gain = (s == kLower) ? -d : d;
+        if (!(gain > kOptimalityTolerance)) continue;
+        const double sj = s == kLower ? 1.0 : -1.0;
+        const Eigen::Vector3d next = xb_ - sj * u * (binv_ * a);
+        bool fits = true;
+        for (int k = 0; k < 3 && fits; ++k)
+          fits = next[k] >= -kFeasibilityTolerance && next[k] <= upper(basis_[k]) + kFeasibilityTolerance;
+        if (!fits) continue;
+        status_[j] = s == kLower ? kUpper : kLower;
+        rhs_ -= sj * u * a;
+        xb_ = next;
+        ++iterations_;
+      }
       continue;
     }
     const int out = basis_[leave];
@@ -203,8 +238,9 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     warm_started_ = ok;
   }
   if (!warm_started_) {
+    const bool keep = basis_valid_ && n_ == columns.n;
     n_ = columns.n;
-    cold_start(b);
+    cold_start(b, keep);
     const Status s1 = iterate(cost, /*phase_one=*/true);
     if (s1 != Status::Optimal) {
       basis_valid_ = false;

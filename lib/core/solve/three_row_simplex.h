@@ -77,7 +77,7 @@ class ThreeRowSimplex {
   Eigen::Vector3d column(int j) const;
   double upper(int j) const;
   bool refactor();
-  void cold_start(const Eigen::Vector3d& b);
+  void cold_start(const Eigen::Vector3d& b, bool keep_bounds);
   Status iterate(const double* cost, bool phase_one);
   double cost_of(int j, const double* cost, bool phase_one) const;
   void recompute_rhs(const Eigen::Vector3d& b);
