@@ -13,7 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 include(CTest)
 option(PULLBOUNDS_BUILD_PIPELINE "Build the core library and pipeline stages (CGAL, yaml-cpp, OpenMP)" ON)
-option(PULLBOUNDS_BUILD_BENCH "Build benchmarks (Google Benchmark)" ON)
+option(PULLBOUNDS_BUILD_BENCH "Build the timing harness (make bench)" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -31,7 +31,6 @@ if(PULLBOUNDS_BUILD_PIPELINE)
     add_subdirectory(tests)
   endif()
   if(PULLBOUNDS_BUILD_BENCH)
-    find_package(benchmark REQUIRED)
     add_subdirectory(bench)
   endif()
 endif()

@@ -7,7 +7,12 @@ JOBS    ?= $(shell nproc)
 PYTHON  ?= /usr/bin/python3
 export PYTHON
 
-.PHONY: all deps configure build test tables bench nightly report plots experiment clean
+SWEEPS  := $(BUILD)/sweeps
+STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit
+# The reference tables shipped in tables/ (small, compressed, committed).
+TABLES  := tables/acrylic.h5 tables/mit.h5
+
+.PHONY: all deps configure build test tables bench nightly clean
 
 all: build
 
@@ -24,10 +29,28 @@ build: configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
 
+# `make tables` rebuilds a table only when its config, its data or a stage
+# binary is newer than it (a fresh clone rebuilds both: checkout times).
 tables: build
-	@mkdir -p $(BUILD)/discretized
-	$(BIN)/pullbounds-discretize configs/mit.yaml -o $(BUILD)/discretized/mit.h5
-	$(BIN)/pullbounds-discretize configs/acrylic.yaml -o $(BUILD)/discretized/acrylic.h5
+	@$(MAKE) --no-print-directory $(TABLES)
+
+tables/mit.h5: configs/data/butter_outline.csv
+tables/%.h5: configs/%.yaml $(STAGES)
+	@mkdir -p $(SWEEPS)
+	$(BIN)/pullbounds-discretize $< -o $(SWEEPS)/$*.discretized.h5
+	$(BIN)/pullbounds-sweep $< -o $(SWEEPS)/$*.sweep.h5
+	$(BIN)/pullbounds-fit $< $(SWEEPS)/$*.sweep.h5 -o $@
+
+# Recompute the MIT bounds from scratch and flag any change against the
+# committed table (exit 1 beyond NIGHTLY_TOL rad/m).
+NIGHTLY_TOL ?= 1e-9
+nightly: build
+	@rm -rf $(BUILD)/nightly && mkdir -p $(BUILD)/nightly
+	$(BIN)/pullbounds-sweep configs/mit.yaml -o $(BUILD)/nightly/mit.sweep.h5
+	$(BIN)/pullbounds-fit configs/mit.yaml $(BUILD)/nightly/mit.sweep.h5 -o $(BUILD)/nightly/mit.h5
+	@$(BIN)/pullbounds-diff tables/mit.h5 $(BUILD)/nightly/mit.h5 --tol $(NIGHTLY_TOL) > $(BUILD)/nightly/report.txt; \
+	  rc=$$?; cat $(BUILD)/nightly/report.txt; \
+	  if [ $$rc -ne 0 ]; then echo "nightly: MIT bounds CHANGED beyond $(NIGHTLY_TOL) rad/m"; fi; exit $$rc
 
 bench: build
 	$(BIN)/pullbounds-bench

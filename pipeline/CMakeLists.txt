@@ -9,3 +9,7 @@ endfunction()
 
 pullbounds_add_stage(pullbounds-discretize discretize_main.cpp)
 pullbounds_add_stage(pullbounds-query query_main.cpp)
+pullbounds_add_stage(pullbounds-sweep sweep_main.cpp)
+pullbounds_add_stage(pullbounds-merge merge_main.cpp)
+pullbounds_add_stage(pullbounds-fit fit_main.cpp)
+pullbounds_add_stage(pullbounds-diff diff_main.cpp)

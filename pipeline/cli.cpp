@@ -51,6 +51,11 @@ std::string Args::require(const std::string& flag) const {
   return *v;
 }
 
+std::string Args::output() const {
+  if (auto o = get("-o")) return *o;
+  return require("--output");
+}
+
 double parse_number(const std::string& text, const std::string& what) {
   try {
     size_t used = 0;

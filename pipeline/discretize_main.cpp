@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
   return cli::run("pullbounds-discretize", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv, {"-o", "--output"}, {});
     if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
-    const std::string out = args.get("-o") ? *args.get("-o") : args.require("--output");
+    const std::string out = args.output();
     const config::Config cfg = config::load_config(args.positionals()[0]);
     const auto models = model::build_models(cfg);
     table::write_discretization(cfg, models, out);

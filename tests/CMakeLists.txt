@@ -22,3 +22,10 @@ pullbounds_add_test(simplex_test)
 pullbounds_add_test(solver_properties_test)
 pullbounds_add_test(fast_vs_reference_test)
 pullbounds_add_test(cli_test)
+pullbounds_add_test(pipeline_test)
+
+# find_package(pullbounds) from an outside project against the installed runtime.
+add_test(NAME cmake_export_consumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_SOURCE_DIR}/tables/acrylic.h5)
+set_tests_properties(cmake_export_consumer PROPERTIES TIMEOUT 300)

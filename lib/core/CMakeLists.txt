@@ -4,6 +4,7 @@
 add_library(pullbounds_core STATIC
   config/config.cpp
   config/yaml_reader.cpp
+  fit/fourier_fit.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp
@@ -21,8 +22,11 @@ add_library(pullbounds_core STATIC
   solve/reference_solver.cpp
   solve/solve_bound.cpp
   solve/three_row_simplex.cpp
+  sweep/sweep.cpp
+  sweep/sweep_file.cpp
   table/discretization_file.cpp
   table/geometry_writer.cpp
+  table/table_writer.cpp
 )
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

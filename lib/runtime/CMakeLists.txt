@@ -10,6 +10,8 @@ add_custom_target(pullbounds_git_commit
 
 add_library(pullbounds_runtime SHARED
   src/fourier.cpp
+  src/table.cpp
+  src/table_diff.cpp
   src/h5io.cpp
   src/version.cpp
 )

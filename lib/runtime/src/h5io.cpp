@@ -9,8 +9,10 @@
 namespace pullbounds::h5 {
 namespace {
 
-// Datasets smaller than this are stored contiguous: chunking costs more than it saves.
-constexpr hsize_t kMinElementsToCompress = 64;
+// Datasets smaller than this are stored compact (inside the object header):
+// a chunk index costs more than deflate saves on a few hundred numbers.
+constexpr hsize_t kMinElementsToCompress = 4096;
+constexpr size_t kMaxCompactBytes = 48 * 1024;
 constexpr unsigned kDeflateLevel = 6;
 
 void silence_hdf5_once() {
@@ -53,12 +55,14 @@ void write_array(const Node& parent, const std::string& name, const std::vector<
                  const std::vector<hsize_t>& dims, hid_t file_type, hid_t mem_type) {
   hsize_t total = 1;
   for (hsize_t d : dims) total *= d;
+  const bool compact = total < kMinElementsToCompress && total * sizeof(T) <= kMaxCompactBytes && total > 0;
   if (total != data.size())
     fail(parent.where(name), "internal: data size " + std::to_string(data.size()) +
                                  " does not match shape " + shape_string(dims));
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                Handle::Kind::Dataspace);
   Handle plist = dataset_create_plist(dims);
+  if (compact) H5Pset_layout(plist.id(), H5D_COMPACT);
   Handle ds(H5Dcreate2(parent.id, name.c_str(), file_type, space.id(), H5P_DEFAULT, plist.id(),
                        H5P_DEFAULT),
             Handle::Kind::Dataset);
@@ -175,7 +179,11 @@ File File::create(const std::string& path) {
   f.path_ = path;
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::Plist);
   H5Pset_link_creation_order(fcpl.id(), 0);
-  f.handle_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT),
+  H5Pset_obj_track_times(fcpl.id(), false);  // the root group too: identical content, identical bytes
+  // The 1.8 object format: compact groups and headers (readable by any HDF5 >= 1.8).
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::Kind::Plist);
+  H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+  f.handle_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()),
                      Handle::Kind::File);
   if (!f.handle_.valid()) fail(path, "cannot create HDF5 file");
   return f;

@@ -1,0 +1,131 @@
+// pullbounds-bench: solver speed on this machine (make bench). Prints a table,
+// then, as its last line, one JSON object with the keys:
+// speedup_n600, speedup_n2500, speedup_fraction_n600, growth_4n,
+// mit_sweep_seconds, evals_per_bound.
+#include "config/config.h"
+#include "pullbounds/fourier.h"
+#include "geometry/discretize.h"
+#include "geometry/shapes.h"
+#include "model/object_model.h"
+#include "solve/fast_solver.h"
+#include "solve/reference_solver.h"
+#include "sweep/sweep.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+using namespace pullbounds;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+constexpr double kTolerance = 1e-7;  // both solvers at the reference's tolerance for the ratios
+const std::vector<double> kRho{-2.6, -1.7, -0.9, -0.35, 0.35, 0.9, 1.7, 2.6};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// rect1 (90 mm square), contact on the outline, press-pull CoP, grid h.
+mechanics::SupportSet rect1(double h, const mechanics::BoundClass& bc) {
+  const geometry::Region r{geometry::rectangle(0.09, 0.09)};
+  const geometry::Vec2 contact = geometry::point_at_arc_length(r[0], 0.036);
+  const geometry::Vec2 cop = (2.0 / 3.0) * geometry::area_centroid(r) + (1.0 / 3.0) * contact;
+  return mechanics::make_support_set(geometry::discretize_support(r, h), r, contact, cop, bc, {});
+}
+
+double time_fast(const mechanics::SupportSet& s, int repeats) {
+  std::vector<double> t;
+  for (double rho : kRho) {
+    solve::FastSolver f(solve::FastOptions{kTolerance});
+    f.solve(s, rho);  // warm-up allocation
+    const auto t0 = Clock::now();
+    for (int i = 0; i < repeats; ++i) {
+      solve::FastSolver g(solve::FastOptions{kTolerance});
+      g.solve(s, rho);
+    }
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / repeats);
+  }
+  return median(t);
+}
+
+double time_reference(const mechanics::SupportSet& s) {
+  std::vector<double> t;
+  for (double rho : kRho) {
+    const auto t0 = Clock::now();
+    solve::solve_reference(s, rho, solve::ReferenceOptions{kTolerance});
+    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  return median(t);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mit = argc > 1 ? argv[1] : std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml";
+  const mechanics::BoundClass exact{mechanics::ClassKind::Exact, 1.0}, half{mechanics::ClassKind::Fraction, 0.5};
+  // h = 3.9 mm gives ~600 points, h = 1.85 mm ~2500.
+  const auto s600 = rect1(0.0039, exact), s2500 = rect1(0.00185, exact), f600 = rect1(0.0039, half);
+  const auto s2400 = rect1(0.0039 / 2, exact);
+  std::printf("%-28s %8s %14s %14s %9s\n", "case", "points", "reference s", "fast s", "ratio");
+  struct Row {
+    const char* name;
+    const mechanics::SupportSet* set;
+    double ref, fast;
+  };
+  std::vector<Row> rows{{"exact, rect1 ~600", &s600, 0, 0}, {"exact, rect1 ~2500", &s2500, 0, 0},
+                        {"fraction 0.5, rect1 ~600", &f600, 0, 0}};
+  for (auto& r : rows) {
+    r.ref = time_reference(*r.set);
+    r.fast = time_fast(*r.set, 20);
+    std::printf("%-28s %8zu %14.3e %14.3e %9.1f\n", r.name, r.set->points.size(), r.ref, r.fast, r.ref / r.fast);
+  }
+  const double fast_n = time_fast(s600, 50), fast_4n = time_fast(s2400, 20);
+  std::printf("%-28s %8zu -> %zu: %.3e s -> %.3e s, growth %.2f\n", "fast growth at 4N", s600.points.size(),
+              s2400.points.size(), fast_n, fast_4n, fast_4n / fast_n);
+
+  // Runtime: one alpha_hat evaluation (value and derivative) at K = 30.
+  FourierSeries series;
+  for (int k = 0; k <= 30; ++k) {
+    series.a.push_back(1.0 / (1 + k));
+    series.b.push_back(k == 0 ? 0.0 : -0.5 / k);
+  }
+  const int n_evals = 2000000;
+  double sink = 0.0;
+  const auto te = Clock::now();
+  for (int i = 0; i < n_evals; ++i) {
+    const auto v = series.evaluate(-3.1 + 6.2 * (i % 1000) / 1000.0);
+    sink += v.value + v.derivative;
+  }
+  const double ns_per_eval = std::chrono::duration<double, std::nano>(Clock::now() - te).count() / n_evals;
+  std::printf("%-28s K = 30: %.1f ns per value+derivative (checksum %.3f)\n", "Fourier evaluation", ns_per_eval, sink);
+
+  const config::Config cfg = config::load_config(mit);
+  const auto models = model::build_models(cfg);
+  // The MIT protocol on the config's own 201 rho (no check grid).
+  config::Config protocol = cfg;
+  protocol.fit.check_factor = 1;
+  const auto t0 = Clock::now();
+  const auto sweep = sweep::run_sweep(protocol, models, sweep::Shard{}, omp_get_max_threads());
+  const double mit_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  long evals = 0, ends = 0;
+  for (const auto& t : sweep.tasks) {
+    evals += t.evaluations;
+    for (int32_t s : t.status) ends += s == 0 ? 2 : 0;
+  }
+  const double per_end = ends ? static_cast<double>(evals) / ends : 0.0;
+  std::printf("%-28s %zu tasks x %zu rho on %d threads: %.2f s, %.2f LP evaluations per bound end\n",
+              "MIT protocol sweep", sweep.tasks.size(), sweep.rho_dense.size(), omp_get_max_threads(), mit_seconds,
+              per_end);
+  std::printf(
+      "{\"speedup_n600\": %.1f, \"speedup_n2500\": %.1f, \"speedup_fraction_n600\": %.1f, \"growth_4n\": %.2f, "
+      "\"mit_sweep_seconds\": %.2f, \"evals_per_bound\": %.2f, \"fourier_eval_ns\": %.1f}\n",
+      rows[0].ref / rows[0].fast, rows[1].ref / rows[1].fast, rows[2].ref / rows[2].fast, fast_4n / fast_n,
+      mit_seconds, per_end, ns_per_eval);
+  return 0;
+}

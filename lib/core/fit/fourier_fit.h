@@ -1,0 +1,51 @@
+#pragma once
+// Fourier fits of a bound curve (SPEC section 6).
+//
+// least_squares: the paper's plain least-squares fit of order K.
+// conservative (default): a least-squares fit constrained to the safe side of
+//   the samples (upper: f >= alpha, lower: f <= beta) by an active-set method
+//   that only adds constraints: solve the equality-constrained least squares,
+//   add the worst violated sample as an equality f(rho_i) = y_i, repeat. The
+//   check grid (check_factor x denser, direct solves) is then tested; its
+//   worst violation is added the same way ("widened") and the fit repeated.
+//   If the active set outgrows the 2K + 1 coefficients, the order falls back
+//   to least squares shifted by its worst violation. Safe means within
+//   kSafetySlack (relative) on samples and check grid. Two honest caveats:
+//   this minimises the squared gap subject to safety, not the worst gap; and
+//   f(0) = 0 is NOT imposed, because the exact curves have a kink at rho = 0
+//   (one-sided slopes differ, e.g. -32 and -7.9 rad/m/rad for the smoke
+//   square) where no smooth function can be both safe and zero. The table
+//   records f(0) (value_at_zero): the fitted equilibrium sits that far off.
+// K is the smallest order in [min_order, max_order] whose worst error on the
+// check grid is within `tolerance`; if none is, max_order is used and
+// `within_tolerance` is false. Pure function: thread-safe.
+
+#include "config/config.h"
+#include "pullbounds/fourier.h"
+
+#include <string>
+#include <vector>
+
+namespace pullbounds::fit {
+
+enum class Side { Upper, Lower };
+
+inline constexpr double kSafetySlack = 1e-12;  // relative to 1 + max |y|
+
+struct CurveFit {
+  bool ok = false;
+  bool within_tolerance = false;
+  FourierSeries series;
+  double max_error_samples = 0;   // max |f - y| over samples, rad/m
+  double max_error_check = 0;     // max |f - y| over the check grid, rad/m
+  double max_violation_check = 0; // max of (y - f) upper / (f - y) lower over samples and check grid
+  int check_points = 0;
+  int widen_rounds = 0;           // active-set rounds; -1 = shifted least squares
+  std::string message;
+};
+
+CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
+                   const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
+                   const config::FitOptions& options);
+
+}  // namespace pullbounds::fit

@@ -1,0 +1,61 @@
+#pragma once
+// The sweep stage: every (object, contact, class) of a config over the dense
+// rho grid (the config's samples with check_factor - 1 points inserted in
+// each interval, so the samples are every check_factor-th dense point).
+//
+// Tasks are numbered object-major, then contact, then class; task t belongs
+// to shard k of n when t % n == k. Each task runs on one thread with its own
+// FastSolver, reset at the task's start, and writes only its own slot, so the
+// result is bit-identical at any thread count and any sharding.
+
+#include "config/config.h"
+#include "model/object_model.h"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace pullbounds::sweep {
+
+struct Shard {
+  int index = 0;  // k, 0-based
+  int count = 1;  // n
+  std::string to_string() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+Shard parse_shard(const std::string& text);  // "k/n"; throws std::invalid_argument
+
+struct TaskResult {
+  bool done = false;                 // false: belongs to another shard
+  int n_points = 0;                  // support points of the class
+  double mass_cap = 0.0;             // U (inf = none)
+  std::vector<double> omega_lo, omega_hi;  // on the dense grid, rad/m (0 where not ok)
+  std::vector<int32_t> status;       // solve::BoundStatus per dense rho
+  long evaluations = 0;
+};
+
+struct SweepResult {
+  std::vector<double> rho_dense;     // radians
+  int check_factor = 1;
+  Shard shard;
+  std::vector<TaskResult> tasks;     // size objects x contacts x classes
+};
+
+std::vector<double> dense_grid(const std::vector<double>& samples, int factor);
+
+struct TaskIndex {
+  size_t object, contact, bound_class;
+};
+std::vector<TaskIndex> enumerate_tasks(const config::Config& config);
+
+// Called from one thread at a time with (tasks done, tasks in this shard).
+using Progress = std::function<void(size_t done, size_t total)>;
+
+SweepResult run_sweep(const config::Config& config, const std::vector<model::ObjectModel>& models,
+                      const Shard& shard, int threads, const Progress& progress = {});
+
+// Joins shard results into the result a single run produces; throws
+// std::invalid_argument if shards overlap, are missing, or disagree on the grid.
+SweepResult merge(const std::vector<SweepResult>& shards);
+
+}  // namespace pullbounds::sweep

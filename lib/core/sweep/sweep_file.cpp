@@ -1,0 +1,84 @@
+#include "sweep/sweep_file.h"
+
+#include "io/atomic_output.h"
+#include "pullbounds/table_schema.h"
+#include "pullbounds_internal/h5io.h"
+#include "table/geometry_writer.h"
+
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace pullbounds::sweep {
+namespace {
+std::string task_name(size_t t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "task_%05zu", t);
+  return buf;
+}
+}  // namespace
+
+void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path) {
+  io::AtomicOutput out(path);
+  {
+    h5::File file = h5::File::create(out.temporary_path());
+    const h5::Node root = file.root();
+    table::write_provenance(root, config, schema::kFormatSweep);
+    h5::write_attr(root, schema::kAttrShard, result.shard.to_string());
+    h5::write_attr(root, "check_factor", int64_t{result.check_factor});
+    h5::write_attr(root, "task_count", static_cast<int64_t>(result.tasks.size()));
+    h5::write_doubles(root, "rho_dense", result.rho_dense, {result.rho_dense.size()});
+    h5::Handle tasks = h5::create_group(root, "tasks");
+    const h5::Node tn{tasks.id(), path, "/tasks"};
+    for (size_t t = 0; t < result.tasks.size(); ++t) {
+      const TaskResult& r = result.tasks[t];
+      if (!r.done) continue;
+      h5::Handle g = h5::create_group(tn, task_name(t));
+      const h5::Node gn{g.id(), path, "/tasks/" + task_name(t)};
+      const hsize_t n = r.omega_lo.size();
+      h5::write_doubles(gn, schema::kOmegaLo, r.omega_lo, {n});
+      h5::write_doubles(gn, schema::kOmegaHi, r.omega_hi, {n});
+      h5::write_ints(gn, schema::kStatus, r.status, {n});
+      h5::write_attr(gn, schema::kAttrNPoints, int64_t{r.n_points});
+      h5::write_attr(gn, schema::kAttrMassCap, r.mass_cap);
+      h5::write_attr(gn, "evaluations", int64_t{r.evaluations});
+    }
+    file.close();
+  }
+  out.commit();
+}
+
+SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) {
+  h5::File file = h5::File::open_read(path);
+  const h5::Node root = file.root();
+  if (h5::read_attr_string(root, schema::kAttrFormat) != schema::kFormatSweep)
+    throw std::runtime_error(path + ": not a sweep file (format attribute is not '" +
+                             std::string(schema::kFormatSweep) + "')");
+  SweepResult r;
+  r.shard = parse_shard(h5::read_attr_string(root, schema::kAttrShard));
+  r.check_factor = static_cast<int>(h5::read_attr_int(root, "check_factor"));
+  r.rho_dense = h5::read_doubles(root, "rho_dense");
+  r.tasks.resize(static_cast<size_t>(h5::read_attr_int(root, "task_count")));
+  if (config_sha256_out) *config_sha256_out = h5::read_attr_string(root, schema::kAttrConfigSha256);
+  h5::Handle tasks = h5::open_group(root, "tasks");
+  const h5::Node tn{tasks.id(), path, "/tasks"};
+  for (size_t t = 0; t < r.tasks.size(); ++t) {
+    if (!h5::exists(tn, task_name(t))) continue;
+    h5::Handle g = h5::open_group(tn, task_name(t));
+    const h5::Node gn{g.id(), path, "/tasks/" + task_name(t)};
+    TaskResult& tr = r.tasks[t];
+    tr.done = true;
+    tr.omega_lo = h5::read_doubles(gn, schema::kOmegaLo);
+    tr.omega_hi = h5::read_doubles(gn, schema::kOmegaHi);
+    tr.status = h5::read_ints(gn, schema::kStatus);
+    if (tr.omega_lo.size() != r.rho_dense.size() || tr.omega_hi.size() != r.rho_dense.size() ||
+        tr.status.size() != r.rho_dense.size())
+      throw std::runtime_error(gn.where("") + ": datasets do not match rho_dense in length");
+    tr.n_points = static_cast<int>(h5::read_attr_int(gn, schema::kAttrNPoints));
+    tr.mass_cap = h5::read_attr_double(gn, schema::kAttrMassCap);
+    tr.evaluations = h5::read_attr_int(gn, "evaluations");
+  }
+  return r;
+}
+
+}  // namespace pullbounds::sweep

@@ -1,0 +1,18 @@
+#pragma once
+// HDF5 form of a (partial) sweep, format "pullbounds-sweep" (tables/SCHEMA.md):
+// provenance, /rho_dense, @check_factor, @shard, and /tasks/task_NNNNN with
+// omega_lo, omega_hi, status (dense grid) for every task the shard ran.
+// Written atomically; the same SweepResult always gives the same bytes.
+
+#include "config/config.h"
+#include "sweep/sweep.h"
+
+#include <string>
+
+namespace pullbounds::sweep {
+
+void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path);
+// Reads a sweep file; `config_sha256_out` receives the config hash it was made from.
+SweepResult read_sweep(const std::string& path, std::string* config_sha256_out = nullptr);
+
+}  // namespace pullbounds::sweep

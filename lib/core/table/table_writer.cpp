@@ -1,0 +1,141 @@
+#include "table/table_writer.h"
+
+#include "fit/fourier_fit.h"
+#include "io/atomic_output.h"
+#include "pullbounds/table_schema.h"
+#include "solve/bound_result.h"
+#include "table/geometry_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace pullbounds::table {
+namespace {
+
+std::string contact_name(size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%s%03zu", schema::kContactPrefix, k);
+  return buf;
+}
+
+struct TaskFits {
+  bool feasible = false;
+  std::vector<double> lo, hi;  // samples
+  std::vector<int32_t> status;
+  fit::CurveFit upper, lower;
+};
+
+void write_fit(const h5::Node& parent, const char* name, const fit::CurveFit& f, const config::FitOptions& o) {
+  h5::Handle g = h5::create_group(parent, name);
+  const h5::Node gn{g.id(), parent.file, parent.path + "/" + name};
+  h5::write_doubles(gn, schema::kCoeffA, f.series.a, {f.series.a.size()});
+  h5::write_doubles(gn, schema::kCoeffB, f.series.b, {f.series.b.size()});
+  h5::write_attr(gn, schema::kAttrOrder, int64_t{f.series.order()});
+  h5::write_attr(gn, schema::kAttrFitMethod, std::string(config::to_string(o.method)));
+  h5::write_attr(gn, schema::kAttrErrorSamples, f.max_error_samples);
+  h5::write_attr(gn, schema::kAttrErrorCheck, f.max_error_check);
+  h5::write_attr(gn, schema::kAttrViolationCheck, f.max_violation_check);
+  h5::write_attr(gn, schema::kAttrCheckPoints, int64_t{f.check_points});
+  h5::write_attr(gn, "within_tolerance", int64_t{f.within_tolerance ? 1 : 0});
+  h5::write_attr(gn, "tolerance", o.tolerance);
+  h5::write_attr(gn, "value_at_zero", f.series.value(0.0));
+}
+
+}  // namespace
+
+TableSummary write_table(const config::Config& config, const std::vector<model::ObjectModel>& models,
+                         const sweep::SweepResult& sweep, const std::string& path, int threads) {
+  const auto tasks = sweep::enumerate_tasks(config);
+  if (sweep.tasks.size() != tasks.size() || sweep.rho_dense != sweep::dense_grid(config.rho, config.fit.check_factor))
+    throw std::runtime_error(path + ": the sweep does not belong to config " + config.path +
+                             " (task list or rho grid differ)");
+  for (size_t t = 0; t < tasks.size(); ++t)
+    if (!sweep.tasks[t].done) throw std::runtime_error("sweep is partial (task " + std::to_string(t) + " missing): merge the shards first");
+  const int factor = sweep.check_factor;
+  std::vector<TaskFits> fits(tasks.size());
+  const long n = static_cast<long>(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long t = 0; t < n; ++t) {
+    const sweep::TaskResult& r = sweep.tasks[static_cast<size_t>(t)];
+    TaskFits& f = fits[static_cast<size_t>(t)];
+    f.feasible = std::all_of(r.status.begin(), r.status.end(),
+                             [](int32_t s) { return s == static_cast<int32_t>(solve::BoundStatus::Ok); });
+    for (size_t j = 0; j < r.omega_lo.size(); j += static_cast<size_t>(factor)) {
+      f.lo.push_back(r.omega_lo[j]);
+      f.hi.push_back(r.omega_hi[j]);
+      f.status.push_back(r.status[j]);
+    }
+    if (!f.feasible) continue;
+    f.upper = fit::fit_curve(config.rho, f.hi, sweep.rho_dense, r.omega_hi, fit::Side::Upper, config.fit);
+    f.lower = fit::fit_curve(config.rho, f.lo, sweep.rho_dense, r.omega_lo, fit::Side::Lower, config.fit);
+  }
+
+  TableSummary summary;
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    const auto& ti = tasks[t];
+    const std::string where = config.objects[ti.object].name + " contact " + std::to_string(ti.contact) + " " +
+                              config.classes[ti.bound_class].key();
+    if (!fits[t].feasible) {
+      summary.infeasible_curves += 2;
+      continue;
+    }
+    for (const auto* f : {&fits[t].upper, &fits[t].lower}) {
+      const char* bound = f == &fits[t].upper ? "upper" : "lower";
+      if (!f->ok) throw std::runtime_error("fit failed for " + where + " " + bound + ": " + f->message);
+      const double slack = fit::kSafetySlack * (1.0 + f->max_error_check + 100.0);
+      if (config.fit.method == config::FitMethod::Conservative && f->max_violation_check > slack)
+        throw std::runtime_error("conservative fit for " + where + " " + bound + " is unsafe on the check grid by " +
+                                 std::to_string(f->max_violation_check) + " rad/m");
+      ++summary.curves;
+      summary.over_tolerance += f->within_tolerance ? 0 : 1;
+      summary.worst_error_check = std::max(summary.worst_error_check, f->max_error_check);
+      summary.max_order_used = std::max(summary.max_order_used, f->series.order());
+    }
+  }
+
+  io::AtomicOutput out(path);
+  {
+    h5::File file = h5::File::create(out.temporary_path());
+    const h5::Node root = file.root();
+    write_provenance(root, config, schema::kFormatTable);
+    h5::Handle objects = h5::create_group(root, schema::kObjects);
+    const h5::Node on{objects.id(), path, std::string("/") + schema::kObjects};
+    size_t t = 0;
+    for (size_t o = 0; o < config.objects.size(); ++o) {
+      const auto& spec = config.objects[o];
+      h5::Handle og = h5::create_group(on, spec.name);
+      const h5::Node obn{og.id(), path, on.path + "/" + spec.name};
+      write_object_geometry(obn, models[o]);
+      for (size_t k = 0; k < spec.contacts.size(); ++k) {
+        h5::Handle cg = h5::create_group(obn, contact_name(k));
+        const h5::Node cn{cg.id(), path, obn.path + "/" + contact_name(k)};
+        h5::write_doubles(cn, "contact", {spec.contacts[k].x(), spec.contacts[k].y()}, {2});
+        h5::write_doubles(cn, "cop", {spec.cops[k].x(), spec.cops[k].y()}, {2});
+        h5::write_doubles(cn, schema::kRho, config.rho, {config.rho.size()});
+        for (size_t c = 0; c < config.classes.size(); ++c, ++t) {
+          const TaskFits& f = fits[t];
+          h5::Handle kg = h5::create_group(cn, config.classes[c].key());
+          const h5::Node kn{kg.id(), path, cn.path + "/" + config.classes[c].key()};
+          h5::write_doubles(kn, schema::kOmegaLo, f.lo, {f.lo.size()});
+          h5::write_doubles(kn, schema::kOmegaHi, f.hi, {f.hi.size()});
+          h5::write_ints(kn, schema::kStatus, f.status, {f.status.size()});
+          h5::write_attr(kn, schema::kAttrFeasible, int64_t{f.feasible ? 1 : 0});
+          h5::write_attr(kn, schema::kAttrNPoints, int64_t{sweep.tasks[t].n_points});
+          h5::write_attr(kn, schema::kAttrMassCap,  // 0 = no cap (exact, peshkin)
+                         std::isfinite(sweep.tasks[t].mass_cap) ? sweep.tasks[t].mass_cap : 0.0);
+          if (f.feasible) {
+            write_fit(kn, schema::kUpper, f.upper, config.fit);
+            write_fit(kn, schema::kLower, f.lower, config.fit);
+          }
+        }
+      }
+    }
+    file.close();
+  }
+  out.commit();
+  return summary;
+}
+
+}  // namespace pullbounds::table

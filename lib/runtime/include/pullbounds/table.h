@@ -1,0 +1,88 @@
+#pragma once
+// Reading a pullbounds bound table (tables/SCHEMA.md). Units: metres,
+// radians, omega in radians per metre of contact travel (CCW positive).
+//
+//   pullbounds::Table t = pullbounds::Table::open("tables/acrylic.h5");
+//   const pullbounds::BoundCurves& c = t.curves("acrylic", 0, "fraction_0.25");
+//   double alpha = c.upper.value(rho), beta = c.lower.value(rho);
+//
+// open() validates everything it loads and throws TableError naming the file
+// and dataset: unknown schema major, missing datasets, wrong shapes, NaN/inf.
+// A loaded Table is immutable and thread-safe to read.
+
+#include "pullbounds/fourier.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pullbounds {
+
+class TableError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Point2 {
+  double x = 0, y = 0;
+};
+
+// One class at one contact: samples and fits of alpha (upper) and beta (lower).
+struct BoundCurves {
+  std::string class_key;             // "exact", "fraction_0.5", "peshkin"
+  bool feasible = false;             // false: the class is empty here (no fits)
+  std::vector<double> omega_lo;      // beta samples at ContactEntry::rho, rad/m
+  std::vector<double> omega_hi;      // alpha samples
+  FourierSeries upper;               // alpha_hat
+  FourierSeries lower;               // beta_hat
+  std::string fit_method;            // "conservative" or "least_squares"
+  double max_error_check_upper = 0;  // rad/m, against direct solves on the check grid
+  double max_error_check_lower = 0;
+  int n_points = 0;
+};
+
+struct ContactEntry {
+  Point2 contact;                    // body frame, m
+  Point2 cop;                        // body frame, m
+  std::vector<double> rho;           // sample grid, rad
+  std::vector<BoundCurves> classes;  // in the table's class order
+};
+
+struct ObjectEntry {
+  std::string name;
+  std::vector<std::vector<Point2>> outline;  // polygons, body frame, CCW
+  std::vector<Point2> support;               // body-frame support points
+  double grid_spacing = 0;                   // m
+  std::vector<ContactEntry> contacts;
+};
+
+class Table {
+ public:
+  static Table open(const std::string& path);
+
+  int schema_major() const { return schema_major_; }
+  int schema_minor() const { return schema_minor_; }
+  const std::string& path() const { return path_; }
+  const std::string& generator() const { return generator_; }
+  const std::string& git_commit() const { return git_commit_; }
+  const std::string& config_name() const { return config_name_; }
+  const std::string& config_sha256() const { return config_sha256_; }
+  const std::string& config_text() const { return config_text_; }
+  const std::vector<std::string>& class_keys() const { return class_keys_; }
+  const std::vector<ObjectEntry>& objects() const { return objects_; }
+
+  // Lookups throw TableError with the valid choices listed.
+  const ObjectEntry& object(const std::string& name) const;
+  const BoundCurves& curves(const std::string& object, size_t contact, const std::string& class_key) const;
+
+ private:
+  std::string path_, generator_, git_commit_, config_name_, config_sha256_, config_text_;
+  int schema_major_ = 0, schema_minor_ = 0;
+  std::vector<std::string> class_keys_;
+  std::vector<ObjectEntry> objects_;
+};
+
+// "fraction:0.25" -> "fraction_0.25"; other spellings unchanged.
+std::string class_key_of(const std::string& class_spelling);
+
+}  // namespace pullbounds

@@ -1,0 +1,28 @@
+#pragma once
+// Comparing two tables number by number: which object / contact / class / rho
+// differ and by how much. Used by pullbounds-diff and the nightly job.
+
+#include "pullbounds/table.h"
+
+#include <string>
+#include <vector>
+
+namespace pullbounds {
+
+struct TableDifference {
+  std::string where;   // "rect1/contact_003/exact/omega_hi[17] (rho = -2.83)"
+  double a = 0, b = 0; // the two values (rad/m), NaN where one side is missing
+  double delta = 0;    // |a - b|, inf for structural differences
+};
+
+struct TableDiffReport {
+  std::vector<TableDifference> beyond;  // differences above the tolerance (capped list)
+  size_t compared = 0;                  // numbers compared
+  size_t beyond_count = 0;              // all differences above the tolerance
+  double max_delta = 0;
+};
+
+// Compares samples and fit coefficients (the fits at their own tolerance).
+TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, size_t max_listed = 50);
+
+}  // namespace pullbounds

@@ -1,0 +1,107 @@
+#include "pullbounds/table_diff.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace pullbounds {
+namespace {
+
+struct Differ {
+  double tol;
+  size_t max_listed;
+  TableDiffReport r;
+
+  void structural(const std::string& where) {
+    ++r.beyond_count;
+    r.max_delta = std::numeric_limits<double>::infinity();
+    if (r.beyond.size() < max_listed)
+      r.beyond.push_back({where, NAN, NAN, std::numeric_limits<double>::infinity()});
+  }
+  void value(const std::string& where, double a, double b) {
+    ++r.compared;
+    const double d = std::abs(a - b);
+    r.max_delta = std::max(r.max_delta, d);
+    if (d > tol) {
+      ++r.beyond_count;
+      if (r.beyond.size() < max_listed) r.beyond.push_back({where, a, b, d});
+    }
+  }
+  void series(const std::string& where, const std::vector<double>& a, const std::vector<double>& b,
+              const std::vector<double>* rho) {
+    if (a.size() != b.size()) return structural(where + ": length " + std::to_string(a.size()) + " vs " + std::to_string(b.size()));
+    for (size_t i = 0; i < a.size(); ++i) {
+      char buf[64];
+      if (rho) std::snprintf(buf, sizeof buf, "[%zu] (rho = %.4f)", i, (*rho)[i]);
+      else std::snprintf(buf, sizeof buf, "[%zu]", i);
+      value(where + buf, a[i], b[i]);
+    }
+  }
+};
+
+}  // namespace
+
+TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, size_t max_listed) {
+  Differ d{tolerance, max_listed, {}};
+  for (const ObjectEntry& oa : a.objects()) {
+    const ObjectEntry* ob = nullptr;
+    for (const auto& o : b.objects())
+      if (o.name == oa.name) ob = &o;
+    if (!ob) {
+      d.structural(oa.name + ": missing in " + b.path());
+      continue;
+    }
+    if (oa.contacts.size() != ob->contacts.size()) {
+      d.structural(oa.name + ": contact count differs");
+      continue;
+    }
+    for (size_t k = 0; k < oa.contacts.size(); ++k) {
+      const ContactEntry& ca = oa.contacts[k];
+      const ContactEntry& cb = ob->contacts[k];
+      char cname[32];
+      std::snprintf(cname, sizeof cname, "contact_%03zu", k);
+      const std::string base = oa.name + "/" + cname;
+      if (ca.rho != cb.rho) {
+        d.structural(base + "/rho: sample grids differ");
+        continue;
+      }
+      for (const BoundCurves& ka : ca.classes) {
+        const BoundCurves* kb = nullptr;
+        for (const auto& c : cb.classes)
+          if (c.class_key == ka.class_key) kb = &c;
+        const std::string where = base + "/" + ka.class_key;
+        if (!kb) {
+          d.structural(where + ": missing in " + b.path());
+          continue;
+        }
+        if (ka.feasible != kb->feasible) {
+          d.structural(where + ": feasible in one table only");
+          continue;
+        }
+        d.series(where + "/omega_lo", ka.omega_lo, kb->omega_lo, &ca.rho);
+        d.series(where + "/omega_hi", ka.omega_hi, kb->omega_hi, &ca.rho);
+        if (ka.feasible) {
+          // Fits compared as functions on the sample grid.
+          std::vector<double> ua, ub, la, lb;
+          for (double r : ca.rho) {
+            ua.push_back(ka.upper.value(r));
+            ub.push_back(kb->upper.value(r));
+            la.push_back(ka.lower.value(r));
+            lb.push_back(kb->lower.value(r));
+          }
+          d.series(where + "/upper_fit", ua, ub, &ca.rho);
+          d.series(where + "/lower_fit", la, lb, &ca.rho);
+        }
+      }
+    }
+  }
+  for (const ObjectEntry& ob : b.objects()) {
+    bool found = false;
+    for (const auto& o : a.objects()) found |= o.name == ob.name;
+    if (!found) d.structural(ob.name + ": missing in " + a.path());
+  }
+  return d.r;
+}
+
+}  // namespace pullbounds

@@ -1,0 +1,47 @@
+// pullbounds-fit CONFIG SWEEP.h5 -o TABLE.h5 [--threads T]
+#include "cli.h"
+#include "config/config.h"
+#include "io/sha256.h"
+#include "model/object_model.h"
+#include "progress.h"
+#include "sweep/sweep_file.h"
+#include "table/table_writer.h"
+
+#include <omp.h>
+
+#include <cstdio>
+
+namespace {
+const char* kUsage =
+    "usage: pullbounds-fit CONFIG.yaml SWEEP.h5 -o TABLE.h5 [--threads T]\n"
+    "  Fits Fourier series to every bound curve of a complete sweep (fit.method:\n"
+    "  conservative or least_squares), checks them on the dense grid and writes the\n"
+    "  versioned table (tables/SCHEMA.md) atomically.";
+}
+
+int main(int argc, char** argv) {
+  using namespace pullbounds;
+  return cli::run("pullbounds-fit", kUsage, argc, argv, [&] {
+    cli::Args args(argc, argv, {"-o", "--output", "--threads"}, {});
+    if (args.positionals().size() != 2) throw cli::UsageError("expected CONFIG and SWEEP");
+    const std::string out = args.output();
+    const long threads = args.integer("--threads", omp_get_max_threads());
+    if (threads < 1) throw cli::UsageError("--threads must be >= 1");
+    const config::Config cfg = config::load_config(args.positionals()[0]);
+    std::string sha;
+    const auto sweep = sweep::read_sweep(args.positionals()[1], &sha);
+    if (sha != io::sha256_hex(cfg.text))
+      throw std::runtime_error(args.positionals()[1] + ": made from another config than " + cfg.path +
+                               " (config_sha256 differs): rerun the sweep");
+    const auto models = model::build_models(cfg);
+    cli::ProgressLine progress("pullbounds-fit " + cfg.name);
+    const auto s = table::write_table(cfg, models, sweep, out, static_cast<int>(threads));
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "%d curves (%d in empty classes skipped), K <= %d, worst check error %.3g rad/m, %d over "
+                  "tolerance -> %s",
+                  s.curves, s.infeasible_curves, s.max_order_used, s.worst_error_check, s.over_tolerance, out.c_str());
+    progress.finish(buf);
+    return 0;
+  });
+}

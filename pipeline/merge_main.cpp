@@ -1,0 +1,37 @@
+// pullbounds-merge CONFIG SHARD.h5... -o SWEEP.h5
+#include "cli.h"
+#include "config/config.h"
+#include "io/sha256.h"
+#include "sweep/sweep.h"
+#include "sweep/sweep_file.h"
+
+#include <iostream>
+
+namespace {
+const char* kUsage =
+    "usage: pullbounds-merge CONFIG.yaml SHARD.h5 [SHARD.h5 ...] -o SWEEP.h5\n"
+    "  Joins partial sweeps into exactly the file one unsharded run writes.";
+}
+
+int main(int argc, char** argv) {
+  using namespace pullbounds;
+  return cli::run("pullbounds-merge", kUsage, argc, argv, [&] {
+    cli::Args args(argc, argv, {"-o", "--output"}, {});
+    if (args.positionals().size() < 2) throw cli::UsageError("expected CONFIG and at least one shard file");
+    const std::string out = args.output();
+    const config::Config cfg = config::load_config(args.positionals()[0]);
+    const std::string sha = io::sha256_hex(cfg.text);
+    std::vector<sweep::SweepResult> shards;
+    for (size_t i = 1; i < args.positionals().size(); ++i) {
+      std::string file_sha;
+      shards.push_back(sweep::read_sweep(args.positionals()[i], &file_sha));
+      if (file_sha != sha)
+        throw std::runtime_error(args.positionals()[i] + ": config_sha256 differs from " + cfg.path +
+                                 " (a shard of another config?)");
+    }
+    const sweep::SweepResult merged = sweep::merge(shards);
+    sweep::write_sweep(cfg, merged, out);
+    std::cout << "pullbounds-merge: " << shards.size() << " shards -> " << out << "\n";
+    return 0;
+  });
+}

@@ -1,0 +1,59 @@
+// pullbounds-sweep CONFIG -o SWEEP.h5 [--shard k/n] [--threads T]
+#include "cli.h"
+#include "config/config.h"
+#include "model/object_model.h"
+#include "progress.h"
+#include "sweep/sweep.h"
+#include "sweep/sweep_file.h"
+
+#include <omp.h>
+
+#include <iostream>
+
+namespace {
+const char* kUsage =
+    "usage: pullbounds-sweep CONFIG.yaml -o SWEEP.h5 [--shard k/n] [--threads T]\n"
+    "  Solves every (object, contact, class) over the dense rho grid (fit.check_factor x\n"
+    "  the config's samples). --shard k/n runs tasks t with t % n == k (merge with\n"
+    "  pullbounds-merge). Results are bit-identical at any thread count.";
+}
+
+int main(int argc, char** argv) {
+  using namespace pullbounds;
+  return cli::run("pullbounds-sweep", kUsage, argc, argv, [&] {
+    cli::Args args(argc, argv, {"-o", "--output", "--shard", "--threads"}, {});
+    if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
+    const std::string out = args.output();
+    sweep::Shard shard;
+    if (auto s = args.get("--shard")) {
+      try {
+        shard = sweep::parse_shard(*s);
+      } catch (const std::invalid_argument& e) {
+        throw cli::UsageError(e.what());
+      }
+    }
+    const long threads = args.integer("--threads", omp_get_max_threads());
+    if (threads < 1) throw cli::UsageError("--threads must be >= 1");
+    const config::Config cfg = config::load_config(args.positionals()[0]);
+    const auto models = model::build_models(cfg);
+    cli::ProgressLine progress("pullbounds-sweep " + cfg.name);
+    const sweep::SweepResult r =
+        sweep::run_sweep(cfg, models, shard, static_cast<int>(threads),
+                         [&](size_t d, size_t t) { progress.update(d, t); });
+    sweep::write_sweep(cfg, r, out);
+    size_t ran = 0, infeasible = 0;
+    long evals = 0, ends = 0;
+    for (const auto& t : r.tasks) {
+      if (!t.done) continue;
+      ++ran;
+      if (!t.status.empty() && t.status[0] == 1) ++infeasible;
+      evals += t.evaluations;
+      for (int32_t s : t.status) ends += s == 0 ? 2 : 0;
+    }
+    progress.finish(std::to_string(ran) + " tasks (" + std::to_string(infeasible) + " infeasible classes) x " +
+                    std::to_string(r.rho_dense.size()) + " rho, " +
+                    std::to_string(ends ? static_cast<double>(evals) / ends : 0.0).substr(0, 4) +
+                    " LP evaluations per bound end, shard " + shard.to_string() + " -> " + out);
+    return 0;
+  });
+}

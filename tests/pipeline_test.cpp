@@ -1,0 +1,252 @@
+// Sweep determinism and sharding, conservative fits, the table round trip
+// through the runtime reader, corrupt-table rejection and the diff.
+#include "config/config.h"
+#include "fit/fourier_fit.h"
+#include "model/object_model.h"
+#include "pullbounds/table.h"
+#include "pullbounds/table_diff.h"
+#include "pullbounds_internal/h5io.h"
+#include "sweep/sweep.h"
+#include "sweep/sweep_file.h"
+#include "table/table_writer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace pullbounds;
+
+namespace {
+const config::Config& smoke() {
+  static const config::Config cfg = config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/smoke.yaml");
+  return cfg;
+}
+const std::vector<model::ObjectModel>& models() {
+  static const auto m = model::build_models(smoke());
+  return m;
+}
+const sweep::SweepResult& full_sweep() {
+  static const auto r = sweep::run_sweep(smoke(), models(), sweep::Shard{}, 2);
+  return r;
+}
+fs::path tmp(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("pullbounds_pipeline_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d / name;
+}
+std::string bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+TEST(Sweep, BitIdenticalAtAnyThreadCount) {
+  const auto one = sweep::run_sweep(smoke(), models(), sweep::Shard{}, 1);
+  const auto& two = full_sweep();
+  ASSERT_EQ(one.tasks.size(), two.tasks.size());
+  for (size_t t = 0; t < one.tasks.size(); ++t) {
+    EXPECT_EQ(one.tasks[t].omega_lo, two.tasks[t].omega_lo) << t;
+    EXPECT_EQ(one.tasks[t].omega_hi, two.tasks[t].omega_hi) << t;
+    EXPECT_EQ(one.tasks[t].status, two.tasks[t].status) << t;
+  }
+}
+
+TEST(Sweep, RecordsTheEmptyClassAndKeepsGoing) {
+  // smoke's tri1 has a corner contact where fraction 0.5 is empty under press-pull.
+  int infeasible = 0, ok = 0;
+  for (const auto& t : full_sweep().tasks) (t.status.front() == 1 ? infeasible : ok) += 1;
+  EXPECT_GE(infeasible, 1);
+  EXPECT_GT(ok, infeasible);
+}
+
+TEST(Sweep, ShardsMergeIntoExactlyTheSingleRunFile) {
+  const fs::path single = tmp("single.h5"), merged = tmp("merged.h5");
+  sweep::write_sweep(smoke(), full_sweep(), single.string());
+  std::vector<sweep::SweepResult> parts;
+  for (int k = 0; k < 3; ++k) {
+    const fs::path p = tmp("shard" + std::to_string(k) + ".h5");
+    sweep::write_sweep(smoke(), sweep::run_sweep(smoke(), models(), sweep::Shard{k, 3}, 1), p.string());
+    parts.push_back(sweep::read_sweep(p.string()));
+  }
+  sweep::write_sweep(smoke(), sweep::merge(parts), merged.string());
+  EXPECT_EQ(bytes(single), bytes(merged));
+  // A missing shard is an error, not a silent hole.
+  parts.pop_back();
+  EXPECT_THROW(sweep::merge(parts), std::invalid_argument);
+}
+
+TEST(Fit, LeastSquaresRecoversAnExactSeries) {
+  std::vector<double> rho, y;
+  for (int i = 0; i < 101; ++i) {
+    rho.push_back(-M_PI + 2 * M_PI * i / 100);
+    y.push_back(0.3 + 2 * std::cos(rho.back()) - 1.5 * std::sin(3 * rho.back()));
+  }
+  config::FitOptions o;
+  o.method = config::FitMethod::LeastSquares;
+  o.tolerance = 1e-9;
+  const auto f = fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o);
+  ASSERT_TRUE(f.ok);
+  EXPECT_EQ(f.series.order(), 3);
+  EXPECT_NEAR(f.series.a[1], 2.0, 1e-12);
+  EXPECT_NEAR(f.series.b[3], -1.5, 1e-12);
+}
+
+TEST(Fit, ConservativeFitsStayOnTheSafeSideOfEveryCheckPoint) {
+  const auto& r = full_sweep();
+  const int factor = r.check_factor;
+  int fitted = 0;
+  for (const auto& t : r.tasks) {
+    if (t.status.front() != 0) continue;
+    std::vector<double> lo, hi;
+    for (size_t j = 0; j < t.omega_lo.size(); j += static_cast<size_t>(factor)) {
+      lo.push_back(t.omega_lo[j]);
+      hi.push_back(t.omega_hi[j]);
+    }
+    const auto up = fit::fit_curve(smoke().rho, hi, r.rho_dense, t.omega_hi, fit::Side::Upper, smoke().fit);
+    const auto dn = fit::fit_curve(smoke().rho, lo, r.rho_dense, t.omega_lo, fit::Side::Lower, smoke().fit);
+    ASSERT_TRUE(up.ok && dn.ok);
+    for (size_t j = 0; j < r.rho_dense.size(); ++j) {
+      EXPECT_GE(up.series.value(r.rho_dense[j]), t.omega_hi[j] - 1e-9);
+      EXPECT_LE(dn.series.value(r.rho_dense[j]), t.omega_lo[j] + 1e-9);
+    }
+    EXPECT_LE(up.max_violation_check, 1e-9);
+    ++fitted;
+  }
+  EXPECT_GT(fitted, 10);
+}
+
+TEST(Table, RoundTripThroughTheRuntimeReader) {
+  const fs::path p = tmp("smoke.h5");
+  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  const Table t = Table::open(p.string());
+  EXPECT_EQ(t.schema_major(), 1);
+  EXPECT_EQ(t.config_text(), smoke().text);
+  ASSERT_EQ(t.objects().size(), smoke().objects.size());
+  const auto tasks = sweep::enumerate_tasks(smoke());
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    const auto& ti = tasks[i];
+    const auto& c = t.curves(smoke().objects[ti.object].name, ti.contact, smoke().classes[ti.bound_class].key());
+    const auto& r = full_sweep().tasks[i];
+    for (size_t j = 0; j < c.omega_hi.size(); ++j) {
+      EXPECT_EQ(c.omega_hi[j], r.omega_hi[j * static_cast<size_t>(full_sweep().check_factor)]);  // bit-exact
+      if (c.feasible) {
+        EXPECT_GE(c.upper.value(smoke().rho[j]), c.omega_hi[j] - 1e-9);
+        EXPECT_LE(c.lower.value(smoke().rho[j]), c.omega_lo[j] + 1e-9);
+      }
+    }
+  }
+  EXPECT_THROW(t.curves("nosuch", 0, "exact"), TableError);
+  // Same content, same bytes.
+  const fs::path again = tmp("smoke_again.h5");
+  table::write_table(smoke(), models(), full_sweep(), again.string(), 1);
+  EXPECT_EQ(bytes(p), bytes(again));
+  const TableDiffReport same = diff_tables(t, Table::open(again.string()), 0.0);
+  EXPECT_EQ(same.beyond_count, 0u);
+  EXPECT_GT(same.compared, 100u);
+}
+
+TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
+  const fs::path p = tmp("smoke_c.h5");
+  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  // Truncated file.
+  const fs::path cut = tmp("truncated.h5");
+  const std::string all = bytes(p);
+  std::ofstream(cut, std::ios::binary) << all.substr(0, all.size() / 2);
+  try {
+    Table::open(cut.string());
+    FAIL() << "truncated table accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
+  }
+  // A NaN in one dataset, and an unknown schema major.
+  const fs::path bad = tmp("nan.h5");
+  fs::copy_file(p, bad, fs::copy_options::overwrite_existing);
+  {
+    hid_t f = H5Fopen(bad.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, "/objects/square/contact_001/exact/omega_hi", H5P_DEFAULT);
+    std::vector<double> v(static_cast<size_t>(smoke().rho.size()));
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    v[3] = NAN;
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  try {
+    Table::open(bad.string());
+    FAIL() << "NaN accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find("/objects/square/contact_001/exact/omega_hi: element 3 is not finite"),
+              std::string::npos)
+        << e.what();
+  }
+  const fs::path v2 = tmp("v2.h5");
+  fs::copy_file(p, v2, fs::copy_options::overwrite_existing);
+  {
+    auto f = h5::File::create(tmp("unused.h5").string());  // silence HDF5 auto-print
+    hid_t h = H5Fopen(v2.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const h5::Node root{h, v2.string(), ""};
+    h5::write_attr(root, "schema_major", int64_t{2});
+    H5Fclose(h);
+  }
+  try {
+    Table::open(v2.string());
+    FAIL() << "schema 2 accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema_major = 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Table, PythonReaderAgreesWithTheRuntime) {
+  const fs::path p = tmp("smoke_py.h5");
+  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  const Table t = Table::open(p.string());
+  const std::vector<double> rho{-3.0, -1.234, -0.1, 0.0, 0.4, 2.5, 3.1};
+  std::string cmd = "/usr/bin/python3 " + std::string(PULLBOUNDS_SOURCE_DIR) + "/tools/read_table.py " + p.string() +
+                    " --eval tri1 0 exact";
+  for (double r : rho) cmd += " " + std::to_string(r);
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  const auto& c = t.curves("tri1", 0, "exact");
+  char line[512];
+  size_t n = 0;
+  while (fgets(line, sizeof line, pipe)) {
+    double r, up, lo;
+    ASSERT_EQ(std::sscanf(line, "%lf,%lf,%lf", &r, &up, &lo), 3) << line;
+    EXPECT_NEAR(up, c.upper.value(r), 1e-12);
+    EXPECT_NEAR(lo, c.lower.value(r), 1e-12);
+    ++n;
+  }
+  EXPECT_EQ(pclose(pipe), 0);
+  EXPECT_EQ(n, rho.size());
+}
+
+TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
+  const fs::path p = tmp("smoke_d.h5"), q = tmp("smoke_d2.h5");
+  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  fs::copy_file(p, q, fs::copy_options::overwrite_existing);
+  {
+    hid_t f = H5Fopen(q.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, "/objects/square/contact_001/exact/omega_hi", H5P_DEFAULT);
+    std::vector<double> v(smoke().rho.size());
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    v[3] += 1e-6;
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  const auto r = diff_tables(Table::open(p.string()), Table::open(q.string()), 1e-9);
+  ASSERT_EQ(r.beyond_count, 1u);
+  EXPECT_EQ(r.beyond[0].where.rfind("square/contact_001/exact/omega_hi[3]", 0), 0u) << r.beyond[0].where;
+  EXPECT_NEAR(r.beyond[0].delta, 1e-6, 1e-12);
+  EXPECT_EQ(diff_tables(Table::open(p.string()), Table::open(q.string()), 1e-5).beyond_count, 0u);
+  // The CLI: exit 1 beyond the tolerance.
+  const std::string cmd = std::string(PULLBOUNDS_BIN_DIR) + "/pullbounds-diff " + p.string() + " " + q.string();
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " > /dev/null").c_str())), 1);
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " --tol 1e-5 > /dev/null").c_str())), 0);
+}
