@@ -12,6 +12,8 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 include(CTest)
+# Before any target: install-interface include paths use CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
 option(PULLBOUNDS_BUILD_PIPELINE "Build the core library and pipeline stages (CGAL, yaml-cpp, OpenMP)" ON)
 option(PULLBOUNDS_BUILD_BENCH "Build the timing harness (make bench)" ON)
 

@@ -41,7 +41,6 @@ target_include_directories(pullbounds_runtime_internal INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR}/internal ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(pullbounds_runtime_internal INTERFACE pullbounds_runtime ${HDF5_C_LIBRARIES})
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS pullbounds_runtime EXPORT pullboundsTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
