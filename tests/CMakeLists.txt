@@ -15,6 +15,7 @@ function(pullbounds_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+pullbounds_add_test(fourier_test)
 pullbounds_add_test(geometry_test)
 pullbounds_add_test(config_test)
 pullbounds_add_test(moment_test)

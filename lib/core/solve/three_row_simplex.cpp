@@ -89,22 +89,34 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     duals_ = pi;
     const bool bland = degenerate_run >= kDegenerateLimit;
 
-    // Pricing: d_j = c_j - pi . a_j.
+    // Pricing: d_j = c_j - pi . a_j, on raw arrays for the n real columns
+    // (the hot loop), then the three artificials.
     int enter = -1;
     double best = 0.0;
-    const int total = n_ + 3;
-    for (int j = 0; j < total; ++j) {
-      const int8_t s = status_[j];
-      if (s == kBasic) continue;
-      const double u = upper(j);
-      if (u <= 0.0) continue;  // fixed at zero
-      const Eigen::Vector3d a = column(j);
-      const double d = cost_of(j, cost, phase_one) - pi.dot(a);
+    const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
+    const double* x = cols_.x;
+    const double* y = cols_.y;
+    const double* up = cols_.upper;
+    const int8_t* st = status_.data();
+    for (int j = 0; j < n_; ++j) {
+      const int8_t s = st[j];
+      if (s == kBasic || !(up[j] > 0.0)) continue;  // basic, or fixed at zero
+      const double d = (phase_one ? 0.0 : cost[j]) - (p0 + p1 * x[j] + p2 * y[j]);
       const double gain = (s == kLower) ? -d : d;
       if (gain > kOptimalityTolerance && (bland ? enter < 0 : gain > best)) {
         best = gain;
         enter = j;
         if (bland) break;
+      }
+    }
+    for (int j = n_; j < n_ + 3 && !(bland && enter >= 0); ++j) {
+      const int8_t s = st[j];
+      if (s == kBasic || !(upper(j) > 0.0)) continue;
+      const double d = cost_of(j, cost, phase_one) - pi.dot(column(j));
+      const double gain = (s == kLower) ? -d : d;
+      if (gain > kOptimalityTolerance && (bland ? enter < 0 : gain > best)) {
+        best = gain;
+        enter = j;
       }
     }
     if (enter < 0) return Status::Optimal;

@@ -7,18 +7,32 @@ namespace pullbounds {
 FourierSeries::ValueAndDerivative FourierSeries::evaluate(double rho) const {
   const int K = order();
   if (K < 0) return {0.0, 0.0};
+  // Two interleaved angle-addition chains (odd and even k, each stepping by
+  // 2 rho) halve the dependency-chain latency of the single recurrence.
   const double c1 = std::cos(rho), s1 = std::sin(rho);
-  double ck = 1.0, sk = 0.0;  // cos(k rho), sin(k rho) by angle addition
+  const double c2 = c1 * c1 - s1 * s1, s2 = 2.0 * s1 * c1;  // cos 2rho, sin 2rho
+  double co = c1, so = s1;    // k odd:  cos k rho, sin k rho, starting at k = 1
+  double ce = c2, se = s2;    // k even: starting at k = 2
   double value = a[0], deriv = 0.0;
-  for (int k = 1; k <= K; ++k) {
-    const double c = ck * c1 - sk * s1;
-    const double s = sk * c1 + ck * s1;
-    ck = c;
-    sk = s;
-    value += a[k] * ck + b[k] * sk;
-    deriv += k * (b[k] * ck - a[k] * sk);
+  double value2 = 0.0, deriv2 = 0.0;
+  int k = 1;
+  for (; k + 1 <= K; k += 2) {
+    value += a[k] * co + b[k] * so;
+    deriv += k * (b[k] * co - a[k] * so);
+    value2 += a[k + 1] * ce + b[k + 1] * se;
+    deriv2 += (k + 1) * (b[k + 1] * ce - a[k + 1] * se);
+    const double con = co * c2 - so * s2, son = so * c2 + co * s2;
+    const double cen = ce * c2 - se * s2, sen = se * c2 + ce * s2;
+    co = con;
+    so = son;
+    ce = cen;
+    se = sen;
   }
-  return {value, deriv};
+  if (k == K) {
+    value += a[k] * co + b[k] * so;
+    deriv += k * (b[k] * co - a[k] * so);
+  }
+  return {value + value2, deriv + deriv2};
 }
 
 double FourierSeries::value(double rho) const { return evaluate(rho).value; }
