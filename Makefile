@@ -12,7 +12,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build test tables bench nightly clean
+.PHONY: all deps configure build test verify tables bench nightly clean
 
 all: build
 
@@ -28,6 +28,11 @@ build: configure
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
+
+# Fast solver against the paper's Algorithm 1 on every MIT object and contact
+# at the full 4 mm protocol grid (make test does it at 8 mm): ~20-30 min.
+verify: build
+	PULLBOUNDS_VERIFY_GRID=0.004 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
 
 # `make tables` rebuilds a table only when its config, its data or a stage
 # binary is newer than it (a fresh clone rebuilds both: checkout times).
