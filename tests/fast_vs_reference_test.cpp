@@ -13,7 +13,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <cstdlib>
 
 namespace pm = pullbounds::mechanics;
@@ -73,7 +72,6 @@ TEST(FastVsReference, RandomPolygonsAndContacts) {
                                       {pm::ClassKind::Fraction, 0.25},
                                       {pm::ClassKind::Peshkin, 1.0}};
     const auto& bc = classes[seed % 5];
-    if (std::getenv("PULLBOUNDS_TRACE")) std::fprintf(stderr, "seed %d\n", static_cast<int>(seed));
     const auto set = pt::support_set(c, bc);
     const auto f = ps::FastSolver(ps::FastOptions{kFastTol}).solve(set, c.rho);
     if (bc.fraction == 1.0 && bc.kind == pm::ClassKind::Fraction) {
