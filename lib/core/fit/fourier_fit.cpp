@@ -154,6 +154,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
     fit.ok = true;
     fit.series = to_series(c, K);
     fit.widen_rounds = rounds;
+    fit.safety_slack = slack;
     fit.check_points = static_cast<int>(rho_check.size());
     for (size_t i = 0; i < rho.size(); ++i) {
       const double f = fit.series.value(rho[i]);

@@ -39,7 +39,9 @@ struct CurveFit {
   double max_error_samples = 0;   // max |f - y| over samples, rad/m
   double max_error_check = 0;     // max |f - y| over the check grid, rad/m
   double max_violation_check = 0; // max of (y - f) upper / (f - y) lower over samples and check grid
+  double safety_slack = 0;        // the slack "safe" was judged with: kSafetySlack (1 + max |y|)
   int check_points = 0;
+  bool safe() const { return max_violation_check <= safety_slack; }
   int widen_rounds = 0;           // active-set rounds; -1 = shifted least squares
   std::string message;
 };

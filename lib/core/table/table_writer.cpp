@@ -84,8 +84,8 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
     for (const auto* f : {&fits[t].upper, &fits[t].lower}) {
       const char* bound = f == &fits[t].upper ? "upper" : "lower";
       if (!f->ok) throw std::runtime_error("fit failed for " + where + " " + bound + ": " + f->message);
-      const double slack = fit::kSafetySlack * (1.0 + f->max_error_check + 100.0);
-      if (config.fit.method == config::FitMethod::Conservative && f->max_violation_check > slack)
+      // The fitter's own definition of safe, not a second threshold here.
+      if (config.fit.method == config::FitMethod::Conservative && !f->safe())
         throw std::runtime_error("conservative fit for " + where + " " + bound + " is unsafe on the check grid by " +
                                  std::to_string(f->max_violation_check) + " rad/m");
       ++summary.curves;
