@@ -51,6 +51,12 @@ std::string Args::require(const std::string& flag) const {
   return *v;
 }
 
+int Args::threads(int fallback) const {
+  const long t = integer("--threads", fallback);
+  if (t < 1) throw UsageError("--threads must be >= 1");
+  return static_cast<int>(t);
+}
+
 std::string Args::output() const {
   if (auto o = get("-o")) return *o;
   return require("--output");

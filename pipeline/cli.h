@@ -25,6 +25,8 @@ class Args {
   Args(int argc, char** argv, std::set<std::string> valued, std::set<std::string> switches);
   std::optional<std::string> get(const std::string& flag) const;
   std::string require(const std::string& flag) const;
+  // --threads T (>= 1), or `fallback` when absent.
+  int threads(int fallback) const;
   // The output path, given as -o PATH or --output PATH (required).
   std::string output() const;
   bool has(const std::string& flag) const { return switches_.count(flag) > 0; }

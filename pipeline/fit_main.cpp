@@ -25,8 +25,7 @@ int main(int argc, char** argv) {
     cli::Args args(argc, argv, {"-o", "--output", "--threads"}, {});
     if (args.positionals().size() != 2) throw cli::UsageError("expected CONFIG and SWEEP");
     const std::string out = args.output();
-    const long threads = args.integer("--threads", omp_get_max_threads());
-    if (threads < 1) throw cli::UsageError("--threads must be >= 1");
+    const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     std::string sha;
     const auto sweep = sweep::read_sweep(args.positionals()[1], &sha);
@@ -35,7 +34,7 @@ int main(int argc, char** argv) {
                                " (config_sha256 differs): rerun the sweep");
     const auto models = model::build_models(cfg);
     cli::ProgressLine progress("pullbounds-fit " + cfg.name);
-    const auto s = table::write_table(cfg, models, sweep, out, static_cast<int>(threads));
+    const auto s = table::write_table(cfg, models, sweep, out, threads);
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "%d curves (%d in empty classes skipped), K <= %d, worst check error %.3g rad/m, %d over "

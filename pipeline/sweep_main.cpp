@@ -32,13 +32,12 @@ int main(int argc, char** argv) {
         throw cli::UsageError(e.what());
       }
     }
-    const long threads = args.integer("--threads", omp_get_max_threads());
-    if (threads < 1) throw cli::UsageError("--threads must be >= 1");
+    const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     const auto models = model::build_models(cfg);
     cli::ProgressLine progress("pullbounds-sweep " + cfg.name);
     const sweep::SweepResult r =
-        sweep::run_sweep(cfg, models, shard, static_cast<int>(threads),
+        sweep::run_sweep(cfg, models, shard, threads,
                          [&](size_t d, size_t t) { progress.update(d, t); });
     sweep::write_sweep(cfg, r, out);
     size_t ran = 0, infeasible = 0;
