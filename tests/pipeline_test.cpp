@@ -97,6 +97,43 @@ TEST(Fit, LeastSquaresRecoversAnExactSeries) {
   EXPECT_NEAR(f.series.b[3], -1.5, 1e-12);
 }
 
+// A curve with the corners of the real bounds: slope -30 left of 0 and -8
+// right of it (and corners at +-pi). The conservative fit must be safe on a
+// fine grid, vanish at 0, and recover the slope jump through kink_zero; a
+// pure series cannot be safe and vanish at once.
+TEST(Fit, ConservativeFitCapturesTheKinkAtTheEquilibrium) {
+  auto curve = [](double r) {
+    const double s = std::sin(r), h = std::abs(std::sin(0.5 * r));
+    return -19.0 * s + 22.0 * h - 9.0 * std::abs(std::cos(0.5 * r)) + 9.0 + 0.7 * std::sin(2 * r) * h;
+  };
+  std::vector<double> rho, y, rc, yc;
+  for (int i = 0; i <= 200; ++i) {
+    rho.push_back(-M_PI + 2 * M_PI * i / 200);
+    y.push_back(curve(rho.back()));
+  }
+  for (int i = 0; i <= 800; ++i) {
+    rc.push_back(-M_PI + 2 * M_PI * i / 800);
+    yc.push_back(curve(rc.back()));
+  }
+  config::FitOptions o;
+  o.tolerance = 0.05;
+  o.max_order = 12;
+  const auto f = fit::fit_curve(rho, y, rc, yc, fit::Side::Upper, o);
+  ASSERT_TRUE(f.ok);
+  EXPECT_TRUE(f.safe());
+  EXPECT_TRUE(f.within_tolerance);
+  EXPECT_LT(std::abs(f.series.value(0.0)), 1e-12);
+  for (int i = -20000; i <= 20000; ++i) {
+    const double r = M_PI * i / 20000.0;
+    EXPECT_GE(f.series.value(r), curve(r) - 2e-3) << r;
+  }
+  // One-sided slopes at 0 of the fit: d/drho (kink_zero |sin(rho/2)|) jumps by kink_zero.
+  const double h = 1e-7;
+  const double jump = (f.series.value(h) - f.series.value(0)) / h - (f.series.value(0) - f.series.value(-h)) / h;
+  EXPECT_NEAR(jump, 22.0, 0.5);
+  EXPECT_NEAR(f.series.kink_zero, 22.0, 0.5);
+}
+
 TEST(Fit, ConservativeFitsStayOnTheSafeSideOfEveryCheckPoint) {
   const auto& r = full_sweep();
   const int factor = r.check_factor;
@@ -116,6 +153,9 @@ TEST(Fit, ConservativeFitsStayOnTheSafeSideOfEveryCheckPoint) {
       EXPECT_LE(dn.series.value(r.rho_dense[j]), t.omega_lo[j] + 1e-9);
     }
     EXPECT_LE(up.max_violation_check, 1e-9);
+    // The equilibrium is kept exactly.
+    EXPECT_LT(std::abs(up.series.value(0.0)), 1e-12);
+    EXPECT_LT(std::abs(dn.series.value(0.0)), 1e-12);
     ++fitted;
   }
   EXPECT_GT(fitted, 10);

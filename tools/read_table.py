@@ -31,11 +31,14 @@ def _text(value):
 
 
 class Fourier:
-    """f(rho) = a0 + sum_k a_k cos(k rho) + b_k sin(k rho)."""
+    """f(rho) = a0 + sum_k a_k cos(k rho) + b_k sin(k rho)
+                + kink_zero |sin(rho/2)| + kink_pi |cos(rho/2)|."""
 
-    def __init__(self, a, b):
+    def __init__(self, a, b, kink_zero=0.0, kink_pi=0.0):
         self.a = np.asarray(a, dtype=float)
         self.b = np.asarray(b, dtype=float)
+        self.kink_zero = float(kink_zero)
+        self.kink_pi = float(kink_pi)
 
     @property
     def order(self):
@@ -45,13 +48,24 @@ class Fourier:
         rho = np.asarray(rho, dtype=float)
         k = np.arange(len(self.a))
         kr = np.multiply.outer(rho, k)
-        return np.cos(kr) @ self.a + np.sin(kr) @ self.b
+        return (np.cos(kr) @ self.a + np.sin(kr) @ self.b
+                + self.kink_zero * np.abs(np.sin(0.5 * rho)) + self.kink_pi * np.abs(np.cos(0.5 * rho)))
 
     def derivative(self, rho):
         rho = np.asarray(rho, dtype=float)
         k = np.arange(len(self.a))
         kr = np.multiply.outer(rho, k)
-        return np.cos(kr) @ (k * self.b) - np.sin(kr) @ (k * self.a)
+        # Kinks: d|sin(r/2)|/dr = sgn(sin r) |cos(r/2)| / 2, d|cos(r/2)|/dr = -sgn(sin r) |sin(r/2)| / 2.
+        s1 = np.sin(rho)
+        sgn = 0.5 * np.sign(s1) * (np.abs(s1) > 1e-15)
+        return (np.cos(kr) @ (k * self.b) - np.sin(kr) @ (k * self.a)
+                + sgn * (self.kink_zero * np.abs(np.cos(0.5 * rho)) - self.kink_pi * np.abs(np.sin(0.5 * rho))))
+
+
+def _series(group):
+    """A fit group; schema 1.0 groups have no kink attributes (they are 0)."""
+    return Fourier(group["a"][:], group["b"][:],
+                   group.attrs.get("kink_zero", 0.0), group.attrs.get("kink_pi", 0.0))
 
 
 class Curves:
@@ -64,8 +78,8 @@ class Curves:
         self.feasible = bool(group.attrs["feasible"])
         self.upper = self.lower = None
         if self.feasible:
-            self.upper = Fourier(group["upper/a"][:], group["upper/b"][:])
-            self.lower = Fourier(group["lower/a"][:], group["lower/b"][:])
+            self.upper = _series(group["upper"])
+            self.lower = _series(group["lower"])
 
 
 class Table:

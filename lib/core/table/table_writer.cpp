@@ -33,6 +33,8 @@ void write_fit(const h5::Node& parent, const char* name, const fit::CurveFit& f,
   h5::write_doubles(gn, schema::kCoeffA, f.series.a, {f.series.a.size()});
   h5::write_doubles(gn, schema::kCoeffB, f.series.b, {f.series.b.size()});
   h5::write_attr(gn, schema::kAttrOrder, int64_t{f.series.order()});
+  h5::write_attr(gn, schema::kAttrKinkZero, f.series.kink_zero);
+  h5::write_attr(gn, schema::kAttrKinkPi, f.series.kink_pi);
   h5::write_attr(gn, schema::kAttrFitMethod, std::string(config::to_string(o.method)));
   h5::write_attr(gn, schema::kAttrErrorSamples, f.max_error_samples);
   h5::write_attr(gn, schema::kAttrErrorCheck, f.max_error_check);

@@ -32,7 +32,27 @@ FourierSeries::ValueAndDerivative FourierSeries::evaluate(double rho) const {
     value += a[k] * co + b[k] * so;
     deriv += k * (b[k] * co - a[k] * so);
   }
-  return {value + value2, deriv + deriv2};
+  value += value2;
+  deriv += deriv2;
+  if (kink_zero != 0.0 || kink_pi != 0.0) {
+    // hs = |sin(rho/2)|, hc = |cos(rho/2)| from cos rho without cancellation:
+    // the larger one from (1 -+ cos rho) / 2, the smaller from hs hc = |sin rho| / 2.
+    // Slopes: d hs / d rho = sgn(sin rho) hc / 2, d hc / d rho = -sgn(sin rho) hs / 2.
+    double hs, hc;
+    if (c1 > 0.0) {
+      hc = std::sqrt(0.5 * (1.0 + c1));
+      hs = std::abs(s1) / (2.0 * hc);
+    } else {
+      hs = std::sqrt(0.5 * (1.0 - c1));
+      hc = std::abs(s1) / (2.0 * hs);
+    }
+    // |sin rho| <= 1e-15 is a kink (rho = 0 or pi as doubles; the solvers snap it too):
+    // the mean of the one-sided slopes.
+    const double sgn = s1 > 1e-15 ? 0.5 : (s1 < -1e-15 ? -0.5 : 0.0);
+    value += kink_zero * hs + kink_pi * hc;
+    deriv += sgn * (kink_zero * hc - kink_pi * hs);
+  }
+  return {value, deriv};
 }
 
 double FourierSeries::value(double rho) const { return evaluate(rho).value; }

@@ -44,6 +44,12 @@ FourierSeries read_series(const h5::Node& n, const std::string& name, std::strin
   if (s.a.empty()) fail(gn.where(schema::kCoeffA), "empty coefficient vector");
   if (h5::read_attr_int(gn, schema::kAttrOrder) != s.order())
     fail(gn.where("@order"), "does not match the coefficient count");
+  // Schema 1.0 tables have no kink terms: they are 0 there.
+  for (auto [attr, value] : {std::pair{schema::kAttrKinkZero, &s.kink_zero}, std::pair{schema::kAttrKinkPi, &s.kink_pi}}) {
+    if (!h5::has_attr(gn, attr)) continue;
+    *value = h5::read_attr_double(gn, attr);
+    if (!std::isfinite(*value)) fail(gn.where(std::string("@") + attr), "is not finite");
+  }
   method = h5::read_attr_string(gn, schema::kAttrFitMethod);
   err = h5::read_attr_double(gn, schema::kAttrErrorCheck);
   return s;

@@ -7,7 +7,7 @@
 namespace pullbounds::schema {
 
 inline constexpr int kMajor = 1;
-inline constexpr int kMinor = 0;
+inline constexpr int kMinor = 1;  // 1.1: kink terms of the fits
 
 inline constexpr const char* kFormatTable = "pullbounds-table";
 inline constexpr const char* kFormatDiscretization = "pullbounds-discretization";
@@ -70,5 +70,7 @@ inline constexpr const char* kAttrErrorSamples = "max_error_samples";  // rad/m
 inline constexpr const char* kAttrErrorCheck = "max_error_check";      // rad/m
 inline constexpr const char* kAttrCheckPoints = "check_points";
 inline constexpr const char* kAttrViolationCheck = "max_violation_check";  // rad/m, conservative side
+inline constexpr const char* kAttrKinkZero = "kink_zero";  // coefficient of |sin(rho/2)|, since 1.1
+inline constexpr const char* kAttrKinkPi = "kink_pi";      // coefficient of |cos(rho/2)|, since 1.1
 
 }  // namespace pullbounds::schema
