@@ -59,6 +59,7 @@ nightly: build
 
 bench: build
 	$(BIN)/pullbounds-bench
+	$(BIN)/pullbounds-runtime-bench
 
 clean:
 	rm -rf $(BUILD)

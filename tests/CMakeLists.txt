@@ -24,6 +24,8 @@ pullbounds_add_test(solver_properties_test)
 pullbounds_add_test(fast_vs_reference_test)
 pullbounds_add_test(cli_test)
 pullbounds_add_test(pipeline_test)
+pullbounds_add_test(propagation_test)
+pullbounds_add_test(guarantee_test)
 
 # find_package(pullbounds) from an outside project against the installed runtime.
 add_test(NAME cmake_export_consumer

@@ -110,3 +110,60 @@ TEST(DiscretizeCli, WritesTheGeometryAndLeavesNothingOnFailure) {
   for (const auto& e : std::filesystem::directory_iterator(d))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
 }
+
+TEST(SimulateCli, WritesTheContractCsvWithTheTruthInsideTheBounds) {
+  const auto d = temp_dir();
+  const std::string out = (d / "run.csv").string();
+  const RunResult r = run(bin("pullbounds-simulate") + " --table " + src("tables/acrylic.h5") +
+                          " --object acrylic --contact 1 --class fraction:0.25 --path " +
+                          src("configs/paths/s_curve.csv") + " --start 0.1,0.2,-1.0 --distribution extreme:4 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("0 of 61 nodes outside the bounds"), std::string::npos) << r.out;
+  std::ifstream f(out);
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line, "s,x,y,theta_true,lower,upper");
+  int rows = 0;
+  double s = 0, x = 0, y = 0, th = 0, lo = 0, up = 0;
+  while (std::getline(f, line)) {
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &s, &x, &y, &th, &lo, &up), 6) << line;
+    if (rows == 0) {
+      EXPECT_EQ(s, 0.0);
+      EXPECT_EQ(x, 0.1);
+      EXPECT_EQ(y, 0.2);
+      EXPECT_EQ(th, -1.0);
+    }
+    EXPECT_LE(lo, th + 1e-6);
+    EXPECT_GE(up, th - 1e-6);
+    ++rows;
+  }
+  EXPECT_EQ(rows, 61);       // the start and 60 segment ends
+  EXPECT_NEAR(s, 0.60, 1e-12);  // 60 segments of 1 cm
+}
+
+TEST(SimulateCli, BadInputGivesOneLineAndNoOutput) {
+  const auto d = temp_dir();
+  const std::string out = (d / "bad.csv").string();
+  const std::string base = bin("pullbounds-simulate") + " --table " + src("tables/acrylic.h5") +
+                           " --object acrylic --class exact --start 0,0,0 -o " + out;
+  const std::string path = " --path " + src("configs/paths/s_curve.csv");
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  const std::string bad_path = (d / "neg.csv").string();
+  std::ofstream(bad_path) << "0.01,0\n-0.02,0\n";
+  for (const Case& c : std::vector<Case>{
+           {" --contact 9" + path, 2, "--contact 9: object 'acrylic' has contacts 0..7"},
+           {" --contact 0" + path + " --distribution gauss", 2, "--distribution 'gauss': expected uniform, random:SEED or extreme:SEED"},
+           {" --contact 0 --path " + bad_path, 1, bad_path + ":2: d = -0.02: segment lengths must be >= 0 (metres)"},
+           {" --contact 0" + path + " --start-bounds 0.1,0.2", 2, "--start-bounds must contain the start theta"},
+       }) {
+    const RunResult r = run(base + c.args);
+    EXPECT_EQ(r.code, c.code) << c.args << ": " << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
+    if (c.code == 1) EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // usage follows code 2
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+}

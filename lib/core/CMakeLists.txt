@@ -15,6 +15,8 @@ add_library(pullbounds_core STATIC
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
   model/object_model.cpp
+  simulate/pressure_distribution.cpp
+  simulate/true_motion.cpp
   solve/bound_result.cpp
   solve/cor_breakpoints.cpp
   solve/fast_solver.cpp

@@ -14,6 +14,10 @@ add_library(pullbounds_runtime SHARED
   src/table_diff.cpp
   src/h5io.cpp
   src/version.cpp
+  src/path.cpp
+  src/propagation.cpp
+  src/pull_step.cpp
+  src/tabulated_curve.cpp
 )
 add_library(pullbounds::runtime ALIAS pullbounds_runtime)
 add_dependencies(pullbounds_runtime pullbounds_git_commit)

@@ -1,0 +1,30 @@
+#pragma once
+// A pulling path: the contact moves along straight segments (SPEC 5, 7).
+// Each segment has a length d >= 0 (metres) and a world heading phi (radians,
+// counter-clockwise from the world x axis). Headings are not wrapped.
+
+#include <string>
+#include <vector>
+
+namespace pullbounds {
+
+struct Segment {
+  double length = 0;   // d, m
+  double heading = 0;  // phi, rad
+};
+
+struct ContactPoint {
+  double x = 0, y = 0;  // world, m
+};
+
+// The segments joining consecutive polyline vertices. A zero-length step
+// keeps the previous heading (the bounds do not move over it).
+std::vector<Segment> segments_from_polyline(const std::vector<ContactPoint>& vertices);
+
+// Reads PATH.csv: one segment per line, "d,phi" (m, rad). Blank lines and
+// lines starting with '#' are skipped; an optional header "d,phi" is allowed.
+// Throws std::runtime_error "FILE:LINE: rule" on anything else (non-numbers,
+// wrong column count, d < 0, non-finite values) and on an empty path.
+std::vector<Segment> read_path_csv(const std::string& path);
+
+}  // namespace pullbounds

@@ -1,0 +1,96 @@
+#pragma once
+// Guaranteed orientation bounds along a pulling path (SPEC section 5).
+//
+// theta (SPEC 2) is the world angle of the vector contact -> CoP. Pulling the
+// contact along heading phi, the true orientation obeys
+// theta' = omega(theta - phi + pi) per metre for some omega inside the class's
+// bounds, and the bounds evolve as
+//
+//   u' = alpha_hat(u - phi + pi),   l' = beta_hat(l - phi + pi).
+//
+// Because alpha_hat >= alpha >= omega >= beta >= beta_hat at every rho (the
+// conservative fit), l(0) <= theta(0) <= u(0) implies l(s) <= theta(s) <= u(s)
+// for all s (comparison argument). This module integrates u and l accurately
+// with an embedded Dormand-Prince 5(4) Runge-Kutta method and step-size
+// control on the local error (absolute, radians). The right-hand sides are the
+// fits resampled as conservative cubic tables (tabulated_curve.h: shifted to
+// the safe side by their certified interpolation error), so the comparison
+// argument still holds and a step costs a few ns. The first-order step of the
+// planner (pull_step.h) is for optimisation only. Angles are unwrapped: u, l
+// and theta are continuous reals, never wrapped to (-pi, pi]; the series are
+// 2 pi-periodic so rho needs no wrapping either. Thread-safe (pure).
+
+#include "pullbounds/path.h"
+#include "pullbounds/table.h"
+#include "pullbounds/tabulated_curve.h"
+
+#include <vector>
+
+namespace pullbounds {
+
+struct OrientationInterval {
+  double lower = 0;  // rad
+  double upper = 0;  // rad
+  double width() const { return upper - lower; }
+};
+
+// Accuracy: a step is accepted when its local error estimate is <= tolerance
+// (rad, each bound), and the estimate is then added to the safe side (u up,
+// l down). The 1D flows preserve order, so the returned interval contains the
+// exact solution of the bound ODEs as far as the estimates do (they bound the
+// 4th-order solution's error; the 5th-order one is kept). Widening costs
+// about tolerance x (steps) rad over a path: ~2e-5 rad over 100 cm at 1e-7.
+struct PropagationOptions {
+  double tolerance = 1e-7;         // rad, local error per accepted step (each bound)
+  double initial_step = 0.01;      // m, first trial step
+  int max_steps_per_segment = 100000;
+};
+
+struct BoundsAlongPath {
+  struct Node {
+    double s = 0;       // distance pulled so far, m
+    double x = 0, y = 0;  // contact position, world, m
+    OrientationInterval bounds;
+  };
+  std::vector<Node> nodes;  // nodes[0] = the start, nodes[i] = after segment i-1
+  int steps = 0;            // accepted Runge-Kutta steps
+  int rejected = 0;         // rejected trial steps
+  OrientationInterval final_bounds() const { return nodes.back().bounds; }
+};
+
+// The bounds of one (contact, class), ready to propagate many paths: build
+// once (it tabulates both fits, ~1 ms), then propagate() is cheap.
+// Throws std::invalid_argument for an infeasible (empty) class.
+class BoundPropagator {
+ public:
+  explicit BoundPropagator(const BoundCurves& curves, int cells = 4096);
+
+  // Integrates the bounds from `start` along `path`. Throws
+  // std::invalid_argument for start bounds with lower > upper, a negative
+  // length or a non-finite input; std::runtime_error if a segment needs more
+  // than max_steps_per_segment steps.
+  BoundsAlongPath propagate(const ContactPoint& start, const OrientationInterval& start_bounds,
+                            const std::vector<Segment>& path, const PropagationOptions& options = {}) const;
+
+  const TabulatedCurve& upper() const { return upper_; }  // >= alpha_hat
+  const TabulatedCurve& lower() const { return lower_; }  // <= beta_hat
+
+ private:
+  TabulatedCurve upper_, lower_;
+};
+
+// One-off convenience: BoundPropagator(curves).propagate(...).
+BoundsAlongPath propagate_bounds(const BoundCurves& curves, const ContactPoint& start,
+                                 const OrientationInterval& start_bounds, const std::vector<Segment>& path,
+                                 const PropagationOptions& options = {});
+
+// One scalar ODE y' = f(y) over [0, length] with the same integrator, for any
+// callable f (used by the simulator and the convergence-distance report).
+// Returns y(length); *steps / *rejected are incremented when given.
+template <class F>
+double integrate_autonomous(F&& f, double y0, double length, double tolerance, double& step_hint,
+                            int max_steps, int* steps = nullptr, int* rejected = nullptr);
+
+}  // namespace pullbounds
+
+#include "pullbounds/detail/dormand_prince.h"

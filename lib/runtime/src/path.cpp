@@ -1,0 +1,64 @@
+#include "pullbounds/path.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+namespace pullbounds {
+
+std::vector<Segment> segments_from_polyline(const std::vector<ContactPoint>& v) {
+  std::vector<Segment> out;
+  double heading = 0.0;
+  for (size_t i = 1; i < v.size(); ++i) {
+    const double dx = v[i].x - v[i - 1].x, dy = v[i].y - v[i - 1].y;
+    const double d = std::hypot(dx, dy);
+    if (d > 0.0) heading = std::atan2(dy, dx);
+    out.push_back({d, heading});
+  }
+  return out;
+}
+
+namespace {
+
+bool parse_double(const std::string& text, double& value) {
+  const char* begin = text.c_str();
+  while (*begin == ' ' || *begin == '\t') ++begin;
+  char* end = nullptr;
+  errno = 0;
+  value = std::strtod(begin, &end);
+  if (end == begin || errno == ERANGE) return false;
+  while (*end == ' ' || *end == '\t' || *end == '\r') ++end;
+  return *end == '\0';
+}
+
+}  // namespace
+
+std::vector<Segment> read_path_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the path file");
+  std::vector<Segment> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string where = path + ":" + std::to_string(number) + ": ";
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const auto comma = line.find(',');
+    if (comma == std::string::npos || line.find(',', comma + 1) != std::string::npos)
+      throw std::runtime_error(where + "expected two columns 'd,phi' (metres, radians)");
+    double d = 0, phi = 0;
+    const std::string a = line.substr(0, comma), b = line.substr(comma + 1);
+    if (!parse_double(a, d) || !parse_double(b, phi)) {
+      if (out.empty() && a.find('d') != std::string::npos && b.find("phi") != std::string::npos) continue;  // header
+      throw std::runtime_error(where + "'" + line + "' is not two numbers 'd,phi'");
+    }
+    if (!std::isfinite(d) || !std::isfinite(phi)) throw std::runtime_error(where + "d and phi must be finite");
+    if (d < 0.0) throw std::runtime_error(where + "d = " + a + ": segment lengths must be >= 0 (metres)");
+    out.push_back({d, phi});
+  }
+  if (out.empty()) throw std::runtime_error(path + ": no segments (expected lines 'd,phi')");
+  return out;
+}
+
+}  // namespace pullbounds

@@ -1,0 +1,65 @@
+#include "pullbounds/propagation.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pullbounds {
+namespace {
+
+const BoundCurves& require_feasible(const BoundCurves& curves) {
+  if (!curves.feasible)
+    throw std::invalid_argument("class '" + curves.class_key + "' is empty at this contact: no bounds to propagate");
+  return curves;
+}
+
+}  // namespace
+
+// The upper bound is moved up and the lower down by their step error estimates.
+constexpr std::array<double, 2> kWiden{1.0, -1.0};
+
+BoundPropagator::BoundPropagator(const BoundCurves& curves, int cells)
+    : upper_(require_feasible(curves).upper, TabulatedCurve::Side::Upper, cells),
+      lower_(curves.lower, TabulatedCurve::Side::Lower, cells) {}
+
+BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const OrientationInterval& start_bounds,
+                                           const std::vector<Segment>& path, const PropagationOptions& options) const {
+  if (!std::isfinite(start_bounds.lower) || !std::isfinite(start_bounds.upper) || !std::isfinite(start.x) ||
+      !std::isfinite(start.y))
+    throw std::invalid_argument("start pose and bounds must be finite");
+  if (start_bounds.lower > start_bounds.upper) throw std::invalid_argument("start bounds: lower > upper");
+  if (!(options.tolerance > 0.0)) throw std::invalid_argument("propagation tolerance must be > 0");
+  BoundsAlongPath out;
+  out.nodes.reserve(path.size() + 1);
+  BoundsAlongPath::Node node;
+  node.x = start.x;
+  node.y = start.y;
+  node.bounds = start_bounds;
+  out.nodes.push_back(node);
+  double hint = options.initial_step;
+  for (const Segment& seg : path) {
+    if (!(seg.length >= 0.0) || !std::isfinite(seg.length) || !std::isfinite(seg.heading))
+      throw std::invalid_argument("segment lengths must be finite and >= 0, headings finite");
+    // rho = theta - phi + pi; the curves are periodic, so no wrapping.
+    const double shift = M_PI - seg.heading;
+    auto rhs = [&](const std::array<double, 2>& ul) {
+      return std::array<double, 2>{upper_.value(ul[0] + shift), lower_.value(ul[1] + shift)};
+    };
+    const auto ul = detail::dormand_prince<2>(rhs, std::array<double, 2>{node.bounds.upper, node.bounds.lower},
+                                              seg.length, options.tolerance, hint, options.max_steps_per_segment,
+                                              &out.steps, &out.rejected, &kWiden);
+    node.bounds = {ul[1], ul[0]};
+    node.s += seg.length;
+    node.x += seg.length * std::cos(seg.heading);
+    node.y += seg.length * std::sin(seg.heading);
+    out.nodes.push_back(node);
+  }
+  return out;
+}
+
+BoundsAlongPath propagate_bounds(const BoundCurves& curves, const ContactPoint& start,
+                                 const OrientationInterval& start_bounds, const std::vector<Segment>& path,
+                                 const PropagationOptions& options) {
+  return BoundPropagator(curves).propagate(start, start_bounds, path, options);
+}
+
+}  // namespace pullbounds
