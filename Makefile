@@ -12,7 +12,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build test verify tables bench nightly clean
+.PHONY: all deps configure build test verify tables bench nightly report plots experiment clean
 
 all: build
 
@@ -56,6 +56,37 @@ nightly: build
 	@$(BIN)/pullbounds-diff tables/mit.h5 $(BUILD)/nightly/mit.h5 --tol $(NIGHTLY_TOL) > $(BUILD)/nightly/report.txt; \
 	  rc=$$?; cat $(BUILD)/nightly/report.txt; \
 	  if [ $$rc -ne 0 ]; then echo "nightly: MIT bounds CHANGED beyond $(NIGHTLY_TOL) rad/m"; fi; exit $$rc
+
+# The paper's Table I (issue 5): MIT from the shipped table, the n-pods from
+# a table built here (build/tables/npods.h5, not shipped). `make tables`
+# refreshes tables/mit.h5; the report reads it as it is.
+REPORTS := reports
+NPODS   := $(BUILD)/tables/npods.h5
+report: build
+	@$(MAKE) --no-print-directory $(NPODS)
+	$(BIN)/pullbounds-report MIT=tables/mit.h5 $(NPODS) --families MIT,bipod,tripod,quadrapod --out-dir $(REPORTS)
+	@cat $(REPORTS)/table1.md
+
+$(BUILD)/tables/%.h5: configs/%.yaml $(STAGES)
+	@mkdir -p $(SWEEPS) $(BUILD)/tables
+	$(BIN)/pullbounds-sweep $< -o $(SWEEPS)/$*.sweep.h5
+	$(BIN)/pullbounds-fit $< $(SWEEPS)/$*.sweep.h5 -o $@
+
+# Figures under reports/: phase plot and object plot (MIT tri1, contact 3), Table I bars.
+PLOT_OBJECT  ?= tri1
+PLOT_CONTACT ?= 3
+plots: report
+	$(PYTHON) tools/plot_report.py --table tables/mit.h5 --object $(PLOT_OBJECT) --contact $(PLOT_CONTACT) \
+	  --table1 $(REPORTS)/table1.csv --out-dir $(REPORTS)
+
+# The tabletop pulling experiment in simulation (issue 7, SPEC 7): 80 seeded
+# start/goal pairs, plans over all 8 contacts, executed with random
+# distributions of the fraction-0.25 class; reports/pulling.json + figure.
+EXPERIMENT_TRIALS ?= 80
+experiment: build
+	$(BIN)/pullbounds-experiment --table tables/acrylic.h5 --class fraction:0.25 --trials $(EXPERIMENT_TRIALS) \
+	  --seed 2017 --workspace 0.91,0.61 --out-dir $(REPORTS)
+	$(PYTHON) tools/plot_pulling.py --table tables/acrylic.h5 --dir $(REPORTS) -o $(REPORTS)/pulling_trial.png
 
 bench: build
 	$(BIN)/pullbounds-bench

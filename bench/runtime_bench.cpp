@@ -1,7 +1,9 @@
 // Timing harness of the runtime library (never a timed unit test): bound
 // propagation along a 100-segment path. Prints a table and, last, one JSON
-// line. Goal (issue 6): propagate_100_us < 50.
+// line. Goals: propagate_100_us < 50 (issue 6); plan_contact_ms < 20 and
+// plan_all_ms < 200 (issue 7).
 #include "geometry/random.h"
+#include "pullbounds/planner.h"
 #include "pullbounds/propagation.h"
 #include "pullbounds/table.h"
 
@@ -79,8 +81,34 @@ int main() {
   std::printf("%-34s tolerance %.0e: final interval contains the 1e-12 solution on %d of %d paths, "
               "widened by at most %.2e rad\n",
               "propagation accuracy", options.tolerance, paths - not_contained, paths, worst_widening);
+  // Planning: seeded start/goal pairs in the 0.91 m x 0.61 m workspace, as
+  // the experiment draws them; one DDP solve per contact (one turning radius)
+  // and the full plan over all contacts and radii.
+  const PullPlanner planner(t, object, "fraction_0.25");
+  geometry::Random prng(99);
+  std::vector<double> one_ms, all_ms, iters;
+  PlannerOptions single;
+  single.turning_radii = {0.1};
+  for (int pair = 0; pair < 12; ++pair) {
+    const ObjectPose s0{prng.uniform(0.1, 0.81), prng.uniform(0.1, 0.51), prng.uniform(-M_PI, M_PI)};
+    const double r = prng.uniform(0.15, 0.45), a = prng.uniform(-M_PI, M_PI);
+    const ObjectPose g0{std::min(0.81, std::max(0.1, s0.x + r * std::cos(a))),
+                        std::min(0.51, std::max(0.1, s0.y + r * std::sin(a))), prng.uniform(-M_PI, M_PI)};
+    for (size_t k = 0; k < planner.contacts(); ++k) {
+      const auto c = planner.plan_contact(k, s0, g0, Workspace{0.91, 0.61}, single);
+      one_ms.push_back(c.milliseconds);
+      iters.push_back(c.ddp.iterations);
+    }
+    all_ms.push_back(planner.plan(s0, g0, Workspace{0.91, 0.61}).milliseconds);
+  }
+  const double one_med = median(one_ms), all_med = median(all_ms);
+  std::printf("%-34s N = 100, %zu (pair, contact) solves: median %.2f ms, max %.2f ms, median %.0f DDP iterations\n",
+              "plan one contact (one radius)", one_ms.size(), one_med, *std::max_element(one_ms.begin(), one_ms.end()),
+              median(iters));
+  std::printf("%-34s %zu pairs, 8 contacts x 3 radii: median %.1f ms, max %.1f ms\n", "plan all contacts",
+              all_ms.size(), all_med, *std::max_element(all_ms.begin(), all_ms.end()));
   std::printf("{\"propagate_100_us\": %.1f, \"propagate_100_us_max\": %.1f, \"rk_steps_per_path\": %.1f, "
-              "\"not_contained\": %d, \"widening_rad\": %.2e}\n",
-              med, worst, static_cast<double>(steps) / paths, not_contained, worst_widening);
+              "\"not_contained\": %d, \"widening_rad\": %.2e, \"plan_contact_ms\": %.2f, \"plan_all_ms\": %.1f}\n",
+              med, worst, static_cast<double>(steps) / paths, not_contained, worst_widening, one_med, all_med);
   return 0;
 }

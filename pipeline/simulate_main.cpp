@@ -87,13 +87,7 @@ int main(int argc, char** argv) {
     }
     const auto out_path = args.get("-o") ? args.get("-o") : args.get("--output");
     if (out_path) {
-      io::AtomicOutput out(*out_path);
-      {
-        std::ofstream f(out.temporary_path());
-        f << csv.str();
-        if (!f) throw std::runtime_error(out.temporary_path() + ": write failed");
-      }
-      out.commit();
+      io::write_text_atomically(*out_path, csv.str());
     } else {
       std::cout << csv.str();
     }

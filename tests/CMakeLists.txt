@@ -26,6 +26,9 @@ pullbounds_add_test(cli_test)
 pullbounds_add_test(pipeline_test)
 pullbounds_add_test(propagation_test)
 pullbounds_add_test(guarantee_test)
+pullbounds_add_test(report_test)
+pullbounds_add_test(planner_test)
+pullbounds_add_test(pulling_experiment_test)
 
 # find_package(pullbounds) from an outside project against the installed runtime.
 add_test(NAME cmake_export_consumer

@@ -1,6 +1,7 @@
 // The stage binaries as other tools call them: exit codes, one-line errors,
 // the query JSON keys, atomic outputs.
 #include "pullbounds_internal/h5io.h"
+#include "support/run_command.h"
 
 #include <gtest/gtest.h>
 
@@ -15,19 +16,8 @@
 #include <unistd.h>
 
 namespace {
-struct RunResult {
-  int code;
-  std::string out;
-};
-
-RunResult run(const std::string& cmd) {
-  std::array<char, 4096> buf{};
-  std::string out;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+using pullbounds::test::RunResult;
+RunResult run(const std::string& cmd) { return pullbounds::test::run_command(cmd); }
 
 std::string bin(const std::string& name) { return std::string(PULLBOUNDS_BIN_DIR) + "/" + name; }
 std::string src(const std::string& rel) { return std::string(PULLBOUNDS_SOURCE_DIR) + "/" + rel; }
@@ -163,7 +153,40 @@ TEST(SimulateCli, BadInputGivesOneLineAndNoOutput) {
     const RunResult r = run(base + c.args);
     EXPECT_EQ(r.code, c.code) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.message), std::string::npos) << r.out;
-    if (c.code == 1) EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // usage follows code 2
+    if (c.code == 1) {  // one line; a usage error (2) is followed by the usage text
+      EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    }
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
+}
+
+TEST(PlanCli, PrintsTheContractJsonAndWritesThePlan) {
+  const auto d = temp_dir();
+  const std::string out = (d / "plan.csv").string();
+  const RunResult r = run(bin("pullbounds-plan") + " --table " + src("tables/acrylic.h5") +
+                          " --start 0.25,0.25,0.3 --goal 0.5,0.35,1.2 --workspace 0.91,0.61 --class fraction:0.25"
+                          " --radii 0.1 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  for (const char* key : {"\"status\":\"planned\"", "\"contact\":", "\"cost\":", "\"planning_ms\":",
+                          "\"theta_interval\":[", "\"psi_interval\":["})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key << " in " << r.out;
+  std::ifstream f(out);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header, "i,d,phi,x,y,u_pred,l_pred,lower,upper");
+  int rows = 0;
+  for (std::string l; std::getline(f, l);) ++rows;
+  EXPECT_EQ(rows, 101);  // the start and N = 100 steps
+}
+
+TEST(PlanCli, NoPlanInsideTheWorkspaceIsAStatusWithExitThree) {
+  const RunResult r = run(bin("pullbounds-plan") + " --table " + src("tables/acrylic.h5") +
+                          " --start 0.25,0.25,0.3 --goal 0.5,0.35,1.2 --workspace 0.1,0.1 --radii 0.1");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("\"status\":\"no_plan_inside_workspace\""), std::string::npos) << r.out;
+  const RunResult bad = run(bin("pullbounds-plan") + " --table " + src("tables/acrylic.h5") +
+                            " --start 0.25,0.25 --goal 0.5,0.35,1.2");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--start x,y,psi"), std::string::npos) << bad.out;
 }

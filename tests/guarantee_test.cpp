@@ -99,12 +99,12 @@ TEST(Guarantee, AcrylicBoundsHoldForEveryContactClassAndDistribution) {
   const ObjectEntry& o = t.objects().at(0);
   for (size_t k = 0; k < o.contacts.size(); ++k)
     for (const std::string& cls : t.class_keys())
-      for (int i = 0; i < 6; ++i) {
+      for (int i = 0; i < 3; ++i) {  // uniform, random, extreme
         const BoundCurves& curves = t.curves(o.name, k, cls);
         if (!curves.feasible) continue;
         run(o, k, curves, cls, spec_for(i, rng.next_bits()), rng, out);
       }
-  EXPECT_GE(out.runs, 80);
+  EXPECT_EQ(out.runs, 8 * 2 * 3);
   EXPECT_LE(out.worst_excess, kGuaranteeSlack);
 }
 

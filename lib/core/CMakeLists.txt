@@ -4,6 +4,9 @@
 add_library(pullbounds_core STATIC
   config/config.cpp
   config/yaml_reader.cpp
+  experiments/convergence_distance.cpp
+  experiments/pulling_experiment.cpp
+  experiments/table1.cpp
   fit/fourier_fit.cpp
   geometry/discretize.cpp
   geometry/npod.cpp

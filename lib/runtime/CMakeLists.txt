@@ -18,6 +18,9 @@ add_library(pullbounds_runtime SHARED
   src/propagation.cpp
   src/pull_step.cpp
   src/tabulated_curve.cpp
+  src/dubins.cpp
+  src/pull_ddp.cpp
+  src/planner.cpp
 )
 add_library(pullbounds::runtime ALIAS pullbounds_runtime)
 add_dependencies(pullbounds_runtime pullbounds_git_commit)

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace pullbounds::io {
@@ -24,6 +25,16 @@ void AtomicOutput::commit() {
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
     throw std::runtime_error("cannot rename " + temp_ + " to " + target_ + ": " + std::strerror(errno));
   committed_ = true;
+}
+
+void write_text_atomically(const std::string& path, const std::string& text) {
+  AtomicOutput out(path);
+  {
+    std::ofstream f(out.temporary_path());
+    f << text;
+    if (!f) throw std::runtime_error(out.temporary_path() + ": write failed");
+  }
+  out.commit();
 }
 
 }  // namespace pullbounds::io

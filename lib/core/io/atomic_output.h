@@ -23,4 +23,8 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+// Writes `text` to `path` through an AtomicOutput (the directory is created);
+// throws std::runtime_error naming the file on failure.
+void write_text_atomically(const std::string& path, const std::string& text);
+
 }  // namespace pullbounds::io

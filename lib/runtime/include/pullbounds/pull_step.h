@@ -11,6 +11,7 @@
 // For optimisation only: the guarantee comes from propagate_bounds().
 
 #include "pullbounds/table.h"
+#include "pullbounds/tabulated_curve.h"
 
 #include <Eigen/Core>
 
@@ -27,5 +28,8 @@ struct PullStepJacobians {
 // Returns X+; fills *jac when given. Thread-safe (pure).
 PullState pull_step(const BoundCurves& curves, const PullState& X, const PullControl& U,
                     PullStepJacobians* jac = nullptr);
+// The same with the fits' conservative tables (what the planner optimises with).
+PullState pull_step(const TabulatedCurve& upper, const TabulatedCurve& lower, const PullState& X,
+                    const PullControl& U, PullStepJacobians* jac = nullptr);
 
 }  // namespace pullbounds

@@ -1,0 +1,188 @@
+#include "experiments/pulling_experiment.h"
+
+#include "geometry/random.h"
+#include "simulate/pressure_distribution.h"
+#include "simulate/true_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace pullbounds::experiments {
+
+void PullingExperimentOptions::validate() const {
+  auto fail = [](const std::string& what) { throw std::invalid_argument("pulling experiment: " + what); };
+  if (trials < 1) fail("trials = " + std::to_string(trials) + ": must be >= 1");
+  if (!(margin >= 0.0)) fail("margin must be >= 0 (m)");
+  if (!(workspace.width > 2 * margin && workspace.height > 2 * margin))
+    fail("workspace must exceed twice the margin in both directions");
+  if (!(min_distance > 0.0 && max_distance >= min_distance)) fail("distances need 0 < min_distance <= max_distance");
+  if (!(min_distance < std::hypot(workspace.width - 2 * margin, workspace.height - 2 * margin)))
+    fail("min_distance does not fit inside the workspace");
+  if (!(violation_tolerance > 0.0 && simulation_tolerance > 0.0)) fail("tolerances must be > 0");
+}
+
+namespace {
+
+struct Stats {
+  double mean = 0, std = 0, median = 0, max = 0;
+};
+
+Stats stats(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  for (double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  for (double x : v) s.std += (x - s.mean) * (x - s.mean);
+  s.std = v.size() > 1 ? std::sqrt(s.std / static_cast<double>(v.size() - 1)) : 0.0;  // sample std
+  std::sort(v.begin(), v.end());
+  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  s.max = v.back();
+  return s;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+}  // namespace
+
+PullingExperimentResult run_pulling_experiment(const Table& table, const PullingExperimentOptions& o,
+                                               const std::function<void(int, int)>& progress) {
+  o.validate();
+  PullingExperimentResult res;
+  res.options = o;
+  res.table_path = table.path();
+  res.class_key = class_key_of(o.class_spelling);
+  const std::string object = o.object.empty() ? table.objects().front().name : o.object;
+  res.options.object = object;
+  const PullPlanner planner(table, object, o.class_spelling);
+  std::vector<geometry::Vec2> support;
+  for (const auto& p : planner.object().support) support.emplace_back(p.x, p.y);
+  geometry::Random rng(o.seed);
+  const Workspace& ws = o.workspace;
+  for (int t = 0; t < o.trials; ++t) {
+    TrialRecord rec;
+    rec.trial = t;
+    rec.start = {rng.uniform(o.margin, ws.width - o.margin), rng.uniform(o.margin, ws.height - o.margin),
+                 rng.uniform(-M_PI, M_PI)};
+    do {
+      const double r = rng.uniform(o.min_distance, o.max_distance), a = rng.uniform(-M_PI, M_PI);
+      rec.goal = {rec.start.x + r * std::cos(a), rec.start.y + r * std::sin(a), rng.uniform(-M_PI, M_PI)};
+    } while (!(rec.goal.x >= o.margin && rec.goal.x <= ws.width - o.margin && rec.goal.y >= o.margin &&
+               rec.goal.y <= ws.height - o.margin));
+    const uint64_t distribution_seed = rng.next_bits() >> 1;
+    const Plan plan = planner.plan(rec.start, rec.goal, ws, o.planner);
+    rec.status = plan.status;
+    rec.plan_ms = plan.milliseconds;
+    if (const ContactPlan* b = plan.best()) {
+      ++res.planned;
+      const size_t k = static_cast<size_t>(b->contact);
+      rec.contact = b->contact;
+      rec.guaranteed_cost = b->guaranteed_cost;
+      // Execute: the true motion under a random distribution of the class.
+      const ContactEntry& c = planner.object().contacts[k];
+      const geometry::Vec2 cp(c.contact.x, c.contact.y), cop(c.cop.x, c.cop.y);
+      const auto constraints = simulate::class_constraints(res.class_key, cop, support.size());
+      const auto p = simulate::make_distribution(
+          support, constraints, simulate::DistributionSpec::parse("random:" + std::to_string(distribution_seed)));
+      const simulate::TrueMotion motion(support, p, cp, cop);
+      const auto truth = motion.simulate(planner.contact_position(k, rec.start), b->theta_start, b->segments,
+                                         o.simulation_tolerance);
+      for (size_t i = 0; i < truth.size(); ++i) {
+        const auto& g = b->guarantee.nodes[i].bounds;
+        if (truth[i].theta < g.lower - o.violation_tolerance || truth[i].theta > g.upper + o.violation_tolerance)
+          ++rec.violations;
+        ++res.nodes_checked;
+        if (t == o.figure_trial)
+          res.figure.push_back({truth[i].s, truth[i].x, truth[i].y, g.lower, g.upper, truth[i].theta, b->ddp.X[i][2],
+                                b->ddp.X[i][3]});
+      }
+      res.violations += rec.violations;
+      const auto& end = truth.back();
+      rec.length_m = end.s;
+      rec.final_pose = planner.object_pose(k, {end.x, end.y}, end.theta);
+      rec.position_error_mm = 1000.0 * std::hypot(rec.final_pose.x - rec.goal.x, rec.final_pose.y - rec.goal.y);
+      rec.orientation_error_deg = std::abs(wrap(rec.final_pose.psi - rec.goal.psi)) * 180.0 / M_PI;
+      rec.final_width_deg = b->guarantee.final_bounds().width() * 180.0 / M_PI;
+    }
+    res.trials.push_back(rec);
+    if (progress) progress(t + 1, o.trials);
+  }
+  return res;
+}
+
+std::string pulling_json(const PullingExperimentResult& r) {
+  std::vector<double> pe, oe, w, ms;
+  const TrialRecord* fig = nullptr;
+  for (const auto& t : r.trials) {
+    ms.push_back(t.plan_ms);
+    if (t.contact < 0) continue;
+    pe.push_back(t.position_error_mm);
+    oe.push_back(t.orientation_error_deg);
+    w.push_back(t.final_width_deg);
+    if (t.trial == r.options.figure_trial) fig = &t;
+  }
+  const Stats P = stats(pe), O = stats(oe), W = stats(w), T = stats(ms);
+  std::ostringstream js;
+  js << "{\n  \"table\": \"" << r.table_path << "\",\n  \"object\": \"" << r.options.object << "\",\n  \"class\": \""
+     << r.class_key << "\",\n  \"seed\": " << r.options.seed << ",\n  \"workspace_m\": [" << num(r.options.workspace.width)
+     << ", " << num(r.options.workspace.height) << "],\n  \"trials\": " << r.trials.size() << ",\n  \"planned\": "
+     << r.planned << ",\n  \"position_error_mm\": {\"mean\": " << num(P.mean) << ", \"std\": " << num(P.std)
+     << "},\n  \"orientation_error_deg\": {\"mean\": " << num(O.mean) << ", \"std\": " << num(O.std)
+     << "},\n  \"final_width_deg\": {\"mean\": " << num(W.mean) << ", \"max\": " << num(W.max)
+     << "},\n  \"bound_violations\": " << r.violations << ",\n  \"nodes_checked\": " << r.nodes_checked
+     << ",\n  \"plan_ms\": {\"median\": " << num(T.median) << ", \"max\": " << num(T.max) << "},\n  \"figure_trial\": ";
+  if (fig)
+    js << "{\"trial\": " << fig->trial << ", \"contact\": " << fig->contact << ", \"start\": [" << num(fig->start.x)
+       << ", " << num(fig->start.y) << ", " << num(fig->start.psi) << "], \"goal\": [" << num(fig->goal.x) << ", "
+       << num(fig->goal.y) << ", " << num(fig->goal.psi) << "]}";
+  else
+    js << "null";
+  js << ",\n  \"conventions\": \"object pose = body-frame origin (m) and body rotation psi (rad); errors: final "
+        "simulated pose against the goal (mean, sample std over planned trials); final_width = u - l of the "
+        "guaranteed bounds at the end; plan_ms: all contacts and turning radii per start/goal pair\"\n}\n";
+  return js.str();
+}
+
+std::string pulling_trials_csv(const PullingExperimentResult& r) {
+  std::ostringstream csv;
+  csv << "trial,status,contact,start_x,start_y,start_psi,goal_x,goal_y,goal_psi,cost,plan_ms,length_m,final_x,"
+         "final_y,final_psi,position_error_mm,orientation_error_deg,final_width_deg,violations\n";
+  char line[512];
+  for (const auto& t : r.trials) {
+    if (t.contact < 0) {
+      std::snprintf(line, sizeof line, "%d,%s,,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,,%.3f,,,,,,,,\n", t.trial,
+                    to_string(t.status), t.start.x, t.start.y, t.start.psi, t.goal.x, t.goal.y, t.goal.psi, t.plan_ms);
+    } else {
+      std::snprintf(line, sizeof line,
+                    "%d,%s,%d,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%.3f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.4f,%d\n", t.trial,
+                    to_string(t.status), t.contact, t.start.x, t.start.y, t.start.psi, t.goal.x, t.goal.y, t.goal.psi,
+                    t.guaranteed_cost, t.plan_ms, t.length_m, t.final_pose.x, t.final_pose.y, t.final_pose.psi,
+                    t.position_error_mm, t.orientation_error_deg, t.final_width_deg, t.violations);
+    }
+    csv << line;
+  }
+  return csv.str();
+}
+
+std::string pulling_figure_csv(const PullingExperimentResult& r) {
+  std::ostringstream csv;
+  csv << "s,x,y,lower,upper,theta_true,u_pred,l_pred\n";
+  char line[320];
+  for (const auto& f : r.figure) {
+    std::snprintf(line, sizeof line, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", f.s, f.x, f.y, f.lower, f.upper,
+                  f.theta_true, f.u_pred, f.l_pred);
+    csv << line;
+  }
+  return csv.str();
+}
+
+}  // namespace pullbounds::experiments

@@ -1,0 +1,107 @@
+#pragma once
+// Convergent pulling plans (SPEC 7, issue 7): choose a contact of the object
+// and a pull that brings the object from a start pose to a goal pose with
+// both orientation bounds collapsing onto the goal orientation.
+//
+// Poses here are OBJECT poses: the body frame's origin (x, y) in the world (m)
+// and the body rotation psi (rad). For contact k with body position c_k and
+// CoP b_k, the contact is at (x, y) + R(psi) c_k and theta (SPEC 2) is
+// psi + angle(b_k - c_k).
+//
+// Per contact: target theta on the branch nearest the start theta; initial
+// guess from the shortest Dubins path between the stable pull headings
+// (phi = theta + pi) at start and goal, resampled to N chords, for each of a
+// few turning radii; control-limited DDP (pull_ddp.h) from each. Every
+// plan's guaranteed bounds come from the accurate propagation
+// (propagation.h), not from the optimiser's first-order rollout, and plans
+// are ranked by their guaranteed cost: the final cost with those bounds in
+// place of the first-order ones (the two differ where |alpha'| d is large,
+// e.g. near the unstable pose). Per contact the best plan inside the
+// workspace is kept (else the best one, flagged); over contacts, the best
+// plan inside the workspace; none inside is a status, not an error.
+
+#include "pullbounds/dubins.h"
+#include "pullbounds/propagation.h"
+#include "pullbounds/pull_ddp.h"
+#include "pullbounds/table.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pullbounds {
+
+struct ObjectPose {
+  double x = 0, y = 0;  // body-frame origin, world, m
+  double psi = 0;       // body rotation, rad
+};
+
+// The robot's workspace: the rectangle [0, width] x [0, height] (m).
+struct Workspace {
+  double width = 0, height = 0;
+  bool contains(double x, double y) const { return x >= 0.0 && y >= 0.0 && x <= width && y <= height; }
+};
+
+struct PlannerOptions {
+  int steps = 100;                               // N
+  std::vector<double> turning_radii{0.05, 0.1, 0.2};  // m, Dubins initial guesses
+  PullCost cost;
+  DdpOptions ddp;
+  PropagationOptions propagation;
+};
+
+struct ContactPlan {
+  int contact = 0;
+  double theta_start = 0, theta_target = 0;  // rad, SPEC 2 theta of this contact
+  double radius = 0;                         // turning radius of the kept initial guess, m
+  std::string dubins_word;
+  DdpResult ddp;                             // controls, first-order states, cost, status
+  double guaranteed_cost = 0;                // final cost with the propagated bounds (how plans are ranked)
+  std::vector<Segment> segments;             // the controls as a path
+  BoundsAlongPath guarantee;                 // accurate propagation of the bounds
+  bool inside_workspace = true;
+  double milliseconds = 0;                   // planning time for this contact (all radii)
+};
+
+enum class PlanStatus { Planned, NoPlanInsideWorkspace, NoFeasibleContact };
+const char* to_string(PlanStatus status);
+
+struct Plan {
+  PlanStatus status = PlanStatus::NoFeasibleContact;
+  std::string message;
+  int chosen = -1;                   // index into candidates, -1 if none
+  std::vector<ContactPlan> candidates;  // one per contact whose class is not empty
+  double milliseconds = 0;           // all contacts
+  const ContactPlan* best() const { return chosen >= 0 ? &candidates[static_cast<size_t>(chosen)] : nullptr; }
+};
+
+class PullPlanner {
+ public:
+  // Throws TableError for an unknown object or class.
+  PullPlanner(const Table& table, const std::string& object, const std::string& class_key);
+
+  const ObjectEntry& object() const { return *object_; }
+  size_t contacts() const { return object_->contacts.size(); }
+  bool feasible(size_t contact) const { return propagators_[contact].has_value(); }
+
+  // SPEC 2 theta of contact k at an object pose, and the contact position.
+  double theta_of(size_t contact, double psi) const;
+  ContactPoint contact_position(size_t contact, const ObjectPose& pose) const;
+  // Object pose from the contact's position and theta.
+  ObjectPose object_pose(size_t contact, const ContactPoint& c, double theta) const;
+
+  ContactPlan plan_contact(size_t contact, const ObjectPose& start, const ObjectPose& goal,
+                           const std::optional<Workspace>& workspace, const PlannerOptions& options = {}) const;
+  Plan plan(const ObjectPose& start, const ObjectPose& goal, const std::optional<Workspace>& workspace,
+            const PlannerOptions& options = {}) const;
+
+ private:
+  const ObjectEntry* object_;
+  std::vector<std::optional<BoundPropagator>> propagators_;  // empty where the class is empty
+  std::vector<double> cop_angle_;                            // body angle of contact -> CoP
+};
+
+// theta + 2 pi n nearest to reference.
+double nearest_branch(double theta, double reference);
+
+}  // namespace pullbounds

@@ -1,0 +1,154 @@
+#include "pullbounds/planner.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pullbounds {
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::Planned: return "planned";
+    case PlanStatus::NoPlanInsideWorkspace: return "no_plan_inside_workspace";
+    case PlanStatus::NoFeasibleContact: return "no_feasible_contact";
+  }
+  return "?";
+}
+
+double nearest_branch(double theta, double reference) {
+  return theta + 2.0 * M_PI * std::round((reference - theta) / (2.0 * M_PI));
+}
+
+PullPlanner::PullPlanner(const Table& table, const std::string& object, const std::string& class_key)
+    : object_(&table.object(object)) {
+  for (size_t k = 0; k < object_->contacts.size(); ++k) {
+    const BoundCurves& c = table.curves(object, k, class_key);
+    if (c.feasible) propagators_.emplace_back(std::in_place, c);
+    else propagators_.emplace_back(std::nullopt);
+    const ContactEntry& e = object_->contacts[k];
+    cop_angle_.push_back(std::atan2(e.cop.y - e.contact.y, e.cop.x - e.contact.x));
+  }
+}
+
+double PullPlanner::theta_of(size_t k, double psi) const { return psi + cop_angle_.at(k); }
+
+ContactPoint PullPlanner::contact_position(size_t k, const ObjectPose& p) const {
+  const Point2& c = object_->contacts.at(k).contact;
+  const double cs = std::cos(p.psi), sn = std::sin(p.psi);
+  return {p.x + cs * c.x - sn * c.y, p.y + sn * c.x + cs * c.y};
+}
+
+ObjectPose PullPlanner::object_pose(size_t k, const ContactPoint& w, double theta) const {
+  const Point2& c = object_->contacts.at(k).contact;
+  const double psi = theta - cop_angle_.at(k);
+  const double cs = std::cos(psi), sn = std::sin(psi);
+  return {w.x - (cs * c.x - sn * c.y), w.y - (sn * c.x + cs * c.y), psi};
+}
+
+namespace {
+
+// N chords of equal arc length along the Dubins path; headings unwrapped
+// continuously from the start heading.
+std::vector<PullControl> resample(const DubinsPath& path, int n, double d_max) {
+  std::vector<PullControl> u;
+  const double L = path.length();
+  Pose2 prev = path.at(0.0);
+  double heading = path.start.heading;
+  for (int i = 1; i <= n; ++i) {
+    const Pose2 p = path.at(L * i / n);
+    const double dx = p.x - prev.x, dy = p.y - prev.y;
+    const double d = std::hypot(dx, dy);
+    if (d > 1e-12) heading = nearest_branch(std::atan2(dy, dx), heading);
+    u.emplace_back(std::min(d, d_max), heading);
+    prev = p;
+  }
+  return u;
+}
+
+}  // namespace
+
+ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const ObjectPose& goal,
+                                      const std::optional<Workspace>& ws, const PlannerOptions& o) const {
+  if (k >= propagators_.size() || !propagators_[k])
+    throw std::invalid_argument("contact " + std::to_string(k) + ": the class is empty there");
+  if (o.steps < 1) throw std::invalid_argument("planner: steps must be >= 1");
+  if (o.turning_radii.empty()) throw std::invalid_argument("planner: give at least one turning radius");
+  const auto t0 = std::chrono::steady_clock::now();
+  const BoundPropagator& prop = *propagators_[k];
+  ContactPlan best;
+  best.contact = static_cast<int>(k);
+  best.theta_start = theta_of(k, start.psi);
+  best.theta_target = nearest_branch(theta_of(k, goal.psi), best.theta_start);
+  const ContactPoint c0 = contact_position(k, start), c1 = contact_position(k, goal);
+  PullState x0;
+  x0 << c0.x, c0.y, best.theta_start, best.theta_start, 0.0;
+  const Eigen::Vector4d target(c1.x, c1.y, best.theta_target, best.theta_target);
+  bool have = false;
+  for (double r : o.turning_radii) {
+    // Stable pulling: rho = 0, i.e. phi = theta + pi.
+    const DubinsPath init = shortest_dubins({c0.x, c0.y, best.theta_start + M_PI},
+                                            {c1.x, c1.y, best.theta_target + M_PI}, r);
+    ContactPlan cand;
+    cand.ddp = solve_pull_ddp(prop.upper(), prop.lower(), x0, target, resample(init, o.steps, o.ddp.d_max), o.cost,
+                              o.ddp);
+    // A zero-length step moves nothing; its heading is arbitrary (the optimiser
+    // leaves it wherever the regularised steps pushed it): copy the previous one.
+    for (size_t i = 1; i < cand.ddp.U.size(); ++i)
+      if (cand.ddp.U[i][0] == 0.0) cand.ddp.U[i][1] = cand.ddp.U[i - 1][1];
+    for (const auto& u : cand.ddp.U) cand.segments.push_back({u[0], u[1]});
+    cand.guarantee = prop.propagate(c0, {best.theta_start, best.theta_start}, cand.segments, o.propagation);
+    // The plan is judged by its guarantee: the final cost with the accurately
+    // propagated bounds in place of the optimiser's first-order ones.
+    PullState xg = cand.ddp.X.back();
+    xg[2] = cand.guarantee.final_bounds().upper;
+    xg[3] = cand.guarantee.final_bounds().lower;
+    cand.guaranteed_cost = pull_final_cost(xg, target, o.cost);
+    cand.inside_workspace = true;
+    if (ws)
+      for (const auto& X : cand.ddp.X) cand.inside_workspace = cand.inside_workspace && ws->contains(X[0], X[1]);
+    // Inside the workspace beats outside; then the lower guaranteed cost.
+    const bool better = !have || (cand.inside_workspace && !best.inside_workspace) ||
+                        (cand.inside_workspace == best.inside_workspace && cand.guaranteed_cost < best.guaranteed_cost);
+    if (better) {
+      best.ddp = std::move(cand.ddp);
+      best.segments = std::move(cand.segments);
+      best.guarantee = std::move(cand.guarantee);
+      best.guaranteed_cost = cand.guaranteed_cost;
+      best.radius = r;
+      best.dubins_word = init.word_name();
+      best.inside_workspace = cand.inside_workspace;
+      have = true;
+    }
+  }
+  best.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return best;
+}
+
+Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const std::optional<Workspace>& ws,
+                       const PlannerOptions& o) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  Plan p;
+  for (size_t k = 0; k < propagators_.size(); ++k) {
+    if (!propagators_[k]) continue;
+    p.candidates.push_back(plan_contact(k, start, goal, ws, o));
+    const ContactPlan& c = p.candidates.back();
+    if (c.inside_workspace &&
+        (p.chosen < 0 || c.guaranteed_cost < p.candidates[static_cast<size_t>(p.chosen)].guaranteed_cost))
+      p.chosen = static_cast<int>(p.candidates.size() - 1);
+  }
+  if (p.candidates.empty()) {
+    p.status = PlanStatus::NoFeasibleContact;
+    p.message = "the class is empty at every contact of '" + object_->name + "'";
+  } else if (p.chosen < 0) {
+    p.status = PlanStatus::NoPlanInsideWorkspace;
+    p.message = "no contact's plan keeps the contact path inside the workspace";
+  } else {
+    p.status = PlanStatus::Planned;
+    p.message = "contact " + std::to_string(p.best()->contact) + ", DDP " + to_string(p.best()->ddp.status);
+  }
+  p.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return p;
+}
+
+}  // namespace pullbounds

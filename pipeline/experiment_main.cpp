@@ -1,0 +1,68 @@
+// pullbounds-experiment: the tabletop pulling experiment in simulation
+// (issue 7; the work is experiments::run_pulling_experiment).
+#include "cli.h"
+#include "experiments/pulling_experiment.h"
+#include "io/atomic_output.h"
+#include "progress.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace {
+const char* kUsage =
+    "usage: pullbounds-experiment --table T.h5 --out-dir DIR [--object NAME] [--class fraction:0.25]\n"
+    "                             [--trials 80] [--seed 2017] [--workspace 0.91,0.61] [--margin 0.1]\n"
+    "                             [--distance 0.15,0.45] [--figure-trial I]\n"
+    "  Start poses uniform in the workspace shrunk by the margin (m), goals at a uniform distance\n"
+    "  in the given range (m) in a uniform direction (redrawn until inside), orientations uniform.\n"
+    "  Plans over every contact, executes each plan in the simulator with a random distribution\n"
+    "  of the class. Writes DIR/pulling.json (summary), DIR/pulling_trials.csv (one row per trial)\n"
+    "  and DIR/pulling_trial.csv (every step of trial I). Exit 1 if any simulated orientation\n"
+    "  leaves its guaranteed bounds.";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pullbounds;
+  return cli::run("pullbounds-experiment", kUsage, argc, argv, [&] {
+    cli::Args args(argc, argv,
+                   {"--table", "--object", "--class", "--trials", "--seed", "--workspace", "--margin", "--distance",
+                    "--out-dir", "--figure-trial"},
+                   {});
+    if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
+    const Table table = Table::open(args.require("--table"));
+    const std::string dir = args.require("--out-dir");
+    experiments::PullingExperimentOptions o;
+    o.object = args.get("--object").value_or("");
+    o.class_spelling = args.get("--class").value_or(o.class_spelling);
+    o.trials = static_cast<int>(args.integer("--trials", o.trials));
+    const long seed = args.integer("--seed", static_cast<long>(o.seed));
+    if (seed < 0) throw cli::UsageError("--seed must be >= 0");
+    o.seed = static_cast<uint64_t>(seed);
+    const auto wh = cli::parse_numbers(args.get("--workspace").value_or("0.91,0.61"), 2, "--workspace W,H");
+    o.workspace = {wh[0], wh[1]};
+    o.margin = args.number("--margin", o.margin);
+    const auto d = cli::parse_numbers(args.get("--distance").value_or("0.15,0.45"), 2, "--distance MIN,MAX");
+    o.min_distance = d[0];
+    o.max_distance = d[1];
+    o.figure_trial = static_cast<int>(args.integer("--figure-trial", 0));
+    try {
+      o.validate();
+    } catch (const std::invalid_argument& e) {
+      throw cli::UsageError(e.what());
+    }
+    cli::ProgressLine progress("pullbounds-experiment");
+    const auto r = experiments::run_pulling_experiment(
+        table, o, [&](int done, int total) { progress.update(static_cast<size_t>(done), static_cast<size_t>(total)); });
+    progress.finish(std::to_string(r.planned) + " of " + std::to_string(r.trials.size()) + " trials planned, " +
+                    std::to_string(r.violations) + " bound violations");
+    std::filesystem::create_directories(dir);
+    io::write_text_atomically(dir + "/pulling.json", experiments::pulling_json(r));
+    io::write_text_atomically(dir + "/pulling_trials.csv", experiments::pulling_trials_csv(r));
+    io::write_text_atomically(dir + "/pulling_trial.csv", experiments::pulling_figure_csv(r));
+    std::cout << experiments::pulling_json(r);
+    return r.violations == 0 ? 0 : 1;
+  });
+}

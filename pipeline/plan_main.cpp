@@ -1,0 +1,149 @@
+// pullbounds-plan: a convergent pull from a start to a goal object pose
+// (issue 7 interface). Prints one JSON line; writes the plan as CSV.
+#include "cli.h"
+#include "io/atomic_output.h"
+#include "pullbounds/planner.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace {
+const char* kUsage =
+    "usage: pullbounds-plan --table T.h5 --start x,y,psi --goal x,y,psi [--workspace W,H]\n"
+    "                       [--class fraction:0.25] [--object NAME] [--contact K] [--steps N]\n"
+    "                       [--d-max M] [--weights KX,KY,KU,KL] [--delta DX,DY,DU,DL]\n"
+    "                       [--lambda L] [--radii R1,R2,...] [-o PLAN.csv]\n"
+    "  Poses are object poses: body-frame origin (m) and body rotation psi (rad). The workspace\n"
+    "  is the rectangle [0, W] x [0, H] (m). Plans every contact (or only K), keeps the lowest-cost\n"
+    "  plan whose contact path stays inside the workspace, and prints one JSON line: status,\n"
+    "  contact, cost (with the guaranteed bounds), planning_ms, the guaranteed final theta interval (rad, SPEC 2 theta of the\n"
+    "  chosen contact) and the final body-rotation interval psi (rad). PLAN.csv has one row per\n"
+    "  step: i,d,phi,x,y,u_pred,l_pred,lower,upper (m, rad; u_pred/l_pred are the optimiser's\n"
+    "  first-order bounds, lower/upper the guaranteed ones, both theta, at the end of step i; row 0\n"
+    "  is the start). Defaults: N = 100, d_max = 0.01 m, weights 5000,5000,1000,1000,\n"
+    "  delta 0.01,0.01,0.02,0.02 (m, m, rad, rad), lambda 40, Dubins radii 0.05,0.1,0.2 m.\n"
+    "  Exit 0: planned; 3: no plan inside the workspace (a result); 1: bad input; 2: usage.";
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace pullbounds;
+  return cli::run("pullbounds-plan", kUsage, argc, argv, [&] {
+    cli::Args args(argc, argv,
+                   {"--table", "--start", "--goal", "--workspace", "--class", "--object", "--contact", "--steps",
+                    "--d-max", "--weights", "--delta", "--lambda", "--radii", "-o", "--output"},
+                   {});
+    if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
+    const Table table = Table::open(args.require("--table"));
+    std::string object;
+    if (auto o = args.get("--object")) object = *o;
+    else if (table.objects().size() == 1) object = table.objects().front().name;
+    else throw cli::UsageError("--object: the table has several objects; name one");
+    const std::string cls = args.get("--class").value_or("fraction:0.25");
+    const PullPlanner planner(table, object, cls);
+    const auto s = cli::parse_numbers(args.require("--start"), 3, "--start x,y,psi");
+    const auto g = cli::parse_numbers(args.require("--goal"), 3, "--goal x,y,psi");
+    std::optional<Workspace> ws;
+    if (auto w = args.get("--workspace")) {
+      const auto wh = cli::parse_numbers(*w, 2, "--workspace W,H");
+      if (!(wh[0] > 0 && wh[1] > 0)) throw cli::UsageError("--workspace W,H must be positive (metres)");
+      ws = Workspace{wh[0], wh[1]};
+    }
+    PlannerOptions opt;
+    opt.steps = static_cast<int>(args.integer("--steps", 100));
+    if (opt.steps < 1 || opt.steps > 100000) throw cli::UsageError("--steps must be in 1..100000");
+    opt.ddp.d_max = args.number("--d-max", 0.01);
+    if (!(opt.ddp.d_max > 0)) throw cli::UsageError("--d-max must be > 0 (metres)");
+    if (auto w = args.get("--weights")) {
+      const auto k = cli::parse_numbers(*w, 4, "--weights KX,KY,KU,KL");
+      for (double v : k)
+        if (!(v >= 0)) throw cli::UsageError("--weights must be >= 0");
+      opt.cost.weights = Eigen::Vector4d(k[0], k[1], k[2], k[3]);
+    }
+    if (auto w = args.get("--delta")) {
+      const auto d = cli::parse_numbers(*w, 4, "--delta DX,DY,DU,DL");
+      for (double v : d)
+        if (!(v > 0)) throw cli::UsageError("--delta must be > 0 (pseudo-Huber widths, m and rad)");
+      opt.cost.delta = Eigen::Vector4d(d[0], d[1], d[2], d[3]);
+    }
+    opt.cost.lambda = args.number("--lambda", opt.cost.lambda);
+    if (!(opt.cost.lambda >= 0)) throw cli::UsageError("--lambda must be >= 0");
+    if (auto r = args.get("--radii")) {
+      opt.turning_radii.clear();
+      std::stringstream rs(*r);
+      for (std::string item; std::getline(rs, item, ',');) {
+        const double v = cli::parse_number(item, "--radii");
+        if (!(v > 0)) throw cli::UsageError("--radii must be > 0 (metres)");
+        opt.turning_radii.push_back(v);
+      }
+      if (opt.turning_radii.empty()) throw cli::UsageError("--radii: give at least one radius");
+    }
+    const ObjectPose start{s[0], s[1], s[2]}, goal{g[0], g[1], g[2]};
+    Plan plan;
+    if (auto k = args.get("--contact")) {
+      const long kk = args.integer("--contact");
+      if (kk < 0 || kk >= static_cast<long>(planner.contacts()))
+        throw cli::UsageError("--contact " + *k + ": object '" + object + "' has contacts 0.." +
+                              std::to_string(planner.contacts() - 1));
+      if (!planner.feasible(static_cast<size_t>(kk)))
+        throw std::runtime_error("class '" + cls + "' is empty at contact " + *k);
+      plan.candidates.push_back(planner.plan_contact(static_cast<size_t>(kk), start, goal, ws, opt));
+      plan.milliseconds = plan.candidates.back().milliseconds;
+      plan.chosen = plan.candidates.back().inside_workspace ? 0 : -1;
+      plan.status = plan.chosen == 0 ? PlanStatus::Planned : PlanStatus::NoPlanInsideWorkspace;
+    } else {
+      plan = planner.plan(start, goal, ws, opt);
+    }
+    std::ostringstream js;
+    js << "{\"status\":\"" << to_string(plan.status) << "\",\"object\":\"" << object << "\",\"class\":\""
+       << class_key_of(cls) << "\",\"planning_ms\":" << num(plan.milliseconds) << ",\"contacts_planned\":"
+       << plan.candidates.size();
+    if (const ContactPlan* b = plan.best()) {
+      const auto fin = b->guarantee.final_bounds();
+      const double beta = b->theta_target - goal.psi;  // theta - psi of this contact (on the target branch)
+      js << ",\"contact\":" << b->contact << ",\"cost\":" << num(b->guaranteed_cost) << ",\"predicted_cost\":" << num(b->ddp.cost) << ",\"ddp_status\":\""
+         << to_string(b->ddp.status) << "\",\"ddp_iterations\":" << b->ddp.iterations << ",\"turning_radius_m\":"
+         << num(b->radius) << ",\"dubins_word\":\"" << b->dubins_word << "\",\"length_m\":"
+         << num(b->guarantee.nodes.back().s) << ",\"theta_target\":" << num(b->theta_target)
+         << ",\"theta_interval\":[" << num(fin.lower) << "," << num(fin.upper) << "],\"psi_interval\":["
+         << num(fin.lower - beta) << "," << num(fin.upper - beta) << "],\"final_width_deg\":"
+         << num(fin.width() * 180.0 / M_PI) << ",\"final_contact\":[" << num(b->guarantee.nodes.back().x) << ","
+         << num(b->guarantee.nodes.back().y) << "]";
+    } else {
+      js << ",\"message\":\"" << plan.message << "\"";
+    }
+    js << ",\"units\":\"m, rad\"}";
+    std::cout << js.str() << "\n";
+
+    const auto out = args.get("-o") ? args.get("-o") : args.get("--output");
+    if (out && plan.best()) {
+      const ContactPlan& b = *plan.best();
+      io::AtomicOutput file(*out);
+      {
+        std::ofstream f(file.temporary_path());
+        f << "i,d,phi,x,y,u_pred,l_pred,lower,upper\n";
+        char line[320];
+        for (size_t i = 0; i < b.ddp.X.size(); ++i) {
+          const double d = i ? b.ddp.U[i - 1][0] : 0.0, phi = i ? b.ddp.U[i - 1][1] : b.ddp.U[0][1];
+          const auto& X = b.ddp.X[i];
+          const auto& G = b.guarantee.nodes[i].bounds;
+          std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", i, d, phi, X[0],
+                        X[1], X[2], X[3], G.lower, G.upper);
+          f << line;
+        }
+        if (!f) throw std::runtime_error(file.temporary_path() + ": write failed");
+      }
+      file.commit();
+    }
+    return plan.status == PlanStatus::Planned ? 0 : 3;
+  });
+}

@@ -1,0 +1,141 @@
+// Distance to convergence (experiments/convergence_distance.h) against closed
+// forms, and the Table I report on the smoke config: the contract columns and
+// the ordering the class nesting implies.
+#include "experiments/convergence_distance.h"
+#include "support/run_command.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+using pullbounds::experiments::distance_to_converge;
+using pullbounds::experiments::linear_interpolant;
+
+const double kStart = M_PI / 2, kStop = M_PI / 180;
+
+// rho' = -k sin rho: tan(rho/2) = tan(rho0/2) exp(-k s), so
+// s = ln(tan(rho0/2) / tan(rho1/2)) / k.
+TEST(ConvergenceDistance, MatchesTheClosedFormForASineBound) {
+  for (double k : {3.0, 11.0, 40.0}) {
+    const auto d = distance_to_converge([k](double r) { return -k * std::sin(r); });
+    ASSERT_TRUE(d.converged);
+    EXPECT_NEAR(d.distance, std::log(std::tan(kStart / 2) / std::tan(kStop / 2)) / k, 1e-9) << k;
+  }
+}
+
+// A piecewise-linear gamma (the sampled curves' interpolant) has the exact
+// distance sum over pieces of int drho / -(a + b rho) = ln(g(r0) / g(r1)) / -b.
+TEST(ConvergenceDistance, MatchesTheExactIntegralOfAPiecewiseLinearBound) {
+  std::vector<double> rho, g;
+  for (int i = 0; i <= 40; ++i) {
+    rho.push_back(-M_PI + 2 * M_PI * i / 40);
+    g.push_back(-(8 + 3 * std::cos(3 * rho.back())) * std::sin(rho.back()) - 0.3 * std::sin(2 * rho.back()));
+  }
+  const auto f = linear_interpolant(rho, g);
+  double exact = 0;
+  // Integrate ds = drho / -f(rho) from kStop to kStart piece by piece.
+  std::vector<double> cuts{kStop};
+  for (double r : rho)
+    if (r > kStop && r < kStart) cuts.push_back(r);
+  cuts.push_back(kStart);
+  for (size_t i = 1; i < cuts.size(); ++i) {
+    const double a = cuts[i - 1], b = cuts[i], fa = f(a), fb = f(b);
+    const double slope = (fb - fa) / (b - a);
+    exact += std::abs(slope) < 1e-14 ? (b - a) / -fa : -std::log(fb / fa) / slope;
+  }
+  const auto d = distance_to_converge(f);
+  ASSERT_TRUE(d.converged);
+  EXPECT_NEAR(d.distance, exact, 1e-8 * exact);
+}
+
+TEST(ConvergenceDistance, ABoundThatNeverReturnsDoesNotConverge) {
+  // gamma = 0.5 - sin(rho) vanishes at 30 degrees: rho stalls there.
+  const auto d = distance_to_converge([](double r) { return 0.5 - std::sin(r); });
+  EXPECT_FALSE(d.converged);
+  EXPECT_FALSE(d.note.empty());
+}
+
+using pullbounds::test::run_command;
+auto run(const std::string& cmd) { return run_command(cmd); }
+
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path, std::string* header = nullptr) {
+  std::ifstream f(path);
+  std::string line;
+  std::getline(f, line);
+  if (header) *header = line;
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(f, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, std::string> row;
+    size_t i = 0;
+    for (std::string v; std::getline(ls, v, ',');) row[cols.at(i++)] = v;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Nested classes (fraction in exact in peshkin) give alpha_f <= alpha_e <=
+// alpha_p < 0 on (0, pi): the peshkin upper bound is the slowest to converge,
+// so for every configuration peshkin upper >= exact upper >= fraction upper,
+// and the reverse order for the lower distances.
+TEST(Report, SmokeTableOrdersTheClassesAndKeepsTheContractColumns) {
+  const std::string bin = PULLBOUNDS_BIN_DIR, src = PULLBOUNDS_SOURCE_DIR;
+  const auto dir = std::filesystem::temp_directory_path() / ("pullbounds_report_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string sweep = (dir / "smoke.sweep.h5").string(), table = (dir / "smoke.h5").string();
+  ASSERT_EQ(run(bin + "/pullbounds-sweep " + src + "/configs/smoke.yaml -o " + sweep).code, 0);
+  ASSERT_EQ(run(bin + "/pullbounds-fit " + src + "/configs/smoke.yaml " + sweep + " -o " + table).code, 0);
+  const auto r = run(bin + "/pullbounds-report SMOKE=" + table + " --out-dir " + (dir / "rep").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::string header;
+  const auto cells = read_csv((dir / "rep/table1.csv").string(), &header);
+  EXPECT_EQ(header.rfind("family,class,bound,mean,std,n", 0), 0u) << header;
+  ASSERT_FALSE(cells.empty());
+  for (const auto& c : cells) {
+    EXPECT_TRUE(c.at("class") == "exact" || c.at("class") == "fraction_0.5" || c.at("class") == "peshkin");
+    EXPECT_TRUE(c.at("bound") == "upper" || c.at("bound") == "lower");
+  }
+  const auto rows = read_csv((dir / "rep/convergence.csv").string());
+  std::map<std::string, double> d;  // object/contact/class/bound -> distance
+  for (const auto& row : rows)
+    if (row.at("feasible") == "1")
+      d[row.at("object") + "/" + row.at("contact") + "/" + row.at("class") + "/" + row.at("bound")] =
+          std::stod(row.at("distance_samples_m"));
+  int checked = 0;
+  for (const auto& [key, pesh] : d) {
+    if (key.find("/peshkin/") == std::string::npos) continue;
+    const std::string base = key.substr(0, key.find("/peshkin/"));
+    const std::string bound = key.substr(key.rfind('/') + 1);
+    const double exact = d.at(base + "/exact/" + bound);
+    const double slack = 1e-6 * (1 + exact);
+    if (bound == "upper") EXPECT_GE(pesh, exact - slack) << key;
+    else EXPECT_LE(pesh, exact + slack) << key;
+    const auto frac = d.find(base + "/fraction_0.5/" + bound);
+    if (frac != d.end()) {
+      if (bound == "upper") EXPECT_GE(exact, frac->second - slack) << key;
+      else EXPECT_LE(exact, frac->second + slack) << key;
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * 7);  // (square, tri1: 3 contacts; tripod: 1 foot) x 2 bounds
+  std::ifstream md((dir / "rep/table1.md").string());
+  std::stringstream text;
+  text << md.rdbuf();
+  EXPECT_NE(text.str().find("| family | bound | exact | fraction 0.5 | peshkin |"), std::string::npos) << text.str();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
