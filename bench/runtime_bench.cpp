@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -86,7 +87,7 @@ int main() {
   // and the full plan over all contacts and radii.
   const PullPlanner planner(t, object, "fraction_0.25");
   geometry::Random prng(99);
-  std::vector<double> one_ms, all_ms, iters;
+  std::vector<double> one_ms, all_ms, all_parallel_ms, iters, radii_ms;
   PlannerOptions single;
   single.turning_radii = {0.1};
   for (int pair = 0; pair < 12; ++pair) {
@@ -99,16 +100,28 @@ int main() {
       one_ms.push_back(c.milliseconds);
       iters.push_back(c.ddp.iterations);
     }
-    all_ms.push_back(planner.plan(s0, g0, Workspace{0.91, 0.61}).milliseconds);
+    PlannerOptions serial;
+    serial.threads = 1;
+    const Plan full = planner.plan(s0, g0, Workspace{0.91, 0.61}, serial);
+    all_ms.push_back(full.milliseconds);
+    all_parallel_ms.push_back(planner.plan(s0, g0, Workspace{0.91, 0.61}).milliseconds);
+    for (const auto& c : full.candidates) radii_ms.push_back(c.milliseconds);
   }
   const double one_med = median(one_ms), all_med = median(all_ms);
   std::printf("%-34s N = 100, %zu (pair, contact) solves: median %.2f ms, max %.2f ms, median %.0f DDP iterations\n",
               "plan one contact (one radius)", one_ms.size(), one_med, *std::max_element(one_ms.begin(), one_ms.end()),
               median(iters));
-  std::printf("%-34s %zu pairs, 8 contacts x 3 radii: median %.1f ms, max %.1f ms\n", "plan all contacts",
+  std::printf("%-34s N = 100, %zu (pair, contact) plans: median %.2f ms, max %.2f ms\n",
+              "plan one contact (three radii)", radii_ms.size(), median(radii_ms),
+              *std::max_element(radii_ms.begin(), radii_ms.end()));
+  std::printf("%-34s %zu pairs, 8 contacts x 3 radii: median %.1f ms, max %.1f ms\n", "plan all contacts (1 thread)",
               all_ms.size(), all_med, *std::max_element(all_ms.begin(), all_ms.end()));
+  std::printf("%-34s %zu pairs, %u threads: median %.1f ms, max %.1f ms\n", "plan all contacts (all cores)",
+              all_parallel_ms.size(), std::max(1u, std::thread::hardware_concurrency()), median(all_parallel_ms),
+              *std::max_element(all_parallel_ms.begin(), all_parallel_ms.end()));
   std::printf("{\"propagate_100_us\": %.1f, \"propagate_100_us_max\": %.1f, \"rk_steps_per_path\": %.1f, "
-              "\"not_contained\": %d, \"widening_rad\": %.2e, \"plan_contact_ms\": %.2f, \"plan_all_ms\": %.1f}\n",
-              med, worst, static_cast<double>(steps) / paths, not_contained, worst_widening, one_med, all_med);
+              "\"not_contained\": %d, \"widening_rad\": %.2e, \"plan_contact_ms\": %.2f, \"plan_contact_3radii_ms\": %.2f, \"plan_all_ms\": %.1f, \"plan_all_parallel_ms\": %.1f}\n",
+              med, worst, static_cast<double>(steps) / paths, not_contained, worst_widening, one_med, median(radii_ms),
+              all_med, median(all_parallel_ms));
   return 0;
 }

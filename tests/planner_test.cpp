@@ -187,6 +187,18 @@ TEST(Planner, PicksTheCheapestContactInsideTheWorkspaceAndReportsNone) {
   EXPECT_EQ(again.final_bounds().lower, b.guarantee.final_bounds().lower);
   EXPECT_EQ(again.final_bounds().upper, b.guarantee.final_bounds().upper);
   EXPECT_LT(b.ddp.cost, b.ddp.initial_cost);
+  // The result does not depend on the number of threads.
+  PlannerOptions one = o, three = o;
+  one.threads = 1;
+  three.threads = 3;
+  const Plan p1 = planner.plan(start, goal, Workspace{0.91, 0.61}, one);
+  const Plan p3 = planner.plan(start, goal, Workspace{0.91, 0.61}, three);
+  ASSERT_EQ(p1.candidates.size(), p3.candidates.size());
+  EXPECT_EQ(p1.chosen, p3.chosen);
+  for (size_t i = 0; i < p1.candidates.size(); ++i) {
+    EXPECT_EQ(p1.candidates[i].guaranteed_cost, p3.candidates[i].guaranteed_cost);
+    for (size_t j = 0; j < p1.candidates[i].ddp.U.size(); ++j) EXPECT_EQ(p1.candidates[i].ddp.U[j], p3.candidates[i].ddp.U[j]);
+  }
   // A workspace the start lies outside of admits no plan: a status, not an error.
   const Plan none = planner.plan(start, goal, Workspace{0.1, 0.1}, o);
   EXPECT_EQ(none.status, PlanStatus::NoPlanInsideWorkspace);

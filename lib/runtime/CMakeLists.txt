@@ -36,7 +36,9 @@ target_include_directories(pullbounds_runtime
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+find_package(Threads REQUIRED)
 target_link_libraries(pullbounds_runtime
+  PRIVATE Threads::Threads
   PUBLIC Eigen3::Eigen
   PRIVATE ${HDF5_C_LIBRARIES})
 target_include_directories(pullbounds_runtime SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})

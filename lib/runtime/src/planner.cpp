@@ -1,6 +1,10 @@
 #include "pullbounds/planner.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <thread>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -129,13 +133,41 @@ Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const st
                        const PlannerOptions& o) const {
   const auto t0 = std::chrono::steady_clock::now();
   Plan p;
-  for (size_t k = 0; k < propagators_.size(); ++k) {
-    if (!propagators_[k]) continue;
-    p.candidates.push_back(plan_contact(k, start, goal, ws, o));
-    const ContactPlan& c = p.candidates.back();
+  std::vector<size_t> todo;
+  for (size_t k = 0; k < propagators_.size(); ++k)
+    if (propagators_[k]) todo.push_back(k);
+  // Contacts are independent: plan them on up to `threads` threads. Each
+  // result goes to its own slot and the choice below runs in contact order,
+  // so the plan does not depend on the thread count.
+  p.candidates.resize(todo.size());
+  std::vector<std::exception_ptr> errors(todo.size());
+  auto work = [&](size_t i) {
+    try {
+      p.candidates[i] = plan_contact(todo[i], start, goal, ws, o);
+    } catch (...) {
+      errors[i] = std::current_exception();
+    }
+  };
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const size_t threads = std::min<size_t>(todo.size(), o.threads > 0 ? static_cast<size_t>(o.threads) : hw);
+  if (threads <= 1) {
+    for (size_t i = 0; i < todo.size(); ++i) work(i);
+  } else {
+    std::atomic<size_t> next{0};
+    std::vector<std::thread> pool;
+    for (size_t t = 0; t < threads; ++t)
+      pool.emplace_back([&] {
+        for (size_t i; (i = next.fetch_add(1)) < todo.size();) work(i);
+      });
+    for (auto& th : pool) th.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (size_t i = 0; i < p.candidates.size(); ++i) {
+    const ContactPlan& c = p.candidates[i];
     if (c.inside_workspace &&
         (p.chosen < 0 || c.guaranteed_cost < p.candidates[static_cast<size_t>(p.chosen)].guaranteed_cost))
-      p.chosen = static_cast<int>(p.candidates.size() - 1);
+      p.chosen = static_cast<int>(i);
   }
   if (p.candidates.empty()) {
     p.status = PlanStatus::NoFeasibleContact;

@@ -104,14 +104,16 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
       dV1 = dV2 = 0.0;
       backward_ok = true;
       for (size_t ii = N; ii-- > 0;) {
-        const auto& A = jac[ii].A;
+        // The pull dynamics have a diagonal A = diag(1, 1, 1 + d alpha', 1 + d beta', 1)
+        // (pull_step.h), so A' M A is M scaled by a a' entrywise: O(25), not O(250).
+        const PullState a = jac[ii].A.diagonal();
         const auto& B = jac[ii].B;
-        const PullState Qx = A.transpose() * Vx;
+        const PullState Qx = a.cwiseProduct(Vx);
         const Eigen::Vector2d Qu = B.transpose() * Vx;
-        const Mat5 VA = Vxx * A;
-        const Mat5 Qxx = A.transpose() * VA;
-        const Mat2 Quu = B.transpose() * Vxx * B;
-        const Mat25 Qux = B.transpose() * VA;
+        const Mat5 Qxx = Vxx.cwiseProduct(a * a.transpose());
+        const Mat25 BtV = B.transpose() * Vxx;
+        const Mat2 Quu = BtV * B;
+        const Mat25 Qux = BtV * a.asDiagonal();
         const Mat2 Quu_reg = Quu + mu * Mat2::Identity();
         const Eigen::Vector2d warm = ii + 1 < N ? kff[ii + 1] : Eigen::Vector2d::Zero();
         const auto qp = solve_box_qp<2>(Quu_reg, Qu, lo - cur.U[ii], hi - cur.U[ii], warm);
@@ -179,7 +181,9 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
       // shortened step means it is not (a Levenberg-Marquardt reading of mu).
       if (accepted_alpha >= 0.5) decrease_mu();
       else if (accepted_alpha < 0.1) increase_mu();
-      if (dcost < o.tolerance_cost * (1.0 + std::abs(cur.cost))) {
+      // Only a near-full step says the model has nothing left to give; a tiny
+      // change after a heavily shortened step is not convergence.
+      if (accepted_alpha >= 0.5 && dcost < o.tolerance_cost * (1.0 + std::abs(cur.cost))) {
         res.status = DdpStatus::Converged;
         res.message = "relative cost change below tolerance_cost";
         ++res.iterations;

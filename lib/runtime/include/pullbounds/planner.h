@@ -44,6 +44,7 @@ struct Workspace {
 
 struct PlannerOptions {
   int steps = 100;                               // N
+  int threads = 0;                               // contacts planned in parallel; 0 = all cores
   std::vector<double> turning_radii{0.05, 0.1, 0.2};  // m, Dubins initial guesses
   PullCost cost;
   DdpOptions ddp;
@@ -90,6 +91,8 @@ class PullPlanner {
   // Object pose from the contact's position and theta.
   ObjectPose object_pose(size_t contact, const ContactPoint& c, double theta) const;
 
+  // Thread-safe (const); plan() runs plan_contact for the contacts on
+  // options.threads threads, with a result independent of that number.
   ContactPlan plan_contact(size_t contact, const ObjectPose& start, const ObjectPose& goal,
                            const std::optional<Workspace>& workspace, const PlannerOptions& options = {}) const;
   Plan plan(const ObjectPose& start, const ObjectPose& goal, const std::optional<Workspace>& workspace,
