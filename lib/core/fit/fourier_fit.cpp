@@ -11,7 +11,6 @@ namespace pullbounds::fit {
 namespace {
 
 constexpr int kMaxActiveRounds = 200;
-constexpr int kMinimaxRounds = 12;  // Lawson reweighting rounds at the chosen order
 
 // The basis: [1, cos rho, sin rho, ..., cos K rho, sin K rho] and, with
 // kinks, |sin(rho/2)| and |cos(rho/2)| (see pullbounds/fourier.h).
@@ -83,27 +82,20 @@ struct Attempt {
   bool ok = false;
   Eigen::VectorXd c;
   int rounds = 0;
-  std::vector<Eigen::RowVectorXd> rows;  // the final active set (row 0: f(0) = 0)
-  std::vector<double> vals;
 };
 
 Attempt conservative_fit(const std::vector<double>& rho, const std::vector<double>& y,
                          const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                         const Basis& basis, double slack, const Eigen::VectorXd* weights = nullptr,
-                         const Attempt* warm = nullptr) {
+                         const Basis& basis, double slack) {
   const Eigen::MatrixXd A = basis.design(rho), C = basis.design(rho_check);
   const Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
   const Eigen::VectorXd yc =
       Eigen::Map<const Eigen::VectorXd>(y_check.data(), static_cast<Eigen::Index>(y_check.size()));
-  // Weighted least squares: G = A' W A, A' W y (W = I without weights).
-  const Eigen::MatrixXd WA = weights ? Eigen::MatrixXd(weights->asDiagonal() * A) : A;
-  const Eigen::MatrixXd G = A.transpose() * WA;
-  const Eigen::VectorXd Aty = WA.transpose() * yv;
+  const Eigen::MatrixXd G = A.transpose() * A;
+  const Eigen::VectorXd Aty = A.transpose() * yv;
   // The equilibrium is kept: f(0) = 0 (alpha(0) = beta(0) = 0, SPEC 3-4).
-  // A warm start reuses a previous active set (same basis); multipliers drop
-  // whatever is no longer binding.
-  std::vector<Eigen::RowVectorXd> rows = warm ? warm->rows : std::vector<Eigen::RowVectorXd>{basis.row(0.0)};
-  std::vector<double> vals = warm ? warm->vals : std::vector<double>{0.0};
+  std::vector<Eigen::RowVectorXd> rows{basis.row(0.0)};
+  std::vector<double> vals{0.0};
   Attempt at;
   for (at.rounds = 0; at.rounds < kMaxActiveRounds; ++at.rounds) {
     Eigen::MatrixXd E(static_cast<Eigen::Index>(rows.size()), basis.size());
@@ -157,8 +149,6 @@ Attempt conservative_fit(const std::vector<double>& rho, const std::vector<doubl
     }
     if (!added) {
       at.ok = true;
-      at.rows = std::move(rows);
-      at.vals = std::move(vals);
       return at;
     }
   }
@@ -175,44 +165,19 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
   for (double v : y) scale = std::max(scale, 1.0 + std::abs(v));
   const double slack = kSafetySlack * scale;
   const int max_k = std::max(options.min_order, std::min(options.max_order, static_cast<int>(rho.size() - 1) / 2));
-  // Errors, safety and tolerance of coefficients c in `basis`.
-  auto assess = [&](const Basis& basis, const Eigen::VectorXd& c, int rounds) {
-    CurveFit fit;
-    fit.ok = true;
-    fit.series = basis.series(c);
-    fit.widen_rounds = rounds;
-    fit.safety_slack = slack;
-    fit.check_points = static_cast<int>(rho_check.size());
-    for (size_t i = 0; i < rho.size(); ++i) {
-      const double f = fit.series.value(rho[i]);
-      fit.max_error_samples = std::max(fit.max_error_samples, std::abs(f - y[i]));
-      fit.max_violation_check = std::max(fit.max_violation_check, violation(f, y[i], side));
-    }
-    for (size_t i = 0; i < rho_check.size(); ++i) {
-      const double f = fit.series.value(rho_check[i]);
-      fit.max_error_check = std::max(fit.max_error_check, std::abs(f - y_check[i]));
-      fit.max_violation_check = std::max(fit.max_violation_check, violation(f, y_check[i], side));
-    }
-    fit.within_tolerance = fit.max_error_check <= options.tolerance;
-    return fit;
-  };
-  Eigen::VectorXd best_c;
-  Attempt best_attempt;
   for (int K = options.min_order; K <= max_k; ++K) {
     Eigen::VectorXd c;
     int rounds = 0;
-    Attempt attempt;
     const Basis basis{K, options.method == config::FitMethod::Conservative};
     if (options.method == config::FitMethod::LeastSquares) {
       const Eigen::MatrixXd A = basis.design(rho);
       c = A.colPivHouseholderQr().solve(
           Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
     } else {
-      Attempt at = conservative_fit(rho, y, rho_check, y_check, side, basis, slack);
+      const Attempt at = conservative_fit(rho, y, rho_check, y_check, side, basis, slack);
       if (at.ok) {
         c = at.c;
         rounds = at.rounds;
-        attempt = std::move(at);
       } else {
         // Over-constrained at this order: least squares through f(0) = 0, then
         // lifted to the safe side by t |sin(rho/2)|, which vanishes at 0 and
@@ -241,43 +206,28 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         rounds = -1;
       }
     }
-    CurveFit fit = assess(basis, c, rounds);
+    CurveFit fit;
+    fit.ok = true;
+    fit.series = basis.series(c);
+    fit.widen_rounds = rounds;
+    fit.safety_slack = slack;
+    fit.check_points = static_cast<int>(rho_check.size());
+    for (size_t i = 0; i < rho.size(); ++i) {
+      const double f = fit.series.value(rho[i]);
+      fit.max_error_samples = std::max(fit.max_error_samples, std::abs(f - y[i]));
+      fit.max_violation_check = std::max(fit.max_violation_check, violation(f, y[i], side));
+    }
+    for (size_t i = 0; i < rho_check.size(); ++i) {
+      const double f = fit.series.value(rho_check[i]);
+      fit.max_error_check = std::max(fit.max_error_check, std::abs(f - y_check[i]));
+      fit.max_violation_check = std::max(fit.max_violation_check, violation(f, y_check[i], side));
+    }
+    fit.within_tolerance = fit.max_error_check <= options.tolerance;
     // The first order within tolerance; failing that, the order with the
     // smallest check error (higher orders are not always better once the
     // active set is cut off).
-    if (!best.ok || fit.within_tolerance || fit.max_error_check < best.max_error_check) {
-      best = fit;
-      best_c = c;
-      best_attempt = std::move(attempt);
-    }
+    if (!best.ok || fit.within_tolerance || fit.max_error_check < best.max_error_check) best = fit;
     if (fit.within_tolerance) break;
-  }
-  // Minimax refinement at the chosen order (Lawson's algorithm): reweight the
-  // least squares by the residuals, w_i <- w_i |r_i| / sum_j w_j |r_j|, which
-  // drives the weighted least-squares solution toward the minimiser of the
-  // worst residual; every iterate keeps the safety constraints and f(0) = 0,
-  // and the iterate with the smallest worst gap on samples and check grid is
-  // kept.
-  if (best.ok && options.method == config::FitMethod::Conservative && best.widen_rounds >= 0) {
-    const Basis basis{best.series.order(), true};
-    const Eigen::MatrixXd A = basis.design(rho);
-    const Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
-    Eigen::VectorXd w = Eigen::VectorXd::Ones(A.rows()), c = best_c;
-    Attempt previous = std::move(best_attempt);
-    for (int round = 1; round <= kMinimaxRounds; ++round) {
-      const Eigen::VectorXd r = (A * c - yv).cwiseAbs().cwiseMax(1e-12 * scale);
-      w = w.cwiseProduct(r);
-      w *= static_cast<double>(w.size()) / w.sum();
-      Attempt at = conservative_fit(rho, y, rho_check, y_check, side, basis, slack, &w, &previous);
-      if (!at.ok) break;
-      c = at.c;
-      CurveFit fit = assess(basis, c, at.rounds);
-      previous = std::move(at);
-      if (fit.max_error_check < best.max_error_check) {
-        fit.minimax_rounds = round;
-        best = fit;
-      }
-    }
   }
   if (!best.ok) best.message = "no order in [min_order, max_order] admits a safe fit";
   return best;

@@ -13,13 +13,9 @@
 //   violation is added the same way ("widened") and the fit repeated. If the
 //   active set outgrows the coefficients (or 200 rounds pass), the order
 //   falls back to least squares through f(0) = 0 lifted to the safe side by
-//   t |sin(rho/2)| (zero at 0, so the equilibrium is still kept). Safe means
-//   within kSafetySlack (relative) on samples and check grid.
-//   Worst gap: at the chosen order the fit is then refined toward the
-//   minimax one by Lawson's iteratively reweighted least squares (weights
-//   times residuals, kMinimaxRounds rounds, every iterate safe and through 0);
-//   the iterate with the smallest worst gap on samples and check grid is
-//   kept. This approaches, but does not certify, the optimum of the minimax LP.
+//   t |sin(rho/2)| (zero at 0, so the equilibrium is still kept). Safe means within kSafetySlack (relative) on
+//   samples and check grid. Caveat: this minimises the squared gap subject to
+//   safety, not the worst gap (the minimax LP).
 //   Why kinks: the exact curves are continuous but have a corner at rho = 0
 //   (one-sided slopes e.g. -32 and -7.9 rad/m/rad for the smoke square) and
 //   at rho = pi; no smooth function is both safe and zero at such a corner,
@@ -52,7 +48,6 @@ struct CurveFit {
   int check_points = 0;
   bool safe() const { return max_violation_check <= safety_slack; }
   int widen_rounds = 0;           // active-set rounds; -1 = shifted least squares
-  int minimax_rounds = 0;         // Lawson round of the kept iterate (0: the plain least-squares fit)
   std::string message;
 };
 
