@@ -88,7 +88,6 @@ int main(int argc, char** argv) {
       if (opt.turning_radii.empty()) throw cli::UsageError("--radii: give at least one radius");
     }
     const ObjectPose start{s[0], s[1], s[2]}, goal{g[0], g[1], g[2]};
-    Plan plan;
     if (auto k = args.get("--contact")) {
       const long kk = args.integer("--contact");
       if (kk < 0 || kk >= static_cast<long>(planner.contacts()))
@@ -96,13 +95,9 @@ int main(int argc, char** argv) {
                               std::to_string(planner.contacts() - 1));
       if (!planner.feasible(static_cast<size_t>(kk)))
         throw std::runtime_error("class '" + cls + "' is empty at contact " + *k);
-      plan.candidates.push_back(planner.plan_contact(static_cast<size_t>(kk), start, goal, ws, opt));
-      plan.milliseconds = plan.candidates.back().milliseconds;
-      plan.chosen = plan.candidates.back().inside_workspace ? 0 : -1;
-      plan.status = plan.chosen == 0 ? PlanStatus::Planned : PlanStatus::NoPlanInsideWorkspace;
-    } else {
-      plan = planner.plan(start, goal, ws, opt);
+      opt.contacts = {static_cast<size_t>(kk)};
     }
+    const Plan plan = planner.plan(start, goal, ws, opt);
     std::ostringstream js;
     js << "{\"status\":\"" << to_string(plan.status) << "\",\"object\":\"" << object << "\",\"class\":\""
        << class_key_of(cls) << "\",\"planning_ms\":" << num(plan.milliseconds) << ",\"contacts_planned\":"

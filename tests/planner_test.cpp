@@ -199,6 +199,15 @@ TEST(Planner, PicksTheCheapestContactInsideTheWorkspaceAndReportsNone) {
     EXPECT_EQ(p1.candidates[i].guaranteed_cost, p3.candidates[i].guaranteed_cost);
     for (size_t j = 0; j < p1.candidates[i].ddp.U.size(); ++j) EXPECT_EQ(p1.candidates[i].ddp.U[j], p3.candidates[i].ddp.U[j]);
   }
+  // Restricted to one contact, plan() gives exactly plan_contact's result.
+  PlannerOptions only = o;
+  only.contacts = {2};
+  const Plan p2 = planner.plan(start, goal, Workspace{0.91, 0.61}, only);
+  ASSERT_EQ(p2.candidates.size(), 1u);
+  EXPECT_EQ(p2.candidates[0].contact, 2);
+  EXPECT_EQ(p2.candidates[0].guaranteed_cost, plan.candidates[2].guaranteed_cost);
+  only.contacts = {planner.contacts()};
+  EXPECT_THROW(planner.plan(start, goal, Workspace{0.91, 0.61}, only), std::invalid_argument);
   // A workspace the start lies outside of admits no plan: a status, not an error.
   const Plan none = planner.plan(start, goal, Workspace{0.1, 0.1}, o);
   EXPECT_EQ(none.status, PlanStatus::NoPlanInsideWorkspace);

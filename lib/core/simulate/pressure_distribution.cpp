@@ -38,15 +38,8 @@ std::string DistributionSpec::to_string() const {
 }
 
 ClassConstraints class_constraints(const std::string& class_key, const Vec2& cop, size_t n_points) {
-  mechanics::BoundClass bc;
-  try {
-    bc = mechanics::parse_bound_class(class_key);
-  } catch (const std::invalid_argument&) {
-    // Table keys spell fraction:F as fraction_F.
-    std::string spelled = class_key;
-    if (const auto u = spelled.find('_'); u != std::string::npos) spelled[u] = ':';
-    bc = mechanics::parse_bound_class(spelled);
-  }
+  // parse_bound_class takes both spellings (fraction:F and the table key fraction_F).
+  const mechanics::BoundClass bc = mechanics::parse_bound_class(class_key);
   if (n_points == 0) throw std::invalid_argument("no support points");
   ClassConstraints c;
   c.cop = cop;

@@ -134,8 +134,14 @@ Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const st
   const auto t0 = std::chrono::steady_clock::now();
   Plan p;
   std::vector<size_t> todo;
-  for (size_t k = 0; k < propagators_.size(); ++k)
-    if (propagators_[k]) todo.push_back(k);
+  for (size_t k : o.contacts)
+    if (k >= propagators_.size())
+      throw std::invalid_argument("planner: contact " + std::to_string(k) + " does not exist (the object has " +
+                                  std::to_string(propagators_.size()) + ")");
+  for (size_t k = 0; k < propagators_.size(); ++k) {
+    const bool wanted = o.contacts.empty() || std::find(o.contacts.begin(), o.contacts.end(), k) != o.contacts.end();
+    if (wanted && propagators_[k]) todo.push_back(k);
+  }
   // Contacts are independent: plan them on up to `threads` threads. Each
   // result goes to its own slot and the choice below runs in contact order,
   // so the plan does not depend on the thread count.
@@ -171,7 +177,7 @@ Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const st
   }
   if (p.candidates.empty()) {
     p.status = PlanStatus::NoFeasibleContact;
-    p.message = "the class is empty at every contact of '" + object_->name + "'";
+    p.message = "the class is empty at every contact considered of '" + object_->name + "'";
   } else if (p.chosen < 0) {
     p.status = PlanStatus::NoPlanInsideWorkspace;
     p.message = "no contact's plan keeps the contact path inside the workspace";

@@ -72,45 +72,56 @@ BoxQpResult<N> solve_box_qp(const Eigen::Matrix<double, N, N>& H, const Eigen::M
   // Free-set sized, no heap: at most N x N.
   using SubMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
   using SubVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, N, 1>;
+  // The free sub-problem at x: a variable is clamped when it sits at a bound
+  // with the gradient pushing out of the box; H and the gradient restricted
+  // to the others.
+  struct Free {
+    Vec gradient;  // of the whole objective at x
+    Eigen::Matrix<bool, N, 1> mask;
+    int n = 0;
+    SubMat H;
+    SubVec grad;
+  };
+  auto free_at = [&](const Vec& x) {
+    Free f;
+    f.gradient = g + H * x;
+    const Vec& grad = f.gradient;
+    for (int i = 0; i < N; ++i) {
+      f.mask[i] = !((x[i] <= lower[i] && grad[i] > 0.0) || (x[i] >= upper[i] && grad[i] < 0.0));
+      f.n += f.mask[i] ? 1 : 0;
+    }
+    f.H.resize(f.n, f.n);
+    f.grad.resize(f.n);
+    for (int i = 0, a = 0; i < N; ++i) {
+      if (!f.mask[i]) continue;
+      f.grad[a] = grad[i];
+      for (int j = 0, b = 0; j < N; ++j)
+        if (f.mask[j]) f.H(a, b++) = H(i, j);
+      ++a;
+    }
+    return f;
+  };
   BoxQpResult<N> r;
   Vec x = x0.cwiseMax(lower).cwiseMin(upper);
   auto value = [&](const Vec& v) { return 0.5 * v.dot(H * v) + g.dot(v); };
   double f = value(x);
   for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
-    const Vec grad = g + H * x;
-    // Clamped: at a bound with the gradient pushing out of the box.
-    Eigen::Matrix<bool, N, 1> free;
-    int nf = 0;
-    for (int i = 0; i < N; ++i) {
-      const bool at_low = x[i] <= lower[i] && grad[i] > 0.0;
-      const bool at_up = x[i] >= upper[i] && grad[i] < 0.0;
-      free[i] = !(at_low || at_up);
-      nf += free[i] ? 1 : 0;
-    }
-    r.free = free;
-    // Free sub-problem.
-    SubMat Hf(nf, nf);
-    SubVec gf(nf);
-    for (int i = 0, a = 0; i < N; ++i) {
-      if (!free[i]) continue;
-      gf[a] = grad[i];
-      for (int j = 0, b = 0; j < N; ++j)
-        if (free[j]) Hf(a, b++) = H(i, j);
-      ++a;
-    }
-    SubVec stepf(nf);
-    if (nf > 0 && !detail::solve_free(Hf, gf, stepf, static_cast<SubMat*>(nullptr))) {
+    const Free fr = free_at(x);
+    const Vec& grad = fr.gradient;
+    SubVec stepf(fr.n);
+    if (fr.n > 0 && !detail::solve_free(fr.H, fr.grad, stepf, static_cast<SubMat*>(nullptr))) {
       r.status = BoxQpStatus::NotPositiveDefinite;
       r.x = x;
+      r.free = fr.mask;
       return r;
     }
-    if (nf == 0 || gf.norm() <= 1e-13 * (1.0 + g.norm())) {
+    if (fr.n == 0 || fr.grad.norm() <= 1e-13 * (1.0 + g.norm())) {
       r.status = BoxQpStatus::Converged;
       break;
     }
     Vec step = Vec::Zero();
     for (int i = 0, a = 0; i < N; ++i)
-      if (free[i]) step[i] = stepf[a++];
+      if (fr.mask[i]) step[i] = stepf[a++];
     // Armijo line search on the projected path.
     double alpha = 1.0;
     bool moved = false;
@@ -131,33 +142,20 @@ BoxQpResult<N> solve_box_qp(const Eigen::Matrix<double, N, N>& H, const Eigen::M
   }
   r.x = x;
   // The inverse Hessian on the free set at the solution (feedback gains).
-  {
-    const Vec grad = g + H * x;
-    int nf = 0;
-    for (int i = 0; i < N; ++i) {
-      r.free[i] = !((x[i] <= lower[i] && grad[i] > 0.0) || (x[i] >= upper[i] && grad[i] < 0.0));
-      nf += r.free[i] ? 1 : 0;
+  const Free fr = free_at(x);
+  r.free = fr.mask;
+  if (fr.n > 0) {
+    SubMat inv(fr.n, fr.n);
+    SubVec unused(fr.n);
+    if (!detail::solve_free(fr.H, fr.grad, unused, &inv)) {
+      r.status = BoxQpStatus::NotPositiveDefinite;
+      return r;
     }
-    SubMat Hf(nf, nf);
     for (int i = 0, a = 0; i < N; ++i) {
-      if (!r.free[i]) continue;
+      if (!fr.mask[i]) continue;
       for (int j = 0, b = 0; j < N; ++j)
-        if (r.free[j]) Hf(a, b++) = H(i, j);
+        if (fr.mask[j]) r.hff_inverse(i, j) = inv(a, b++);
       ++a;
-    }
-    if (nf > 0) {
-      SubMat inv(nf, nf);
-      SubVec unused = SubVec::Zero(nf);
-      if (!detail::solve_free(Hf, SubVec(SubVec::Zero(nf)), unused, &inv)) {
-        r.status = BoxQpStatus::NotPositiveDefinite;
-        return r;
-      }
-      for (int i = 0, a = 0; i < N; ++i) {
-        if (!r.free[i]) continue;
-        for (int j = 0, b = 0; j < N; ++j)
-          if (r.free[j]) r.hff_inverse(i, j) = inv(a, b++);
-        ++a;
-      }
     }
   }
   return r;

@@ -45,6 +45,7 @@ struct Workspace {
 struct PlannerOptions {
   int steps = 100;                               // N
   int threads = 0;                               // contacts planned in parallel; 0 = all cores
+  std::vector<size_t> contacts;                  // plan() considers only these (empty: all)
   std::vector<double> turning_radii{0.05, 0.1, 0.2};  // m, Dubins initial guesses
   PullCost cost;
   DdpOptions ddp;
