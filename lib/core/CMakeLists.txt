@@ -21,6 +21,7 @@ add_library(pullbounds_core STATIC
   simulate/pressure_distribution.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp
+  solve/cell_solver.cpp
   solve/cor_breakpoints.cpp
   solve/fast_solver.cpp
   solve/frame_problem.cpp

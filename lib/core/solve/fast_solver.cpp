@@ -2,19 +2,12 @@
 
 #include "mechanics/moment.h"
 #include "solve/cor_breakpoints.h"
+#include "solve/monotone_root.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace pullbounds::solve {
-namespace {
-// Newton is abandoned for bisection when a step is not at least this much
-// shorter than the step two iterations before (guaranteed linear progress).
-constexpr double kNewtonContraction = 0.5;
-// Straddle: a converged Newton step is lengthened by this share of the tolerance.
-constexpr double kStraddleShare = 0.25;
-}  // namespace
-
 void FastSolver::reset() {
   lower_ = End{};
   upper_ = End{};
@@ -72,85 +65,25 @@ FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem&
 double FastSolver::find_root(End& end, Which which, const FrameProblem& fp, double a, double b,
                              bool a_known, bool b_known, int& evaluations, BoundStatus& failure,
                              std::string& message) {
-  const double tol = options_.tolerance * fp.scale;
-  const double wend = b - a;
-  double w = 0.5 * (a + b);
-  if (end.has_root) {
-    const double guess = end.last_root * fp.scale;
-    if (guess > a && guess < b) w = guess;
-  }
-  double step_old = b - a, step_older = b - a;
-  int expansions = 0;
-  int local_evals = 0;
-  for (;;) {
-    if (local_evals >= options_.max_evaluations) {
-      failure = BoundStatus::Failed;
-      message = "root finding did not converge within max_evaluations";
-      return 0.0;
-    }
+  RootSearch search;
+  search.tolerance = options_.tolerance * fp.scale;
+  search.max_evaluations = options_.max_evaluations;
+  search.max_bracket_expansions = options_.max_bracket_expansions;
+  const double guess = end.has_root ? end.last_root * fp.scale : NAN;
+  auto eval = [&](double w) {
     const Eval e = evaluate(end, which, fp, w);
-    ++local_evals;
-    ++evaluations;
-    if (!e.ok) {
-      failure = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
-      message = e.infeasible ? "no distribution of the class has this CoP"
-                             : "LP iteration limit reached";
-      return 0.0;
-    }
-    if (e.value > 0) {
-      a = w;
-      a_known = true;
-    } else if (e.value < 0) {
-      b = w;
-      b_known = true;
-    } else {
-      a = b = w;
-      a_known = b_known = true;
-    }
-    if (b - a <= tol) {
-      if (a_known && b_known) break;
-      // The root sits at an end of the bisector bracket: confirm that end's sign,
-      // and expand outwards if the bracket was wrong (never seen; kept honest).
-      const double unknown = a_known ? b : a;
-      if (++expansions > options_.max_bracket_expansions) {
-        failure = BoundStatus::Failed;
-        message = "bisector bracket could not be confirmed";
-        return 0.0;
-      }
-      const Eval c = evaluate(end, which, fp, unknown);
-      ++local_evals;
-      ++evaluations;
-      if (!c.ok) {
-        failure = BoundStatus::Failed;
-        message = "LP failed while confirming the bracket";
-        return 0.0;
-      }
-      const double width = std::abs(wend);
-      if (!a_known) {
-        if (c.value >= 0) { a_known = true; break; }
-        b = a; b_known = true; a = a - width;  // root left of the old bracket
-      } else {
-        if (c.value <= 0) { b_known = true; break; }
-        a = b; a_known = true; b = b + width;
-      }
-      w = 0.5 * (a + b);
-      continue;
-    }
-    double next = e.derivative < 0 ? w - e.value / e.derivative : NAN;
-    const double step = next - w;
-    if (!(next > a && next < b) || std::abs(step) > kNewtonContraction * std::abs(step_older)) {
-      next = 0.5 * (a + b);
-    } else if (std::abs(step) < 0.5 * tol) {
-      next = w + step + std::copysign(kStraddleShare * tol, step);
-      if (!(next > a && next < b)) next = 0.5 * (a + b);
-    }
-    step_older = step_old;
-    step_old = next - w;
-    w = next;
+    return RootEval{e.ok, e.infeasible, e.value, e.derivative};
+  };
+  const RootOutcome r = find_monotone_root(eval, which == Which::Lower ? RootEnd::Lower : RootEnd::Upper, a, b,
+                                           a_known, b_known, guess, search, evaluations);
+  if (r.status != BoundStatus::Ok) {
+    failure = r.status;
+    message = r.message;
+    return 0.0;
   }
-  end.last_root = 0.5 * (a + b) / fp.scale;
+  end.last_root = r.midpoint / fp.scale;
   end.has_root = true;
-  return which == Which::Lower ? a : b;
+  return r.root;
 }
 
 double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int& evaluations,

@@ -26,17 +26,21 @@ const char* to_string(ThreeRowSimplex::Status status) {
 Eigen::Vector3d ThreeRowSimplex::column(int j) const {
   if (j < n_) return {1.0, cols_.x[j], cols_.y[j]};
   Eigen::Vector3d e = Eigen::Vector3d::Zero();
-  e[j - n_] = artificial_sign_[j - n_];
+  if (is_artificial(j))
+    e[j - n_] = artificial_sign_[j - n_];
+  else
+    e[j - n_ - 2] = 1.0;  // slack of row 1 (x) or row 2 (y)
   return e;
 }
 
 double ThreeRowSimplex::upper(int j) const {
   if (j < n_) return cols_.upper[j];
-  return artificial_fixed_ ? 0.0 : kInf;
+  if (is_artificial(j)) return artificial_fixed_ ? 0.0 : kInf;
+  return 2.0 * (j == n_ + 3 ? cols_.range_x : cols_.range_y);
 }
 
 double ThreeRowSimplex::cost_of(int j, const double* cost, bool phase_one) const {
-  if (phase_one) return j >= n_ ? 1.0 : 0.0;
+  if (phase_one) return is_artificial(j) ? 1.0 : 0.0;
   return j >= n_ ? 0.0 : cost[j];
 }
 
@@ -51,9 +55,12 @@ bool ThreeRowSimplex::refactor() {
 }
 
 void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
-  rhs_ = b;
+  // Ranged rows: row_k . p + s_k = b_k + r_k with s_k in [0, 2 r_k].
+  rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y);
   for (int j = 0; j < n_; ++j)
     if (status_[j] == kUpper) rhs_ -= cols_.upper[j] * column(j);
+  for (int j = n_ + 3; j < n_ + kExtra; ++j)
+    if (status_[j] == kUpper) rhs_ -= upper(j) * column(j);
 }
 
 void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
@@ -61,12 +68,12 @@ void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
   // it was at (hundreds sit at U in class K_f); only the three old basic
   // columns drop to 0, so phase 1 repairs a small residual in a few pivots
   // instead of flipping the whole capped set back one column at a time.
-  if (keep_bounds && static_cast<int>(status_.size()) == n_ + 3) {
-    for (int j = 0; j < n_ + 3; ++j)
+  if (keep_bounds && static_cast<int>(status_.size()) == n_ + kExtra) {
+    for (int j = 0; j < n_ + kExtra; ++j)
       if (status_[j] == kBasic || j >= n_ || (status_[j] == kUpper && !std::isfinite(cols_.upper[j])))
         status_[j] = kLower;
   } else {
-    status_.assign(static_cast<size_t>(n_ + 3), kLower);
+    status_.assign(static_cast<size_t>(n_ + kExtra), kLower);
   }
   artificial_fixed_ = false;
   recompute_rhs(b);
@@ -79,7 +86,7 @@ void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
 }
 
 ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_one) {
-  const int cap = std::max(kMinIterationCap, kIterationsPerColumn * (n_ + 3));
+  const int cap = std::max(kMinIterationCap, kIterationsPerColumn * (n_ + kExtra));
   int degenerate_run = 0;
   for (int it = 0; it < cap; ++it) {
     // Duals pi = B^-T c_B.
@@ -109,7 +116,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
         if (bland) break;
       }
     }
-    for (int j = n_; j < n_ + 3 && !(bland && enter >= 0); ++j) {
+    for (int j = n_; j < n_ + kExtra && !(bland && enter >= 0); ++j) {
       const int8_t s = st[j];
       if (s == kBasic || !(upper(j) > 0.0)) continue;
       const double d = cost_of(j, cost, phase_one) - pi.dot(column(j));
@@ -234,6 +241,9 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
   cols_ = columns;
   iterations_ = 0;
   warm_started_ = false;
+  if (!(columns.range_x >= 0.0) || !(columns.range_y >= 0.0) || !std::isfinite(columns.range_x) ||
+      !std::isfinite(columns.range_y))
+    return Status::Infeasible;  // a row range must be finite and >= 0
   if (basis_valid_ && n_ == columns.n) {
     // Reuse the basis if it is still primal feasible for the new columns and bounds.
     bool ok = true;
@@ -260,7 +270,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     }
     double infeasibility = 0.0;
     for (int k = 0; k < 3; ++k)
-      if (basis_[k] >= n_) infeasibility += std::max(xb_[k], 0.0);
+      if (is_artificial(basis_[k])) infeasibility += std::max(xb_[k], 0.0);
     if (infeasibility > kFeasibilityTolerance) {
       basis_valid_ = false;
       return Status::Infeasible;
@@ -268,7 +278,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     artificial_fixed_ = true;
     // Drive zero-level artificials out where a column can replace them.
     for (int k = 0; k < 3; ++k) {
-      if (basis_[k] < n_) continue;
+      if (!is_artificial(basis_[k])) continue;
       const Eigen::RowVector3d row = binv_.row(k);
       int best = -1;
       double best_abs = kPivotTolerance;

@@ -2,8 +2,14 @@
 // Bounded-variable primal simplex specialised to three equality rows:
 //
 //   minimise  sum_j cost_j p_j
-//   subject to sum_j p_j = b0, sum_j x_j p_j = b1, sum_j y_j p_j = b2,
+//   subject to sum_j p_j = b0,
+//              |sum_j x_j p_j - b1| <= r1,  |sum_j y_j p_j - b2| <= r2,
 //              0 <= p_j <= upper_j   (upper_j may be +inf; 0 fixes p_j at 0)
+//
+// r1 = r2 = 0 (the default) are the equality rows of the point problems; the
+// ranged form is the certified-cell relaxation of SPEC 9 (a COR mass that
+// moves within a cell shifts the CoP by at most r). A ranged row k carries a
+// slack s_k in [0, 2 r_k] with column e_k: row_k . p + s_k = b_k + r_k.
 //
 // Column j is (1, x_j, y_j). A basis has three columns, so pricing and the
 // ratio test cost O(n) and the 3x3 basis inverse is refreshed directly each
@@ -52,6 +58,8 @@ class ThreeRowSimplex {
     const double* y;
     const double* upper;
     int n;
+    double range_x = 0.0;  // r1 >= 0: half-width of the x row
+    double range_y = 0.0;  // r2 >= 0: half-width of the y row
   };
 
   // Solves with the given columns, costs (length n) and right-hand side.
@@ -73,7 +81,10 @@ class ThreeRowSimplex {
 
  private:
   enum : int8_t { kLower = 0, kUpper = 1, kBasic = 2 };
-  // Columns n..n+2 are the artificials (sign_k e_k, only in phase 1).
+  // Columns n..n+2 are the artificials (sign_k e_k, only in phase 1);
+  // n+3 and n+4 the slacks of the ranged x and y rows (e_1, e_2).
+  static constexpr int kExtra = 5;
+  bool is_artificial(int j) const { return j >= n_ && j < n_ + 3; }
   Eigen::Vector3d column(int j) const;
   double upper(int j) const;
   bool refactor();

@@ -1,0 +1,647 @@
+#include "solve/cell_solver.h"
+
+#include "mechanics/moment.h"
+#include "mechanics/moment_curvature.h"
+#include "solve/fast_solver.h"
+#include "solve/frame_problem.h"
+#include "solve/monotone_root.h"
+#include "solve/three_row_simplex.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pullbounds::solve {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Round-off allowance added to every lifted moment (scaled units, ~1 m / L).
+constexpr double kCellRoundoff = 1e-12;
+// A cell whose closure comes this close (in |sin rho|) to a zero of sin is a sine cell.
+constexpr double kSineCellThreshold = 1e-9;
+// Sine cells need (2/d) S r_max below this (monotone relaxed moments, SPEC 9 note in the header).
+constexpr double kSineCellMaxSpeed = 0.5;
+// Lift passes per node end, and the shrink of the omega range that earns another pass.
+constexpr int kLiftPasses = 4;
+constexpr double kLiftPassShrink = 0.5;
+// Number of COR columns reserved: two moments (+-|x_r|) at up to three positions.
+constexpr int kCorColumns = 6;
+
+using geometry::Vec2;
+
+// Range of sin over [a, b] (b - a < 2 pi).
+void sin_range(double a, double b, double& lo, double& hi) {
+  lo = std::min(std::sin(a), std::sin(b));
+  hi = std::max(std::sin(a), std::sin(b));
+  for (double k = std::ceil((a - 0.5 * M_PI) / (2 * M_PI)); 0.5 * M_PI + 2 * M_PI * k <= b; k += 1) hi = 1.0;
+  for (double k = std::ceil((a + 0.5 * M_PI) / (2 * M_PI)); -0.5 * M_PI + 2 * M_PI * k <= b; k += 1) lo = -1.0;
+}
+
+// Angle difference wrapped to (-pi, pi].
+double wrap(double a) {
+  a = std::remainder(a, 2 * M_PI);
+  return a;
+}
+
+// The COR arc of node j at radius R on side theta0 (0: x_r > 0, pi: x_r < 0):
+// frame-j angles theta0 + [-dplus, dminus] (see the header).
+struct CorArc {
+  double theta0, dminus, dplus;
+  bool contains_angle(double phi) const {
+    const double t = wrap(phi - theta0);
+    return t >= -dplus && t <= dminus;
+  }
+};
+
+// Region polygons in frame-j coordinates (unscaled).
+using FramePolygons = std::vector<std::vector<Vec2>>;
+
+FramePolygons region_in_frame(const geometry::Region& region, const mechanics::ContactFrame& frame) {
+  FramePolygons out;
+  for (const auto& poly : region) {
+    std::vector<Vec2> v;
+    for (const Vec2& p : poly.vertices) v.push_back(frame.to_frame(p));
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+// Whether the arc of radius R meets the region (frame-j polygons; `frame` maps back to body).
+bool arc_meets_region(const FramePolygons& polys, const geometry::Region& region,
+                      const mechanics::ContactFrame& frame, const CorArc& arc, double R) {
+  for (double t : {arc.theta0 - arc.dplus, arc.theta0 + arc.dminus})
+    if (geometry::contains(region, frame.to_body(Vec2(R * std::cos(t), R * std::sin(t))))) return true;
+  for (const auto& v : polys) {
+    for (size_t i = 0, n = v.size(); i < n; ++i) {
+      const Vec2 p = v[i], q = v[(i + 1) % n];
+      const Vec2 e = q - p;
+      // |p + t e|^2 = R^2: a t^2 + 2 b t + c = 0.
+      const double a = e.squaredNorm(), b = p.dot(e), c = p.squaredNorm() - R * R;
+      if (!(a > 0)) continue;
+      const double disc = b * b - a * c;
+      if (disc < 0) continue;
+      const double sq = std::sqrt(disc);
+      for (double t : {(-b - sq) / a, (-b + sq) / a}) {
+        if (t < 0 || t > 1) continue;
+        const Vec2 x = p + t * e;
+        if (arc.contains_angle(std::atan2(x.y(), x.x()))) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// Radii at which arc ∩ region can change: arc ends crossing edges, vertices
+// inside the angle range, edge tangencies inside the angle range.
+std::vector<double> arc_event_radii(const FramePolygons& polys, const CorArc& arc) {
+  std::vector<double> radii;
+  for (const auto& v : polys) {
+    for (size_t i = 0, n = v.size(); i < n; ++i) {
+      const Vec2 p = v[i], q = v[(i + 1) % n];
+      if (arc.contains_angle(std::atan2(p.y(), p.x()))) radii.push_back(p.norm());
+      const Vec2 e = q - p;
+      const double ee = e.squaredNorm();
+      if (ee > 0) {
+        const double t = -p.dot(e) / ee;
+        if (t > 0 && t < 1) {
+          const Vec2 f = p + t * e;
+          if (arc.contains_angle(std::atan2(f.y(), f.x()))) radii.push_back(f.norm());
+        }
+      }
+      for (double ang : {arc.theta0 - arc.dplus, arc.theta0 + arc.dminus}) {
+        const Vec2 u(std::cos(ang), std::sin(ang));
+        // p + s e = R u  =>  cross(u, p) + s cross(u, e) = 0.
+        const double cue = u.x() * e.y() - u.y() * e.x();
+        if (cue == 0) continue;
+        const double s = -(u.x() * p.y() - u.y() * p.x()) / cue;
+        if (s < 0 || s > 1) continue;
+        const double R = (p + s * e).dot(u);
+        if (R > 0) radii.push_back(R);
+      }
+    }
+  }
+  return radii;
+}
+
+struct Piece {
+  double lo, hi;  // scaled omega
+  bool cor;       // COR columns included on this piece
+};
+
+// Lifted node problem: one side (upper: max, lower: min) at one node.
+class NodeProblem {
+ public:
+  enum class Side { Upper, Lower };
+
+  // The lifts hold for omega in [range_lo, range_hi] (scaled) and rho in the node's two cells.
+  void setup(const mechanics::SupportSet& set, const FrameProblem& fp, double dminus, double dplus, double wmax,
+             double range_lo, double range_hi, double R_cor) {
+    fp_ = &fp;
+    set_ = &set;
+    const int n = fp.size();
+    lift_.assign(static_cast<size_t>(n), 0.0);
+    zeroth_.assign(static_cast<size_t>(n), 0);
+    radius_.assign(static_cast<size_t>(n), 0.0);
+    dminus_ = dminus;
+    dplus_ = dplus;
+    // COR segments on the frame's x-axis over the omega range (scaled):
+    // omega in [lo, min(hi, 0)) puts x_r = -1/omega in [pos0, pos1], omega in
+    // (max(lo, 0), hi] puts it in [neg0, neg1].
+    const bool has_pos = range_lo < 0, has_neg = range_hi > 0;
+    const double pos0 = has_pos ? 1.0 / -range_lo : kInf;
+    const double pos1 = has_pos ? (range_hi < 0 ? 1.0 / -range_hi : kInf) : kInf;
+    const double neg1 = has_neg ? -1.0 / range_hi : -kInf;
+    const double neg0 = has_neg ? (range_lo > 0 ? -1.0 / range_lo : -kInf) : -kInf;
+    for (int i = 0; i < n; ++i) {
+      const double x = fp.x1[i], y = fp.x2[i];
+      const double r = std::hypot(x, y);
+      radius_[i] = r;
+      if (!(r > 0)) continue;
+      const double t = std::atan2(y, x);
+      const double zero_d = mechanics::zeroth_order_distance(r, wmax);
+      double lift = 0.0;
+      bool zeroth = false;
+      for (int side = 0; side < 2; ++side) {
+        const double w = side == 0 ? dminus : dplus;
+        if (!(w > 0)) continue;
+        const mechanics::Box box = side == 0 ? mechanics::arc_box(r, t - w, t) : mechanics::arc_box(r, t, t + w);
+        double D = kInf;
+        if (has_pos) D = std::min(D, mechanics::box_to_axis_segment(box, pos0, pos1));
+        if (has_neg) D = std::min(D, mechanics::box_to_axis_segment(box, neg0, neg1));
+        if (D < zero_d) zeroth = true;
+        lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
+      }
+      zeroth_[i] = zeroth ? 1 : 0;
+      lift_[i] = zeroth ? r : lift;
+    }
+    // Columns: n points + kCorColumns.
+    const size_t cols = static_cast<size_t>(n + kCorColumns);
+    x_.assign(cols, 0.0);
+    y_.assign(cols, 0.0);
+    cap_.assign(cols, set.mass_cap);
+    cost_.assign(cols, 0.0);
+    dcost_.assign(cols, 0.0);
+    std::copy(fp.x1.begin(), fp.x1.end(), x_.begin());
+    std::copy(fp.x2.begin(), fp.x2.end(), y_.begin());
+    const double reach = std::max(dminus, dplus);
+    cop_range_ = std::isfinite(set.mass_cap) ? std::min(1.0, 2.0 * set.mass_cap) * R_cor / fp.scale * reach : 0.0;
+  }
+
+  RootEval evaluate(ThreeRowSimplex& lp, Side side, double w, bool cor) {
+    const FrameProblem& fp = *fp_;
+    const int n = fp.size();
+    const double sign = side == Side::Lower ? 1.0 : -1.0;  // minimise sign * G
+    for (int j = 0; j < n; ++j) {
+      const mechanics::MomentValue m = mechanics::moment(fp.x1[j], fp.x2[j], w);
+      double G, dG;
+      if (side == Side::Upper) {
+        if (zeroth_[j] && m.g + lift_[j] < radius_[j]) {
+          G = radius_[j];
+          dG = 0.0;
+        } else {
+          G = m.g + lift_[j];
+          dG = m.dg;
+        }
+        G += kCellRoundoff;
+      } else {
+        if (zeroth_[j] && m.g - lift_[j] > -radius_[j]) {
+          G = -radius_[j];
+          dG = 0.0;
+        } else {
+          G = m.g - lift_[j];
+          dG = m.dg;
+        }
+        G -= kCellRoundoff;
+      }
+      cost_[j] = sign * G;
+      dcost_[j] = sign * dG;
+    }
+    double range = 0.0;
+    for (int k = 0; k < kCorColumns; ++k) cap_[n + k] = 0.0;
+    if (cor && w != 0.0) {
+      const double xr = mechanics::rotation_centre(w);
+      const double R = std::abs(xr);
+      const double theta0 = xr > 0 ? 0.0 : M_PI;
+      std::vector<Vec2> where;
+      if (std::isfinite(set_->mass_cap)) {
+        where.push_back(Vec2(xr, 0.0));
+        range = cop_range_;
+      } else {
+        const double half = 0.5 * (dminus_ + dplus_);
+        const double mid = theta0 + 0.5 * (dminus_ - dplus_);
+        where.push_back(R * Vec2(std::cos(theta0 - dplus_), std::sin(theta0 - dplus_)));
+        where.push_back(R * Vec2(std::cos(theta0 + dminus_), std::sin(theta0 + dminus_)));
+        // Tangents at the two ends meet at radius R / cos(half) on the bisecting ray.
+        where.push_back(R / std::cos(half) * Vec2(std::cos(mid), std::sin(mid)));
+      }
+      int k = 0;
+      for (const Vec2& p : where) {
+        for (double s : {-1.0, 1.0}) {
+          x_[n + k] = p.x();
+          y_[n + k] = p.y();
+          cap_[n + k] = set_->mass_cap;
+          cost_[n + k] = sign * (s * R + (side == Side::Upper ? kCellRoundoff : -kCellRoundoff));
+          dcost_[n + k] = 0.0;  // the moving column's term is left out: only Newton's speed depends on it
+          ++k;
+        }
+      }
+    }
+    ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + kCorColumns, range, range};
+    const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+    if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
+    if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
+    double d = 0.0;
+    for (const auto& e : lp.support()) d += e.value * dcost_[e.column];
+    return {true, false, sign * lp.objective(), sign * d};
+  }
+
+ private:
+  const FrameProblem* fp_ = nullptr;
+  const mechanics::SupportSet* set_ = nullptr;
+  std::vector<double> lift_, radius_;
+  std::vector<char> zeroth_;
+  double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
+  std::vector<double> x_, y_, cap_, cost_, dcost_;
+};
+
+struct NodeRoot {
+  BoundStatus status = BoundStatus::Ok;
+  double hi = 0, lo = 0;  // unscaled rad/m
+  std::string message;
+};
+
+// The outermost root over the pieces clipped to [lo, hi] (scan from the far
+// end; see the header). No sign change in the range: the relaxed problem
+// is infeasible on all of it, and the inner end (lo for Upper, hi for Lower)
+// is returned, which is then a valid bound.
+RootOutcome outermost_root(NodeProblem& prob, ThreeRowSimplex& lp, NodeProblem::Side side,
+                           const std::vector<Piece>& all, double lo, double hi, const RootSearch& search,
+                           int& evals) {
+  RootOutcome out;
+  const bool upper = side == NodeProblem::Side::Upper;
+  std::vector<Piece> pieces;
+  for (const Piece& p : all) {
+    const Piece c{std::max(p.lo, lo), std::min(p.hi, hi), p.cor};
+    if (c.hi > c.lo) pieces.push_back(c);
+  }
+  const size_t m = pieces.size();
+  for (size_t step = 0; step < m; ++step) {
+    const Piece& pc = pieces[upper ? m - 1 - step : step];
+    auto eval = [&](double w) { return prob.evaluate(lp, side, w, pc.cor); };
+    const RootEval inner = eval(upper ? pc.lo : pc.hi);
+    ++evals;
+    if (!inner.ok) {
+      out.status = inner.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
+      out.message = inner.infeasible ? "no distribution of the class has this CoP" : "LP failed in a cell";
+      return out;
+    }
+    if (upper ? inner.value < 0 : inner.value > 0) continue;  // no sign change on this piece
+    const RootEval outer = eval(upper ? pc.hi : pc.lo);
+    ++evals;
+    if (!outer.ok) {
+      out.status = BoundStatus::Failed;
+      out.message = "LP failed in a cell";
+      return out;
+    }
+    if (upper ? outer.value >= 0 : outer.value <= 0) {
+      out.root = upper ? pc.hi : pc.lo;
+      return out;
+    }
+    return find_monotone_root(eval, upper ? RootEnd::Upper : RootEnd::Lower, pc.lo, pc.hi, true, true, NAN, search,
+                              evals);
+  }
+  out.root = upper ? lo : hi;
+  return out;
+}
+
+double region_reach(const geometry::Region& region, const Vec2& contact) {
+  double r = 0.0;
+  for (const auto& p : region)
+    for (const Vec2& v : p.vertices) r = std::max(r, (v - contact).norm());
+  return r;
+}
+
+class Certifier {
+ public:
+  Certifier(const mechanics::SupportSet& set, const std::vector<double>& rho, const CellOptions& options,
+            const NodeValues* nodes)
+      : set_(set), rho_(rho), options_(options) {
+    if (nodes) {
+      point_lo_ = nodes->omega_lo;
+      point_hi_ = nodes->omega_hi;
+      point_status_ = nodes->status;
+    } else {
+      FastSolver fast(FastOptions{options.tolerance});
+      for (double r : rho) {
+        const BoundResult b = fast.solve(set, r);
+        point_lo_.push_back(b.omega_lo);
+        point_hi_.push_back(b.omega_hi);
+        point_status_.push_back(b.status);
+      }
+    }
+    d_ = (set.cop - set.contact).norm();
+    R_cor_ = region_reach(set.cor_region, set.contact);
+    for (size_t c = 0; c + 1 < rho.size(); ++c) wmax_ = std::max(wmax_, rho[c + 1] - rho[c]);
+  }
+
+  CellCertificate run() {
+    CellCertificate out;
+    const size_t ncell = rho_.size() - 1;
+    out.cells.resize(ncell);
+    std::vector<char> sine(ncell, 0);
+    for (size_t c = 0; c < ncell; ++c) sine[c] = is_sine_cell(c) ? 1 : 0;
+    // Sine cells first; those whose conditions fail become constant cells.
+    std::vector<char> constant(ncell, 0);
+    for (size_t c = 0; c < ncell; ++c) {
+      if (!sine[c]) {
+        constant[c] = 1;
+        continue;
+      }
+      CellResult r;
+      if (!sine_cell(c, r, out)) {
+        constant[c] = 1;
+        continue;
+      }
+      out.cells[c] = r;
+      if (r.status == BoundStatus::InfeasibleClass) return all_infeasible(out);
+    }
+    std::vector<NodeRoot> node(rho_.size());
+    std::vector<char> need(rho_.size(), 0);
+    for (size_t c = 0; c < ncell; ++c)
+      if (constant[c]) need[c] = need[c + 1] = 1;
+    for (size_t j = 0; j < rho_.size(); ++j) {
+      if (!need[j]) continue;
+      node[j] = solve_node(j, out);
+      if (node[j].status == BoundStatus::InfeasibleClass) return all_infeasible(out);
+    }
+    for (size_t c = 0; c < ncell; ++c) {
+      if (!constant[c]) continue;
+      CellResult& r = out.cells[c];
+      r.kind = CellKind::Constant;
+      const NodeRoot &a = node[c], &b = node[c + 1];
+      if (a.status != BoundStatus::Ok || b.status != BoundStatus::Ok) {
+        r.status = BoundStatus::Failed;
+        if (out.message.empty()) out.message = a.status != BoundStatus::Ok ? a.message : b.message;
+        continue;
+      }
+      double slo, shi;
+      sin_range(rho_[c], rho_[c + 1], slo, shi);
+      const double W_lo = std::min(0.0, -2.0 * shi / d_), W_hi = std::max(0.0, -2.0 * slo / d_);
+      r.upper = {std::min(std::max(a.hi, b.hi), W_hi), 0.0};
+      r.lower = {std::max(std::min(a.lo, b.lo), W_lo), 0.0};
+    }
+    return out;
+  }
+
+ private:
+  // A cell one of whose ends is a zero of sin (rho = 0 or +-pi, to the threshold):
+  // sin keeps one sign on the open cell.
+  bool is_sine_cell(size_t c) const {
+    return std::abs(std::sin(rho_[c])) <= kSineCellThreshold || std::abs(std::sin(rho_[c + 1])) <= kSineCellThreshold;
+  }
+
+  CellCertificate& all_infeasible(CellCertificate& out) {
+    for (auto& c : out.cells) {
+      c = CellResult{};
+      c.status = BoundStatus::InfeasibleClass;
+    }
+    out.message.clear();
+    return out;
+  }
+
+  // Returns false when the sine relaxation's conditions fail (the caller falls back).
+  bool sine_cell(size_t c, CellResult& r, CellCertificate& out) {
+    const double a = rho_[c], b = rho_[c + 1], w = b - a;
+    const FrameProblem fp = make_frame_problem(set_, a);
+    const double L = fp.scale, dh = d_ / L;
+    const double S = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
+    const int n = fp.size();
+    double rmax = 0.0;
+    std::vector<double> A_hi(static_cast<size_t>(n)), A_lo(static_cast<size_t>(n)), B(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      const double x = fp.x1[i], y = fp.x2[i], rr = std::hypot(x, y);
+      rmax = std::max(rmax, rr);
+      const double t = std::atan2(y, x);
+      const mechanics::Box box = mechanics::arc_box(rr, t, t + w);
+      const double ymax = std::max(std::abs(box.ylo), std::abs(box.yhi));
+      const double ymin = (box.ylo <= 0 && box.yhi >= 0) ? 0.0 : std::min(std::abs(box.ylo), std::abs(box.yhi));
+      A_hi[i] = ymax * ymax;
+      A_lo[i] = ymin * ymin;
+      B[i] = S * rr;
+    }
+    const double numax = 2.0 / dh;  // |nu| <= 2 / d (scaled)
+    if (!(numax * S * rmax < kSineCellMaxSpeed)) return false;
+    if (!(dh / (2.0 * S) > R_cor_ / L)) return false;  // the COR could enter the region
+
+    std::vector<double> x(fp.x1), y(fp.x2), cap(static_cast<size_t>(n), set_.mass_cap), cost(static_cast<size_t>(n)),
+        dcost(static_cast<size_t>(n));
+    auto sine_eval = [&](ThreeRowSimplex& lp, bool upper, double nu) {
+      {
+        const double u = -nu;  // >= 0 on the bracket
+        const double sign = upper ? -1.0 : 1.0;
+        for (int i = 0; i < n; ++i) {
+          double q, dq;
+          if (upper) {
+            const double f = 1.0 / (1.0 - B[i] * u);
+            q = u * A_hi[i] * f * f * f + kCellRoundoff;
+            dq = -A_hi[i] * (f * f * f + 3.0 * B[i] * u * f * f * f * f);
+          } else {
+            const double f = 1.0 / (1.0 + B[i] * u);
+            q = u * A_lo[i] * f * f * f - kCellRoundoff;
+            dq = -A_lo[i] * (f * f * f - 3.0 * B[i] * u * f * f * f * f);
+          }
+          cost[i] = sign * q;
+          dcost[i] = sign * dq;
+        }
+        const ThreeRowSimplex::Columns cols{x.data(), y.data(), cap.data(), n};
+        const auto st = lp.solve(cols, cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+        if (st == ThreeRowSimplex::Status::Infeasible) return RootEval{false, true, 0, 0};
+        if (st != ThreeRowSimplex::Status::Optimal) return RootEval{false, false, 0, 0};
+        double d = 0.0;
+        for (const auto& e : lp.support()) d += e.value * dcost[e.column];
+        return RootEval{true, false, sign * lp.objective() - dh, sign * d};
+      }
+    };
+    RootSearch search;
+    search.tolerance = options_.tolerance * L;
+    search.max_evaluations = options_.max_evaluations;
+    int evals = 0;
+    double nu_hi = 0.0, nu_lo = 0.0;
+    for (int side = 0; side < 2; ++side) {
+      const bool upper = side == 0;
+      ThreeRowSimplex& lp = upper ? lp_hi_ : lp_lo_;
+      auto eval = [&](double nu) { return sine_eval(lp, upper, nu); };
+      const RootEval at_end = eval(-numax);
+      ++evals;
+      if (!at_end.ok) {
+        r.status = at_end.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
+        out.evaluations += evals;
+        if (!at_end.infeasible && out.message.empty()) out.message = "LP failed in a sine cell";
+        return true;
+      }
+      double root;
+      if (upper) {
+        if (at_end.value < 0) {  // the bisector bound says this cannot happen
+          r.status = BoundStatus::Failed;
+          if (out.message.empty()) out.message = "sine cell: relaxed moment negative at the bisector bound";
+          out.evaluations += evals;
+          return true;
+        }
+        const RootOutcome o = find_monotone_root(eval, RootEnd::Upper, -numax, 0.0, true, true, NAN, search, evals);
+        if (o.status != BoundStatus::Ok) {
+          r.status = o.status;
+          if (out.message.empty()) out.message = o.message;
+          out.evaluations += evals;
+          return true;
+        }
+        root = o.root;
+      } else if (at_end.value <= 0) {
+        root = -numax;  // clamped to the bisector bound
+      } else {
+        const RootOutcome o = find_monotone_root(eval, RootEnd::Lower, -numax, 0.0, true, true, NAN, search, evals);
+        if (o.status != BoundStatus::Ok) {
+          r.status = o.status;
+          if (out.message.empty()) out.message = o.message;
+          out.evaluations += evals;
+          return true;
+        }
+        root = o.root;
+      }
+      (upper ? nu_hi : nu_lo) = root / L;
+    }
+    out.evaluations += evals;
+    r.kind = CellKind::Sine;
+    r.status = BoundStatus::Ok;
+    const bool positive = std::sin(0.5 * (a + b)) > 0;
+    r.upper = {0.0, positive ? nu_hi : nu_lo};
+    r.lower = {0.0, positive ? nu_lo : nu_hi};
+    return true;
+  }
+
+  // Node j's two relaxed roots. The lifts need only hold on the omega range
+  // the search relies on: for Upper, [pt, U] with pt the point value
+  // omega_hi(rho_j) (the relaxed root is >= it, the relaxation being >= the
+  // point problem at rho_j) and U an upper bound already
+  // established (at first the bracket end: the bisector bound). The root of a
+  // pass is such a U for the next (above it the previous pass showed Mbar < 0,
+  // and tighter lifts only lower Mbar), so each pass may shrink the COR
+  // segment the curvature bound must avoid. Lower mirrors it.
+  NodeRoot solve_node(size_t j, CellCertificate& out) {
+    NodeRoot res;
+    const double rj = rho_[j];
+    const double dminus = j > 0 ? rj - rho_[j - 1] : 0.0;
+    const double dplus = j + 1 < rho_.size() ? rho_[j + 1] - rj : 0.0;
+    const FrameProblem fp = make_frame_problem(set_, rj);
+    const double L = fp.scale;
+    double slo, shi;
+    sin_range(rj - dminus, rj + dplus, slo, shi);
+    const double dh = d_ / L;
+    const double W_lo = std::min(0.0, -2.0 * shi / dh), W_hi = std::max(0.0, -2.0 * slo / dh);  // scaled
+    // The node relaxation is >= the point problem at rho_j (E >= 0, its COR
+    // arc and bracket contain rho_j's), so its root is beyond the point value.
+    if (point_status_[j] != BoundStatus::Ok) {
+      res.status = point_status_[j];
+      res.message = "point solve at rho = " + std::to_string(rj) + " did not succeed";
+      return res;
+    }
+    double pt_hi = point_hi_[j] * L, pt_lo = point_lo_[j] * L;
+    pt_hi = std::clamp(pt_hi, W_lo, W_hi);
+    pt_lo = std::clamp(pt_lo, W_lo, W_hi);
+    NodeProblem prob;
+    const std::vector<Piece> pieces = cor_pieces(fp, dminus, dplus, W_lo, W_hi);
+    RootSearch search;
+    search.tolerance = options_.tolerance * L;
+    search.max_evaluations = options_.max_evaluations;
+    int evals = 0;
+    double U = W_hi, Lo = W_lo;
+    for (int side = 0; side < 2; ++side) {
+      const bool upper = side == 0;
+      for (int pass = 0; pass < kLiftPasses; ++pass) {
+        const double from = upper ? pt_hi : Lo, to = upper ? U : pt_lo;
+        if (!(to > from)) break;
+        prob.setup(set_, fp, dminus, dplus, wmax_, from, to, R_cor_);
+        const RootOutcome r = outermost_root(prob, upper ? lp_hi_ : lp_lo_,
+                                             upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, pieces,
+                                             from, to, search, evals);
+        if (r.status != BoundStatus::Ok) {
+          out.evaluations += evals;
+          res.status = r.status;
+          res.message = "cell node at rho = " + std::to_string(rj) + ": " + r.message;
+          return res;
+        }
+        const double before = to - from;
+        if (upper)
+          U = r.root;
+        else
+          Lo = r.root;
+        const double after = upper ? U - pt_hi : pt_lo - Lo;
+        if (!(after < kLiftPassShrink * before)) break;  // the range no longer shrinks much
+      }
+    }
+    out.evaluations += evals;
+    res.hi = U / L;
+    res.lo = Lo / L;
+    return res;
+  }
+
+  // Pieces of the scaled bracket between COR-arc events, each with its inclusion flag.
+  std::vector<Piece> cor_pieces(const FrameProblem& fp, double dminus, double dplus, double W_lo, double W_hi) const {
+    const double L = fp.scale;
+    const FramePolygons polys = region_in_frame(set_.cor_region, fp.frame);
+    std::vector<double> bps;
+    for (int side = 0; side < 2; ++side) {
+      const CorArc arc{side == 0 ? 0.0 : M_PI, dminus, dplus};
+      for (double R : arc_event_radii(polys, arc)) {
+        if (!(R > 0)) continue;
+        const double xr = (side == 0 ? R : -R) / L;  // scaled x_r
+        const double w = -1.0 / xr;
+        if (w > W_lo && w < W_hi) bps.push_back(w);
+      }
+    }
+    std::sort(bps.begin(), bps.end());
+    bps.erase(std::unique(bps.begin(), bps.end()), bps.end());
+    std::vector<double> ends{W_lo};
+    ends.insert(ends.end(), bps.begin(), bps.end());
+    ends.push_back(W_hi);
+    std::vector<Piece> pieces;
+    for (size_t k = 0; k + 1 < ends.size(); ++k) {
+      const double mid = 0.5 * (ends[k] + ends[k + 1]);
+      bool cor = false;
+      if (mid != 0.0) {
+        const double xr = mechanics::rotation_centre(mid) * L;  // unscaled
+        const CorArc arc{xr > 0 ? 0.0 : M_PI, dminus, dplus};
+        cor = arc_meets_region(polys, set_.cor_region, fp.frame, arc, std::abs(xr));
+      }
+      pieces.push_back({ends[k], ends[k + 1], cor});
+    }
+    return pieces;
+  }
+
+  const mechanics::SupportSet& set_;
+  const std::vector<double>& rho_;
+  CellOptions options_;
+  std::vector<double> point_lo_, point_hi_;  // point solves at the nodes, rad/m
+  std::vector<BoundStatus> point_status_;
+  double d_ = 0, R_cor_ = 0, wmax_ = 0;
+  ThreeRowSimplex lp_hi_, lp_lo_;
+};
+
+}  // namespace
+
+double CellBound::at(double rho) const { return constant + sine * std::sin(rho); }
+
+CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vector<double>& rho,
+                              const CellOptions& options, const NodeValues* nodes) {
+  if (rho.size() < 2) throw std::invalid_argument("certify_cells: need at least two rho nodes");
+  for (size_t c = 0; c + 1 < rho.size(); ++c)
+    if (!(rho[c + 1] > rho[c]) || !(rho[c + 1] - rho[c] < 0.5 * M_PI))
+      throw std::invalid_argument("certify_cells: rho must increase with spacing below pi/2");
+  if (nodes && (nodes->omega_lo.size() != rho.size() || nodes->omega_hi.size() != rho.size() ||
+                nodes->status.size() != rho.size()))
+    throw std::invalid_argument("certify_cells: node values do not match the grid");
+  Certifier cert(set, rho, options, nodes);
+  return cert.run();
+}
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,120 @@
+#pragma once
+// Certified cells (SPEC section 9): for every interval J = [rho_c, rho_c+1] of
+// a rho grid, bounds that hold at EVERY rho in J, not only at the grid:
+//
+//   omega_hi(rho) <= upper.at(rho),  omega_lo(rho) >= lower.at(rho)   for all rho in J,
+//
+// where at(rho) = constant + sine * sin(rho). Two kinds of cell:
+//
+// Constant cells (sine = 0), by the second-order relaxation of SPEC 9.
+//   In the body frame the class K does not depend on rho; only the moments
+//   g_i(omega; rho) do. For a grid node j let N_j = [rho_j-1, rho_j+1] and
+//   lift each point's moment at rho_j:
+//     G_i(omega) = g_i(omega; rho_j) + E_i,
+//     E_i = max over the cells c next to j of M2_ic w_c^2 / 8,
+//   M2_ic the curvature bound of mechanics/moment_curvature.h at the point's
+//   smallest distance D_ic to the COR over cell c and the node's omega
+//   bracket (D from the bounding box of the point's arc). Linear
+//   interpolation then gives, for rho in cell c = [j, j+1] at weight lambda,
+//     g_i(rho) <= lambda G_i^(j) + (1 - lambda) G_i^(j+1),
+//   and, since p is feasible at both ends (the same class),
+//     m_max(omega; rho) <= max(Mbar_j(omega), Mbar_j+1(omega)),
+//   Mbar_j = max_{p in K} sum p_i G_i^(j). So omega_hi(rho) <= max(root_j,
+//   root_j+1), root_j = sup{omega in bracket_j : Mbar_j(omega) >= 0}; the
+//   same with lower lifts and m_min for omega_lo.
+//   Near the COR (D_ic < D*_i, mechanics::zeroth_order_distance) the lift is
+//   useless and a point takes G_i = max(r_i, g_i + r_i) at every node whose
+//   neighbourhood comes that close (lower: min(-r_i, g_i - r_i)). This is
+//   consistent across the two ends of a cell: if cell c comes within D*_i,
+//   both its nodes use it and g_i <= r_i = sup bound; if not, E_ic <=
+//   M2(D*_i) w^2 / 8 = r_i, so either form at either node is >= g_i(node) + E_ic
+//   and the interpolation argument holds.
+//   The bracket is the union of the bisector brackets over N_j (SPEC 4:
+//   omega_hi(rho) lies in its own bracket), so every root the relaxation must
+//   cover lies in it, and the cell bound is also clamped to the cell's bracket.
+//   COR-inside over a cell: the COR point of the frame at rho sits, in the
+//   frame of rho_j, on an arc of radius |x_r| through angles [-d+, d-]. The two
+//   COR columns are included wherever that arc meets the region (decided
+//   exactly between breakpoints: arc ends crossing edges, vertex radii and
+//   edge tangencies inside the angle range). Uncapped classes place them at
+//   the three vertices of a triangle containing the arc (every arc point is a
+//   convex combination); capped classes keep them at the node and relax the
+//   CoP rows to c +- min(1, 2U) R_cor max(d-, d+) (the mass moved, times the
+//   chord, R_cor the region's reach from the contact).
+//   Lift range: the lifts are needed only where the search relies on Mbar:
+//   between the point values at the node's grid points (the relaxed root
+//   lies beyond them) and the outer bound found so far; each pass's root
+//   narrows that range for the next (see solve_node in the .cpp).
+//   Root search valid for the relaxation: Mbar_j is non-increasing on each
+//   piece between those breakpoints (lifts are constants in omega; the COR
+//   columns behave as in the point problem, SPEC 4), so the pieces are
+//   scanned from the far end and the outermost sign change is bracketed to
+//   the tolerance; the returned value is the bracket's outer side.
+//
+// Sine cells (constant = 0), for the cells that touch rho = 0 or rho = pi
+// (there a constant bound would contradict omega(0) = 0 and the fits' f(0) = 0).
+//   With s = sin rho and nu = omega / s, the problem divided by s reads
+//     H_p(nu) = sum p_i q_i(nu) - d,   q_i = (g_i(nu s) - g_i(0)) / s
+//            = -nu x2_i^2 int_0^1 |v(x_i; t nu s)|^-3 dt,
+//   the same for either sign of s (dividing by s < 0 swaps max and min; the
+//   bisector bracket becomes nu in [-2/d, 0] either way). For nu <= 0 and
+//   |v| in [1 - |nu| S r_i, 1 + |nu| S r_i] (S = max |s| on the cell):
+//     |nu| X2min_i^2 (1 + |nu| S r_i)^-3 <= q_i <= |nu| X2max_i^2 (1 - |nu| S r_i)^-3,
+//   X2min/X2max the extreme |x2| over the point's arc. Both bounds are
+//   non-increasing in nu while (2/d) S r_max < 1/2 (checked; otherwise the
+//   cell falls back to a constant cell), and the COR stays outside the
+//   region (|x_r| >= d / (2 S) > R_cor, checked). The roots nu_hi, nu_lo of
+//   the relaxed problems give omega_hi(rho) <= nu s and omega_lo(rho) >= nu' s
+//   on the whole cell, an excess of O(delta^2) that vanishes at the equilibrium.
+//
+// Every root is computed in the scaled frame of FrameProblem; a round-off
+// allowance kCellRoundoff (scaled units) is added to every lift.
+// Thread-safe: no shared state; one call per task.
+
+#include "mechanics/support_set.h"
+#include "solve/bound_result.h"
+
+#include <string>
+#include <vector>
+
+namespace pullbounds::solve {
+
+struct CellBound {
+  double constant = 0.0;  // rad/m
+  double sine = 0.0;      // rad/m per unit sin(rho)
+  double at(double rho) const;
+};
+
+enum class CellKind { Constant = 0, Sine = 1 };
+
+struct CellResult {
+  BoundStatus status = BoundStatus::Ok;
+  CellKind kind = CellKind::Constant;
+  CellBound upper;  // omega_hi(rho) <= upper.at(rho) on the cell
+  CellBound lower;  // omega_lo(rho) >= lower.at(rho) on the cell
+};
+
+struct CellOptions {
+  double tolerance = 1e-10;  // rad/m, on every root (outer side returned)
+  int max_evaluations = 200; // per root
+};
+
+struct CellCertificate {
+  std::vector<CellResult> cells;  // size rho.size() - 1; cell c is [rho[c], rho[c+1]]
+  long evaluations = 0;           // LP solves
+  std::string message;            // first failure, empty when every cell is Ok or infeasible
+};
+
+// Point solves at the grid nodes (the sweep has them already); the cells use
+// them to narrow the omega range their lifts must cover.
+struct NodeValues {
+  std::vector<double> omega_lo, omega_hi;  // rad/m, one per node
+  std::vector<BoundStatus> status;
+};
+
+// rho: strictly increasing, spacing < pi/2 (throws std::invalid_argument otherwise).
+// Without `nodes` the point solves are made here (FastSolver, same tolerance).
+CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vector<double>& rho,
+                              const CellOptions& options = {}, const NodeValues* nodes = nullptr);
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,146 @@
+#pragma once
+// Root of a non-increasing function F of one variable (SPEC section 4), by
+// safeguarded Newton inside a bracket. Shared by the point solver
+// (fast_solver.h) and the certified-cell solver (cell_solver.h): both feed it
+// an LP value and its envelope-theorem derivative.
+//
+// Contract: F is non-increasing on [a, b]; F(a) >= 0 >= F(b) where a_known /
+// b_known say so (an end not known is confirmed by one evaluation when the
+// bracket has shrunk onto it, and the bracket is moved outwards by its width
+// if the sign is wrong, at most `max_bracket_expansions` times). Terminates
+// when b - a <= tolerance with both signs established; a Newton step shorter
+// than the tolerance is lengthened by kStraddleShare * tolerance so that the
+// root is straddled. Returns the *outer* side of the final bracket for the
+// requested end (a for Lower, b for Upper): the returned value is on the
+// infeasible side of the true root, i.e. a valid bound.
+//
+// Header-only template; no state: thread-safe if `evaluate` is.
+
+#include "solve/bound_result.h"
+
+#include <cmath>
+#include <string>
+
+namespace pullbounds::solve {
+
+// Newton is abandoned for bisection when a step is not at least this much
+// shorter than the step two iterations before (guaranteed linear progress).
+inline constexpr double kNewtonContraction = 0.5;
+// Straddle: a converged Newton step is lengthened by this share of the tolerance.
+inline constexpr double kStraddleShare = 0.25;
+
+enum class RootEnd { Lower, Upper };
+
+struct RootEval {
+  bool ok = false;
+  bool infeasible = false;
+  double value = 0.0;       // F(w)
+  double derivative = 0.0;  // F'(w) (<= 0), or NaN when unknown
+};
+
+struct RootSearch {
+  double tolerance = 1e-10;      // on w, in the caller's (scaled) units
+  int max_evaluations = 200;
+  int max_bracket_expansions = 40;
+};
+
+struct RootOutcome {
+  BoundStatus status = BoundStatus::Ok;
+  double root = 0.0;      // outer side of the final bracket
+  double midpoint = 0.0;  // centre of the final bracket (a warm-start guess)
+  std::string message;
+};
+
+// `guess` (NaN for none) is used as the first iterate when strictly inside (a, b).
+template <class Evaluate>
+RootOutcome find_monotone_root(Evaluate&& evaluate, RootEnd which, double a, double b, bool a_known,
+                               bool b_known, double guess, const RootSearch& search, int& evaluations) {
+  RootOutcome out;
+  const double tol = search.tolerance;
+  const double wend = b - a;
+  double w = 0.5 * (a + b);
+  if (guess > a && guess < b) w = guess;
+  double step_old = b - a, step_older = b - a;
+  int expansions = 0;
+  int local_evals = 0;
+  for (;;) {
+    if (local_evals >= search.max_evaluations) {
+      out.status = BoundStatus::Failed;
+      out.message = "root finding did not converge within max_evaluations";
+      return out;
+    }
+    const RootEval e = evaluate(w);
+    ++local_evals;
+    ++evaluations;
+    if (!e.ok) {
+      out.status = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
+      out.message = e.infeasible ? "no distribution of the class has this CoP" : "LP iteration limit reached";
+      return out;
+    }
+    if (e.value > 0) {
+      a = w;
+      a_known = true;
+    } else if (e.value < 0) {
+      b = w;
+      b_known = true;
+    } else {
+      a = b = w;
+      a_known = b_known = true;
+    }
+    if (b - a <= tol) {
+      if (a_known && b_known) break;
+      // The root sits at an end of the bracket: confirm that end's sign, and
+      // expand outwards if the bracket was wrong.
+      const double unknown = a_known ? b : a;
+      if (++expansions > search.max_bracket_expansions) {
+        out.status = BoundStatus::Failed;
+        out.message = "bisector bracket could not be confirmed";
+        return out;
+      }
+      const RootEval c = evaluate(unknown);
+      ++local_evals;
+      ++evaluations;
+      if (!c.ok) {
+        out.status = BoundStatus::Failed;
+        out.message = "LP failed while confirming the bracket";
+        return out;
+      }
+      const double width = std::abs(wend);
+      if (!a_known) {
+        if (c.value >= 0) {
+          a_known = true;
+          break;
+        }
+        b = a;
+        b_known = true;
+        a = a - width;  // root left of the old bracket
+      } else {
+        if (c.value <= 0) {
+          b_known = true;
+          break;
+        }
+        a = b;
+        a_known = true;
+        b = b + width;
+      }
+      w = 0.5 * (a + b);
+      continue;
+    }
+    double next = e.derivative < 0 ? w - e.value / e.derivative : NAN;
+    const double step = next - w;
+    if (!(next > a && next < b) || std::abs(step) > kNewtonContraction * std::abs(step_older)) {
+      next = 0.5 * (a + b);
+    } else if (std::abs(step) < 0.5 * tol) {
+      next = w + step + std::copysign(kStraddleShare * tol, step);
+      if (!(next > a && next < b)) next = 0.5 * (a + b);
+    }
+    step_older = step_old;
+    step_old = next - w;
+    w = next;
+  }
+  out.midpoint = 0.5 * (a + b);
+  out.root = which == RootEnd::Lower ? a : b;
+  return out;
+}
+
+}  // namespace pullbounds::solve

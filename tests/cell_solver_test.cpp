@@ -1,0 +1,162 @@
+// Certified cells (SPEC 9): every point solve inside a cell lies within the
+// cell's interval, wherever we try hardest to break it (dense random rho,
+// rho next to 0 and pi, around COR events, tiny and huge objects), and the
+// second-order excess falls ~4x per halving of the cell width.
+#include "solve/cell_solver.h"
+#include "solve/fast_solver.h"
+#include "support/random_cases.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace pm = pullbounds::mechanics;
+namespace ps = pullbounds::solve;
+namespace pg = pullbounds::geometry;
+namespace pt = pullbounds::testing;
+using pm::BoundClass;
+using pm::ClassKind;
+
+namespace {
+constexpr double kTol = 1e-10;
+// A point solve returns the outer side of a 1e-10 bracket and so does a cell:
+// the two may differ by the sum of the tolerances, relative to the object scale.
+double slack(double omega_scale) { return 4 * kTol * (1.0 + omega_scale); }
+
+std::vector<double> uniform_grid(int nodes) {
+  std::vector<double> rho;
+  for (int i = 0; i < nodes; ++i) rho.push_back(-M_PI + 2.0 * M_PI * i / (nodes - 1));
+  rho.back() = M_PI;
+  return rho;
+}
+
+pm::SupportSet scaled_set(const pt::RandomCase& c, const BoundClass& bc, double scale) {
+  pm::SupportSet s = pt::support_set(c, bc);
+  for (auto& p : s.points) p *= scale;
+  for (auto& poly : s.cor_region)
+    for (auto& v : poly.vertices) v *= scale;
+  s.contact *= scale;
+  s.cop *= scale;
+  return s;
+}
+
+struct Tally {
+  long checked = 0, violations = 0;
+  double worst = -1e300;
+};
+
+// Checks point solves at `per_cell` random rho in every cell, plus the cell
+// ends and points within 1e-9 of them (the steepest spots of a step sit there).
+void check_cells(const pm::SupportSet& set, const std::vector<double>& rho, const ps::CellCertificate& cert,
+                 std::mt19937_64& rng, int per_cell, Tally& tally, const std::string& what) {
+  ps::FastSolver fast(ps::FastOptions{kTol});
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (size_t c = 0; c < cert.cells.size(); ++c) {
+    const ps::CellResult& cell = cert.cells[c];
+    ASSERT_NE(cell.status, ps::BoundStatus::Failed) << what << " cell " << c;
+    if (cell.status != ps::BoundStatus::Ok) continue;
+    std::vector<double> probes{rho[c], rho[c + 1], rho[c] + 1e-9, rho[c + 1] - 1e-9};
+    for (int k = 0; k < per_cell; ++k) probes.push_back(rho[c] + u(rng) * (rho[c + 1] - rho[c]));
+    for (double r : probes) {
+      r = std::clamp(r, rho[c], rho[c + 1]);
+      const ps::BoundResult b = fast.solve(set, r);
+      ASSERT_EQ(b.status, ps::BoundStatus::Ok) << what << " rho " << r;
+      const double up = cell.upper.at(r), lo = cell.lower.at(r);
+      const double s = slack(std::max(std::abs(up), std::abs(lo)));
+      const double excess = std::max(b.omega_hi - up, lo - b.omega_lo);
+      ++tally.checked;
+      tally.worst = std::max(tally.worst, excess);
+      if (excess > s) {
+        ++tally.violations;
+        ADD_FAILURE() << what << ": cell " << c << " [" << rho[c] << ", " << rho[c + 1] << "] kind "
+                      << static_cast<int>(cell.kind) << " at rho " << r << ": point [" << b.omega_lo << ", "
+                      << b.omega_hi << "] vs cell [" << lo << ", " << up << "]";
+        if (tally.violations > 5) return;
+      }
+    }
+  }
+}
+}  // namespace
+
+TEST(CellSolver, PointSolvesLieInsideTheirCellsOverRandomPolygons) {
+  std::mt19937_64 rng(20261214);
+  Tally tally;
+  const std::vector<double> grid = uniform_grid(97);
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 90);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5},
+                                 BoundClass{ClassKind::Peshkin, 1.0}}) {
+      // Tiny, unit and huge objects: the certificate must be scale-free.
+      for (double scale : {1e-3, 1.0, 1e3}) {
+        const pm::SupportSet set = scaled_set(c, bc, scale);
+        const ps::CellCertificate cert = ps::certify_cells(set, grid);
+        check_cells(set, grid, cert, rng, 6, tally,
+                    "seed " + std::to_string(seed) + " " + bc.to_string() + " scale " + std::to_string(scale));
+        if (tally.violations > 5) return;
+      }
+    }
+  }
+  EXPECT_EQ(tally.violations, 0);
+  EXPECT_GT(tally.checked, 20000);
+}
+
+TEST(CellSolver, CellsNextToTheEquilibriaVanishThere) {
+  // Sine cells: the certificate is nu sin(rho), so it is 0 at rho = 0 and pi
+  // and the fits can keep f(0) = 0.
+  const pt::RandomCase c = pt::random_case(3, 120);
+  const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Exact, 1.0});
+  const std::vector<double> grid = uniform_grid(161);
+  const ps::CellCertificate cert = ps::certify_cells(set, grid);
+  int sine = 0;
+  for (size_t k = 0; k < cert.cells.size(); ++k) {
+    const auto& cell = cert.cells[k];
+    if (cell.kind != ps::CellKind::Sine) continue;
+    ++sine;
+    EXPECT_EQ(cell.upper.constant, 0.0);
+    EXPECT_EQ(cell.lower.constant, 0.0);
+    EXPECT_LE(cell.lower.sine * std::sin(0.5 * (grid[k] + grid[k + 1])),
+              cell.upper.sine * std::sin(0.5 * (grid[k] + grid[k + 1])));
+  }
+  EXPECT_EQ(sine, 4);  // [-pi, .], [., 0], [0, .], [., pi]
+}
+
+TEST(CellSolver, ExcessFallsFourfoldPerHalvingWhereTheCurveIsSmooth) {
+  // The excess of a constant cell over the point values at its ends is
+  // O(delta^2) (SPEC 9); measured on cells around rho = 1.1 of a random
+  // convex plate, where no COR event is near.
+  const pt::RandomCase c = pt::random_case(7, 150);
+  const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Fraction, 0.5});
+  ps::FastSolver fast(ps::FastOptions{1e-12});
+  std::vector<double> excess;
+  for (double delta : {0.02, 0.01, 0.005}) {
+    const std::vector<double> grid{1.1 - delta, 1.1, 1.1 + delta};
+    const ps::CellCertificate cert = ps::certify_cells(set, grid, ps::CellOptions{1e-12});
+    const auto a = fast.solve(set, 1.1), b = fast.solve(set, 1.1 + delta);
+    excess.push_back(cert.cells[1].upper.at(1.1) - std::max(a.omega_hi, b.omega_hi));
+    ASSERT_GE(excess.back(), -1e-9);
+  }
+  for (size_t k = 0; k + 1 < excess.size(); ++k) {
+    const double ratio = excess[k] / excess[k + 1];
+    EXPECT_GT(ratio, 2.5) << "delta halving " << k << ": " << excess[k] << " -> " << excess[k + 1];
+    EXPECT_LT(ratio, 6.0) << "delta halving " << k << ": " << excess[k] << " -> " << excess[k + 1];
+  }
+}
+
+TEST(CellSolver, EmptyClassIsReportedForEveryCell) {
+  // CoP at a corner of the plate: no fraction-0.5 distribution has it.
+  pt::RandomCase c = pt::random_case(2, 80);
+  c.cop = c.outline[0].vertices[0] * 0.999 + c.contact * 0.001;
+  const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Fraction, 0.5});
+  const ps::CellCertificate cert = ps::certify_cells(set, uniform_grid(33));
+  for (const auto& cell : cert.cells) EXPECT_EQ(cell.status, ps::BoundStatus::InfeasibleClass);
+}
+
+TEST(CellSolver, RejectsBadGrids) {
+  const pt::RandomCase c = pt::random_case(2, 40);
+  const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Exact, 1.0});
+  EXPECT_THROW(ps::certify_cells(set, {0.0}), std::invalid_argument);
+  EXPECT_THROW(ps::certify_cells(set, {0.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(ps::certify_cells(set, {-2.0, 0.0}), std::invalid_argument);
+}
