@@ -14,7 +14,6 @@
 
 namespace pm = pullbounds::mechanics;
 namespace ps = pullbounds::solve;
-namespace pg = pullbounds::geometry;
 namespace pt = pullbounds::testing;
 using pm::BoundClass;
 using pm::ClassKind;
@@ -159,4 +158,27 @@ TEST(CellSolver, RejectsBadGrids) {
   EXPECT_THROW(ps::certify_cells(set, {0.0}), std::invalid_argument);
   EXPECT_THROW(ps::certify_cells(set, {0.0, 0.0}), std::invalid_argument);
   EXPECT_THROW(ps::certify_cells(set, {-2.0, 0.0}), std::invalid_argument);
+}
+
+TEST(CellSolver, RefinementMakesCoarseGridsVanishAtTheEquilibria) {
+  // On a coarse grid the cells next to rho = 0 and pi are too wide for the
+  // sine form; the refined grid keeps every original node and adds halvings
+  // until they qualify, and the certificate then holds on it too.
+  std::mt19937_64 rng(99);
+  Tally tally;
+  for (uint64_t seed : {4u, 9u}) {
+    const pt::RandomCase c = pt::random_case(seed, 100);
+    const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Exact, 1.0});
+    const std::vector<double> coarse = uniform_grid(9);
+    const std::vector<double> grid = ps::refine_for_sine_cells(set, coarse);
+    for (double r : coarse) EXPECT_TRUE(std::find(grid.begin(), grid.end(), r) != grid.end());
+    EXPECT_TRUE(std::is_sorted(grid.begin(), grid.end()));
+    const ps::CellCertificate cert = ps::certify_cells(set, grid);
+    for (size_t k = 0; k < cert.cells.size(); ++k) {
+      const bool touches = std::abs(std::sin(grid[k])) < 1e-9 || std::abs(std::sin(grid[k + 1])) < 1e-9;
+      if (touches) EXPECT_EQ(cert.cells[k].kind, ps::CellKind::Sine) << "seed " << seed << " cell " << k;
+    }
+    check_cells(set, grid, cert, rng, 20, tally, "refined seed " + std::to_string(seed));
+  }
+  EXPECT_EQ(tally.violations, 0);
 }

@@ -25,6 +25,10 @@ constexpr double kSineCellMaxSpeed = 0.5;
 // Lift passes per node end, and the shrink of the omega range that earns another pass.
 constexpr int kLiftPasses = 4;
 constexpr double kLiftPassShrink = 0.5;
+// Refinement target: this share of the largest |sin| the sine-cell conditions allow.
+constexpr double kSineRefineShare = 0.9;
+// First Newton iterate of a node root: this share of the piece inside its inner end.
+constexpr double kGuessShare = 1e-6;
 // Number of COR columns reserved: two moments (+-|x_r|) at up to three positions.
 constexpr int kCorColumns = 6;
 
@@ -134,48 +138,30 @@ class NodeProblem {
  public:
   enum class Side { Upper, Lower };
 
-  // The lifts hold for omega in [range_lo, range_hi] (scaled) and rho in the node's two cells.
-  void setup(const mechanics::SupportSet& set, const FrameProblem& fp, double dminus, double dplus, double wmax,
-             double range_lo, double range_hi, double R_cor) {
+  // Per node: the points' radii and the bounding boxes of their arcs over the
+  // two cells next to the node (independent of the omega range), and the columns.
+  void prepare(const mechanics::SupportSet& set, const FrameProblem& fp, double dminus, double dplus, double wmax,
+               double R_cor) {
     fp_ = &fp;
     set_ = &set;
     const int n = fp.size();
     lift_.assign(static_cast<size_t>(n), 0.0);
     zeroth_.assign(static_cast<size_t>(n), 0);
     radius_.assign(static_cast<size_t>(n), 0.0);
+    zero_d_.assign(static_cast<size_t>(n), 0.0);
+    boxes_.assign(2 * static_cast<size_t>(n), mechanics::Box{0, 0, 0, 0});
     dminus_ = dminus;
     dplus_ = dplus;
-    // COR segments on the frame's x-axis over the omega range (scaled):
-    // omega in [lo, min(hi, 0)) puts x_r = -1/omega in [pos0, pos1], omega in
-    // (max(lo, 0), hi] puts it in [neg0, neg1].
-    const bool has_pos = range_lo < 0, has_neg = range_hi > 0;
-    const double pos0 = has_pos ? 1.0 / -range_lo : kInf;
-    const double pos1 = has_pos ? (range_hi < 0 ? 1.0 / -range_hi : kInf) : kInf;
-    const double neg1 = has_neg ? -1.0 / range_hi : -kInf;
-    const double neg0 = has_neg ? (range_lo > 0 ? -1.0 / range_lo : -kInf) : -kInf;
     for (int i = 0; i < n; ++i) {
       const double x = fp.x1[i], y = fp.x2[i];
       const double r = std::hypot(x, y);
       radius_[i] = r;
       if (!(r > 0)) continue;
       const double t = std::atan2(y, x);
-      const double zero_d = mechanics::zeroth_order_distance(r, wmax);
-      double lift = 0.0;
-      bool zeroth = false;
-      for (int side = 0; side < 2; ++side) {
-        const double w = side == 0 ? dminus : dplus;
-        if (!(w > 0)) continue;
-        const mechanics::Box box = side == 0 ? mechanics::arc_box(r, t - w, t) : mechanics::arc_box(r, t, t + w);
-        double D = kInf;
-        if (has_pos) D = std::min(D, mechanics::box_to_axis_segment(box, pos0, pos1));
-        if (has_neg) D = std::min(D, mechanics::box_to_axis_segment(box, neg0, neg1));
-        if (D < zero_d) zeroth = true;
-        lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
-      }
-      zeroth_[i] = zeroth ? 1 : 0;
-      lift_[i] = zeroth ? r : lift;
+      zero_d_[i] = mechanics::zeroth_order_distance(r, wmax);
+      if (dminus > 0) boxes_[2 * i] = mechanics::arc_box(r, t - dminus, t);
+      if (dplus > 0) boxes_[2 * i + 1] = mechanics::arc_box(r, t, t + dplus);
     }
-    // Columns: n points + kCorColumns.
     const size_t cols = static_cast<size_t>(n + kCorColumns);
     x_.assign(cols, 0.0);
     y_.assign(cols, 0.0);
@@ -186,6 +172,37 @@ class NodeProblem {
     std::copy(fp.x2.begin(), fp.x2.end(), y_.begin());
     const double reach = std::max(dminus, dplus);
     cop_range_ = std::isfinite(set.mass_cap) ? std::min(1.0, 2.0 * set.mass_cap) * R_cor / fp.scale * reach : 0.0;
+  }
+
+  // The lifts, valid for omega in [range_lo, range_hi] (scaled) and rho in the node's two cells.
+  void set_range(double range_lo, double range_hi) {
+    const int n = fp_->size();
+    // COR segments on the frame's x-axis over the omega range (scaled):
+    // omega in [lo, min(hi, 0)) puts x_r = -1/omega in [pos0, pos1], omega in
+    // (max(lo, 0), hi] puts it in [neg0, neg1].
+    const bool has_pos = range_lo < 0, has_neg = range_hi > 0;
+    const double pos0 = has_pos ? 1.0 / -range_lo : kInf;
+    const double pos1 = has_pos ? (range_hi < 0 ? 1.0 / -range_hi : kInf) : kInf;
+    const double neg1 = has_neg ? -1.0 / range_hi : -kInf;
+    const double neg0 = has_neg ? (range_lo > 0 ? -1.0 / range_lo : -kInf) : -kInf;
+    for (int i = 0; i < n; ++i) {
+      const double r = radius_[i];
+      if (!(r > 0)) continue;
+      double lift = 0.0;
+      bool zeroth = false;
+      for (int side = 0; side < 2; ++side) {
+        const double w = side == 0 ? dminus_ : dplus_;
+        if (!(w > 0)) continue;
+        const mechanics::Box& box = boxes_[2 * i + side];
+        double D = kInf;
+        if (has_pos) D = std::min(D, mechanics::box_to_axis_segment(box, pos0, pos1));
+        if (has_neg) D = std::min(D, mechanics::box_to_axis_segment(box, neg0, neg1));
+        if (D < zero_d_[i]) zeroth = true;
+        lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
+      }
+      zeroth_[i] = zeroth ? 1 : 0;
+      lift_[i] = zeroth ? r : lift;
+    }
   }
 
   RootEval evaluate(ThreeRowSimplex& lp, Side side, double w, bool cor) {
@@ -259,7 +276,8 @@ class NodeProblem {
  private:
   const FrameProblem* fp_ = nullptr;
   const mechanics::SupportSet* set_ = nullptr;
-  std::vector<double> lift_, radius_;
+  std::vector<double> lift_, radius_, zero_d_;
+  std::vector<mechanics::Box> boxes_;  // per point: arcs over the left and right cells
   std::vector<char> zeroth_;
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
   std::vector<double> x_, y_, cap_, cost_, dcost_;
@@ -297,18 +315,14 @@ RootOutcome outermost_root(NodeProblem& prob, ThreeRowSimplex& lp, NodeProblem::
       return out;
     }
     if (upper ? inner.value < 0 : inner.value > 0) continue;  // no sign change on this piece
-    const RootEval outer = eval(upper ? pc.hi : pc.lo);
-    ++evals;
-    if (!outer.ok) {
-      out.status = BoundStatus::Failed;
-      out.message = "LP failed in a cell";
-      return out;
-    }
-    if (upper ? outer.value >= 0 : outer.value <= 0) {
-      out.root = upper ? pc.hi : pc.lo;
-      return out;
-    }
-    return find_monotone_root(eval, upper ? RootEnd::Upper : RootEnd::Lower, pc.lo, pc.hi, true, true, NAN, search,
+    // The root is in this piece. Newton from just inside the inner end (the
+    // relaxed root sits O(delta^2) beyond it), the outer end's sign confirmed
+    // only if the bracket shrinks onto it (then it is the root).
+    RootSearch s = search;
+    s.clamp_to_bracket = true;
+    const double span = pc.hi - pc.lo;
+    const double guess = upper ? pc.lo + kGuessShare * span : pc.hi - kGuessShare * span;
+    return find_monotone_root(eval, upper ? RootEnd::Upper : RootEnd::Lower, pc.lo, pc.hi, upper, !upper, guess, s,
                               evals);
   }
   out.root = upper ? lo : hi;
@@ -480,26 +494,16 @@ class Certifier {
         if (!at_end.infeasible && out.message.empty()) out.message = "LP failed in a sine cell";
         return true;
       }
-      double root;
-      if (upper) {
-        if (at_end.value < 0) {  // the bisector bound says this cannot happen
-          r.status = BoundStatus::Failed;
-          if (out.message.empty()) out.message = "sine cell: relaxed moment negative at the bisector bound";
-          out.evaluations += evals;
-          return true;
-        }
-        const RootOutcome o = find_monotone_root(eval, RootEnd::Upper, -numax, 0.0, true, true, NAN, search, evals);
-        if (o.status != BoundStatus::Ok) {
-          r.status = o.status;
-          if (out.message.empty()) out.message = o.message;
-          out.evaluations += evals;
-          return true;
-        }
-        root = o.root;
-      } else if (at_end.value <= 0) {
-        root = -numax;  // clamped to the bisector bound
-      } else {
-        const RootOutcome o = find_monotone_root(eval, RootEnd::Lower, -numax, 0.0, true, true, NAN, search, evals);
+      if (upper && at_end.value < 0) {  // the bisector bound says this cannot happen
+        r.status = BoundStatus::Failed;
+        if (out.message.empty()) out.message = "sine cell: relaxed moment negative at the bisector bound";
+        out.evaluations += evals;
+        return true;
+      }
+      double root = -numax;  // Lower with a non-positive value there: clamped to the bisector bound
+      if (upper || at_end.value > 0) {
+        const RootOutcome o = find_monotone_root(eval, upper ? RootEnd::Upper : RootEnd::Lower, -numax, 0.0, true,
+                                                 true, NAN, search, evals);
         if (o.status != BoundStatus::Ok) {
           r.status = o.status;
           if (out.message.empty()) out.message = o.message;
@@ -549,6 +553,7 @@ class Certifier {
     pt_hi = std::clamp(pt_hi, W_lo, W_hi);
     pt_lo = std::clamp(pt_lo, W_lo, W_hi);
     NodeProblem prob;
+    prob.prepare(set_, fp, dminus, dplus, wmax_, R_cor_);
     const std::vector<Piece> pieces = cor_pieces(fp, dminus, dplus, W_lo, W_hi);
     RootSearch search;
     search.tolerance = options_.tolerance * L;
@@ -560,7 +565,7 @@ class Certifier {
       for (int pass = 0; pass < kLiftPasses; ++pass) {
         const double from = upper ? pt_hi : Lo, to = upper ? U : pt_lo;
         if (!(to > from)) break;
-        prob.setup(set_, fp, dminus, dplus, wmax_, from, to, R_cor_);
+        prob.set_range(from, to);
         const RootOutcome r = outermost_root(prob, upper ? lp_hi_ : lp_lo_,
                                              upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, pieces,
                                              from, to, search, evals);
@@ -628,6 +633,36 @@ class Certifier {
 };
 
 }  // namespace
+
+std::vector<double> refine_for_sine_cells(const mechanics::SupportSet& set, const std::vector<double>& rho) {
+  if (rho.size() < 2) return rho;
+  // The conditions of sine_cell: (2/d) S r_max < kSineCellMaxSpeed and d / (2 S) > R_cor,
+  // in unscaled units (both are scale-free ratios).
+  const double d = (set.cop - set.contact).norm();
+  double rmax = 0.0;
+  for (const Vec2& p : set.points) rmax = std::max(rmax, (p - set.contact).norm());
+  const double R_cor = region_reach(set.cor_region, set.contact);
+  const double s_max = kSineRefineShare * std::min(kSineCellMaxSpeed * d / (2.0 * std::max(rmax, 1e-300)),
+                                                   d / (2.0 * std::max(R_cor, 1e-300)));
+  std::vector<double> out;
+  for (size_t c = 0; c + 1 < rho.size(); ++c) {
+    out.push_back(rho[c]);
+    const double a = rho[c], b = rho[c + 1];
+    const bool za = std::abs(std::sin(a)) <= kSineCellThreshold, zb = std::abs(std::sin(b)) <= kSineCellThreshold;
+    if (za == zb) continue;  // no zero at exactly one end: nothing to refine
+    const double z = za ? a : b, dir = za ? 1.0 : -1.0;
+    std::vector<double> extra;
+    double w = b - a;
+    for (int k = 0; k < kMaxSineRefinements && !(std::abs(std::sin(w)) < s_max); ++k) {
+      w *= 0.5;
+      extra.push_back(z + dir * w);
+    }
+    if (za) std::reverse(extra.begin(), extra.end());  // increasing order
+    out.insert(out.end(), extra.begin(), extra.end());
+  }
+  out.push_back(rho.back());
+  return out;
+}
 
 double CellBound::at(double rho) const { return constant + sine * std::sin(rho); }
 

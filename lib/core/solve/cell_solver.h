@@ -112,6 +112,13 @@ struct NodeValues {
   std::vector<BoundStatus> status;
 };
 
+// The grid `rho` with nodes added geometrically (halving) next to every zero
+// of sin that is a node, until the cells touching it meet the sine-cell
+// conditions above, so that they can vanish at rho = 0 and pi. Nodes of `rho`
+// are kept (same values); at most kMaxSineRefinements per zero.
+inline constexpr int kMaxSineRefinements = 30;
+std::vector<double> refine_for_sine_cells(const mechanics::SupportSet& set, const std::vector<double>& rho);
+
 // rho: strictly increasing, spacing < pi/2 (throws std::invalid_argument otherwise).
 // Without `nodes` the point solves are made here (FastSolver, same tolerance).
 CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vector<double>& rho,

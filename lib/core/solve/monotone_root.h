@@ -42,6 +42,10 @@ struct RootSearch {
   double tolerance = 1e-10;      // on w, in the caller's (scaled) units
   int max_evaluations = 200;
   int max_bracket_expansions = 40;
+  // When the bracket shrinks onto an end whose sign was not known and that
+  // end has the "wrong" sign: false moves the bracket outwards; true returns
+  // that end as the root (for a caller whose F is only meaningful inside [a, b]).
+  bool clamp_to_bracket = false;
 };
 
 struct RootOutcome {
@@ -106,6 +110,15 @@ RootOutcome find_monotone_root(Evaluate&& evaluate, RootEnd which, double a, dou
         return out;
       }
       const double width = std::abs(wend);
+      if (search.clamp_to_bracket) {
+        out.root = a_known ? b : a;  // the root is at (or beyond) the unknown end
+        if (a_known ? c.value < 0 : c.value > 0) {
+          // The sign is the expected one after all: the usual exit.
+          out.root = which == RootEnd::Lower ? a : b;
+        }
+        out.midpoint = 0.5 * (a + b);
+        return out;
+      }
       if (!a_known) {
         if (c.value >= 0) {
           a_known = true;
