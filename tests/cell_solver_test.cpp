@@ -176,7 +176,9 @@ TEST(CellSolver, RefinementMakesCoarseGridsVanishAtTheEquilibria) {
     const ps::CellCertificate cert = ps::certify_cells(set, grid);
     for (size_t k = 0; k < cert.cells.size(); ++k) {
       const bool touches = std::abs(std::sin(grid[k])) < 1e-9 || std::abs(std::sin(grid[k + 1])) < 1e-9;
-      if (touches) EXPECT_EQ(cert.cells[k].kind, ps::CellKind::Sine) << "seed " << seed << " cell " << k;
+      if (touches) {
+        EXPECT_EQ(cert.cells[k].kind, ps::CellKind::Sine) << "seed " << seed << " cell " << k;
+      }
     }
     check_cells(set, grid, cert, rng, 20, tally, "refined seed " + std::to_string(seed));
   }
