@@ -7,6 +7,7 @@ add_library(pullbounds_core STATIC
   experiments/convergence_distance.cpp
   experiments/pulling_experiment.cpp
   experiments/table1.cpp
+  fit/dual_qp.cpp
   fit/fourier_fit.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
