@@ -8,7 +8,7 @@ PYTHON  ?= /usr/bin/python3
 export PYTHON
 
 SWEEPS  := $(BUILD)/sweeps
-STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit
+STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit $(BIN)/pullbounds-verify
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
@@ -45,6 +45,7 @@ tables/%.h5: configs/%.yaml $(STAGES)
 	$(BIN)/pullbounds-discretize $< -o $(SWEEPS)/$*.discretized.h5
 	$(BIN)/pullbounds-sweep $< -o $(SWEEPS)/$*.sweep.h5
 	$(BIN)/pullbounds-fit $< $(SWEEPS)/$*.sweep.h5 -o $@
+	$(BIN)/pullbounds-verify $@
 
 # Recompute the MIT bounds from scratch and flag any change against the
 # committed table (exit 1 beyond NIGHTLY_TOL rad/m).

@@ -1,7 +1,7 @@
 // pullbounds-fit CONFIG SWEEP.h5 -o TABLE.h5 [--threads T]
 #include "cli.h"
 #include "config/config.h"
-#include "io/sha256.h"
+#include "pullbounds_internal/sha256.h"
 #include "model/object_model.h"
 #include "progress.h"
 #include "sweep/sweep_file.h"

@@ -1,7 +1,7 @@
 // pullbounds-merge CONFIG SHARD.h5... -o SWEEP.h5
 #include "cli.h"
 #include "config/config.h"
-#include "io/sha256.h"
+#include "pullbounds_internal/sha256.h"
 #include "sweep/sweep.h"
 #include "sweep/sweep_file.h"
 

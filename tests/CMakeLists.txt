@@ -24,6 +24,7 @@ pullbounds_add_test(solver_properties_test)
 pullbounds_add_test(cell_solver_test)
 pullbounds_add_test(cell_domination_test)
 pullbounds_add_test(dual_qp_test)
+pullbounds_add_test(shipped_tables_test)
 pullbounds_add_test(fast_vs_reference_test)
 pullbounds_add_test(cli_test)
 pullbounds_add_test(pipeline_test)
@@ -38,3 +39,11 @@ add_test(NAME cmake_export_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cmake_export/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${PROJECT_SOURCE_DIR}/tables/acrylic.h5)
 set_tests_properties(cmake_export_consumer PROPERTIES TIMEOUT 300)
+
+# Damaged tables (coefficient scaled, fit lifted, sample changed, fits swapped,
+# attribute deleted, truncations, bit flips) are refused by every loader.
+add_test(NAME damaged_tables
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_tables_test.py
+                 ${PROJECT_SOURCE_DIR}/tables/acrylic.h5 ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/damaged_tables)
+set_tests_properties(damaged_tables PROPERTIES TIMEOUT 300)

@@ -5,7 +5,9 @@
 #include "model/object_model.h"
 #include "pullbounds/table.h"
 #include "pullbounds/table_diff.h"
+#include "pullbounds/table_schema.h"
 #include "pullbounds_internal/h5io.h"
+#include "pullbounds_internal/table_digest.h"
 #include "sweep/sweep.h"
 #include "sweep/sweep_file.h"
 #include "table/table_writer.h"
@@ -21,6 +23,11 @@
 
 namespace fs = std::filesystem;
 using namespace pullbounds;
+
+namespace {
+// Re-signs a table after a deliberate edit, so that a test reaches the checks behind the digest.
+void resign(const std::filesystem::path& path) { h5::write_content_digest(path.string()); }
+}  // namespace
 
 namespace {
 const config::Config& smoke() {
@@ -165,7 +172,7 @@ TEST(Table, RoundTripThroughTheRuntimeReader) {
   const fs::path p = tmp("smoke.h5");
   table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
   const Table t = Table::open(p.string());
-  EXPECT_EQ(t.schema_major(), 1);
+  EXPECT_EQ(t.schema_major(), 2);
   EXPECT_EQ(t.config_text(), smoke().text);
   ASSERT_EQ(t.objects().size(), smoke().objects.size());
   const auto tasks = sweep::enumerate_tasks(smoke());
@@ -217,6 +224,15 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
     H5Dclose(d);
     H5Fclose(f);
   }
+  // The digest sees the edit first, naming the file.
+  try {
+    Table::open(bad.string());
+    FAIL() << "NaN accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find(bad.string() + ": content digest mismatch"), std::string::npos) << e.what();
+  }
+  // Re-signed (as a deliberate editor would): the finite-number check names the dataset.
+  resign(bad);
   try {
     Table::open(bad.string());
     FAIL() << "NaN accepted";
@@ -231,14 +247,15 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
     auto f = h5::File::create(tmp("unused.h5").string());  // silence HDF5 auto-print
     hid_t h = H5Fopen(v2.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     const h5::Node root{h, v2.string(), ""};
-    h5::write_attr(root, "schema_major", int64_t{2});
+    h5::write_attr(root, "schema_major", int64_t{3});
     H5Fclose(h);
   }
+  resign(v2);
   try {
     Table::open(v2.string());
     FAIL() << "schema 2 accepted";
   } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema_major = 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("schema_major = 3"), std::string::npos) << e.what();
   }
 }
 
@@ -280,6 +297,7 @@ TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
     H5Dclose(d);
     H5Fclose(f);
   }
+  resign(q);  // a sample moved upwards stays on the safe side: only the digest would refuse it
   const auto r = diff_tables(Table::open(p.string()), Table::open(q.string()), 1e-9);
   ASSERT_EQ(r.beyond_count, 1u);
   EXPECT_EQ(r.beyond[0].where.rfind("square/contact_001/exact/omega_hi[3]", 0), 0u) << r.beyond[0].where;

@@ -1,6 +1,11 @@
 #!/usr/bin/env python3
 """Load a pullbounds table (tables/SCHEMA.md) and evaluate its Fourier fits.
 
+Every table is verified as it loads, as the C++ runtime does: required
+attributes present (no defaults), finite numbers, and each fit proven on the
+safe side of its certified cells on whole intervals; a table that fails
+raises TableError naming the file and what failed.
+
 Needs Debian's python3-h5py and python3-numpy (run with /usr/bin/python3).
 Units: rho in radians, omega in radians per metre of contact travel.
 
@@ -13,12 +18,17 @@ Units: rho in radians, omega in radians per metre of contact travel.
 Command line: read_table.py TABLE                 (summary)
               read_table.py TABLE --eval OBJECT CONTACT CLASS RHO [RHO ...]
 """
+import hashlib
 import sys
 
 import h5py
 import numpy as np
 
-SCHEMA_MAJOR = 1
+SCHEMA_MAJOR = 2
+# Round-off allowed below a cell when proving domination, relative to 1 + max |sample|
+# (the same as the C++ reader's kDominationSlack).
+DOMINATION_SLACK = 1e-11
+KINK_SINE = 1e-15
 
 
 class TableError(Exception):
@@ -62,10 +72,131 @@ class Fourier:
                 + sgn * (self.kink_zero * np.abs(np.cos(0.5 * rho)) - self.kink_pi * np.abs(np.sin(0.5 * rho))))
 
 
+def content_digest(f):
+    """SHA-256 of the canonical serialisation of every attribute and dataset
+    (the walk of lib/runtime/internal/pullbounds_internal/table_digest.h, byte for byte)."""
+    h = hashlib.sha256()
+
+    def walk(node, path, root):
+        for name in sorted(node.attrs.keys()):
+            if root and name == "content_sha256":
+                continue
+            v = node.attrs[name]
+            head = f"A {path}@{name}"
+            if isinstance(v, (bytes, np.bytes_, str)):
+                b = _text(v).encode("utf-8")
+                h.update(f"{head} s {len(b)}\n".encode())
+                h.update(b)
+            elif np.issubdtype(np.asarray(v).dtype, np.integer):
+                h.update(f"{head} i8\n".encode())
+                h.update(np.asarray(v, dtype="<i8").tobytes())
+            elif np.issubdtype(np.asarray(v).dtype, np.floating):
+                h.update(f"{head} f8\n".encode())
+                h.update(np.asarray(v, dtype="<f8").tobytes())
+            else:
+                raise TableError(f"{f.filename}:{path}@{name}: attribute of a type the schema does not use")
+        for name in sorted(node.keys()):
+            obj = node[name]
+            p = f"{path}/{name}"
+            if isinstance(obj, h5py.Group):
+                walk(obj, p, False)
+                continue
+            kind = obj.dtype.kind
+            if kind == "f":
+                data = np.asarray(obj[()], dtype="<f8")
+                h.update(f"D {p} f8 {','.join(str(d) for d in obj.shape)}\n".encode())
+                h.update(data.tobytes())
+            elif kind in "iu":
+                data = np.asarray(obj[()], dtype="<i4")
+                h.update(f"D {p} i4 {','.join(str(d) for d in obj.shape)}\n".encode())
+                h.update(data.tobytes())
+            elif kind in "SOU":
+                b = _text(obj[()]).encode("utf-8")
+                h.update(f"D {p} s {len(b)}\n".encode())
+                h.update(b)
+            else:
+                raise TableError(f"{f.filename}:{p}: an object of a kind the schema does not use")
+
+    walk(f, "", True)
+    return h.hexdigest()
+
+
+def _attr(group, name):
+    """A required attribute: missing is an error, never a default."""
+    if name not in group.attrs:
+        raise TableError(f"{group.file.filename}:{group.name}/@{name}: required attribute is missing")
+    return group.attrs[name]
+
+
+def _finite(group, name):
+    if name not in group:
+        raise TableError(f"{group.file.filename}:{group.name}/{name}: missing dataset")
+    v = group[name][:]
+    if not np.all(np.isfinite(v)):
+        raise TableError(f"{group.file.filename}:{group.name}/{name}: not finite")
+    return v
+
+
 def _series(group):
-    """A fit group; schema 1.0 groups have no kink attributes (they are 0)."""
-    return Fourier(group["a"][:], group["b"][:],
-                   group.attrs.get("kink_zero", 0.0), group.attrs.get("kink_pi", 0.0))
+    return Fourier(_finite(group, "a"), _finite(group, "b"), float(_attr(group, "kink_zero")),
+                   float(_attr(group, "kink_pi")))
+
+
+def _value_slope(f, rho, right):
+    """f and its one-sided slope (from the right when `right`), as the C++ check_domination."""
+    v = f(rho)
+    d = f.derivative(rho)
+    kink = np.abs(np.sin(rho)) <= KINK_SINE
+    if np.any(kink):
+        sh, ch = np.sin(0.5 * rho), np.cos(0.5 * rho)
+        direction = 1.0 if right else -1.0
+        zero = kink & (np.abs(sh) < np.abs(ch))
+        pi = kink & ~zero
+        d = d + np.where(zero, f.kink_zero * direction * np.sign(ch) * 0.5 * ch, 0.0)
+        d = d + np.where(pi, f.kink_pi * (-direction * np.sign(sh)) * (-0.5 * sh), 0.0)
+    return v, d
+
+
+def dominates(f, upper, rho_cells, cert, status, slack, max_depth=24):
+    """Proves f >= cert (upper) or f <= cert (lower) on every certified cell, on the
+    whole interval: the interpolation and Taylor lower bounds of
+    pullbounds/cell_domination.h with M2 = sum k^2 (|a_k| + |b_k|) + (|z| + |p|)/4 + |k1|,
+    bisecting until proven. Returns (True, None) or (False, (rho_lo, rho_hi))."""
+    k = np.arange(len(f.a))
+    m2f = float(np.sum(k * k * (np.abs(f.a) + np.abs(f.b))) + 0.25 * (abs(f.kink_zero) + abs(f.kink_pi)))
+    ok = status == 0
+    s, t = rho_cells[:-1][ok], rho_cells[1:][ok]
+    k0, k1 = cert[ok, 0], cert[ok, 1]
+    sign = 1.0 if upper else -1.0
+
+    def h(r, right, k0, k1):
+        v, d = _value_slope(f, r, right)
+        return sign * (v - k0 - k1 * np.sin(r)), sign * (d - k1 * np.cos(r))
+
+    hs, ds = h(s, True, k0, k1)
+    ht, dt = h(t, False, k0, k1)
+    for depth in range(max_depth + 1):
+        w = t - s
+        m2 = m2f + np.abs(k1)
+        bound = np.maximum.reduce([np.minimum(hs, ht) - m2 * w * w / 8.0,
+                                   np.minimum(hs, hs + ds * w - 0.5 * m2 * w * w),
+                                   np.minimum(ht, ht - dt * w - 0.5 * m2 * w * w)])
+        bad = bound < -slack
+        if not np.any(bad):
+            return True, None
+        i = int(np.argmax(bad))
+        if depth == max_depth or np.any(np.minimum(hs, ht)[bad] < -slack):
+            j = int(np.flatnonzero(bad & (np.minimum(hs, ht) < -slack))[0]) if np.any(
+                bad & (np.minimum(hs, ht) < -slack)) else i
+            return False, (float(s[j]), float(t[j]))
+        s, t, hs, ds, ht, dt, k0, k1 = (x[bad] for x in (s, t, hs, ds, ht, dt, k0, k1))
+        mid = 0.5 * (s + t)
+        hm, dm = h(mid, True, k0, k1)
+        s, t = np.concatenate([s, mid]), np.concatenate([mid, t])
+        hs, ds = np.concatenate([hs, hm]), np.concatenate([ds, dm])
+        ht, dt = np.concatenate([hm, ht]), np.concatenate([dm, dt])
+        k0, k1 = np.concatenate([k0, k0]), np.concatenate([k1, k1])
+    return False, (float(s[0]), float(t[0]))
 
 
 class Curves:
@@ -77,9 +208,30 @@ class Curves:
         self.status = group["status"][:]
         self.feasible = bool(group.attrs["feasible"])
         self.upper = self.lower = None
+        self.cell_rho = _finite(group, "rho_cells")
+        self.cell_upper = _finite(group, "cell_upper")
+        self.cell_lower = _finite(group, "cell_lower")
+        self.cell_status = group["cell_status"][:]
+        where = f"{group.file.filename}:{group.name}"
+        if len(self.cell_rho) < 2 or np.any(np.diff(self.cell_rho) <= 0):
+            raise TableError(f"{where}/rho_cells: must increase strictly")
+        n = len(self.cell_rho) - 1
+        if self.cell_upper.shape != (n, 2) or self.cell_lower.shape != (n, 2) or self.cell_status.shape != (n,):
+            raise TableError(f"{where}: cell datasets do not match rho_cells")
         if self.feasible:
             self.upper = _series(group["upper"])
             self.lower = _series(group["lower"])
+            scale = 1.0 + max(np.max(np.abs(self.omega_hi)), np.max(np.abs(self.omega_lo)))
+            for side, fit, cert in (("upper", self.upper, self.cell_upper), ("lower", self.lower, self.cell_lower)):
+                proven, where_bad = dominates(fit, side == "upper", self.cell_rho, cert, self.cell_status,
+                                              DOMINATION_SLACK * scale)
+                if not proven:
+                    raise TableError(f"{where}/{side}: the {side} fit is not proven on the safe side of its "
+                                     f"certified cells on rho in [{where_bad[0]!r}, {where_bad[1]!r}]: the table "
+                                     "is damaged or was not built by pullbounds-fit")
+            probe = np.array([-3.0, -2.0, -1.0, -0.5, 0.5, 1.0, 2.0, 3.0])
+            if np.any(self.upper(probe) < self.lower(probe) - DOMINATION_SLACK * scale):
+                raise TableError(f"{where}/upper: the upper fit falls below the lower fit")
 
 
 class Table:
@@ -89,12 +241,28 @@ class Table:
             f = h5py.File(path, "r")
         except OSError as e:
             raise TableError(f"{path}: not an HDF5 file ({e})") from e
+        try:
+            self._load(f, path)
+        except TableError:
+            raise
+        except (OSError, KeyError, ValueError, RuntimeError, TypeError) as e:
+            # h5py's errors for unreadable data: a failing fletcher32 or metadata
+            # checksum, a damaged object header, a type that cannot be read.
+            raise TableError(f"{path}: unreadable ({e})") from e
+
+    def _load(self, f, path):
         with f:
             if _text(f.attrs.get("format", b"")) != "pullbounds-table":
                 raise TableError(f"{path}: not a pullbounds table")
             major = int(f.attrs["schema_major"])
             if major != SCHEMA_MAJOR:
                 raise TableError(f"{path}: schema_major = {major}: this reader supports {SCHEMA_MAJOR}.x")
+            if "content_sha256" not in f.attrs:
+                raise TableError(f"{path}:/@content_sha256: required attribute is missing")
+            stored, actual = _text(f.attrs["content_sha256"]), content_digest(f)
+            if stored != actual:
+                raise TableError(f"{path}: content digest mismatch (stored {stored[:12]}..., computed {actual[:12]}...): "
+                                 "the file was changed after pullbounds-fit wrote it")
             self.classes = _text(f.attrs["classes"]).split(",")
             self.config_text = _text(f["config_text"][()])
             self.objects = {}

@@ -15,7 +15,6 @@ add_library(pullbounds_core STATIC
   geometry/polygon_validity.cpp
   geometry/shapes.cpp
   io/atomic_output.cpp
-  io/sha256.cpp
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
   model/object_model.cpp

@@ -13,6 +13,8 @@ add_library(pullbounds_runtime SHARED
   src/table.cpp
   src/table_diff.cpp
   src/h5io.cpp
+  src/sha256.cpp
+  src/table_digest.cpp
   src/version.cpp
   src/path.cpp
   src/propagation.cpp

@@ -103,7 +103,8 @@ DualQpResult solve_dual_qp(const Eigen::MatrixXd& G, const Eigen::VectorXd& g, c
       const double t = std::min(t1, t2);
       if (!std::isfinite(t)) {
         res.status = DualQpResult::Status::Infeasible;
-        res.message = "the constraints are infeasible";
+        res.message = "the constraints are infeasible (inequality " + std::to_string(p) + " cannot join " +
+                      std::to_string(active.size()) + " active ones)";
         res.x = x;
         return res;
       }

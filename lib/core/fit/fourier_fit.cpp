@@ -1,5 +1,7 @@
 #include "fit/fourier_fit.h"
 
+#include "fit/dual_qp.h"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -10,7 +12,8 @@
 namespace pullbounds::fit {
 namespace {
 
-constexpr int kMaxActiveRounds = 200;
+// Ridge added to G = A^T A, relative to its largest diagonal entry.
+constexpr double kRidge = 1e-10;
 
 // The basis: [1, cos rho, sin rho, ..., cos K rho, sin K rho] and, with
 // kinks, |sin(rho/2)| and |cos(rho/2)| (see pullbounds/fourier.h).
@@ -84,129 +87,176 @@ struct Attempt {
   int rounds = 0;
 };
 
+// The least-squares fit on the samples, through f(0) = 0, on the safe side
+// of every constraint point (rho_c, y_c): a strictly convex QP (a small ridge
+// keeps G definite when there are fewer samples than coefficients), solved by
+// the dual active-set method (dual_qp.h).
 Attempt conservative_fit(const std::vector<double>& rho, const std::vector<double>& y,
-                         const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
+                         const std::vector<double>& rho_c, const std::vector<double>& y_c, Side side,
                          const Basis& basis, double slack) {
-  const Eigen::MatrixXd A = basis.design(rho), C = basis.design(rho_check);
+  // f(0) = 0 is eliminated, not imposed: with e = row(0) (e_0 = 1),
+  // c_0 = -sum_{j>=1} e_j c_j, so every row r becomes r_red = r[1:] - r_0 e[1:]
+  // and the equilibrium holds exactly whatever the QP's round-off.
+  const Eigen::RowVectorXd e = basis.row(0.0);
+  const Eigen::Index n = basis.size() - 1;
+  auto reduce = [&](const Eigen::MatrixXd& M) {
+    return Eigen::MatrixXd(M.rightCols(n) - M.col(0) * e.tail(n));
+  };
+  const Eigen::MatrixXd A = reduce(basis.design(rho));
   const Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
-  const Eigen::VectorXd yc =
-      Eigen::Map<const Eigen::VectorXd>(y_check.data(), static_cast<Eigen::Index>(y_check.size()));
-  const Eigen::MatrixXd G = A.transpose() * A;
-  const Eigen::VectorXd Aty = A.transpose() * yv;
-  // The equilibrium is kept: f(0) = 0 (alpha(0) = beta(0) = 0, SPEC 3-4).
-  std::vector<Eigen::RowVectorXd> rows{basis.row(0.0)};
-  std::vector<double> vals{0.0};
+  Eigen::MatrixXd G = A.transpose() * A;
+  const double ridge = kRidge * (1.0 + G.diagonal().maxCoeff());
+  G.diagonal().array() += ridge;
+  const Eigen::VectorXd g = -(A.transpose() * yv);
+  // Upper: f(rho_c) >= y_c; lower: -f(rho_c) >= -y_c. The fit is asked for
+  // half the slack inside, so the final check has room for round-off.
+  const double sign = side == Side::Upper ? 1.0 : -1.0;
+  const Eigen::MatrixXd R = reduce(basis.design(rho_c));
+  const Eigen::MatrixXd C = sign * R.transpose();
+  const Eigen::VectorXd c =
+      sign * Eigen::Map<const Eigen::VectorXd>(y_c.data(), static_cast<Eigen::Index>(y_c.size()));
+  DualQpOptions o;
+  o.feasibility_tolerance = 0.5 * slack;
+  const DualQpResult r = solve_dual_qp(G, g, Eigen::MatrixXd(n, 0), Eigen::VectorXd(0), C, c, o);
   Attempt at;
-  for (at.rounds = 0; at.rounds < kMaxActiveRounds; ++at.rounds) {
-    Eigen::MatrixXd E(static_cast<Eigen::Index>(rows.size()), basis.size());
-    Eigen::VectorXd e(static_cast<Eigen::Index>(rows.size()));
-    for (size_t i = 0; i < rows.size(); ++i) {
-      E.row(static_cast<Eigen::Index>(i)) = rows[i];
-      e[static_cast<Eigen::Index>(i)] = vals[i];
-    }
-    Eigen::VectorXd lambda;
-    if (static_cast<Eigen::Index>(rows.size()) > basis.size() || !constrained_ls(G, Aty, E, e, at.c, &lambda))
-      return at;
-    // A safety row whose multiplier pulls f toward the unsafe side is not
-    // binding: drop the worst such row (row 0, f(0) = 0, always stays). For
-    // upper rows f >= y the multiplier must be <= 0, for lower rows >= 0.
-    {
-      Eigen::Index drop = -1;
-      double worst = 1e-12 * (1.0 + lambda.cwiseAbs().maxCoeff());
-      for (Eigen::Index i = 1; i < lambda.size(); ++i) {
-        const double wrong = side == Side::Upper ? lambda[i] : -lambda[i];
-        if (wrong > worst) {
-          worst = wrong;
-          drop = i;
-        }
-      }
-      if (drop > 0) {
-        rows.erase(rows.begin() + drop);
-        vals.erase(vals.begin() + drop);
-        continue;
-      }
-    }
-    // The worst violation, samples first, then the check grid once the samples are clean.
-    bool added = false;
-    for (int pass = 0; pass < 2 && !added; ++pass) {
-      const Eigen::MatrixXd& M = pass == 0 ? A : C;
-      const Eigen::VectorXd& target = pass == 0 ? yv : yc;
-      const Eigen::VectorXd f = M * at.c;
-      Eigen::Index worst = -1;
-      double worst_v = slack;
-      for (Eigen::Index i = 0; i < f.size(); ++i) {
-        const double v = violation(f[i], target[i], side);
-        if (v > worst_v) {
-          worst_v = v;
-          worst = i;
-        }
-      }
-      if (worst >= 0) {
-        rows.push_back(M.row(worst));
-        vals.push_back(target[worst]);
-        added = true;
-      }
-    }
-    if (!added) {
-      at.ok = true;
-      return at;
-    }
+  at.ok = r.ok();
+  at.rounds = r.iterations;
+  if (at.ok) {
+    at.c.resize(basis.size());
+    at.c.tail(n) = r.x;
+    at.c[0] = -e.tail(n).dot(r.x);
   }
   return at;
 }
 
 }  // namespace
 
+namespace {
+
+constexpr int kDominationRounds = 8;
+// A cell node this close to rho = 0 is the equilibrium itself.
+constexpr double kZeroNode = 1e-12;
+constexpr int kLiftDoublings = 60;
+constexpr double kDominationMarginFactor = 2.0;  // extra constraint margin: this many times M2 w^2 / 8
+
+BoundSide bound_side(Side s) { return s == Side::Upper ? BoundSide::Upper : BoundSide::Lower; }
+
+// Node targets: at each node the stricter of the adjacent certified cells.
+void node_targets(const CellTable& cells, Side side, std::vector<double>& r, std::vector<double>& t) {
+  const auto& rho = *cells.rho;
+  const auto& cert = *cells.cert;
+  const auto& st = *cells.status;
+  for (size_t j = 0; j < rho.size(); ++j) {
+    bool any = false;
+    double v = side == Side::Upper ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
+    for (size_t c : {j - 1, j}) {
+      if (c >= st.size() || st[c] != 0) continue;  // j - 1 wraps to huge at j = 0
+      const double x = cert[2 * c] + cert[2 * c + 1] * std::sin(rho[j]);
+      v = side == Side::Upper ? std::max(v, x) : std::min(v, x);
+      any = true;
+    }
+    // rho = 0 is the equality f(0) = 0 already (its certificate is 0 there):
+    // a duplicate row would only turn round-off into "infeasible".
+    if (!any || std::abs(rho[j]) <= kZeroNode) continue;
+    r.push_back(rho[j]);
+    t.push_back(v);
+  }
+}
+
+// The certificate of the cell holding rho.
+double cert_at(const CellTable& cells, double rho) {
+  const auto& g = *cells.rho;
+  const size_t c = static_cast<size_t>(std::upper_bound(g.begin(), g.end(), rho) - g.begin());
+  const size_t k = std::min(c == 0 ? 0 : c - 1, g.size() - 2);
+  return (*cells.cert)[2 * k] + (*cells.cert)[2 * k + 1] * std::sin(rho);
+}
+
+}  // namespace
+
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                   const config::FitOptions& options) {
-  CurveFit best;
+                   const config::FitOptions& options, const CellTable* cells) {
   double scale = 1.0;
   for (double v : y) scale = std::max(scale, 1.0 + std::abs(v));
   const double slack = kSafetySlack * scale;
+  const bool conservative = options.method == config::FitMethod::Conservative;
+  const bool use_cells = conservative && cells != nullptr;
   const int max_k = std::max(options.min_order, std::min(options.max_order, static_cast<int>(rho.size() - 1) / 2));
-  for (int K = options.min_order; K <= max_k; ++K) {
+  const double lift_sign = side == Side::Upper ? 1.0 : -1.0;
+  DominationOptions dom;
+  dom.slack = slack;
+
+  auto fit_order = [&](int K) {
+    CurveFit fit;
+    const Basis basis{K, conservative};
     Eigen::VectorXd c;
     int rounds = 0;
-    const Basis basis{K, options.method == config::FitMethod::Conservative};
-    if (options.method == config::FitMethod::LeastSquares) {
+    if (!conservative) {
       const Eigen::MatrixXd A = basis.design(rho);
       c = A.colPivHouseholderQr().solve(
           Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
     } else {
-      const Attempt at = conservative_fit(rho, y, rho_check, y_check, side, basis, slack);
-      if (at.ok) {
+      std::vector<double> cr = rho_check, cy = y_check;
+      if (use_cells) {
+        cr.clear();
+        cy.clear();
+        node_targets(*cells, side, cr, cy);
+      }
+      bool have = false;
+      for (int round = 0; round < (use_cells ? kDominationRounds : 1); ++round) {
+        const Attempt at = conservative_fit(rho, y, cr, cy, side, basis, slack);
+        if (!at.ok) break;
         c = at.c;
         rounds = at.rounds;
-      } else {
-        // Over-constrained at this order: least squares through f(0) = 0, then
-        // lifted to the safe side by t |sin(rho/2)|, which vanishes at 0 and
-        // grows like |rho| / 2, as the violation of a fit through 0 does.
-        const Eigen::MatrixXd A = basis.design(rho), C = basis.design(rho_check);
+        have = true;
+        if (!use_cells) break;
+        const DominationReport rep = check_domination(basis.series(c), bound_side(side), *cells, dom);
+        if (rep.ok) break;
+        have = round + 1 < kDominationRounds;  // the last round's failures go to the lift below
+        const double M2 = series_curvature_bound(basis.series(c));
+        for (const DominationFailure& f : rep.failures) {
+          const double m = 0.5 * (f.rho_lo + f.rho_hi), w = f.rho_hi - f.rho_lo;
+          cr.push_back(m);
+          cy.push_back(cert_at(*cells, m) + lift_sign * (kDominationMarginFactor * M2 * w * w / 8.0 + f.deficit));
+        }
+      }
+      if (!have) {
+        // Least squares through f(0) = 0, the lift below makes it safe.
+        const Eigen::MatrixXd A = basis.design(rho);
         const Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
-        const Eigen::MatrixXd E = basis.row(0.0);
-        if (!constrained_ls(A.transpose() * A, A.transpose() * yv, E, Eigen::VectorXd::Zero(1), c)) {
-          best.message = "singular least-squares system at order " + std::to_string(K);
-          continue;
+        if (!constrained_ls(A.transpose() * A, A.transpose() * yv, basis.row(0.0), Eigen::VectorXd::Zero(1), c)) {
+          fit.message = "singular least-squares system at order " + std::to_string(K);
+          return fit;
         }
-        double t = 0.0;
-        const Eigen::VectorXd fa = A * c, fc = C * c;
-        auto lift = [&](double r, double f, double target) {
-          const double v = violation(f, target, side), w = std::abs(std::sin(0.5 * r));
-          if (v > 0.0) t = std::max(t, w > 1e-12 ? v / w : std::numeric_limits<double>::infinity());
-        };
-        for (Eigen::Index i = 0; i < fa.size(); ++i) lift(rho[static_cast<size_t>(i)], fa[i], y[static_cast<size_t>(i)]);
-        for (Eigen::Index i = 0; i < fc.size(); ++i)
-          lift(rho_check[static_cast<size_t>(i)], fc[i], y_check[static_cast<size_t>(i)]);
-        if (!std::isfinite(t)) {
-          best.message = "a sample at rho = 0 is not 0: cannot keep the equilibrium";
-          continue;
+        rounds = -1;
+      }
+      // Safety net: lift by t |sin(rho/2)| until the samples, the check grid
+      // and (with cells) the proof are all satisfied.
+      auto safe_now = [&](const Eigen::VectorXd& cc) {
+        const FourierSeries sr = basis.series(cc);
+        for (size_t i = 0; i < rho.size(); ++i)
+          if (violation(sr.value(rho[i]), y[i], side) > slack) return false;
+        for (size_t i = 0; i < rho_check.size(); ++i)
+          if (violation(sr.value(rho_check[i]), y_check[i], side) > slack) return false;
+        return !use_cells || check_domination(sr, bound_side(side), *cells, dom).ok;
+      };
+      if (!safe_now(c)) {
+        double t = 1e-6 * scale;
+        Eigen::VectorXd lifted = c;
+        bool done = false;
+        for (int k = 0; k < kLiftDoublings && !done; ++k, t *= 2.0) {
+          lifted = c;
+          lifted[2 * K + 1] += lift_sign * t;
+          done = safe_now(lifted);
         }
-        c[2 * K + 1] += (side == Side::Upper ? 1.0 : -1.0) * (t * (1.0 + 1e-12) + slack);
+        if (!done) {
+          fit.message = "no safe fit at order " + std::to_string(K);
+          return fit;
+        }
+        c = lifted;
         rounds = -1;
       }
     }
-    CurveFit fit;
     fit.ok = true;
     fit.series = basis.series(c);
     fit.widen_rounds = rounds;
@@ -223,13 +273,44 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
       fit.max_violation_check = std::max(fit.max_violation_check, violation(f, y_check[i], side));
     }
     fit.within_tolerance = fit.max_error_check <= options.tolerance;
-    // The first order within tolerance; failing that, the order with the
-    // smallest check error (higher orders are not always better once the
-    // active set is cut off).
-    if (!best.ok || fit.within_tolerance || fit.max_error_check < best.max_error_check) best = fit;
-    if (fit.within_tolerance) break;
+    if (use_cells) {
+      const DominationReport rep = check_domination(fit.series, bound_side(side), *cells, dom);
+      fit.cells_given = true;
+      fit.dominates_cells = rep.ok;
+      fit.min_cell_margin = rep.min_margin;
+    }
+    return fit;
+  };
+
+  // The highest order that admits a fit (few samples can make the top ones singular).
+  CurveFit best;
+  int top = max_k;
+  for (; top >= options.min_order && conservative; --top) {
+    best = fit_order(top);
+    if (best.ok) break;
   }
-  if (!best.ok) best.message = "no order in [min_order, max_order] admits a safe fit";
+  if (best.ok && best.within_tolerance && conservative) {
+    // The smallest order within tolerance, by bisection on [min_order, top).
+    int lo = options.min_order, hi = top;
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      CurveFit f = fit_order(mid);
+      if (f.ok && f.within_tolerance && f.safe()) {
+        best = f;
+        hi = mid;
+      } else {
+        lo = mid + 1;
+      }
+    }
+  } else if (!conservative) {
+    for (int K = options.min_order; K <= max_k; ++K) {
+      CurveFit f = fit_order(K);
+      if (!f.ok) continue;
+      if (!best.ok || f.within_tolerance || f.max_error_check < best.max_error_check) best = f;
+      if (f.within_tolerance) break;
+    }
+  }
+  if (!best.ok && best.message.empty()) best.message = "no order in [min_order, max_order] admits a safe fit";
   return best;
 }
 

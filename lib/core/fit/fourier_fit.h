@@ -3,29 +3,25 @@
 //
 // least_squares: the paper's plain least-squares fit of order K.
 // conservative (default): the series plus the two kink terms of
-//   pullbounds/fourier.h, passing through f(0) = 0 (the stable equilibrium is
-//   kept) and constrained to the safe side of the samples (upper: f >= alpha,
-//   lower: f <= beta) by an active-set method: solve the equality-constrained
-//   least squares, drop a row whose multiplier has the wrong sign (not
-//   binding), else add the worst violated sample as an equality
-//   f(rho_i) = y_i, repeat. The check grid
-//   (check_factor x denser, direct solves) is then tested; its worst
-//   violation is added the same way ("widened") and the fit repeated. If the
-//   active set outgrows the coefficients (or 200 rounds pass), the order
-//   falls back to least squares through f(0) = 0 lifted to the safe side by
-//   t |sin(rho/2)| (zero at 0, so the equilibrium is still kept). Safe means within kSafetySlack (relative) on
-//   samples and check grid. Caveat: this minimises the squared gap subject to
-//   safety, not the worst gap (the minimax LP).
+//   pullbounds/fourier.h, with f(0) = 0 eliminated from the unknowns (the
+//   stable equilibrium is kept exactly), least squares on the samples subject
+//   to the safe side of a set of constraint points (upper: f >= target, lower:
+//   f <= target): a strictly convex QP solved by the dual active-set method
+//   (dual_qp.h). Without cells the targets are the check grid's direct solves
+//   (safe at those points only); with cells see fit_curve below (safe at every
+//   rho, proven). If the QP fails, the order falls back to least squares
+//   through f(0) = 0 lifted to the safe side by t |sin(rho/2)| (zero at 0).
+//   Safe means within kSafetySlack (relative). Caveat: this minimises the
+//   squared gap subject to safety, not the worst gap.
 //   Why kinks: the exact curves are continuous but have a corner at rho = 0
 //   (one-sided slopes e.g. -32 and -7.9 rad/m/rad for the smoke square) and
 //   at rho = pi; no smooth function is both safe and zero at such a corner,
 //   and a pure series converges slowly (coefficients ~ 1/k^2).
-// K is the smallest order in [min_order, max_order] whose worst error on the
-// check grid is within `tolerance`; if none is, the order with the smallest
-// check error is used and `within_tolerance` is false. least_squares is the
+// Order selection: see fit_curve. least_squares is the
 // paper's plain series (no kink terms, f(0) free). Pure function: thread-safe.
 
 #include "config/config.h"
+#include "pullbounds/cell_domination.h"
 #include "pullbounds/fourier.h"
 
 #include <string>
@@ -46,13 +42,31 @@ struct CurveFit {
   double max_violation_check = 0; // max of (y - f) upper / (f - y) lower over samples and check grid
   double safety_slack = 0;        // the slack "safe" was judged with: kSafetySlack (1 + max |y|)
   int check_points = 0;
-  bool safe() const { return max_violation_check <= safety_slack; }
-  int widen_rounds = 0;           // active-set rounds; -1 = shifted least squares
+  // Certified cells given: the fit is proven to dominate every certified cell
+  // on its whole interval (pullbounds/cell_domination.h); min_cell_margin is
+  // the smallest proven lower bound of the gap (rad/m).
+  bool cells_given = false;
+  bool dominates_cells = false;
+  double min_cell_margin = 0;
+  bool safe() const {
+    return max_violation_check <= safety_slack && (!cells_given || dominates_cells);
+  }
+  int widen_rounds = 0;           // dual-QP iterations; -1 = lifted least squares
   std::string message;
 };
 
+// With `cells` (conservative method), the fit must dominate every certified
+// cell: constraints at the cell nodes (the larger of the two adjacent
+// certificates, smaller for Lower), then the rigorous check; each interval it
+// cannot prove adds a constraint at its midpoint with the margin the proof
+// needs (M2 w^2 / 8 plus the deficit), up to kDominationRounds; if that does
+// not converge, the fit is lifted by t |sin(rho/2)| (t doubling: the gap and
+// the slope at 0 grow with t, so this terminates) until the check passes.
+// Order: K = max_order first; if it is within tolerance, the smallest K
+// within tolerance by bisection (assuming the error falls with K; every
+// candidate is checked in full either way).
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                   const config::FitOptions& options);
+                   const config::FitOptions& options, const CellTable* cells = nullptr);
 
 }  // namespace pullbounds::fit

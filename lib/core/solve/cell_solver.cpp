@@ -8,6 +8,8 @@
 #include "solve/three_row_simplex.h"
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -140,7 +142,7 @@ class NodeProblem {
 
   // Per node: the points' radii and the bounding boxes of their arcs over the
   // two cells next to the node (independent of the omega range), and the columns.
-  void prepare(const mechanics::SupportSet& set, const FrameProblem& fp, double dminus, double dplus, double wmax,
+  void prepare(const mechanics::SupportSet& set, const FrameProblem& fp, double dminus, double dplus,
                double R_cor) {
     fp_ = &fp;
     set_ = &set;
@@ -148,7 +150,6 @@ class NodeProblem {
     lift_.assign(static_cast<size_t>(n), 0.0);
     zeroth_.assign(static_cast<size_t>(n), 0);
     radius_.assign(static_cast<size_t>(n), 0.0);
-    zero_d_.assign(static_cast<size_t>(n), 0.0);
     boxes_.assign(2 * static_cast<size_t>(n), mechanics::Box{0, 0, 0, 0});
     dminus_ = dminus;
     dplus_ = dplus;
@@ -158,7 +159,6 @@ class NodeProblem {
       radius_[i] = r;
       if (!(r > 0)) continue;
       const double t = std::atan2(y, x);
-      zero_d_[i] = mechanics::zeroth_order_distance(r, wmax);
       if (dminus > 0) boxes_[2 * i] = mechanics::arc_box(r, t - dminus, t);
       if (dplus > 0) boxes_[2 * i + 1] = mechanics::arc_box(r, t, t + dplus);
     }
@@ -197,11 +197,15 @@ class NodeProblem {
         double D = kInf;
         if (has_pos) D = std::min(D, mechanics::box_to_axis_segment(box, pos0, pos1));
         if (has_neg) D = std::min(D, mechanics::box_to_axis_segment(box, neg0, neg1));
-        if (D < zero_d_[i]) zeroth = true;
-        lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
+        // Cell-local choice (see the header): this cell uses |g| <= r when the
+        // COR comes within the distance at which the lift would reach r.
+        if (D < mechanics::zeroth_order_distance(r, w))
+          zeroth = true;
+        else
+          lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
       }
       zeroth_[i] = zeroth ? 1 : 0;
-      lift_[i] = zeroth ? r : lift;
+      lift_[i] = lift;  // the largest lift of the second-order cells next to the node
     }
   }
 
@@ -213,7 +217,7 @@ class NodeProblem {
       const mechanics::MomentValue m = mechanics::moment(fp.x1[j], fp.x2[j], w);
       double G, dG;
       if (side == Side::Upper) {
-        if (zeroth_[j] && m.g + lift_[j] < radius_[j]) {
+        if (zeroth_[j] && m.g + lift_[j] < radius_[j]) {  // G = max(r, g + lift)
           G = radius_[j];
           dG = 0.0;
         } else {
@@ -222,7 +226,7 @@ class NodeProblem {
         }
         G += kCellRoundoff;
       } else {
-        if (zeroth_[j] && m.g - lift_[j] > -radius_[j]) {
+        if (zeroth_[j] && m.g - lift_[j] > -radius_[j]) {  // G = min(-r, g - lift)
           G = -radius_[j];
           dG = 0.0;
         } else {
@@ -276,7 +280,7 @@ class NodeProblem {
  private:
   const FrameProblem* fp_ = nullptr;
   const mechanics::SupportSet* set_ = nullptr;
-  std::vector<double> lift_, radius_, zero_d_;
+  std::vector<double> lift_, radius_;
   std::vector<mechanics::Box> boxes_;  // per point: arcs over the left and right cells
   std::vector<char> zeroth_;
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
@@ -340,35 +344,94 @@ class Certifier {
  public:
   Certifier(const mechanics::SupportSet& set, const std::vector<double>& rho, const CellOptions& options,
             const NodeValues* nodes)
-      : set_(set), rho_(rho), options_(options) {
+      : set_(set), rho_(rho), options_(options), fast_(FastOptions{options.tolerance}) {
     if (nodes) {
       point_lo_ = nodes->omega_lo;
       point_hi_ = nodes->omega_hi;
       point_status_ = nodes->status;
     } else {
-      FastSolver fast(FastOptions{options.tolerance});
-      for (double r : rho) {
-        const BoundResult b = fast.solve(set, r);
-        point_lo_.push_back(b.omega_lo);
-        point_hi_.push_back(b.omega_hi);
-        point_status_.push_back(b.status);
-      }
+      for (double r : rho) add_point(r, point_lo_.size());
     }
     d_ = (set.cop - set.contact).norm();
     R_cor_ = region_reach(set.cor_region, set.contact);
-    for (size_t c = 0; c + 1 < rho.size(); ++c) wmax_ = std::max(wmax_, rho[c + 1] - rho[c]);
+
+  }
+
+  // Cells, then adaptive halving of the constant cells whose excess over the
+  // point values at their ends exceeds the tolerance (CellOptions), up to
+  // max_refine_depth halvings of an original cell. Only the nodes next to a
+  // split cell are solved again (node_cache_).
+  CellCertificate run_adaptive() {
+    std::vector<int> depth(rho_.size() - 1, 0);
+    long evaluations = 0;
+    for (;;) {
+      CellCertificate out = run();
+      evaluations += out.evaluations;
+      std::vector<char> split(out.cells.size(), 0);
+      bool any = false;
+      for (size_t c = 0; c < out.cells.size(); ++c) {
+        const CellResult& cell = out.cells[c];
+        if (cell.status != BoundStatus::Ok || cell.kind != CellKind::Constant || depth[c] >= options_.max_refine_depth)
+          continue;
+        const double hi = std::max(point_hi_[c], point_hi_[c + 1]), lo = std::min(point_lo_[c], point_lo_[c + 1]);
+        const double excess = std::max(cell.upper.constant - hi, lo - cell.lower.constant);
+        const double tol = options_.refine_tolerance + options_.refine_relative * std::max(std::abs(hi), std::abs(lo));
+        if (excess > tol) split[c] = any = true;
+      }
+      if (!any) {
+        out.rho = rho_;
+        out.evaluations = evaluations;
+        return out;
+      }
+      std::vector<double> rho;
+      std::vector<double> lo, hi;
+      std::vector<BoundStatus> st;
+      std::vector<int> dep;
+      for (size_t c = 0; c + 1 < rho_.size(); ++c) {
+        rho.push_back(rho_[c]);
+        lo.push_back(point_lo_[c]);
+        hi.push_back(point_hi_[c]);
+        st.push_back(point_status_[c]);
+        if (!split[c]) {
+          dep.push_back(depth[c]);
+          continue;
+        }
+        const double m = 0.5 * (rho_[c] + rho_[c + 1]);
+        const BoundResult b = fast_.solve(set_, m);
+        rho.push_back(m);
+        lo.push_back(b.omega_lo);
+        hi.push_back(b.omega_hi);
+        st.push_back(b.status);
+        dep.push_back(depth[c] + 1);
+        dep.push_back(depth[c] + 1);
+      }
+      rho.push_back(rho_.back());
+      lo.push_back(point_lo_.back());
+      hi.push_back(point_hi_.back());
+      st.push_back(point_status_.back());
+      rho_ = std::move(rho);
+      point_lo_ = std::move(lo);
+      point_hi_ = std::move(hi);
+      point_status_ = std::move(st);
+      depth = std::move(dep);
+    }
   }
 
   CellCertificate run() {
     CellCertificate out;
     const size_t ncell = rho_.size() - 1;
     out.cells.resize(ncell);
-    std::vector<char> sine(ncell, 0);
-    for (size_t c = 0; c < ncell; ++c) sine[c] = is_sine_cell(c) ? 1 : 0;
-    // Sine cells first; those whose conditions fail become constant cells.
+    // Cells touching a zero of sin take the sine form (a constant one would
+    // contradict omega = 0 there); other cells near a zero, where the sine
+    // form's conditions hold, get it as a candidate beside the constant form
+    // and keep, per side, whichever is tighter at the cell's ends.
     std::vector<char> constant(ncell, 0);
+    std::vector<CellResult> sine_candidate(ncell);
+    std::vector<char> has_sine(ncell, 0);
     for (size_t c = 0; c < ncell; ++c) {
-      if (!sine[c]) {
+      const bool touches = is_sine_cell(c);
+      const bool one_sign = std::sin(rho_[c]) * std::sin(rho_[c + 1]) > 0.0;
+      if (!touches && !one_sign) {
         constant[c] = 1;
         continue;
       }
@@ -377,8 +440,14 @@ class Certifier {
         constant[c] = 1;
         continue;
       }
-      out.cells[c] = r;
       if (r.status == BoundStatus::InfeasibleClass) return all_infeasible(out);
+      if (touches) {
+        out.cells[c] = r;
+      } else {
+        sine_candidate[c] = r;
+        has_sine[c] = r.status == BoundStatus::Ok;
+        constant[c] = 1;
+      }
     }
     std::vector<NodeRoot> node(rho_.size());
     std::vector<char> need(rho_.size(), 0);
@@ -404,6 +473,20 @@ class Certifier {
       const double W_lo = std::min(0.0, -2.0 * shi / d_), W_hi = std::max(0.0, -2.0 * slo / d_);
       r.upper = {std::min(std::max(a.hi, b.hi), W_hi), 0.0};
       r.lower = {std::max(std::min(a.lo, b.lo), W_lo), 0.0};
+      r.status = BoundStatus::Ok;
+      if (has_sine[c]) {
+        // Both forms hold on the whole cell; keep the tighter per side (by the sum at the ends).
+        const CellResult& sc = sine_candidate[c];
+        const double x0 = rho_[c], x1 = rho_[c + 1];
+        if (sc.upper.at(x0) + sc.upper.at(x1) < r.upper.at(x0) + r.upper.at(x1)) {
+          r.upper = sc.upper;
+          r.kind = CellKind::Sine;
+        }
+        if (sc.lower.at(x0) + sc.lower.at(x1) > r.lower.at(x0) + r.lower.at(x1)) {
+          r.lower = sc.lower;
+          r.kind = CellKind::Sine;
+        }
+      }
     }
     return out;
   }
@@ -532,10 +615,19 @@ class Certifier {
   // and tighter lifts only lower Mbar), so each pass may shrink the COR
   // segment the curvature bound must avoid. Lower mirrors it.
   NodeRoot solve_node(size_t j, CellCertificate& out) {
-    NodeRoot res;
     const double rj = rho_[j];
     const double dminus = j > 0 ? rj - rho_[j - 1] : 0.0;
     const double dplus = j + 1 < rho_.size() ? rho_[j + 1] - rj : 0.0;
+    const std::array<double, 3> key{rj, dminus, dplus};
+    const auto hit = node_cache_.find(key);
+    if (hit != node_cache_.end()) return hit->second;
+    NodeRoot res = solve_node_uncached(j, rj, dminus, dplus, out);
+    node_cache_.emplace(key, res);
+    return res;
+  }
+
+  NodeRoot solve_node_uncached(size_t j, double rj, double dminus, double dplus, CellCertificate& out) {
+    NodeRoot res;
     const FrameProblem fp = make_frame_problem(set_, rj);
     const double L = fp.scale;
     double slo, shi;
@@ -553,7 +645,7 @@ class Certifier {
     pt_hi = std::clamp(pt_hi, W_lo, W_hi);
     pt_lo = std::clamp(pt_lo, W_lo, W_hi);
     NodeProblem prob;
-    prob.prepare(set_, fp, dminus, dplus, wmax_, R_cor_);
+    prob.prepare(set_, fp, dminus, dplus, R_cor_);
     const std::vector<Piece> pieces = cor_pieces(fp, dminus, dplus, W_lo, W_hi);
     RootSearch search;
     search.tolerance = options_.tolerance * L;
@@ -576,10 +668,7 @@ class Certifier {
           return res;
         }
         const double before = to - from;
-        if (upper)
-          U = r.root;
-        else
-          Lo = r.root;
+        (upper ? U : Lo) = r.root;
         const double after = upper ? U - pt_hi : pt_lo - Lo;
         if (!(after < kLiftPassShrink * before)) break;  // the range no longer shrinks much
       }
@@ -623,12 +712,21 @@ class Certifier {
     return pieces;
   }
 
+  void add_point(double r, size_t) {
+    const BoundResult b = fast_.solve(set_, r);
+    point_lo_.push_back(b.omega_lo);
+    point_hi_.push_back(b.omega_hi);
+    point_status_.push_back(b.status);
+  }
+
   const mechanics::SupportSet& set_;
-  const std::vector<double>& rho_;
+  std::vector<double> rho_;
   CellOptions options_;
+  FastSolver fast_;  // point solves at added nodes
+  std::map<std::array<double, 3>, NodeRoot> node_cache_;  // (rho_j, d-, d+) -> node roots
   std::vector<double> point_lo_, point_hi_;  // point solves at the nodes, rad/m
   std::vector<BoundStatus> point_status_;
-  double d_ = 0, R_cor_ = 0, wmax_ = 0;
+  double d_ = 0, R_cor_ = 0;
   ThreeRowSimplex lp_hi_, lp_lo_;
 };
 
@@ -676,7 +774,7 @@ CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vecto
                 nodes->status.size() != rho.size()))
     throw std::invalid_argument("certify_cells: node values do not match the grid");
   Certifier cert(set, rho, options, nodes);
-  return cert.run();
+  return cert.run_adaptive();
 }
 
 }  // namespace pullbounds::solve

@@ -22,13 +22,15 @@
 //   Mbar_j = max_{p in K} sum p_i G_i^(j). So omega_hi(rho) <= max(root_j,
 //   root_j+1), root_j = sup{omega in bracket_j : Mbar_j(omega) >= 0}; the
 //   same with lower lifts and m_min for omega_lo.
-//   Near the COR (D_ic < D*_i, mechanics::zeroth_order_distance) the lift is
-//   useless and a point takes G_i = max(r_i, g_i + r_i) at every node whose
-//   neighbourhood comes that close (lower: min(-r_i, g_i - r_i)). This is
-//   consistent across the two ends of a cell: if cell c comes within D*_i,
-//   both its nodes use it and g_i <= r_i = sup bound; if not, E_ic <=
-//   M2(D*_i) w^2 / 8 = r_i, so either form at either node is >= g_i(node) + E_ic
-//   and the interpolation argument holds.
+//   Near the COR the lift is useless: a cell c with D_ic < D*(w_c)
+//   (mechanics::zeroth_order_distance: there the lift would exceed r_i) uses
+//   |g_i| <= r_i instead, and every node next to such a cell takes
+//   G_i = max(r_i, g_i + Ebar_i) (lower: min(-r_i, g_i - Ebar_i)), Ebar_i the
+//   largest lift of its other, second-order cells. Consistent across a cell's
+//   two ends: if c uses |g| <= r, both its nodes do and g_i <= r_i bounds it;
+//   if not, each node's G_i >= g_i(node) + E_ic either way, and the
+//   interpolation argument holds. The choice is per cell, so it follows the
+//   cell width when cells are refined.
 //   The bracket is the union of the bisector brackets over N_j (SPEC 4:
 //   omega_hi(rho) lies in its own bracket), so every root the relaxation must
 //   cover lies in it, and the cell bound is also clamped to the cell's bracket.
@@ -52,7 +54,10 @@
 //   the tolerance; the returned value is the bracket's outer side.
 //
 // Sine cells (constant = 0), for the cells that touch rho = 0 or rho = pi
-// (there a constant bound would contradict omega(0) = 0 and the fits' f(0) = 0).
+// (there a constant bound would contradict omega(0) = 0 and the fits' f(0) = 0),
+// and offered to every other cell near a zero where the conditions below
+// hold: such a cell keeps, per side, the tighter of the two valid forms
+// (kind = Sine when either side uses it).
 //   With s = sin rho and nu = omega / s, the problem divided by s reads
 //     H_p(nu) = sum p_i q_i(nu) - d,   q_i = (g_i(nu s) - g_i(0)) / s
 //            = -nu x2_i^2 int_0^1 |v(x_i; t nu s)|^-3 dt,
@@ -97,9 +102,19 @@ struct CellResult {
 struct CellOptions {
   double tolerance = 1e-10;  // rad/m, on every root (outer side returned)
   int max_evaluations = 200; // per root
+  // Adaptive refinement: a constant cell whose excess over the larger point
+  // value at its ends (upper; smaller for lower) exceeds
+  // refine_tolerance + refine_relative |omega| is halved, at most
+  // max_refine_depth times (0: never). Near the COR the curvature lift grows
+  // like r^3 / D^2 and a cell can carry 10+ rad/m of excess; each halving
+  // cuts that part ~4x.
+  double refine_tolerance = 1e-2;  // rad/m
+  double refine_relative = 1e-3;
+  int max_refine_depth = 3;
 };
 
 struct CellCertificate {
+  std::vector<double> rho;        // the cell grid: the input grid plus the nodes refinement added
   std::vector<CellResult> cells;  // size rho.size() - 1; cell c is [rho[c], rho[c+1]]
   long evaluations = 0;           // LP solves
   std::string message;            // first failure, empty when every cell is Ok or infeasible

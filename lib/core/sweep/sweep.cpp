@@ -1,5 +1,6 @@
 #include "sweep/sweep.h"
 
+#include "solve/cell_solver.h"
 #include "solve/fast_solver.h"
 #include "solve/reference_solver.h"
 
@@ -36,6 +37,48 @@ std::vector<double> dense_grid(const std::vector<double>& samples, int factor) {
       out.push_back(q == 0 ? samples[i] : samples[i] + (samples[i + 1] - samples[i]) * q / factor);
   out.push_back(samples.back());
   return out;
+}
+
+void certify_task(const mechanics::SupportSet& set, const std::vector<double>& rho, double tolerance, TaskResult& r) {
+  r.cell_rho = solve::refine_for_sine_cells(set, rho);
+  // Point values at the cell nodes: the sweep's where the grids share a node,
+  // a fresh solve at the added ones (fixed order: deterministic).
+  solve::NodeValues nodes;
+  solve::FastSolver fast(solve::FastOptions{tolerance});
+  size_t j = 0;
+  for (double x : r.cell_rho) {
+    while (j < rho.size() && rho[j] < x) ++j;
+    if (j < rho.size() && rho[j] == x) {
+      nodes.omega_lo.push_back(r.omega_lo[j]);
+      nodes.omega_hi.push_back(r.omega_hi[j]);
+      nodes.status.push_back(static_cast<solve::BoundStatus>(r.status[j]));
+    } else {
+      const solve::BoundResult b = fast.solve(set, x);
+      nodes.omega_lo.push_back(b.omega_lo);
+      nodes.omega_hi.push_back(b.omega_hi);
+      nodes.status.push_back(b.status);
+    }
+  }
+  solve::CellOptions options;
+  options.tolerance = tolerance;
+  const solve::CellCertificate cert = solve::certify_cells(set, r.cell_rho, options, &nodes);
+  r.cell_rho = cert.rho;
+  const size_t n = cert.cells.size();
+  r.cell_upper.assign(2 * n, 0.0);
+  r.cell_lower.assign(2 * n, 0.0);
+  r.cell_kind.assign(n, 0);
+  r.cell_status.assign(n, 0);
+  for (size_t c = 0; c < n; ++c) {
+    const solve::CellResult& cell = cert.cells[c];
+    r.cell_status[c] = static_cast<int32_t>(cell.status);
+    r.cell_kind[c] = static_cast<int32_t>(cell.kind);
+    if (cell.status != solve::BoundStatus::Ok) continue;
+    r.cell_upper[2 * c] = cell.upper.constant;
+    r.cell_upper[2 * c + 1] = cell.upper.sine;
+    r.cell_lower[2 * c] = cell.lower.constant;
+    r.cell_lower[2 * c + 1] = cell.lower.sine;
+  }
+  r.cell_evaluations = cert.evaluations;
 }
 
 std::vector<TaskIndex> enumerate_tasks(const config::Config& config) {
@@ -86,6 +129,7 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
         r.omega_hi[j] = b.omega_hi;
       }
     }
+    certify_task(set, result.rho_dense, config.solver.tolerance, r);
     const size_t d = ++done;
     if (progress) {
 #pragma omp critical(pullbounds_progress)

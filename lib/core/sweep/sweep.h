@@ -3,6 +3,9 @@
 // rho grid (the config's samples with check_factor - 1 points inserted in
 // each interval, so the samples are every check_factor-th dense point).
 //
+// Each task also certifies every interval of the dense grid (solve/cell_solver.h)
+// from its point solves.
+//
 // Tasks are numbered object-major, then contact, then class; task t belongs
 // to shard k of n when t % n == k. Each task runs on one thread with its own
 // FastSolver, reset at the task's start, and writes only its own slot, so the
@@ -32,6 +35,15 @@ struct TaskResult {
   std::vector<double> omega_lo, omega_hi;  // on the dense grid, rad/m (0 where not ok)
   std::vector<int32_t> status;       // solve::BoundStatus per dense rho
   long evaluations = 0;
+  // Certified cells (SPEC 9) on the task's cell grid: the dense grid refined
+  // next to rho = 0 and +-pi (solve::refine_for_sine_cells). On cell c,
+  // omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho) and
+  // omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho) (rad/m).
+  std::vector<double> cell_rho;                // (cells + 1,) radians
+  std::vector<double> cell_upper, cell_lower;  // (cells, 2) row-major: constant, sine
+  std::vector<int32_t> cell_kind;              // solve::CellKind per cell
+  std::vector<int32_t> cell_status;            // solve::BoundStatus per cell
+  long cell_evaluations = 0;
 };
 
 struct SweepResult {
@@ -40,6 +52,9 @@ struct SweepResult {
   Shard shard;
   std::vector<TaskResult> tasks;     // size objects x contacts x classes
 };
+
+// Fills r's cell fields from its point solves on `rho` (thread-safe).
+void certify_task(const mechanics::SupportSet& set, const std::vector<double>& rho, double tolerance, TaskResult& r);
 
 std::vector<double> dense_grid(const std::vector<double>& samples, int factor);
 

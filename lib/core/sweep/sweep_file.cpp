@@ -18,6 +18,15 @@ std::string task_name(size_t t) {
 }
 }  // namespace
 
+void write_cells(const h5::Node& node, const TaskResult& r) {
+  const hsize_t c = r.cell_kind.size();
+  h5::write_doubles(node, schema::kRhoCells, r.cell_rho, {c + 1});
+  h5::write_doubles(node, schema::kCellUpper, r.cell_upper, {c, 2});
+  h5::write_doubles(node, schema::kCellLower, r.cell_lower, {c, 2});
+  h5::write_ints(node, schema::kCellKind, r.cell_kind, {c});
+  h5::write_ints(node, schema::kCellStatus, r.cell_status, {c});
+}
+
 void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path) {
   io::AtomicOutput out(path);
   {
@@ -42,6 +51,8 @@ void write_sweep(const config::Config& config, const SweepResult& result, const 
       h5::write_attr(gn, schema::kAttrNPoints, int64_t{r.n_points});
       h5::write_attr(gn, schema::kAttrMassCap, r.mass_cap);
       h5::write_attr(gn, "evaluations", int64_t{r.evaluations});
+      write_cells(gn, r);
+      h5::write_attr(gn, "cell_evaluations", int64_t{r.cell_evaluations});
     }
     file.close();
   }
@@ -77,6 +88,16 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
     tr.n_points = static_cast<int>(h5::read_attr_int(gn, schema::kAttrNPoints));
     tr.mass_cap = h5::read_attr_double(gn, schema::kAttrMassCap);
     tr.evaluations = h5::read_attr_int(gn, "evaluations");
+    tr.cell_rho = h5::read_doubles(gn, schema::kRhoCells);
+    tr.cell_upper = h5::read_doubles(gn, schema::kCellUpper);
+    tr.cell_lower = h5::read_doubles(gn, schema::kCellLower);
+    tr.cell_kind = h5::read_ints(gn, schema::kCellKind);
+    tr.cell_status = h5::read_ints(gn, schema::kCellStatus);
+    const size_t cells = tr.cell_rho.size() - 1;
+    if (tr.cell_kind.size() != cells || tr.cell_status.size() != cells || tr.cell_upper.size() != 2 * cells ||
+        tr.cell_lower.size() != 2 * cells)
+      throw std::runtime_error(gn.where("") + ": cell datasets do not match rho_cells in length");
+    tr.cell_evaluations = h5::read_attr_int(gn, "cell_evaluations");
   }
   return r;
 }

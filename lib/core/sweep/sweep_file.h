@@ -5,11 +5,16 @@
 // Written atomically; the same SweepResult always gives the same bytes.
 
 #include "config/config.h"
+#include "pullbounds_internal/h5io.h"
 #include "sweep/sweep.h"
 
 #include <string>
 
 namespace pullbounds::sweep {
+
+// A task's certified cells (rho_cells, cell_upper, cell_lower, cell_kind,
+// cell_status) under `node`: the same datasets in sweep files and tables.
+void write_cells(const h5::Node& node, const TaskResult& r);
 
 void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path);
 // Reads a sweep file; `config_sha256_out` receives the config hash it was made from.

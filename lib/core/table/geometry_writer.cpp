@@ -1,6 +1,6 @@
 #include "table/geometry_writer.h"
 
-#include "io/sha256.h"
+#include "pullbounds_internal/sha256.h"
 #include "pullbounds/build_info.h"
 #include "pullbounds/table_schema.h"
 

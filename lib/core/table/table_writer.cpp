@@ -3,6 +3,8 @@
 #include "fit/fourier_fit.h"
 #include "io/atomic_output.h"
 #include "pullbounds/table_schema.h"
+#include "pullbounds_internal/table_digest.h"
+#include "sweep/sweep_file.h"
 #include "solve/bound_result.h"
 #include "table/geometry_writer.h"
 
@@ -12,6 +14,7 @@
 #include <stdexcept>
 
 namespace pullbounds::table {
+using pullbounds::CellTable;
 namespace {
 
 std::string contact_name(size_t k) {
@@ -22,6 +25,7 @@ std::string contact_name(size_t k) {
 
 struct TaskFits {
   bool feasible = false;
+  std::string message;  // why a task with point solves has no fits
   std::vector<double> lo, hi;  // samples
   std::vector<int32_t> status;
   fit::CurveFit upper, lower;
@@ -43,6 +47,7 @@ void write_fit(const h5::Node& parent, const char* name, const fit::CurveFit& f,
   h5::write_attr(gn, "within_tolerance", int64_t{f.within_tolerance ? 1 : 0});
   h5::write_attr(gn, "tolerance", o.tolerance);
   h5::write_attr(gn, "value_at_zero", f.series.value(0.0));
+  h5::write_attr(gn, schema::kAttrCellMargin, f.min_cell_margin);
 }
 
 }  // namespace
@@ -62,16 +67,21 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
   for (long t = 0; t < n; ++t) {
     const sweep::TaskResult& r = sweep.tasks[static_cast<size_t>(t)];
     TaskFits& f = fits[static_cast<size_t>(t)];
-    f.feasible = std::all_of(r.status.begin(), r.status.end(),
-                             [](int32_t s) { return s == static_cast<int32_t>(solve::BoundStatus::Ok); });
+    const auto ok = [](int32_t s) { return s == static_cast<int32_t>(solve::BoundStatus::Ok); };
+    f.feasible = std::all_of(r.status.begin(), r.status.end(), ok) &&
+                 std::all_of(r.cell_status.begin(), r.cell_status.end(), ok);
+    if (std::all_of(r.status.begin(), r.status.end(), ok) && !f.feasible)
+      f.message = "a certified cell failed although every point solve succeeded";
     for (size_t j = 0; j < r.omega_lo.size(); j += static_cast<size_t>(factor)) {
       f.lo.push_back(r.omega_lo[j]);
       f.hi.push_back(r.omega_hi[j]);
       f.status.push_back(r.status[j]);
     }
     if (!f.feasible) continue;
-    f.upper = fit::fit_curve(config.rho, f.hi, sweep.rho_dense, r.omega_hi, fit::Side::Upper, config.fit);
-    f.lower = fit::fit_curve(config.rho, f.lo, sweep.rho_dense, r.omega_lo, fit::Side::Lower, config.fit);
+    const CellTable up{&r.cell_rho, &r.cell_upper, &r.cell_status};
+    const CellTable low{&r.cell_rho, &r.cell_lower, &r.cell_status};
+    f.upper = fit::fit_curve(config.rho, f.hi, sweep.rho_dense, r.omega_hi, fit::Side::Upper, config.fit, &up);
+    f.lower = fit::fit_curve(config.rho, f.lo, sweep.rho_dense, r.omega_lo, fit::Side::Lower, config.fit, &low);
   }
 
   TableSummary summary;
@@ -79,6 +89,7 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
     const auto& ti = tasks[t];
     const std::string where = config.objects[ti.object].name + " contact " + std::to_string(ti.contact) + " " +
                               config.classes[ti.bound_class].key();
+    if (!fits[t].message.empty()) throw std::runtime_error(where + ": " + fits[t].message);
     if (!fits[t].feasible) {
       summary.infeasible_curves += 2;
       continue;
@@ -88,8 +99,9 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       if (!f->ok) throw std::runtime_error("fit failed for " + where + " " + bound + ": " + f->message);
       // The fitter's own definition of safe, not a second threshold here.
       if (config.fit.method == config::FitMethod::Conservative && !f->safe())
-        throw std::runtime_error("conservative fit for " + where + " " + bound + " is unsafe on the check grid by " +
-                                 std::to_string(f->max_violation_check) + " rad/m");
+        throw std::runtime_error("conservative fit for " + where + " " + bound + " is not proven safe (check grid " +
+                                 std::to_string(f->max_violation_check) + " rad/m, cells " +
+                                 (f->dominates_cells ? "dominated" : "not dominated") + ")");
       ++summary.curves;
       summary.over_tolerance += f->within_tolerance ? 0 : 1;
       summary.worst_error_check = std::max(summary.worst_error_check, f->max_error_check);
@@ -124,6 +136,7 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
           h5::write_doubles(kn, schema::kOmegaHi, f.hi, {f.hi.size()});
           h5::write_ints(kn, schema::kStatus, f.status, {f.status.size()});
           h5::write_attr(kn, schema::kAttrFeasible, int64_t{f.feasible ? 1 : 0});
+          sweep::write_cells(kn, sweep.tasks[t]);
           h5::write_attr(kn, schema::kAttrNPoints, int64_t{sweep.tasks[t].n_points});
           h5::write_attr(kn, schema::kAttrMassCap,  // 0 = no cap (exact, peshkin)
                          std::isfinite(sweep.tasks[t].mass_cap) ? sweep.tasks[t].mass_cap : 0.0);
@@ -136,6 +149,9 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
     }
     file.close();
   }
+  // The content digest over everything just written (SPEC 11): every loader
+  // recomputes and compares it.
+  h5::write_content_digest(out.temporary_path());
   out.commit();
   return summary;
 }

@@ -46,6 +46,7 @@ Handle dataset_create_plist(const std::vector<hsize_t>& dims) {
     H5Pset_chunk(plist.id(), static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(plist.id());
     H5Pset_deflate(plist.id(), kDeflateLevel);
+    H5Pset_fletcher32(plist.id());  // HDF5 verifies it on every read of a chunk
   }
   return plist;
 }
@@ -197,6 +198,60 @@ File File::open_read(const std::string& path) {
   f.handle_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::Kind::File);
   if (!f.handle_.valid()) fail(path, "cannot open HDF5 file (truncated or corrupt?)");
   return f;
+}
+
+File File::open_write(const std::string& path) {
+  silence_hdf5_once();
+  File f;
+  f.path_ = path;
+  f.handle_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), Handle::Kind::File);
+  if (!f.handle_.valid()) fail(path, "cannot open HDF5 file for writing");
+  return f;
+}
+
+namespace {
+ValueClass class_of_type(hid_t type) {
+  switch (H5Tget_class(type)) {
+    case H5T_FLOAT: return ValueClass::Float;
+    case H5T_INTEGER: return ValueClass::Integer;
+    case H5T_STRING: return ValueClass::String;
+    default: return ValueClass::Other;
+  }
+}
+herr_t collect_attribute(hid_t, const char* name, const H5A_info_t*, void* data) {
+  static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+  return 0;
+}
+}  // namespace
+
+ValueClass child_class(const Node& parent, const std::string& name) {
+  const hid_t id = H5Oopen(parent.id, name.c_str(), H5P_DEFAULT);
+  if (id < 0) fail(parent.where(name), "cannot open");
+  const H5I_type_t kind = H5Iget_type(id);
+  ValueClass c = ValueClass::Other;
+  if (kind == H5I_GROUP) {
+    c = ValueClass::Group;
+  } else if (kind == H5I_DATASET) {
+    Handle type(H5Dget_type(id), Handle::Kind::Datatype);
+    c = class_of_type(type.id());
+  }
+  H5Oclose(id);
+  return c;
+}
+
+ValueClass attribute_class(const Node& node, const std::string& name) {
+  Handle a = open_attr(node, name);
+  Handle type(H5Aget_type(a.id()), Handle::Kind::Datatype);
+  return class_of_type(type.id());
+}
+
+std::vector<std::string> attribute_names(const Node& node) {
+  std::vector<std::string> names;
+  hsize_t index = 0;
+  if (H5Aiterate2(node.id, H5_INDEX_NAME, H5_ITER_INC, &index, collect_attribute, &names) < 0)
+    fail(node.file + ":" + node.path, "cannot list attributes");
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 void File::close() {

@@ -1,8 +1,11 @@
 #include "pullbounds/table.h"
 
+#include "pullbounds/cell_domination.h"
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/h5io.h"
+#include "pullbounds_internal/table_digest.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -11,6 +14,11 @@ namespace pullbounds {
 namespace {
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) { throw TableError(where + ": " + what); }
+
+// Round-off allowed below a cell when proving domination, relative to 1 + max |sample|
+// (the writer's fit::kSafetySlack is 1e-12; the reader allows a little more for
+// the evaluation order of a different build).
+constexpr double kDominationSlack = 1e-11;
 
 std::vector<double> finite_doubles(const h5::Node& n, const std::string& name, size_t rows, size_t cols) {
   std::vector<hsize_t> dims;
@@ -44,15 +52,42 @@ FourierSeries read_series(const h5::Node& n, const std::string& name, std::strin
   if (s.a.empty()) fail(gn.where(schema::kCoeffA), "empty coefficient vector");
   if (h5::read_attr_int(gn, schema::kAttrOrder) != s.order())
     fail(gn.where("@order"), "does not match the coefficient count");
-  // Schema 1.0 tables have no kink terms: they are 0 there.
+  // Required since schema 1.1; a missing one is an error, never a default.
   for (auto [attr, value] : {std::pair{schema::kAttrKinkZero, &s.kink_zero}, std::pair{schema::kAttrKinkPi, &s.kink_pi}}) {
-    if (!h5::has_attr(gn, attr)) continue;
+    if (!h5::has_attr(gn, attr)) fail(gn.where(std::string("@") + attr), "required attribute is missing");
     *value = h5::read_attr_double(gn, attr);
     if (!std::isfinite(*value)) fail(gn.where(std::string("@") + attr), "is not finite");
   }
   method = h5::read_attr_string(gn, schema::kAttrFitMethod);
   err = h5::read_attr_double(gn, schema::kAttrErrorCheck);
   return s;
+}
+
+// The semantics that are cheap to prove (SPEC 11): fits on the safe side of
+// every certified cell over the whole interval, upper >= lower at the samples.
+void verify_curves(const h5::Node& kn, const BoundCurves& b) {
+  double scale = 1.0;
+  for (double v : b.omega_hi) scale = std::max(scale, 1.0 + std::abs(v));
+  for (double v : b.omega_lo) scale = std::max(scale, 1.0 + std::abs(v));
+  DominationOptions o;
+  o.slack = kDominationSlack * scale;
+  o.max_failures = 1;
+  for (int side = 0; side < 2; ++side) {
+    const bool up = side == 0;
+    const CellTable cells{&b.cell_rho, up ? &b.cell_upper : &b.cell_lower, &b.cell_status};
+    const DominationReport rep = check_domination(up ? b.upper : b.lower, up ? BoundSide::Upper : BoundSide::Lower, cells, o);
+    if (!rep.ok) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "the " << (up ? "upper" : "lower") << " fit is not proven on the safe side of its certified cells on rho in ["
+         << rep.failures.front().rho_lo << ", " << rep.failures.front().rho_hi << "] (short by "
+         << rep.failures.front().deficit << " rad/m): the table is damaged or was not built by pullbounds-fit";
+      fail(kn.where(up ? schema::kUpper : schema::kLower), os.str());
+    }
+  }
+  for (double r : std::vector<double>{-3.0, -2.0, -1.0, -0.5, 0.5, 1.0, 2.0, 3.0})
+    if (b.upper.value(r) < b.lower.value(r) - o.slack)
+      fail(kn.where(schema::kUpper), "the upper fit falls below the lower fit at rho = " + std::to_string(r));
 }
 
 }  // namespace
@@ -77,6 +112,14 @@ Table Table::open(const std::string& path) {
     if (t.schema_major_ != schema::kMajor)
       fail(path, "schema_major = " + std::to_string(t.schema_major_) + ": this reader supports schema " +
                      std::to_string(schema::kMajor) + ".x (rebuild the table or update pullbounds)");
+    // Integrity first (SPEC 11): nothing is read as numbers before the digest matches.
+    if (!h5::has_attr(root, schema::kAttrDigest))
+      fail(path + ":/@" + schema::kAttrDigest, "required attribute is missing (not a schema-2 table, or damaged)");
+    const std::string stored = h5::read_attr_string(root, schema::kAttrDigest);
+    const std::string actual = h5::content_digest(root);
+    if (stored != actual)
+      fail(path, "content digest mismatch (stored " + stored.substr(0, 12) + "..., computed " + actual.substr(0, 12) +
+                     "...): the file was changed after pullbounds-fit wrote it");
     t.generator_ = h5::read_attr_string(root, schema::kAttrGenerator);
     t.git_commit_ = h5::read_attr_string(root, schema::kAttrGitCommit);
     t.config_name_ = h5::read_attr_string(root, schema::kAttrConfigName);
@@ -123,9 +166,19 @@ Table Table::open(const std::string& path) {
           b.omega_hi = finite_doubles(kn, schema::kOmegaHi, c.rho.size(), 0);
           b.feasible = h5::read_attr_int(kn, schema::kAttrFeasible) != 0;
           b.n_points = static_cast<int>(h5::read_attr_int(kn, schema::kAttrNPoints));
+          b.cell_rho = finite_doubles(kn, schema::kRhoCells, 0, 0);
+          if (b.cell_rho.size() < 2) fail(kn.where(schema::kRhoCells), "needs at least two nodes");
+          for (size_t i = 0; i + 1 < b.cell_rho.size(); ++i)
+            if (!(b.cell_rho[i + 1] > b.cell_rho[i])) fail(kn.where(schema::kRhoCells), "must increase strictly");
+          const size_t ncell = b.cell_rho.size() - 1;
+          b.cell_upper = finite_doubles(kn, schema::kCellUpper, ncell, 2);
+          b.cell_lower = finite_doubles(kn, schema::kCellLower, ncell, 2);
+          b.cell_status = h5::read_ints(kn, schema::kCellStatus);
+          if (b.cell_status.size() != ncell) fail(kn.where(schema::kCellStatus), "does not match rho_cells");
           if (b.feasible) {
             b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
             b.lower = read_series(kn, schema::kLower, b.fit_method, b.max_error_check_lower);
+            verify_curves(kn, b);
           }
           c.classes.push_back(std::move(b));
         }

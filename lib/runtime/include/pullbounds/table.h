@@ -7,7 +7,10 @@
 //   double alpha = c.upper.value(rho), beta = c.lower.value(rho);
 //
 // open() validates everything it loads and throws TableError naming the file
-// and dataset: unknown schema major, missing datasets, wrong shapes, NaN/inf.
+// and dataset: unknown schema major, missing datasets or attributes (no
+// defaults), wrong shapes, NaN/inf, and the semantics: every fit must be
+// proven on the safe side of every certified cell (check_domination), and the
+// upper fit must not fall below the lower one at the samples.
 // A loaded Table is immutable and thread-safe to read.
 
 #include "pullbounds/fourier.h"
@@ -39,6 +42,13 @@ struct BoundCurves {
   double max_error_check_upper = 0;  // rad/m, against direct solves on the check grid
   double max_error_check_lower = 0;
   int n_points = 0;
+  // Certified cells (schema 2.0, pullbounds/cell_domination.h): on
+  // [cell_rho[c], cell_rho[c+1]], omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho)
+  // and omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho); cell_status 0 = certified.
+  // open() has proven upper >= every upper cell and lower <= every lower cell on the
+  // whole interval, so upper.value(rho) >= omega_hi(rho) at EVERY rho.
+  std::vector<double> cell_rho, cell_upper, cell_lower;
+  std::vector<int32_t> cell_status;
 };
 
 struct ContactEntry {

@@ -6,8 +6,10 @@
 
 namespace pullbounds::schema {
 
-inline constexpr int kMajor = 1;
-inline constexpr int kMinor = 1;  // 1.1: kink terms of the fits
+// 2.0: certified cells, integrity digest, fletcher32 on every dataset; a 1.x
+// reader would take a 2.0 table's fits as guaranteed without the cells.
+inline constexpr int kMajor = 2;
+inline constexpr int kMinor = 0;
 
 inline constexpr const char* kFormatTable = "pullbounds-table";
 inline constexpr const char* kFormatDiscretization = "pullbounds-discretization";
@@ -51,6 +53,14 @@ inline constexpr const char* kUpper = "upper";                       // fit grou
 inline constexpr const char* kLower = "lower";                       // fit group of beta
 inline constexpr const char* kCoeffA = "a";                          // (K + 1,)
 inline constexpr const char* kCoeffB = "b";                          // (K + 1,)
+// Certified cells (schema 2.0), per class group; cell c is [rho_cells[c], rho_cells[c+1]].
+inline constexpr const char* kRhoCells = "rho_cells";      // (C + 1,): the dense grid, refined at 0 and +-pi
+inline constexpr const char* kCellUpper = "cell_upper";    // (C, 2): omega_hi <= [c,0] + [c,1] sin(rho)
+inline constexpr const char* kCellLower = "cell_lower";    // (C, 2): omega_lo >= [c,0] + [c,1] sin(rho)
+inline constexpr const char* kCellKind = "cell_kind";      // (C,) int32: 0 constant, 1 sine
+inline constexpr const char* kCellStatus = "cell_status";  // (C,) int32: as status
+// Integrity (schema 2.0): SHA-256 over every dataset and numeric attribute, root attribute.
+inline constexpr const char* kAttrDigest = "content_sha256";
 
 // Object attributes.
 inline constexpr const char* kAttrGridSpacing = "grid_spacing";
@@ -72,5 +82,6 @@ inline constexpr const char* kAttrCheckPoints = "check_points";
 inline constexpr const char* kAttrViolationCheck = "max_violation_check";  // rad/m, conservative side
 inline constexpr const char* kAttrKinkZero = "kink_zero";  // coefficient of |sin(rho/2)|, since 1.1
 inline constexpr const char* kAttrKinkPi = "kink_pi";      // coefficient of |cos(rho/2)|, since 1.1
+inline constexpr const char* kAttrCellMargin = "min_cell_margin";  // rad/m, proven gap fit - cells (2.0)
 
 }  // namespace pullbounds::schema

@@ -46,6 +46,7 @@ class File {
  public:
   static File create(const std::string& path);  // truncates
   static File open_read(const std::string& path);
+  static File open_write(const std::string& path);  // read-write, existing file
   Node root() const { return Node{handle_.id(), path_, ""}; }
   const std::string& path() const { return path_; }
   void close();
@@ -76,6 +77,12 @@ std::vector<double> read_doubles(const Node& parent, const std::string& name,
 std::vector<int32_t> read_ints(const Node& parent, const std::string& name,
                                std::vector<hsize_t>* dims_out = nullptr);
 std::string read_string_dataset(const Node& parent, const std::string& name);
+
+// What a name holds, for the content digest's walk (table_digest.h).
+enum class ValueClass { Group, Float, Integer, String, Other };
+ValueClass child_class(const Node& parent, const std::string& name);
+ValueClass attribute_class(const Node& node, const std::string& name);
+std::vector<std::string> attribute_names(const Node& node);  // sorted by name
 
 // Attributes on a node (file root or group).
 void write_attr(const Node& node, const std::string& name, const std::string& value);

@@ -1,4 +1,4 @@
-#include "io/sha256.h"
+#include "pullbounds_internal/sha256.h"
 
 #include <cstdint>
 #include <cstdio>

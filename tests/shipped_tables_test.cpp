@@ -1,0 +1,89 @@
+// The shipped tables keep their promise off every grid (issue 11's acceptance
+// test): at held-out rho the fits are never on the unsafe side of a direct
+// solve (fast solver, same discretisation as the table, rebuilt from the
+// config the table records). The rho are ours, not the sweep's: uniform
+// random, log-spaced toward 0 and pi from both sides, and clusters around the
+// steepest steps of each sampled curve.
+#include "config/config.h"
+#include "model/object_model.h"
+#include "pullbounds/table.h"
+#include "solve/fast_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace {
+using namespace pullbounds;
+
+constexpr double kUnsafeTolerance = 1e-9;  // rad/m: the acceptance threshold
+
+std::vector<double> held_out_rho(const BoundCurves& c, const std::vector<double>& rho_samples, std::mt19937_64& rng,
+                                 int uniform) {
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  std::vector<double> r;
+  for (int i = 0; i < uniform; ++i) r.push_back(u(rng));
+  for (double e = 1e-7; e < 0.3; e *= 2.2)
+    for (double z : {0.0, M_PI, -M_PI})
+      for (double s : {-1.0, 1.0}) {
+        const double x = z + s * e;
+        if (x >= -M_PI && x <= M_PI) r.push_back(x);
+      }
+  // The steepest sampled steps of both bounds, with a cluster of rho across each.
+  std::vector<std::pair<double, size_t>> steep;
+  for (size_t i = 0; i + 1 < rho_samples.size(); ++i)
+    steep.push_back({std::max(std::abs(c.omega_hi[i + 1] - c.omega_hi[i]), std::abs(c.omega_lo[i + 1] - c.omega_lo[i])), i});
+  std::sort(steep.rbegin(), steep.rend());
+  for (size_t k = 0; k < std::min<size_t>(3, steep.size()); ++k) {
+    const size_t i = steep[k].second;
+    std::uniform_real_distribution<double> in(rho_samples[i], rho_samples[i + 1]);
+    for (int j = 0; j < 8; ++j) r.push_back(in(rng));
+  }
+  return r;
+}
+
+void check_table(const std::string& name, int contacts_per_object, int uniform) {
+  const Table t = Table::open(std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/" + name);
+  const config::Config cfg = config::parse_config(t.config_text(), std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/" +
+                                                                       t.config_name() + ".yaml");
+  const auto models = model::build_models(cfg);
+  std::mt19937_64 rng(4711);
+  long checked = 0;
+  double worst = -1e300;
+  for (size_t o = 0; o < cfg.objects.size(); ++o) {
+    const auto& spec = cfg.objects[o];
+    const ObjectEntry& entry = t.object(spec.name);
+    ASSERT_EQ(entry.contacts.size(), spec.contacts.size());
+    std::vector<size_t> picks(spec.contacts.size());
+    for (size_t k = 0; k < picks.size(); ++k) picks[k] = k;
+    std::shuffle(picks.begin(), picks.end(), rng);
+    picks.resize(std::min<size_t>(picks.size(), static_cast<size_t>(contacts_per_object)));
+    for (size_t k : picks) {
+      for (size_t c = 0; c < cfg.classes.size(); ++c) {
+        const BoundCurves& curves = entry.contacts[k].classes[c];
+        if (!curves.feasible) continue;
+        const auto set = models[o].support_set(k, cfg.classes[c]);
+        solve::FastSolver fast(solve::FastOptions{1e-12});
+        for (double r : held_out_rho(curves, entry.contacts[k].rho, rng, uniform)) {
+          const solve::BoundResult b = fast.solve(set, r);
+          ASSERT_EQ(b.status, solve::BoundStatus::Ok) << spec.name << " contact " << k << " rho " << r;
+          const double unsafe = std::max(b.omega_hi - curves.upper.value(r), curves.lower.value(r) - b.omega_lo);
+          worst = std::max(worst, unsafe);
+          ++checked;
+          EXPECT_LE(unsafe, kUnsafeTolerance) << name << " " << spec.name << " contact " << k << " "
+                                              << curves.class_key << " rho " << r << ": solve [" << b.omega_lo << ", "
+                                              << b.omega_hi << "], fits [" << curves.lower.value(r) << ", "
+                                              << curves.upper.value(r) << "]";
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 500);
+  std::printf("%s: %ld held-out rho checked, worst unsafe excursion %.3g rad/m\n", name.c_str(), checked, worst);
+}
+}  // namespace
+
+TEST(ShippedTables, AcrylicFitsAreSafeAtHeldOutRho) { check_table("acrylic.h5", 8, 150); }
+TEST(ShippedTables, MitFitsAreSafeAtHeldOutRho) { check_table("mit.h5", 2, 40); }
