@@ -63,6 +63,19 @@ nightly: build
 # refreshes tables/mit.h5; the report reads it as it is.
 REPORTS := reports
 NPODS   := $(BUILD)/tables/npods.h5
+# `make report NPOD_COUNT=150`: the n-pod families with 150 pods each instead of
+# 30 (a low-noise comparison; the standard errors in table1.md say how much).
+ifneq ($(NPOD_COUNT),)
+NPODS   := $(BUILD)/tables/npods_$(NPOD_COUNT).h5
+$(BUILD)/configs/npods_$(NPOD_COUNT).yaml: configs/npods.yaml
+	@mkdir -p $(BUILD)/configs
+	@echo "$(NPOD_COUNT)" | grep -Eq '^[1-9][0-9]{0,3}$$' || { echo "NPOD_COUNT=$(NPOD_COUNT): must be an integer in 1..9999"; exit 2; }
+	sed 's/count: 30,/count: $(NPOD_COUNT),/' $< > $@
+$(NPODS): $(BUILD)/configs/npods_$(NPOD_COUNT).yaml $(STAGES)
+	@mkdir -p $(SWEEPS) $(BUILD)/tables
+	$(BIN)/pullbounds-sweep $< -o $(SWEEPS)/npods_$(NPOD_COUNT).sweep.h5
+	$(BIN)/pullbounds-fit $< $(SWEEPS)/npods_$(NPOD_COUNT).sweep.h5 -o $@
+endif
 report: build
 	@$(MAKE) --no-print-directory $(NPODS)
 	$(BIN)/pullbounds-report MIT=tables/mit.h5 $(NPODS) --families MIT,bipod,tripod,quadrapod --out-dir $(REPORTS)

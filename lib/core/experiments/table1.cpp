@@ -147,7 +147,9 @@ std::string table1_markdown(const Table1& t) {
      << "Distance pulled (metres) in a straight line for the deviation rho to fall from 90 degrees to 1 degree,\n"
      << "integrating rho' = gamma(rho) with gamma the upper (alpha) or lower (beta) bound of each class\n"
      << "(SPEC 5). Mean +- sample standard deviation over the configurations (object, contact) of a family;\n"
-     << "(n) configurations in the cell; configurations whose class is empty (SPEC 3) are left out and counted.\n\n"
+     << "(n) configurations in the cell, with se = std / sqrt(n), the standard error of the mean (a family\n"
+     << "of n random objects is one draw: two draws differ by about sqrt(2) se); configurations whose class\n"
+     << "is empty (SPEC 3) are left out and counted.\n\n"
      << "## From the sampled bound curves (linear interpolation)\n\n";
   header();
   for (const auto& family : t.families)
@@ -155,7 +157,8 @@ std::string table1_markdown(const Table1& t) {
       md << "| " << family << " | " << bound << " |";
       for (const auto& k : t.classes) {
         const auto& c = cell(family, k, bound);
-        md << " " << fmt(c.mean, "%.4f") << " +- " << fmt(c.std, "%.4f") << " (" << c.n << ")";
+        md << " " << fmt(c.mean, "%.4f") << " +- " << fmt(c.std, "%.4f") << " (" << c.n << "; se "
+           << fmt(c.n > 0 ? c.std / std::sqrt(static_cast<double>(c.n)) : NAN, "%.4f") << ")";
         if (c.excluded) md << ", " << c.excluded << " empty";
         if (c.not_converged) md << ", " << c.not_converged << " not converged";
         md << " |";
@@ -185,13 +188,14 @@ std::string table1_markdown(const Table1& t) {
 
 std::string table1_csv(const Table1& t) {
   std::ostringstream csv;
-  csv << "family,class,bound,mean,std,n,excluded,not_converged,mean_fourier,std_fourier,flagged\n";
+  csv << "family,class,bound,mean,std,n,excluded,not_converged,mean_fourier,std_fourier,flagged,std_error\n";
   for (const auto& family : t.families)
     for (const auto& c : t.cells) {
       if (c.family != family) continue;
       csv << c.family << "," << c.class_key << "," << c.bound << "," << fmt(c.mean, "%.9g") << "," << fmt(c.std, "%.9g")
         << "," << c.n << "," << c.excluded << "," << c.not_converged << "," << fmt(c.mean_fourier, "%.9g") << ","
-        << fmt(c.std_fourier, "%.9g") << "," << c.flagged << "\n";
+        << fmt(c.std_fourier, "%.9g") << "," << c.flagged << ","
+        << fmt(c.n > 0 ? c.std / std::sqrt(static_cast<double>(c.n)) : NAN, "%.9g") << "\n";
     }
   return csv.str();
 }
