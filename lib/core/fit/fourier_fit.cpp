@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace pullbounds::fit {
@@ -191,6 +192,9 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
     const Basis basis{K, conservative};
     Eigen::VectorXd c;
     int rounds = 0;
+    // The proof of the series c as it stands (set when the rounds end on a
+    // proven fit, dropped when c is lifted): the same series is proven once.
+    std::optional<DominationReport> proof;
     if (!conservative) {
       const Eigen::MatrixXd A = basis.design(rho);
       c = A.colPivHouseholderQr().solve(
@@ -211,7 +215,10 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         have = true;
         if (!use_cells) break;
         const DominationReport rep = check_domination(basis.series(c), bound_side(side), *cells, dom);
-        if (rep.ok) break;
+        if (rep.ok) {
+          proof = rep;
+          break;
+        }
         have = round + 1 < kDominationRounds;  // the last round's failures go to the lift below
         const double M2 = series_curvature_bound(basis.series(c));
         for (const DominationFailure& f : rep.failures) {
@@ -232,22 +239,23 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
       }
       // Safety net: lift by t |sin(rho/2)| until the samples, the check grid
       // and (with cells) the proof are all satisfied.
-      auto safe_now = [&](const Eigen::VectorXd& cc) {
+      auto safe_now = [&](const Eigen::VectorXd& cc, bool prove) {
         const FourierSeries sr = basis.series(cc);
         for (size_t i = 0; i < rho.size(); ++i)
           if (violation(sr.value(rho[i]), y[i], side) > slack) return false;
         for (size_t i = 0; i < rho_check.size(); ++i)
           if (violation(sr.value(rho_check[i]), y_check[i], side) > slack) return false;
-        return !use_cells || check_domination(sr, bound_side(side), *cells, dom).ok;
+        return !use_cells || !prove || check_domination(sr, bound_side(side), *cells, dom).ok;
       };
-      if (!safe_now(c)) {
+      if (!safe_now(c, !proof.has_value())) {
+        proof.reset();
         double t = 1e-6 * scale;
         Eigen::VectorXd lifted = c;
         bool done = false;
         for (int k = 0; k < kLiftDoublings && !done; ++k, t *= 2.0) {
           lifted = c;
           lifted[2 * K + 1] += lift_sign * t;
-          done = safe_now(lifted);
+          done = safe_now(lifted, true);
         }
         if (!done) {
           fit.message = "no safe fit at order " + std::to_string(K);
@@ -274,7 +282,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
     }
     fit.within_tolerance = fit.max_error_check <= options.tolerance;
     if (use_cells) {
-      const DominationReport rep = check_domination(fit.series, bound_side(side), *cells, dom);
+      const DominationReport rep = proof ? *proof : check_domination(fit.series, bound_side(side), *cells, dom);
       fit.cells_given = true;
       fit.dominates_cells = rep.ok;
       fit.min_cell_margin = rep.min_margin;

@@ -350,7 +350,7 @@ class Certifier {
       point_hi_ = nodes->omega_hi;
       point_status_ = nodes->status;
     } else {
-      for (double r : rho) add_point(r, point_lo_.size());
+      for (double r : rho) add_point(r);
     }
     d_ = (set.cop - set.contact).norm();
     R_cor_ = region_reach(set.cor_region, set.contact);
@@ -712,7 +712,7 @@ class Certifier {
     return pieces;
   }
 
-  void add_point(double r, size_t) {
+  void add_point(double r) {
     const BoundResult b = fast_.solve(set_, r);
     point_lo_.push_back(b.omega_lo);
     point_hi_.push_back(b.omega_hi);
