@@ -1,7 +1,11 @@
 // pullbounds-bench: solver speed on this machine (make bench). Prints a table,
 // then, as its last line, one JSON object with the keys:
-// speedup_n600, speedup_n2500, speedup_fraction_n600, growth_4n,
-// mit_sweep_seconds, evals_per_bound.
+// speedup_n600, speedup_n2500, speedup_fraction_n600, fraction_over_exact
+// (fast fraction-0.5 time / fast exact time on the same ~600 points),
+// growth_4n, mit_sweep_seconds (point solves only, the protocol's 201 rho),
+// evals_per_bound, mit_certified_sweep_seconds (what the table sweep pays:
+// points on the dense check grid plus every certified cell), fourier_eval_ns.
+// `pullbounds-bench --quick` skips the certified MIT sweep (minutes).
 #include "config/config.h"
 #include "pullbounds/fourier.h"
 #include "geometry/discretize.h"
@@ -67,7 +71,28 @@ double time_reference(const mechanics::SupportSet& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string mit = argc > 1 ? argv[1] : std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml";
+  std::string mit = std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml";
+  bool quick = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: pullbounds-bench [--quick] [MIT_CONFIG]\n"
+          "Solver speed on this machine: a table, then one JSON line of figures.\n"
+          "  --quick      skip the certified MIT sweep (it takes minutes)\n"
+          "  MIT_CONFIG   the MIT protocol config (default configs/mit.yaml)\n"
+          "exit 0 after printing; 1 on an error; 2 on a usage error\n");
+      return 0;
+    }
+    if (a == "--quick")
+      quick = true;
+    else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "pullbounds-bench: unknown option %s (see --help)\n", a.c_str());
+      return 2;
+    } else
+      mit = a;
+  }
+  try {
   const mechanics::BoundClass exact{mechanics::ClassKind::Exact, 1.0}, half{mechanics::ClassKind::Fraction, 0.5};
   // h = 3.9 mm gives ~600 points, h = 1.85 mm ~2500.
   const auto s600 = rect1(0.0039, exact), s2500 = rect1(0.00185, exact), f600 = rect1(0.0039, half);
@@ -111,7 +136,7 @@ int main(int argc, char** argv) {
   config::Config protocol = cfg;
   protocol.fit.check_factor = 1;
   const auto t0 = Clock::now();
-  const auto sweep = sweep::run_sweep(protocol, models, sweep::Shard{}, omp_get_max_threads());
+  const auto sweep = sweep::run_sweep(protocol, models, sweep::Shard{}, omp_get_max_threads(), {}, false);
   const double mit_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   long evals = 0, ends = 0;
   for (const auto& t : sweep.tasks) {
@@ -122,10 +147,25 @@ int main(int argc, char** argv) {
   std::printf("%-28s %zu tasks x %zu rho on %d threads: %.2f s, %.2f LP evaluations per bound end\n",
               "MIT protocol sweep", sweep.tasks.size(), sweep.rho_dense.size(), omp_get_max_threads(), mit_seconds,
               per_end);
+  // The table sweep: the config as `make tables` runs it (dense check grid,
+  // certified cells).
+  double certified_seconds = -1.0;
+  if (!quick) {
+    const auto tc = Clock::now();
+    const auto full = sweep::run_sweep(cfg, models, sweep::Shard{}, omp_get_max_threads());
+    certified_seconds = std::chrono::duration<double>(Clock::now() - tc).count();
+    std::printf("%-28s %zu tasks x %zu rho + cells on %d threads: %.2f s\n", "MIT certified sweep",
+                full.tasks.size(), full.rho_dense.size(), omp_get_max_threads(), certified_seconds);
+  }
   std::printf(
-      "{\"speedup_n600\": %.1f, \"speedup_n2500\": %.1f, \"speedup_fraction_n600\": %.1f, \"growth_4n\": %.2f, "
-      "\"mit_sweep_seconds\": %.2f, \"evals_per_bound\": %.2f, \"fourier_eval_ns\": %.1f}\n",
-      rows[0].ref / rows[0].fast, rows[1].ref / rows[1].fast, rows[2].ref / rows[2].fast, fast_4n / fast_n,
-      mit_seconds, per_end, ns_per_eval);
+      "{\"speedup_n600\": %.1f, \"speedup_n2500\": %.1f, \"speedup_fraction_n600\": %.1f, "
+      "\"fraction_over_exact\": %.2f, \"growth_4n\": %.2f, \"mit_sweep_seconds\": %.2f, \"evals_per_bound\": %.2f, "
+      "\"mit_certified_sweep_seconds\": %.2f, \"fourier_eval_ns\": %.1f}\n",
+      rows[0].ref / rows[0].fast, rows[1].ref / rows[1].fast, rows[2].ref / rows[2].fast, rows[2].fast / rows[0].fast,
+      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval);
   return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pullbounds-bench: error: %s\n", e.what());
+    return 1;
+  }
 }

@@ -156,3 +156,48 @@ TEST(ThreeRowSimplex, CollinearPointsLeaveARedundantRow) {
   EXPECT_EQ(lp.solve({x.data(), y.data(), u.data(), 5}, c.data(), Eigen::Vector3d(1, 0.25, 0.6)),
             ThreeRowSimplex::Status::Infeasible);
 }
+
+// The dual path (boxed problems) against the primal path, which the
+// enumeration test above checks: random caps (some zero), ranged rows, warm
+// sequences of changing costs, duplicate points, and empty classes.
+TEST(ThreeRowSimplex, DualPathAgreesWithThePrimalOnBoxedProblems) {
+  pullbounds::geometry::Random rng(11);
+  int dual_solves = 0, optimal = 0, infeasible = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    const int n = 4 + trial % 60;
+    Problem p = random_problem(rng, n, true, trial % 5 == 0);
+    const double fraction = rng.uniform(0.05, 1.0);
+    for (int j = 0; j < n; ++j) p.u[j] = (trial % 7 == 3 && j % 9 == 0) ? 0.0 : rng.uniform(0.5, 1.5) / (fraction * n);
+    const double range = trial % 3 == 0 ? 0.0 : rng.uniform(0.0, 0.2);
+    if (trial % 11 == 0) p.b[1] += 0.8;  // often an empty class
+    ThreeRowSimplex dual, primal;
+    primal.set_method(ThreeRowSimplex::Method::Primal);
+    for (int step = 0; step < 12; ++step) {
+      for (int j = 0; j < n; ++j) p.c[j] = std::sin(0.3 * step * (j + 1) + trial) + 0.2 * p.y[j];
+      const ThreeRowSimplex::Columns cols{p.x.data(), p.y.data(), p.u.data(), n, range, range};
+      const auto sd = dual.solve(cols, p.c.data(), p.b);
+      const auto sp = primal.solve(cols, p.c.data(), p.b);
+      ASSERT_EQ(sd, sp) << trial << " step " << step;
+      EXPECT_FALSE(primal.used_dual());
+      if (sd != ThreeRowSimplex::Status::Optimal) {
+        ++infeasible;
+        continue;
+      }
+      ++optimal;
+      dual_solves += dual.used_dual();
+      EXPECT_NEAR(dual.objective(), primal.objective(), 1e-9) << trial << " step " << step;
+      Eigen::Vector3d ap = Eigen::Vector3d::Zero();
+      for (const auto& e : dual.support()) {
+        EXPECT_GE(e.value, 0.0);
+        EXPECT_LE(e.value, p.u[e.column] + 1e-9);
+        ap += e.value * Eigen::Vector3d(1, p.x[e.column], p.y[e.column]);
+      }
+      EXPECT_NEAR(ap[0], p.b[0], 1e-9);
+      EXPECT_LE(std::abs(ap[1] - p.b[1]), range + 1e-9);
+      EXPECT_LE(std::abs(ap[2] - p.b[2]), range + 1e-9);
+    }
+  }
+  EXPECT_GT(optimal, 1000);
+  EXPECT_GT(infeasible, 20);
+  EXPECT_GT(dual_solves, optimal * 9 / 10);  // the fallback is the exception
+}

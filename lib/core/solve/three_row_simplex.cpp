@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,6 +13,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kIterationsPerColumn = 20;
 constexpr int kMinIterationCap = 1000;
 constexpr double kDegenerateStep = 1e-14;
+// Dual path: pivots before falling back to the primal simplex. Warm-started
+// solves need a handful; a cold start one per basic column plus the rows.
+constexpr int kDualIterationCap = 200;
 }  // namespace
 
 const char* to_string(ThreeRowSimplex::Status status) {
@@ -57,8 +61,15 @@ bool ThreeRowSimplex::refactor() {
 void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
   // Ranged rows: row_k . p + s_k = b_k + r_k with s_k in [0, 2 r_k].
   rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y);
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;
   for (int j = 0; j < n_; ++j)
-    if (status_[j] == kUpper) rhs_ -= cols_.upper[j] * column(j);
+    if (status_[j] == kUpper) {
+      const double u = cols_.upper[j];
+      s0 += u;
+      s1 += u * cols_.x[j];
+      s2 += u * cols_.y[j];
+    }
+  rhs_ -= Eigen::Vector3d(s0, s1, s2);
   for (int j = n_ + 3; j < n_ + kExtra; ++j)
     if (status_[j] == kUpper) rhs_ -= upper(j) * column(j);
 }
@@ -236,14 +247,229 @@ void ThreeRowSimplex::finish(const double* cost) {
     }
 }
 
+bool ThreeRowSimplex::boxed() const {
+  for (int j = 0; j < cols_.n; ++j)
+    if (cols_.upper[j] > 0.0 && !std::isfinite(cols_.upper[j])) return false;
+  return true;
+}
+
+// Selection instead of sorting: the breakpoints are partitioned around a
+// pivot ratio (expected O(k) in all, like quickselect); a block of smaller
+// ratios whose weights the slope covers is passed whole, otherwise the search
+// continues inside it. On return candidates_[0, turn) are the passed columns
+// and candidates_[chosen] enters; the result is the slope left after passing
+// candidates_[0, turn] (> 0 only when every candidate was passed: the row is
+// infeasible). Among the breakpoints tied with the turning one (within
+// kDegenerateStep), the largest pivot is chosen.
+double ThreeRowSimplex::pass_breakpoints(double slope, size_t count, size_t& turn, size_t& chosen) {
+  auto& c = candidates_;
+  auto at = [&c](size_t i) { return c.begin() + static_cast<long>(i); };
+  size_t lo = 0, hi = count;
+  while (hi - lo > 16) {
+    const double a = c[lo].ratio, m = c[lo + (hi - lo) / 2].ratio, z = c[hi - 1].ratio;
+    const double pivot = std::max(std::min(a, m), std::min(std::max(a, m), z));  // median of three
+    size_t split = static_cast<size_t>(
+        std::partition(at(lo), at(hi), [pivot](const Candidate& v) { return v.ratio < pivot; }) - c.begin());
+    if (split == lo) {
+      // The pivot is the smallest ratio: split off the block equal to it instead.
+      split = static_cast<size_t>(
+          std::partition(at(lo), at(hi), [pivot](const Candidate& v) { return v.ratio <= pivot; }) - c.begin());
+      if (split == hi) break;  // all equal: scan them below
+    }
+    double w = 0.0;
+    for (size_t i = lo; i < split; ++i) w += c[i].weight;
+    if (slope - w > 0.0) {
+      slope -= w;  // the whole block is passed
+      lo = split;
+    } else {
+      hi = split;  // the turn is inside the block
+    }
+  }
+  std::sort(at(lo), at(hi), [](const Candidate& v, const Candidate& u) { return v.ratio < u.ratio; });
+  for (size_t i = lo; i < hi; ++i) {
+    if (slope - c[i].weight > 0.0 && i + 1 < count) {
+      slope -= c[i].weight;
+      continue;
+    }
+    turn = i;
+    chosen = i;
+    for (size_t k = i + 1; k < hi && c[k].ratio <= c[i].ratio + kDegenerateStep; ++k)
+      if (c[k].pivot > c[chosen].pivot) chosen = k;
+    return slope - c[i].weight;
+  }
+  turn = chosen = hi - 1;  // not reached: the block always holds the turn
+  return slope;
+}
+
+ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Eigen::Vector3d& b) {
+  const int total = cols_.n + kExtra;
+  const bool warm = basis_valid_ && n_ == cols_.n && static_cast<int>(status_.size()) == total;
+  n_ = cols_.n;
+  if (!warm) {
+    // Cold: the artificial basis B = I. The artificials are fixed at 0 on this
+    // path, so they are primal infeasible until the dual pivots drive them out.
+    status_.assign(static_cast<size_t>(total), kLower);
+    for (int k = 0; k < 3; ++k) {
+      basis_[k] = n_ + k;
+      status_[n_ + k] = kBasic;
+      artificial_sign_[k] = 1.0;
+    }
+  }
+  warm_started_ = warm;
+  artificial_fixed_ = true;
+  candidates_.resize(static_cast<size_t>(total));
+  const double* x = cols_.x;
+  const double* y = cols_.y;
+  const double* up = cols_.upper;
+  int8_t* st = status_.data();
+  auto duals_of_basis = [&]() {
+    Eigen::Vector3d cb;
+    for (int k = 0; k < 3; ++k) cb[k] = basis_[k] < n_ ? cost[basis_[k]] : 0.0;
+    return Eigen::Vector3d(binv_.transpose() * cb);
+  };
+  if (!refactor()) return Status::IterationLimit;
+  Eigen::Vector3d pi = duals_of_basis();
+  {
+    // Every nonbasic column at the bound its reduced cost asks for (ties keep
+    // their bound): the basis is dual feasible by construction. Branch-free:
+    // which side of the band d_j falls on is data dependent.
+    const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;  // sum of u_j a_j over the columns at their cap
+    for (int j = 0; j < n_; ++j) {
+      const int8_t old = st[j];
+      const double d = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
+      const double u = up[j];
+      const int8_t lower = kLower, capped = kUpper, basic = kBasic;
+      int8_t next = d < -kOptimalityTolerance ? capped : (d > kOptimalityTolerance ? lower : old);
+      next = u > 0.0 ? next : lower;
+      next = old == basic ? basic : next;
+      st[j] = next;
+      const double at_cap = next == kUpper ? u : 0.0;
+      s0 += at_cap;
+      s1 += at_cap * x[j];
+      s2 += at_cap * y[j];
+    }
+    rhs_ = b + Eigen::Vector3d(-s0, cols_.range_x - s1, cols_.range_y - s2);
+    for (int j = n_; j < total; ++j) {
+      if (st[j] == kBasic) continue;
+      const Eigen::Vector3d a = column(j);
+      const double d = -pi.dot(a);
+      if (!(upper(j) > 0.0))
+        st[j] = kLower;
+      else if (d < -kOptimalityTolerance)
+        st[j] = kUpper;
+      else if (d > kOptimalityTolerance)
+        st[j] = kLower;
+      if (st[j] == kUpper) rhs_ -= upper(j) * a;
+    }
+    xb_ = binv_ * rhs_;
+  }
+  for (int it = 0; it < kDualIterationCap; ++it) {
+    // Leaving row: the largest primal infeasibility.
+    int r = -1;
+    double delta = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double below = -xb_[k];
+      const double above = xb_[k] - upper(basis_[k]);
+      if (below > kFeasibilityTolerance && below > std::abs(delta)) {
+        r = k;
+        delta = -below;
+      } else if (above > kFeasibilityTolerance && above > std::abs(delta)) {
+        r = k;
+        delta = above;
+      }
+    }
+    if (r < 0) {
+      duals_ = pi;
+      return Status::Optimal;
+    }
+    ++iterations_;
+    // One pass: reduced costs d_j from the current duals and the pivot row
+    // alpha_j; candidates are the columns whose move reduces |delta|.
+    // Branch-free append: every column is written, the count advances only
+    // for candidates (about half the columns qualify, unpredictably).
+    const Eigen::RowVector3d row = binv_.row(r);
+    const double pivot_floor = kPivotTolerance * std::max(1.0, row.cwiseAbs().maxCoeff());
+    const double r0 = row[0], r1 = row[1], r2 = row[2];
+    const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
+    const double toward = delta < 0 ? -1.0 : 1.0;  // sign of alpha that helps a column at 0
+    Candidate* slot = candidates_.data();
+    size_t count = 0;
+    for (int j = 0; j < n_; ++j) {
+      const int8_t s = st[j];
+      const double u = up[j];
+      const double alpha = r0 + r1 * x[j] + r2 * y[j];
+      const double red = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
+      const double side = s == kLower ? toward : -toward;  // alpha * side > 0: the column helps
+      const double a = std::abs(alpha);
+      const double d = std::max(s == kLower ? red : -red, 0.0);
+      const bool take = s != kBasic && u > 0.0 && alpha * side > 0.0 && a > pivot_floor;
+      slot[count] = {d / a, a * u, a, j};
+      count += take ? 1 : 0;
+    }
+    for (int j = n_; j < total; ++j) {
+      const int8_t s = st[j];
+      const double u = upper(j);
+      if (s == kBasic || !(u > 0.0)) continue;
+      const Eigen::Vector3d col = column(j);
+      const double alpha = row.dot(col);
+      const double side = s == kLower ? toward : -toward;
+      if (!(alpha * side > 0.0) || std::abs(alpha) <= pivot_floor) continue;
+      const double d = std::max(s == kLower ? -pi.dot(col) : pi.dot(col), 0.0);
+      slot[count++] = {d / std::abs(alpha), std::abs(alpha) * u, std::abs(alpha), j};
+    }
+    if (count == 0) return Status::IterationLimit;  // infeasible: the primal phase 1 decides
+    // Bound-flipping ratio test: candidates [0, turn) are passed and flip to
+    // their other bound; `chosen` enters.
+    size_t turn = 0, chosen = 0;
+    const double residual = pass_breakpoints(std::abs(delta), count, turn, chosen);
+    if (residual > kFeasibilityTolerance) return Status::IterationLimit;  // all passed: infeasible
+    for (size_t i = 0; i < turn; ++i) {
+      const int j = candidates_[i].column;
+      const double u = upper(j);
+      const Eigen::Vector3d col = column(j);
+      if (st[j] == kLower) {
+        st[j] = kUpper;
+        rhs_ -= u * col;
+      } else {
+        st[j] = kLower;
+        rhs_ += u * col;
+      }
+    }
+    const int q = candidates_[chosen].column;
+    const int out = basis_[r];
+    if (st[q] == kUpper) rhs_ += upper(q) * column(q);
+    st[q] = kBasic;
+    basis_[r] = q;
+    st[out] = delta < 0 || !(upper(out) > 0.0) ? kLower : kUpper;
+    if (st[out] == kUpper) rhs_ -= upper(out) * column(out);
+    if (!refactor()) return Status::IterationLimit;  // xb_ = B^-1 rhs_ as well
+    pi = duals_of_basis();
+  }
+  return Status::IterationLimit;
+}
+
 ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const double* cost,
                                                const Eigen::Vector3d& b) {
   cols_ = columns;
   iterations_ = 0;
   warm_started_ = false;
+  used_dual_ = false;
   if (!(columns.range_x >= 0.0) || !(columns.range_y >= 0.0) || !std::isfinite(columns.range_x) ||
       !std::isfinite(columns.range_y))
     return Status::Infeasible;  // a row range must be finite and >= 0
+  if (method_ == Method::Automatic && boxed()) {
+    if (solve_dual(cost, b) == Status::Optimal) {
+      used_dual_ = true;
+      basis_valid_ = true;
+      finish(cost);
+      return Status::Optimal;
+    }
+    // Suspected infeasibility, a singular basis or the cap: the primal path
+    // decides, cold, keeping the dual's bound pattern as its start.
+    warm_started_ = false;
+    return solve_primal_cold(cost, b, /*keep_bounds=*/true);
+  }
   if (basis_valid_ && n_ == columns.n) {
     // Reuse the basis if it is still primal feasible for the new columns and bounds.
     bool ok = true;
@@ -259,48 +485,54 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     }
     warm_started_ = ok;
   }
-  if (!warm_started_) {
-    const bool keep = basis_valid_ && n_ == columns.n;
-    n_ = columns.n;
-    cold_start(b, keep);
-    const Status s1 = iterate(cost, /*phase_one=*/true);
-    if (s1 != Status::Optimal) {
-      basis_valid_ = false;
-      return s1;
-    }
-    double infeasibility = 0.0;
-    for (int k = 0; k < 3; ++k)
-      if (is_artificial(basis_[k])) infeasibility += std::max(xb_[k], 0.0);
-    if (infeasibility > kFeasibilityTolerance) {
-      basis_valid_ = false;
-      return Status::Infeasible;
-    }
-    artificial_fixed_ = true;
-    // Drive zero-level artificials out where a column can replace them.
-    for (int k = 0; k < 3; ++k) {
-      if (!is_artificial(basis_[k])) continue;
-      const Eigen::RowVector3d row = binv_.row(k);
-      int best = -1;
-      double best_abs = kPivotTolerance;
-      for (int j = 0; j < n_; ++j) {
-        if (status_[j] != kLower || cols_.upper[j] <= 0) continue;
-        const double v = std::abs(row.dot(column(j)));
-        if (v > best_abs) {
-          best_abs = v;
-          best = j;
-        }
+  if (!warm_started_) return solve_primal_cold(cost, b, basis_valid_ && n_ == columns.n);
+  const Status s2 = iterate(cost, /*phase_one=*/false);
+  basis_valid_ = (s2 == Status::Optimal);
+  if (s2 == Status::Optimal) finish(cost);
+  return s2;
+}
+
+ThreeRowSimplex::Status ThreeRowSimplex::solve_primal_cold(const double* cost, const Eigen::Vector3d& b,
+                                                           bool keep_bounds) {
+  n_ = cols_.n;
+  cold_start(b, keep_bounds);
+  const Status s1 = iterate(cost, /*phase_one=*/true);
+  if (s1 != Status::Optimal) {
+    basis_valid_ = false;
+    return s1;
+  }
+  double infeasibility = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (is_artificial(basis_[k])) infeasibility += std::max(xb_[k], 0.0);
+  if (infeasibility > kFeasibilityTolerance) {
+    basis_valid_ = false;
+    return Status::Infeasible;
+  }
+  artificial_fixed_ = true;
+  // Drive zero-level artificials out where a column can replace them.
+  for (int k = 0; k < 3; ++k) {
+    if (!is_artificial(basis_[k])) continue;
+    const Eigen::RowVector3d row = binv_.row(k);
+    int best = -1;
+    double best_abs = kPivotTolerance;
+    for (int j = 0; j < n_; ++j) {
+      if (status_[j] != kLower || cols_.upper[j] <= 0) continue;
+      const double v = std::abs(row.dot(column(j)));
+      if (v > best_abs) {
+        best_abs = v;
+        best = j;
       }
-      if (best < 0) continue;  // redundant row: the artificial stays, fixed at 0
-      const int out = basis_[k];
-      basis_[k] = best;
-      status_[best] = kBasic;
-      status_[out] = kLower;
-      if (!refactor()) {
-        basis_[k] = out;
-        status_[out] = kBasic;
-        status_[best] = kLower;
-        refactor();
-      }
+    }
+    if (best < 0) continue;  // redundant row: the artificial stays, fixed at 0
+    const int out = basis_[k];
+    basis_[k] = best;
+    status_[best] = kBasic;
+    status_[out] = kLower;
+    if (!refactor()) {
+      basis_[k] = out;
+      status_[out] = kBasic;
+      status_[best] = kLower;
+      refactor();
     }
   }
   const Status s2 = iterate(cost, /*phase_one=*/false);

@@ -34,6 +34,29 @@
 //   artificial basic at level 0 with its bounds fixed to [0, 0];
 // - a hard iteration cap returns Status::IterationLimit, never a loop.
 // Callers scale the data to O(1) (see FrameProblem).
+//
+// Boxed problems (every column with upper_j > 0 has a finite upper_j: the
+// contact-fraction class and its ranged cell form) are solved by the DUAL
+// simplex with the bound-flipping ratio test instead. Why: with caps, the
+// optimum puts every column whose reduced cost d_j = c_j - pi . a_j is
+// negative at its cap, hundreds of them, and a change of omega moves the costs
+// of all columns at once. The primal simplex repairs that one bound flip per
+// improving step; the dual simplex keeps the basis, puts every nonbasic column
+// at the bound its reduced cost asks for (a boxed basis is then always dual
+// feasible), and restores primal feasibility in a few pivots, each passing as
+// many reduced-cost breakpoints as the dual objective's slope allows:
+//
+//   leaving row r with primal infeasibility delta (x_r below 0 or above u_r),
+//   row alpha_j = (B^-1)_r . a_j; candidates are the columns whose move
+//   reduces |delta|; sorted by |d_j / alpha_j| they are passed (flipped to
+//   their other bound) while the slope |delta| - sum |alpha_j| u_j stays
+//   positive, and the one where it turns is the entering column.
+//
+// Each dual iteration costs one O(n) pass (reduced costs and pivot row
+// together) and an expected O(k) selection over the k candidates.
+// The dual path reports Infeasible only after the primal phase 1 agrees, and
+// falls back to the primal simplex on its iteration cap or a singular basis,
+// so the result (an optimal vertex or Infeasible) means the same either way.
 // Not thread-safe: one instance per thread.
 
 #include <Eigen/Core>
@@ -46,6 +69,9 @@ namespace pullbounds::solve {
 class ThreeRowSimplex {
  public:
   enum class Status { Optimal, Infeasible, IterationLimit };
+  // Automatic: dual simplex for boxed problems, primal otherwise.
+  // Primal: always the primal simplex (the independent check in the tests).
+  enum class Method { Automatic, Primal };
 
   static constexpr double kFeasibilityTolerance = 1e-9;
   static constexpr double kOptimalityTolerance = 1e-12;
@@ -66,6 +92,7 @@ class ThreeRowSimplex {
   Status solve(const Columns& columns, const double* cost, const Eigen::Vector3d& b);
   // Forget the basis: the next solve starts cold.
   void reset() { basis_valid_ = false; }
+  void set_method(Method method) { method_ = method; }
 
   // After Status::Optimal: the objective and the primal solution, as the list
   // of columns with p_j > 0 (basic columns and those at their upper bound).
@@ -78,6 +105,8 @@ class ThreeRowSimplex {
   Eigen::Vector3d duals() const { return duals_; }
   int iterations() const { return iterations_; }
   bool warm_started() const { return warm_started_; }
+  // Whether the last solve finished on the dual path (for tests and benches).
+  bool used_dual() const { return used_dual_; }
 
  private:
   enum : int8_t { kLower = 0, kUpper = 1, kBasic = 2 };
@@ -93,8 +122,24 @@ class ThreeRowSimplex {
   double cost_of(int j, const double* cost, bool phase_one) const;
   void recompute_rhs(const Eigen::Vector3d& b);
   void finish(const double* cost);
+  bool boxed() const;
+  // The dual simplex; Optimal, or IterationLimit when the caller should fall
+  // back to the primal path (also for a suspected infeasibility).
+  Status solve_dual(const double* cost, const Eigen::Vector3d& b);
+  double pass_breakpoints(double slope, size_t count, size_t& turn, size_t& chosen);
+  // Phase 1 from an artificial basis, then phase 2.
+  Status solve_primal_cold(const double* cost, const Eigen::Vector3d& b, bool keep_bounds);
 
   Columns cols_{};
+  Method method_ = Method::Automatic;
+  bool used_dual_ = false;
+  struct Candidate {
+    double ratio;
+    double weight;  // |alpha_j| (u_j - l_j): slope lost when column j is passed
+    double pivot;   // |alpha_j|
+    int column;
+  };
+  std::vector<Candidate> candidates_;
   int n_ = -1;
   bool basis_valid_ = false;
   bool warm_started_ = false;

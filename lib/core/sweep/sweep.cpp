@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <atomic>
+#include <exception>
 #include <stdexcept>
 
 namespace pullbounds::sweep {
@@ -25,8 +26,8 @@ Shard parse_shard(const std::string& text) {
   } catch (const std::exception&) {
     throw std::invalid_argument("--shard '" + text + "': expected k/n, e.g. 0/4");
   }
-  if (s.count < 1 || s.index < 0 || s.index >= s.count)
-    throw std::invalid_argument("--shard '" + text + "': need 0 <= k < n");
+  if (s.count < 1 || s.count > 100000 || s.index < 0 || s.index >= s.count)
+    throw std::invalid_argument("--shard '" + text + "': need 0 <= k < n <= 100000");
   return s;
 }
 
@@ -90,7 +91,7 @@ std::vector<TaskIndex> enumerate_tasks(const config::Config& config) {
 }
 
 SweepResult run_sweep(const config::Config& config, const std::vector<model::ObjectModel>& models,
-                      const Shard& shard, int threads, const Progress& progress) {
+                      const Shard& shard, int threads, const Progress& progress, bool certify) {
   SweepResult result;
   result.check_factor = config.fit.check_factor;
   result.rho_dense = dense_grid(config.rho, config.fit.check_factor);
@@ -102,9 +103,7 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
     if (static_cast<int>(t % static_cast<size_t>(shard.count)) == shard.index) mine.push_back(t);
   std::atomic<size_t> done{0};
   const long n_mine = static_cast<long>(mine.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long i = 0; i < n_mine; ++i) {
-    const size_t t = mine[static_cast<size_t>(i)];
+  auto run_task = [&](size_t t) {
     const TaskIndex& ti = tasks[t];
     const auto set = models[ti.object].support_set(ti.contact, config.classes[ti.bound_class]);
     TaskResult& r = result.tasks[t];
@@ -129,13 +128,26 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
         r.omega_hi[j] = b.omega_hi;
       }
     }
-    certify_task(set, result.rho_dense, config.solver.tolerance, r);
-    const size_t d = ++done;
-    if (progress) {
+    if (certify) certify_task(set, result.rho_dense, config.solver.tolerance, r);
+  };
+  // An exception must not leave an OpenMP region (std::terminate): each task
+  // keeps its own, and the first in task order is rethrown after the loop.
+  std::vector<std::exception_ptr> errors(mine.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (long i = 0; i < n_mine; ++i) {
+    try {
+      run_task(mine[static_cast<size_t>(i)]);
+      const size_t d = ++done;
+      if (progress) {
 #pragma omp critical(pullbounds_progress)
-      progress(d, mine.size());
+        progress(d, mine.size());
+      }
+    } catch (...) {
+      errors[static_cast<size_t>(i)] = std::current_exception();
     }
   }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return result;
 }
 

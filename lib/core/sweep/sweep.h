@@ -66,8 +66,11 @@ std::vector<TaskIndex> enumerate_tasks(const config::Config& config);
 // Called from one thread at a time with (tasks done, tasks in this shard).
 using Progress = std::function<void(size_t done, size_t total)>;
 
+// certify = false skips the certified cells (benchmarks of the point solves
+// only; such a result cannot become a table). An exception in any task is
+// rethrown here (the first in task order) after every task has stopped.
 SweepResult run_sweep(const config::Config& config, const std::vector<model::ObjectModel>& models,
-                      const Shard& shard, int threads, const Progress& progress = {});
+                      const Shard& shard, int threads, const Progress& progress = {}, bool certify = true);
 
 // Joins shard results into the result a single run produces; throws
 // std::invalid_argument if shards overlap, are missing, or disagree on the grid.
