@@ -6,8 +6,17 @@ target_include_directories(pullbounds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(pullbounds_test_support PUBLIC pullbounds::core GTest::gtest)
 
 # One *_test.cpp per unit: pullbounds_add_test(NAME) builds NAME.cpp.
+# GoogleTest and Eigen are parsed once for all tests: the first test builds a
+# precompiled header the others reuse (same flags and definitions).
+set(PULLBOUNDS_TEST_PCH_OWNER "")
 function(pullbounds_add_test name)
   add_executable(${name} ${name}.cpp)
+  if(PULLBOUNDS_TEST_PCH_OWNER STREQUAL "")
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <string> <vector>)
+    set(PULLBOUNDS_TEST_PCH_OWNER ${name} PARENT_SCOPE)
+  else()
+    target_precompile_headers(${name} REUSE_FROM ${PULLBOUNDS_TEST_PCH_OWNER})
+  endif()
   target_link_libraries(${name} PRIVATE pullbounds_test_support pullbounds_runtime_internal GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PULLBOUNDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -132,7 +132,9 @@ TEST(CellDomination, NeverAcceptsAFitThatDipsBelowACellOverRandomCases) {
     } else {
       ++refused;
     }
-    if (worst < -1e-9) EXPECT_FALSE(rep.ok) << "trial " << trial;
+    if (worst < -1e-9) {
+      EXPECT_FALSE(rep.ok) << "trial " << trial;
+    }
   }
   EXPECT_GT(accepted, 30);  // the random margins make both outcomes common
   EXPECT_GT(refused, 30);

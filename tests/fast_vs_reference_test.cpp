@@ -1,8 +1,11 @@
 // The fast solver equals the paper's Algorithm 1 (reference) within the sum of
-// their tolerances: every MIT object and contact at 21 rho for every class,
-// and a few hundred random polygons, contacts and n-pods. The MIT objects are
-// discretised at 8 mm here (the reference is ~0.1 s per bound at 4 mm); the
-// full-resolution check is `make verify`.
+// their tolerances: every MIT object, contact and class, and a few hundred
+// random polygons, contacts and n-pods. In `make test` the MIT objects are
+// discretised at 8 mm and each contact is checked at 4 rho, shifted from
+// contact to contact by the golden ratio so that together they cover the
+// circle (the reference is ~0.1 s per bound at 4 mm); `make verify` runs the
+// full check: 4 mm and 21 rho per contact (PULLBOUNDS_VERIFY_GRID,
+// PULLBOUNDS_VERIFY_RHO).
 #include "config/config.h"
 #include "geometry/discretize.h"
 #include "model/object_model.h"
@@ -13,7 +16,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace pm = pullbounds::mechanics;
 namespace ps = pullbounds::solve;
@@ -22,11 +27,19 @@ namespace pt = pullbounds::testing;
 namespace {
 constexpr double kFastTol = 1e-10;
 constexpr double kRefTol = 1e-7;
-constexpr int kRhoSamples = 21;
 
 double grid_for_test() {
   const char* env = std::getenv("PULLBOUNDS_VERIFY_GRID");
-  return env ? std::atof(env) : 0.008;
+  const double h = env ? std::atof(env) : 0.008;
+  if (!(h >= 0.001 && h <= 0.05)) throw std::invalid_argument("PULLBOUNDS_VERIFY_GRID must be in [0.001, 0.05] m");
+  return h;
+}
+
+int rho_per_contact() {
+  const char* env = std::getenv("PULLBOUNDS_VERIFY_RHO");
+  const int n = env ? std::atoi(env) : 4;
+  if (n < 1 || n > 1000) throw std::invalid_argument("PULLBOUNDS_VERIFY_RHO must be in 1..1000");
+  return n;
 }
 
 class MitObject : public ::testing::TestWithParam<std::string> {};
@@ -41,12 +54,14 @@ TEST_P(MitObject, FastEqualsReferenceForEveryContactAndClass) {
   coarse.peshkin.grid_spacing = 1.25 * coarse.grid_spacing;
   const auto model = pullbounds::model::build_model(coarse);
   int compared = 0, infeasible = 0;
+  const int n_rho = rho_per_contact();
   for (size_t k = 0; k < coarse.contacts.size(); ++k)
     for (const auto& bc : cfg.classes) {
       const auto set = model.support_set(k, bc);
       ps::FastSolver fast(ps::FastOptions{kFastTol});
-      for (int i = 0; i < kRhoSamples; ++i) {
-        const double rho = -M_PI + 2 * M_PI * i / (kRhoSamples - 1);
+      const double shift = std::fmod(0.6180339887498949 * static_cast<double>(k + 1), 1.0);
+      for (int i = 0; i < n_rho; ++i) {
+        const double rho = -M_PI + 2 * M_PI * (i + shift) / n_rho;
         const auto f = fast.solve(set, rho);
         const auto r = ps::solve_reference(set, rho, ps::ReferenceOptions{kRefTol});
         ASSERT_TRUE(pt::SameInterval(f, r, kFastTol + kRefTol))
