@@ -12,7 +12,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit $(BIN)/pullbounds-verif
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build test verify tables bench nightly report plots experiment clean
+.PHONY: all deps configure build test verify tables bench nightly report plots experiment sanitize clean
 
 all: build
 
@@ -30,9 +30,10 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
 
 # Fast solver against the paper's Algorithm 1 on every MIT object and contact
-# at the full 4 mm protocol grid (make test does it at 8 mm): ~20-30 min.
+# at the full 4 mm protocol grid and 21 rho per contact (make test does it at
+# 8 mm and 4 rho): ~20-30 min.
 verify: build
-	PULLBOUNDS_VERIFY_GRID=0.004 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
+	PULLBOUNDS_VERIFY_GRID=0.004 PULLBOUNDS_VERIFY_RHO=21 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
 
 # `make tables` rebuilds a table only when its config, its data or a stage
 # binary is newer than it (a fresh clone rebuilds both: checkout times).
@@ -48,7 +49,9 @@ tables/%.h5: configs/%.yaml $(STAGES)
 	$(BIN)/pullbounds-verify $@
 
 # Recompute the MIT bounds from scratch and flag any change against the
-# committed table (exit 1 beyond NIGHTLY_TOL rad/m).
+# committed table. Exit 3: the bounds CHANGED beyond NIGHTLY_TOL rad/m (the
+# diff's valid negative answer); any other non-zero exit: the job CRASHED
+# (a stage failed or a table could not be read).
 NIGHTLY_TOL ?= 1e-9
 nightly: build
 	@rm -rf $(BUILD)/nightly && mkdir -p $(BUILD)/nightly
@@ -56,7 +59,8 @@ nightly: build
 	$(BIN)/pullbounds-fit configs/mit.yaml $(BUILD)/nightly/mit.sweep.h5 -o $(BUILD)/nightly/mit.h5
 	@$(BIN)/pullbounds-diff tables/mit.h5 $(BUILD)/nightly/mit.h5 --tol $(NIGHTLY_TOL) > $(BUILD)/nightly/report.txt; \
 	  rc=$$?; cat $(BUILD)/nightly/report.txt; \
-	  if [ $$rc -ne 0 ]; then echo "nightly: MIT bounds CHANGED beyond $(NIGHTLY_TOL) rad/m"; fi; exit $$rc
+	  if [ $$rc -eq 3 ]; then echo "nightly: MIT bounds CHANGED beyond $(NIGHTLY_TOL) rad/m"; \
+	  elif [ $$rc -ne 0 ]; then echo "nightly: CRASHED (pullbounds-diff exit $$rc)"; fi; exit $$rc
 
 # The paper's Table I (issue 5): MIT from the shipped table, the n-pods from
 # a table built here (build/tables/npods.h5, not shipped). `make tables`
@@ -106,5 +110,22 @@ bench: build
 	$(BIN)/pullbounds-bench
 	$(BIN)/pullbounds-runtime-bench
 
+# AddressSanitizer + UndefinedBehaviorSanitizer (any finding stops the run)
+# in their own build folder, then the unit tests there. The MIT comparison
+# runs at 1 rho per contact (ASan makes the reference solver ~3x slower); the
+# cmake-export consumer is left out (it links the installed runtime without
+# the sanitizer runtime).
+SAN_BUILD ?= build-sanitize
+SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+sanitize: deps
+	@mkdir -p $(SAN_BUILD) && cmake -S . -B $(SAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS="$(SAN_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SAN_FLAGS)" \
+	  -DCMAKE_SHARED_LINKER_FLAGS="$(SAN_FLAGS)" > $(SAN_BUILD)/configure.log 2>&1 || \
+	  { cat $(SAN_BUILD)/configure.log; exit 1; }
+	@cmake --build $(SAN_BUILD) -j$(JOBS)
+	cd $(SAN_BUILD) && ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PULLBOUNDS_VERIFY_RHO=1 \
+	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E 'cmake_export_consumer'
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SAN_BUILD)

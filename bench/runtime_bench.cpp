@@ -8,6 +8,8 @@
 #include "pullbounds/table.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -39,11 +41,47 @@ std::vector<Segment> planner_like_path(uint64_t seed) {
 
 }  // namespace
 
-int main() {
-  const Table t = Table::open(std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/acrylic.h5");
+namespace {
+int run_bench(const std::string& table_path);
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string table_path = std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/acrylic.h5";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::printf(
+          "usage: pullbounds-runtime-bench [TABLE]\n"
+          "Runtime speed on this machine (propagation, planning): a table, then one JSON line.\n"
+          "  TABLE   the table to plan with (default tables/acrylic.h5)\n"
+          "  env PULLBOUNDS_BENCH_TOL   propagation tolerance, rad (default the library's)\n"
+          "exit 0 after printing; 1 on an error; 2 on a usage error\n");
+      return 0;
+    }
+    if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "pullbounds-runtime-bench: unknown option %s (see --help)\n", a.c_str());
+      return 2;
+    }
+    table_path = a;
+  }
+  try {
+    return run_bench(table_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pullbounds-runtime-bench: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+namespace {
+int run_bench(const std::string& table_path) {
+  const Table t = Table::open(table_path);
   const std::string object = t.objects().front().name;
   PropagationOptions options;
-  if (const char* tol = std::getenv("PULLBOUNDS_BENCH_TOL")) options.tolerance = std::atof(tol);
+  if (const char* tol = std::getenv("PULLBOUNDS_BENCH_TOL")) {
+    options.tolerance = std::atof(tol);
+    if (!(options.tolerance > 0.0 && options.tolerance < 1.0))
+      throw std::invalid_argument("PULLBOUNDS_BENCH_TOL must be in (0, 1) rad");
+  }
   std::vector<double> per_path_us;
   int not_contained = 0;
   double worst_widening = 0.0;
@@ -125,3 +163,4 @@ int main() {
               all_med, median(all_parallel_ms));
   return 0;
 }
+}  // namespace

@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -52,9 +53,8 @@ std::string Args::require(const std::string& flag) const {
 }
 
 int Args::threads(int fallback) const {
-  const long t = integer("--threads", fallback);
-  if (t < 1) throw UsageError("--threads must be >= 1");
-  return static_cast<int>(t);
+  const long clamped = std::max(1L, std::min(static_cast<long>(fallback), kMaxThreads));
+  return static_cast<int>(integer("--threads", 1, kMaxThreads, clamped));
 }
 
 std::string Args::output() const {
@@ -74,27 +74,59 @@ double parse_number(const std::string& text, const std::string& what) {
 }
 
 std::vector<double> parse_numbers(const std::string& text, size_t count, const std::string& what) {
+  if (text.size() > 64 * count + 64) throw UsageError(what + ": value too long");
   std::vector<double> out;
   std::stringstream ss(text);
   std::string item;
-  while (std::getline(ss, item, ',')) out.push_back(parse_number(item, what));
+  while (std::getline(ss, item, ',') && out.size() <= count) out.push_back(parse_number(item, what));
   if (out.size() != count)
     throw UsageError(what + " = '" + text + "': expected " + std::to_string(count) + " comma-separated numbers");
   return out;
 }
 
-double Args::number(const std::string& flag, std::optional<double> fallback) const {
+std::string range_text(double lo, double hi, const std::string& unit) {
+  std::ostringstream o;
+  o << "[" << lo << ", " << hi << "]" << (unit.empty() ? "" : " " + unit);
+  return o.str();
+}
+
+double parse_number(const std::string& text, const std::string& what, double lo, double hi,
+                    const std::string& unit) {
+  const double v = parse_number(text, what);
+  if (!(v >= lo && v <= hi)) throw UsageError(what + " = '" + text + "': must be in " + range_text(lo, hi, unit));
+  return v;
+}
+
+std::vector<double> parse_numbers(const std::string& text, size_t count, const std::string& what, double lo,
+                                  double hi, const std::string& unit) {
+  std::vector<double> out = parse_numbers(text, count, what);
+  for (double v : out)
+    if (!(v >= lo && v <= hi))
+      throw UsageError(what + " = '" + text + "': every number must be in " + range_text(lo, hi, unit));
+  return out;
+}
+
+double Args::number(const std::string& flag, double lo, double hi, const std::string& unit,
+                    std::optional<double> fallback) const {
   auto v = get(flag);
   if (!v) {
     if (fallback) return *fallback;
     throw UsageError("missing required option " + flag);
   }
-  return parse_number(*v, flag);
+  return parse_number(*v, flag, lo, hi, unit);
 }
 
-long Args::integer(const std::string& flag, std::optional<long> fallback) const {
-  const double v = number(flag, fallback ? std::optional<double>(static_cast<double>(*fallback)) : std::nullopt);
-  if (v != std::floor(v)) throw UsageError(flag + " = '" + *get(flag) + "': must be a whole number");
+long Args::integer(const std::string& flag, long lo, long hi, std::optional<long> fallback) const {
+  auto text = get(flag);
+  if (!text) {
+    if (fallback) return *fallback;
+    throw UsageError("missing required option " + flag);
+  }
+  const double v = parse_number(*text, flag);
+  if (v != std::floor(v)) throw UsageError(flag + " = '" + *text + "': must be a whole number");
+  // Compared as doubles, so a value beyond the range of long is refused before the cast.
+  if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)))
+    throw UsageError(flag + " = '" + *text + "': must be in " + std::to_string(lo) + ".." + std::to_string(hi));
   return static_cast<long>(v);
 }
 

@@ -25,14 +25,19 @@ class Args {
   Args(int argc, char** argv, std::set<std::string> valued, std::set<std::string> switches);
   std::optional<std::string> get(const std::string& flag) const;
   std::string require(const std::string& flag) const;
-  // --threads T (>= 1), or `fallback` when absent.
+  // --threads T in 1..kMaxThreads, or `fallback` when absent.
+  static constexpr long kMaxThreads = 1024;
   int threads(int fallback) const;
   // The output path, given as -o PATH or --output PATH (required).
   std::string output() const;
   bool has(const std::string& flag) const { return switches_.count(flag) > 0; }
   const std::vector<std::string>& positionals() const { return positionals_; }
-  double number(const std::string& flag, std::optional<double> fallback = std::nullopt) const;
-  long integer(const std::string& flag, std::optional<long> fallback = std::nullopt) const;
+  // A finite number in [lo, hi] (checked before any use); `unit` names the
+  // unit in the message. Absent: `fallback`, or a usage error when none.
+  double number(const std::string& flag, double lo, double hi, const std::string& unit,
+                std::optional<double> fallback = std::nullopt) const;
+  // A whole number in [lo, hi], range-checked as a double before the cast.
+  long integer(const std::string& flag, long lo, long hi, std::optional<long> fallback = std::nullopt) const;
 
  private:
   std::map<std::string, std::string> values_;
@@ -42,6 +47,12 @@ class Args {
 
 double parse_number(const std::string& text, const std::string& what);
 std::vector<double> parse_numbers(const std::string& text, size_t count, const std::string& what);
+// The same with every number in [lo, hi] (`unit` for the message).
+double parse_number(const std::string& text, const std::string& what, double lo, double hi, const std::string& unit);
+std::vector<double> parse_numbers(const std::string& text, size_t count, const std::string& what, double lo,
+                                  double hi, const std::string& unit);
+// "[lo, hi] unit", the form every range message and --help uses.
+std::string range_text(double lo, double hi, const std::string& unit);
 
 // Runs body(); prints "PROGRAM: error: MESSAGE" and returns 2 for usage
 // errors, 1 for any other exception; `usage` is printed for --help and usage errors.

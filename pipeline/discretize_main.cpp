@@ -1,5 +1,6 @@
 // pullbounds-discretize CONFIG -o FILE.h5
 // Writes every object's outline, support points, CoP rule, contacts and CoPs.
+#include "io/atomic_output.h"
 #include "cli.h"
 #include "config/config.h"
 #include "model/object_model.h"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
     cli::Args args(argc, argv, {"-o", "--output"}, {});
     if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
     const std::string out = args.output();
+    io::refuse_output_equal_to_input(out, args.positionals());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     const auto models = model::build_models(cfg);
     table::write_discretization(cfg, models, out);

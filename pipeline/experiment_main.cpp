@@ -19,8 +19,10 @@ const char* kUsage =
     "  in the given range (m) in a uniform direction (redrawn until inside), orientations uniform.\n"
     "  Plans over every contact, executes each plan in the simulator with a random distribution\n"
     "  of the class. Writes DIR/pulling.json (summary), DIR/pulling_trials.csv (one row per trial)\n"
-    "  and DIR/pulling_trial.csv (every step of trial I). Exit 1 if any simulated orientation\n"
-    "  leaves its guaranteed bounds.";
+    "  and DIR/pulling_trial.csv (every step of trial I). Limits: --trials 1..100000, --seed\n"
+    "  0..2^53, --margin [0, 10] m, --workspace and --distance (0, 1000] m, I 0..trials-1.\n"
+    "  Exit 0: done, every simulated orientation inside its bounds; 3: some left them (the\n"
+    "  goals are not met); 1: bad input or failure; 2: usage.";
 
 }  // namespace
 
@@ -37,17 +39,18 @@ int main(int argc, char** argv) {
     experiments::PullingExperimentOptions o;
     o.object = args.get("--object").value_or("");
     o.class_spelling = args.get("--class").value_or(o.class_spelling);
-    o.trials = static_cast<int>(args.integer("--trials", o.trials));
-    const long seed = args.integer("--seed", static_cast<long>(o.seed));
-    if (seed < 0) throw cli::UsageError("--seed must be >= 0");
+    o.trials = static_cast<int>(args.integer("--trials", 1, 100000, o.trials));
+    const long seed = args.integer("--seed", 0, 1L << 53, static_cast<long>(o.seed));
     o.seed = static_cast<uint64_t>(seed);
-    const auto wh = cli::parse_numbers(args.get("--workspace").value_or("0.91,0.61"), 2, "--workspace W,H");
+    const auto wh = cli::parse_numbers(args.get("--workspace").value_or("0.91,0.61"), 2, "--workspace W,H", 1e-6,
+                                       1000.0, "m");
     o.workspace = {wh[0], wh[1]};
-    o.margin = args.number("--margin", o.margin);
-    const auto d = cli::parse_numbers(args.get("--distance").value_or("0.15,0.45"), 2, "--distance MIN,MAX");
+    o.margin = args.number("--margin", 0.0, 10.0, "m", o.margin);
+    const auto d = cli::parse_numbers(args.get("--distance").value_or("0.15,0.45"), 2, "--distance MIN,MAX", 0.0,
+                                      1000.0, "m");
     o.min_distance = d[0];
     o.max_distance = d[1];
-    o.figure_trial = static_cast<int>(args.integer("--figure-trial", 0));
+    o.figure_trial = static_cast<int>(args.integer("--figure-trial", 0, o.trials - 1, 0));
     try {
       o.validate();
     } catch (const std::invalid_argument& e) {
@@ -63,6 +66,6 @@ int main(int argc, char** argv) {
     io::write_text_atomically(dir + "/pulling_trials.csv", experiments::pulling_trials_csv(r));
     io::write_text_atomically(dir + "/pulling_trial.csv", experiments::pulling_figure_csv(r));
     std::cout << experiments::pulling_json(r);
-    return r.violations == 0 ? 0 : 1;
+    return r.violations == 0 ? 0 : 3;
   });
 }

@@ -1,4 +1,5 @@
 // pullbounds-fit CONFIG SWEEP.h5 -o TABLE.h5 [--threads T]
+#include "io/atomic_output.h"
 #include "cli.h"
 #include "config/config.h"
 #include "pullbounds_internal/sha256.h"
@@ -16,7 +17,8 @@ const char* kUsage =
     "usage: pullbounds-fit CONFIG.yaml SWEEP.h5 -o TABLE.h5 [--threads T]\n"
     "  Fits Fourier series to every bound curve of a complete sweep (fit.method:\n"
     "  conservative or least_squares), checks them on the dense grid and writes the\n"
-    "  versioned table (tables/SCHEMA.md) atomically.";
+    "  versioned table (tables/SCHEMA.md) atomically. T in 1..1024 (default: all cores).\n"
+    "  Exit 0: written; 1: bad input, an unproven fit or failure (nothing written); 2: usage.";
 }
 
 int main(int argc, char** argv) {
@@ -25,6 +27,7 @@ int main(int argc, char** argv) {
     cli::Args args(argc, argv, {"-o", "--output", "--threads"}, {});
     if (args.positionals().size() != 2) throw cli::UsageError("expected CONFIG and SWEEP");
     const std::string out = args.output();
+    io::refuse_output_equal_to_input(out, args.positionals());
     const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     std::string sha;

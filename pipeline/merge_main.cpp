@@ -1,4 +1,5 @@
 // pullbounds-merge CONFIG SHARD.h5... -o SWEEP.h5
+#include "io/atomic_output.h"
 #include "cli.h"
 #include "config/config.h"
 #include "pullbounds_internal/sha256.h"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
     cli::Args args(argc, argv, {"-o", "--output"}, {});
     if (args.positionals().size() < 2) throw cli::UsageError("expected CONFIG and at least one shard file");
     const std::string out = args.output();
+    io::refuse_output_equal_to_input(out, args.positionals());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     const std::string sha = io::sha256_hex(cfg.text);
     std::vector<sweep::SweepResult> shards;

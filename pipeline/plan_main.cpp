@@ -25,6 +25,9 @@ const char* kUsage =
     "  first-order bounds, lower/upper the guaranteed ones, both theta, at the end of step i; row 0\n"
     "  is the start). Defaults: N = 100, d_max = 0.01 m, weights 5000,5000,1000,1000,\n"
     "  delta 0.01,0.01,0.02,0.02 (m, m, rad, rad), lambda 40, Dubins radii 0.05,0.1,0.2 m.\n"
+    "  Limits: x, y in [-1e4, 1e4] m (a start or goal outside the workspace: no plan), psi in\n"
+    "  [-1000, 1000] rad, W, H in (0, 1e4] m, N 1..100000, M in [1e-6, 1] m, weights and lambda\n"
+    "  in [0, 1e9], deltas in [1e-9, 1e3], at most 16 radii in [1e-4, 100] m.\n"
     "  Exit 0: planned; 3: no plan inside the workspace (a result); 1: bad input; 2: usage.";
 
 std::string num(double v) {
@@ -50,49 +53,40 @@ int main(int argc, char** argv) {
     else throw cli::UsageError("--object: the table has several objects; name one");
     const std::string cls = args.get("--class").value_or("fraction:0.25");
     const PullPlanner planner(table, object, cls);
-    const auto s = cli::parse_numbers(args.require("--start"), 3, "--start x,y,psi");
-    const auto g = cli::parse_numbers(args.require("--goal"), 3, "--goal x,y,psi");
+    const auto s = cli::parse_numbers(args.require("--start"), 3, "--start x,y,psi", -1e4, 1e4, "m, m, rad");
+    const auto g = cli::parse_numbers(args.require("--goal"), 3, "--goal x,y,psi", -1e4, 1e4, "m, m, rad");
+    if (!(std::abs(s[2]) <= 1000.0 && std::abs(g[2]) <= 1000.0))
+      throw cli::UsageError("--start/--goal psi must be in [-1000, 1000] rad");
     std::optional<Workspace> ws;
     if (auto w = args.get("--workspace")) {
-      const auto wh = cli::parse_numbers(*w, 2, "--workspace W,H");
+      const auto wh = cli::parse_numbers(*w, 2, "--workspace W,H", 0.0, 1e4, "m");
       if (!(wh[0] > 0 && wh[1] > 0)) throw cli::UsageError("--workspace W,H must be positive (metres)");
       ws = Workspace{wh[0], wh[1]};
     }
     PlannerOptions opt;
-    opt.steps = static_cast<int>(args.integer("--steps", 100));
-    if (opt.steps < 1 || opt.steps > 100000) throw cli::UsageError("--steps must be in 1..100000");
-    opt.ddp.d_max = args.number("--d-max", 0.01);
-    if (!(opt.ddp.d_max > 0)) throw cli::UsageError("--d-max must be > 0 (metres)");
+    opt.steps = static_cast<int>(args.integer("--steps", 1, 100000, 100));
+    opt.ddp.d_max = args.number("--d-max", 1e-6, 1.0, "m", 0.01);
     if (auto w = args.get("--weights")) {
-      const auto k = cli::parse_numbers(*w, 4, "--weights KX,KY,KU,KL");
-      for (double v : k)
-        if (!(v >= 0)) throw cli::UsageError("--weights must be >= 0");
+      const auto k = cli::parse_numbers(*w, 4, "--weights KX,KY,KU,KL", 0.0, 1e9, "");
       opt.cost.weights = Eigen::Vector4d(k[0], k[1], k[2], k[3]);
     }
     if (auto w = args.get("--delta")) {
-      const auto d = cli::parse_numbers(*w, 4, "--delta DX,DY,DU,DL");
-      for (double v : d)
-        if (!(v > 0)) throw cli::UsageError("--delta must be > 0 (pseudo-Huber widths, m and rad)");
+      const auto d = cli::parse_numbers(*w, 4, "--delta DX,DY,DU,DL", 1e-9, 1e3, "m, m, rad, rad");
       opt.cost.delta = Eigen::Vector4d(d[0], d[1], d[2], d[3]);
     }
-    opt.cost.lambda = args.number("--lambda", opt.cost.lambda);
-    if (!(opt.cost.lambda >= 0)) throw cli::UsageError("--lambda must be >= 0");
+    opt.cost.lambda = args.number("--lambda", 0.0, 1e9, "", opt.cost.lambda);
     if (auto r = args.get("--radii")) {
       opt.turning_radii.clear();
       std::stringstream rs(*r);
       for (std::string item; std::getline(rs, item, ',');) {
-        const double v = cli::parse_number(item, "--radii");
-        if (!(v > 0)) throw cli::UsageError("--radii must be > 0 (metres)");
-        opt.turning_radii.push_back(v);
+        if (opt.turning_radii.size() >= 16) throw cli::UsageError("--radii: at most 16 radii");
+        opt.turning_radii.push_back(cli::parse_number(item, "--radii", 1e-4, 100.0, "m"));
       }
       if (opt.turning_radii.empty()) throw cli::UsageError("--radii: give at least one radius");
     }
     const ObjectPose start{s[0], s[1], s[2]}, goal{g[0], g[1], g[2]};
     if (auto k = args.get("--contact")) {
-      const long kk = args.integer("--contact");
-      if (kk < 0 || kk >= static_cast<long>(planner.contacts()))
-        throw cli::UsageError("--contact " + *k + ": object '" + object + "' has contacts 0.." +
-                              std::to_string(planner.contacts() - 1));
+      const long kk = args.integer("--contact", 0, static_cast<long>(planner.contacts()) - 1);
       if (!planner.feasible(static_cast<size_t>(kk)))
         throw std::runtime_error("class '" + cls + "' is empty at contact " + *k);
       opt.contacts = {static_cast<size_t>(kk)};
@@ -120,9 +114,10 @@ int main(int argc, char** argv) {
     std::cout << js.str() << "\n";
 
     const auto out = args.get("-o") ? args.get("-o") : args.get("--output");
+    if (out) io::refuse_output_equal_to_input(*out, {args.require("--table")});
     if (out && plan.best()) {
       const ContactPlan& b = *plan.best();
-      io::AtomicOutput file(*out);
+      io::AtomicOutput file(*out, io::AtomicOutput::Kind::Stream);
       {
         std::ofstream f(file.temporary_path());
         f << "i,d,phi,x,y,u_pred,l_pred,lower,upper\n";

@@ -19,7 +19,9 @@ const char* kUsage =
     "                        --class exact|fraction:F|peshkin [--solver fast|reference]\n"
     "                        [--tolerance TOL] [--support-csv OUT.csv]\n"
     "  Prints {omega_lo, omega_hi (rad per metre of contact travel), n_points, cop, contact\n"
-    "  (body frame, m), seconds, ...} as one JSON line. K is 0-based; R in radians.";
+    "  (body frame, m), seconds, ...} as one JSON line. K is 0-based; R in radians, |R| <= 100\n"
+    "  (the bounds are 2 pi periodic in R); TOL in [1e-14, 1e-2] rad/m.\n"
+    "  Exit 0: answered (also status infeasible_class); 1: bad input or failure; 2: usage.";
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
@@ -41,11 +43,8 @@ int main(int argc, char** argv) {
     const std::string name = args.require("--object");
     const config::ObjectSpec* spec = cfg.find_object(name);
     if (!spec) throw cli::UsageError("--object '" + name + "': no such object in " + cfg.path);
-    const long k = args.integer("--contact");
-    if (k < 0 || k >= static_cast<long>(spec->contacts.size()))
-      throw cli::UsageError("--contact " + std::to_string(k) + ": object '" + name + "' has contacts 0.." +
-                            std::to_string(spec->contacts.size() - 1));
-    const double rho = args.number("--rho");
+    const long k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
+    const double rho = args.number("--rho", -100.0, 100.0, "rad");
     mechanics::BoundClass bc;
     try {
       bc = mechanics::parse_bound_class(args.require("--class"));
@@ -60,8 +59,7 @@ int main(int argc, char** argv) {
         throw cli::UsageError(std::string("--solver ") + e.what());
       }
     }
-    const double tol = args.number("--tolerance", cfg.solver.tolerance);
-    if (!(tol > 0)) throw cli::UsageError("--tolerance must be > 0");
+    const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad/m", cfg.solver.tolerance);
 
     const model::ObjectModel m = model::build_model(*spec);
     const mechanics::SupportSet set = m.support_set(static_cast<size_t>(k), bc);
@@ -70,7 +68,8 @@ int main(int argc, char** argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     if (auto csv = args.get("--support-csv")) {
-      io::AtomicOutput out(*csv);
+      io::refuse_output_equal_to_input(*csv, {args.require("--config")});
+      io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
       {
         std::ofstream f(out.temporary_path());
         f << "x,y\n";

@@ -25,7 +25,8 @@ const char* kUsage =
     "  the table's config name in capitals, e.g. MIT); rows in --families order, then first\n"
     "  appearance. Writes DIR/table1.md, DIR/table1.csv (family,class,bound,mean,std,n,...) and\n"
     "  DIR/convergence.csv (one row per configuration, flag = 1 where fits and samples differ by\n"
-    "  more than the threshold).";
+    "  more than the threshold). Threshold in [0, 10] (relative); T in 1..1024.\n"
+    "  Exit 0: written; 1: bad input or failure; 2: usage.";
 
 }  // namespace
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
     cli::Args args(argc, argv, {"--out-dir", "--threshold", "--threads", "--families"}, {});
     if (args.positionals().empty()) throw cli::UsageError("give at least one table");
     const std::string dir = args.require("--out-dir");
-    const double threshold = args.number("--threshold", 0.02);
+    const double threshold = args.number("--threshold", 0.0, 10.0, "", 0.02);
     if (!(threshold > 0)) throw cli::UsageError("--threshold must be > 0");
     omp_set_num_threads(args.threads(omp_get_max_threads()));
     const auto t0 = std::chrono::steady_clock::now();

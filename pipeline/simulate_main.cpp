@@ -22,7 +22,9 @@ const char* kUsage =
     "  position (m) and theta, the world angle of contact -> CoP (rad, SPEC 2); the bounds start\n"
     "  at [theta, theta] unless --start-bounds. Writes CSV 's,x,y,theta_true,lower,upper' (m, m, m,\n"
     "  rad, rad, rad; one row per segment end, the start first) to OUT.csv or stdout, and one\n"
-    "  summary line to stderr.";
+    "  summary line to stderr. Limits: segments <= 100 m, path <= 10000 m, |phi| <= 1000 rad,\n"
+    "  start x, y in [-1e4, 1e4] m, angles in [-1000, 1000] rad, TOL in [1e-14, 1e-2] rad.\n"
+    "  Exit 0: simulated; 1: bad input or failure; 2: usage.";
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,19 +37,18 @@ int main(int argc, char** argv) {
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
     const Table table = Table::open(args.require("--table"));
     const ObjectEntry& object = table.object(args.require("--object"));
-    const long k = args.integer("--contact");
-    if (k < 0 || k >= static_cast<long>(object.contacts.size()))
-      throw cli::UsageError("--contact " + std::to_string(k) + ": object '" + object.name + "' has contacts 0.." +
-                            std::to_string(object.contacts.size() - 1));
+    const long k = args.integer("--contact", 0, static_cast<long>(object.contacts.size()) - 1);
     const ContactEntry& contact = object.contacts[static_cast<size_t>(k)];
     const BoundCurves& curves = table.curves(object.name, static_cast<size_t>(k), args.require("--class"));
     if (!curves.feasible)
       throw std::runtime_error(table.path() + ": class '" + curves.class_key + "' is empty at contact " +
                                std::to_string(k) + " of '" + object.name + "' (SPEC 3): nothing to simulate");
     const std::vector<Segment> path = read_path_csv(args.require("--path"));
-    const auto start = cli::parse_numbers(args.require("--start"), 3, "--start x,y,theta");
+    const auto start = cli::parse_numbers(args.require("--start"), 3, "--start x,y,theta", -1e4, 1e4, "m, m, rad");
+    if (!(std::abs(start[2]) <= 1000.0)) throw cli::UsageError("--start theta must be in [-1000, 1000] rad");
     std::vector<double> sb = {start[2], start[2]};
-    if (auto b = args.get("--start-bounds")) sb = cli::parse_numbers(*b, 2, "--start-bounds LOWER,UPPER");
+    if (auto b = args.get("--start-bounds"))
+      sb = cli::parse_numbers(*b, 2, "--start-bounds LOWER,UPPER", -1000.0, 1000.0, "rad");
     if (!(sb[0] <= start[2] && start[2] <= sb[1]))
       throw cli::UsageError("--start-bounds must contain the start theta (lower <= theta <= upper)");
     simulate::DistributionSpec spec;
@@ -56,8 +57,7 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw cli::UsageError(std::string("--distribution ") + e.what());
     }
-    const double tol = args.number("--tolerance", 1e-10);
-    if (!(tol > 0)) throw cli::UsageError("--tolerance must be > 0");
+    const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad", 1e-10);
 
     std::vector<geometry::Vec2> support;
     for (const Point2& p : object.support) support.emplace_back(p.x, p.y);
@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
     }
     const auto out_path = args.get("-o") ? args.get("-o") : args.get("--output");
     if (out_path) {
+      io::refuse_output_equal_to_input(*out_path, {args.require("--table"), args.require("--path")});
       io::write_text_atomically(*out_path, csv.str());
     } else {
       std::cout << csv.str();

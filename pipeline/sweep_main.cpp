@@ -1,4 +1,5 @@
 // pullbounds-sweep CONFIG -o SWEEP.h5 [--shard k/n] [--threads T]
+#include "io/atomic_output.h"
 #include "cli.h"
 #include "config/config.h"
 #include "model/object_model.h"
@@ -15,7 +16,9 @@ const char* kUsage =
     "usage: pullbounds-sweep CONFIG.yaml -o SWEEP.h5 [--shard k/n] [--threads T]\n"
     "  Solves every (object, contact, class) over the dense rho grid (fit.check_factor x\n"
     "  the config's samples). --shard k/n runs tasks t with t % n == k (merge with\n"
-    "  pullbounds-merge). Results are bit-identical at any thread count.";
+    "  pullbounds-merge). Results are bit-identical at any thread count. T in 1..1024\n"
+    "  (default: all cores); 1 <= n <= 100000.\n"
+    "  Exit 0: written; 1: bad input or failure (nothing written); 2: usage.";
 }
 
 int main(int argc, char** argv) {
@@ -24,6 +27,7 @@ int main(int argc, char** argv) {
     cli::Args args(argc, argv, {"-o", "--output", "--shard", "--threads"}, {});
     if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
     const std::string out = args.output();
+    io::refuse_output_equal_to_input(out, args.positionals());
     sweep::Shard shard;
     if (auto s = args.get("--shard")) {
       try {

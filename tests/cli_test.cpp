@@ -98,7 +98,7 @@ TEST(DiscretizeCli, WritesTheGeometryAndLeavesNothingOnFailure) {
   EXPECT_EQ(std::count(fail.out.begin(), fail.out.end(), '\n'), 1);
   EXPECT_FALSE(std::filesystem::exists(out2));
   for (const auto& e : std::filesystem::directory_iterator(d))
-    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+    EXPECT_EQ(e.path().string().find(".pullbounds-tmp."), std::string::npos) << e.path();
 }
 
 TEST(SimulateCli, WritesTheContractCsvWithTheTruthInsideTheBounds) {
@@ -145,7 +145,8 @@ TEST(SimulateCli, BadInputGivesOneLineAndNoOutput) {
   const std::string bad_path = (d / "neg.csv").string();
   std::ofstream(bad_path) << "0.01,0\n-0.02,0\n";
   for (const Case& c : std::vector<Case>{
-           {" --contact 9" + path, 2, "--contact 9: object 'acrylic' has contacts 0..7"},
+           {" --contact 9" + path, 2, "--contact = '9': must be in 0..7"},
+           {" --contact 1e300" + path, 2, "--contact = '1e300': must be in 0..7"},
            {" --contact 0" + path + " --distribution gauss", 2, "--distribution 'gauss': expected uniform, random:SEED or extreme:SEED"},
            {" --contact 0 --path " + bad_path, 1, bad_path + ":2: d = -0.02: segment lengths must be >= 0 (metres)"},
            {" --contact 0" + path + " --start-bounds 0.1,0.2", 2, "--start-bounds must contain the start theta"},

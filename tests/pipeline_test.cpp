@@ -303,8 +303,10 @@ TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
   EXPECT_EQ(r.beyond[0].where.rfind("square/contact_001/exact/omega_hi[3]", 0), 0u) << r.beyond[0].where;
   EXPECT_NEAR(r.beyond[0].delta, 1e-6, 1e-12);
   EXPECT_EQ(diff_tables(Table::open(p.string()), Table::open(q.string()), 1e-5).beyond_count, 0u);
-  // The CLI: exit 1 beyond the tolerance.
+  // The CLI: exit 3 (a valid negative answer) beyond the tolerance, 1 for an unreadable table.
   const std::string cmd = std::string(PULLBOUNDS_BIN_DIR) + "/pullbounds-diff " + p.string() + " " + q.string();
-  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " > /dev/null").c_str())), 1);
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " > /dev/null").c_str())), 3);
   EXPECT_EQ(WEXITSTATUS(std::system((cmd + " --tol 1e-5 > /dev/null").c_str())), 0);
+  const std::string missing = std::string(PULLBOUNDS_BIN_DIR) + "/pullbounds-diff " + p.string() + " /nonexistent.h5";
+  EXPECT_EQ(WEXITSTATUS(std::system((missing + " > /dev/null 2>&1").c_str())), 1);
 }

@@ -217,3 +217,26 @@ TEST(SolverProperties, DuplicatePointsAndCopOnTheOutline) {
     EXPECT_TRUE(pt::SameInterval(a, r, kFastTol + kRefTol)) << rho;
   }
 }
+
+TEST(SolverProperties, AReusedSolverForgetsThePreviousSetsCaps) {
+  // One FastSolver on several support sets of the same size in turn (the same
+  // points, exact then fraction classes, reused objects at one address)
+  // answers as a fresh solver does on each.
+  int compared = 0;
+  for (uint64_t seed = 0; seed < 40; ++seed) {
+    const pt::RandomCase c = pt::random_case(7000 + seed, 80);
+    ps::FastSolver reused(ps::FastOptions{kFastTol});
+    pm::SupportSet slot = pt::support_set(c, kExact);
+    for (const BoundClass& bc : {kExact, fraction(0.5), fraction(0.25), kExact}) {
+      slot = pt::support_set(c, bc);  // same address, same size, another class
+      const auto r = reused.solve(slot, c.rho);
+      const auto fresh = fast(slot, c.rho);
+      ASSERT_EQ(r.status, fresh.status) << seed << " " << bc.to_string();
+      if (r.status != ps::BoundStatus::Ok) continue;
+      EXPECT_NEAR(r.omega_lo, fresh.omega_lo, 2 * kFastTol) << seed << " " << bc.to_string();
+      EXPECT_NEAR(r.omega_hi, fresh.omega_hi, 2 * kFastTol) << seed << " " << bc.to_string();
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+}

@@ -7,6 +7,7 @@
 #include "geometry/random.h"
 #include "geometry/shapes.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +25,20 @@ using YAML::Node;
 constexpr double kMinCopDistance = 1e-9;
 // Slack for "inside the convex hull" and "on the outline" tests, metres.
 constexpr double kGeometrySlack = 1e-9;
-constexpr long kMaxCount = 1000000;
+constexpr long kMaxCount = 10000;
+// Work and size limits, checked before anything is allocated from them: an
+// object's outline lies within kMaxCoordinate of its body origin, the grid
+// spacing lies in [kMinGridSpacing, kMaxGridSpacing], and the support points
+// a grid would give (outline area / h^2) stay below kMaxSupportPoints (one
+// LP column each; the sweep's memory and time grow with it).
+constexpr double kMaxCoordinate = 100.0;  // m
+constexpr double kMinGridSpacing = 1e-5;  // m
+constexpr double kMaxGridSpacing = 10.0;  // m
+constexpr double kMaxSupportPoints = 200000;
+// A whole config: the sweep keeps every (task, dense rho) result in memory
+// (~100 bytes each with its cells), and the models every support point.
+constexpr double kMaxTaskRho = 5e7;
+constexpr double kMaxTotalSupportPoints = 5e6;
 constexpr int kDefaultEllipseVertices = 100;
 
 std::string idx(const std::string& base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
@@ -248,7 +262,11 @@ mechanics::PeshkinDisc read_peshkin(const Ctx& c, const Node& node, const std::s
   c.r.check_keys(node, path, {"disc_vertices", "grid_spacing"});
   if (node["disc_vertices"])
     d.vertices = static_cast<int>(c.r.integer(node["disc_vertices"], path + ".disc_vertices", 8, 100000));
-  if (node["grid_spacing"]) d.grid_spacing = c.r.positive(node["grid_spacing"], path + ".grid_spacing");
+  if (node["grid_spacing"]) {
+    d.grid_spacing = c.r.positive(node["grid_spacing"], path + ".grid_spacing");
+    if (!(d.grid_spacing >= kMinGridSpacing && d.grid_spacing <= kMaxGridSpacing))
+      c.r.fail(node["grid_spacing"], path + ".grid_spacing", "must be in [1e-05, 10] m");
+  }
   return d;
 }
 
@@ -382,6 +400,8 @@ Config parse_config(const std::string& text, const std::string& path) {
   c.r.require_sequence(objects, "objects");
   if (objects.size() == 0) c.r.fail(objects, "objects", "needs at least one object");
   std::set<std::string> names;
+  const double dense_rho = static_cast<double>(cfg.rho.size()) * cfg.fit.check_factor;
+  double task_count = 0.0, total_points = 0.0;
   for (size_t i = 0; i < objects.size(); ++i) {
     const Node o = objects[i];
     const std::string op = idx("objects", i);
@@ -399,6 +419,19 @@ Config parse_config(const std::string& text, const std::string& path) {
     const Node contacts = pick(o, defaults, "contacts", op, kp);
     const Node peshkin = pick(o, defaults, "peshkin", op, pp);
     const double h = c.r.positive(grid, gp);
+    if (!(h >= kMinGridSpacing && h <= kMaxGridSpacing)) c.r.fail(grid, gp, "must be in [1e-05, 10] m");
+    for (const Region& region : outline.regions) {
+      for (const auto& polygon : region)
+        for (const Vec2& v : polygon.vertices)
+          if (!(std::abs(v.x()) <= kMaxCoordinate && std::abs(v.y()) <= kMaxCoordinate))
+            c.r.fail(o["outline"], op + ".outline",
+                     "a vertex lies beyond 100 m of the body origin: coordinates must be in [-100, 100] m");
+      const double estimate = geometry::area(region) / (h * h);
+      if (!(estimate <= kMaxSupportPoints))
+        c.r.fail(grid, gp,
+                 "would give about " + std::to_string(static_cast<long long>(std::min(estimate, 1e18))) +
+                     " support points (outline area / spacing^2); the limit is 200000: use a larger spacing");
+    }
     const mechanics::PeshkinDisc disc = read_peshkin(c, peshkin, pp);
 
     for (size_t k = 0; k < outline.regions.size(); ++k) {
@@ -414,7 +447,25 @@ Config parse_config(const std::string& text, const std::string& path) {
                                     outline.foot_centres.empty() ? nullptr : &outline.foot_centres[k],
                                     outline.seeds.empty() ? 0 : outline.seeds[k]);
       read_cop(c, cop, cp, spec);
+      for (const Vec2& q : spec.cops) {
+        const double r = mechanics::peshkin_radius(spec.outline, q);
+        const double disc_points = M_PI * r * r / (disc.grid_spacing * disc.grid_spacing);
+        if (!(disc_points <= kMaxSupportPoints))
+          c.r.fail(peshkin.IsDefined() ? peshkin : o, pp.empty() ? op : pp,
+                   "the Peshkin disc would get about " +
+                       std::to_string(static_cast<long long>(std::min(disc_points, 1e18))) +
+                       " points; the limit is 200000: use a larger peshkin.grid_spacing");
+      }
+      task_count += static_cast<double>(spec.contacts.size() * cfg.classes.size());
+      if (task_count * dense_rho > kMaxTaskRho)
+        c.r.fail(o, op,
+                 "the sweep would solve more than 5e7 (task, rho) pairs (tasks = objects x contacts x classes, "
+                 "rho = rho.count x fit.check_factor = " +
+                     std::to_string(static_cast<long>(dense_rho)) + "): use fewer objects, contacts or rho");
       const size_t n = geometry::discretize_support(spec.outline, h).size();
+      total_points += static_cast<double>(n);
+      if (total_points > kMaxTotalSupportPoints)
+        c.r.fail(o, op, "the objects hold more than 5e6 support points in all: use fewer objects or larger spacings");
       if (n < 3) c.r.fail(grid, gp, "gives only " + std::to_string(n) + " support points; use a smaller spacing");
       for (size_t ci = 0; ci < cfg.classes.size(); ++ci) {
         const auto& bc = cfg.classes[ci];

@@ -1,5 +1,7 @@
 #include "experiments/table1.h"
 
+#include "parallel/parallel_for.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -83,11 +85,10 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
           }
     }
   }
-#pragma omp parallel for schedule(dynamic)
-  for (long j = 0; j < static_cast<long>(jobs.size()); ++j) {
+  parallel::for_each_index(static_cast<long>(jobs.size()), 0, [&](long j) {
     const Job& job = jobs[static_cast<size_t>(j)];
     ConfigurationDistance& c = out.configurations[job.index];
-    if (!c.feasible) continue;
+    if (!c.feasible) return;
     const bool upper = c.bound == "upper";
     const auto sampled = linear_interpolant(job.contact->rho, upper ? job.curves->omega_hi : job.curves->omega_lo);
     const FourierSeries& fit = upper ? job.curves->upper : job.curves->lower;
@@ -98,7 +99,7 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
     else if (c.samples.converged != c.fourier.converged)
       c.relative_difference = std::numeric_limits<double>::infinity();
     c.flagged = c.relative_difference > flag_threshold;
-  }
+  });
   for (const std::string& family : out.families)
     for (const std::string& key : out.classes)
       for (const char* bound : {"upper", "lower"}) {

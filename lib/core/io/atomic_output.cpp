@@ -1,5 +1,8 @@
 #include "io/atomic_output.h"
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -8,33 +11,155 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 
 namespace pullbounds::io {
+namespace fs = std::filesystem;
 
-AtomicOutput::AtomicOutput(std::string target)
-    : target_(std::move(target)), temp_(target_ + ".tmp." + std::to_string(::getpid())) {
-  const auto dir = std::filesystem::path(target_).parent_path();
-  if (!dir.empty()) std::filesystem::create_directories(dir);
+namespace {
+constexpr const char* kTempMarker = ".pullbounds-tmp.";
+
+// Live temporaries, for the signal handler: fixed storage, no allocation and
+// only async-signal-safe calls (unlink, signal, raise) in the handler.
+constexpr int kMaxLive = 16;
+constexpr size_t kMaxPath = 4096;
+char g_live[kMaxLive][kMaxPath];
+volatile sig_atomic_t g_live_used[kMaxLive];
+
+extern "C" void remove_temporaries_and_die(int sig) {
+  for (int i = 0; i < kMaxLive; ++i)
+    if (g_live_used[i]) ::unlink(g_live[i]);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+void install_handlers_once() {
+  static bool installed = false;
+  if (installed) return;
+  installed = true;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // keep nohup's choice
+    struct sigaction sa {};
+    sa.sa_handler = remove_temporaries_and_die;
+    sigemptyset(&sa.sa_mask);
+    ::sigaction(sig, &sa, nullptr);
+  }
+}
+
+int register_live(const std::string& path) {
+  if (path.size() >= kMaxPath) return -1;
+  for (int i = 0; i < kMaxLive; ++i)
+    if (!g_live_used[i]) {
+      std::memcpy(g_live[i], path.c_str(), path.size() + 1);
+      g_live_used[i] = 1;
+      return i;
+    }
+  return -1;  // more than kMaxLive at once: the destructor still removes it
+}
+
+void unregister_live(const std::string& path) {
+  for (int i = 0; i < kMaxLive; ++i)
+    if (g_live_used[i] && path == g_live[i]) g_live_used[i] = 0;
+}
+
+// Leftover temporaries of `target` from processes that no longer exist.
+void remove_stale_temporaries(const fs::path& target) {
+  const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  const std::string prefix = "." + target.filename().string() + kTempMarker;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.size() > 10 || pid_text.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    const long pid = std::stol(pid_text);
+    if (pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM) continue;  // still running
+    std::error_code rm;
+    fs::remove(it->path(), rm);
+  }
+}
+
+void fsync_path(const std::string& path, int flags) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0) return;  // best effort for directories
+  ::fsync(fd);
+  ::close(fd);
+}
+}  // namespace
+
+AtomicOutput::AtomicOutput(std::string target, Kind kind) : target_(std::move(target)) {
+  if (target_.empty()) throw std::invalid_argument("output path is empty");
+  std::error_code ec;
+  fs::path path(target_);
+  const fs::file_status st = fs::status(path, ec);  // follows symbolic links
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    if (fs::is_directory(st)) throw std::invalid_argument(target_ + ": is a directory, not an output file");
+    if (kind == Kind::Seekable)
+      throw std::invalid_argument(target_ + ": not a regular file (an HDF5 output must be a regular file)");
+    through_ = true;  // a device or FIFO (or a link to one): written through, never replaced
+    temp_ = target_;
+    return;
+  }
+  // A symbolic link to a regular file (or a dangling one): the file it names is the output.
+  if (fs::is_symlink(fs::symlink_status(path, ec))) {
+    const fs::path resolved = fs::weakly_canonical(path, ec);
+    if (ec) throw std::runtime_error(target_ + ": cannot resolve the symbolic link: " + ec.message());
+    path = resolved;
+  }
+  target_ = path.string();
+  const fs::path dir = path.parent_path();
+  if (!dir.empty()) fs::create_directories(dir);
+  remove_stale_temporaries(path);
+  temp_ = (dir / ("." + path.filename().string() + kTempMarker + std::to_string(::getpid()))).string();
+  install_handlers_once();
+  register_live(temp_);
 }
 
 AtomicOutput::~AtomicOutput() {
-  if (!committed_) std::remove(temp_.c_str());
+  if (through_ || committed_) return;
+  std::remove(temp_.c_str());
+  unregister_live(temp_);
 }
 
 void AtomicOutput::commit() {
+  if (through_) {
+    committed_ = true;
+    return;
+  }
+  struct stat st {};
+  if (::stat(temp_.c_str(), &st) != 0)
+    throw std::runtime_error(temp_ + ": the output was not written: " + std::strerror(errno));
+  fsync_path(temp_, O_RDONLY);
   if (std::rename(temp_.c_str(), target_.c_str()) != 0)
     throw std::runtime_error("cannot rename " + temp_ + " to " + target_ + ": " + std::strerror(errno));
+  unregister_live(temp_);
   committed_ = true;
+  const fs::path dir = fs::path(target_).parent_path();
+  fsync_path(dir.empty() ? "." : dir.string(), O_RDONLY | O_DIRECTORY);
 }
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  AtomicOutput out(path);
+  AtomicOutput out(path, AtomicOutput::Kind::Stream);
   {
-    std::ofstream f(out.temporary_path());
+    std::ofstream f(out.temporary_path(), std::ios::out | std::ios::trunc);
     f << text;
+    f.flush();
     if (!f) throw std::runtime_error(out.temporary_path() + ": write failed");
   }
   out.commit();
+}
+
+void refuse_output_equal_to_input(const std::string& output, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  if (!fs::exists(output, ec)) return;
+  for (const auto& in : inputs) {
+    std::error_code e2;
+    if (fs::exists(in, e2) && fs::equivalent(output, in, e2) && !e2)
+      throw std::invalid_argument(output + ": is also an input (" + in + "); write the output elsewhere");
+  }
 }
 
 }  // namespace pullbounds::io

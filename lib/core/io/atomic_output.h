@@ -1,30 +1,58 @@
 #pragma once
-// Write-then-rename: outputs appear complete or not at all. The temporary
-// lives beside the target (same file system, so rename is atomic) and is
-// removed if commit() is never reached.
+// Outputs appear complete or not at all, and nothing but the output is ever
+// replaced.
+//
+// A regular file (or a path that does not exist yet) is written to a
+// temporary beside the target (same file system), flushed to disk (fsync),
+// then renamed over it, and the directory is synced. The temporary is named
+//
+//   DIR/.NAME.pullbounds-tmp.PID
+//
+// so a later run recognises it: the constructor removes such leftovers of the
+// same target whose process no longer exists (a kill -9 cannot clean up).
+// SIGINT and SIGTERM remove the live temporaries, then end the process with
+// the signal as usual; a destructor without commit() removes its temporary.
+//
+// A symbolic link is followed: its final target is the output (the link
+// stays a link). A target that exists and is not a regular file (/dev/null,
+// /dev/stdout, a FIFO) is never replaced: with Kind::Stream it is written
+// through (temporary_path() is the target, commit() only checks the write);
+// with Kind::Seekable (HDF5, which needs a regular file) it is refused.
+//
+// Not thread-safe: create and commit outputs from one thread.
 
 #include <string>
+#include <vector>
 
 namespace pullbounds::io {
 
 class AtomicOutput {
  public:
-  explicit AtomicOutput(std::string target);
+  enum class Kind { Seekable, Stream };
+  explicit AtomicOutput(std::string target, Kind kind = Kind::Seekable);
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   ~AtomicOutput();
+  // Where to write: the temporary, or the target itself when written through.
   const std::string& temporary_path() const { return temp_; }
   const std::string& target_path() const { return target_; }
+  bool writes_through() const { return through_; }
   void commit();  // throws std::runtime_error naming both paths on failure
 
  private:
   std::string target_;
   std::string temp_;
+  bool through_ = false;
   bool committed_ = false;
 };
 
-// Writes `text` to `path` through an AtomicOutput (the directory is created);
-// throws std::runtime_error naming the file on failure.
+// Writes `text` to `path` through an AtomicOutput of Kind::Stream (the
+// directory is created); throws std::runtime_error naming the file on failure.
 void write_text_atomically(const std::string& path, const std::string& text);
+
+// Throws std::invalid_argument "OUTPUT: is also an input (INPUT); write
+// elsewhere" when `output` names the same file as any existing input
+// (hard links and symbolic links included).
+void refuse_output_equal_to_input(const std::string& output, const std::vector<std::string>& inputs);
 
 }  // namespace pullbounds::io

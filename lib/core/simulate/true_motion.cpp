@@ -23,7 +23,6 @@ TrueMotion::TrueMotion(const std::vector<Vec2>& support, const PressureDistribut
 }
 
 double TrueMotion::omega(double rho) const {
-  ++evaluations_;
   const double sr = std::sin(rho);
   if (std::abs(sr) <= 1e-15) return 0.0;  // CoP on the pull line (SPEC 4: {0})
   // Frame rotation: the CoP (body angle cop_angle_) goes to angle -pi/2 + rho.

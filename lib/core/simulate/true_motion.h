@@ -41,15 +41,13 @@ class TrueMotion {
   std::vector<Node> simulate(const ContactPoint& start, double theta0, const std::vector<Segment>& path,
                              double tolerance = 1e-10) const;
 
-  int omega_evaluations() const { return evaluations_; }
-
  private:
   std::vector<Vec2> points_;    // p_i > 0 only, relative to the contact, body axes
   std::vector<double> weights_;
   Vec2 cop_rel_;                // CoP relative to the contact, body axes
   double cop_distance_ = 0;
   double cop_angle_ = 0;        // body angle of the contact -> CoP vector
-  mutable int evaluations_ = 0; // statistics only (not synchronised)
+  // No mutable state: concurrent calls on one instance are safe.
 };
 
 }  // namespace pullbounds::simulate

@@ -11,8 +11,7 @@ namespace pullbounds::solve {
 void FastSolver::reset() {
   lower_ = End{};
   upper_ = End{};
-  last_set_ = nullptr;
-  last_size_ = 0;
+  x_.clear();
   total_evaluations_ = 0;
   total_ends_ = 0;
 }
@@ -146,18 +145,20 @@ double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int&
 }
 
 BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
-  if (&set != last_set_ || set.points.size() != last_size_) {
+  const size_t n = set.points.size() + 2;
+  if (x_.size() != n) {
+    // A new size: the warm starts mean nothing. (A different set of the same
+    // size keeps them: they are only starting points, every LP solve checks
+    // its basis and every root search its bracket, and the caps, columns and
+    // costs below are rebuilt from `set` on every call.)
     lower_ = End{};
     upper_ = End{};
-    last_set_ = &set;
-    last_size_ = set.points.size();
-    const size_t n = set.points.size() + 2;
     x_.assign(n, 0.0);
     y_.assign(n, 0.0);
-    cap_.assign(n, set.mass_cap);
     cost_.assign(n, 0.0);
     dcost_.assign(n, 0.0);
   }
+  cap_.assign(n, set.mass_cap);
   const FrameProblem fp = make_frame_problem(set, rho);
   std::copy(fp.x1.begin(), fp.x1.end(), x_.begin());
   std::copy(fp.x2.begin(), fp.x2.end(), y_.begin());

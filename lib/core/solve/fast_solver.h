@@ -77,8 +77,6 @@ class FastSolver {
 
   FastOptions options_;
   End lower_, upper_;
-  const mechanics::SupportSet* last_set_ = nullptr;
-  size_t last_size_ = 0;
   std::vector<double> x_, y_, cap_, cost_, dcost_;
   long total_evaluations_ = 0;
   long total_ends_ = 0;

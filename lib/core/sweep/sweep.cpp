@@ -1,5 +1,6 @@
 #include "sweep/sweep.h"
 
+#include "parallel/parallel_for.h"
 #include "solve/cell_solver.h"
 #include "solve/fast_solver.h"
 #include "solve/reference_solver.h"
@@ -130,24 +131,14 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
     }
     if (certify) certify_task(set, result.rho_dense, config.solver.tolerance, r);
   };
-  // An exception must not leave an OpenMP region (std::terminate): each task
-  // keeps its own, and the first in task order is rethrown after the loop.
-  std::vector<std::exception_ptr> errors(mine.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long i = 0; i < n_mine; ++i) {
-    try {
-      run_task(mine[static_cast<size_t>(i)]);
-      const size_t d = ++done;
-      if (progress) {
+  parallel::for_each_index(n_mine, threads, [&](long i) {
+    run_task(mine[static_cast<size_t>(i)]);
+    const size_t d = ++done;
+    if (progress) {
 #pragma omp critical(pullbounds_progress)
-        progress(d, mine.size());
-      }
-    } catch (...) {
-      errors[static_cast<size_t>(i)] = std::current_exception();
+      progress(d, mine.size());
     }
-  }
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  });
   return result;
 }
 

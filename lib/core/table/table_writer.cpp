@@ -2,6 +2,7 @@
 
 #include "fit/fourier_fit.h"
 #include "io/atomic_output.h"
+#include "parallel/parallel_for.h"
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/table_digest.h"
 #include "sweep/sweep_file.h"
@@ -63,8 +64,7 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
   const int factor = sweep.check_factor;
   std::vector<TaskFits> fits(tasks.size());
   const long n = static_cast<long>(tasks.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (long t = 0; t < n; ++t) {
+  parallel::for_each_index(n, threads, [&](long t) {
     const sweep::TaskResult& r = sweep.tasks[static_cast<size_t>(t)];
     TaskFits& f = fits[static_cast<size_t>(t)];
     const auto ok = [](int32_t s) { return s == static_cast<int32_t>(solve::BoundStatus::Ok); };
@@ -77,12 +77,12 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       f.hi.push_back(r.omega_hi[j]);
       f.status.push_back(r.status[j]);
     }
-    if (!f.feasible) continue;
+    if (!f.feasible) return;
     const CellTable up{&r.cell_rho, &r.cell_upper, &r.cell_status};
     const CellTable low{&r.cell_rho, &r.cell_lower, &r.cell_status};
     f.upper = fit::fit_curve(config.rho, f.hi, sweep.rho_dense, r.omega_hi, fit::Side::Upper, config.fit, &up);
     f.lower = fit::fit_curve(config.rho, f.lo, sweep.rho_dense, r.omega_lo, fit::Side::Lower, config.fit, &low);
-  }
+  });
 
   TableSummary summary;
   for (size_t t = 0; t < tasks.size(); ++t) {

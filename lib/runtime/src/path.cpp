@@ -40,8 +40,12 @@ std::vector<Segment> read_path_csv(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open the path file");
   std::vector<Segment> out;
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  double total = 0.0;
+  for (long number = 1; std::getline(in, line); ++number) {
     const std::string where = path + ":" + std::to_string(number) + ": ";
+    if (line.size() > PathLimits::kMaxLineLength)
+      throw std::runtime_error(where + "line longer than " + std::to_string(PathLimits::kMaxLineLength) +
+                               " characters");
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
     const auto comma = line.find(',');
@@ -55,6 +59,15 @@ std::vector<Segment> read_path_csv(const std::string& path) {
     }
     if (!std::isfinite(d) || !std::isfinite(phi)) throw std::runtime_error(where + "d and phi must be finite");
     if (d < 0.0) throw std::runtime_error(where + "d = " + a + ": segment lengths must be >= 0 (metres)");
+    if (d > PathLimits::kMaxSegmentLength)
+      throw std::runtime_error(where + "d = " + a + ": a segment must be at most 100 m (split longer pulls)");
+    if (std::abs(phi) > PathLimits::kMaxAbsHeading)
+      throw std::runtime_error(where + "phi = " + b + ": a heading must be in [-1000, 1000] rad");
+    total += d;
+    if (total > PathLimits::kMaxTotalLength)
+      throw std::runtime_error(where + "the path is longer than 10000 m in total");
+    if (out.size() >= PathLimits::kMaxSegments)
+      throw std::runtime_error(where + "more than 1000000 segments");
     out.push_back({d, phi});
   }
   if (out.empty()) throw std::runtime_error(path + ": no segments (expected lines 'd,phi')");

@@ -133,6 +133,14 @@ Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const st
                        const PlannerOptions& o) const {
   const auto t0 = std::chrono::steady_clock::now();
   Plan p;
+  if (ws && (!ws->contains(start.x, start.y) || !ws->contains(goal.x, goal.y))) {
+    // Nothing to plan: no pull that starts or ends there stays inside.
+    p.status = PlanStatus::NoPlanInsideWorkspace;
+    p.message = std::string("the ") + (ws->contains(start.x, start.y) ? "goal" : "start") +
+                " pose's origin lies outside the workspace";
+    p.milliseconds = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return p;
+  }
   std::vector<size_t> todo;
   for (size_t k : o.contacts)
     if (k >= propagators_.size())

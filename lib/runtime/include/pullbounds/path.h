@@ -21,10 +21,22 @@ struct ContactPoint {
 // keeps the previous heading (the bounds do not move over it).
 std::vector<Segment> segments_from_polyline(const std::vector<ContactPoint>& vertices);
 
+// Limits of a path file: the simulator and the propagation integrate every
+// segment, so the work is bounded by the total length, and a heading is an
+// angle (2 pi periodic) that has no business being astronomically large.
+struct PathLimits {
+  static constexpr double kMaxSegmentLength = 100.0;  // m
+  static constexpr double kMaxTotalLength = 10000.0;  // m
+  static constexpr double kMaxAbsHeading = 1000.0;    // rad
+  static constexpr size_t kMaxSegments = 1000000;
+  static constexpr size_t kMaxLineLength = 4096;      // characters
+};
+
 // Reads PATH.csv: one segment per line, "d,phi" (m, rad). Blank lines and
 // lines starting with '#' are skipped; an optional header "d,phi" is allowed.
 // Throws std::runtime_error "FILE:LINE: rule" on anything else (non-numbers,
-// wrong column count, d < 0, non-finite values) and on an empty path.
+// wrong column count, d < 0, non-finite values, anything beyond PathLimits)
+// and on an empty path.
 std::vector<Segment> read_path_csv(const std::string& path);
 
 }  // namespace pullbounds
