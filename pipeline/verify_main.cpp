@@ -13,7 +13,8 @@ const char* kUsage =
     "  Verifies each table as the C++ runtime and tools/read_table.py do when they load it:\n"
     "  schema version, required attributes (no defaults), shapes, finite numbers, and that every\n"
     "  fit is proven on the safe side of every certified cell on the whole interval (SPEC 9, 11).\n"
-    "  Prints 'TABLE: ok (...)' or 'TABLE: ...what failed'. Exit 0: all sound; 1: any problem.";
+    "  Prints 'TABLE: ok (...)' on stdout, or one line 'pullbounds-verify: error: TABLE: what failed' on\n"
+    "  stderr. Exit 0: all sound; 1: any problem; 2: usage.";
 }
 
 int main(int argc, char** argv) {
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
                     t.schema_major(), t.schema_minor(), curves, cells);
       } catch (const std::exception& e) {
         ++bad;
-        std::printf("%s\n", e.what());
+        std::fprintf(stderr, "pullbounds-verify: error: %s\n", e.what());
       }
     }
     return bad == 0 ? 0 : 1;

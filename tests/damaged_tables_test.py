@@ -69,7 +69,7 @@ def refused_everywhere(name, path, expect_refusal=True):
               (v.returncode == 0 and s.returncode == 0 and same) or (v.returncode == 1 and py_refused),
               f"verify {v.returncode} simulate {s.returncode} same {same}")
         return
-    check(name + ": pullbounds-verify refuses", v.returncode == 1 and path in v.stdout, v.stdout + v.stderr)
+    check(name + ": pullbounds-verify refuses", v.returncode == 1 and path in v.stderr and not v.stdout, v.stdout + v.stderr)
     check(name + ": C++ runtime refuses", s.returncode == 1 and path in s.stderr and "\n" not in s.stderr.strip(),
           s.stderr)
     check(name + ": read_table.py refuses", py_refused and path in py_msg, "loaded")

@@ -34,6 +34,11 @@ add_library(pullbounds_core STATIC
   table/geometry_writer.cpp
   table/table_writer.cpp
 )
+# The moment loops of the two solvers vectorise only without errno from sqrt
+# and without trapping on the lanes they discard; neither changes a result
+# (no code reads errno or FP exception flags).
+set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_core

@@ -150,6 +150,7 @@ class NodeProblem {
     lift_.assign(static_cast<size_t>(n), 0.0);
     zeroth_.assign(static_cast<size_t>(n), 0);
     radius_.assign(static_cast<size_t>(n), 0.0);
+    floor_radius_.assign(static_cast<size_t>(n), 0.0);
     boxes_.assign(2 * static_cast<size_t>(n), mechanics::Box{0, 0, 0, 0});
     dminus_ = dminus;
     dplus_ = dplus;
@@ -205,6 +206,7 @@ class NodeProblem {
           lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
       }
       zeroth_[i] = zeroth ? 1 : 0;
+      floor_radius_[i] = zeroth ? radius_[i] : -std::numeric_limits<double>::infinity();
       lift_[i] = lift;  // the largest lift of the second-order cells next to the node
     }
   }
@@ -213,30 +215,33 @@ class NodeProblem {
     const FrameProblem& fp = *fp_;
     const int n = fp.size();
     const double sign = side == Side::Lower ? 1.0 : -1.0;  // minimise sign * G
+    // Upper: G = max(r, g + lift) where the zeroth-order bound serves, else
+    // g + lift; lower: G = min(-r, g - lift), else g - lift; then the roundoff
+    // allowance. Written branch-free (mechanics::moment inlined, the same
+    // operations in the same order, so bit-identical) so that it vectorises.
+    const double* x1 = fp.x1.data();
+    const double* x2 = fp.x2.data();
+    const double* lift = lift_.data();
+    const double* floor_radius = floor_radius_.data();  // r where the zeroth-order bound serves, else -inf
+    double* cost = cost_.data();
+    double* dcost = dcost_.data();
+    const bool upper = side == Side::Upper;
+    const double up = upper ? 1.0 : -1.0;
+    const double roundoff = upper ? kCellRoundoff : -kCellRoundoff;
     for (int j = 0; j < n; ++j) {
-      const mechanics::MomentValue m = mechanics::moment(fp.x1[j], fp.x2[j], w);
-      double G, dG;
-      if (side == Side::Upper) {
-        if (zeroth_[j] && m.g + lift_[j] < radius_[j]) {  // G = max(r, g + lift)
-          G = radius_[j];
-          dG = 0.0;
-        } else {
-          G = m.g + lift_[j];
-          dG = m.dg;
-        }
-        G += kCellRoundoff;
-      } else {
-        if (zeroth_[j] && m.g - lift_[j] > -radius_[j]) {  // G = min(-r, g - lift)
-          G = -radius_[j];
-          dG = 0.0;
-        } else {
-          G = m.g - lift_[j];
-          dG = m.dg;
-        }
-        G -= kCellRoundoff;
-      }
-      cost_[j] = sign * G;
-      dcost_[j] = sign * dG;
+      const double v1 = -w * x2[j], v2 = 1.0 + w * x1[j];
+      const double speed2 = v1 * v1 + v2 * v2;
+      const double speed = std::sqrt(speed2);
+      const bool at_cor = speed < mechanics::kCorSpeedEpsilon;
+      const double g = at_cor ? 0.0 : -(x1[j] * v2 - x2[j] * v1) / speed;
+      const double dg = at_cor ? 0.0 : -x2[j] * x2[j] / (speed2 * speed);
+      const double shifted = g + up * lift[j];     // g + lift, or g - lift (up * lift is exact)
+      const double floor = up * floor_radius[j];   // r, or -r (when used)
+      // upper: shifted < r; lower: shifted > -r, i.e. -shifted < r (negation is exact).
+      const bool use_floor = up * shifted < floor_radius[j];
+      const double G = (use_floor ? floor : shifted) + roundoff;
+      cost[j] = sign * G;
+      dcost[j] = sign * (use_floor ? 0.0 : dg);
     }
     double range = 0.0;
     for (int k = 0; k < kCorColumns; ++k) cap_[n + k] = 0.0;
@@ -280,7 +285,7 @@ class NodeProblem {
  private:
   const FrameProblem* fp_ = nullptr;
   const mechanics::SupportSet* set_ = nullptr;
-  std::vector<double> lift_, radius_;
+  std::vector<double> lift_, radius_, floor_radius_;
   std::vector<mechanics::Box> boxes_;  // per point: arcs over the left and right cells
   std::vector<char> zeroth_;
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
