@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
     const std::string out = args.output();
     io::refuse_output_equal_to_input(out, args.positionals());
+    io::AtomicOutput::check_target(out);
     const config::Config cfg = config::load_config(args.positionals()[0]);
     const auto models = model::build_models(cfg);
     table::write_discretization(cfg, models, out);

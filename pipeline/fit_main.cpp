@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     if (args.positionals().size() != 2) throw cli::UsageError("expected CONFIG and SWEEP");
     const std::string out = args.output();
     io::refuse_output_equal_to_input(out, args.positionals());
+    io::AtomicOutput::check_target(out);
     const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     std::string sha;

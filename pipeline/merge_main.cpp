@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     if (args.positionals().size() < 2) throw cli::UsageError("expected CONFIG and at least one shard file");
     const std::string out = args.output();
     io::refuse_output_equal_to_input(out, args.positionals());
+    io::AtomicOutput::check_target(out);
     const config::Config cfg = config::load_config(args.positionals()[0]);
     const std::string sha = io::sha256_hex(cfg.text);
     std::vector<sweep::SweepResult> shards;

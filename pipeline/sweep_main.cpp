@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
     const std::string out = args.output();
     io::refuse_output_equal_to_input(out, args.positionals());
+    io::AtomicOutput::check_target(out);
     sweep::Shard shard;
     if (auto s = args.get("--shard")) {
       try {

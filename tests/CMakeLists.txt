@@ -59,3 +59,10 @@ add_test(NAME damaged_tables
                  ${PROJECT_SOURCE_DIR}/tables/acrylic.h5 ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/damaged_tables)
 set_tests_properties(damaged_tables PROPERTIES TIMEOUT 300)
+
+# Hostile command lines, configs, paths and tables for every stage binary:
+# refused with a clean exit and one line, nothing left behind (issue 12).
+add_test(NAME hostile_cli
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/hostile_cli)
+set_tests_properties(hostile_cli PROPERTIES TIMEOUT 600)

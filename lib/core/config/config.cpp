@@ -37,7 +37,8 @@ constexpr double kMaxGridSpacing = 10.0;  // m
 constexpr double kMaxSupportPoints = 200000;
 // A whole config: the sweep keeps every (task, dense rho) result in memory
 // (~100 bytes each with its cells), and the models every support point.
-constexpr double kMaxTaskRho = 5e7;
+constexpr double kMaxTaskRho = 1e7;
+constexpr long kMaxContacts = 1000;  // per object
 constexpr double kMaxTotalSupportPoints = 5e6;
 constexpr int kDefaultEllipseVertices = 100;
 
@@ -187,12 +188,13 @@ std::vector<Vec2> read_contacts(const Ctx& c, const Node& node, const std::strin
     c.r.check_keys(node, path, {"rule", "points"});
     out = c.r.points(node["points"], path + ".points");
     if (out.empty()) c.r.fail(node["points"], path + ".points", "needs at least one point");
+    if (out.size() > static_cast<size_t>(kMaxContacts)) c.r.fail(node["points"], path + ".points", "at most 1000 contacts per object");
     for (size_t i = 0; i < out.size(); ++i)
       if (!on_or_inside(outline, out[i]))
         c.r.fail(node["points"][i], idx(path + ".points", i), "contact lies outside the object");
   } else if (rule == "arc_length") {
     c.r.check_keys(node, path, {"rule", "count"});
-    const long n = c.r.integer(node["count"], path + ".count", 1, 100000);
+    const long n = c.r.integer(node["count"], path + ".count", 1, kMaxContacts);
     if (outline.size() != 1) c.r.fail(node, path + ".rule", "arc_length needs an object with one outline");
     const double L = geometry::perimeter(outline[0]);
     for (long k = 1; k <= n; ++k) out.push_back(geometry::point_at_arc_length(outline[0], k * L / n));
@@ -459,7 +461,7 @@ Config parse_config(const std::string& text, const std::string& path) {
       task_count += static_cast<double>(spec.contacts.size() * cfg.classes.size());
       if (task_count * dense_rho > kMaxTaskRho)
         c.r.fail(o, op,
-                 "the sweep would solve more than 5e7 (task, rho) pairs (tasks = objects x contacts x classes, "
+                 "the sweep would solve more than 1e7 (task, rho) pairs (tasks = objects x contacts x classes, "
                  "rho = rho.count x fit.check_factor = " +
                      std::to_string(static_cast<long>(dense_rho)) + "): use fewer objects, contacts or rho");
       const size_t n = geometry::discretize_support(spec.outline, h).size();

@@ -90,15 +90,23 @@ void fsync_path(const std::string& path, int flags) {
 }
 }  // namespace
 
+void AtomicOutput::check_target(const std::string& target, Kind kind) {
+  if (target.empty()) throw std::invalid_argument("output path is empty");
+  std::error_code ec;
+  const fs::file_status st = fs::status(target, ec);  // follows symbolic links
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    if (fs::is_directory(st)) throw std::invalid_argument(target + ": is a directory, not an output file");
+    if (kind == Kind::Seekable)
+      throw std::invalid_argument(target + ": not a regular file (an HDF5 output must be a regular file)");
+  }
+}
+
 AtomicOutput::AtomicOutput(std::string target, Kind kind) : target_(std::move(target)) {
-  if (target_.empty()) throw std::invalid_argument("output path is empty");
+  check_target(target_, kind);
   std::error_code ec;
   fs::path path(target_);
   const fs::file_status st = fs::status(path, ec);  // follows symbolic links
   if (fs::exists(st) && !fs::is_regular_file(st)) {
-    if (fs::is_directory(st)) throw std::invalid_argument(target_ + ": is a directory, not an output file");
-    if (kind == Kind::Seekable)
-      throw std::invalid_argument(target_ + ": not a regular file (an HDF5 output must be a regular file)");
     through_ = true;  // a device or FIFO (or a link to one): written through, never replaced
     temp_ = target_;
     return;
