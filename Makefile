@@ -114,7 +114,8 @@ bench: build
 # in their own build folder, then the unit tests there. The MIT comparison
 # runs at 1 rho per contact (ASan makes the reference solver ~3x slower); the
 # cmake-export consumer is left out (it links the installed runtime without
-# the sanitizer runtime).
+# the sanitizer runtime). tests/lsan_suppressions.txt lists the leaks inside
+# third-party libraries that LeakSanitizer may ignore, each with its reason.
 SAN_BUILD ?= build-sanitize
 SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 sanitize: deps
@@ -124,6 +125,7 @@ sanitize: deps
 	  { cat $(SAN_BUILD)/configure.log; exit 1; }
 	@cmake --build $(SAN_BUILD) -j$(JOBS)
 	cd $(SAN_BUILD) && ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PULLBOUNDS_VERIFY_RHO=1 \
 	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E 'cmake_export_consumer'
 

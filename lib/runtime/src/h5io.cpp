@@ -166,6 +166,7 @@ Handle::~Handle() {
     case Kind::Attribute: H5Aclose(id_); break;
     case Kind::Plist: H5Pclose(id_); break;
     case Kind::Datatype: H5Tclose(id_); break;
+    case Kind::Object: H5Oclose(id_); break;
   }
   id_ = -1;
 }
@@ -225,17 +226,16 @@ herr_t collect_attribute(hid_t, const char* name, const H5A_info_t*, void* data)
 }  // namespace
 
 ValueClass child_class(const Node& parent, const std::string& name) {
-  const hid_t id = H5Oopen(parent.id, name.c_str(), H5P_DEFAULT);
-  if (id < 0) fail(parent.where(name), "cannot open");
-  const H5I_type_t kind = H5Iget_type(id);
+  const Handle object(H5Oopen(parent.id, name.c_str(), H5P_DEFAULT), Handle::Kind::Object);  // closed on every path
+  if (object.id() < 0) fail(parent.where(name), "cannot open");
+  const H5I_type_t kind = H5Iget_type(object.id());
   ValueClass c = ValueClass::Other;
   if (kind == H5I_GROUP) {
     c = ValueClass::Group;
   } else if (kind == H5I_DATASET) {
-    Handle type(H5Dget_type(id), Handle::Kind::Datatype);
+    Handle type(H5Dget_type(object.id()), Handle::Kind::Datatype);
     c = class_of_type(type.id());
   }
-  H5Oclose(id);
   return c;
 }
 

@@ -18,7 +18,7 @@ namespace pullbounds::h5 {
 // Owns one hid_t and closes it with the matching H5*close.
 class Handle {
  public:
-  enum class Kind { File, Group, Dataset, Dataspace, Attribute, Plist, Datatype };
+  enum class Kind { File, Group, Dataset, Dataspace, Attribute, Plist, Datatype, Object };  // Object: H5Oopen
   Handle() = default;
   Handle(hid_t id, Kind kind) : id_(id), kind_(kind) {}
   Handle(const Handle&) = delete;
