@@ -149,14 +149,14 @@ TEST(PullStep, JacobiansMatchCentralDifferences) {
       pullbounds::PullState dp = X, dm = X;
       dp[j] += h;
       dm[j] -= h;
-      const auto fd = (pullbounds::pull_step(c, dp, U) - pullbounds::pull_step(c, dm, U)) / (2 * h);
+      const pullbounds::PullState fd = (pullbounds::pull_step(c, dp, U) - pullbounds::pull_step(c, dm, U)) / (2 * h);
       for (int i = 0; i < 5; ++i) EXPECT_NEAR(J.A(i, j), fd[i], 1e-6) << trial << " A" << i << j;
     }
     for (int j = 0; j < 2; ++j) {
       pullbounds::PullControl dp = U, dm = U;
       dp[j] += h;
       dm[j] -= h;
-      const auto fd = (pullbounds::pull_step(c, X, dp) - pullbounds::pull_step(c, X, dm)) / (2 * h);
+      const pullbounds::PullState fd = (pullbounds::pull_step(c, X, dp) - pullbounds::pull_step(c, X, dm)) / (2 * h);
       for (int i = 0; i < 5; ++i) EXPECT_NEAR(J.B(i, j), fd[i], 1e-6) << trial << " B" << i << j;
     }
   }
