@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include "pullbounds/build_info.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -132,11 +134,16 @@ long Args::integer(const std::string& flag, long lo, long hi, std::optional<long
 
 int run(const char* program, const std::string& usage, int argc, char** argv,
         const std::function<int()>& body) {
-  for (int i = 1; i < argc; ++i)
+  for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
-      std::cout << usage << "\n";
+      std::cout << usage << "\n  --version prints the version and the git commit it was built from.\n";
       return 0;
     }
+    if (std::strcmp(argv[i], "--version") == 0) {
+      std::cout << program << " " << pullbounds::version_string() << " (commit " << pullbounds::git_commit() << ")\n";
+      return 0;
+    }
+  }
   try {
     return body();
   } catch (const UsageError& e) {

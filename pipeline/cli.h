@@ -1,6 +1,7 @@
 #pragma once
 // Minimal command-line handling shared by the stage binaries: --flag VALUE,
 // --flag=VALUE, boolean --flag, positionals; unknown flags are an error.
+// --help prints the usage and --version the version and commit (exit 0).
 // Usage errors print one line and exit 2; run() maps exceptions from the
 // library to one line and exit 1.
 

@@ -1,5 +1,6 @@
 // The stage binaries as other tools call them: exit codes, one-line errors,
 // the query JSON keys, atomic outputs.
+#include "pullbounds/build_info.h"
 #include "pullbounds_internal/h5io.h"
 #include "support/run_command.h"
 
@@ -190,4 +191,15 @@ TEST(PlanCli, NoPlanInsideTheWorkspaceIsAStatusWithExitThree) {
                             " --start 0.25,0.25 --goal 0.5,0.35,1.2");
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("--start x,y,psi"), std::string::npos) << bad.out;
+}
+
+TEST(AllClis, VersionNamesTheVersionAndTheCommit) {
+  for (const char* name : {"pullbounds-discretize", "pullbounds-sweep", "pullbounds-merge", "pullbounds-fit",
+                           "pullbounds-verify", "pullbounds-diff", "pullbounds-query", "pullbounds-report",
+                           "pullbounds-simulate", "pullbounds-plan", "pullbounds-experiment"}) {
+    const RunResult r = run(bin(name) + " --version");
+    EXPECT_EQ(r.code, 0) << name << ": " << r.out;
+    EXPECT_EQ(r.out.rfind(std::string(name) + " " + pullbounds::version_string() + " (commit ", 0), 0u) << r.out;
+    EXPECT_NE(r.out.find(pullbounds::git_commit()), std::string::npos) << r.out;
+  }
 }
