@@ -124,7 +124,7 @@ sanitize: deps
 	  -DCMAKE_SHARED_LINKER_FLAGS="$(SAN_FLAGS)" > $(SAN_BUILD)/configure.log 2>&1 || \
 	  { cat $(SAN_BUILD)/configure.log; exit 1; }
 	@cmake --build $(SAN_BUILD) -j$(JOBS)
-	cd $(SAN_BUILD) && ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0 \
+	cd $(SAN_BUILD) && ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt:print_suppressions=0 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PULLBOUNDS_VERIFY_RHO=1 \
 	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E 'cmake_export_consumer'

@@ -11,6 +11,7 @@
 #include "pullbounds/table.h"
 
 #include <gtest/gtest.h>
+#include <hdf5.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -184,6 +185,8 @@ TEST(Fuzz, TableLoaderRefusesDamagedBytesAndTruncations) {
       ++refused;
       EXPECT_TRUE(one_line(e.what())) << e.what();
     }
+    // Whether refused or accepted, the loader has closed every HDF5 object it opened.
+    EXPECT_EQ(H5Fget_obj_count(static_cast<hid_t>(H5F_OBJ_ALL), H5F_OBJ_ALL), 0) << "trial " << trial;
     fs::remove(p);
   }
   EXPECT_GT(refused, 12);
