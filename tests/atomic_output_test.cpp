@@ -4,6 +4,8 @@
 // input is refused.
 #include "io/atomic_output.h"
 
+#include "support/fresh_dir.h"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -18,12 +20,7 @@ namespace fs = std::filesystem;
 using pullbounds::io::AtomicOutput;
 
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("pullbounds_atomic_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return pullbounds::test::fresh_dir("atomic_" + name); }
 size_t temporaries_in(const fs::path& d) {
   size_t n = 0;
   for (const auto& e : fs::directory_iterator(d)) n += e.path().filename().string().find(".pullbounds-tmp.") != std::string::npos;

@@ -10,6 +10,8 @@
 #include "pullbounds/path.h"
 #include "pullbounds/table.h"
 
+#include "support/fresh_dir.h"
+
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -25,12 +27,7 @@ namespace fs = std::filesystem;
 using pullbounds::geometry::Random;
 
 namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("pullbounds_fuzz_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return pullbounds::test::fresh_dir("fuzz_" + name); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
