@@ -9,6 +9,7 @@
 #include "geometry/random.h"
 #include "pullbounds/path.h"
 #include "pullbounds/table.h"
+#include "pullbounds_internal/h5io.h"
 
 #include "support/fresh_dir.h"
 
@@ -188,4 +189,32 @@ TEST(Fuzz, TableLoaderRefusesDamagedBytesAndTruncations) {
   }
   EXPECT_GT(refused, 12);
   RecordProperty("accepted", accepted);
+}
+
+TEST(Fuzz, ADatasetClaimingAHugeExtentIsRefusedBeforeAllocating) {
+  // A chunked dataset declared with 4e9 doubles (32 GB) and no data written:
+  // the file stays tiny, and a reader must refuse it instead of allocating.
+  const fs::path d = fresh_dir("huge");
+  const std::string path = (d / "huge.h5").string();
+  {
+    const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[1] = {4000000000ull}, chunk[1] = {1024};
+    const hid_t space = H5Screate_simple(1, dims, nullptr);
+    const hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(plist, 1, chunk);
+    const hid_t ds = H5Dcreate2(file, "omega", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, plist, H5P_DEFAULT);
+    ASSERT_GE(ds, 0);
+    H5Dclose(ds);
+    H5Pclose(plist);
+    H5Sclose(space);
+    H5Fclose(file);
+  }
+  ASSERT_LT(fs::file_size(path), 100000u);
+  const auto f = pullbounds::h5::File::open_read(path);
+  try {
+    pullbounds::h5::read_doubles(f.root(), "omega");
+    FAIL() << "a 4e9-element dataset was read";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 1e8 elements"), std::string::npos) << e.what();
+  }
 }

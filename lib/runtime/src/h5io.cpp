@@ -13,6 +13,8 @@ namespace {
 // a chunk index costs more than deflate saves on a few hundred numbers.
 constexpr hsize_t kMinElementsToCompress = 4096;
 constexpr size_t kMaxCompactBytes = 48 * 1024;
+// Largest dataset a reader accepts (the MIT table's largest holds ~3.7e6).
+constexpr hsize_t kMaxDatasetElements = 100000000;
 constexpr unsigned kDeflateLevel = 6;
 
 void silence_hdf5_once() {
@@ -84,11 +86,16 @@ std::vector<T> read_array(const Node& parent, const std::string& name, hid_t mem
                                                          : "expected an integer dataset");
   Handle space(H5Dget_space(ds.id()), Handle::Kind::Dataspace);
   const int rank = H5Sget_simple_extent_ndims(space.id());
-  if (rank < 0) fail(parent.where(name), "unreadable dataspace");
+  if (rank < 0 || rank > 8) fail(parent.where(name), "unreadable dataspace (rank must be 0..8)");
   std::vector<hsize_t> dims(static_cast<size_t>(rank));
   H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  // Bounded before allocating: a damaged or hostile file may claim any extent.
   hsize_t total = 1;
-  for (hsize_t d : dims) total *= d;
+  for (hsize_t d : dims) {
+    if (d != 0 && total > kMaxDatasetElements / d)
+      fail(parent.where(name), "dataset larger than 1e8 elements (damaged or not a pullbounds file?)");
+    total *= d;
+  }
   std::vector<T> out(total);
   if (total > 0 && H5Dread(ds.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail(parent.where(name), "cannot read dataset (truncated or corrupt file?)");
