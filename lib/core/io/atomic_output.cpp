@@ -90,7 +90,7 @@ void fsync_path(const std::string& path, int flags) {
 }
 }  // namespace
 
-void AtomicOutput::check_target(const std::string& target, Kind kind) {
+bool AtomicOutput::check_target(const std::string& target, Kind kind) {
   if (target.empty()) throw std::invalid_argument("output path is empty");
   std::error_code ec;
   const fs::file_status st = fs::status(target, ec);  // follows symbolic links
@@ -98,19 +98,19 @@ void AtomicOutput::check_target(const std::string& target, Kind kind) {
     if (fs::is_directory(st)) throw std::invalid_argument(target + ": is a directory, not an output file");
     if (kind == Kind::Seekable)
       throw std::invalid_argument(target + ": not a regular file (an HDF5 output must be a regular file)");
+    return true;
   }
+  return false;
 }
 
 AtomicOutput::AtomicOutput(std::string target, Kind kind) : target_(std::move(target)) {
-  check_target(target_, kind);
-  std::error_code ec;
-  fs::path path(target_);
-  const fs::file_status st = fs::status(path, ec);  // follows symbolic links
-  if (fs::exists(st) && !fs::is_regular_file(st)) {
+  if (check_target(target_, kind)) {
     through_ = true;  // a device or FIFO (or a link to one): written through, never replaced
     temp_ = target_;
     return;
   }
+  std::error_code ec;
+  fs::path path(target_);
   // A symbolic link to a regular file (or a dangling one): the file it names is the output.
   if (fs::is_symlink(fs::symlink_status(path, ec))) {
     const fs::path resolved = fs::weakly_canonical(path, ec);

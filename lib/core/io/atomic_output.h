@@ -32,7 +32,8 @@ class AtomicOutput {
   explicit AtomicOutput(std::string target, Kind kind = Kind::Seekable);
   // The constructor's refusals (a directory; a special file for Seekable),
   // without creating anything: binaries call it before their long work.
-  static void check_target(const std::string& target, Kind kind = Kind::Seekable);
+  // Returns true when the target is a special file to be written through.
+  static bool check_target(const std::string& target, Kind kind = Kind::Seekable);
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   ~AtomicOutput();

@@ -29,8 +29,13 @@ inline MomentValue moment(double x1, double x2, double omega) {
   const double v1 = -omega * x2, v2 = 1.0 + omega * x1;
   const double speed2 = v1 * v1 + v2 * v2;
   const double speed = std::sqrt(speed2);
-  if (speed < kCorSpeedEpsilon) return {0.0, 0.0};
-  return {-(x1 * v2 - x2 * v1) / speed, -x2 * x2 / (speed2 * speed)};
+  // Branch-free (a select, not a jump) so that loops over the support points
+  // vectorise where the caller's file allows it (-fno-math-errno
+  // -fno-trapping-math: the discarded lane divides by zero).
+  const bool at_cor = speed < kCorSpeedEpsilon;
+  const double g = -(x1 * v2 - x2 * v1) / speed;
+  const double dg = -x2 * x2 / (speed2 * speed);
+  return {at_cor ? 0.0 : g, at_cor ? 0.0 : dg};
 }
 
 // Rotation-centre abscissa x_r = -1/omega (contact frame), +-inf at omega = 0.

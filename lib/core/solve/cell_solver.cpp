@@ -217,8 +217,7 @@ class NodeProblem {
     const double sign = side == Side::Lower ? 1.0 : -1.0;  // minimise sign * G
     // Upper: G = max(r, g + lift) where the zeroth-order bound serves, else
     // g + lift; lower: G = min(-r, g - lift), else g - lift; then the roundoff
-    // allowance. Written branch-free (mechanics::moment inlined, the same
-    // operations in the same order, so bit-identical) so that it vectorises.
+    // allowance. Branch-free so that it vectorises (see mechanics::moment).
     const double* x1 = fp.x1.data();
     const double* x2 = fp.x2.data();
     const double* lift = lift_.data();
@@ -229,12 +228,8 @@ class NodeProblem {
     const double up = upper ? 1.0 : -1.0;
     const double roundoff = upper ? kCellRoundoff : -kCellRoundoff;
     for (int j = 0; j < n; ++j) {
-      const double v1 = -w * x2[j], v2 = 1.0 + w * x1[j];
-      const double speed2 = v1 * v1 + v2 * v2;
-      const double speed = std::sqrt(speed2);
-      const bool at_cor = speed < mechanics::kCorSpeedEpsilon;
-      const double g = at_cor ? 0.0 : -(x1[j] * v2 - x2[j] * v1) / speed;
-      const double dg = at_cor ? 0.0 : -x2[j] * x2[j] / (speed2 * speed);
+      const mechanics::MomentValue m = mechanics::moment(x1[j], x2[j], w);
+      const double g = m.g, dg = m.dg;
       const double shifted = g + up * lift[j];     // g + lift, or g - lift (up * lift is exact)
       const double floor = up * floor_radius[j];   // r, or -r (when used)
       // upper: shifted < r; lower: shifted > -r, i.e. -shifted < r (negation is exact).

@@ -20,21 +20,10 @@ FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem&
                                       double w) {
   const int n = fp.size();
   const double sign = which == Which::Lower ? 1.0 : -1.0;  // minimise sign * g
-  // mechanics::moment written out branch-free so that the compiler can
-  // vectorise it (the same operations in the same order: bit-identical).
-  const double* x1 = fp.x1.data();
-  const double* x2 = fp.x2.data();
-  double* cost = cost_.data();
-  double* dcost = dcost_.data();
-  for (int j = 0; j < n; ++j) {
-    const double v1 = -w * x2[j], v2 = 1.0 + w * x1[j];
-    const double speed2 = v1 * v1 + v2 * v2;
-    const double speed = std::sqrt(speed2);
-    const bool at_cor = speed < mechanics::kCorSpeedEpsilon;
-    const double g = -(x1[j] * v2 - x2[j] * v1) / speed;
-    const double dg = -x2[j] * x2[j] / (speed2 * speed);
-    cost[j] = sign * (at_cor ? 0.0 : g);
-    dcost[j] = sign * (at_cor ? 0.0 : dg);
+  for (int j = 0; j < n; ++j) {  // vectorised (see mechanics::moment)
+    const mechanics::MomentValue m = mechanics::moment(fp.x1[j], fp.x2[j], w);
+    cost_[j] = sign * m.g;
+    dcost_[j] = sign * m.dg;
   }
   // The two COR columns (moments -|x_r| and +|x_r|) exist only while the COR is inside.
   double dxr = 0.0;

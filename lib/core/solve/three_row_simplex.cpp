@@ -58,6 +58,17 @@ bool ThreeRowSimplex::refactor() {
   return true;
 }
 
+void ThreeRowSimplex::flip_bound(int j) {
+  const double u = upper(j);
+  if (status_[j] == kLower) {
+    status_[j] = kUpper;
+    rhs_ -= u * column(j);
+  } else {
+    status_[j] = kLower;
+    rhs_ += u * column(j);
+  }
+}
+
 void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
   // Ranged rows: row_k . p + s_k = b_k + r_k with s_k in [0, 2 r_k].
   rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y);
@@ -183,14 +194,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     const Eigen::Vector3d a_enter = column(enter);
     if (leave < 0) {
       // Bound flip: the entering column moves to its other bound, basis unchanged.
-      const double u = upper(enter);
-      if (status_[enter] == kLower) {
-        status_[enter] = kUpper;
-        rhs_ -= u * a_enter;
-      } else {
-        status_[enter] = kLower;
-        rhs_ += u * a_enter;
-      }
+      flip_bound(enter);
       xb_ = binv_ * rhs_;
       // Batched bound flips: the basis (so pi and every reduced cost) is
       // unchanged, so in the same O(n) pass flip every other improving column
@@ -424,18 +428,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     size_t turn = 0, chosen = 0;
     const double residual = pass_breakpoints(std::abs(delta), count, turn, chosen);
     if (residual > kFeasibilityTolerance) return Status::IterationLimit;  // all passed: infeasible
-    for (size_t i = 0; i < turn; ++i) {
-      const int j = candidates_[i].column;
-      const double u = upper(j);
-      const Eigen::Vector3d col = column(j);
-      if (st[j] == kLower) {
-        st[j] = kUpper;
-        rhs_ -= u * col;
-      } else {
-        st[j] = kLower;
-        rhs_ += u * col;
-      }
-    }
+    for (size_t i = 0; i < turn; ++i) flip_bound(candidates_[i].column);
     const int q = candidates_[chosen].column;
     const int out = basis_[r];
     if (st[q] == kUpper) rhs_ += upper(q) * column(q);

@@ -121,6 +121,8 @@ class ThreeRowSimplex {
   Status iterate(const double* cost, bool phase_one);
   double cost_of(int j, const double* cost, bool phase_one) const;
   void recompute_rhs(const Eigen::Vector3d& b);
+  // A nonbasic column to its other bound (0 <-> upper_j), rhs_ kept consistent.
+  void flip_bound(int j);
   void finish(const double* cost);
   bool boxed() const;
   // The dual simplex; Optimal, or IterationLimit when the caller should fall
