@@ -44,6 +44,7 @@ pullbounds_add_test(propagation_test)
 pullbounds_add_test(guarantee_test)
 pullbounds_add_test(report_test)
 pullbounds_add_test(planner_test)
+pullbounds_add_test(online_object_test)
 pullbounds_add_test(pulling_experiment_test)
 
 # find_package(pullbounds) from an outside project against the installed runtime.

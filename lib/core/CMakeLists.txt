@@ -18,6 +18,7 @@ add_library(pullbounds_core STATIC
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
   model/object_model.cpp
+  online/online_object.cpp
   simulate/pressure_distribution.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp

@@ -3,6 +3,7 @@
 #include "config/yaml_reader.h"
 #include "geometry/discretize.h"
 #include "geometry/npod.h"
+#include "geometry/limits.h"
 #include "geometry/polygon_validity.h"
 #include "geometry/random.h"
 #include "geometry/shapes.h"
@@ -21,20 +22,13 @@ namespace {
 namespace fs = std::filesystem;
 using YAML::Node;
 
-// A CoP closer than this to the contact leaves rho undefined.
-constexpr double kMinCopDistance = 1e-9;
-// Slack for "inside the convex hull" and "on the outline" tests, metres.
-constexpr double kGeometrySlack = 1e-9;
+using geometry::limits::kGeometrySlack;
+using geometry::limits::kMaxCoordinate;
+using geometry::limits::kMaxGridSpacing;
+using geometry::limits::kMaxSupportPoints;
+using geometry::limits::kMinCopDistance;
+using geometry::limits::kMinGridSpacing;
 constexpr long kMaxCount = 10000;
-// Work and size limits, checked before anything is allocated from them: an
-// object's outline lies within kMaxCoordinate of its body origin, the grid
-// spacing lies in [kMinGridSpacing, kMaxGridSpacing], and the support points
-// a grid would give (outline area / h^2) stay below kMaxSupportPoints (one
-// LP column each; the sweep's memory and time grow with it).
-constexpr double kMaxCoordinate = 100.0;  // m
-constexpr double kMinGridSpacing = 1e-5;  // m
-constexpr double kMaxGridSpacing = 10.0;  // m
-constexpr double kMaxSupportPoints = 200000;
 // A whole config: the sweep keeps every (task, dense rho) result in memory
 // (~100 bytes each with its cells), and the models every support point.
 constexpr double kMaxTaskRho = 1e7;
@@ -63,9 +57,8 @@ Node pick(const Node& object, const Node& defaults, const std::string& key,
 
 geometry::Polygon checked_polygon(const Ctx& c, const Node& node, const std::string& path,
                                   geometry::Polygon p) {
-  if (p.vertices.size() < 3) c.r.fail(node, path, "a polygon needs at least 3 vertices");
-  if (!geometry::is_simple(p)) c.r.fail(node, path, "polygon is not simple (edges cross or vertices repeat)");
-  if (std::abs(geometry::signed_area(p)) <= 0) c.r.fail(node, path, "polygon has zero area");
+  const std::string broken = geometry::polygon_rule_violation(p);
+  if (!broken.empty()) c.r.fail(node, path, broken);
   return geometry::counter_clockwise(std::move(p));
 }
 

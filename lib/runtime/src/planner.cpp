@@ -6,6 +6,7 @@
 #include <exception>
 #include <thread>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -20,17 +21,71 @@ const char* to_string(PlanStatus s) {
   return "?";
 }
 
+namespace {
+std::string num(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+void throw_if_invalid(const PlannerOptions& o) {
+  const std::vector<std::string> broken = o.validate();
+  if (broken.empty()) return;
+  std::string all;
+  for (const auto& b : broken) all += (all.empty() ? "" : "; ") + b;
+  throw std::invalid_argument(all);
+}
+}  // namespace
+
+std::vector<std::string> PlannerOptions::validate() const {
+  std::vector<std::string> out;
+  const auto rule = [&](bool ok, const std::string& field, const std::string& value, const char* text) {
+    if (!ok) out.push_back("PlannerOptions::" + field + " = " + value + ": " + text);
+  };
+  rule(steps >= 1 && steps <= 100000, "steps", std::to_string(steps), "must be in 1..100000");
+  rule(threads >= 0 && threads <= 1024, "threads", std::to_string(threads), "must be in 0..1024 (0: all cores)");
+  rule(ddp.d_max >= 1e-6 && ddp.d_max <= 1.0, "ddp.d_max", num(ddp.d_max), "must be in [1e-6, 1] m");
+  rule(ddp.max_iterations >= 1 && ddp.max_iterations <= 100000, "ddp.max_iterations",
+       std::to_string(ddp.max_iterations), "must be in 1..100000");
+  for (int j = 0; j < 4; ++j) {
+    rule(cost.weights[j] >= 0.0 && cost.weights[j] <= 1e9, "cost.weights[" + std::to_string(j) + "]",
+         num(cost.weights[j]), "must be in [0, 1e9]");
+    rule(cost.delta[j] >= 1e-9 && cost.delta[j] <= 1e3, "cost.delta[" + std::to_string(j) + "]",
+         num(cost.delta[j]), "must be in [1e-9, 1e3] (m, m, rad, rad)");
+  }
+  rule(cost.lambda >= 0.0 && cost.lambda <= 1e9, "cost.lambda", num(cost.lambda), "must be in [0, 1e9] 1/m^2");
+  rule(!turning_radii.empty() && turning_radii.size() <= 16, "turning_radii",
+       std::to_string(turning_radii.size()) + " radii", "give 1..16 radii");
+  for (size_t j = 0; j < turning_radii.size(); ++j)
+    rule(turning_radii[j] >= 1e-4 && turning_radii[j] <= 100.0, "turning_radii[" + std::to_string(j) + "]",
+         num(turning_radii[j]), "must be in [1e-4, 100] m");
+  rule(propagation.tolerance >= 1e-14 && propagation.tolerance <= 1e-2, "propagation.tolerance",
+       num(propagation.tolerance), "must be in [1e-14, 1e-2] rad");
+  return out;
+}
+
 double nearest_branch(double theta, double reference) {
   return theta + 2.0 * M_PI * std::round((reference - theta) / (2.0 * M_PI));
 }
 
 PullPlanner::PullPlanner(const Table& table, const std::string& object, const std::string& class_key)
-    : object_(&table.object(object)) {
+    : PullPlanner(table.object(object), class_key) {}
+
+PullPlanner::PullPlanner(ObjectEntry object, const std::string& class_key)
+    : object_(std::make_shared<const ObjectEntry>(std::move(object))) {
+  const std::string key = class_key_of(class_key);
   for (size_t k = 0; k < object_->contacts.size(); ++k) {
-    const BoundCurves& c = table.curves(object, k, class_key);
-    if (c.feasible) propagators_.emplace_back(std::in_place, c);
-    else propagators_.emplace_back(std::nullopt);
     const ContactEntry& e = object_->contacts[k];
+    const BoundCurves* c = nullptr;
+    for (const BoundCurves& b : e.classes)
+      if (b.class_key == key) c = &b;
+    if (!c) {
+      std::string have;
+      for (const BoundCurves& b : e.classes) have += (have.empty() ? "" : ", ") + b.class_key;
+      throw TableError("object '" + object_->name + "' contact " + std::to_string(k) + ": no class '" + key +
+                       "' (have: " + have + ")");
+    }
+    if (c->feasible) propagators_.emplace_back(std::in_place, *c);
+    else propagators_.emplace_back(std::nullopt);
     cop_angle_.push_back(std::atan2(e.cop.y - e.contact.y, e.cop.x - e.contact.x));
   }
 }
@@ -76,8 +131,7 @@ ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const O
                                       const std::optional<Workspace>& ws, const PlannerOptions& o) const {
   if (k >= propagators_.size() || !propagators_[k])
     throw std::invalid_argument("contact " + std::to_string(k) + ": the class is empty there");
-  if (o.steps < 1) throw std::invalid_argument("planner: steps must be >= 1");
-  if (o.turning_radii.empty()) throw std::invalid_argument("planner: give at least one turning radius");
+  throw_if_invalid(o);
   const auto t0 = std::chrono::steady_clock::now();
   const BoundPropagator& prop = *propagators_[k];
   ContactPlan best;
@@ -131,6 +185,7 @@ ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const O
 
 Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const std::optional<Workspace>& ws,
                        const PlannerOptions& o) const {
+  throw_if_invalid(o);
   const auto t0 = std::chrono::steady_clock::now();
   Plan p;
   if (ws && (!ws->contains(start.x, start.y) || !ws->contains(goal.x, goal.y))) {

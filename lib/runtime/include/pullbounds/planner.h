@@ -25,6 +25,7 @@
 #include "pullbounds/pull_ddp.h"
 #include "pullbounds/table.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,9 @@ struct PlannerOptions {
   PullCost cost;
   DdpOptions ddp;
   PropagationOptions propagation;
+  // Every broken rule as "PlannerOptions::field = value: rule" (empty: valid);
+  // plan() and plan_contact() throw std::invalid_argument with all of them.
+  std::vector<std::string> validate() const;
 };
 
 struct ContactPlan {
@@ -79,8 +83,12 @@ struct Plan {
 
 class PullPlanner {
  public:
-  // Throws TableError for an unknown object or class.
+  // Throws TableError for an unknown object or class. The planner keeps its
+  // own copy of the object's entry: it does not refer to the table afterwards
+  // (PullPlanner(Table::open(path), ...) is fine).
   PullPlanner(const Table& table, const std::string& object, const std::string& class_key);
+  // From an entry built in memory (e.g. pullbounds::online::table_entry), no table file.
+  PullPlanner(ObjectEntry object, const std::string& class_key);
 
   const ObjectEntry& object() const { return *object_; }
   size_t contacts() const { return object_->contacts.size(); }
@@ -100,7 +108,7 @@ class PullPlanner {
             const PlannerOptions& options = {}) const;
 
  private:
-  const ObjectEntry* object_;
+  std::shared_ptr<const ObjectEntry> object_;
   std::vector<std::optional<BoundPropagator>> propagators_;  // empty where the class is empty
   std::vector<double> cop_angle_;                            // body angle of contact -> CoP
 };
