@@ -38,13 +38,25 @@ int main(int argc, char** argv) {
                                " (config_sha256 differs): rerun the sweep");
     const auto models = model::build_models(cfg);
     cli::ProgressLine progress("pullbounds-fit " + cfg.name);
-    const auto s = table::write_table(cfg, models, sweep, out, threads);
+    const auto s = table::write_table(cfg, models, sweep, out, threads,
+                                      [&](size_t done, size_t total) { progress.update(done, total); });
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "%d curves (%d in empty classes skipped), K <= %d, worst check error %.3g rad/m, %d over "
                   "tolerance -> %s",
                   s.curves, s.infeasible_curves, s.max_order_used, s.worst_error_check, s.over_tolerance, out.c_str());
     progress.finish(buf);
+    if (s.over_tolerance > 0 && cfg.fit.method == config::FitMethod::Conservative)
+      std::fprintf(stderr,
+                   "pullbounds-fit: note: %d fits are further than fit.tolerance = %g rad/m from their samples even "
+                   "at the highest order tried (K <= min(fit.max_order = %d, (rho samples - 1) / 2)). The table is still safe to use: every conservative fit is proven on the "
+                   "safe side of its certified cells at every rho; those fits are only looser than asked (more rho "
+                   "samples or a higher fit.max_order tighten them; a larger fit.tolerance accepts them).\n",
+                   s.over_tolerance, cfg.fit.tolerance, cfg.fit.max_order);
+    else if (cfg.fit.method == config::FitMethod::LeastSquares)
+      std::fprintf(stderr,
+                   "pullbounds-fit: warning: fit.method = least_squares: these fits are NOT guaranteed on the safe "
+                   "side of the bounds; planners must not rely on them (use fit.method: conservative).\n");
     return 0;
   });
 }

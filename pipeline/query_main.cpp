@@ -4,6 +4,7 @@
 #include "io/atomic_output.h"
 #include "mechanics/bound_class.h"
 #include "model/object_model.h"
+#include "online/online_object.h"
 #include "solve/solve_bound.h"
 
 #include <chrono>
@@ -11,17 +12,28 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace {
 const char* kUsage =
-    "usage: pullbounds-query --config FILE --object NAME --contact K --rho R\n"
-    "                        --class exact|fraction:F|peshkin [--solver fast|reference]\n"
-    "                        [--tolerance TOL] [--support-csv OUT.csv]\n"
-    "  Prints {omega_lo, omega_hi (rad per metre of contact travel), n_points, cop, contact\n"
-    "  (body frame, m), seconds, ...} as one JSON line. K is 0-based; R in radians, |R| <= 100\n"
-    "  (the bounds are 2 pi periodic in R); TOL in [1e-14, 1e-2] rad/m.\n"
+    "usage: pullbounds-query --config FILE --object NAME --contact K  RHO  --class C [options]\n"
+    "       pullbounds-query --polygon \"x1,y1 x2,y2 ...[; x1,y1 ...]\" --contact x,y  RHO  --class C\n"
+    "                        [--grid-spacing H] [--cop centroid|x,y|press_pull:W] [options]\n"
+    "  RHO: --rho R | --rho R1,R2,... | --rho-count N (N values evenly on [-pi, pi]).\n"
+    "  C: exact|fraction:F|peshkin. Options: [--solver fast|reference] [--tolerance TOL]\n"
+    "  [--support-csv OUT.csv] [--csv OUT.csv].\n"
+    "  Prints one JSON line per rho: {omega_lo, omega_hi (rad per metre of contact travel), status,\n"
+    "  n_points, cop, contact (body frame, m), seconds, ...}; with --csv, writes rho,status,omega_lo,\n"
+    "  omega_hi (rad, -, rad/m, rad/m) there instead. --config mode: K is the 0-based contact of\n"
+    "  the config's object. --polygon mode (no YAML): the outline's vertices in metres, body frame,\n"
+    "  polygons separated by ';', the contact a point on or inside it, H the SPEC 3 grid spacing\n"
+    "  (default 0.004 m, in [1e-5, 10]), the CoP the area centroid (default), a point, or\n"
+    "  press-pull with weight W in [0, 1). Ranges: |R| <= 100 rad (the bounds are 2 pi periodic),\n"
+    "  at most 100000 rho, N in 2..100000, TOL in [1e-14, 1e-2] rad/m.\n"
     "  Exit 0: answered (also status infeasible_class); 1: bad input or failure; 2: usage.";
+
+constexpr size_t kMaxQueryRho = 100000;
 
 std::string num(double v) {
   if (!std::isfinite(v)) return "null";
@@ -29,29 +41,102 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
+
+std::vector<double> rho_values(const pullbounds::cli::Args& args) {
+  using pullbounds::cli::UsageError;
+  const auto list = args.get("--rho");
+  if (list && args.get("--rho-count")) throw UsageError("give --rho or --rho-count, not both");
+  if (!list && !args.get("--rho-count")) throw UsageError("--rho R[,R2,...] or --rho-count N is required");
+  if (!list) {
+    const long n = args.integer("--rho-count", 2, static_cast<long>(kMaxQueryRho));
+    return pullbounds::online::uniform_rho(static_cast<size_t>(n));
+  }
+  std::vector<double> out;
+  std::stringstream ss(*list);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (out.size() >= kMaxQueryRho) throw UsageError("--rho: at most 100000 values");
+    out.push_back(pullbounds::cli::parse_number(item, "--rho", -100.0, 100.0, "rad"));
+  }
+  if (out.empty()) throw UsageError("--rho: give at least one value");
+  return out;
+}
+
+// --polygon "x,y x,y ...; x,y ...": polygons separated by ';', vertices by blanks.
+std::vector<std::vector<pullbounds::online::Vec2>> polygons_of(const std::string& text) {
+  std::vector<std::vector<pullbounds::online::Vec2>> out(1);
+  std::stringstream ss(text);
+  for (std::string part; std::getline(ss, part, ';');) {
+    if (!out.back().empty()) out.emplace_back();
+    std::stringstream vs(part);
+    for (std::string v; vs >> v;) {
+      if (out.back().size() >= 100000) throw pullbounds::cli::UsageError("--polygon: at most 100000 vertices");
+      const auto xy = pullbounds::cli::parse_numbers(v, 2, "--polygon vertex x,y", -100.0, 100.0, "m");
+      out.back().emplace_back(xy[0], xy[1]);
+    }
+  }
+  if (out.back().empty()) out.pop_back();
+  if (out.empty()) throw pullbounds::cli::UsageError("--polygon: give the vertices as \"x1,y1 x2,y2 ...\" (m)");
+  return out;
+}
+
+pullbounds::online::CopChoice cop_of(const std::string& text) {
+  using pullbounds::online::CopChoice;
+  if (text == "centroid") return CopChoice::centroid();
+  if (text.rfind("press_pull:", 0) == 0)
+    return CopChoice::press_pull(pullbounds::cli::parse_number(text.substr(11), "--cop press_pull:W", 0.0, 1.0, ""));
+  const auto xy = pullbounds::cli::parse_numbers(text, 2, "--cop x,y", -100.0, 100.0, "m");
+  return CopChoice::at({xy[0], xy[1]});
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace pullbounds;
   return cli::run("pullbounds-query", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
-                   {"--config", "--object", "--contact", "--rho", "--class", "--solver", "--tolerance",
-                    "--support-csv"},
+                   {"--config", "--object", "--contact", "--rho", "--rho-count", "--class", "--solver", "--tolerance",
+                    "--support-csv", "--csv", "--polygon", "--grid-spacing", "--cop"},
                    {});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
-    const config::Config cfg = config::load_config(args.require("--config"));
-    const std::string name = args.require("--object");
-    const config::ObjectSpec* spec = cfg.find_object(name);
-    if (!spec) throw cli::UsageError("--object '" + name + "': no such object in " + cfg.path);
-    const long k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
-    const double rho = args.number("--rho", -100.0, 100.0, "rad");
+    const bool polygon_mode = args.get("--polygon").has_value();
+    if (polygon_mode && (args.get("--config") || args.get("--object")))
+      throw cli::UsageError("give --polygon or --config/--object, not both");
+    if (!polygon_mode && (args.get("--grid-spacing") || args.get("--cop")))
+      throw cli::UsageError("--grid-spacing and --cop go with --polygon (a config states them)");
     mechanics::BoundClass bc;
     try {
       bc = mechanics::parse_bound_class(args.require("--class"));
     } catch (const std::invalid_argument& e) {
       throw cli::UsageError(std::string("--class ") + e.what());
     }
-    solve::SolverMethod method = cfg.solver.method;
+    solve::SolverMethod method = solve::SolverMethod::Fast;
+    double default_tolerance = 1e-10;
+    std::vector<std::string> inputs;
+    std::string name;
+    long k = 0;
+    mechanics::SupportSet set;
+    std::optional<config::Config> cfg;
+    if (polygon_mode) {
+      online::ObjectOptions oo;
+      oo.grid_spacing = args.number("--grid-spacing", 1e-5, 10.0, "m", 0.004);
+      if (auto c = args.get("--cop")) oo.cop = cop_of(*c);
+      const auto xy = cli::parse_numbers(args.require("--contact"), 2, "--contact x,y", -100.0, 100.0, "m");
+      const online::Object object(polygons_of(*args.get("--polygon")), oo);
+      set = object.support_set({xy[0], xy[1]}, bc);
+      name = "polygon";
+      k = -1;
+    } else {
+      inputs.push_back(args.require("--config"));
+      cfg = config::load_config(inputs.back());
+      method = cfg->solver.method;
+      default_tolerance = cfg->solver.tolerance;
+      name = args.require("--object");
+      const config::ObjectSpec* spec = cfg->find_object(name);
+      if (!spec) throw cli::UsageError("--object '" + name + "': no such object in " + cfg->path);
+      k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
+      const model::ObjectModel m = model::build_model(*spec);
+      set = m.support_set(static_cast<size_t>(k), bc);
+    }
+    const std::vector<double> rhos = rho_values(args);
     if (auto s = args.get("--solver")) {
       try {
         method = solve::parse_solver_method(*s);
@@ -59,16 +144,21 @@ int main(int argc, char** argv) {
         throw cli::UsageError(std::string("--solver ") + e.what());
       }
     }
-    const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad/m", cfg.solver.tolerance);
+    const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad/m", default_tolerance);
+    const auto csv = args.get("--csv");
+    if (csv) io::refuse_output_equal_to_input(*csv, inputs);
+    if (auto sc = args.get("--support-csv")) io::refuse_output_equal_to_input(*sc, inputs);
+    if (csv && args.get("--support-csv") && *csv == *args.get("--support-csv"))
+      throw cli::UsageError("--csv and --support-csv name the same file");
 
-    const model::ObjectModel m = model::build_model(*spec);
-    const mechanics::SupportSet set = m.support_set(static_cast<size_t>(k), bc);
-    const auto t0 = std::chrono::steady_clock::now();
-    const solve::BoundResult r = solve::solve_bound(set, rho, method, tol);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
+    std::vector<solve::BoundResult> results(rhos.size());
+    std::vector<double> seconds(rhos.size());
+    for (size_t j = 0; j < rhos.size(); ++j) {
+      const auto t0 = std::chrono::steady_clock::now();
+      results[j] = solve::solve_bound(set, rhos[j], method, tol);
+      seconds[j] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
     if (auto csv = args.get("--support-csv")) {
-      io::refuse_output_equal_to_input(*csv, {args.require("--config")});
       io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
       {
         std::ofstream f(out.temporary_path());
@@ -82,18 +172,40 @@ int main(int argc, char** argv) {
       }
       out.commit();
     }
-    const bool ok = r.status == solve::BoundStatus::Ok;
-    std::ostringstream js;
-    js << "{\"object\":\"" << name << "\",\"contact_index\":" << k << ",\"class\":\"" << bc.to_string()
-       << "\",\"rho\":" << num(rho) << ",\"solver\":\"" << solve::to_string(method) << "\",\"status\":\""
-       << solve::to_string(r.status) << "\",\"omega_lo\":" << (ok ? num(r.omega_lo) : "null")
-       << ",\"omega_hi\":" << (ok ? num(r.omega_hi) : "null") << ",\"units\":\"rad/m\""
-       << ",\"n_points\":" << set.points.size() << ",\"cop\":[" << num(set.cop.x()) << "," << num(set.cop.y())
-       << "],\"contact\":[" << num(set.contact.x()) << "," << num(set.contact.y())
-       << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations << ",\"seconds\":" << num(seconds);
-    if (!r.message.empty()) js << ",\"message\":\"" << r.message << "\"";
-    js << "}";
-    std::cout << js.str() << std::endl;
-    return r.status == solve::BoundStatus::Failed ? 1 : 0;
+    bool failed = false;
+    if (csv) {
+      io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
+      {
+        std::ofstream f(out.temporary_path());
+        f << "rho,status,omega_lo,omega_hi\n";
+        for (size_t j = 0; j < rhos.size(); ++j) {
+          const bool ok = results[j].status == solve::BoundStatus::Ok;
+          f << num(rhos[j]) << "," << solve::to_string(results[j].status) << "," << (ok ? num(results[j].omega_lo) : "")
+            << "," << (ok ? num(results[j].omega_hi) : "") << "\n";
+        }
+        if (!f) throw std::runtime_error("cannot write " + *csv);
+      }
+      out.commit();
+    }
+    for (size_t j = 0; j < rhos.size(); ++j) {
+      const solve::BoundResult& r = results[j];
+      failed = failed || r.status == solve::BoundStatus::Failed;
+      if (csv) continue;
+      const bool ok = r.status == solve::BoundStatus::Ok;
+      std::ostringstream js;
+      js << "{\"object\":\"" << name << "\",\"contact_index\":" << (k >= 0 ? std::to_string(k) : "null")
+         << ",\"class\":\"" << bc.to_string() << "\",\"rho\":" << num(rhos[j]) << ",\"solver\":\""
+         << solve::to_string(method) << "\",\"status\":\"" << solve::to_string(r.status)
+         << "\",\"omega_lo\":" << (ok ? num(r.omega_lo) : "null") << ",\"omega_hi\":" << (ok ? num(r.omega_hi) : "null")
+         << ",\"units\":\"rad/m\"" << ",\"n_points\":" << set.points.size() << ",\"cop\":[" << num(set.cop.x())
+         << "," << num(set.cop.y()) << "],\"contact\":[" << num(set.contact.x()) << "," << num(set.contact.y())
+         << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations
+         << ",\"seconds\":" << num(seconds[j]);
+      if (!r.message.empty()) js << ",\"message\":\"" << r.message << "\"";
+      js << "}";
+      std::cout << js.str() << "\n";
+    }
+    std::cout.flush();
+    return failed ? 1 : 0;
   });
 }

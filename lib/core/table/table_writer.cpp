@@ -10,6 +10,7 @@
 #include "table/geometry_writer.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -54,7 +55,8 @@ void write_fit(const h5::Node& parent, const char* name, const fit::CurveFit& f,
 }  // namespace
 
 TableSummary write_table(const config::Config& config, const std::vector<model::ObjectModel>& models,
-                         const sweep::SweepResult& sweep, const std::string& path, int threads) {
+                         const sweep::SweepResult& sweep, const std::string& path, int threads,
+                         const sweep::Progress& progress) {
   const auto tasks = sweep::enumerate_tasks(config);
   if (sweep.tasks.size() != tasks.size() || sweep.rho_dense != sweep::dense_grid(config.rho, config.fit.check_factor))
     throw std::runtime_error(path + ": the sweep does not belong to config " + config.path +
@@ -64,6 +66,14 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
   const int factor = sweep.check_factor;
   std::vector<TaskFits> fits(tasks.size());
   const long n = static_cast<long>(tasks.size());
+  std::atomic<size_t> fitted{0};
+  const auto report = [&] {
+    const size_t d = ++fitted;
+    if (progress) {
+#pragma omp critical(pullbounds_progress)
+      progress(d, tasks.size());
+    }
+  };
   parallel::for_each_index(n, threads, [&](long t) {
     const sweep::TaskResult& r = sweep.tasks[static_cast<size_t>(t)];
     TaskFits& f = fits[static_cast<size_t>(t)];
@@ -77,11 +87,12 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       f.hi.push_back(r.omega_hi[j]);
       f.status.push_back(r.status[j]);
     }
-    if (!f.feasible) return;
+    if (!f.feasible) return report();
     const CellTable up{&r.cell_rho, &r.cell_upper, &r.cell_status};
     const CellTable low{&r.cell_rho, &r.cell_lower, &r.cell_status};
     f.upper = fit::fit_curve(config.rho, f.hi, sweep.rho_dense, r.omega_hi, fit::Side::Upper, config.fit, &up);
     f.lower = fit::fit_curve(config.rho, f.lo, sweep.rho_dense, r.omega_lo, fit::Side::Lower, config.fit, &low);
+    report();
   });
 
   TableSummary summary;

@@ -24,7 +24,10 @@ struct TableSummary {
   int max_order_used = 0;
 };
 
+// `progress` (optional) is called from one thread at a time with (tasks
+// fitted, tasks).
 TableSummary write_table(const config::Config& config, const std::vector<model::ObjectModel>& models,
-                         const sweep::SweepResult& sweep, const std::string& path, int threads);
+                         const sweep::SweepResult& sweep, const std::string& path, int threads,
+                         const sweep::Progress& progress = {});
 
 }  // namespace pullbounds::table
