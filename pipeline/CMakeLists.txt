@@ -6,6 +6,8 @@ target_link_libraries(pullbounds_cli PRIVATE pullbounds::runtime)  # version and
 function(pullbounds_add_stage name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE pullbounds::core pullbounds_cli)
+  set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 pullbounds_add_stage(pullbounds-discretize discretize_main.cpp)

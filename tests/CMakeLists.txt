@@ -67,3 +67,13 @@ add_test(NAME hostile_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/hostile_cli)
 set_tests_properties(hostile_cli PROPERTIES TIMEOUT 600)
+
+# The Python module against the stage binaries and tools/read_table.py, and
+# the README's Python examples as written (issue 14).
+if(PULLBOUNDS_BUILD_PYTHON)
+  add_test(NAME python_module
+           COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_module_test.py
+                   ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_module_test)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg")
+endif()

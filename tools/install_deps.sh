@@ -5,8 +5,8 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libhdf5-dev hdf5-tools libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libyaml-cpp-dev libgtest-dev libgmock-dev
-  python3 python3-numpy python3-h5py python3-matplotlib
+  libyaml-cpp-dev libgtest-dev libgmock-dev pybind11-dev
+  python3 python3-dev python3-numpy python3-h5py python3-matplotlib
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -10,3 +10,13 @@ cmake -S "$source/tests/cmake_export" -B "$work/consumer" -DCMAKE_PREFIX_PATH="$
   || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/consumer" > "$work/build.log" || { cat "$work/build.log"; exit 1; }
 "$work/consumer/consumer" "$table"
+# The installed stage binaries and Python module run from the prefix alone
+# (their RPATHs point into it, not into the build tree).
+site=$(cd "$work/prefix" && ls -d lib/python3*/site-packages)
+for f in "$work/prefix/bin/pullbounds-query" "$work/prefix/$site"/pullbounds*.so; do
+  ldd "$f" | grep -q "libpullbounds_runtime.so.* => $work/prefix/" \
+    || { echo "$f does not load the runtime from the prefix:"; ldd "$f" | grep pullbounds; exit 1; }
+done
+"$work/prefix/bin/pullbounds-query" --version
+PYTHONPATH="$work/prefix/$site" /usr/bin/python3 -c \
+  "import pullbounds, read_table; t = pullbounds.Table.open('$table'); print('python', pullbounds.__version__, t.objects())"

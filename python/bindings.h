@@ -1,0 +1,65 @@
+#pragma once
+// Shared pieces of the Python module `pullbounds` (pybind11). Conventions as
+// in the C++ API: metres, radians, omega in rad per metre of contact travel.
+
+#include "pullbounds/propagation.h"
+#include "pullbounds/table.h"
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pullbounds::python {
+
+namespace py = pybind11;
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// One (contact, class) of a table or of an in-memory fit, kept alive by a
+// shared owner (the Table, or the curves themselves).
+struct Curves {
+  std::shared_ptr<const BoundCurves> curves;
+  std::vector<double> rho;     // the sample grid, rad
+  Point2 contact, cop;         // body frame, m
+  mutable std::shared_ptr<const BoundPropagator> propagator;  // built on first propagate()
+  const BoundPropagator& get_propagator() const;
+};
+
+// rho as a Python float / int or any array-like of numbers; evaluates f on
+// every element and returns a float or an ndarray of rho's shape.
+template <class F>
+py::object map_rho(py::handle rho, const char* what, F&& f);
+
+// An (n, 2) array-like of points; throws ValueError naming `what`.
+std::vector<std::array<double, 2>> points_of(py::handle value, const char* what);
+// Exactly `n` numbers (a tuple, list or array); throws ValueError naming `what`.
+std::vector<double> numbers_of(py::handle value, size_t n, const char* what);
+
+void bind_table(py::module_& m);
+void bind_object(py::module_& m);
+
+// ---- template implementation ----
+template <class F>
+py::object map_rho(py::handle rho, const char* what, F&& f) {
+  if (PyFloat_Check(rho.ptr())) return py::float_(f(PyFloat_AS_DOUBLE(rho.ptr())));
+  if (PyLong_Check(rho.ptr())) return py::float_(f(py::cast<double>(rho)));
+  Array a = Array::ensure(rho);
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error(std::string(what) + ": expected a number or an array of numbers (rad)");
+  }
+  if (a.ndim() == 0) return py::float_(f(*a.data()));
+  Array out(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
+  const double* in = a.data();
+  double* o = out.mutable_data();
+  const py::ssize_t n = a.size();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) o[i] = f(in[i]);
+  }
+  return std::move(out);
+}
+
+}  // namespace pullbounds::python

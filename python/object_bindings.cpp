@@ -1,0 +1,170 @@
+// pullbounds.Object: online bounds for a new object (lib/core/online).
+#include "bindings.h"
+
+#include "online/online_object.h"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+namespace pullbounds::python {
+namespace {
+
+using online::Vec2;
+
+std::vector<std::vector<Vec2>> outline_of(py::handle outline) {
+  std::vector<py::object> polygons;
+  Array a = Array::ensure(outline);
+  if (!a) PyErr_Clear();
+  if (a && a.ndim() == 2) {
+    polygons.push_back(py::reinterpret_borrow<py::object>(outline));
+  } else if (a && a.ndim() == 3) {
+    for (py::ssize_t i = 0; i < a.shape(0); ++i) polygons.push_back(a[py::int_(i)]);
+  } else if (py::isinstance<py::sequence>(outline) && !py::isinstance<py::str>(outline)) {
+    for (py::handle p : outline) polygons.push_back(py::reinterpret_borrow<py::object>(p));
+  } else {
+    throw py::value_error("outline: expected an (n, 2) array of vertices (m) or a list of them");
+  }
+  if (polygons.empty()) throw py::value_error("outline: give at least one polygon");
+  std::vector<std::vector<Vec2>> out;
+  for (size_t i = 0; i < polygons.size(); ++i) {
+    const std::string what = "outline[" + std::to_string(i) + "]";
+    out.emplace_back();
+    for (const auto& v : points_of(polygons[i], what.c_str())) out.back().emplace_back(v[0], v[1]);
+  }
+  return out;
+}
+
+online::CopChoice cop_of(py::handle cop) {
+  if (py::isinstance<py::str>(cop)) {
+    if (py::cast<std::string>(cop) != "centroid")
+      throw py::value_error("cop: expected 'centroid', an (x, y) point or ('press_pull', w)");
+    return online::CopChoice::centroid();
+  }
+  if (py::isinstance<py::sequence>(cop) && py::len(cop) == 2 && py::isinstance<py::str>(cop[py::int_(0)])) {
+    if (py::cast<std::string>(cop[py::int_(0)]) != "press_pull")
+      throw py::value_error("cop: expected 'centroid', an (x, y) point or ('press_pull', w)");
+    return online::CopChoice::press_pull(py::cast<double>(cop[py::int_(1)]));
+  }
+  const auto p = numbers_of(cop, 2, "cop (x, y)");
+  return online::CopChoice::at(Vec2(p[0], p[1]));
+}
+
+Vec2 contact_of(py::handle c) {
+  const auto p = numbers_of(c, 2, "contact (x, y)");
+  return {p[0], p[1]};
+}
+
+mechanics::BoundClass class_of(const std::string& cls) { return mechanics::parse_bound_class(cls); }
+
+std::vector<double> rho_values(py::handle rho, bool& scalar, std::vector<py::ssize_t>& shape) {
+  Array a = Array::ensure(rho);
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error("rho: expected a number or an array of numbers (rad)");
+  }
+  scalar = a.ndim() == 0;
+  shape.assign(a.shape(), a.shape() + a.ndim());
+  return std::vector<double>(a.data(), a.data() + a.size());
+}
+
+py::object shaped(const std::vector<double>& v, bool scalar, const std::vector<py::ssize_t>& shape) {
+  if (scalar) return py::float_(v.at(0));
+  Array a(shape);
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return std::move(a);
+}
+
+}  // namespace
+
+void bind_object(py::module_& m) {
+  py::class_<online::Object>(m, "Object", R"(A new object, for bounds without a config or a table.
+
+Object(outline, grid_spacing=0.004, cop="centroid", peshkin_grid_spacing=0.005)
+outline: an (n, 2) array of vertices (body frame, m; either orientation) or a
+list of them (a support of several disjoint parts, e.g. the feet of a chair);
+grid_spacing: the SPEC 3 grid h (m); cop: "centroid" (the area centroid),
+an (x, y) point (body frame, m), or ("press_pull", w) for
+CoP = (1 - w) centroid + w contact. Rules as for config objects; a broken
+one raises ValueError naming it.)")
+      .def(py::init([](py::handle outline, double grid_spacing, py::handle cop, double peshkin_grid_spacing) {
+             online::ObjectOptions o;
+             o.grid_spacing = grid_spacing;
+             o.cop = cop_of(cop);
+             o.peshkin.grid_spacing = peshkin_grid_spacing;
+             return online::Object(outline_of(outline), o);
+           }),
+           py::arg("outline"), py::arg("grid_spacing") = 0.004, py::arg("cop") = "centroid",
+           py::arg("peshkin_grid_spacing") = 0.005)
+      .def(
+          "support_points",
+          [](const online::Object& o) {
+            const auto& s = o.support_points();
+            Array a({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
+            double* d = a.mutable_data();
+            for (const Vec2& p : s) {
+              *d++ = p.x();
+              *d++ = p.y();
+            }
+            return a;
+          },
+          "(n, 2) support points (SPEC 3 discretisation: grid inside, outline points), body frame, m")
+      .def("cop", [](const online::Object& o, py::handle contact) {
+             const Vec2 c = o.cop(contact_of(contact));
+             return py::make_tuple(c.x(), c.y());
+           }, py::arg("contact"), "the CoP for a contact, body frame, m")
+      .def_property_readonly("centroid", [](const online::Object& o) { return py::make_tuple(o.centroid().x(), o.centroid().y()); })
+      .def(
+          "bounds",
+          [](const online::Object& o, py::handle contact, py::handle rho, const std::string& cls, int threads,
+             double tolerance) {
+            bool scalar = false;
+            std::vector<py::ssize_t> shape;
+            const std::vector<double> values = rho_values(rho, scalar, shape);
+            const Vec2 c = contact_of(contact);
+            const mechanics::BoundClass bc = class_of(cls);
+            online::CurveOptions co;
+            co.threads = threads;
+            co.tolerance = tolerance;
+            online::CurveBounds b;
+            {
+              py::gil_scoped_release release;
+              b = o.bounds(c, values, bc, co);
+            }
+            return py::make_tuple(shaped(b.omega_lo, scalar, shape), shaped(b.omega_hi, scalar, shape));
+          },
+          py::arg("contact"), py::arg("rho"), py::arg("cls") = "exact", py::kw_only(), py::arg("threads") = 0,
+          py::arg("tolerance") = 1e-10,
+          R"((omega_lo, omega_hi) at every rho: the exact bounds over the class for
+the support points (rad/m, CCW positive), NaN where the class is empty.
+contact: (x, y) body frame, m, on or inside the outline; rho: rad, a float
+or an array of any shape (floats in, floats out); cls as the CLI spells it:
+"exact", "fraction:0.5", "peshkin". Uses all cores (threads=0); results do
+not depend on the thread count.)")
+      .def(
+          "curves",
+          [](const online::Object& o, py::handle contact, const std::string& cls, size_t samples, int threads) {
+            const Vec2 c = contact_of(contact);
+            const mechanics::BoundClass bc = class_of(cls);
+            online::FitRequest r;
+            r.samples = samples;
+            r.threads = threads;
+            Curves out;
+            {
+              py::gil_scoped_release release;
+              out.curves = std::make_shared<const BoundCurves>(online::fit_curves(o, c, bc, r));
+            }
+            out.rho = online::uniform_rho(samples);
+            const Vec2 cop = o.cop(c);
+            out.contact = {c.x(), c.y()};
+            out.cop = {cop.x(), cop.y()};
+            return out;
+          },
+          py::arg("contact"), py::arg("cls") = "exact", py::kw_only(), py::arg("samples") = 201,
+          py::arg("threads") = 0,
+          R"(Samples, certified cells and conservative fits in memory, as a table
+holds them (a Curves, for propagate): what pullbounds-sweep + pullbounds-fit
+would write for this contact and class. Certifying costs seconds, not ms.)");
+}
+
+}  // namespace pullbounds::python

@@ -1,0 +1,306 @@
+// pullbounds.Table, pullbounds.Curves, pullbounds.propagate, pullbounds.plan.
+#include "bindings.h"
+
+#include "pullbounds/planner.h"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+
+namespace pullbounds::python {
+
+const BoundPropagator& Curves::get_propagator() const {
+  if (!propagator) {
+    if (!curves->feasible)
+      throw std::invalid_argument("class '" + curves->class_key + "' is empty at this contact: no bounds to propagate");
+    propagator = std::make_shared<const BoundPropagator>(*curves);
+  }
+  return *propagator;
+}
+
+std::vector<std::array<double, 2>> points_of(py::handle value, const char* what) {
+  Array a = Array::ensure(value);
+  if (!a) {
+    PyErr_Clear();
+    throw py::value_error(std::string(what) + ": expected an (n, 2) array of numbers");
+  }
+  if (a.ndim() != 2 || a.shape(1) != 2)
+    throw py::value_error(std::string(what) + ": expected shape (n, 2), got " + std::string(py::str(py::tuple(py::cast(
+                              std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))));
+  std::vector<std::array<double, 2>> out(static_cast<size_t>(a.shape(0)));
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = {a.at(static_cast<py::ssize_t>(i), 0), a.at(static_cast<py::ssize_t>(i), 1)};
+    if (!std::isfinite(out[i][0]) || !std::isfinite(out[i][1]))
+      throw py::value_error(std::string(what) + ": row " + std::to_string(i) + " is not finite");
+  }
+  return out;
+}
+
+std::vector<double> numbers_of(py::handle value, size_t n, const char* what) {
+  Array a = Array::ensure(value);
+  if (!a) PyErr_Clear();
+  if (!a || a.ndim() != 1 || static_cast<size_t>(a.size()) != n)
+    throw py::value_error(std::string(what) + ": expected " + std::to_string(n) + " numbers");
+  std::vector<double> out(a.data(), a.data() + n);
+  for (double v : out)
+    if (!std::isfinite(v)) throw py::value_error(std::string(what) + ": numbers must be finite");
+  return out;
+}
+
+namespace {
+
+Array vector_array(const std::vector<double>& v) {
+  Array a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// (n + 1, 5): s, x, y, lower, upper.
+Array node_array(const BoundsAlongPath& b) {
+  Array a({static_cast<py::ssize_t>(b.nodes.size()), py::ssize_t{5}});
+  double* o = a.mutable_data();
+  for (const auto& n : b.nodes) {
+    *o++ = n.s;
+    *o++ = n.x;
+    *o++ = n.y;
+    *o++ = n.bounds.lower;
+    *o++ = n.bounds.upper;
+  }
+  return a;
+}
+
+std::vector<Segment> path_of(py::handle path) {
+  const auto rows = points_of(path, "path (d, phi)");
+  if (rows.empty()) throw py::value_error("path: give at least one segment");
+  if (rows.size() > PathLimits::kMaxSegments) throw py::value_error("path: at most 1e6 segments");
+  std::vector<Segment> out;
+  double total = 0;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const double d = rows[i][0], phi = rows[i][1];
+    const std::string where = "path row " + std::to_string(i);
+    if (!(d >= 0.0 && d <= PathLimits::kMaxSegmentLength)) throw py::value_error(where + ": d must be in [0, 100] m");
+    if (!(std::abs(phi) <= PathLimits::kMaxAbsHeading)) throw py::value_error(where + ": |phi| must be <= 1000 rad");
+    total += d;
+    out.push_back({d, phi});
+  }
+  if (total > PathLimits::kMaxTotalLength) throw py::value_error("path: total length must be <= 10000 m");
+  return out;
+}
+
+struct PlanResult {
+  std::string status, message, dubins_word, ddp_status;
+  std::optional<int> contact;
+  Array controls, predicted;
+  double cost = std::nan(""), predicted_cost = std::nan(""), planning_ms = 0, theta_target = std::nan("");
+  int contacts_planned = 0;
+};
+
+PlanResult plan(const Table& table, const std::string& object, py::handle start, py::handle goal,
+                py::object workspace, const std::string& class_key, int steps, double d_max,
+                std::optional<std::vector<size_t>> contacts, std::optional<std::vector<double>> turning_radii,
+                std::optional<py::object> weights, std::optional<py::object> delta, std::optional<double> lambda,
+                int threads) {
+  const auto s = numbers_of(start, 3, "start (x, y, psi)");
+  const auto g = numbers_of(goal, 3, "goal (x, y, psi)");
+  std::optional<Workspace> ws;
+  if (!workspace.is_none()) {
+    const auto wh = numbers_of(workspace, 2, "workspace (width, height)");
+    if (!(wh[0] > 0 && wh[1] > 0 && wh[0] <= 1e4 && wh[1] <= 1e4))
+      throw py::value_error("workspace: width and height must be in (0, 1e4] m");
+    ws = Workspace{wh[0], wh[1]};
+  }
+  PlannerOptions o;
+  o.steps = steps;
+  o.ddp.d_max = d_max;
+  o.threads = threads;
+  if (contacts) o.contacts = *contacts;
+  if (turning_radii) o.turning_radii = *turning_radii;
+  if (weights) {
+    const auto k = numbers_of(*weights, 4, "weights (kx, ky, ku, kl)");
+    o.cost.weights = Eigen::Vector4d(k[0], k[1], k[2], k[3]);
+  }
+  if (delta) {
+    const auto d = numbers_of(*delta, 4, "delta (dx, dy, du, dl)");
+    o.cost.delta = Eigen::Vector4d(d[0], d[1], d[2], d[3]);
+  }
+  if (lambda) o.cost.lambda = *lambda;
+  const PullPlanner planner(table, object, class_key);
+  for (size_t k : o.contacts)
+    if (k >= planner.contacts() || !planner.feasible(k))
+      throw py::value_error("contacts: " + std::to_string(k) + " is not a contact whose class is non-empty");
+  Plan p;
+  {
+    py::gil_scoped_release release;
+    p = planner.plan({s[0], s[1], s[2]}, {g[0], g[1], g[2]}, ws, o);
+  }
+  PlanResult r;
+  r.status = to_string(p.status);
+  r.message = p.message;
+  r.planning_ms = p.milliseconds;
+  r.contacts_planned = static_cast<int>(p.candidates.size());
+  if (const ContactPlan* b = p.best()) {
+    r.contact = b->contact;
+    r.cost = b->guaranteed_cost;
+    r.predicted_cost = b->ddp.cost;
+    r.dubins_word = b->dubins_word;
+    r.ddp_status = to_string(b->ddp.status);
+    r.theta_target = b->theta_target;
+    r.controls = Array({static_cast<py::ssize_t>(b->ddp.U.size()), py::ssize_t{2}});
+    double* c = r.controls.mutable_data();
+    for (const auto& u : b->ddp.U) {
+      *c++ = u[0];
+      *c++ = u[1];
+    }
+    r.predicted = node_array(b->guarantee);
+  } else {
+    r.controls = Array(std::vector<py::ssize_t>{0, 2});
+    r.predicted = Array(std::vector<py::ssize_t>{0, 5});
+  }
+  return r;
+}
+
+}  // namespace
+
+void bind_table(py::module_& m) {
+  py::class_<Curves>(m, "Curves", R"(Bounds of one class at one contact: samples, fits, certified cells.
+
+upper(rho) / lower(rho): the conservative fits alpha_hat >= omega_hi and
+beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); rho in rad (a float
+or an array of any shape), result in rad per metre of contact travel (CCW
+positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
+      .def(
+          "upper", [](const Curves& c, py::handle rho) {
+            const FourierSeries& f = c.curves->upper;
+            if (!c.curves->feasible) throw std::invalid_argument("class '" + c.curves->class_key + "' is empty at this contact");
+            return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
+          },
+          py::arg("rho"), "alpha_hat(rho), rad/m; rho in rad (float or array)")
+      .def(
+          "lower", [](const Curves& c, py::handle rho) {
+            const FourierSeries& f = c.curves->lower;
+            if (!c.curves->feasible) throw std::invalid_argument("class '" + c.curves->class_key + "' is empty at this contact");
+            return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
+          },
+          py::arg("rho"), "beta_hat(rho), rad/m; rho in rad (float or array)")
+      .def_property_readonly("rho", [](const Curves& c) { return vector_array(c.rho); }, "sample grid, rad")
+      .def_property_readonly("omega_lo", [](const Curves& c) { return vector_array(c.curves->omega_lo); },
+                             "beta at the samples, rad/m")
+      .def_property_readonly("omega_hi", [](const Curves& c) { return vector_array(c.curves->omega_hi); },
+                             "alpha at the samples, rad/m")
+      .def_property_readonly("feasible", [](const Curves& c) { return c.curves->feasible; },
+                             "False: the class is empty at this contact (no fits)")
+      .def_property_readonly("class_key", [](const Curves& c) { return c.curves->class_key; })
+      .def_property_readonly("contact", [](const Curves& c) { return py::make_tuple(c.contact.x, c.contact.y); },
+                             "contact point, body frame, m")
+      .def_property_readonly("cop", [](const Curves& c) { return py::make_tuple(c.cop.x, c.cop.y); },
+                             "centre of pressure, body frame, m")
+      .def_property_readonly("cell_rho", [](const Curves& c) { return vector_array(c.curves->cell_rho); },
+                             "certified cell edges, rad")
+      .def_property_readonly("n_points", [](const Curves& c) { return c.curves->n_points; })
+      .def("__repr__", [](const Curves& c) {
+        return "<pullbounds.Curves " + c.curves->class_key + (c.curves->feasible ? "" : " (empty class)") + " at (" +
+               std::to_string(c.contact.x) + ", " + std::to_string(c.contact.y) + ") m>";
+      });
+
+  py::class_<Table, std::shared_ptr<Table>>(m, "Table", R"(A validated bound table (tables/SCHEMA.md).
+
+Table.open(path) checks everything it loads (schema, shapes, digests, and
+that every fit dominates its certified cells) and raises TableError naming
+the file and dataset otherwise.)")
+      .def_static(
+          "open", [](const std::string& path) { return std::make_shared<Table>(Table::open(path)); },
+          py::arg("path"))
+      .def("objects", [](const Table& t) {
+        std::vector<std::string> names;
+        for (const auto& o : t.objects()) names.push_back(o.name);
+        return names;
+      }, "object names")
+      .def("contacts", [](const Table& t, const std::string& object) {
+        std::vector<py::tuple> out;
+        for (const auto& c : t.object(object).contacts) out.push_back(py::make_tuple(c.contact.x, c.contact.y));
+        return out;
+      }, py::arg("object"), "contact points of an object, body frame, m")
+      .def(
+          "curves",
+          [](const std::shared_ptr<Table>& t, const std::string& object, size_t contact, const std::string& class_key) {
+            Curves c;
+            const BoundCurves& b = t->curves(object, contact, class_key);
+            c.curves = std::shared_ptr<const BoundCurves>(t, &b);
+            const ContactEntry& e = t->object(object).contacts[contact];
+            c.rho = e.rho;
+            c.contact = e.contact;
+            c.cop = e.cop;
+            return c;
+          },
+          py::arg("object"), py::arg("contact"), py::arg("class_key"),
+          "class_key as in the table ('fraction_0.5') or as the CLI spells it ('fraction:0.5')")
+      .def_property_readonly("class_keys", &Table::class_keys)
+      .def_property_readonly("path", &Table::path)
+      .def_property_readonly("schema", [](const Table& t) { return py::make_tuple(t.schema_major(), t.schema_minor()); })
+      .def_property_readonly("git_commit", &Table::git_commit)
+      .def_property_readonly("config_name", &Table::config_name)
+      .def("__repr__", [](const Table& t) { return "<pullbounds.Table '" + t.path() + "'>"; });
+
+  m.def(
+      "propagate",
+      [](const Curves& curves, py::handle contact_xy, py::handle bounds, py::handle path, double tolerance) {
+        const auto c = numbers_of(contact_xy, 2, "contact_xy (x, y)");
+        const auto b = numbers_of(bounds, 2, "bounds (lower, upper)");
+        const std::vector<Segment> segments = path_of(path);
+        if (!(tolerance >= 1e-14 && tolerance <= 1e-2)) throw py::value_error("tolerance must be in [1e-14, 1e-2] rad");
+        const BoundPropagator& p = curves.get_propagator();
+        PropagationOptions o;
+        o.tolerance = tolerance;
+        BoundsAlongPath r;
+        {
+          py::gil_scoped_release release;
+          r = p.propagate({c[0], c[1]}, {b[0], b[1]}, segments, o);
+        }
+        return node_array(r);
+      },
+      py::arg("curves"), py::arg("contact_xy"), py::arg("bounds"), py::arg("path"), py::arg("tolerance") = 1e-7,
+      R"(Guaranteed orientation bounds along a pull (SPEC 5).
+
+curves: a Curves; contact_xy: the contact's start (x, y), world, m;
+bounds: (lower, upper) of theta at the start, rad (theta: world angle of
+contact -> CoP); path: (n, 2) array of segments (d, phi): length m, world
+heading rad. Returns an (n + 1, 5) array of s, x, y, lower, upper
+(m, m, m, rad, rad): row 0 the start, row i after segment i - 1, the same
+numbers as the C++ BoundPropagator.)");
+
+  py::class_<PlanResult>(m, "PlanResult", "Result of pullbounds.plan")
+      .def_readonly("status", &PlanResult::status, "'planned', 'no_plan_inside_workspace' or 'no_feasible_contact'")
+      .def_readonly("message", &PlanResult::message)
+      .def_readonly("contact", &PlanResult::contact, "index of the chosen contact (None without a plan)")
+      .def_readonly("controls", &PlanResult::controls, "(N, 2): d (m), phi (rad, world heading) per step")
+      .def_readonly("predicted", &PlanResult::predicted,
+                    "(N + 1, 5): s, x, y, lower, upper (m, m, m, rad, rad): the guaranteed bounds along the plan")
+      .def_readonly("cost", &PlanResult::cost, "final cost with the guaranteed bounds (how plans are ranked)")
+      .def_readonly("predicted_cost", &PlanResult::predicted_cost, "the optimiser's first-order cost")
+      .def_readonly("theta_target", &PlanResult::theta_target, "goal theta of the chosen contact, rad")
+      .def_readonly("dubins_word", &PlanResult::dubins_word)
+      .def_readonly("ddp_status", &PlanResult::ddp_status)
+      .def_readonly("planning_ms", &PlanResult::planning_ms)
+      .def_readonly("contacts_planned", &PlanResult::contacts_planned)
+      .def("usable", [](const PlanResult& r) { return r.status == "planned"; })
+      .def("__repr__", [](const PlanResult& r) {
+        return "<pullbounds.PlanResult " + r.status + (r.contact ? " contact " + std::to_string(*r.contact) : "") + ">";
+      });
+
+  m.def("plan", &plan, py::arg("table"), py::arg("object"), py::arg("start"), py::arg("goal"),
+        py::arg("workspace") = py::none(), py::kw_only(), py::arg("class_key") = "fraction:0.25",
+        py::arg("steps") = 100, py::arg("d_max") = 0.01, py::arg("contacts") = py::none(),
+        py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(), py::arg("delta") = py::none(),
+        py::arg("lambda_") = py::none(), py::arg("threads") = 0,
+        R"(A convergent pull from start to goal (SPEC 7), as pullbounds-plan.
+
+start, goal: object poses (x, y, psi): body origin in the world (m) and body
+rotation (rad); workspace: (width, height) of [0, W] x [0, H] (m) or None.
+Options: class_key, steps N, d_max (m per step), contacts (indices to
+consider), turning_radii (m), weights (kx, ky, ku, kl), delta (m, m, rad,
+rad), lambda_ (1/m^2), threads (0: all cores). Invalid options raise
+ValueError listing every broken rule.)");
+}
+
+}  // namespace pullbounds::python
