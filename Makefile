@@ -1,5 +1,6 @@
 # pullbounds: the two commands are `make tables` and `make test`.
 # Every target installs missing Debian packages and builds first.
+SHELL   := /bin/bash
 BUILD   ?= build
 BIN     := $(BUILD)/bin
 JOBS    ?= $(shell nproc)
@@ -12,7 +13,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit $(BIN)/pullbounds-verif
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build test verify tables bench nightly report plots experiment sanitize clean
+.PHONY: all deps configure build test verify tables bench nightly report plots experiment sanitize cluster-test clean
 
 all: build
 
@@ -109,6 +110,13 @@ experiment: build
 bench: build
 	$(BIN)/pullbounds-bench
 	$(BIN)/pullbounds-runtime-bench
+
+# tools/slurm_sweep.sh + slurm_merge.sh under a private single-node Slurm on
+# this machine (installs slurm-wlm and munge if missing; root), diffed against
+# single-process runs. Not part of `make test` (it takes minutes).
+cluster-test: build
+	tools/install_deps.sh --slurm
+	tools/cluster_test.sh $(BUILD) $(CLUSTER_TIMEOUT)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer (any finding stops the run)
 # in their own build folder, then the unit tests there. The MIT comparison

@@ -11,7 +11,10 @@
 namespace {
 const char* kUsage =
     "usage: pullbounds-merge CONFIG.yaml SHARD.h5 [SHARD.h5 ...] -o SWEEP.h5\n"
-    "  Joins partial sweeps into exactly the file one unsharded run writes.";
+    "  Joins partial sweeps into exactly the file one unsharded run writes. The files must be\n"
+    "  exactly shards 0..n-1 of one n-way run of CONFIG (any order): a shard of another config\n"
+    "  (config_sha256), of another shard count, given twice, or missing is refused, naming it.\n"
+    "  Exit 0: merged; 1: bad input; 2: usage.";
 }
 
 int main(int argc, char** argv) {
@@ -32,6 +35,9 @@ int main(int argc, char** argv) {
         throw std::runtime_error(args.positionals()[i] + ": config_sha256 differs from " + cfg.path +
                                  " (a shard of another config?)");
     }
+    std::vector<sweep::Shard> ids;
+    for (const auto& sh : shards) ids.push_back(sh.shard);
+    sweep::check_shard_set(ids, {args.positionals().begin() + 1, args.positionals().end()});
     const sweep::SweepResult merged = sweep::merge(shards);
     sweep::write_sweep(cfg, merged, out);
     std::cout << "pullbounds-merge: " << shards.size() << " shards -> " << out << "\n";

@@ -2,6 +2,7 @@
 // the query JSON keys, atomic outputs.
 #include "pullbounds/build_info.h"
 #include "pullbounds_internal/h5io.h"
+#include "support/fresh_dir.h"
 #include "support/run_command.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <algorithm>
@@ -201,5 +203,59 @@ TEST(AllClis, VersionNamesTheVersionAndTheCommit) {
     EXPECT_EQ(r.code, 0) << name << ": " << r.out;
     EXPECT_EQ(r.out.rfind(std::string(name) + " " + pullbounds::version_string() + " (commit ", 0), 0u) << r.out;
     EXPECT_NE(r.out.find(pullbounds::git_commit()), std::string::npos) << r.out;
+  }
+}
+
+// The shard checks a cluster run depends on (issue 17), without Slurm: the
+// merge takes exactly shards 0..n-1 of one n-way run of the config, in any
+// order, and refuses a missing, a duplicated or a foreign shard with one
+// line naming it (exit 1), writing nothing.
+TEST(MergeCli, RefusesMissingDuplicatedAndForeignShards) {
+  const auto d = pullbounds::test::fresh_dir("merge_cli");
+  const std::string tiny = (d / "tiny.yaml").string(), other = (d / "other.yaml").string();
+  {
+    std::ifstream in(src("configs/smoke.yaml"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Two objects, 5 rho: a few seconds in all.
+    text.replace(text.find("rho: {count: 17}"), 16, "rho: {count: 5}");
+    text = text.substr(0, text.find("  - name: tripod"));
+    std::ofstream(tiny) << text;
+    std::ofstream(other) << text << "# another config\n";
+  }
+  const auto shard = [&](const std::string& cfg, int k, int n) {
+    const std::string f = (d / (std::filesystem::path(cfg).stem().string() + "_" + std::to_string(k) + "of" +
+                                std::to_string(n) + ".h5")).string();
+    const RunResult r = run(bin("pullbounds-sweep") + " " + cfg + " --shard " + std::to_string(k) + "/" +
+                            std::to_string(n) + " --threads 1 -o " + f);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return f;
+  };
+  const std::string s0 = shard(tiny, 0, 3), s1 = shard(tiny, 1, 3), s2 = shard(tiny, 2, 3);
+  const std::string half = shard(tiny, 1, 2), foreign = shard(other, 2, 3);
+  const std::string out = (d / "merged.h5").string();
+  const std::string merge = bin("pullbounds-merge") + " " + tiny + " ";
+  // Any order is fine, and gives the single run's file.
+  const RunResult ok = run(merge + s2 + " " + s0 + " " + s1 + " -o " + out);
+  ASSERT_EQ(ok.code, 0) << ok.out;
+  const std::string single = (d / "single.h5").string();
+  ASSERT_EQ(run(bin("pullbounds-sweep") + " " + tiny + " --threads 2 -o " + single).code, 0);
+  EXPECT_EQ(run("cmp " + out + " " + single).code, 0);
+  std::filesystem::remove(out);
+
+  struct Bad {
+    std::string files, says;
+  };
+  const std::vector<Bad> bad{
+      {s0 + " " + s2, "shard 1/3 is missing (have 2 of 3 files)"},
+      {s0 + " " + s1 + " " + s1 + " " + s2, s1 + ": shard 1/3 again, also in " + s1},
+      {s0 + " " + half + " " + s2, half + " is shard 1/2, but " + s0 + " is shard 0/3"},
+      {s0 + " " + s1 + " " + foreign, foreign + ": config_sha256 differs from " + tiny},
+  };
+  for (const Bad& b : bad) {
+    const RunResult r = run(merge + b.files + " -o " + out);
+    EXPECT_EQ(r.code, 1) << b.files << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+    EXPECT_NE(r.out.find(b.says), std::string::npos) << "expected '" << b.says << "' in: " << r.out;
+    EXPECT_FALSE(std::filesystem::exists(out)) << b.files;
   }
 }

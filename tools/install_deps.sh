@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages pullbounds needs, only those missing.
 # Idempotent: a second run installs nothing. Uses sudo when not root.
+# usage: install_deps.sh [--slurm]
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -8,6 +9,8 @@ packages=(
   libyaml-cpp-dev libgtest-dev libgmock-dev pybind11-dev
   python3 python3-dev python3-numpy python3-h5py python3-matplotlib
 )
+# --slurm: also Slurm and MUNGE, for `make cluster-test` only.
+if [[ ${1:-} == --slurm ]]; then packages+=(slurm-wlm munge); fi
 missing=()
 for p in "${packages[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)

@@ -1,23 +1,49 @@
 #!/usr/bin/env bash
-# Example: a big sweep as a Slurm array job, one shard per array task, then a
-# dependent merge + fit job.
+# One shard of a big sweep as a Slurm array task (README, "Running on a
+# cluster"). From the repository root, after `make build`, on a file system
+# the compute nodes share:
 #
-#   sbatch --array=0-15 tools/slurm_sweep.sh configs/mit.yaml      # 16 shards
-#   sbatch --dependency=afterok:<array job id> \
-#          --wrap "build/bin/pullbounds-merge configs/mit.yaml sweeps/mit.shard*.h5 -o sweeps/mit.sweep.h5 && \
-#                  build/bin/pullbounds-fit configs/mit.yaml sweeps/mit.sweep.h5 -o tables/mit.h5"
+#   jid=$(sbatch --parsable --array=0-15 tools/slurm_sweep.sh configs/mit.yaml 16)
+#   sbatch --dependency=afterok:$jid tools/slurm_merge.sh configs/mit.yaml 16 tables/mit.h5
 #
-# Shards are bit-identical to the matching part of one unsharded run, and the
-# merge writes exactly the file a single run writes.
+# Array task k writes $PULLBOUNDS_SWEEP_DIR/NAME.shard-KKKKK-of-NNNNN.h5
+# (default sweeps/; written to a temporary and renamed, so a killed task
+# leaves no partial shard). The shard count N is an argument, not the array
+# size, so that one failed shard can be rerun alone:
+#
+#   sbatch --array=3 tools/slurm_sweep.sh configs/mit.yaml 16
+#
+# Shards are bit-identical to the matching part of one unsharded run and the
+# merge writes exactly the file a single run writes. The log goes to the
+# submission directory (Slurm opens it before this script runs, so it must
+# not name a folder that may not exist yet).
 #SBATCH --job-name=pullbounds-sweep
 #SBATCH --cpus-per-task=8
 #SBATCH --time=01:00:00
-#SBATCH --output=sweeps/%x-%A_%a.log
+#SBATCH --output=slurm-%x-%A_%a.log
 set -euo pipefail
-config=${1:?usage: sbatch --array=0-(N-1) tools/slurm_sweep.sh CONFIG.yaml}
+usage="usage: sbatch --array=0-(N-1) tools/slurm_sweep.sh CONFIG.yaml N"
+config=${1:?$usage}
+k=${SLURM_ARRAY_TASK_ID:?run as an array job: $usage}
+if [[ $# -ge 2 ]]; then
+  n=$2
+else
+  # Without N the array must be exactly 0..COUNT-1.
+  n=${SLURM_ARRAY_TASK_COUNT:?run as an array job: $usage}
+  if [[ ${SLURM_ARRAY_TASK_MIN:-0} != 0 || ${SLURM_ARRAY_TASK_MAX:-} != $((n - 1)) ]]; then
+    echo "slurm_sweep: the array is ${SLURM_ARRAY_TASK_MIN:-?}-${SLURM_ARRAY_TASK_MAX:-?}: give N (the shard count) as the second argument" >&2
+    exit 2
+  fi
+fi
+if ! [[ $n =~ ^[1-9][0-9]{0,4}$ && $k =~ ^[0-9]+$ ]] || (( k >= n )); then
+  echo "slurm_sweep: array task $k of N = $n: need 0 <= k < N <= 99999" >&2
+  exit 2
+fi
+cd "${SLURM_SUBMIT_DIR:-.}"
+bin=${PULLBOUNDS_BIN:-build/bin}
+dir=${PULLBOUNDS_SWEEP_DIR:-sweeps}
 name=$(basename "$config" .yaml)
-n=${SLURM_ARRAY_TASK_COUNT:?run as an array job}
-k=${SLURM_ARRAY_TASK_ID:?run as an array job}
-mkdir -p sweeps
-build/bin/pullbounds-sweep "$config" --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}" \
-  -o "sweeps/$name.shard$(printf %04d "$k").h5"
+mkdir -p "$dir"
+out=$(printf '%s/%s.shard-%05d-of-%05d.h5' "$dir" "$name" "$k" "$n")
+echo "slurm_sweep: $config shard $k/$n on $(hostname) with ${SLURM_CPUS_PER_TASK:-1} threads -> $out"
+"$bin/pullbounds-sweep" "$config" --shard "$k/$n" --threads "${SLURM_CPUS_PER_TASK:-1}" -o "$out"

@@ -142,6 +142,29 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
   return result;
 }
 
+void check_shard_set(const std::vector<Shard>& shards, const std::vector<std::string>& names) {
+  if (shards.empty()) throw std::invalid_argument("merge: no shard files given");
+  if (names.size() != shards.size()) throw std::invalid_argument("merge: one name per shard expected");
+  const int n = shards.front().count;
+  std::vector<int> seen(static_cast<size_t>(n), -1);
+  for (size_t i = 0; i < shards.size(); ++i) {
+    const Shard& s = shards[i];
+    if (s.count != n)
+      throw std::invalid_argument(names[i] + " is shard " + s.to_string() + ", but " + names[0] + " is shard " +
+                                  shards[0].to_string() + ": shards of runs with different shard counts");
+    if (s.index < 0 || s.index >= n) throw std::invalid_argument(names[i] + ": shard " + s.to_string() + " is out of range");
+    int& owner = seen[static_cast<size_t>(s.index)];
+    if (owner >= 0)
+      throw std::invalid_argument(names[i] + ": shard " + s.to_string() + " again, also in " +
+                                  names[static_cast<size_t>(owner)]);
+    owner = static_cast<int>(i);
+  }
+  for (int k = 0; k < n; ++k)
+    if (seen[static_cast<size_t>(k)] < 0)
+      throw std::invalid_argument("shard " + Shard{k, n}.to_string() + " is missing (have " +
+                                  std::to_string(shards.size()) + " of " + std::to_string(n) + " files)");
+}
+
 SweepResult merge(const std::vector<SweepResult>& shards) {
   if (shards.empty()) throw std::invalid_argument("merge: no shard files given");
   SweepResult out = shards.front();

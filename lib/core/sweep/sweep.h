@@ -72,6 +72,12 @@ using Progress = std::function<void(size_t done, size_t total)>;
 SweepResult run_sweep(const config::Config& config, const std::vector<model::ObjectModel>& models,
                       const Shard& shard, int threads, const Progress& progress = {}, bool certify = true);
 
+// Checks that `shards` (as read from the files `names`) are exactly the
+// shards 0..n-1 of one n-way run: throws std::invalid_argument with one line
+// naming the file for a shard of another shard count ("FILE is shard 1/4, but
+// FILE0 is shard 0/8"), a shard given twice ("FILE: shard 2/8 again, also in
+// FILE2") or a missing one ("shard 3/8 is missing (have 7 of 8 files)").
+void check_shard_set(const std::vector<Shard>& shards, const std::vector<std::string>& names);
 // Joins shard results into the result a single run produces; throws
 // std::invalid_argument if shards overlap, are missing, or disagree on the grid.
 SweepResult merge(const std::vector<SweepResult>& shards);
