@@ -2,6 +2,8 @@
 
 #include "pullbounds/build_info.h"
 
+#include <hdf5.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -134,6 +136,12 @@ long Args::integer(const std::string& flag, long lo, long hi, std::optional<long
 
 int run(const char* program, const std::string& usage, int argc, char** argv,
         const std::function<int()>& body) {
+  // A stage binary owns its process: HDF5 prints nothing, ever, so every
+  // error is our one line. (The runtime library itself silences HDF5 only
+  // while its files are open, for host processes; HDF5 can still report at
+  // exit that it could not close a damaged file, which here would be a
+  // second line after the one-line error.)
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       std::cout << usage << "\n  --version prints the version and the git commit it was built from.\n";

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -217,4 +218,30 @@ TEST(Fuzz, ADatasetClaimingAHugeExtentIsRefusedBeforeAllocating) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("larger than 1e8 elements"), std::string::npos) << e.what();
   }
+}
+
+// The runtime silences HDF5's error printing only while its own files are
+// open: a host that prints HDF5 errors (the library default, or h5py's own
+// handler next to the Python module) gets its setting back, also after a
+// refused table.
+TEST(Fuzz, HostErrorPrintingIsRestoredAfterEveryLoad) {
+  H5E_auto2_t before_func = nullptr;
+  void* before_data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &before_func, &before_data);
+  ASSERT_NE(before_func, nullptr) << "HDF5's default is to print errors";
+  const auto d = pullbounds::test::fresh_dir("fuzz_quiet");
+  const std::string shipped = std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/acrylic.h5";
+  const std::string cut = (d / "cut.h5").string();
+  {
+    std::ifstream in(shipped, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  EXPECT_NO_THROW(pullbounds::Table::open(shipped));
+  EXPECT_THROW(pullbounds::Table::open(cut), pullbounds::TableError);
+  H5E_auto2_t after_func = nullptr;
+  void* after_data = nullptr;
+  H5Eget_auto2(H5E_DEFAULT, &after_func, &after_data);
+  EXPECT_EQ(after_func, before_func);
+  EXPECT_EQ(after_data, before_data);
 }

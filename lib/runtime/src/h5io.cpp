@@ -17,10 +17,10 @@ constexpr size_t kMaxCompactBytes = 48 * 1024;
 constexpr hsize_t kMaxDatasetElements = 100000000;
 constexpr unsigned kDeflateLevel = 6;
 
-void silence_hdf5_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
-}
+std::mutex quiet_mutex;
+int quiet_depth = 0;
+H5E_auto2_t saved_func = nullptr;
+void* saved_data = nullptr;
 
 [[noreturn]] void fail(const std::string& where, const std::string& what) {
   throw std::runtime_error(where + ": " + what);
@@ -178,12 +178,37 @@ Handle::~Handle() {
   id_ = -1;
 }
 
+QuietErrors::QuietErrors() {
+  const std::lock_guard<std::mutex> lock(quiet_mutex);
+  if (quiet_depth++ == 0) {
+    H5Eget_auto2(H5E_DEFAULT, &saved_func, &saved_data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+}
+
+void QuietErrors::release() {
+  if (!active_) return;
+  active_ = false;
+  const std::lock_guard<std::mutex> lock(quiet_mutex);
+  if (--quiet_depth == 0) H5Eset_auto2(H5E_DEFAULT, saved_func, saved_data);
+}
+
+QuietErrors::~QuietErrors() { release(); }
+
+QuietErrors& QuietErrors::operator=(QuietErrors&& other) noexcept {
+  if (this != &other) {
+    release();
+    active_ = other.active_;
+    other.active_ = false;
+  }
+  return *this;
+}
+
 std::string Node::where(const std::string& child) const {
   return file + ":" + path + "/" + child;
 }
 
 File File::create(const std::string& path) {
-  silence_hdf5_once();
   File f;
   f.path_ = path;
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::Plist);
@@ -199,7 +224,6 @@ File File::create(const std::string& path) {
 }
 
 File File::open_read(const std::string& path) {
-  silence_hdf5_once();
   File f;
   f.path_ = path;
   if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "not an HDF5 file (missing, truncated or corrupt)");
@@ -209,7 +233,6 @@ File File::open_read(const std::string& path) {
 }
 
 File File::open_write(const std::string& path) {
-  silence_hdf5_once();
   File f;
   f.path_ = path;
   f.handle_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), Handle::Kind::File);

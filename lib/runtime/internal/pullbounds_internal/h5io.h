@@ -42,6 +42,24 @@ struct Node {
   std::string where(const std::string& child) const;
 };
 
+// HDF5's automatic error printing is off while any of our Files is open and
+// restored, as the host had it, when the last one closes: our callers get
+// one-line exceptions instead of HDF5's stack dumps, and a host process that
+// uses HDF5 itself (h5py next to the Python module) keeps its own setting.
+class QuietErrors {
+ public:
+  QuietErrors();
+  ~QuietErrors();
+  QuietErrors(QuietErrors&& other) noexcept : active_(other.active_) { other.active_ = false; }
+  QuietErrors& operator=(QuietErrors&& other) noexcept;
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  void release();
+  bool active_ = true;
+};
+
 class File {
  public:
   static File create(const std::string& path);  // truncates
@@ -52,6 +70,7 @@ class File {
   void close();
 
  private:
+  QuietErrors quiet_;  // first member: released after the handle is closed
   Handle handle_;
   std::string path_;
 };
