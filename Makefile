@@ -107,9 +107,13 @@ experiment: build
 	  --seed 2017 --workspace 0.91,0.61 --out-dir $(REPORTS)
 	$(PYTHON) tools/plot_pulling.py --table tables/acrylic.h5 --dir $(REPORTS) -o $(REPORTS)/pulling_trial.png
 
+# Each harness prints its table and a JSON line; the last line of `make bench`
+# is all of them joined (one run, so ratios compare like with like).
 bench: build
-	$(BIN)/pullbounds-bench
-	$(BIN)/pullbounds-runtime-bench
+	set -o pipefail; $(BIN)/pullbounds-bench $(BENCH_FLAGS) | tee $(BUILD)/bench_solver.log
+	set -o pipefail; $(BIN)/pullbounds-runtime-bench | tee $(BUILD)/bench_runtime.log
+	set -o pipefail; PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py tables/acrylic.h5 | tee $(BUILD)/bench_python.log
+	@$(PYTHON) bench/merge_json.py $(BUILD)/bench_solver.log $(BUILD)/bench_runtime.log $(BUILD)/bench_python.log
 
 # tools/slurm_sweep.sh + slurm_merge.sh under a private single-node Slurm on
 # this machine (installs slurm-wlm and munge if missing; root), diffed against

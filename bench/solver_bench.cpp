@@ -4,13 +4,16 @@
 // (fast fraction-0.5 time / fast exact time on the same ~600 points),
 // growth_4n, mit_sweep_seconds (point solves only, the protocol's 201 rho),
 // evals_per_bound, mit_certified_sweep_seconds (what the table sweep pays:
-// points on the dense check grid plus every certified cell), fourier_eval_ns.
+// points on the dense check grid plus every certified cell), fourier_eval_ns,
+// online_curve_ms_exact / _fraction (201 rho of ~600 points through
+// online::Object on all cores).
 // `pullbounds-bench --quick` skips the certified MIT sweep (minutes).
 #include "config/config.h"
 #include "pullbounds/fourier.h"
 #include "geometry/discretize.h"
 #include "geometry/shapes.h"
 #include "model/object_model.h"
+#include "online/online_object.h"
 #include "solve/fast_solver.h"
 #include "solve/reference_solver.h"
 #include "sweep/sweep.h"
@@ -130,6 +133,31 @@ int main(int argc, char** argv) {
   const double ns_per_eval = std::chrono::duration<double, std::nano>(Clock::now() - te).count() / n_evals;
   std::printf("%-28s K = 30: %.1f ns per value+derivative (checksum %.3f)\n", "Fourier evaluation", ns_per_eval, sink);
 
+  // Online bounds (issue 14): a whole 201-rho curve of rect1 (~600 points)
+  // through online::Object, all cores, median of 7 runs.
+  double online_ms[2];
+  {
+    const geometry::Region r{geometry::rectangle(0.09, 0.09)};
+    online::ObjectOptions oo;
+    oo.grid_spacing = 0.0039;
+    oo.cop = online::CopChoice::press_pull(1.0 / 3.0);
+    const online::Object object({r[0].vertices}, oo);
+    const geometry::Vec2 contact = geometry::point_at_arc_length(r[0], 0.036);
+    const std::vector<double> rho = online::uniform_rho(201);
+    for (int c = 0; c < 2; ++c) {
+      std::vector<double> t;
+      for (int rep = 0; rep < 7; ++rep) {
+        const auto t0 = Clock::now();
+        const auto b = object.bounds(contact, rho, c == 0 ? exact : half);
+        t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        if (!b.feasible()) throw std::runtime_error("online bench: the class is empty");
+      }
+      online_ms[c] = median(t);
+    }
+    std::printf("%-28s %zu points x 201 rho on %d threads: exact %.1f ms, fraction 0.5 %.1f ms\n",
+                "online curve", object.support_points().size(), omp_get_max_threads(), online_ms[0], online_ms[1]);
+  }
+
   const config::Config cfg = config::load_config(mit);
   const auto models = model::build_models(cfg);
   // The MIT protocol on the config's own 201 rho (no check grid).
@@ -160,9 +188,10 @@ int main(int argc, char** argv) {
   std::printf(
       "{\"speedup_n600\": %.1f, \"speedup_n2500\": %.1f, \"speedup_fraction_n600\": %.1f, "
       "\"fraction_over_exact\": %.2f, \"growth_4n\": %.2f, \"mit_sweep_seconds\": %.2f, \"evals_per_bound\": %.2f, "
-      "\"mit_certified_sweep_seconds\": %.2f, \"fourier_eval_ns\": %.1f}\n",
+      "\"mit_certified_sweep_seconds\": %.2f, \"fourier_eval_ns\": %.1f, \"online_curve_ms_exact\": %.1f, "
+      "\"online_curve_ms_fraction\": %.1f}\n",
       rows[0].ref / rows[0].fast, rows[1].ref / rows[1].fast, rows[2].ref / rows[2].fast, rows[2].fast / rows[0].fast,
-      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval);
+      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval, online_ms[0], online_ms[1]);
   return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pullbounds-bench: error: %s\n", e.what());
