@@ -22,3 +22,6 @@ install(TARGETS pullbounds_python LIBRARY DESTINATION ${PULLBOUNDS_PYTHON_INSTAL
 # `import read_table` works wherever the module does.
 configure_file(${PROJECT_SOURCE_DIR}/tools/read_table.py ${PROJECT_BINARY_DIR}/python/read_table.py COPYONLY)
 install(FILES ${PROJECT_SOURCE_DIR}/tools/read_table.py DESTINATION ${PULLBOUNDS_PYTHON_INSTALL_DIR})
+# The bindings only marshal arrays and calls (the numerics are in core, built
+# at full optimisation): -O1 compiles the pybind11 templates ~25% faster.
+target_compile_options(pullbounds_python PRIVATE -O1)
