@@ -9,8 +9,12 @@ target_link_libraries(pullbounds_test_support PUBLIC pullbounds::core GTest::gte
 # GoogleTest and Eigen are parsed once for all tests: the first test builds a
 # precompiled header the others reuse (same flags and definitions).
 set(PULLBOUNDS_TEST_PCH_OWNER "")
+# Test code only drives the libraries (built at full optimisation) and checks
+# results: -O1 compiles GoogleTest's templates ~30% faster, which is most of
+# make test's budget on a 2-core machine.
 function(pullbounds_add_test name)
   add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -O1)
   if(PULLBOUNDS_TEST_PCH_OWNER STREQUAL "")
     target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Core> <string> <vector>)
     set(PULLBOUNDS_TEST_PCH_OWNER ${name} PARENT_SCOPE)

@@ -14,8 +14,9 @@ cmake --build "$work/consumer" > "$work/build.log" || { cat "$work/build.log"; e
 # (their RPATHs point into it, not into the build tree).
 site=$(cd "$work/prefix" && ls -d lib/python3*/site-packages)
 for f in "$work/prefix/bin/pullbounds-query" "$work/prefix/$site"/pullbounds*.so; do
-  ldd "$f" | grep -q "libpullbounds_runtime.so.* => $work/prefix/" \
-    || { echo "$f does not load the runtime from the prefix:"; ldd "$f" | grep pullbounds; exit 1; }
+  deps=$(ldd "$f")  # (not piped into grep -q: an early exit would SIGPIPE ldd under pipefail)
+  [[ $deps == *"libpullbounds_runtime.so."*" => $work/prefix/"* ]] \
+    || { echo "$f does not load the runtime from the prefix:"; echo "$deps" | grep pullbounds; exit 1; }
 done
 "$work/prefix/bin/pullbounds-query" --version
 PYTHONPATH="$work/prefix/$site" /usr/bin/python3 -c \
