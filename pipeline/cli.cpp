@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <sstream>
@@ -132,6 +133,31 @@ long Args::integer(const std::string& flag, long lo, long hi, std::optional<long
   if (!(v >= static_cast<double>(lo) && v <= static_cast<double>(hi)))
     throw UsageError(flag + " = '" + *text + "': must be in " + std::to_string(lo) + ".." + std::to_string(hi));
   return static_cast<long>(v);
+}
+
+std::string json_number(double value, int significant) {
+  if (!std::isfinite(value)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", std::clamp(significant, 1, 17), value);
+  return buf;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const unsigned char c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
 }
 
 int run(const char* program, const std::string& usage, int argc, char** argv,

@@ -55,6 +55,13 @@ std::vector<double> parse_numbers(const std::string& text, size_t count, const s
 // "[lo, hi] unit", the form every range message and --help uses.
 std::string range_text(double lo, double hi, const std::string& unit);
 
+// JSON output of the stage binaries (one line each, a stable interface):
+// a number with `significant` digits (17 round-trips a double), null when
+// not finite; a string quoted and escaped (quotes, backslashes, control
+// characters), so that names and messages can never break the line.
+std::string json_number(double value, int significant = 17);
+std::string json_string(const std::string& text);
+
 // Runs body(); prints "PROGRAM: error: MESSAGE" and returns 2 for usage
 // errors, 1 for any other exception; `usage` is printed for --help and usage errors.
 int run(const char* program, const std::string& usage, int argc, char** argv,

@@ -30,12 +30,7 @@ const char* kUsage =
     "  in [0, 1e9], deltas in [1e-9, 1e3], at most 16 radii in [1e-4, 100] m.\n"
     "  Exit 0: planned; 3: no plan inside the workspace (a result); 1: bad input; 2: usage.";
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+std::string num(double v) { return pullbounds::cli::json_number(v, 10); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,7 +88,7 @@ int main(int argc, char** argv) {
     }
     const Plan plan = planner.plan(start, goal, ws, opt);
     std::ostringstream js;
-    js << "{\"status\":\"" << to_string(plan.status) << "\",\"object\":\"" << object << "\",\"class\":\""
+    js << "{\"status\":\"" << to_string(plan.status) << "\",\"object\":" << cli::json_string(object) << ",\"class\":\""
        << class_key_of(cls) << "\",\"planning_ms\":" << num(plan.milliseconds) << ",\"contacts_planned\":"
        << plan.candidates.size();
     if (const ContactPlan* b = plan.best()) {
@@ -108,7 +103,7 @@ int main(int argc, char** argv) {
          << num(fin.width() * 180.0 / M_PI) << ",\"final_contact\":[" << num(b->guarantee.nodes.back().x) << ","
          << num(b->guarantee.nodes.back().y) << "]";
     } else {
-      js << ",\"message\":\"" << plan.message << "\"";
+      js << ",\"message\":" << cli::json_string(plan.message);
     }
     js << ",\"units\":\"m, rad\"}";
     std::cout << js.str() << "\n";

@@ -35,12 +35,7 @@ const char* kUsage =
 
 constexpr size_t kMaxQueryRho = 100000;
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return pullbounds::cli::json_number(v); }
 
 std::vector<double> rho_values(const pullbounds::cli::Args& args) {
   using pullbounds::cli::UsageError;
@@ -193,7 +188,7 @@ int main(int argc, char** argv) {
       if (csv) continue;
       const bool ok = r.status == solve::BoundStatus::Ok;
       std::ostringstream js;
-      js << "{\"object\":\"" << name << "\",\"contact_index\":" << (k >= 0 ? std::to_string(k) : "null")
+      js << "{\"object\":" << cli::json_string(name) << ",\"contact_index\":" << (k >= 0 ? std::to_string(k) : "null")
          << ",\"class\":\"" << bc.to_string() << "\",\"rho\":" << num(rhos[j]) << ",\"solver\":\""
          << solve::to_string(method) << "\",\"status\":\"" << solve::to_string(r.status)
          << "\",\"omega_lo\":" << (ok ? num(r.omega_lo) : "null") << ",\"omega_hi\":" << (ok ? num(r.omega_hi) : "null")
@@ -201,7 +196,7 @@ int main(int argc, char** argv) {
          << "," << num(set.cop.y()) << "],\"contact\":[" << num(set.contact.x()) << "," << num(set.contact.y())
          << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations
          << ",\"seconds\":" << num(seconds[j]);
-      if (!r.message.empty()) js << ",\"message\":\"" << r.message << "\"";
+      if (!r.message.empty()) js << ",\"message\":" << cli::json_string(r.message);
       js << "}";
       std::cout << js.str() << "\n";
     }

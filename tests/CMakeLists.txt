@@ -43,6 +43,7 @@ pullbounds_add_test(dual_qp_test)
 pullbounds_add_test(shipped_tables_test)
 pullbounds_add_test(fast_vs_reference_test)
 pullbounds_add_test(cli_test)
+target_link_libraries(cli_test PRIVATE pullbounds_cli)  # the JSON formatters
 pullbounds_add_test(pipeline_test)
 pullbounds_add_test(propagation_test)
 pullbounds_add_test(guarantee_test)

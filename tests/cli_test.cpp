@@ -2,12 +2,16 @@
 // the query JSON keys, atomic outputs.
 #include "pullbounds/build_info.h"
 #include "pullbounds_internal/h5io.h"
+#include "cli.h"
 #include "support/fresh_dir.h"
 #include "support/run_command.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
+#include <cstring>
+#include <random>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -258,4 +262,27 @@ TEST(MergeCli, RefusesMissingDuplicatedAndForeignShards) {
     EXPECT_NE(r.out.find(b.says), std::string::npos) << "expected '" << b.says << "' in: " << r.out;
     EXPECT_FALSE(std::filesystem::exists(out)) << b.files;
   }
+}
+
+// JSON output (RFC 8259): strings escape '"', '\' and every control
+// character; numbers round-trip a double at 17 digits; non-finite is null.
+TEST(JsonOutput, StringsAreEscapedAndNumbersRoundTrip) {
+  using pullbounds::cli::json_number;
+  using pullbounds::cli::json_string;
+  EXPECT_EQ(json_string("plain"), "\"plain\"");
+  EXPECT_EQ(json_string("a\"b"), "\"a\\\"b\"");
+  EXPECT_EQ(json_string("back\\slash"), "\"back\\\\slash\"");
+  EXPECT_EQ(json_string(std::string("tab\tnl\n\x01\0", 9)), "\"tab\\u0009nl\\u000a\\u0001\\u0000\"");
+  EXPECT_EQ(json_string("ünï"), "\"ünï\"");  // UTF-8 passes through
+  EXPECT_EQ(json_number(std::nan("")), "null");
+  EXPECT_EQ(json_number(-INFINITY), "null");
+  std::mt19937_64 rng(17);
+  for (int i = 0; i < 10000; ++i) {
+    double x;
+    const uint64_t bits = rng();
+    std::memcpy(&x, &bits, sizeof x);
+    if (!std::isfinite(x)) continue;
+    EXPECT_EQ(std::strtod(json_number(x).c_str(), nullptr), x) << json_number(x);
+  }
+  EXPECT_EQ(json_number(0.1, 10), "0.1");
 }
