@@ -63,7 +63,7 @@ nightly: build
 	  if [ $$rc -eq 3 ]; then echo "nightly: MIT bounds CHANGED beyond $(NIGHTLY_TOL) rad/m"; \
 	  elif [ $$rc -ne 0 ]; then echo "nightly: CRASHED (pullbounds-diff exit $$rc)"; fi; exit $$rc
 
-# The paper's Table I (issue 5): MIT from the shipped table, the n-pods from
+# The paper's Table I (SPEC 8): MIT from the shipped table, the n-pods from
 # a table built here (build/tables/npods.h5, not shipped). `make tables`
 # refreshes tables/mit.h5; the report reads it as it is.
 REPORTS := reports
@@ -98,7 +98,7 @@ plots: report
 	$(PYTHON) tools/plot_report.py --table tables/mit.h5 --object $(PLOT_OBJECT) --contact $(PLOT_CONTACT) \
 	  --table1 $(REPORTS)/table1.csv --out-dir $(REPORTS)
 
-# The tabletop pulling experiment in simulation (issue 7, SPEC 7): 80 seeded
+# The tabletop pulling experiment in simulation (SPEC 7): 80 seeded
 # start/goal pairs, plans over all 8 contacts, executed with random
 # distributions of the fraction-0.25 class; reports/pulling.json + figure.
 EXPERIMENT_TRIALS ?= 80

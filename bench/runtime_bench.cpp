@@ -1,7 +1,7 @@
 // Timing harness of the runtime library (never a timed unit test): bound
 // propagation along a 100-segment path. Prints a table and, last, one JSON
-// line. Goals: propagate_100_us < 50 (issue 6); plan_contact_ms < 20 and
-// plan_all_ms < 200 (issue 7).
+// line. Goals: propagate_100_us < 50; plan_contact_ms < 20 and
+// plan_all_ms < 200.
 #include "geometry/random.h"
 #include "pullbounds/planner.h"
 #include "pullbounds/propagation.h"

@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   const double ns_per_eval = std::chrono::duration<double, std::nano>(Clock::now() - te).count() / n_evals;
   std::printf("%-28s K = 30: %.1f ns per value+derivative (checksum %.3f)\n", "Fourier evaluation", ns_per_eval, sink);
 
-  // Online bounds (issue 14): a whole 201-rho curve of rect1 (~600 points)
+  // Online bounds: a whole 201-rho curve of rect1 (~600 points)
   // through online::Object, all cores, median of 7 runs.
   double online_ms[2];
   {

@@ -1,5 +1,5 @@
 // pullbounds-plan: a convergent pull from a start to a goal object pose
-// (issue 7 interface). Prints one JSON line; writes the plan as CSV.
+// (a stable interface: flags, JSON keys, CSV columns). Prints one JSON line; writes the plan as CSV.
 #include "cli.h"
 #include "io/atomic_output.h"
 #include "pullbounds/planner.h"

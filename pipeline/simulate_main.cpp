@@ -1,5 +1,5 @@
 // pullbounds-simulate: the true motion under one pressure distribution
-// beside the guaranteed bounds of a table, along a path (issue 6 interface).
+// beside the guaranteed bounds of a table, along a path (a stable interface: flags and CSV columns as --help states).
 #include "cli.h"
 #include "io/atomic_output.h"
 #include "pullbounds/propagation.h"

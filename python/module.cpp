@@ -1,4 +1,4 @@
-// The Python module `pullbounds` (issue 14): the runtime (tables, bound
+// The Python module `pullbounds`: the runtime (tables, bound
 // propagation, planning) and online bounds for new objects. C++ exceptions
 // reach Python with the same message: TableError -> pullbounds.TableError (a
 // RuntimeError), std::invalid_argument -> ValueError, std::runtime_error ->

@@ -67,14 +67,14 @@ add_test(NAME damaged_tables
 set_tests_properties(damaged_tables PROPERTIES TIMEOUT 300)
 
 # Hostile command lines, configs, paths and tables for every stage binary:
-# refused with a clean exit and one line, nothing left behind (issue 12).
+# refused with a clean exit and one line, nothing left behind.
 add_test(NAME hostile_cli
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_cli_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/hostile_cli)
 set_tests_properties(hostile_cli PROPERTIES TIMEOUT 600)
 
 # The Python module against the stage binaries and tools/read_table.py, and
-# the README's Python examples as written (issue 14).
+# the README's Python examples as written.
 if(PULLBOUNDS_BUILD_PYTHON)
   add_test(NAME python_module
            COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_module_test.py

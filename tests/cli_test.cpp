@@ -210,7 +210,7 @@ TEST(AllClis, VersionNamesTheVersionAndTheCommit) {
   }
 }
 
-// The shard checks a cluster run depends on (issue 17), without Slurm: the
+// The shard checks a cluster run depends on (tools/slurm_merge.sh), without Slurm: the
 // merge takes exactly shards 0..n-1 of one n-way run of the config, in any
 // order, and refuses a missing, a duplicated or a foreign shard with one
 // line naming it (exit 1), writing nothing.

@@ -1,4 +1,4 @@
-// The planner's promise (issue 6): along any path, the true orientation under
+// The planner's promise (SPEC 5): along any path, the true orientation under
 // any pressure distribution of a class stays inside the bounds integrated
 // from that class's table fits. Checked on the shipped acrylic and MIT
 // tables with random paths, start intervals and distributions of the class;

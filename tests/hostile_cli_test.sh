@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Hostile command lines and inputs for every stage binary (issue 12). Each must
+# Hostile command lines and inputs for every stage binary. Each must
 # end with exit 1..127 (no signal; 1 = error, 2 = usage), print exactly one
 # line on stderr when it is an error (exit 1), leave no output or temporary
 # file behind, never replace /dev/null, and finish within 20 s.

@@ -1,4 +1,4 @@
-// Online bounds (issue 14): an outline in, bounds out, without a config or a
+// Online bounds: an outline in, bounds out, without a config or a
 // table. Checked against the independent reference LP (CGAL), against the
 // analytic CoP rules, for thread-count independence, for certified cells that
 // contain dense random point solves, for in-memory fits that dominate the

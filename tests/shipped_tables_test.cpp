@@ -1,4 +1,4 @@
-// The shipped tables keep their promise off every grid (issue 11's acceptance
+// The shipped tables keep their promise off every grid (the certified-tables acceptance
 // test): at held-out rho the fits are never on the unsafe side of a direct
 // solve (fast solver, same discretisation as the table, rebuilt from the
 // config the table records). The rho are ours, not the sweep's: uniform

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures of the Table I report (issue 5), from the bound tables (h5py).
+"""Figures of the Table I report (SPEC 8), from the bound tables (h5py).
 
     plot_report.py --table tables/mit.h5 --object rect1 --contact 3 \
                    --table1 reports/table1.csv --out-dir reports

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's tabletop pulling experiment in simulation (SPEC 7, issue 7):
+// The paper's tabletop pulling experiment in simulation (SPEC 7):
 // random start/goal object poses in the workspace (seeded), a plan over every
 // contact (pullbounds::PullPlanner), each plan executed in the true-motion
 // simulator with a random distribution of the class, and the outcome
@@ -60,7 +60,7 @@ struct PullingExperimentResult {
 PullingExperimentResult run_pulling_experiment(const Table& table, const PullingExperimentOptions& options,
                                                const std::function<void(int done, int total)>& progress = {});
 
-// reports/pulling.json (issue 7 keys: trials, planned, position_error_mm,
+// reports/pulling.json (stable keys: trials, planned, position_error_mm,
 // orientation_error_deg, final_width_deg, bound_violations, plan_ms, ...).
 std::string pulling_json(const PullingExperimentResult& r);
 std::string pulling_trials_csv(const PullingExperimentResult& r);

@@ -1,6 +1,6 @@
 #pragma once
-// Bounds for a new object in milliseconds, without a config file or a table
-// (issue 14): an outline in, support points and bound curves out.
+// Bounds for a new object in milliseconds, without a config file or a table:
+// an outline in, support points and bound curves out.
 //
 //   using namespace pullbounds;
 //   online::Object box({{{-0.04, -0.03}, {0.04, -0.03}, {0.04, 0.03}, {-0.04, 0.03}}});

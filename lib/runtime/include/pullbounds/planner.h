@@ -1,5 +1,5 @@
 #pragma once
-// Convergent pulling plans (SPEC 7, issue 7): choose a contact of the object
+// Convergent pulling plans (SPEC 7): choose a contact of the object
 // and a pull that brings the object from a start pose to a goal pose with
 // both orientation bounds collapsing onto the goal orientation.
 //
