@@ -310,3 +310,19 @@ TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
   const std::string missing = std::string(PULLBOUNDS_BIN_DIR) + "/pullbounds-diff " + p.string() + " /nonexistent.h5";
   EXPECT_EQ(WEXITSTATUS(std::system((missing + " > /dev/null 2>&1").c_str())), 1);
 }
+
+TEST(Fit, OptionsValidateThemselves) {
+  EXPECT_TRUE(fit::FitOptions{}.validate().empty());
+  fit::FitOptions o;
+  o.tolerance = -1;
+  o.min_order = 40;
+  o.max_order = 30;
+  o.check_factor = 0;
+  const auto broken = o.validate();
+  ASSERT_EQ(broken.size(), 3u);
+  EXPECT_EQ(broken[0], "FitOptions::tolerance = -1: must be > 0 rad/m");
+  EXPECT_EQ(broken[1], "FitOptions::min_order = 40: must be <= max_order (30)");
+  EXPECT_EQ(broken[2], "FitOptions::check_factor = 0: must be in 1..64");
+  const std::vector<double> rho{-1, 0, 1}, y{0, 0, 0};
+  EXPECT_THROW(fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o), std::invalid_argument);
+}

@@ -8,6 +8,7 @@ add_library(pullbounds_core STATIC
   experiments/pulling_experiment.cpp
   experiments/table1.cpp
   fit/dual_qp.cpp
+  fit/fit_options.cpp
   fit/fourier_fit.cpp
   geometry/discretize.cpp
   geometry/npod.cpp

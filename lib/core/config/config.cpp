@@ -301,16 +301,6 @@ const char* to_string(CopRule rule) {
   return "?";
 }
 
-const char* to_string(FitMethod method) {
-  return method == FitMethod::LeastSquares ? "least_squares" : "conservative";
-}
-
-FitMethod parse_fit_method(const std::string& text) {
-  if (text == "least_squares") return FitMethod::LeastSquares;
-  if (text == "conservative") return FitMethod::Conservative;
-  throw std::invalid_argument("'" + text + "': fit method must be least_squares or conservative");
-}
-
 const ObjectSpec* Config::find_object(const std::string& name) const {
   for (const auto& o : objects)
     if (o.name == name) return &o;

@@ -7,6 +7,7 @@
 //   FILE:LINE: key.path = value: what is wrong
 
 #include "geometry/polygon.h"
+#include "fit/fit_options.h"
 #include "mechanics/bound_class.h"
 #include "mechanics/support_set.h"
 #include "solve/bound_result.h"
@@ -41,17 +42,11 @@ struct ObjectSpec {
   int config_line = 0;             // where the object is defined (for messages)
 };
 
-enum class FitMethod { LeastSquares, Conservative };
-const char* to_string(FitMethod method);
-FitMethod parse_fit_method(const std::string& text);  // throws std::invalid_argument
-
-struct FitOptions {
-  FitMethod method = FitMethod::Conservative;
-  double tolerance = 0.02;   // worst |fit - sample| allowed, rad/m; K grows until met
-  int min_order = 2;
-  int max_order = 30;
-  int check_factor = 4;      // check grid is this many times denser than the samples
-};
+// Fit options live with the fitter (fit/fit_options.h); configs carry them.
+using fit::FitMethod;
+using fit::FitOptions;
+using fit::parse_fit_method;
+using fit::to_string;
 
 struct SolverOptions {
   solve::SolverMethod method = solve::SolverMethod::Fast;

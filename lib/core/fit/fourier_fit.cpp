@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace pullbounds::fit {
@@ -176,11 +177,16 @@ double cert_at(const CellTable& cells, double rho) {
 
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                   const config::FitOptions& options, const CellTable* cells) {
+                   const FitOptions& options, const CellTable* cells) {
+  if (const auto broken = options.validate(); !broken.empty()) {
+    std::string all;
+    for (const auto& b : broken) all += (all.empty() ? "" : "; ") + b;
+    throw std::invalid_argument(all);
+  }
   double scale = 1.0;
   for (double v : y) scale = std::max(scale, 1.0 + std::abs(v));
   const double slack = kSafetySlack * scale;
-  const bool conservative = options.method == config::FitMethod::Conservative;
+  const bool conservative = options.method == FitMethod::Conservative;
   const bool use_cells = conservative && cells != nullptr;
   const int max_k = std::max(options.min_order, std::min(options.max_order, static_cast<int>(rho.size() - 1) / 2));
   const double lift_sign = side == Side::Upper ? 1.0 : -1.0;

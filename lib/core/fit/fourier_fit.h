@@ -20,7 +20,7 @@
 // Order selection: see fit_curve. least_squares is the
 // paper's plain series (no kink terms, f(0) free). Pure function: thread-safe.
 
-#include "config/config.h"
+#include "fit/fit_options.h"
 #include "pullbounds/cell_domination.h"
 #include "pullbounds/fourier.h"
 
@@ -65,8 +65,9 @@ struct CurveFit {
 // Order: K = max_order first; if it is within tolerance, the smallest K
 // within tolerance by bisection (assuming the error falls with K; every
 // candidate is checked in full either way).
+// Throws std::invalid_argument listing every rule `options` breaks (FitOptions::validate).
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                   const config::FitOptions& options, const CellTable* cells = nullptr);
+                   const FitOptions& options, const CellTable* cells = nullptr);
 
 }  // namespace pullbounds::fit

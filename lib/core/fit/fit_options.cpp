@@ -1,0 +1,37 @@
+#include "fit/fit_options.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace pullbounds::fit {
+
+const char* to_string(FitMethod method) {
+  return method == FitMethod::LeastSquares ? "least_squares" : "conservative";
+}
+
+FitMethod parse_fit_method(const std::string& text) {
+  if (text == "least_squares") return FitMethod::LeastSquares;
+  if (text == "conservative") return FitMethod::Conservative;
+  throw std::invalid_argument("'" + text + "': fit method must be least_squares or conservative");
+}
+
+std::vector<std::string> FitOptions::validate() const {
+  std::vector<std::string> out;
+  char v[40];
+  std::snprintf(v, sizeof v, "%.9g", tolerance);
+  if (!(tolerance > 0.0 && std::isfinite(tolerance)))
+    out.push_back(std::string("FitOptions::tolerance = ") + v + ": must be > 0 rad/m");
+  if (min_order < 0 || min_order > 200)
+    out.push_back("FitOptions::min_order = " + std::to_string(min_order) + ": must be in 0..200");
+  if (max_order < 0 || max_order > 200)
+    out.push_back("FitOptions::max_order = " + std::to_string(max_order) + ": must be in 0..200");
+  if (min_order > max_order)
+    out.push_back("FitOptions::min_order = " + std::to_string(min_order) + ": must be <= max_order (" +
+                  std::to_string(max_order) + ")");
+  if (check_factor < 1 || check_factor > 64)
+    out.push_back("FitOptions::check_factor = " + std::to_string(check_factor) + ": must be in 1..64");
+  return out;
+}
+
+}  // namespace pullbounds::fit

@@ -1,0 +1,24 @@
+#pragma once
+// Options of the Fourier fits (SPEC 6), validated like every Options struct:
+// validate() lists every broken rule as "FitOptions::field = value: rule".
+// Configs fill them from their `fit:` key (configs/README.md).
+
+#include <string>
+#include <vector>
+
+namespace pullbounds::fit {
+
+enum class FitMethod { LeastSquares, Conservative };
+const char* to_string(FitMethod method);              // "least_squares", "conservative"
+FitMethod parse_fit_method(const std::string& text);  // throws std::invalid_argument
+
+struct FitOptions {
+  FitMethod method = FitMethod::Conservative;
+  double tolerance = 0.02;   // worst |fit - sample| allowed, rad/m; K grows until met
+  int min_order = 2;
+  int max_order = 30;
+  int check_factor = 4;      // check grid is this many times denser than the samples
+  std::vector<std::string> validate() const;  // empty: valid
+};
+
+}  // namespace pullbounds::fit
