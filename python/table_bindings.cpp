@@ -78,13 +78,14 @@ std::vector<Segment> path_of(py::handle path) {
   double total = 0;
   for (size_t i = 0; i < rows.size(); ++i) {
     const double d = rows[i][0], phi = rows[i][1];
-    const std::string where = "path row " + std::to_string(i);
-    if (!(d >= 0.0 && d <= PathLimits::kMaxSegmentLength)) throw py::value_error(where + ": d must be in [0, 100] m");
-    if (!(std::abs(phi) <= PathLimits::kMaxAbsHeading)) throw py::value_error(where + ": |phi| must be <= 1000 rad");
+    if (const PathRuleViolation v = check_segment(d, phi, total); !v.ok()) {
+      char value[48] = "";
+      if (v.field != "path") std::snprintf(value, sizeof value, "%s = %.9g: ", v.field.c_str(), v.field == "d" ? d : phi);
+      throw py::value_error("path row " + std::to_string(i) + ": " + value + v.rule);
+    }
     total += d;
     out.push_back({d, phi});
   }
-  if (total > PathLimits::kMaxTotalLength) throw py::value_error("path: total length must be <= 10000 m");
   return out;
 }
 

@@ -35,6 +35,15 @@ bool parse_double(const std::string& text, double& value) {
 
 }  // namespace
 
+PathRuleViolation check_segment(double d, double phi, double length_before) {
+  if (!std::isfinite(d) || !std::isfinite(phi)) return {"path", "d and phi must be finite"};
+  if (d < 0.0) return {"d", "segment lengths must be >= 0 (metres)"};
+  if (d > PathLimits::kMaxSegmentLength) return {"d", "a segment must be at most 100 m (split longer pulls)"};
+  if (std::abs(phi) > PathLimits::kMaxAbsHeading) return {"phi", "a heading must be in [-1000, 1000] rad"};
+  if (length_before + d > PathLimits::kMaxTotalLength) return {"path", "the path is longer than 10000 m in total"};
+  return {};
+}
+
 std::vector<Segment> read_path_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the path file");
@@ -57,15 +66,10 @@ std::vector<Segment> read_path_csv(const std::string& path) {
       if (out.empty() && a.find('d') != std::string::npos && b.find("phi") != std::string::npos) continue;  // header
       throw std::runtime_error(where + "'" + line + "' is not two numbers 'd,phi'");
     }
-    if (!std::isfinite(d) || !std::isfinite(phi)) throw std::runtime_error(where + "d and phi must be finite");
-    if (d < 0.0) throw std::runtime_error(where + "d = " + a + ": segment lengths must be >= 0 (metres)");
-    if (d > PathLimits::kMaxSegmentLength)
-      throw std::runtime_error(where + "d = " + a + ": a segment must be at most 100 m (split longer pulls)");
-    if (std::abs(phi) > PathLimits::kMaxAbsHeading)
-      throw std::runtime_error(where + "phi = " + b + ": a heading must be in [-1000, 1000] rad");
+    if (const PathRuleViolation v = check_segment(d, phi, total); !v.ok())
+      throw std::runtime_error(where + (v.field == "d" ? "d = " + a + ": " : v.field == "phi" ? "phi = " + b + ": " : "") +
+                               v.rule);
     total += d;
-    if (total > PathLimits::kMaxTotalLength)
-      throw std::runtime_error(where + "the path is longer than 10000 m in total");
     if (out.size() >= PathLimits::kMaxSegments)
       throw std::runtime_error(where + "more than 1000000 segments");
     out.push_back({d, phi});

@@ -32,6 +32,15 @@ struct PathLimits {
   static constexpr size_t kMaxLineLength = 4096;      // characters
 };
 
+// The rule segment (d, phi) breaks, given the path length before it, or an
+// empty rule: d and phi finite, 0 <= d <= kMaxSegmentLength, |phi| <=
+// kMaxAbsHeading, total <= kMaxTotalLength. `field` is "d", "phi" or "path".
+struct PathRuleViolation {
+  std::string field, rule;
+  bool ok() const { return rule.empty(); }
+};
+PathRuleViolation check_segment(double d, double phi, double length_before);
+
 // Reads PATH.csv: one segment per line, "d,phi" (m, rad). Blank lines and
 // lines starting with '#' are skipped; an optional header "d,phi" is allowed.
 // Throws std::runtime_error "FILE:LINE: rule" on anything else (non-numbers,
