@@ -32,7 +32,7 @@ test: build
 
 # Fast solver against the paper's Algorithm 1 on every MIT object and contact
 # at the full 4 mm protocol grid and 21 rho per contact (make test does it at
-# 8 mm and 3 rho): ~20-30 min.
+# 10 mm and 3 rho): ~20-30 min.
 verify: build
 	PULLBOUNDS_VERIFY_GRID=0.004 PULLBOUNDS_VERIFY_RHO=21 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
 

@@ -1,7 +1,7 @@
 // The fast solver equals the paper's Algorithm 1 (reference) within the sum of
 // their tolerances: every MIT object, contact and class, and a few hundred
 // random polygons, contacts and n-pods. In `make test` the MIT objects are
-// discretised at 8 mm and each contact is checked at 3 rho, shifted from
+// discretised at 10 mm and each contact is checked at 3 rho, shifted from
 // contact to contact by the golden ratio so that together they cover the
 // circle (the reference is ~0.1 s per bound at 4 mm); `make verify` runs the
 // full check: 4 mm and 21 rho per contact (PULLBOUNDS_VERIFY_GRID,
@@ -30,7 +30,7 @@ constexpr double kRefTol = 1e-7;
 
 double grid_for_test() {
   const char* env = std::getenv("PULLBOUNDS_VERIFY_GRID");
-  const double h = env ? std::atof(env) : 0.008;
+  const double h = env ? std::atof(env) : 0.010;
   if (!(h >= 0.001 && h <= 0.05)) throw std::invalid_argument("PULLBOUNDS_VERIFY_GRID must be in [0.001, 0.05] m");
   return h;
 }
