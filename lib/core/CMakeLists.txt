@@ -2,32 +2,35 @@
 # table writers. CGAL is confined to geometry/polygon_validity.cpp and
 # solve/reference_solver.cpp.
 add_library(pullbounds_core STATIC
+  # The slowest translation units first (CGAL's exact LP ~30 s, then Eigen's
+  # dense solvers): with make -j2 they overlap the many small ones instead of
+  # finishing last while the other core idles.
+  solve/reference_solver.cpp
+  fit/fourier_fit.cpp
+  fit/dual_qp.cpp
+  geometry/polygon_validity.cpp
+  simulate/pressure_distribution.cpp
   config/config.cpp
   config/yaml_reader.cpp
   experiments/convergence_distance.cpp
   experiments/pulling_experiment.cpp
   experiments/table1.cpp
-  fit/dual_qp.cpp
   fit/fit_options.cpp
-  fit/fourier_fit.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp
-  geometry/polygon_validity.cpp
   geometry/shapes.cpp
   io/atomic_output.cpp
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
   model/object_model.cpp
   online/online_object.cpp
-  simulate/pressure_distribution.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp
   solve/cell_solver.cpp
   solve/cor_breakpoints.cpp
   solve/fast_solver.cpp
   solve/frame_problem.cpp
-  solve/reference_solver.cpp
   solve/solve_bound.cpp
   solve/three_row_simplex.cpp
   sweep/sweep.cpp
