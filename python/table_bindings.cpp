@@ -89,6 +89,12 @@ std::vector<Segment> path_of(py::handle path) {
   return out;
 }
 
+// One fit of `c` at rho (float or array); an empty class has no fits.
+py::object evaluate_fit(const Curves& c, const FourierSeries& f, py::handle rho) {
+  if (!c.curves->feasible) throw std::invalid_argument("class '" + c.curves->class_key + "' is empty at this contact");
+  return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
+}
+
 struct PlanResult {
   std::string status, message, dubins_word, ddp_status;
   std::optional<int> contact;
@@ -170,20 +176,10 @@ upper(rho) / lower(rho): the conservative fits alpha_hat >= omega_hi and
 beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); rho in rad (a float
 or an array of any shape), result in rad per metre of contact travel (CCW
 positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
-      .def(
-          "upper", [](const Curves& c, py::handle rho) {
-            const FourierSeries& f = c.curves->upper;
-            if (!c.curves->feasible) throw std::invalid_argument("class '" + c.curves->class_key + "' is empty at this contact");
-            return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
-          },
-          py::arg("rho"), "alpha_hat(rho), rad/m; rho in rad (float or array)")
-      .def(
-          "lower", [](const Curves& c, py::handle rho) {
-            const FourierSeries& f = c.curves->lower;
-            if (!c.curves->feasible) throw std::invalid_argument("class '" + c.curves->class_key + "' is empty at this contact");
-            return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
-          },
-          py::arg("rho"), "beta_hat(rho), rad/m; rho in rad (float or array)")
+      .def("upper", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->upper, rho); },
+           py::arg("rho"), "alpha_hat(rho), rad/m; rho in rad (float or array)")
+      .def("lower", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->lower, rho); },
+           py::arg("rho"), "beta_hat(rho), rad/m; rho in rad (float or array)")
       .def_property_readonly("rho", [](const Curves& c) { return vector_array(c.rho); }, "sample grid, rad")
       .def_property_readonly("omega_lo", [](const Curves& c) { return vector_array(c.curves->omega_lo); },
                              "beta at the samples, rad/m")

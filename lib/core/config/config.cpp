@@ -163,13 +163,6 @@ OutlineResult read_outline(const Ctx& c, const Node& node, const std::string& pa
   return out;
 }
 
-bool on_or_inside(const Region& region, const Vec2& p) {
-  if (geometry::contains(region, p)) return true;
-  for (const auto& poly : region)
-    if (geometry::distance_to_boundary(poly, p) <= kGeometrySlack) return true;
-  return false;
-}
-
 std::vector<Vec2> read_contacts(const Ctx& c, const Node& node, const std::string& path,
                                 const Region& outline, const std::vector<Vec2>* feet,
                                 uint64_t instance_seed) {
@@ -183,7 +176,7 @@ std::vector<Vec2> read_contacts(const Ctx& c, const Node& node, const std::strin
     if (out.empty()) c.r.fail(node["points"], path + ".points", "needs at least one point");
     if (out.size() > static_cast<size_t>(kMaxContacts)) c.r.fail(node["points"], path + ".points", "at most 1000 contacts per object");
     for (size_t i = 0; i < out.size(); ++i)
-      if (!on_or_inside(outline, out[i]))
+      if (!geometry::on_or_inside(outline, out[i], kGeometrySlack))
         c.r.fail(node["points"][i], idx(path + ".points", i), "contact lies outside the object");
   } else if (rule == "arc_length") {
     c.r.check_keys(node, path, {"rule", "count"});

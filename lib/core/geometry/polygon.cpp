@@ -138,4 +138,11 @@ bool in_convex_polygon(const std::vector<Vec2>& hull, const Vec2& point, double 
   return true;
 }
 
+bool on_or_inside(const Region& region, const Vec2& point, double slack) {
+  if (contains(region, point)) return true;
+  for (const auto& polygon : region)
+    if (distance_to_boundary(polygon, point) <= slack) return true;
+  return false;
+}
+
 }  // namespace pullbounds::geometry

@@ -31,6 +31,8 @@ double area(const Region& region);
 bool contains(const Polygon& polygon, const Vec2& point);
 bool contains(const Region& region, const Vec2& point);
 
+// Inside, or within `slack` metres of an outline (contacts sit on outlines).
+bool on_or_inside(const Region& region, const Vec2& point, double slack);
 // Distance from `point` to the boundary segment set of `polygon`.
 double distance_to_boundary(const Polygon& polygon, const Vec2& point);
 

@@ -31,13 +31,6 @@ std::string num(double v) {
   return b;
 }
 
-bool on_or_inside(const geometry::Region& region, const Vec2& p) {
-  if (geometry::contains(region, p)) return true;
-  for (const auto& poly : region)
-    if (geometry::distance_to_boundary(poly, p) <= limits::kGeometrySlack) return true;
-  return false;
-}
-
 void check_rho(const std::vector<double>& rho, bool certify) {
   if (rho.empty()) fail("rho", "give at least one value");
   if (rho.size() > kMaxRho) fail("rho", "at most 1e7 values per call");
@@ -103,7 +96,7 @@ Object::Object(const std::vector<std::vector<Vec2>>& outline, const ObjectOption
 
 Vec2 Object::cop(const Vec2& contact) const {
   const std::string where = "contact (" + num(contact.x()) + ", " + num(contact.y()) + ")";
-  if (!(contact.allFinite() && on_or_inside(outline_, contact))) fail(where, "lies outside the object");
+  if (!(contact.allFinite() && geometry::on_or_inside(outline_, contact, limits::kGeometrySlack))) fail(where, "lies outside the object");
   const CopChoice& c = options_.cop;
   const Vec2 cop = c.rule == CopChoice::Rule::PressPull ? Vec2((1 - c.weight) * centroid_ + c.weight * contact)
                    : c.rule == CopChoice::Rule::Point   ? c.point
