@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace pm = pullbounds::mechanics;
@@ -104,6 +105,93 @@ TEST(CellSolver, PointSolvesLieInsideTheirCellsOverRandomPolygons) {
   EXPECT_GT(tally.checked, 8000);
 }
 
+// Median over random interior rho of cert - point value (upper) and point
+// value - cert (lower), over the cells where `use` holds.
+struct Gap {
+  double upper = 0, lower = 0;
+};
+template <class Use>
+Gap median_gap(const pm::SupportSet& set, const ps::CellCertificate& cert, uint64_t seed, Use use) {
+  ps::FastSolver fast(ps::FastOptions{kTol});
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> up, lo;
+  for (size_t c = 0; c < cert.cells.size(); ++c) {
+    const auto& cell = cert.cells[c];
+    for (int k = 0; k < 4; ++k) {
+      const double r = cert.rho[c] + u(rng) * (cert.rho[c + 1] - cert.rho[c]);  // same draws for every cert
+      if (cell.status != ps::BoundStatus::Ok || !use(c)) continue;
+      const auto b = fast.solve(set, r);
+      up.push_back(cell.upper.at(r) - b.omega_hi);
+      lo.push_back(b.omega_lo - cell.lower.at(r));
+    }
+  }
+  Gap g;
+  if (up.empty()) return g;
+  std::nth_element(up.begin(), up.begin() + up.size() / 2, up.end());
+  std::nth_element(lo.begin(), lo.begin() + lo.size() / 2, lo.end());
+  g.upper = up[up.size() / 2];
+  g.lower = lo[lo.size() / 2];
+  return g;
+}
+
+TEST(CellSolver, AffineCellsHoldAndRemoveMostOfTheStaircase) {
+  // The affine form is a tightening of the constant one (same proof, plus the
+  // levels): every probe inside, most constant cells become affine, and on
+  // those cells the median gap over the true curve drops well below the
+  // constant staircase's (about |slope| delta / 2 on a sloped stretch; what is
+  // left is the end problems' own O(delta^2) lift and one level step).
+  // Measured: 0.1 to 0.5 of the constant's.
+  // A table's cell width (2 pi / 800) on a stretch away from the equilibria,
+  // where the staircase, not the O(delta^2) lift, is what a constant cell
+  // adds; plus a coarse whole-turn grid for containment.
+  std::mt19937_64 rng(77);
+  std::vector<double> grid;
+  for (int i = 0; i <= 160; ++i) grid.push_back(0.3 + i * (2.0 * M_PI / 800.0));
+  for (uint64_t seed : {4u, 11u}) {
+    const pt::RandomCase c = pt::random_case(seed, 110);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5}}) {
+      const pm::SupportSet set = pt::support_set(c, bc);
+      const std::string what = "seed " + std::to_string(seed) + " " + bc.to_string();
+      ps::CellOptions constant;
+      constant.affine_levels = 0;
+      const ps::CellCertificate flat = ps::certify_cells(set, grid, constant);
+      ps::CellOptions fine;  // 16 levels wherever the constant's spread allows any
+      fine.affine_step = 1e-6;
+      fine.affine_relative = 0.0;
+      const ps::CellCertificate sloped = ps::certify_cells(set, grid, fine);
+      ASSERT_EQ(flat.rho, sloped.rho) << what;  // refinement does not depend on the affine pass
+      Tally tally;
+      check_cells(set, sloped, rng, 4, tally, what);
+      EXPECT_EQ(tally.violations, 0) << what;
+      long affine = 0, constant_cells = 0;
+      ps::FastSolver fast(ps::FastOptions{kTol});
+      for (size_t k = 0; k < sloped.cells.size(); ++k) {
+        if (flat.cells[k].kind != ps::CellKind::Constant || flat.cells[k].status != ps::BoundStatus::Ok) continue;
+        ++constant_cells;
+        affine += sloped.cells[k].kind == ps::CellKind::Affine;
+        // Above the constant it replaces by at most half the constant's own
+        // spread over the end values (one step of at least two), at either end.
+        const auto a = fast.solve(set, sloped.rho[k]), b = fast.solve(set, sloped.rho[k + 1]);
+        const double up = flat.cells[k].upper.constant, lo = flat.cells[k].lower.constant;
+        const double up_step = 0.5 * (up - std::min(a.omega_hi, b.omega_hi));
+        const double lo_step = 0.5 * (std::max(a.omega_lo, b.omega_lo) - lo);
+        for (double r : {sloped.rho[k], sloped.rho[k + 1]}) {
+          EXPECT_LE(sloped.cells[k].upper.at(r), up + up_step + 1e-9) << what << " cell " << k;
+          EXPECT_GE(sloped.cells[k].lower.at(r), lo - lo_step - 1e-9) << what << " cell " << k;
+        }
+      }
+      EXPECT_GT(affine, constant_cells / 2) << what;
+      auto became_affine = [&](size_t k) { return sloped.cells[k].kind == ps::CellKind::Affine; };
+      const Gap gf = median_gap(set, flat, 5, became_affine), gs = median_gap(set, sloped, 5, became_affine);
+      std::printf("%s: median gap on %ld affine cells: upper %.3g -> %.3g, lower %.3g -> %.3g rad/m\n", what.c_str(),
+                  affine, gf.upper, gs.upper, gf.lower, gs.lower);
+      EXPECT_LT(gs.upper, 0.6 * gf.upper) << what;
+      EXPECT_LT(gs.lower, 0.6 * gf.lower) << what;
+    }
+  }
+}
+
 TEST(CellSolver, CellsNextToTheEquilibriaVanishThere) {
   // Sine cells: the certificate is nu sin(rho), so it is 0 at rho = 0 and pi
   // and the fits can keep f(0) = 0.
@@ -139,6 +227,7 @@ TEST(CellSolver, ExcessFallsFourfoldPerHalvingWhereTheCurveIsSmooth) {
     ps::CellOptions o;
     o.tolerance = 1e-12;
     o.max_refine_depth = 0;  // the relaxation itself, not the refinement
+    o.affine_levels = 0;     // the constant form (affine cells: the tests below)
     const ps::CellCertificate cert = ps::certify_cells(set, grid, o);
     const auto a = fast.solve(set, 1.1), b = fast.solve(set, 1.1 + delta);
     excess.push_back(cert.cells[1].upper.at(1.1) - std::max(a.omega_hi, b.omega_hi));

@@ -287,6 +287,80 @@ class NodeProblem {
   std::vector<double> x_, y_, cap_, cost_, dcost_;
 };
 
+// The tightest line y = q0 + q1 sin(rho) (smallest value at the cell's
+// midpoint, not above `cap` at either end) above the staircase that the
+// levels prove on the cell [ra, rb].
+// With t = (rho - ra) / (rb - ra): level k proves y(rho_t) <= y_k wherever
+// (1 - t) A_k + t B_k < 0 (A_k, B_k the sign-oriented lifted end values at
+// y_k); ymax holds everywhere. Each level's t-set is an interval (linear
+// condition), shrunk by kAffineShrink so that round-off in its end cannot
+// enlarge it; the staircase is constant between the sets' ends, and since sin
+// is monotone on the cell (the caller checks), a line that is above each
+// step's value at both ends of the step is above it on the whole step.
+struct AffineBound {
+  bool ok = false;
+  double q0 = 0.0, q1 = 0.0;
+};
+
+constexpr double kAffineShrink = 1e-9;
+
+AffineBound affine_majorant(double ra, double rb, const std::vector<double>& y, const std::vector<double>& A,
+                            const std::vector<double>& B, double ymax, double cap) {
+  struct Range {
+    double lo, hi;  // closed; empty when lo > hi
+  };
+  const size_t n = y.size();
+  std::vector<Range> sets(n);
+  std::vector<double> cuts{0.0, 1.0};
+  for (size_t k = 0; k < n; ++k) {
+    const double a = A[k], b = B[k];
+    Range r{2.0, -1.0};
+    if (a < 0.0 && b < 0.0) {
+      r = {0.0, 1.0};
+    } else if (a >= 0.0 && b < 0.0) {
+      r = {a / (a - b) + kAffineShrink, 1.0};  // t > a / (a - b); a - b >= |a|: no cancellation
+    } else if (a < 0.0 && b >= 0.0) {
+      r = {0.0, -a / (b - a) - kAffineShrink};  // t < -a / (b - a)
+    }
+    sets[k] = r;
+    for (double t : {r.lo, r.hi})
+      if (t > 0.0 && t < 1.0) cuts.push_back(t);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  std::vector<double> u, v;  // constraint points: sin(rho) and the staircase value there
+  for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+    const double tl = cuts[i], tr = cuts[i + 1], mid = 0.5 * (tl + tr);
+    double val = ymax;
+    for (size_t k = 0; k < n; ++k)
+      if (sets[k].lo <= mid && mid <= sets[k].hi) val = std::min(val, y[k]);
+    for (double t : {tl, tr}) {
+      u.push_back(std::sin(ra + t * (rb - ra)));
+      v.push_back(val);
+    }
+  }
+  const double um = std::sin(0.5 * (ra + rb)), u0 = std::sin(ra), u1 = std::sin(rb);
+  AffineBound best{true, ymax, 0.0};  // the constant is always feasible
+  double best_obj = ymax;
+  for (size_t i = 0; i < u.size(); ++i)
+    for (size_t j = i + 1; j < u.size(); ++j) {
+      if (!(std::abs(u[j] - u[i]) > 1e-12 * (rb - ra))) continue;
+      const double q1 = (v[j] - v[i]) / (u[j] - u[i]), q0 = v[i] - q1 * u[i];
+      double worst = 0.0;
+      for (size_t m = 0; m < u.size(); ++m) worst = std::max(worst, v[m] - (q0 + q1 * u[m]));
+      const double obj = q0 + worst + q1 * um;
+      // Not above `cap` at either end (the caller's bound on how far above the constant).
+      if (!(q0 + worst + q1 * u0 <= cap && q0 + worst + q1 * u1 <= cap)) continue;
+      if (obj < best_obj) {
+        best_obj = obj;
+        best = {true, q0 + worst, q1};
+      }
+    }
+  // Round-off in evaluating q0 + q1 sin(rho) anywhere on the cell.
+  best.q0 += 1e-12 * (1.0 + std::abs(best.q0) + std::abs(best.q1));
+  return best;
+}
+
 struct NodeRoot {
   BoundStatus status = BoundStatus::Ok;
   double hi = 0, lo = 0;  // unscaled rad/m
@@ -367,6 +441,7 @@ class Certifier {
     for (;;) {
       CellCertificate out = run();
       evaluations += out.evaluations;
+      out.evaluations = 0;
       std::vector<char> split(out.cells.size(), 0);
       bool any = false;
       for (size_t c = 0; c < out.cells.size(); ++c) {
@@ -379,8 +454,11 @@ class Certifier {
         if (excess > tol) split[c] = any = true;
       }
       if (!any) {
+        if (options_.affine_levels > 0) {
+          for (size_t c = 0; c < out.cells.size(); ++c) affine_cell(c, out);
+        }
         out.rho = rho_;
-        out.evaluations = evaluations;
+        out.evaluations += evaluations;
         return out;
       }
       std::vector<double> rho;
@@ -604,6 +682,110 @@ class Certifier {
     r.upper = {0.0, positive ? nu_hi : nu_lo};
     r.lower = {0.0, positive ? nu_lo : nu_hi};
     return true;
+  }
+
+  // Affine certificates for one cell (see the header): per side whose bound
+  // is still the constant max of the two node roots, the lifted end problems
+  // of THIS cell (arcs and lifts over [rho_c, rho_c+1] only) are evaluated at
+  // levels between the inner and the outer root; each level gives a linear
+  // condition in t on where the root is below it, and the tightest line in
+  // sin(rho) above the resulting staircase replaces the constant when it is
+  // tighter (by the sum at the ends). Any doubt (COR breakpoint inside the
+  // levels' range, a failed LP, sin not monotone on the cell, a clamped
+  // constant) keeps the constant form, which stays valid.
+  void affine_cell(size_t c, CellCertificate& out) {
+    CellResult& r = out.cells[c];
+    if (r.status != BoundStatus::Ok || is_sine_cell(c)) return;  // cells at 0 and pi keep vanishing there
+    const double ra = rho_[c], rb = rho_[c + 1], w = rb - ra;
+    if (!(std::cos(ra) * std::cos(rb) > 0.0)) return;  // sin monotone on the cell
+    const NodeRoot na = solve_node(c, out), nb = solve_node(c + 1, out);  // cached: the cell's own roots
+    if (na.status != BoundStatus::Ok || nb.status != BoundStatus::Ok) return;
+    // Each end in its own scaled frame (the scales agree to round-off; every
+    // value below is converted back to rad/m and metres).
+    struct End {
+      FrameProblem fp;
+      NodeProblem prob;
+      std::vector<Piece> pieces;
+    };
+    End ends[2] = {{make_frame_problem(set_, ra), {}, {}}, {make_frame_problem(set_, rb), {}, {}}};
+    double slo, shi;
+    sin_range(ra, rb, slo, shi);
+    const double W_lo = std::min(0.0, -2.0 * shi / d_), W_hi = std::max(0.0, -2.0 * slo / d_);  // rad/m
+    for (int e = 0; e < 2; ++e) {
+      End& end = ends[e];
+      const double dminus = e == 0 ? 0.0 : w, dplus = e == 0 ? w : 0.0;  // the cell is on a's plus side, b's minus side
+      end.prob.prepare(set_, end.fp, dminus, dplus, R_cor_);
+      end.pieces = cor_pieces(end.fp, dminus, dplus, W_lo * end.fp.scale, W_hi * end.fp.scale);
+    }
+    bool affine = false;
+    for (int side = 0; side < 2; ++side) {
+      const bool upper = side == 0;
+      const double sigma = upper ? 1.0 : -1.0;  // y = sigma omega: the bound is an upper bound on y
+      const double ya = sigma * (upper ? na.hi : na.lo), yb = sigma * (upper ? nb.hi : nb.lo);
+      // The constant form: max of the node roots, clamped to the cell's bracket.
+      const double ymax = std::max(ya, yb);
+      if (ymax > (upper ? W_hi : -W_lo)) continue;  // clamped: leave the cell as it is
+      const double ymin = std::min(ya, yb), spread = ymax - ymin;
+      const double step = options_.affine_step + options_.affine_relative * std::abs(ymin);
+      if (!(spread > step)) continue;
+      const int n = static_cast<int>(std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0));
+      if (n < 1) continue;
+      // n evenly spaced levels, plus one a quarter step below ymax: the top
+      // step (where only ymax is proven) then ends close to the cell's high
+      // end, which is what lets the line come down to the curve there.
+      std::vector<double> level;
+      for (int k = 1; k <= n; ++k) level.push_back(ymin + spread * k / (n + 1));
+      level.push_back(ymax - 0.25 * spread / (n + 1));
+      // The omega range the lifts must cover (rad/m), inside one COR piece at each end.
+      const double from = std::min(sigma * level.front(), sigma * ymax), to = std::max(sigma * level.front(), sigma * ymax);
+      bool cor[2] = {false, false}, one_piece = true;
+      for (int e = 0; e < 2 && one_piece; ++e) {
+        const double L = ends[e].fp.scale;
+        one_piece = false;
+        for (const Piece& p : ends[e].pieces)
+          if (p.lo <= from * L && p.hi >= to * L) {
+            cor[e] = p.cor;
+            one_piece = true;
+            break;
+          }
+      }
+      if (!one_piece) continue;
+      for (End& end : ends) end.prob.set_range(from * end.fp.scale, to * end.fp.scale);
+      const NodeProblem::Side ps = upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower;
+      const int levels = static_cast<int>(level.size());
+      std::vector<double> A(level.size()), B(level.size());
+      bool ok = true;
+      for (int k = 0; k < levels && ok; ++k) {
+        double value[2];
+        for (int e = 0; e < 2 && ok; ++e) {
+          const double L = ends[e].fp.scale;
+          const RootEval ev = ends[e].prob.evaluate(upper ? lp_hi_ : lp_lo_, ps, sigma * level[static_cast<size_t>(k)] * L, cor[e]);
+          ++out.evaluations;
+          ok = ev.ok;
+          value[e] = sigma * ev.value * L;  // scaled moments are metres / L
+        }
+        A[static_cast<size_t>(k)] = value[0];
+        B[static_cast<size_t>(k)] = value[1];
+      }
+      if (!ok) continue;
+      // The line may end above the constant at the cell's high end (the top
+      // step reaches ymax just before that end): by about a quarter step when
+      // the curve is straight; at most one step is accepted. The neighbouring
+      // cell's bound at the shared node is about a step above ymax anyway.
+      const AffineBound line = affine_majorant(ra, rb, level, A, B, ymax, ymax + spread / (n + 1));
+      if (!line.ok) continue;
+      // Replace the cell's current form (constant, or sine where that was
+      // tighter) only if the line is tighter, by the sum at the ends.
+      CellBound& current = upper ? r.upper : r.lower;
+      const double now = sigma * (current.at(ra) + current.at(rb));
+      if (!(2.0 * line.q0 + line.q1 * (std::sin(ra) + std::sin(rb)) < now)) continue;
+      current = CellBound{sigma * line.q0, sigma * line.q1};
+      affine = true;
+    }
+    if (!affine) return;
+    // Kind: sine when a side still has the sine form (constant = 0), else affine.
+    const bool sine_left = (r.upper.constant == 0.0 && r.upper.sine != 0.0) || (r.lower.constant == 0.0 && r.lower.sine != 0.0);
+    r.kind = sine_left ? CellKind::Sine : CellKind::Affine;
   }
 
   // Node j's two relaxed roots. The lifts need only hold on the omega range

@@ -4,7 +4,7 @@
 //
 //   omega_hi(rho) <= upper.at(rho),  omega_lo(rho) >= lower.at(rho)   for all rho in J,
 //
-// where at(rho) = constant + sine * sin(rho). Two kinds of cell:
+// where at(rho) = constant + sine * sin(rho). Three kinds of cell:
 //
 // Constant cells (sine = 0), by the second-order relaxation of SPEC 9.
 //   In the body frame the class K does not depend on rho; only the moments
@@ -53,6 +53,29 @@
 //   scanned from the far end and the outermost sign change is bracketed to
 //   the tolerance; the returned value is the bracket's outer side.
 //
+// Affine cells (both coefficients free), a tightening of constant cells. The
+//   constant bound max(root_j, root_j+1) is a staircase: where the curve has
+//   slope s it sits up to |s| delta above it, and a fit that must stay above
+//   every cell inherits that offset (the dominant looseness near rho = 0).
+//   The interpolation argument above gives more than the max: with the lifts
+//   and COR arc of the cell c alone (end problems Mbar_a, Mbar_b at its two
+//   ends, lifts valid on an omega range W), for rho = rho_c + t w_c,
+//     m_max(omega; rho) <= C_t(omega) = (1 - t) Mbar_a(omega) + t Mbar_b(omega)
+//   for omega in W (max of a sum <= sum of the maxima, the class being the
+//   same at both ends; COR columns carry constant moments, the same in both).
+//   On one COR piece both Mbar are non-increasing in omega, so C_t is too; so
+//   if W = [y_1, y_max] lies in one piece of each end and C_t(y_k) < 0 at a
+//   level y_k in W, then m_max(omega; rho) < 0 on [y_k, y_max], and above
+//   y_max (the constant bound) the node relaxations already show it: hence
+//   omega_hi(rho) <= y_k. C_t(y_k) < 0 is linear in t, so each level holds on
+//   an interval of t; over levels y_1 < ... < y_n between the smaller root
+//   and y_max this proves a staircase in rho with steps ~ (y_max - y_min) / (n + 1),
+//   and the stored bound is the tightest line in sin(rho) above it (sin is
+//   monotone on the cell: checked, else the cell stays constant). Lower
+//   mirrors it with m_min. Cost: 2 LP solves per level and side, no root
+//   search. Any doubt (a COR breakpoint inside W, a failed LP, a clamped
+//   constant) keeps the constant, which remains valid.
+//
 // Sine cells (constant = 0), for the cells that touch rho = 0 or rho = pi
 // (there a constant bound would contradict omega(0) = 0 and the fits' f(0) = 0),
 // and offered to every other cell near a zero where the conditions below
@@ -90,7 +113,7 @@ struct CellBound {
   double at(double rho) const;
 };
 
-enum class CellKind { Constant = 0, Sine = 1 };
+enum class CellKind { Constant = 0, Sine = 1, Affine = 2 };
 
 struct CellResult {
   BoundStatus status = BoundStatus::Ok;
@@ -111,6 +134,12 @@ struct CellOptions {
   double refine_tolerance = 1e-2;  // rad/m
   double refine_relative = 1e-3;
   int max_refine_depth = 3;
+  // Affine cells (see the header): up to affine_levels levels per side, spaced
+  // so that a step is about affine_step + affine_relative |omega| (rad/m); 0
+  // levels keeps every cell constant.
+  int affine_levels = 16;
+  double affine_step = 5e-4;      // rad/m
+  double affine_relative = 5e-4;
 };
 
 struct CellCertificate {
