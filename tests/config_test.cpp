@@ -130,6 +130,15 @@ TEST(Config, RejectsBadRhoAndClasses) {
   EXPECT_NE(error_of(good_with("peshkin]", "peshkn]")).find("class must be exact, fraction:F or peshkin"), std::string::npos);
 }
 
+TEST(Config, FitEquilibriumWeightIsReadAndRangeChecked) {
+  const auto with = [](const std::string& fit) { return good_with("rho: {count: 5}", "rho: {count: 5}\nfit: " + fit); };
+  EXPECT_EQ(error_of(with("{equilibrium_weight: -0.1}")),
+            "mem.yaml:3: fit.equilibrium_weight = -0.1: must be in [0, 100]");
+  EXPECT_NE(error_of(with("{equilibrium_weight: .nan}")).find("must be a finite number"), std::string::npos);
+  EXPECT_EQ(pc::parse_config(with("{equilibrium_weight: 2.5}"), "mem.yaml").fit.equilibrium_weight, 2.5);
+  EXPECT_EQ(pc::parse_config(kGood, "mem.yaml").fit.equilibrium_weight, 0.1);  // the default
+}
+
 TEST(Config, RejectsDuplicateNamesAndBadContacts) {
   std::string twice = std::string(kGood) + "  - name: sq\n    outline: {type: rectangle, width: 0.05, height: 0.05}\n";
   EXPECT_NE(error_of(twice).find("is used twice"), std::string::npos);

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -168,6 +169,61 @@ TEST(Fit, ConservativeFitsStayOnTheSafeSideOfEveryCheckPoint) {
   EXPECT_GT(fitted, 10);
 }
 
+TEST(Fit, EquilibriumWeightTightensTheFitNearTheEquilibriumAndStaysProven) {
+  // A synthetic upper-bound curve shaped like the exact class's: y = -k sin(rho)
+  // near the equilibrium and steep steps of height H at |rho| = 2 (a COR
+  // passing a support point). Cells: exact (k1 = -k) for |rho| < 1.5, where y
+  // is -k sin(rho) to 1e-10; elsewhere the max of y over the cell plus 1e-3.
+  // So near 0 the cells are tight and what is left is the fit's own error
+  // (the steps' ringing): the weighted fit's mean relative error on [1, 45]
+  // degrees (log-spaced, where the distance to convergence is decided) must
+  // be below 0.8 of the plain least-squares one's (measured 0.5-0.72: the
+  // ringing is only moved, K = 30 is the limit), and both must be proven over
+  // every cell.
+  auto sigmoid = [](double x) { return 1.0 / (1.0 + std::exp(-x)); };
+  for (double k : {5.0, 20.0})
+    for (double H : {10.0, 30.0}) {
+      auto y_of = [&](double r) {
+        return -k * std::sin(r) + H * (sigmoid((r - 2.0) / 0.02) + sigmoid((-r - 2.0) / 0.02));
+      };
+      std::vector<double> rho, y, cell_rho, cell_cert;
+      std::vector<int32_t> status;
+      for (int i = 0; i <= 200; ++i) rho.push_back(-M_PI + 2.0 * M_PI * i / 200.0);
+      rho.back() = M_PI;
+      for (double r : rho) y.push_back(y_of(r));
+      for (int i = 0; i <= 800; ++i) cell_rho.push_back(-M_PI + 2.0 * M_PI * i / 800.0);
+      cell_rho.back() = M_PI;
+      cell_rho[400] = 0.0;
+      for (int c = 0; c < 800; ++c) {
+        const double a = cell_rho[c], b = cell_rho[c + 1];
+        if (std::max(std::abs(a), std::abs(b)) < 1.5) {
+          cell_cert.insert(cell_cert.end(), {a == 0.0 || b == 0.0 ? 0.0 : 1e-10, -k});
+        } else {
+          double m = -1e300;
+          for (int j = 0; j <= 64; ++j) m = std::max(m, y_of(a + (b - a) * j / 64.0));
+          cell_cert.insert(cell_cert.end(), {m + 1e-3, 0.0});
+        }
+        status.push_back(0);
+      }
+      const CellTable cells{&cell_rho, &cell_cert, &status};
+      double err[2];
+      for (int weighted = 0; weighted < 2; ++weighted) {
+        fit::FitOptions o;
+        o.equilibrium_weight = weighted ? 0.1 : 0.0;
+        const auto f = fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o, &cells);
+        ASSERT_TRUE(f.ok && f.safe()) << f.message;
+        double sum = 0;
+        for (int j = 0; j < 40; ++j) {
+          const double r = (M_PI / 180.0) * std::pow(45.0, j / 39.0);
+          sum += std::abs(f.series.value(r) - y_of(r)) / std::abs(y_of(r));
+        }
+        err[weighted] = sum / 40;
+      }
+      EXPECT_LT(err[1], 0.8 * err[0]) << "k " << k << " H " << H << ": relative error plain " << err[0]
+                                      << ", weighted " << err[1];
+    }
+}
+
 TEST(Table, RoundTripThroughTheRuntimeReader) {
   const fs::path p = tmp("smoke.h5");
   table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
@@ -318,11 +374,13 @@ TEST(Fit, OptionsValidateThemselves) {
   o.min_order = 40;
   o.max_order = 30;
   o.check_factor = 0;
+  o.equilibrium_weight = -0.5;
   const auto broken = o.validate();
-  ASSERT_EQ(broken.size(), 3u);
+  ASSERT_EQ(broken.size(), 4u);
   EXPECT_EQ(broken[0], "FitOptions::tolerance = -1: must be > 0 rad/m");
   EXPECT_EQ(broken[1], "FitOptions::min_order = 40: must be <= max_order (30)");
   EXPECT_EQ(broken[2], "FitOptions::check_factor = 0: must be in 1..64");
+  EXPECT_EQ(broken[3], "FitOptions::equilibrium_weight = -0.5: must be in [0, 100]");
   const std::vector<double> rho{-1, 0, 1}, y{0, 0, 0};
   EXPECT_THROW(fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o), std::invalid_argument);
 }

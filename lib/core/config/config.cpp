@@ -353,7 +353,7 @@ Config parse_config(const std::string& text, const std::string& path) {
     if (s["tolerance"]) cfg.solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
   }
   if (const Node f = root["fit"]) {
-    c.r.check_keys(f, "fit", {"method", "tolerance", "min_order", "max_order", "check_factor"});
+    c.r.check_keys(f, "fit", {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight"});
     if (f["method"]) {
       try {
         cfg.fit.method = parse_fit_method(c.r.string(f["method"], "fit.method"));
@@ -366,6 +366,11 @@ Config parse_config(const std::string& text, const std::string& path) {
     if (f["max_order"]) cfg.fit.max_order = static_cast<int>(c.r.integer(f["max_order"], "fit.max_order", 0, 200));
     if (f["check_factor"])
       cfg.fit.check_factor = static_cast<int>(c.r.integer(f["check_factor"], "fit.check_factor", 1, 64));
+    if (const Node w = f["equilibrium_weight"]) {
+      cfg.fit.equilibrium_weight = c.r.number(w, "fit.equilibrium_weight");
+      if (!(cfg.fit.equilibrium_weight >= 0.0 && cfg.fit.equilibrium_weight <= 100.0))
+        c.r.fail(w, "fit.equilibrium_weight", "must be in [0, 100]");
+    }
     if (cfg.fit.min_order > cfg.fit.max_order)
       c.r.fail(f["min_order"], "fit.min_order", "must be <= fit.max_order");
   }

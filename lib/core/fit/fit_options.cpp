@@ -31,6 +31,9 @@ std::vector<std::string> FitOptions::validate() const {
                   std::to_string(max_order) + ")");
   if (check_factor < 1 || check_factor > 64)
     out.push_back("FitOptions::check_factor = " + std::to_string(check_factor) + ": must be in 1..64");
+  std::snprintf(v, sizeof v, "%.9g", equilibrium_weight);
+  if (!(equilibrium_weight >= 0.0 && equilibrium_weight <= 100.0))
+    out.push_back(std::string("FitOptions::equilibrium_weight = ") + v + ": must be in [0, 100]");
   return out;
 }
 

@@ -18,6 +18,12 @@ struct FitOptions {
   int min_order = 2;
   int max_order = 30;
   int check_factor = 4;      // check grid is this many times denser than the samples
+  // Conservative fits: weight of the relative error for |rho| <= pi/2 in the
+  // least-squares objective (0: plain least squares on the samples). Near
+  // the equilibrium the bounds are small and a plain fit's absolute error
+  // there is a large relative one: it is what sets the distance to
+  // convergence and the planner's final widths. In [0, 100].
+  double equilibrium_weight = 0.1;
   std::vector<std::string> validate() const;  // empty: valid
 };
 

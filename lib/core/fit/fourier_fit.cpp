@@ -89,12 +89,12 @@ struct Attempt {
   int rounds = 0;
 };
 
-// The least-squares fit on the samples, through f(0) = 0, on the safe side
-// of every constraint point (rho_c, y_c): a strictly convex QP (a small ridge
-// keeps G definite when there are fewer samples than coefficients), solved by
-// the dual active-set method (dual_qp.h).
+// The weighted least-squares fit on the objective rows (rho, y, weight),
+// through f(0) = 0, on the safe side of every constraint point (rho_c, y_c):
+// a strictly convex QP (a small ridge keeps G definite when there are fewer
+// rows than coefficients), solved by the dual active-set method (dual_qp.h).
 Attempt conservative_fit(const std::vector<double>& rho, const std::vector<double>& y,
-                         const std::vector<double>& rho_c, const std::vector<double>& y_c, Side side,
+                         const std::vector<double>& weight, const std::vector<double>& rho_c, const std::vector<double>& y_c, Side side,
                          const Basis& basis, double slack) {
   // f(0) = 0 is eliminated, not imposed: with e = row(0) (e_0 = 1),
   // c_0 = -sum_{j>=1} e_j c_j, so every row r becomes r_red = r[1:] - r_0 e[1:]
@@ -104,8 +104,12 @@ Attempt conservative_fit(const std::vector<double>& rho, const std::vector<doubl
   auto reduce = [&](const Eigen::MatrixXd& M) {
     return Eigen::MatrixXd(M.rightCols(n) - M.col(0) * e.tail(n));
   };
-  const Eigen::MatrixXd A = reduce(basis.design(rho));
-  const Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+  Eigen::MatrixXd A = reduce(basis.design(rho));
+  Eigen::VectorXd yv = Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    A.row(i) *= weight[static_cast<size_t>(i)];
+    yv[i] *= weight[static_cast<size_t>(i)];
+  }
   Eigen::MatrixXd G = A.transpose() * A;
   const double ridge = kRidge * (1.0 + G.diagonal().maxCoeff());
   G.diagonal().array() += ridge;
@@ -173,6 +177,47 @@ double cert_at(const CellTable& cells, double rho) {
   return (*cells.cert)[2 * k] + (*cells.cert)[2 * k + 1] * std::sin(rho);
 }
 
+// The objective rows of the conservative fit: the samples at weight 1 and,
+// with cells, the node certificates (the tightest the fit may come) for
+// |rho| <= kWeightedRange; rows there get the relative weight
+//   w = W Y / (|t| + kWeightFloor Y) (max(|rho|, kWeightRhoFloor) / kWeightedRange)^(-1/2)
+// (W = equilibrium_weight, Y = max |y|, t the row's target), so the fit is
+// judged near the equilibrium by its relative error, as the distance to
+// convergence and the planner's final widths judge it: a distance pulled is
+// int drho / |gamma|, whose change is int (delta gamma / gamma^2) drho, and
+// the rows are uniform in rho while that integral is uniform in log rho
+// (hence the rho^-1/2 on a squared objective). Sample rows keep at least 1.
+constexpr double kWeightedRange = 1.5707963267948966;  // rad
+constexpr double kWeightFloor = 0.01;
+constexpr double kWeightRhoFloor = 0.01;  // rad
+
+void objective_rows(const std::vector<double>& rho, const std::vector<double>& y, const CellTable* cells, Side side,
+                    double W, std::vector<double>& orho, std::vector<double>& oy, std::vector<double>& ow) {
+  orho = rho;
+  oy = y;
+  ow.assign(rho.size(), 1.0);
+  if (!(W > 0.0)) return;
+  if (cells) {
+    std::vector<double> nr, nt;
+    node_targets(*cells, side, nr, nt);
+    for (size_t j = 0; j < nr.size(); ++j)
+      if (std::abs(nr[j]) <= kWeightedRange) {
+        orho.push_back(nr[j]);
+        oy.push_back(nt[j]);
+        ow.push_back(0.0);
+      }
+  }
+  double Y = 0.0;
+  for (double v : y) Y = std::max(Y, std::abs(v));
+  if (!(Y > 0.0)) return;
+  for (size_t i = 0; i < orho.size(); ++i) {
+    const double r = std::abs(orho[i]);
+    if (r > kWeightedRange) continue;
+    const double w = W * Y / (std::abs(oy[i]) + kWeightFloor * Y) / std::sqrt(std::max(r, kWeightRhoFloor) / kWeightedRange);
+    ow[i] = std::max(ow[i], w);
+  }
+}
+
 }  // namespace
 
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
@@ -212,9 +257,11 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         cy.clear();
         node_targets(*cells, side, cr, cy);
       }
+      std::vector<double> orho, oy, ow;
+      objective_rows(rho, y, use_cells ? cells : nullptr, side, options.equilibrium_weight, orho, oy, ow);
       bool have = false;
       for (int round = 0; round < (use_cells ? kDominationRounds : 1); ++round) {
-        const Attempt at = conservative_fit(rho, y, cr, cy, side, basis, slack);
+        const Attempt at = conservative_fit(orho, oy, ow, cr, cy, side, basis, slack);
         if (!at.ok) break;
         c = at.c;
         rounds = at.rounds;
