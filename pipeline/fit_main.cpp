@@ -5,7 +5,7 @@
 #include "pullbounds_internal/sha256.h"
 #include "model/object_model.h"
 #include "progress.h"
-#include "sweep/sweep_file.h"
+#include "table/sweep_file.h"
 #include "table/table_writer.h"
 
 #include <omp.h>
@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
     std::string sha;
-    const auto sweep = sweep::read_sweep(args.positionals()[1], &sha);
+    const auto sweep = table::read_sweep(args.positionals()[1], &sha);
     if (sha != io::sha256_hex(cfg.text))
       throw std::runtime_error(args.positionals()[1] + ": made from another config than " + cfg.path +
                                " (config_sha256 differs): rerun the sweep");

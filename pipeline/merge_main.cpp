@@ -4,7 +4,7 @@
 #include "config/config.h"
 #include "pullbounds_internal/sha256.h"
 #include "sweep/sweep.h"
-#include "sweep/sweep_file.h"
+#include "table/sweep_file.h"
 
 #include <iostream>
 
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
     std::vector<sweep::SweepResult> shards;
     for (size_t i = 1; i < args.positionals().size(); ++i) {
       std::string file_sha;
-      shards.push_back(sweep::read_sweep(args.positionals()[i], &file_sha));
+      shards.push_back(table::read_sweep(args.positionals()[i], &file_sha));
       if (file_sha != sha)
         throw std::runtime_error(args.positionals()[i] + ": config_sha256 differs from " + cfg.path +
                                  " (a shard of another config?)");
@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
     for (const auto& sh : shards) ids.push_back(sh.shard);
     sweep::check_shard_set(ids, {args.positionals().begin() + 1, args.positionals().end()});
     const sweep::SweepResult merged = sweep::merge(shards);
-    sweep::write_sweep(cfg, merged, out);
+    table::write_sweep(cfg, merged, out);
     std::cout << "pullbounds-merge: " << shards.size() << " shards -> " << out << "\n";
     return 0;
   });

@@ -5,7 +5,7 @@
 #include "model/object_model.h"
 #include "progress.h"
 #include "sweep/sweep.h"
-#include "sweep/sweep_file.h"
+#include "table/sweep_file.h"
 
 #include <omp.h>
 
@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     const sweep::SweepResult r =
         sweep::run_sweep(cfg, models, shard, threads,
                          [&](size_t d, size_t t) { progress.update(d, t); });
-    sweep::write_sweep(cfg, r, out);
+    table::write_sweep(cfg, r, out);
     size_t ran = 0, infeasible = 0;
     long evals = 0, ends = 0;
     for (const auto& t : r.tasks) {

@@ -9,7 +9,7 @@
 #include "pullbounds_internal/h5io.h"
 #include "pullbounds_internal/table_digest.h"
 #include "sweep/sweep.h"
-#include "sweep/sweep_file.h"
+#include "table/sweep_file.h"
 #include "table/table_writer.h"
 
 #include <gtest/gtest.h>
@@ -75,14 +75,14 @@ TEST(Sweep, RecordsTheEmptyClassAndKeepsGoing) {
 
 TEST(Sweep, ShardsMergeIntoExactlyTheSingleRunFile) {
   const fs::path single = tmp("single.h5"), merged = tmp("merged.h5");
-  sweep::write_sweep(smoke(), full_sweep(), single.string());
+  table::write_sweep(smoke(), full_sweep(), single.string());
   std::vector<sweep::SweepResult> parts;
   for (int k = 0; k < 3; ++k) {
     const fs::path p = tmp("shard" + std::to_string(k) + ".h5");
-    sweep::write_sweep(smoke(), sweep::run_sweep(smoke(), models(), sweep::Shard{k, 3}, 1), p.string());
-    parts.push_back(sweep::read_sweep(p.string()));
+    table::write_sweep(smoke(), sweep::run_sweep(smoke(), models(), sweep::Shard{k, 3}, 1), p.string());
+    parts.push_back(table::read_sweep(p.string()));
   }
-  sweep::write_sweep(smoke(), sweep::merge(parts), merged.string());
+  table::write_sweep(smoke(), sweep::merge(parts), merged.string());
   EXPECT_EQ(bytes(single), bytes(merged));
   // A missing shard is an error, not a silent hole.
   parts.pop_back();

@@ -34,7 +34,7 @@ add_library(pullbounds_core STATIC
   solve/solve_bound.cpp
   solve/three_row_simplex.cpp
   sweep/sweep.cpp
-  sweep/sweep_file.cpp
+  table/sweep_file.cpp
   table/discretization_file.cpp
   table/geometry_writer.cpp
   table/table_writer.cpp

@@ -86,7 +86,6 @@ double violation(double f, double y, Side side) { return side == Side::Upper ? y
 struct Attempt {
   bool ok = false;
   Eigen::VectorXd c;
-  int rounds = 0;
 };
 
 // The weighted least-squares fit on the objective rows (rho, y, weight),
@@ -126,7 +125,6 @@ Attempt conservative_fit(const std::vector<double>& rho, const std::vector<doubl
   const DualQpResult r = solve_dual_qp(G, g, Eigen::MatrixXd(n, 0), Eigen::VectorXd(0), C, c, o);
   Attempt at;
   at.ok = r.ok();
-  at.rounds = r.iterations;
   if (at.ok) {
     at.c.resize(basis.size());
     at.c.tail(n) = r.x;
@@ -242,7 +240,6 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
     CurveFit fit;
     const Basis basis{K, conservative};
     Eigen::VectorXd c;
-    int rounds = 0;
     // The proof of the series c as it stands (set when the rounds end on a
     // proven fit, dropped when c is lifted): the same series is proven once.
     std::optional<DominationReport> proof;
@@ -264,7 +261,6 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         const Attempt at = conservative_fit(orho, oy, ow, cr, cy, side, basis, slack);
         if (!at.ok) break;
         c = at.c;
-        rounds = at.rounds;
         have = true;
         if (!use_cells) break;
         const DominationReport rep = check_domination(basis.series(c), bound_side(side), *cells, dom);
@@ -288,7 +284,6 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
           fit.message = "singular least-squares system at order " + std::to_string(K);
           return fit;
         }
-        rounds = -1;
       }
       // Safety net: lift by t |sin(rho/2)| until the samples, the check grid
       // and (with cells) the proof are all satisfied.
@@ -315,12 +310,10 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
           return fit;
         }
         c = lifted;
-        rounds = -1;
       }
     }
     fit.ok = true;
     fit.series = basis.series(c);
-    fit.widen_rounds = rounds;
     fit.safety_slack = slack;
     fit.check_points = static_cast<int>(rho_check.size());
     for (size_t i = 0; i < rho.size(); ++i) {

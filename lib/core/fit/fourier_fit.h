@@ -51,7 +51,6 @@ struct CurveFit {
   bool safe() const {
     return max_violation_check <= safety_slack && (!cells_given || dominates_cells);
   }
-  int widen_rounds = 0;           // dual-QP iterations; -1 = lifted least squares
   std::string message;
 };
 

@@ -13,13 +13,6 @@ const char* to_string(BoundStatus status) {
   return "?";
 }
 
-BoundStatus parse_bound_status(const std::string& text) {
-  if (text == "ok") return BoundStatus::Ok;
-  if (text == "infeasible_class") return BoundStatus::InfeasibleClass;
-  if (text == "failed") return BoundStatus::Failed;
-  throw std::invalid_argument("'" + text + "': status must be ok, infeasible_class or failed");
-}
-
 const char* to_string(SolverMethod method) {
   return method == SolverMethod::Reference ? "reference" : "fast";
 }

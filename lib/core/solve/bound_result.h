@@ -13,7 +13,6 @@ enum class BoundStatus {
 };
 
 const char* to_string(BoundStatus status);
-BoundStatus parse_bound_status(const std::string& text);  // throws std::invalid_argument
 
 struct BoundResult {
   BoundStatus status = BoundStatus::Ok;

@@ -8,14 +8,6 @@
 #include <cmath>
 
 namespace pullbounds::solve {
-void FastSolver::reset() {
-  lower_ = End{};
-  upper_ = End{};
-  x_.clear();
-  total_evaluations_ = 0;
-  total_ends_ = 0;
-}
-
 FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem& fp,
                                       double w) {
   const int n = fp.size();
@@ -92,7 +84,6 @@ double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int&
   // F(0) = -c_x exactly (all g_i = -x1_i): the zero end is known analytically.
   double r = find_root(end, which, fp, A, B, A == 0.0, B == 0.0, evaluations, failure, message);
   if (failure != BoundStatus::Ok) return 0.0;
-  ++total_ends_;
   // Outermost root over the monotone pieces between COR breakpoints
   // (cor_breakpoints.h): scan the pieces beyond r from the far end inwards.
   std::vector<double> bps = cor_breakpoints(fp, A / fp.scale, B / fp.scale);
@@ -167,7 +158,6 @@ BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
     // CoP on the pull line: Omega = {0} when the class is non-empty.
     const Eval e = evaluate(lower_, Which::Lower, fp, 0.0);
     result.evaluations = 1;
-    total_evaluations_ += 1;
     if (!e.ok) {
       result.status = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
       result.message = e.infeasible ? "no distribution of class " + set.bound_class.to_string() +
@@ -181,7 +171,6 @@ BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
   double hi = 0.0;
   if (failure == BoundStatus::Ok)
     hi = solve_end(upper_, Which::Upper, fp, result.evaluations, failure, result.message);
-  total_evaluations_ += result.evaluations;
   if (failure != BoundStatus::Ok) {
     result.status = failure;
     if (failure == BoundStatus::InfeasibleClass)

@@ -25,8 +25,8 @@
 //
 // Not thread-safe: give each thread its own FastSolver. Results do not depend
 // on the warm-start history beyond the LP's choice among tied optimal bases
-// (sweeps reset() the solver at the start of every task, so they are
-// bit-reproducible at any thread count).
+// (sweeps and online bounds give every task, or fixed chunk of rho, its own
+// FastSolver, so they are bit-reproducible at any thread count).
 
 #include "mechanics/support_set.h"
 #include "solve/bound_result.h"
@@ -47,11 +47,6 @@ class FastSolver {
  public:
   explicit FastSolver(const FastOptions& options = {}) : options_(options) {}
   BoundResult solve(const mechanics::SupportSet& set, double rho);
-  void reset();
-
-  // Totals since construction or reset(), for benchmarks.
-  long total_evaluations() const { return total_evaluations_; }
-  long total_ends() const { return total_ends_; }
 
  private:
   struct End {
@@ -78,8 +73,6 @@ class FastSolver {
   FastOptions options_;
   End lower_, upper_;
   std::vector<double> x_, y_, cap_, cost_, dcost_;
-  long total_evaluations_ = 0;
-  long total_ends_ = 0;
 };
 
 }  // namespace pullbounds::solve

@@ -187,10 +187,6 @@ double rotation_centre_of(const FrameProblem& fp, const std::vector<double>& p, 
 
 }  // namespace
 
-bool reference_feasible(const mechanics::SupportSet& set, double rho, double omega) {
-  return feasible(make_frame_problem(set, rho), omega);
-}
-
 BoundResult solve_reference(const mechanics::SupportSet& set, double rho,
                             const ReferenceOptions& options) {
   BoundResult result;

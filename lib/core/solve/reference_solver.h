@@ -28,9 +28,4 @@ struct ReferenceOptions {
 BoundResult solve_reference(const mechanics::SupportSet& set, double rho,
                             const ReferenceOptions& options = {});
 
-// Exact LP test used by the reference solver, exposed for tests: is there a
-// p of the class (bounds 0 <= p <= U) with sum p = 1, sum p x = c and
-// sum p g(omega) = 0? (COR points included when the COR is inside.)
-bool reference_feasible(const mechanics::SupportSet& set, double rho, double omega);
-
 }  // namespace pullbounds::solve

@@ -1,22 +1,25 @@
 #include "solve/solve_bound.h"
 
-#include "solve/fast_solver.h"
 #include "solve/reference_solver.h"
 
 #include <algorithm>
 
 namespace pullbounds::solve {
 
-BoundResult solve_bound(const mechanics::SupportSet& set, double rho, SolverMethod method,
-                        double tolerance) {
-  if (method == SolverMethod::Reference) {
+BoundSolver::BoundSolver(SolverMethod method, double tolerance)
+    : method_(method), tolerance_(tolerance), fast_(FastOptions{tolerance}) {}
+
+BoundResult BoundSolver::solve(const mechanics::SupportSet& set, double rho) {
+  if (method_ == SolverMethod::Reference) {
     ReferenceOptions o;
-    o.tolerance = std::max(tolerance, o.tolerance);
+    o.tolerance = std::max(tolerance_, o.tolerance);
     return solve_reference(set, rho, o);
   }
-  FastOptions o;
-  o.tolerance = tolerance;
-  FastSolver solver(o);
+  return fast_.solve(set, rho);
+}
+
+BoundResult solve_bound(const mechanics::SupportSet& set, double rho, SolverMethod method, double tolerance) {
+  BoundSolver solver(method, tolerance);
   return solver.solve(set, rho);
 }
 

@@ -90,8 +90,6 @@ class ThreeRowSimplex {
 
   // Solves with the given columns, costs (length n) and right-hand side.
   Status solve(const Columns& columns, const double* cost, const Eigen::Vector3d& b);
-  // Forget the basis: the next solve starts cold.
-  void reset() { basis_valid_ = false; }
   void set_method(Method method) { method_ = method; }
 
   // After Status::Optimal: the objective and the primal solution, as the list

@@ -3,7 +3,7 @@
 #include "parallel/parallel_for.h"
 #include "solve/cell_solver.h"
 #include "solve/fast_solver.h"
-#include "solve/reference_solver.h"
+#include "solve/solve_bound.h"
 
 #include <omp.h>
 
@@ -115,13 +115,9 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
     r.omega_lo.assign(n, 0.0);
     r.omega_hi.assign(n, 0.0);
     r.status.assign(n, 0);
-    solve::FastSolver fast(solve::FastOptions{config.solver.tolerance});
+    solve::BoundSolver solver(config.solver.method, config.solver.tolerance);
     for (size_t j = 0; j < n; ++j) {
-      const double rho = result.rho_dense[j];
-      const solve::BoundResult b =
-          config.solver.method == solve::SolverMethod::Fast
-              ? fast.solve(set, rho)
-              : solve::solve_reference(set, rho, solve::ReferenceOptions{std::max(config.solver.tolerance, 1e-7)});
+      const solve::BoundResult b = solver.solve(set, result.rho_dense[j]);
       r.status[j] = static_cast<int32_t>(b.status);
       r.evaluations += b.evaluations;
       if (b.status == solve::BoundStatus::Ok) {

@@ -5,7 +5,7 @@
 #include "parallel/parallel_for.h"
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/table_digest.h"
-#include "sweep/sweep_file.h"
+#include "table/sweep_file.h"
 #include "solve/bound_result.h"
 #include "table/geometry_writer.h"
 
@@ -46,9 +46,10 @@ void write_fit(const h5::Node& parent, const char* name, const fit::CurveFit& f,
   h5::write_attr(gn, schema::kAttrErrorCheck, f.max_error_check);
   h5::write_attr(gn, schema::kAttrViolationCheck, f.max_violation_check);
   h5::write_attr(gn, schema::kAttrCheckPoints, int64_t{f.check_points});
-  h5::write_attr(gn, "within_tolerance", int64_t{f.within_tolerance ? 1 : 0});
-  h5::write_attr(gn, "tolerance", o.tolerance);
-  h5::write_attr(gn, "value_at_zero", f.series.value(0.0));
+  h5::write_attr(gn, schema::kAttrWithinTolerance, int64_t{f.within_tolerance ? 1 : 0});
+  h5::write_attr(gn, schema::kAttrFitTolerance, o.tolerance);
+  h5::write_attr(gn, schema::kAttrEquilibriumWeight, o.equilibrium_weight);
+  h5::write_attr(gn, schema::kAttrValueAtZero, f.series.value(0.0));
   h5::write_attr(gn, schema::kAttrCellMargin, f.min_cell_margin);
 }
 
@@ -106,7 +107,7 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       continue;
     }
     for (const auto* f : {&fits[t].upper, &fits[t].lower}) {
-      const char* bound = f == &fits[t].upper ? "upper" : "lower";
+      const char* bound = f == &fits[t].upper ? schema::kUpper : schema::kLower;
       if (!f->ok) throw std::runtime_error("fit failed for " + where + " " + bound + ": " + f->message);
       // The fitter's own definition of safe, not a second threshold here.
       if (config.fit.method == config::FitMethod::Conservative && !f->safe())
@@ -136,8 +137,8 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       for (size_t k = 0; k < spec.contacts.size(); ++k) {
         h5::Handle cg = h5::create_group(obn, contact_name(k));
         const h5::Node cn{cg.id(), path, obn.path + "/" + contact_name(k)};
-        h5::write_doubles(cn, "contact", {spec.contacts[k].x(), spec.contacts[k].y()}, {2});
-        h5::write_doubles(cn, "cop", {spec.cops[k].x(), spec.cops[k].y()}, {2});
+        h5::write_doubles(cn, schema::kContact, {spec.contacts[k].x(), spec.contacts[k].y()}, {2});
+        h5::write_doubles(cn, schema::kCop, {spec.cops[k].x(), spec.cops[k].y()}, {2});
         h5::write_doubles(cn, schema::kRho, config.rho, {config.rho.size()});
         for (size_t c = 0; c < config.classes.size(); ++c, ++t) {
           const TaskFits& f = fits[t];
@@ -147,7 +148,7 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
           h5::write_doubles(kn, schema::kOmegaHi, f.hi, {f.hi.size()});
           h5::write_ints(kn, schema::kStatus, f.status, {f.status.size()});
           h5::write_attr(kn, schema::kAttrFeasible, int64_t{f.feasible ? 1 : 0});
-          sweep::write_cells(kn, sweep.tasks[t]);
+          write_cells(kn, sweep.tasks[t]);
           h5::write_attr(kn, schema::kAttrNPoints, int64_t{sweep.tasks[t].n_points});
           h5::write_attr(kn, schema::kAttrMassCap,  // 0 = no cap (exact, peshkin)
                          std::isfinite(sweep.tasks[t].mass_cap) ? sweep.tasks[t].mass_cap : 0.0);

@@ -152,8 +152,8 @@ Table Table::open(const std::string& path) {
         h5::Handle cg = h5::open_group(obn, cname);
         const h5::Node cn{cg.id(), path, obn.path + "/" + cname};
         ContactEntry c;
-        const auto cp = finite_doubles(cn, "contact", 2, 0);
-        const auto cop = finite_doubles(cn, "cop", 2, 0);
+        const auto cp = finite_doubles(cn, schema::kContact, 2, 0);
+        const auto cop = finite_doubles(cn, schema::kCop, 2, 0);
         c.contact = {cp[0], cp[1]};
         c.cop = {cop[0], cop[1]};
         c.rho = finite_doubles(cn, schema::kRho, 0, 0);

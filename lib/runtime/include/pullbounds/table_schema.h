@@ -8,8 +8,10 @@ namespace pullbounds::schema {
 
 // 2.0: certified cells, integrity digest, fletcher32 on every dataset; a 1.x
 // reader would take a 2.0 table's fits as guaranteed without the cells.
+// 2.1: cell_kind 2 (affine cells; still k0 + k1 sin rho), fit attribute
+// equilibrium_weight. A 2.0 reader reads 2.1 tables correctly.
 inline constexpr int kMajor = 2;
-inline constexpr int kMinor = 0;
+inline constexpr int kMinor = 1;
 
 inline constexpr const char* kFormatTable = "pullbounds-table";
 inline constexpr const char* kFormatDiscretization = "pullbounds-discretization";
@@ -44,6 +46,8 @@ inline constexpr const char* kOutlineOffsets = "outline_offsets";    // (P + 1,)
 inline constexpr const char* kSupport = "support";                   // (N, 2)
 inline constexpr const char* kContacts = "contacts";                 // (K, 2)
 inline constexpr const char* kCops = "cops";                         // (K, 2)
+inline constexpr const char* kContact = "contact";                   // (2,) per contact group
+inline constexpr const char* kCop = "cop";                           // (2,) per contact group
 inline constexpr const char* kContactPrefix = "contact_";            // contact_000 ...
 inline constexpr const char* kRho = "rho";                           // (S,)
 inline constexpr const char* kOmegaLo = "omega_lo";                  // (S,)
@@ -57,7 +61,7 @@ inline constexpr const char* kCoeffB = "b";                          // (K + 1,)
 inline constexpr const char* kRhoCells = "rho_cells";      // (C + 1,): the dense grid, refined at 0 and +-pi
 inline constexpr const char* kCellUpper = "cell_upper";    // (C, 2): omega_hi <= [c,0] + [c,1] sin(rho)
 inline constexpr const char* kCellLower = "cell_lower";    // (C, 2): omega_lo >= [c,0] + [c,1] sin(rho)
-inline constexpr const char* kCellKind = "cell_kind";      // (C,) int32: 0 constant, 1 sine
+inline constexpr const char* kCellKind = "cell_kind";      // (C,) int32: 0 constant, 1 sine, 2 affine
 inline constexpr const char* kCellStatus = "cell_status";  // (C,) int32: as status
 // Integrity (schema 2.0): SHA-256 over every dataset and numeric attribute, root attribute.
 inline constexpr const char* kAttrDigest = "content_sha256";
@@ -83,5 +87,18 @@ inline constexpr const char* kAttrViolationCheck = "max_violation_check";  // ra
 inline constexpr const char* kAttrKinkZero = "kink_zero";  // coefficient of |sin(rho/2)|, since 1.1
 inline constexpr const char* kAttrKinkPi = "kink_pi";      // coefficient of |cos(rho/2)|, since 1.1
 inline constexpr const char* kAttrCellMargin = "min_cell_margin";  // rad/m, proven gap fit - cells (2.0)
+inline constexpr const char* kAttrWithinTolerance = "within_tolerance";      // 1 if max_error_check <= tolerance
+inline constexpr const char* kAttrFitTolerance = "tolerance";                // rad/m, fit.tolerance
+inline constexpr const char* kAttrValueAtZero = "value_at_zero";             // rad/m, f(0) (0 for conservative fits)
+inline constexpr const char* kAttrEquilibriumWeight = "equilibrium_weight";  // fit.equilibrium_weight (2.1)
+
+// Sweep files (format pullbounds-sweep).
+inline constexpr const char* kAttrCheckFactor = "check_factor";
+inline constexpr const char* kAttrTaskCount = "task_count";
+inline constexpr const char* kRhoDense = "rho_dense";  // (D,)
+inline constexpr const char* kTasks = "tasks";         // group of task_NNNNN
+inline constexpr const char* kTaskPrefix = "task_";
+inline constexpr const char* kAttrEvaluations = "evaluations";            // LP solves of the point bounds
+inline constexpr const char* kAttrCellEvaluations = "cell_evaluations";  // LP solves of the cells
 
 }  // namespace pullbounds::schema

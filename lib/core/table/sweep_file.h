@@ -10,14 +10,14 @@
 
 #include <string>
 
-namespace pullbounds::sweep {
+namespace pullbounds::table {
 
 // A task's certified cells (rho_cells, cell_upper, cell_lower, cell_kind,
 // cell_status) under `node`: the same datasets in sweep files and tables.
-void write_cells(const h5::Node& node, const TaskResult& r);
+void write_cells(const h5::Node& node, const sweep::TaskResult& r);
 
-void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path);
+void write_sweep(const config::Config& config, const sweep::SweepResult& result, const std::string& path);
 // Reads a sweep file; `config_sha256_out` receives the config hash it was made from.
-SweepResult read_sweep(const std::string& path, std::string* config_sha256_out = nullptr);
+sweep::SweepResult read_sweep(const std::string& path, std::string* config_sha256_out = nullptr);
 
-}  // namespace pullbounds::sweep
+}  // namespace pullbounds::table

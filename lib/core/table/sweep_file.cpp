@@ -1,4 +1,4 @@
-#include "sweep/sweep_file.h"
+#include "table/sweep_file.h"
 
 #include "io/atomic_output.h"
 #include "pullbounds/table_schema.h"
@@ -9,11 +9,14 @@
 #include <limits>
 #include <stdexcept>
 
-namespace pullbounds::sweep {
+namespace pullbounds::table {
+using sweep::SweepResult;
+using sweep::TaskResult;
+using sweep::parse_shard;
 namespace {
 std::string task_name(size_t t) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "task_%05zu", t);
+  std::snprintf(buf, sizeof buf, "%s%05zu", schema::kTaskPrefix, t);
   return buf;
 }
 }  // namespace
@@ -34,11 +37,11 @@ void write_sweep(const config::Config& config, const SweepResult& result, const 
     const h5::Node root = file.root();
     table::write_provenance(root, config, schema::kFormatSweep);
     h5::write_attr(root, schema::kAttrShard, result.shard.to_string());
-    h5::write_attr(root, "check_factor", int64_t{result.check_factor});
-    h5::write_attr(root, "task_count", static_cast<int64_t>(result.tasks.size()));
-    h5::write_doubles(root, "rho_dense", result.rho_dense, {result.rho_dense.size()});
-    h5::Handle tasks = h5::create_group(root, "tasks");
-    const h5::Node tn{tasks.id(), path, "/tasks"};
+    h5::write_attr(root, schema::kAttrCheckFactor, int64_t{result.check_factor});
+    h5::write_attr(root, schema::kAttrTaskCount, static_cast<int64_t>(result.tasks.size()));
+    h5::write_doubles(root, schema::kRhoDense, result.rho_dense, {result.rho_dense.size()});
+    h5::Handle tasks = h5::create_group(root, schema::kTasks);
+    const h5::Node tn{tasks.id(), path, std::string("/") + schema::kTasks};
     for (size_t t = 0; t < result.tasks.size(); ++t) {
       const TaskResult& r = result.tasks[t];
       if (!r.done) continue;
@@ -50,9 +53,9 @@ void write_sweep(const config::Config& config, const SweepResult& result, const 
       h5::write_ints(gn, schema::kStatus, r.status, {n});
       h5::write_attr(gn, schema::kAttrNPoints, int64_t{r.n_points});
       h5::write_attr(gn, schema::kAttrMassCap, r.mass_cap);
-      h5::write_attr(gn, "evaluations", int64_t{r.evaluations});
+      h5::write_attr(gn, schema::kAttrEvaluations, int64_t{r.evaluations});
       write_cells(gn, r);
-      h5::write_attr(gn, "cell_evaluations", int64_t{r.cell_evaluations});
+      h5::write_attr(gn, schema::kAttrCellEvaluations, int64_t{r.cell_evaluations});
     }
     file.close();
   }
@@ -67,12 +70,12 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
                              std::string(schema::kFormatSweep) + "')");
   SweepResult r;
   r.shard = parse_shard(h5::read_attr_string(root, schema::kAttrShard));
-  r.check_factor = static_cast<int>(h5::read_attr_int(root, "check_factor"));
-  r.rho_dense = h5::read_doubles(root, "rho_dense");
-  r.tasks.resize(static_cast<size_t>(h5::read_attr_int(root, "task_count")));
+  r.check_factor = static_cast<int>(h5::read_attr_int(root, schema::kAttrCheckFactor));
+  r.rho_dense = h5::read_doubles(root, schema::kRhoDense);
+  r.tasks.resize(static_cast<size_t>(h5::read_attr_int(root, schema::kAttrTaskCount)));
   if (config_sha256_out) *config_sha256_out = h5::read_attr_string(root, schema::kAttrConfigSha256);
-  h5::Handle tasks = h5::open_group(root, "tasks");
-  const h5::Node tn{tasks.id(), path, "/tasks"};
+  h5::Handle tasks = h5::open_group(root, schema::kTasks);
+  const h5::Node tn{tasks.id(), path, std::string("/") + schema::kTasks};
   for (size_t t = 0; t < r.tasks.size(); ++t) {
     if (!h5::exists(tn, task_name(t))) continue;
     h5::Handle g = h5::open_group(tn, task_name(t));
@@ -87,7 +90,7 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
       throw std::runtime_error(gn.where("") + ": datasets do not match rho_dense in length");
     tr.n_points = static_cast<int>(h5::read_attr_int(gn, schema::kAttrNPoints));
     tr.mass_cap = h5::read_attr_double(gn, schema::kAttrMassCap);
-    tr.evaluations = h5::read_attr_int(gn, "evaluations");
+    tr.evaluations = h5::read_attr_int(gn, schema::kAttrEvaluations);
     tr.cell_rho = h5::read_doubles(gn, schema::kRhoCells);
     tr.cell_upper = h5::read_doubles(gn, schema::kCellUpper);
     tr.cell_lower = h5::read_doubles(gn, schema::kCellLower);
@@ -97,9 +100,9 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
     if (tr.cell_kind.size() != cells || tr.cell_status.size() != cells || tr.cell_upper.size() != 2 * cells ||
         tr.cell_lower.size() != 2 * cells)
       throw std::runtime_error(gn.where("") + ": cell datasets do not match rho_cells in length");
-    tr.cell_evaluations = h5::read_attr_int(gn, "cell_evaluations");
+    tr.cell_evaluations = h5::read_attr_int(gn, schema::kAttrCellEvaluations);
   }
   return r;
 }
 
-}  // namespace pullbounds::sweep
+}  // namespace pullbounds::table
