@@ -2,6 +2,7 @@
 // through the runtime reader, corrupt-table rejection and the diff.
 #include "config/config.h"
 #include "fit/fourier_fit.h"
+#include "solve/fast_solver.h"
 #include "model/object_model.h"
 #include "pullbounds/table.h"
 #include "pullbounds/table_diff.h"
@@ -365,6 +366,18 @@ TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
   EXPECT_EQ(WEXITSTATUS(std::system((cmd + " --tol 1e-5 > /dev/null").c_str())), 0);
   const std::string missing = std::string(PULLBOUNDS_BIN_DIR) + "/pullbounds-diff " + p.string() + " /nonexistent.h5";
   EXPECT_EQ(WEXITSTATUS(std::system((missing + " > /dev/null 2>&1").c_str())), 1);
+}
+
+TEST(Solver, FastOptionsValidateThemselves) {
+  EXPECT_TRUE(solve::FastOptions{}.validate().empty());
+  solve::FastOptions o;
+  o.tolerance = 0.0;
+  o.max_evaluations = 0;
+  const auto broken = o.validate();
+  ASSERT_EQ(broken.size(), 2u);
+  EXPECT_EQ(broken[0], "FastOptions::tolerance = 0: must be in [1e-14, 1] rad/m");
+  EXPECT_EQ(broken[1], "FastOptions::max_evaluations = 0: must be in 1..100000");
+  EXPECT_THROW(solve::FastSolver{o}, std::invalid_argument);
 }
 
 TEST(Fit, OptionsValidateThemselves) {

@@ -215,3 +215,51 @@ TEST(Planner, PicksTheCheapestContactInsideTheWorkspaceAndReportsNone) {
 }
 
 }  // namespace
+
+TEST(Options, DefaultsValidateAndEveryBrokenRuleIsNamed) {
+  EXPECT_TRUE(DdpOptions{}.validate().empty());
+  EXPECT_TRUE(PropagationOptions{}.validate().empty());
+  EXPECT_TRUE(PlannerOptions{}.validate().empty());
+
+  DdpOptions d;
+  d.d_max = 0;
+  d.mu_factor = 1.0;
+  d.trusted_step = 0.05;  // below untrusted_step (0.1)
+  d.line_search_steps = 0;
+  const auto bd = d.validate();
+  ASSERT_EQ(bd.size(), 4u);
+  EXPECT_EQ(bd[0], "DdpOptions::d_max = 0: must be in [1e-6, 1] m");
+  EXPECT_EQ(bd[1], "DdpOptions::mu_factor = 1: must be in (1, 100]");
+  EXPECT_EQ(bd[2], "DdpOptions::line_search_steps = 0: must be in 1..100");
+  EXPECT_EQ(bd[3], "DdpOptions::untrusted_step = 0.1: must be in (0, trusted_step]");
+
+  PropagationOptions p;
+  p.tolerance = 0.5;
+  p.initial_step = -1;
+  const auto bp = p.validate();
+  ASSERT_EQ(bp.size(), 2u);
+  EXPECT_EQ(bp[0], "PropagationOptions::tolerance = 0.5: must be in [1e-14, 1e-2] rad");
+  EXPECT_EQ(bp[1], "PropagationOptions::initial_step = -1: must be in (0, 100] m");
+
+  // Nested options are reported under the planner's field names, and the
+  // entry points refuse invalid options with every rule in the message.
+  PlannerOptions o;
+  o.ddp = d;
+  o.propagation = p;
+  const auto bo = o.validate();
+  ASSERT_EQ(bo.size(), 6u);
+  EXPECT_EQ(bo[0], "PlannerOptions::ddp.d_max = 0: must be in [1e-6, 1] m");
+  EXPECT_EQ(bo[5], "PlannerOptions::propagation.initial_step = -1: must be in (0, 100] m");
+  FourierSeries s;
+  s.a = {0.0, 0.0};
+  s.b = {0.0, -1.0};
+  const TabulatedCurve up(s, TabulatedCurve::Side::Upper, 64), lo(s, TabulatedCurve::Side::Lower, 64);
+  try {
+    solve_pull_ddp(up, lo, PullState::Zero(), Eigen::Vector4d::Zero(), {PullControl(0.01, 0.0)}, PullCost{}, d);
+    ADD_FAILURE() << "solve_pull_ddp accepted invalid options";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("DdpOptions::d_max = 0: must be in [1e-6, 1] m; DdpOptions::mu_factor"),
+              std::string::npos)
+        << e.what();
+  }
+}

@@ -350,7 +350,11 @@ Config parse_config(const std::string& text, const std::string& path) {
         c.r.fail(s["method"], "solver.method", e.what());
       }
     }
-    if (s["tolerance"]) cfg.solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
+    if (const Node t = s["tolerance"]) {
+      cfg.solver.tolerance = c.r.positive(t, "solver.tolerance");
+      if (!(cfg.solver.tolerance >= 1e-14 && cfg.solver.tolerance <= 1.0))
+        c.r.fail(t, "solver.tolerance", "must be in [1e-14, 1] rad/m");
+    }
   }
   if (const Node f = root["fit"]) {
     c.r.check_keys(f, "fit", {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight"});

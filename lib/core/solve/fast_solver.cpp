@@ -3,11 +3,26 @@
 #include "mechanics/moment.h"
 #include "solve/cor_breakpoints.h"
 #include "solve/monotone_root.h"
+#include "pullbounds_internal/option_rules.h"
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace pullbounds::solve {
+
+std::vector<std::string> FastOptions::validate() const {
+  options::Rules r("FastOptions");
+  r.check(tolerance >= 1e-14 && tolerance <= 1.0, "tolerance", tolerance, "must be in [1e-14, 1] rad/m");
+  r.check(max_evaluations >= 1 && max_evaluations <= 100000, "max_evaluations", max_evaluations, "must be in 1..100000");
+  r.check(max_bracket_expansions >= 0 && max_bracket_expansions <= 1000, "max_bracket_expansions",
+          max_bracket_expansions, "must be in 0..1000");
+  return r.take();
+}
+
+FastSolver::FastSolver(const FastOptions& options) : options_(options) {
+  if (const auto broken = options.validate(); !broken.empty()) throw std::invalid_argument(options::joined(broken));
+}
 FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem& fp,
                                       double w) {
   const int n = fp.size();

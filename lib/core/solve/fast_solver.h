@@ -33,6 +33,7 @@
 #include "solve/frame_problem.h"
 #include "solve/three_row_simplex.h"
 
+#include <string>
 #include <vector>
 
 namespace pullbounds::solve {
@@ -41,11 +42,14 @@ struct FastOptions {
   double tolerance = 1e-10;  // absolute, rad/m, on each end
   int max_evaluations = 200; // per end; exceeding it is a Failed result
   int max_bracket_expansions = 40;
+  // Every broken rule as "FastOptions::field = value: rule" (empty: valid);
+  // the FastSolver constructor throws std::invalid_argument with all of them.
+  std::vector<std::string> validate() const;
 };
 
 class FastSolver {
  public:
-  explicit FastSolver(const FastOptions& options = {}) : options_(options) {}
+  explicit FastSolver(const FastOptions& options = {});
   BoundResult solve(const mechanics::SupportSet& set, double rho);
 
  private:

@@ -1,5 +1,7 @@
 #include "pullbounds/planner.h"
 
+#include "pullbounds_internal/option_rules.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -22,45 +24,31 @@ const char* to_string(PlanStatus s) {
 }
 
 namespace {
-std::string num(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
 void throw_if_invalid(const PlannerOptions& o) {
-  const std::vector<std::string> broken = o.validate();
-  if (broken.empty()) return;
-  std::string all;
-  for (const auto& b : broken) all += (all.empty() ? "" : "; ") + b;
-  throw std::invalid_argument(all);
+  if (const std::vector<std::string> broken = o.validate(); !broken.empty())
+    throw std::invalid_argument(options::joined(broken));
 }
 }  // namespace
 
 std::vector<std::string> PlannerOptions::validate() const {
-  std::vector<std::string> out;
-  const auto rule = [&](bool ok, const std::string& field, const std::string& value, const char* text) {
-    if (!ok) out.push_back("PlannerOptions::" + field + " = " + value + ": " + text);
-  };
-  rule(steps >= 1 && steps <= 100000, "steps", std::to_string(steps), "must be in 1..100000");
-  rule(threads >= 0 && threads <= 1024, "threads", std::to_string(threads), "must be in 0..1024 (0: all cores)");
-  rule(ddp.d_max >= 1e-6 && ddp.d_max <= 1.0, "ddp.d_max", num(ddp.d_max), "must be in [1e-6, 1] m");
-  rule(ddp.max_iterations >= 1 && ddp.max_iterations <= 100000, "ddp.max_iterations",
-       std::to_string(ddp.max_iterations), "must be in 1..100000");
+  options::Rules r("PlannerOptions");
+  r.check(steps >= 1 && steps <= 100000, "steps", steps, "must be in 1..100000");
+  r.check(threads >= 0 && threads <= 1024, "threads", threads, "must be in 0..1024 (0: all cores)");
   for (int j = 0; j < 4; ++j) {
-    rule(cost.weights[j] >= 0.0 && cost.weights[j] <= 1e9, "cost.weights[" + std::to_string(j) + "]",
-         num(cost.weights[j]), "must be in [0, 1e9]");
-    rule(cost.delta[j] >= 1e-9 && cost.delta[j] <= 1e3, "cost.delta[" + std::to_string(j) + "]",
-         num(cost.delta[j]), "must be in [1e-9, 1e3] (m, m, rad, rad)");
+    r.check(cost.weights[j] >= 0.0 && cost.weights[j] <= 1e9, "cost.weights[" + std::to_string(j) + "]",
+            cost.weights[j], "must be in [0, 1e9]");
+    r.check(cost.delta[j] >= 1e-9 && cost.delta[j] <= 1e3, "cost.delta[" + std::to_string(j) + "]", cost.delta[j],
+            "must be in [1e-9, 1e3] (m, m, rad, rad)");
   }
-  rule(cost.lambda >= 0.0 && cost.lambda <= 1e9, "cost.lambda", num(cost.lambda), "must be in [0, 1e9] 1/m^2");
-  rule(!turning_radii.empty() && turning_radii.size() <= 16, "turning_radii",
-       std::to_string(turning_radii.size()) + " radii", "give 1..16 radii");
+  r.check(cost.lambda >= 0.0 && cost.lambda <= 1e9, "cost.lambda", cost.lambda, "must be in [0, 1e9] 1/m^2");
+  r.check(!turning_radii.empty() && turning_radii.size() <= 16, "turning_radii",
+          std::to_string(turning_radii.size()) + " radii", "give 1..16 radii");
   for (size_t j = 0; j < turning_radii.size(); ++j)
-    rule(turning_radii[j] >= 1e-4 && turning_radii[j] <= 100.0, "turning_radii[" + std::to_string(j) + "]",
-         num(turning_radii[j]), "must be in [1e-4, 100] m");
-  rule(propagation.tolerance >= 1e-14 && propagation.tolerance <= 1e-2, "propagation.tolerance",
-       num(propagation.tolerance), "must be in [1e-14, 1e-2] rad");
-  return out;
+    r.check(turning_radii[j] >= 1e-4 && turning_radii[j] <= 100.0, "turning_radii[" + std::to_string(j) + "]",
+            turning_radii[j], "must be in [1e-4, 100] m");
+  r.nest("ddp", ddp.validate());
+  r.nest("propagation", propagation.validate());
+  return r.take();
 }
 
 double nearest_branch(double theta, double reference) {

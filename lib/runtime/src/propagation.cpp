@@ -1,5 +1,7 @@
 #include "pullbounds/propagation.h"
 
+#include "pullbounds_internal/option_rules.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -17,6 +19,15 @@ const BoundCurves& require_feasible(const BoundCurves& curves) {
 // The upper bound is moved up and the lower down by their step error estimates.
 constexpr std::array<double, 2> kWiden{1.0, -1.0};
 
+std::vector<std::string> PropagationOptions::validate() const {
+  options::Rules r("PropagationOptions");
+  r.check(tolerance >= 1e-14 && tolerance <= 1e-2, "tolerance", tolerance, "must be in [1e-14, 1e-2] rad");
+  r.check(initial_step > 0.0 && initial_step <= 100.0, "initial_step", initial_step, "must be in (0, 100] m");
+  r.check(max_steps_per_segment >= 1 && max_steps_per_segment <= 100000000, "max_steps_per_segment",
+          max_steps_per_segment, "must be in 1..1e8");
+  return r.take();
+}
+
 BoundPropagator::BoundPropagator(const BoundCurves& curves, int cells)
     : upper_(require_feasible(curves).upper, TabulatedCurve::Side::Upper, cells),
       lower_(curves.lower, TabulatedCurve::Side::Lower, cells) {}
@@ -27,7 +38,8 @@ BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const Orie
       !std::isfinite(start.y))
     throw std::invalid_argument("start pose and bounds must be finite");
   if (start_bounds.lower > start_bounds.upper) throw std::invalid_argument("start bounds: lower > upper");
-  if (!(options.tolerance > 0.0)) throw std::invalid_argument("propagation tolerance must be > 0");
+  if (const auto broken = options.validate(); !broken.empty())
+    throw std::invalid_argument("propagate: " + options::joined(broken));
   BoundsAlongPath out;
   out.nodes.reserve(path.size() + 1);
   BoundsAlongPath::Node node;

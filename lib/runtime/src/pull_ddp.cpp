@@ -1,6 +1,7 @@
 #include "pullbounds/pull_ddp.h"
 
 #include "pullbounds/box_qp.h"
+#include "pullbounds_internal/option_rules.h"
 
 #include <Eigen/Dense>
 
@@ -57,11 +58,43 @@ PullControl clamp_control(PullControl u, double d_max) {
 
 }  // namespace
 
+std::vector<std::string> DdpOptions::validate() const {
+  options::Rules r("DdpOptions");
+  r.check(d_max >= 1e-6 && d_max <= 1.0, "d_max", d_max, "must be in [1e-6, 1] m");
+  r.check(max_iterations >= 1 && max_iterations <= 100000, "max_iterations", max_iterations, "must be in 1..100000");
+  r.check(tolerance_cost > 0.0 && tolerance_cost < 1.0, "tolerance_cost", tolerance_cost, "must be in (0, 1)");
+  r.check(tolerance_gradient > 0.0 && tolerance_gradient < 1.0, "tolerance_gradient", tolerance_gradient,
+          "must be in (0, 1)");
+  r.check(mu_min > 0.0 && mu_min <= mu_initial, "mu_min", mu_min, "must be in (0, mu_initial]");
+  r.check(mu_initial > 0.0 && mu_initial <= mu_max, "mu_initial", mu_initial, "must be in (0, mu_max]");
+  r.check(mu_max <= 1e300, "mu_max", mu_max, "must be finite (<= 1e300)");
+  r.check(mu_factor > 1.0 && mu_factor <= 100.0, "mu_factor", mu_factor, "must be in (1, 100]");
+  r.check(gradient_mu_max > 0.0, "gradient_mu_max", gradient_mu_max, "must be > 0");
+  r.check(line_search_steps >= 1 && line_search_steps <= 100, "line_search_steps", line_search_steps,
+          "must be in 1..100");
+  r.check(line_search_log10_step > 0.0 && line_search_log10_step <= 3.0, "line_search_log10_step",
+          line_search_log10_step, "must be in (0, 3]");
+  r.check(line_search_min_ratio >= 0.0 && line_search_min_ratio < 1.0, "line_search_min_ratio", line_search_min_ratio,
+          "must be in [0, 1)");
+  r.check(untrusted_step > 0.0 && untrusted_step <= trusted_step, "untrusted_step", untrusted_step,
+          "must be in (0, trusted_step]");
+  r.check(trusted_step > 0.0 && trusted_step <= 1.0, "trusted_step", trusted_step, "must be in (0, 1]");
+  r.check(box_qp_max_iterations >= 1 && box_qp_max_iterations <= 10000, "box_qp_max_iterations",
+          box_qp_max_iterations, "must be in 1..10000");
+  r.check(box_qp_armijo > 0.0 && box_qp_armijo < 0.5, "box_qp_armijo", box_qp_armijo, "must be in (0, 0.5)");
+  r.check(box_qp_backtracks >= 1 && box_qp_backtracks <= 200, "box_qp_backtracks", box_qp_backtracks,
+          "must be in 1..200");
+  r.check(box_qp_tolerance > 0.0 && box_qp_tolerance < 1.0, "box_qp_tolerance", box_qp_tolerance, "must be in (0, 1)");
+  return r.take();
+}
+
 DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lower, const PullState& x0,
                          const Eigen::Vector4d& target, std::vector<PullControl> U0, const PullCost& cost,
                          const DdpOptions& o) {
   if (U0.empty()) throw std::invalid_argument("solve_pull_ddp: no controls");
-  if (!(o.d_max > 0.0)) throw std::invalid_argument("solve_pull_ddp: d_max must be > 0");
+  if (const auto broken = o.validate(); !broken.empty())
+    throw std::invalid_argument("solve_pull_ddp: " + options::joined(broken));
+  const BoxQpOptions qp_options{o.box_qp_max_iterations, o.box_qp_armijo, o.box_qp_backtracks, o.box_qp_tolerance};
   const size_t N = U0.size();
   auto rollout = [&](const std::vector<PullControl>& U) {
     Rollout r;
@@ -116,7 +149,7 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
         const Mat25 Qux = BtV * a.asDiagonal();
         const Mat2 Quu_reg = Quu + mu * Mat2::Identity();
         const Eigen::Vector2d warm = ii + 1 < N ? kff[ii + 1] : Eigen::Vector2d::Zero();
-        const auto qp = solve_box_qp<2>(Quu_reg, Qu, lo - cur.U[ii], hi - cur.U[ii], warm);
+        const auto qp = solve_box_qp<2>(Quu_reg, Qu, lo - cur.U[ii], hi - cur.U[ii], warm, qp_options);
         if (qp.status == BoxQpStatus::NotPositiveDefinite) {
           backward_ok = false;
           break;
@@ -147,7 +180,7 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
       gnorm += std::max(std::abs(kff[i][0]) / (std::abs(cur.U[i][0]) + 1.0),
                         std::abs(kff[i][1]) / (std::abs(cur.U[i][1]) + 1.0));
     gnorm /= static_cast<double>(N);
-    if (gnorm < o.tolerance_gradient && mu < 1e-5) {
+    if (gnorm < o.tolerance_gradient && mu < o.gradient_mu_max) {
       res.status = DdpStatus::GradientConverged;
       res.message = "feed-forward step below tolerance_gradient";
       break;
@@ -155,8 +188,8 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
     // Forward pass with backtracking line search.
     bool accepted = false;
     double dcost = 0.0, accepted_alpha = 0.0;
-    for (int ls = 0; ls <= 10 && !accepted; ++ls) {
-      const double alpha = std::pow(10.0, -0.3 * ls);
+    for (int ls = 0; ls < o.line_search_steps && !accepted; ++ls) {
+      const double alpha = std::pow(10.0, -o.line_search_log10_step * ls);
       Rollout trial;
       trial.X.resize(N + 1);
       trial.U.resize(N);
@@ -169,7 +202,7 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
       const double expected = -alpha * (dV1 + alpha * dV2);
       const double actual = cur.cost - trial.cost;
       const double z = expected > 0.0 ? actual / expected : (actual > 0.0 ? 1.0 : -1.0);
-      if (z > 1e-4 && std::isfinite(trial.cost)) {
+      if (z > o.line_search_min_ratio && std::isfinite(trial.cost)) {
         dcost = actual;
         accepted_alpha = alpha;
         cur = std::move(trial);
@@ -179,11 +212,11 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
     if (accepted) {
       // A full step means the local model is trusted: relax mu. A heavily
       // shortened step means it is not (a Levenberg-Marquardt reading of mu).
-      if (accepted_alpha >= 0.5) decrease_mu();
-      else if (accepted_alpha < 0.1) increase_mu();
+      if (accepted_alpha >= o.trusted_step) decrease_mu();
+      else if (accepted_alpha < o.untrusted_step) increase_mu();
       // Only a near-full step says the model has nothing left to give; a tiny
       // change after a heavily shortened step is not convergence.
-      if (accepted_alpha >= 0.5 && dcost < o.tolerance_cost * (1.0 + std::abs(cur.cost))) {
+      if (accepted_alpha >= o.trusted_step && dcost < o.tolerance_cost * (1.0 + std::abs(cur.cost))) {
         res.status = DdpStatus::Converged;
         res.message = "relative cost change below tolerance_cost";
         ++res.iterations;

@@ -21,6 +21,13 @@ enum class BoxQpStatus {
   MaxIterations,
 };
 
+struct BoxQpOptions {
+  int max_iterations = 100;
+  double armijo = 0.1;     // sufficient decrease on the projected path
+  int backtracks = 30;     // halvings of the step per iteration
+  double tolerance = 1e-13;  // projected gradient, relative to 1 + |g|
+};
+
 
 namespace detail {
 
@@ -67,7 +74,7 @@ struct BoxQpResult {
 template <int N>
 BoxQpResult<N> solve_box_qp(const Eigen::Matrix<double, N, N>& H, const Eigen::Matrix<double, N, 1>& g,
                             const Eigen::Matrix<double, N, 1>& lower, const Eigen::Matrix<double, N, 1>& upper,
-                            const Eigen::Matrix<double, N, 1>& x0, int max_iterations = 100) {
+                            const Eigen::Matrix<double, N, 1>& x0, const BoxQpOptions& options = {}) {
   using Vec = Eigen::Matrix<double, N, 1>;
   // Free-set sized, no heap: at most N x N.
   using SubMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, N, N>;
@@ -105,7 +112,7 @@ BoxQpResult<N> solve_box_qp(const Eigen::Matrix<double, N, N>& H, const Eigen::M
   Vec x = x0.cwiseMax(lower).cwiseMin(upper);
   auto value = [&](const Vec& v) { return 0.5 * v.dot(H * v) + g.dot(v); };
   double f = value(x);
-  for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
+  for (r.iterations = 0; r.iterations < options.max_iterations; ++r.iterations) {
     const Free fr = free_at(x);
     const Vec& grad = fr.gradient;
     SubVec stepf(fr.n);
@@ -115,7 +122,7 @@ BoxQpResult<N> solve_box_qp(const Eigen::Matrix<double, N, N>& H, const Eigen::M
       r.free = fr.mask;
       return r;
     }
-    if (fr.n == 0 || fr.grad.norm() <= 1e-13 * (1.0 + g.norm())) {
+    if (fr.n == 0 || fr.grad.norm() <= options.tolerance * (1.0 + g.norm())) {
       r.status = BoxQpStatus::Converged;
       break;
     }
@@ -125,10 +132,10 @@ BoxQpResult<N> solve_box_qp(const Eigen::Matrix<double, N, N>& H, const Eigen::M
     // Armijo line search on the projected path.
     double alpha = 1.0;
     bool moved = false;
-    for (int ls = 0; ls < 30; ++ls, alpha *= 0.5) {
+    for (int ls = 0; ls < options.backtracks; ++ls, alpha *= 0.5) {
       const Vec xn = (x + alpha * step).cwiseMax(lower).cwiseMin(upper);
       const double fn = value(xn);
-      if (fn - f <= 0.1 * grad.dot(xn - x)) {
+      if (fn - f <= options.armijo * grad.dot(xn - x)) {
         moved = (xn - x).norm() > 1e-15 * (1.0 + x.norm());
         x = xn;
         f = fn;

@@ -24,6 +24,7 @@
 #include "pullbounds/table.h"
 #include "pullbounds/tabulated_curve.h"
 
+#include <string>
 #include <vector>
 
 namespace pullbounds {
@@ -44,6 +45,9 @@ struct PropagationOptions {
   double tolerance = 1e-7;         // rad, local error per accepted step (each bound)
   double initial_step = 0.01;      // m, first trial step
   int max_steps_per_segment = 100000;
+  // Every broken rule as "PropagationOptions::field = value: rule" (empty:
+  // valid); propagate throws std::invalid_argument with all of them.
+  std::vector<std::string> validate() const;
 };
 
 struct BoundsAlongPath {

@@ -15,7 +15,8 @@
 // schedule (increase on a non-PD QP or a failed line search, decrease on
 // success); forward pass with backtracking line search over
 // alpha = 1, 10^-0.3, ..., 10^-3, accepting when the actual reduction is at
-// least 1e-4 of the expected one. Termination: see DdpStatus.
+// least 1e-4 of the expected one (every such constant is a DdpOptions field
+// below). Termination: see DdpStatus.
 
 #include "pullbounds/pull_step.h"
 #include "pullbounds/tabulated_curve.h"
@@ -38,7 +39,28 @@ struct DdpOptions {
   int max_iterations = 200;
   double tolerance_cost = 1e-6;   // relative cost change that counts as converged
   double tolerance_gradient = 1e-5;  // max_i |k_i| / (|U_i| + 1), averaged over steps
+  // Regularisation mu (Tassa's schedule): start, floor (below it mu is 0),
+  // ceiling (beyond it the solve fails), growth factor.
   double mu_initial = 1e-6, mu_min = 1e-8, mu_max = 1e10, mu_factor = 1.6;
+  double gradient_mu_max = 1e-5;  // gradient termination only while mu is below this
+  // Line search: alpha_k = 10^(-line_search_log10_step k), k = 0..line_search_steps - 1;
+  // accepted when actual / expected reduction > line_search_min_ratio.
+  int line_search_steps = 11;
+  double line_search_log10_step = 0.3;
+  double line_search_min_ratio = 1e-4;
+  // An accepted alpha >= trusted_step relaxes mu (and may end the solve);
+  // alpha < untrusted_step raises it.
+  double trusted_step = 0.5;
+  double untrusted_step = 0.1;
+  // The per-step box QP (projected Newton): iterations, its Armijo constant,
+  // backtracking halvings, and the relative projected-gradient tolerance.
+  int box_qp_max_iterations = 100;
+  double box_qp_armijo = 0.1;
+  int box_qp_backtracks = 30;
+  double box_qp_tolerance = 1e-13;
+  // Every broken rule as "DdpOptions::field = value: rule" (empty: valid);
+  // solve_pull_ddp throws std::invalid_argument with all of them.
+  std::vector<std::string> validate() const;
 };
 
 enum class DdpStatus {
