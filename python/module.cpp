@@ -1,7 +1,8 @@
 // The Python module `pullbounds`: the runtime (tables, bound
 // propagation, planning) and online bounds for new objects. C++ exceptions
 // reach Python with the same message: TableError -> pullbounds.TableError (a
-// RuntimeError), std::invalid_argument -> ValueError, std::runtime_error ->
+// RuntimeError), EmptyClassError -> pullbounds.EmptyClassError (a
+// ValueError), std::invalid_argument -> ValueError, std::runtime_error ->
 // RuntimeError.
 #include "bindings.h"
 
@@ -16,6 +17,7 @@ travel, counter-clockwise positive (SPEC 2). See README.md, "Python".)";
   m.attr("__version__") = pullbounds::version_string();
   m.attr("git_commit") = pullbounds::git_commit();
   py::register_exception<pullbounds::TableError>(m, "TableError", PyExc_RuntimeError);
+  py::register_exception<pullbounds::EmptyClassError>(m, "EmptyClassError", PyExc_ValueError);
   pullbounds::python::bind_table(m);
   pullbounds::python::bind_object(m);
 }

@@ -13,7 +13,7 @@ namespace pullbounds::python {
 const BoundPropagator& Curves::get_propagator() const {
   if (!propagator) {
     if (!curves->feasible)
-      throw std::invalid_argument("class '" + curves->class_key + "' is empty at this contact: no bounds to propagate");
+      throw EmptyClassError("class '" + curves->class_key + "' is empty at this contact: no bounds to propagate");
     propagator = std::make_shared<const BoundPropagator>(*curves);
   }
   return *propagator;
@@ -91,7 +91,7 @@ std::vector<Segment> path_of(py::handle path) {
 
 // One fit of `c` at rho (float or array); an empty class has no fits.
 py::object evaluate_fit(const Curves& c, const FourierSeries& f, py::handle rho) {
-  if (!c.curves->feasible) throw std::invalid_argument("class '" + c.curves->class_key + "' is empty at this contact");
+  if (!c.curves->feasible) throw EmptyClassError("class '" + c.curves->class_key + "' is empty at this contact");
   return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
 }
 

@@ -100,7 +100,7 @@ TEST(Fit, LeastSquaresRecoversAnExactSeries) {
   o.method = config::FitMethod::LeastSquares;
   o.tolerance = 1e-9;
   const auto f = fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o);
-  ASSERT_TRUE(f.ok);
+  ASSERT_TRUE(f.usable()) << fit::to_string(f.status) << ": " << f.message;
   EXPECT_EQ(f.series.order(), 3);
   EXPECT_NEAR(f.series.a[1], 2.0, 1e-12);
   EXPECT_NEAR(f.series.b[3], -1.5, 1e-12);
@@ -128,7 +128,7 @@ TEST(Fit, ConservativeFitCapturesTheKinkAtTheEquilibrium) {
   o.tolerance = 0.05;
   o.max_order = 12;
   const auto f = fit::fit_curve(rho, y, rc, yc, fit::Side::Upper, o);
-  ASSERT_TRUE(f.ok);
+  ASSERT_TRUE(f.usable()) << fit::to_string(f.status) << ": " << f.message;
   EXPECT_TRUE(f.safe());
   EXPECT_TRUE(f.within_tolerance);
   EXPECT_LT(std::abs(f.series.value(0.0)), 1e-12);
@@ -156,7 +156,7 @@ TEST(Fit, ConservativeFitsStayOnTheSafeSideOfEveryCheckPoint) {
     }
     const auto up = fit::fit_curve(smoke().rho, hi, r.rho_dense, t.omega_hi, fit::Side::Upper, smoke().fit);
     const auto dn = fit::fit_curve(smoke().rho, lo, r.rho_dense, t.omega_lo, fit::Side::Lower, smoke().fit);
-    ASSERT_TRUE(up.ok && dn.ok);
+    ASSERT_TRUE(up.usable() && dn.usable());
     for (size_t j = 0; j < r.rho_dense.size(); ++j) {
       EXPECT_GE(up.series.value(r.rho_dense[j]), t.omega_hi[j] - 1e-9);
       EXPECT_LE(dn.series.value(r.rho_dense[j]), t.omega_lo[j] + 1e-9);
@@ -212,7 +212,7 @@ TEST(Fit, EquilibriumWeightTightensTheFitNearTheEquilibriumAndStaysProven) {
         fit::FitOptions o;
         o.equilibrium_weight = weighted ? 0.1 : 0.0;
         const auto f = fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o, &cells);
-        ASSERT_TRUE(f.ok && f.safe()) << f.message;
+        ASSERT_TRUE(f.usable()) << fit::to_string(f.status) << ": " << f.message;
         double sum = 0;
         for (int j = 0; j < 40; ++j) {
           const double r = (M_PI / 180.0) * std::pow(45.0, j / 39.0);

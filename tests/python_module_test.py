@@ -240,6 +240,16 @@ objects:
         out = pb.propagate(c, (0.0, 0.0), (0.5, 0.5), np.array([[0.3, 0.0]]))
         self.assertLessEqual(out[-1, 3], out[-1, 4])
 
+    def test_empty_class_is_one_exception_type(self):
+        # The CoP (0.04, 0.04) is near a corner: no fraction-0.95 distribution has it.
+        obj = pb.Object([TRIANGLE], cop=(0.04, 0.04), grid_spacing=0.01)
+        c = obj.curves((0.045, 0.0), "fraction:0.95", samples=9)
+        self.assertFalse(c.feasible)
+        with self.assertRaises(pb.EmptyClassError) as e:
+            pb.propagate(c, (0.0, 0.0), (0.5, 0.5), np.array([[0.3, 0.0]]))
+        self.assertIsInstance(e.exception, ValueError)
+        self.assertIn("is empty", str(e.exception))
+
 
 class Readme(unittest.TestCase):
     def test_python_examples_run_as_written(self):

@@ -18,6 +18,7 @@
 
 namespace {
 
+using pullbounds::experiments::ConvergenceStatus;
 using pullbounds::experiments::distance_to_converge;
 using pullbounds::experiments::linear_interpolant;
 
@@ -28,7 +29,7 @@ const double kStart = M_PI / 2, kStop = M_PI / 180;
 TEST(ConvergenceDistance, MatchesTheClosedFormForASineBound) {
   for (double k : {3.0, 11.0, 40.0}) {
     const auto d = distance_to_converge([k](double r) { return -k * std::sin(r); });
-    ASSERT_TRUE(d.converged);
+    ASSERT_TRUE(d.usable()) << d.message;
     EXPECT_NEAR(d.distance, std::log(std::tan(kStart / 2) / std::tan(kStop / 2)) / k, 1e-9) << k;
   }
 }
@@ -54,15 +55,15 @@ TEST(ConvergenceDistance, MatchesTheExactIntegralOfAPiecewiseLinearBound) {
     exact += std::abs(slope) < 1e-14 ? (b - a) / -fa : -std::log(fb / fa) / slope;
   }
   const auto d = distance_to_converge(f);
-  ASSERT_TRUE(d.converged);
+  ASSERT_TRUE(d.usable()) << d.message;
   EXPECT_NEAR(d.distance, exact, 1e-8 * exact);
 }
 
 TEST(ConvergenceDistance, ABoundThatNeverReturnsDoesNotConverge) {
   // gamma = 0.5 - sin(rho) vanishes at 30 degrees: rho stalls there.
   const auto d = distance_to_converge([](double r) { return 0.5 - std::sin(r); });
-  EXPECT_FALSE(d.converged);
-  EXPECT_FALSE(d.note.empty());
+  EXPECT_EQ(d.status, ConvergenceStatus::Stalls) << to_string(d.status);
+  EXPECT_FALSE(d.message.empty());
 }
 
 using pullbounds::test::run_command;

@@ -8,6 +8,15 @@
 
 namespace pullbounds::experiments {
 
+const char* to_string(ConvergenceStatus status) {
+  switch (status) {
+    case ConvergenceStatus::Converged: return "converged";
+    case ConvergenceStatus::Stalls: return "stalls";
+    case ConvergenceStatus::DistanceLimit: return "distance_limit";
+  }
+  return "?";
+}
+
 ConvergenceDistance distance_to_converge(const std::function<double(double)>& gamma,
                                          const ConvergenceOptions& o) {
   if (!(o.start > o.stop)) throw std::invalid_argument("distance_to_converge: start must exceed stop");
@@ -21,8 +30,9 @@ ConvergenceDistance distance_to_converge(const std::function<double(double)>& ga
     const double next = advance(rho, chunk);
     if (next > o.stop) {
       if (!(next < rho)) {
+        out.status = ConvergenceStatus::Stalls;
         out.distance = s;
-        out.note = "rho stops decreasing at " + std::to_string(rho) + " rad (gamma >= 0 there)";
+        out.message = "rho stops decreasing at " + std::to_string(rho) + " rad (gamma >= 0 there)";
         return out;
       }
       s += chunk;
@@ -36,12 +46,13 @@ ConvergenceDistance distance_to_converge(const std::function<double(double)>& ga
       const double mid = 0.5 * (lo + hi);
       (advance(rho, mid) > o.stop ? lo : hi) = mid;
     }
-    out.converged = true;
+    out.status = ConvergenceStatus::Converged;
     out.distance = s + hi;
     return out;
   }
+  out.status = ConvergenceStatus::DistanceLimit;
   out.distance = s;
-  out.note = "did not reach the stopping angle within " + std::to_string(o.max_distance) + " m";
+  out.message = "did not reach the stopping angle within " + std::to_string(o.max_distance) + " m";
   return out;
 }
 

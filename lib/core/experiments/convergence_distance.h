@@ -23,10 +23,18 @@ struct ConvergenceOptions {
   double max_distance = 100.0;         // m
 };
 
+enum class ConvergenceStatus {
+  Converged,        // rho reached the stopping angle; distance is the figure
+  Stalls,           // rho stops decreasing (gamma >= 0 on the way): never converges
+  DistanceLimit,    // still above the stopping angle at max_distance
+};
+const char* to_string(ConvergenceStatus status);  // "converged", "stalls", "distance_limit"
+
 struct ConvergenceDistance {
-  bool converged = false;
+  ConvergenceStatus status = ConvergenceStatus::DistanceLimit;
   double distance = 0;  // m; the distance reached when not converged
-  std::string note;     // why not converged
+  std::string message;  // why not converged (empty when converged)
+  bool usable() const { return status == ConvergenceStatus::Converged; }
 };
 
 ConvergenceDistance distance_to_converge(const std::function<double(double)>& gamma,

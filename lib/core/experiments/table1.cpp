@@ -94,9 +94,9 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
     const FourierSeries& fit = upper ? job.curves->upper : job.curves->lower;
     c.samples = distance_to_converge(sampled, options);
     c.fourier = distance_to_converge([&fit](double r) { return fit.value(r); }, options);
-    if (c.samples.converged && c.fourier.converged)
+    if (c.samples.usable() && c.fourier.usable())
       c.relative_difference = std::abs(c.fourier.distance - c.samples.distance) / c.samples.distance;
-    else if (c.samples.converged != c.fourier.converged)
+    else if (c.samples.usable() != c.fourier.usable())
       c.relative_difference = std::numeric_limits<double>::infinity();
     c.flagged = c.relative_difference > flag_threshold;
   });
@@ -115,12 +115,12 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
             continue;
           }
           if (c.flagged) ++cell.flagged;
-          if (!c.samples.converged) {
+          if (!c.samples.usable()) {
             ++cell.not_converged;
             continue;
           }
           s.push_back(c.samples.distance);
-          if (c.fourier.converged) f.push_back(c.fourier.distance);
+          if (c.fourier.usable()) f.push_back(c.fourier.distance);
         }
         cell.n = static_cast<int>(s.size());
         mean_std(s, cell.mean, cell.std);
@@ -208,8 +208,8 @@ std::string configurations_csv(const Table1& t) {
     csv << c.family << "," << c.object << "," << c.contact << "," << c.class_key << "," << c.bound << ","
         << (c.feasible ? 1 : 0) << ",";
     if (c.feasible) {
-      csv << (c.samples.converged ? fmt(c.samples.distance, "%.9g") : std::string("inf")) << ","
-          << (c.fourier.converged ? fmt(c.fourier.distance, "%.9g") : std::string("inf")) << ","
+      csv << (c.samples.usable() ? fmt(c.samples.distance, "%.9g") : std::string("inf")) << ","
+          << (c.fourier.usable() ? fmt(c.fourier.distance, "%.9g") : std::string("inf")) << ","
           << fmt(c.relative_difference, "%.6g") << "," << (c.flagged ? 1 : 0) << "\n";
     } else {
       csv << ",,,0\n";

@@ -218,6 +218,15 @@ void objective_rows(const std::vector<double>& rho, const std::vector<double>& y
 
 }  // namespace
 
+const char* to_string(FitStatus status) {
+  switch (status) {
+    case FitStatus::Fitted: return "fitted";
+    case FitStatus::Unproven: return "unproven";
+    case FitStatus::Failed: return "failed";
+  }
+  return "?";
+}
+
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
                    const FitOptions& options, const CellTable* cells) {
@@ -312,7 +321,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         c = lifted;
       }
     }
-    fit.ok = true;
+    fit.status = FitStatus::Fitted;
     fit.series = basis.series(c);
     fit.safety_slack = slack;
     fit.check_points = static_cast<int>(rho_check.size());
@@ -333,6 +342,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
       fit.dominates_cells = rep.ok;
       fit.min_cell_margin = rep.min_margin;
     }
+    if (conservative && !fit.safe()) fit.status = FitStatus::Unproven;
     return fit;
   };
 
@@ -341,15 +351,15 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
   int top = max_k;
   for (; top >= options.min_order && conservative; --top) {
     best = fit_order(top);
-    if (best.ok) break;
+    if (best.status != FitStatus::Failed) break;
   }
-  if (best.ok && best.within_tolerance && conservative) {
+  if (best.status != FitStatus::Failed && best.within_tolerance && conservative) {
     // The smallest order within tolerance, by bisection on [min_order, top).
     int lo = options.min_order, hi = top;
     while (lo < hi) {
       const int mid = (lo + hi) / 2;
       CurveFit f = fit_order(mid);
-      if (f.ok && f.within_tolerance && f.safe()) {
+      if (f.usable() && f.within_tolerance) {
         best = f;
         hi = mid;
       } else {
@@ -359,12 +369,12 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
   } else if (!conservative) {
     for (int K = options.min_order; K <= max_k; ++K) {
       CurveFit f = fit_order(K);
-      if (!f.ok) continue;
-      if (!best.ok || f.within_tolerance || f.max_error_check < best.max_error_check) best = f;
+      if (f.status == FitStatus::Failed) continue;
+      if (best.status == FitStatus::Failed || f.within_tolerance || f.max_error_check < best.max_error_check) best = f;
       if (f.within_tolerance) break;
     }
   }
-  if (!best.ok && best.message.empty()) best.message = "no order in [min_order, max_order] admits a safe fit";
+  if (best.status == FitStatus::Failed && best.message.empty()) best.message = "no order in [min_order, max_order] admits a safe fit";
   return best;
 }
 

@@ -33,8 +33,16 @@ enum class Side { Upper, Lower };
 
 inline constexpr double kSafetySlack = 1e-12;  // relative to 1 + max |y|
 
+enum class FitStatus {
+  Fitted,    // a series: least squares, or conservative and proven safe (safe())
+  Unproven,  // conservative series not proven on the safe side: never to be stored
+  Failed,    // no series (message says why)
+};
+const char* to_string(FitStatus status);  // "fitted", "unproven", "failed"
+
 struct CurveFit {
-  bool ok = false;
+  FitStatus status = FitStatus::Failed;
+  bool usable() const { return status == FitStatus::Fitted; }
   bool within_tolerance = false;
   FourierSeries series;
   double max_error_samples = 0;   // max |f - y| over samples, rad/m

@@ -234,7 +234,7 @@ BoundCurves fit_curves(const Object& object, const Vec2& contact, const mechanic
                            : fit::fit_curve(samples, out.omega_lo, dense, b.omega_lo, fit::Side::Lower, fo, &low);
   });
   for (int side = 0; side < 2; ++side)
-    if (!fits[side].ok || !fits[side].safe())
+    if (!fits[side].usable())
       throw std::runtime_error(std::string(side == 0 ? "upper" : "lower") + " fit for class " + bound_class.to_string() +
                                " is not proven safe: " + fits[side].message);
   out.upper = fits[0].series;

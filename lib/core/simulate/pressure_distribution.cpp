@@ -3,6 +3,7 @@
 #include "geometry/random.h"
 #include "mechanics/bound_class.h"
 #include "solve/three_row_simplex.h"
+#include "pullbounds/table.h"
 
 #include <Eigen/Dense>
 
@@ -73,9 +74,10 @@ PressureDistribution extreme(const Scaled& s, double cap, const std::vector<doub
   std::vector<double> upper(static_cast<size_t>(n), cap);
   solve::ThreeRowSimplex lp;
   const auto status = lp.solve({s.x.data(), s.y.data(), upper.data(), n}, cost.data(), Eigen::Vector3d(1.0, 0.0, 0.0));
+  if (status == solve::ThreeRowSimplex::Status::Infeasible)
+    throw EmptyClassError("no distribution of the class has this CoP (LP: infeasible)");
   if (status != solve::ThreeRowSimplex::Status::Optimal)
-    throw std::runtime_error(std::string("no distribution of the class has this CoP (LP: ") +
-                             solve::to_string(status) + ")");
+    throw std::runtime_error(std::string("pressure distribution: LP ") + solve::to_string(status));
   PressureDistribution d;
   d.p.assign(static_cast<size_t>(n), 0.0);
   for (const auto& e : lp.support()) d.p[static_cast<size_t>(e.column)] = std::clamp(e.value, 0.0, cap);
@@ -149,7 +151,7 @@ PressureDistribution make_distribution(const std::vector<Vec2>& support, const C
   }
   const ConstraintResiduals r = residuals(support, constraints, d);
   if (!r.within(1e-9, 1e-9))
-    throw std::runtime_error("no distribution of the class has this CoP (closest found misses it by " +
+    throw EmptyClassError("no distribution of the class has this CoP (closest found misses it by " +
                              std::to_string(r.cop) + " m)");
   return d;
 }

@@ -55,15 +55,15 @@ struct PressureDistribution {
   std::vector<double> p;  // one weight per support point, sums to 1
 };
 
-// Throws std::runtime_error when the class admits no distribution with this
-// CoP (the class is empty, SPEC 3).
+// Throws pullbounds::EmptyClassError (pullbounds/table.h) when the class
+// admits no distribution with this CoP (the class is empty, SPEC 3).
 PressureDistribution make_distribution(const std::vector<Vec2>& support, const ClassConstraints& constraints,
                                        const DistributionSpec& spec);
 
 // The vertex of the class polytope minimising cost . p (cost: one entry per
 // support point), e.g. cost_i = -g(x_i; omega) gives the distribution with
 // the largest moment at omega, the one that realises a bound. Throws
-// std::runtime_error when the class is empty.
+// EmptyClassError when the class is empty, std::runtime_error when the LP fails.
 PressureDistribution extreme_distribution(const std::vector<Vec2>& support, const ClassConstraints& constraints,
                                           const std::vector<double>& cost);
 

@@ -20,6 +20,7 @@ struct BoundResult {
   double omega_hi = 0.0;  // rad/m
   int evaluations = 0;    // moment-function evaluations (LP solves or hull tests), both ends
   std::string message;    // empty when Ok
+  bool usable() const { return status == BoundStatus::Ok; }
 };
 
 enum class SolverMethod { Reference, Fast };

@@ -108,9 +108,10 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
     }
     for (const auto* f : {&fits[t].upper, &fits[t].lower}) {
       const char* bound = f == &fits[t].upper ? schema::kUpper : schema::kLower;
-      if (!f->ok) throw std::runtime_error("fit failed for " + where + " " + bound + ": " + f->message);
+      if (f->status == fit::FitStatus::Failed)
+        throw std::runtime_error("fit failed for " + where + " " + bound + ": " + f->message);
       // The fitter's own definition of safe, not a second threshold here.
-      if (config.fit.method == config::FitMethod::Conservative && !f->safe())
+      if (f->status == fit::FitStatus::Unproven)
         throw std::runtime_error("conservative fit for " + where + " " + bound + " is not proven safe (check grid " +
                                  std::to_string(f->max_violation_check) + " rad/m, cells " +
                                  (f->dominates_cells ? "dominated" : "not dominated") + ")");

@@ -117,8 +117,10 @@ std::vector<PullControl> resample(const DubinsPath& path, int n, double d_max) {
 
 ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const ObjectPose& goal,
                                       const std::optional<Workspace>& ws, const PlannerOptions& o) const {
-  if (k >= propagators_.size() || !propagators_[k])
-    throw std::invalid_argument("contact " + std::to_string(k) + ": the class is empty there");
+  if (k >= propagators_.size())
+    throw std::invalid_argument("contact " + std::to_string(k) + " out of range (" + std::to_string(propagators_.size()) +
+                                " contacts)");
+  if (!propagators_[k]) throw EmptyClassError("contact " + std::to_string(k) + ": the class is empty there");
   throw_if_invalid(o);
   const auto t0 = std::chrono::steady_clock::now();
   const BoundPropagator& prop = *propagators_[k];

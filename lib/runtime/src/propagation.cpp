@@ -10,7 +10,7 @@ namespace {
 
 const BoundCurves& require_feasible(const BoundCurves& curves) {
   if (!curves.feasible)
-    throw std::invalid_argument("class '" + curves.class_key + "' is empty at this contact: no bounds to propagate");
+    throw EmptyClassError("class '" + curves.class_key + "' is empty at this contact: no bounds to propagate");
   return curves;
 }
 

@@ -79,6 +79,7 @@ struct Plan {
   std::vector<ContactPlan> candidates;  // one per contact whose class is not empty
   double milliseconds = 0;           // all contacts
   const ContactPlan* best() const { return chosen >= 0 ? &candidates[static_cast<size_t>(chosen)] : nullptr; }
+  bool usable() const { return status == PlanStatus::Planned && best() != nullptr; }
 };
 
 class PullPlanner {

@@ -64,7 +64,7 @@ struct BoundsAlongPath {
 
 // The bounds of one (contact, class), ready to propagate many paths: build
 // once (it tabulates both fits, ~1 ms), then propagate() is cheap.
-// Throws std::invalid_argument for an infeasible (empty) class.
+// Throws EmptyClassError (table.h) for an infeasible (empty) class.
 class BoundPropagator {
  public:
   explicit BoundPropagator(const BoundCurves& curves, int cells = 4096);

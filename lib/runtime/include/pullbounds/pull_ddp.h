@@ -74,6 +74,9 @@ const char* to_string(DdpStatus status);
 struct DdpResult {
   DdpStatus status = DdpStatus::MaxIterations;
   std::string message;
+  // The controls are a (converged or best-found) descent from the initial
+  // guess; false only when the regularisation failed before any step.
+  bool usable() const { return status != DdpStatus::RegularizationFailed || iterations > 0; }
   std::vector<PullControl> U;  // N controls
   std::vector<PullState> X;    // N + 1 states (first-order rollout)
   double cost = 0;

@@ -26,6 +26,16 @@ class TableError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The one exception for "the bound class is empty here" (SPEC 3: no
+// distribution of the class has this CoP, BoundCurves::feasible == false),
+// thrown wherever bounds, a propagation, a plan or a pressure distribution of
+// such a class is asked for. An invalid_argument: that (contact, class)
+// cannot be served, whatever else is tried.
+class EmptyClassError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 struct Point2 {
   double x = 0, y = 0;
 };
