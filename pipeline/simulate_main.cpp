@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
     const ContactEntry& contact = object.contacts[static_cast<size_t>(k)];
     const BoundCurves& curves = table.curves(object.name, static_cast<size_t>(k), args.require("--class"));
     if (!curves.feasible)
-      throw std::runtime_error(table.path() + ": class '" + curves.class_key + "' is empty at contact " +
+      throw EmptyClassError(table.path() + ": class '" + curves.class_key + "' is empty at contact " +
                                std::to_string(k) + " of '" + object.name + "' (SPEC 3): nothing to simulate");
     const std::vector<Segment> path = read_path_csv(args.require("--path"));
     const auto start = cli::parse_numbers(args.require("--start"), 3, "--start x,y,theta", -1e4, 1e4, "m, m, rad");

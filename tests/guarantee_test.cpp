@@ -186,7 +186,7 @@ TEST(Distributions, SatisfyTheirClassAndDiffer) {
           // An empty class has no distribution to give.
           const auto c = simulate::class_constraints(cls, {o.contacts[k].cop.x, o.contacts[k].cop.y}, support.size());
           EXPECT_THROW(simulate::make_distribution(support, c, DistributionSpec::parse("extreme:1")),
-                       std::runtime_error);
+                       pullbounds::EmptyClassError);
           continue;
         }
         const auto c = simulate::class_constraints(cls, {o.contacts[k].cop.x, o.contacts[k].cop.y}, support.size());

@@ -3,7 +3,7 @@
 // match finite differences, DDP reaches a first-order stationary point of the
 // true (finite-difference) objective, and the contact choice follows its rule.
 #include "geometry/random.h"
-#include "pullbounds/box_qp.h"
+#include "pullbounds_internal/box_qp.h"
 #include "pullbounds/dubins.h"
 #include "pullbounds/planner.h"
 #include "pullbounds/pull_ddp.h"

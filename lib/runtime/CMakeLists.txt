@@ -8,13 +8,28 @@ add_custom_target(pullbounds_git_commit
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/pullbounds/git_commit.h
   COMMENT "Recording git commit")
 
+# The HDF5 codec and the digest, shared with the core library's writers (one
+# schema, one codec): a static library of their own, linked privately into the
+# runtime (hidden there) and by core, so that the shared library exports only
+# the public API (include/pullbounds, PULLBOUNDS_PUBLIC_BEGIN in each header).
+add_library(pullbounds_runtime_internal STATIC
+  src/h5io.cpp
+  src/sha256.cpp
+  src/table_digest.cpp
+)
+set_target_properties(pullbounds_runtime_internal PROPERTIES
+  POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(pullbounds_runtime_internal
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/internal ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(pullbounds_runtime_internal SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_compile_definitions(pullbounds_runtime_internal PUBLIC ${HDF5_C_DEFINITIONS})
+target_link_libraries(pullbounds_runtime_internal PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES})
+add_dependencies(pullbounds_runtime_internal pullbounds_git_commit)
+
 add_library(pullbounds_runtime SHARED
   src/fourier.cpp
   src/table.cpp
   src/table_diff.cpp
-  src/h5io.cpp
-  src/sha256.cpp
-  src/table_digest.cpp
   src/version.cpp
   src/path.cpp
   src/propagation.cpp
@@ -28,6 +43,8 @@ add_library(pullbounds_runtime SHARED
 add_library(pullbounds::runtime ALIAS pullbounds_runtime)
 add_dependencies(pullbounds_runtime pullbounds_git_commit)
 set_target_properties(pullbounds_runtime PROPERTIES
+  CXX_VISIBILITY_PRESET hidden
+  VISIBILITY_INLINES_HIDDEN ON
   OUTPUT_NAME pullbounds_runtime
   VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}
@@ -41,17 +58,12 @@ target_include_directories(pullbounds_runtime
     ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 find_package(Threads REQUIRED)
 target_link_libraries(pullbounds_runtime
-  PRIVATE Threads::Threads
+  PRIVATE Threads::Threads $<BUILD_INTERFACE:pullbounds_runtime_internal>
   PUBLIC Eigen3::Eigen
   PRIVATE ${HDF5_C_LIBRARIES})
 target_include_directories(pullbounds_runtime SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(pullbounds_runtime PRIVATE ${HDF5_C_DEFINITIONS})
 
-# The internal HDF5 helpers are shared with the core library's writers (one schema, one codec).
-add_library(pullbounds_runtime_internal INTERFACE)
-target_include_directories(pullbounds_runtime_internal INTERFACE
-  ${CMAKE_CURRENT_SOURCE_DIR}/internal ${HDF5_C_INCLUDE_DIRS})
-target_link_libraries(pullbounds_runtime_internal INTERFACE pullbounds_runtime ${HDF5_C_LIBRARIES})
 
 include(CMakePackageConfigHelpers)
 install(TARGETS pullbounds_runtime EXPORT pullboundsTargets

@@ -21,3 +21,18 @@ done
 "$work/prefix/bin/pullbounds-query" --version
 PYTHONPATH="$work/prefix/$site" /usr/bin/python3 -c \
   "import pullbounds, read_table; t = pullbounds.Table.open('$table'); print('python', pullbounds.__version__, t.objects())"
+# A sealed runtime: the installed library exports the public API only (no
+# HDF5 codec, digest or option-rule internals; weak std:: instantiations over
+# public types are vague linkage, not API), and no internal header is installed.
+lib=$(ls "$work"/prefix/lib*/libpullbounds_runtime.so.* 2>/dev/null | head -1)
+[[ -n $lib ]] || lib=$(ls "$work"/prefix/lib/*/libpullbounds_runtime.so.* | head -1)
+syms=$(nm -DC --defined-only "$lib")
+leaked=$(grep -E ' [TtDdBbRr] ' <<<"$syms" | grep -vE ' [TtDdBbRr] (pullbounds::[A-Za-z_0-9]+(::|\(|\[| )|_init|_fini)' || true)
+inner=$(grep -E 'pullbounds::(h5|options|detail|sha256)|Sha256' <<<"$syms" || true)
+if [[ -n $leaked || -n $inner ]]; then
+  echo "libpullbounds_runtime exports more than the public API:"; echo "$leaked"; echo "$inner"; exit 1
+fi
+for h in box_qp.h detail option_rules.h h5io.h dormand_prince.h; do
+  if find "$work/prefix/include" -name "$h" | grep -q .; then echo "internal header $h is installed"; exit 1; fi
+done
+echo "runtime exports $(grep -c ' T pullbounds::' <<<"$syms") public functions, no internals"

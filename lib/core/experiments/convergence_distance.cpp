@@ -1,6 +1,6 @@
 #include "experiments/convergence_distance.h"
 
-#include "pullbounds/propagation.h"
+#include "pullbounds_internal/dormand_prince.h"
 
 #include <algorithm>
 #include <cmath>

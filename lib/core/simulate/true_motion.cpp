@@ -1,7 +1,7 @@
 #include "simulate/true_motion.h"
 
 #include "mechanics/moment.h"
-#include "pullbounds/propagation.h"
+#include "pullbounds_internal/dormand_prince.h"
 
 #include <cmath>
 #include <stdexcept>

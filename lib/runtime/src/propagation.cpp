@@ -1,5 +1,6 @@
 #include "pullbounds/propagation.h"
 
+#include "pullbounds_internal/dormand_prince.h"
 #include "pullbounds_internal/option_rules.h"
 
 #include <cmath>

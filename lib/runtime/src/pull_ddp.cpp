@@ -1,6 +1,6 @@
 #include "pullbounds/pull_ddp.h"
 
-#include "pullbounds/box_qp.h"
+#include "pullbounds_internal/box_qp.h"
 #include "pullbounds_internal/option_rules.h"
 
 #include <Eigen/Dense>

@@ -31,7 +31,9 @@
 
 #include <cstdint>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 enum class BoundSide { Upper, Lower };
@@ -69,3 +71,4 @@ DominationReport check_domination(const FourierSeries& f, BoundSide side, const 
                                   const DominationOptions& options = {});
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

@@ -9,7 +9,9 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct Pose2 {
@@ -34,3 +36,4 @@ std::vector<DubinsPath> dubins_candidates(const Pose2& start, const Pose2& goal,
 DubinsPath shortest_dubins(const Pose2& start, const Pose2& goal, double radius);
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

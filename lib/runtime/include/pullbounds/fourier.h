@@ -19,7 +19,9 @@
 // kink the derivative returned is the mean of the one-sided slopes.
 
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct FourierSeries {
@@ -39,3 +41,4 @@ struct FourierSeries {
 };
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

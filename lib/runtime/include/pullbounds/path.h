@@ -5,7 +5,9 @@
 
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct Segment {
@@ -49,3 +51,4 @@ PathRuleViolation check_segment(double d, double phi, double length_before);
 std::vector<Segment> read_path_csv(const std::string& path);
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

@@ -29,7 +29,9 @@
 #include <optional>
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct ObjectPose {
@@ -118,3 +120,4 @@ class PullPlanner {
 double nearest_branch(double theta, double reference);
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

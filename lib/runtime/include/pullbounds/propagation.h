@@ -26,7 +26,9 @@
 
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct OrientationInterval {
@@ -88,13 +90,6 @@ BoundsAlongPath propagate_bounds(const BoundCurves& curves, const ContactPoint& 
                                  const OrientationInterval& start_bounds, const std::vector<Segment>& path,
                                  const PropagationOptions& options = {});
 
-// One scalar ODE y' = f(y) over [0, length] with the same integrator, for any
-// callable f (used by the simulator and the convergence-distance report).
-// Returns y(length); *steps / *rejected are incremented when given.
-template <class F>
-double integrate_autonomous(F&& f, double y0, double length, double tolerance, double& step_hint,
-                            int max_steps, int* steps = nullptr, int* rejected = nullptr);
-
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END
 
-#include "pullbounds/detail/dormand_prince.h"

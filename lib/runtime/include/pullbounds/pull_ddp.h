@@ -10,7 +10,7 @@
 // target X_F = (x_T, y_T, theta_T, theta_T). Iterations: backward pass with
 // Gauss-Newton dynamics (second derivatives of f dropped, as iLQR) and the
 // majorising curvature of the pseudo-Huber terms (see pull_final_cost), the
-// control step from the box QP (projected Newton, box_qp.h) and feedback on
+// control step from the box QP (projected Newton, internal/pullbounds_internal/box_qp.h) and feedback on
 // the free controls only; control-space regularisation mu with Tassa's
 // schedule (increase on a non-PD QP or a failed line search, decrease on
 // success); forward pass with backtracking line search over
@@ -25,7 +25,9 @@
 
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct PullCost {
@@ -99,3 +101,4 @@ DdpResult solve_pull_ddp(const TabulatedCurve& upper, const TabulatedCurve& lowe
                          const PullCost& cost = {}, const DdpOptions& options = {});
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

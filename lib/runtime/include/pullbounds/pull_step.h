@@ -14,7 +14,9 @@
 #include "pullbounds/tabulated_curve.h"
 
 #include <Eigen/Core>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 using PullState = Eigen::Matrix<double, 5, 1>;
@@ -33,3 +35,4 @@ PullState pull_step(const TabulatedCurve& upper, const TabulatedCurve& lower, co
                     const PullControl& U, PullStepJacobians* jac = nullptr);
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

@@ -18,7 +18,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 class TableError : public std::runtime_error {
@@ -106,3 +108,4 @@ class Table {
 std::string class_key_of(const std::string& class_spelling);
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

@@ -6,7 +6,9 @@
 
 #include <string>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct TableDifference {
@@ -26,3 +28,4 @@ struct TableDiffReport {
 TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, size_t max_listed = 50);
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

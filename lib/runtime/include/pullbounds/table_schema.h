@@ -4,6 +4,8 @@
 // prose version of this header; change both together and bump the version:
 // minor for additions a reader may ignore, major for anything else.
 
+#include "pullbounds/visibility.h"
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds::schema {
 
 // 2.0: certified cells, integrity digest, fletcher32 on every dataset; a 1.x
@@ -102,3 +104,4 @@ inline constexpr const char* kAttrEvaluations = "evaluations";            // LP 
 inline constexpr const char* kAttrCellEvaluations = "cell_evaluations";  // LP solves of the cells
 
 }  // namespace pullbounds::schema
+PULLBOUNDS_PUBLIC_END

@@ -18,7 +18,9 @@
 
 #include <cmath>
 #include <vector>
+#include "pullbounds/visibility.h"
 
+PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 class TabulatedCurve {
@@ -59,3 +61,4 @@ class TabulatedCurve {
 };
 
 }  // namespace pullbounds
+PULLBOUNDS_PUBLIC_END

@@ -110,9 +110,13 @@ std::array<double, N> dormand_prince(F&& f, std::array<double, N> y, double leng
 
 namespace pullbounds {
 
+// One scalar ODE y' = f(y) over [0, length] with the same integrator as the
+// bound propagation, for any callable f (the simulator and the
+// convergence-distance report). Returns y(length); *steps / *rejected are
+// incremented when given.
 template <class F>
 double integrate_autonomous(F&& f, double y0, double length, double tolerance, double& step_hint, int max_steps,
-                            int* steps, int* rejected) {
+                            int* steps = nullptr, int* rejected = nullptr) {
   auto g = [&](const std::array<double, 1>& y) { return std::array<double, 1>{f(y[0])}; };
   return detail::dormand_prince<1>(g, std::array<double, 1>{y0}, length, tolerance, step_hint, max_steps, steps,
                                    rejected)[0];
