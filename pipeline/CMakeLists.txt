@@ -5,7 +5,7 @@ target_link_libraries(pullbounds_cli PRIVATE pullbounds::runtime pullbounds_runt
 
 function(pullbounds_add_stage name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE pullbounds::core pullbounds_cli)
+  target_link_libraries(${name} PRIVATE pullbounds::core pullbounds_cli pullbounds_runtime_internal)
   set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()

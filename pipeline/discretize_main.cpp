@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     size_t points = 0, contacts = 0;
     for (const auto& m : models) {
       points += m.support.size();
-      contacts += m.spec->contacts.size();
+      contacts += m.spec.contacts.size();
     }
     std::cout << "pullbounds-discretize: " << models.size() << " objects, " << contacts << " contacts, "
               << points << " support points -> " << out << "\n";

@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
     if (auto k = args.get("--contact")) {
       const long kk = args.integer("--contact", 0, static_cast<long>(planner.contacts()) - 1);
       if (!planner.feasible(static_cast<size_t>(kk)))
-        throw std::runtime_error("class '" + cls + "' is empty at contact " + *k);
+        throw EmptyClassError("class '" + cls + "' is empty at contact " + *k);
       opt.contacts = {static_cast<size_t>(kk)};
     }
     const Plan plan = planner.plan(start, goal, ws, opt);

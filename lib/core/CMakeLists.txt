@@ -47,5 +47,8 @@ set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp PROPERTI
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_core
-  PUBLIC pullbounds::runtime Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX pullbounds_runtime_internal
-  PRIVATE CGAL::CGAL)
+  PUBLIC pullbounds::runtime Eigen3::Eigen OpenMP::OpenMP_CXX
+  # No core header includes yaml-cpp, CGAL or the runtime's internal headers
+  # except the table writers' (geometry_writer.h, sweep_file.h): the stages
+  # and tests that include those link pullbounds_runtime_internal themselves.
+  PRIVATE yaml-cpp CGAL::CGAL pullbounds_runtime_internal)

@@ -6,12 +6,12 @@ namespace pullbounds::model {
 
 mechanics::SupportSet ObjectModel::support_set(size_t contact,
                                                const mechanics::BoundClass& bound_class) const {
-  return mechanics::make_support_set(support, spec->outline, spec->contacts.at(contact),
-                                     spec->cops.at(contact), bound_class, spec->peshkin);
+  return mechanics::make_support_set(support, spec.outline, spec.contacts.at(contact), spec.cops.at(contact),
+                                     bound_class, spec.peshkin);
 }
 
 ObjectModel build_model(const config::ObjectSpec& spec) {
-  return ObjectModel{&spec, geometry::discretize_support(spec.outline, spec.grid_spacing)};
+  return ObjectModel{spec, geometry::discretize_support(spec.outline, spec.grid_spacing)};
 }
 
 std::vector<ObjectModel> build_models(const config::Config& config) {

@@ -2,14 +2,12 @@
 
 #include "mechanics/moment.h"
 
+#include "pullbounds/angles.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace pullbounds::solve {
-namespace {
-// |sin rho| at or below this puts the CoP on the pull line (a few ulps of pi).
-constexpr double kPullLineSine = 1e-15;
-}  // namespace
 
 FrameProblem make_frame_problem(const mechanics::SupportSet& set, double rho) {
   FrameProblem fp;

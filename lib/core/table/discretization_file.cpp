@@ -16,8 +16,8 @@ void write_discretization(const config::Config& config, const std::vector<model:
     h5::Handle objects = h5::create_group(root, schema::kObjects);
     const h5::Node objects_node{objects.id(), path, std::string("/") + schema::kObjects};
     for (const auto& m : models) {
-      h5::Handle g = h5::create_group(objects_node, m.spec->name);
-      write_object_geometry(h5::Node{g.id(), path, objects_node.path + "/" + m.spec->name}, m);
+      h5::Handle g = h5::create_group(objects_node, m.spec.name);
+      write_object_geometry(h5::Node{g.id(), path, objects_node.path + "/" + m.spec.name}, m);
     }
     file.close();
   }

@@ -40,7 +40,7 @@ void write_provenance(const h5::Node& root, const config::Config& config, const 
 }
 
 void write_object_geometry(const h5::Node& g, const model::ObjectModel& model) {
-  const config::ObjectSpec& spec = *model.spec;
+  const config::ObjectSpec& spec = model.spec;
   std::vector<geometry::Vec2> vertices;
   std::vector<int32_t> offsets{0};
   for (const auto& poly : spec.outline) {

@@ -1,5 +1,7 @@
 #include "pullbounds/cell_domination.h"
 
+#include "pullbounds/angles.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,9 +10,8 @@
 namespace pullbounds {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-// |sin| below this marks a kink point of the series (rho = 0 or +-pi as doubles).
-constexpr double kKinkSine = 1e-15;
+// |sin| at or below this marks a kink point of the series (rho = 0 or +-pi as doubles).
+constexpr double kKinkSine = kPullLineSine;
 
 // f and its one-sided derivative at rho (from the right when `right`).
 // FourierSeries::evaluate is exact away from the kinks; at a kink

@@ -1,5 +1,7 @@
 #include "pullbounds/fourier.h"
 
+#include "pullbounds/angles.h"
+
 #include <cmath>
 
 namespace pullbounds {
@@ -46,9 +48,9 @@ FourierSeries::ValueAndDerivative FourierSeries::evaluate(double rho) const {
       hs = std::sqrt(0.5 * (1.0 - c1));
       hc = std::abs(s1) / (2.0 * hs);
     }
-    // |sin rho| <= 1e-15 is a kink (rho = 0 or pi as doubles; the solvers snap it too):
-    // the mean of the one-sided slopes.
-    const double sgn = s1 > 1e-15 ? 0.5 : (s1 < -1e-15 ? -0.5 : 0.0);
+    // |sin rho| <= kPullLineSine is a kink (rho = 0 or pi as doubles; the
+    // solvers snap it too): the mean of the one-sided slopes.
+    const double sgn = s1 > kPullLineSine ? 0.5 : (s1 < -kPullLineSine ? -0.5 : 0.0);
     value += kink_zero * hs + kink_pi * hc;
     deriv += sgn * (kink_zero * hc - kink_pi * hs);
   }

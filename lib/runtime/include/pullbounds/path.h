@@ -3,9 +3,11 @@
 // Each segment has a length d >= 0 (metres) and a world heading phi (radians,
 // counter-clockwise from the world x axis). Headings are not wrapped.
 
+#include "pullbounds/point.h"
+#include "pullbounds/visibility.h"
+
 #include <string>
 #include <vector>
-#include "pullbounds/visibility.h"
 
 PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
@@ -15,9 +17,8 @@ struct Segment {
   double heading = 0;  // phi, rad
 };
 
-struct ContactPoint {
-  double x = 0, y = 0;  // world, m
-};
+// A contact's position, world frame, m: the API's one point type.
+using ContactPoint = Point2;
 
 // The segments joining consecutive polyline vertices. A zero-length step
 // keeps the previous heading (the bounds do not move over it).

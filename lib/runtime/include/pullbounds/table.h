@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "pullbounds/point.h"
 #include "pullbounds/visibility.h"
 
 PULLBOUNDS_PUBLIC_BEGIN
@@ -36,10 +37,6 @@ class TableError : public std::runtime_error {
 class EmptyClassError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
-};
-
-struct Point2 {
-  double x = 0, y = 0;
 };
 
 // One class at one contact: samples and fits of alpha (upper) and beta (lower).

@@ -14,6 +14,7 @@
 // the derivative is that of the interpolant (consistent with its values).
 // Thread-safe after construction.
 
+#include "pullbounds/angles.h"
 #include "pullbounds/fourier.h"
 
 #include <cmath>
@@ -54,7 +55,6 @@ class TabulatedCurve {
   bool empty() const { return coeff_.empty(); }
 
  private:
-  static constexpr double kPi = 3.14159265358979323846;
   int n_ = 0;
   double inv_h_ = 0, inv_n_ = 0, margin_ = 0;
   std::vector<double> coeff_;  // 4 per cell: value, h f', and the two cubic terms, in t in [0, 1)
