@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace {
@@ -26,8 +27,9 @@ const char* kUsage =
     "  is the start). Defaults: N = 100, d_max = 0.01 m, weights 5000,5000,1000,1000,\n"
     "  delta 0.01,0.01,0.02,0.02 (m, m, rad, rad), lambda 40, Dubins radii 0.05,0.1,0.2 m.\n"
     "  Limits: x, y in [-1e4, 1e4] m (a start or goal outside the workspace: no plan), psi in\n"
-    "  [-1000, 1000] rad, W, H in (0, 1e4] m, N 1..100000, M in [1e-6, 1] m, weights and lambda\n"
-    "  in [0, 1e9], deltas in [1e-9, 1e3], at most 16 radii in [1e-4, 100] m.\n"
+    "  [-1000, 1000] rad, W, H in (0, 1e4] m; the planner's own rules (PlannerOptions::validate,\n"
+    "  reported with the flag): N 1..100000, M in [1e-6, 1] m, weights and lambda in [0, 1e9],\n"
+    "  deltas in [1e-9, 1e3], 1..16 radii in [1e-4, 100] m.\n"
     "  Exit 0: planned; 3: no plan inside the workspace (a result); 1: bad input; 2: usage.";
 
 std::string num(double v) { return pullbounds::cli::json_number(v, 10); }
@@ -58,26 +60,39 @@ int main(int argc, char** argv) {
       if (!(wh[0] > 0 && wh[1] > 0)) throw cli::UsageError("--workspace W,H must be positive (metres)");
       ws = Workspace{wh[0], wh[1]};
     }
+    // The flags fill PlannerOptions; its validate() holds the rules (ranges,
+    // counts), so the only checks here are that each value is a number the
+    // field can hold. The first broken rule is reported with its flag.
     PlannerOptions opt;
-    opt.steps = static_cast<int>(args.integer("--steps", 1, 100000, 100));
-    opt.ddp.d_max = args.number("--d-max", 1e-6, 1.0, "m", 0.01);
+    constexpr double kAny = 1e300;  // finite
+    opt.steps = static_cast<int>(args.integer("--steps", std::numeric_limits<int>::min(),
+                                              std::numeric_limits<int>::max(), opt.steps));
+    opt.ddp.d_max = args.number("--d-max", -kAny, kAny, "m", opt.ddp.d_max);
     if (auto w = args.get("--weights")) {
-      const auto k = cli::parse_numbers(*w, 4, "--weights KX,KY,KU,KL", 0.0, 1e9, "");
+      const auto k = cli::parse_numbers(*w, 4, "--weights KX,KY,KU,KL", -kAny, kAny, "");
       opt.cost.weights = Eigen::Vector4d(k[0], k[1], k[2], k[3]);
     }
     if (auto w = args.get("--delta")) {
-      const auto d = cli::parse_numbers(*w, 4, "--delta DX,DY,DU,DL", 1e-9, 1e3, "m, m, rad, rad");
+      const auto d = cli::parse_numbers(*w, 4, "--delta DX,DY,DU,DL", -kAny, kAny, "m, m, rad, rad");
       opt.cost.delta = Eigen::Vector4d(d[0], d[1], d[2], d[3]);
     }
-    opt.cost.lambda = args.number("--lambda", 0.0, 1e9, "", opt.cost.lambda);
+    opt.cost.lambda = args.number("--lambda", -kAny, kAny, "1/m^2", opt.cost.lambda);
     if (auto r = args.get("--radii")) {
       opt.turning_radii.clear();
       std::stringstream rs(*r);
       for (std::string item; std::getline(rs, item, ',');) {
-        if (opt.turning_radii.size() >= 16) throw cli::UsageError("--radii: at most 16 radii");
-        opt.turning_radii.push_back(cli::parse_number(item, "--radii", 1e-4, 100.0, "m"));
+        if (opt.turning_radii.size() > PlannerOptions::kMaxTurningRadii)  // bounds the parse; validate() says the rule
+          break;
+        opt.turning_radii.push_back(cli::parse_number(item, "--radii", -kAny, kAny, "m"));
       }
-      if (opt.turning_radii.empty()) throw cli::UsageError("--radii: give at least one radius");
+    }
+    const std::vector<std::pair<std::string, std::string>> flag_of = {
+        {"steps", "--steps"},        {"ddp.d_max", "--d-max"}, {"cost.weights", "--weights"},
+        {"cost.delta", "--delta"},   {"cost.lambda", "--lambda"}, {"turning_radii", "--radii"}};
+    for (const std::string& broken : opt.validate()) {
+      for (const auto& [field, flag] : flag_of)
+        if (broken.rfind("PlannerOptions::" + field, 0) == 0) throw cli::UsageError(flag + ": " + broken);
+      throw std::invalid_argument(broken);  // a rule no flag sets: a bug here, not a usage error
     }
     const ObjectPose start{s[0], s[1], s[2]}, goal{g[0], g[1], g[2]};
     if (auto k = args.get("--contact")) {

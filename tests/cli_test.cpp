@@ -199,6 +199,24 @@ TEST(PlanCli, NoPlanInsideTheWorkspaceIsAStatusWithExitThree) {
   EXPECT_NE(bad.out.find("--start x,y,psi"), std::string::npos) << bad.out;
 }
 
+TEST(PlanCli, PlannerRulesComeFromPlannerOptionsWithTheFlagNamed) {
+  // The CLI only checks that a value is a number; the rule and its text are
+  // PlannerOptions::validate's, reported under the flag that set the field.
+  const std::string plan = bin("pullbounds-plan") + " --table " + src("tables/acrylic.h5") +
+                           " --start 0.25,0.25,0.3 --goal 0.5,0.35,1.2";
+  const std::pair<const char*, const char*> cases[] = {
+      {" --d-max 5", "pullbounds-plan: error: --d-max: PlannerOptions::ddp.d_max = 5: must be in [1e-6, 1] m"},
+      {" --steps 0", "pullbounds-plan: error: --steps: PlannerOptions::steps = 0: must be in 1..100000"},
+      {" --lambda -1", "pullbounds-plan: error: --lambda: PlannerOptions::cost.lambda = -1: must be in [0, 1e9] 1/m^2"},
+      {" --radii 0.1,200", "pullbounds-plan: error: --radii: PlannerOptions::turning_radii[1] = 200: must be in [1e-4, 100] m"},
+  };
+  for (const auto& [flags, line] : cases) {
+    const RunResult r = run(plan + flags);
+    EXPECT_EQ(r.code, 2) << flags << ": " << r.out;
+    EXPECT_NE(r.out.find(line), std::string::npos) << flags << ": " << r.out;
+  }
+}
+
 TEST(AllClis, VersionNamesTheVersionAndTheCommit) {
   for (const char* name : {"pullbounds-discretize", "pullbounds-sweep", "pullbounds-merge", "pullbounds-fit",
                            "pullbounds-verify", "pullbounds-diff", "pullbounds-query", "pullbounds-report",

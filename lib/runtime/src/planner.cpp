@@ -41,8 +41,8 @@ std::vector<std::string> PlannerOptions::validate() const {
             "must be in [1e-9, 1e3] (m, m, rad, rad)");
   }
   r.check(cost.lambda >= 0.0 && cost.lambda <= 1e9, "cost.lambda", cost.lambda, "must be in [0, 1e9] 1/m^2");
-  r.check(!turning_radii.empty() && turning_radii.size() <= 16, "turning_radii",
-          std::to_string(turning_radii.size()) + " radii", "give 1..16 radii");
+  r.check(!turning_radii.empty() && turning_radii.size() <= kMaxTurningRadii, "turning_radii",
+          std::to_string(turning_radii.size()) + " radii", "give 1.." + std::to_string(kMaxTurningRadii) + " radii");
   for (size_t j = 0; j < turning_radii.size(); ++j)
     r.check(turning_radii[j] >= 1e-4 && turning_radii[j] <= 100.0, "turning_radii[" + std::to_string(j) + "]",
             turning_radii[j], "must be in [1e-4, 100] m");

@@ -50,6 +50,7 @@ struct PlannerOptions {
   int threads = 0;                               // contacts planned in parallel; 0 = all cores
   std::vector<size_t> contacts;                  // plan() considers only these (empty: all)
   std::vector<double> turning_radii{0.05, 0.1, 0.2};  // m, Dubins initial guesses
+  static constexpr size_t kMaxTurningRadii = 16;
   PullCost cost;
   DdpOptions ddp;
   PropagationOptions propagation;
