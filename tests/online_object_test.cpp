@@ -150,7 +150,7 @@ TEST(OnlineObject, EveryRuleHasAClearError) {
   const auto exact = pm::parse_bound_class("exact");
   EXPECT_NE(message_of([&] { box.bounds({0.2, 0.0}, {0.1}, exact); }).find("lies outside the object"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { box.bounds({0.0, 0.0}, {0.1}, exact); }).find("coincides with the CoP"),
+  EXPECT_NE(message_of([&] { box.bounds({0.0, 0.0}, {0.1}, exact); }).find("coincides with the contact"),
             std::string::npos);
   EXPECT_NE(message_of([&] { box.bounds({0.05, 0.0}, {std::nan("")}, exact); }).find("rho[0]"), std::string::npos);
   EXPECT_NE(message_of([&] { box.bounds({0.05, 0.0}, {}, exact); }).find("rho: give at least one"),

@@ -19,6 +19,7 @@ add_library(pullbounds_core STATIC
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp
+  geometry/cop_rules.cpp
   geometry/shapes.cpp
   io/atomic_output.cpp
   mechanics/bound_class.cpp

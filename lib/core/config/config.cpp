@@ -1,6 +1,7 @@
 #include "config/config.h"
 
 #include "config/yaml_reader.h"
+#include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
 #include "geometry/npod.h"
 #include "geometry/limits.h"
@@ -26,7 +27,6 @@ using geometry::limits::kGeometrySlack;
 using geometry::limits::kMaxCoordinate;
 using geometry::limits::kMaxGridSpacing;
 using geometry::limits::kMaxSupportPoints;
-using geometry::limits::kMinCopDistance;
 using geometry::limits::kMinGridSpacing;
 constexpr long kMaxCount = 10000;
 // A whole config: the sweep keeps every (task, dense rho) result in memory
@@ -222,8 +222,8 @@ void read_cop(const Ctx& c, const Node& node, const std::string& path, ObjectSpe
       c.r.check_keys(node, path, {"rule", "weight"});
       obj.cop_rule = CopRule::PressPull;
       obj.press_pull_weight = c.r.number(node["weight"], path + ".weight");
-      if (!(obj.press_pull_weight >= 0 && obj.press_pull_weight < 1))
-        c.r.fail(node["weight"], path + ".weight", "must lie in [0, 1)");
+      if (!geometry::press_pull_weight_ok(obj.press_pull_weight))
+        c.r.fail(node["weight"], path + ".weight", geometry::kPressPullWeightRule);
     } else {
       c.r.fail(node["rule"], path + ".rule", "must be one of centroid, point, press_pull");
     }
@@ -234,12 +234,10 @@ void read_cop(const Ctx& c, const Node& node, const std::string& path, ObjectSpe
   obj.cops.clear();
   for (size_t k = 0; k < obj.contacts.size(); ++k) {
     const Vec2 cop = obj.cop_rule == CopRule::PressPull
-                         ? Vec2((1 - obj.press_pull_weight) * centroid + obj.press_pull_weight * obj.contacts[k])
+                         ? geometry::press_pull_cop(centroid, obj.contacts[k], obj.press_pull_weight)
                          : point;
-    if (!geometry::in_convex_polygon(hull, cop, kGeometrySlack))
-      c.r.fail(node, path, "CoP lies outside the support's convex hull");
-    if ((cop - obj.contacts[k]).norm() < kMinCopDistance)
-      c.r.fail(node, path, "CoP coincides with contact " + std::to_string(k) + " (rho undefined)");
+    if (const std::string broken = geometry::cop_rule_violation(hull, cop, obj.contacts[k]); !broken.empty())
+      c.r.fail(node, path, "CoP " + broken + ", at contact " + std::to_string(k));
     obj.cops.push_back(cop);
   }
 }

@@ -2,6 +2,7 @@
 
 #include "config/config.h"
 #include "fit/fourier_fit.h"
+#include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
 #include "geometry/limits.h"
 #include "geometry/polygon_validity.h"
@@ -88,8 +89,8 @@ Object::Object(const std::vector<std::vector<Vec2>>& outline, const ObjectOption
   for (const auto& p : outline_) vertices.insert(vertices.end(), p.vertices.begin(), p.vertices.end());
   hull_ = geometry::convex_hull(vertices);
   const CopChoice& c = options.cop;
-  if (c.rule == CopChoice::Rule::PressPull && !(c.weight >= 0.0 && c.weight < 1.0))
-    fail("cop press_pull weight = " + num(c.weight), "must lie in [0, 1)");
+  if (c.rule == CopChoice::Rule::PressPull && !geometry::press_pull_weight_ok(c.weight))
+    fail("cop press_pull weight = " + num(c.weight), geometry::kPressPullWeightRule);
   if (c.rule == CopChoice::Rule::Point && !geometry::in_convex_polygon(hull_, c.point, limits::kGeometrySlack))
     fail("cop (" + num(c.point.x()) + ", " + num(c.point.y()) + ")", "lies outside the support's convex hull");
 }
@@ -98,12 +99,11 @@ Vec2 Object::cop(const Vec2& contact) const {
   const std::string where = "contact (" + num(contact.x()) + ", " + num(contact.y()) + ")";
   if (!(contact.allFinite() && geometry::on_or_inside(outline_, contact, limits::kGeometrySlack))) fail(where, "lies outside the object");
   const CopChoice& c = options_.cop;
-  const Vec2 cop = c.rule == CopChoice::Rule::PressPull ? Vec2((1 - c.weight) * centroid_ + c.weight * contact)
+  const Vec2 cop = c.rule == CopChoice::Rule::PressPull ? geometry::press_pull_cop(centroid_, contact, c.weight)
                    : c.rule == CopChoice::Rule::Point   ? c.point
                                                         : centroid_;
-  if (!geometry::in_convex_polygon(hull_, cop, limits::kGeometrySlack))
-    fail("cop", "lies outside the support's convex hull");
-  if ((cop - contact).norm() < limits::kMinCopDistance) fail(where, "coincides with the CoP (rho undefined)");
+  if (const std::string broken = geometry::cop_rule_violation(hull_, cop, contact); !broken.empty())
+    fail("cop (" + num(cop.x()) + ", " + num(cop.y()) + ") for " + where, broken);
   return cop;
 }
 
