@@ -5,7 +5,7 @@ add_library(pullbounds_test_support STATIC support/random_cases.cpp support/boun
 target_include_directories(pullbounds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_test_support PUBLIC pullbounds::core GTest::gtest)
 
-# One *_test.cpp per unit: pullbounds_add_test(NAME) builds NAME.cpp.
+# One *_test.cpp per unit: pullbounds_add_test(NAME [ctest properties...]) builds NAME.cpp.
 # GoogleTest and Eigen are parsed once for all tests: the first test builds a
 # precompiled header the others reuse (same flags and definitions).
 set(PULLBOUNDS_TEST_PCH_OWNER "")
@@ -25,8 +25,18 @@ function(pullbounds_add_test name)
   target_compile_definitions(${name} PRIVATE
     PULLBOUNDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PULLBOUNDS_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${ARGN})
 endfunction()
+
+# The smoke config's sweep, computed once per ctest run by the stage binary
+# and read by the pipeline tests (each test is its own process: computing it
+# in each cost ~25 CPU-s of make test). Run directly, pipeline_test computes
+# it itself (PULLBOUNDS_SMOKE_SWEEP unset).
+set(PULLBOUNDS_SMOKE_SWEEP ${PROJECT_BINARY_DIR}/test_data/smoke.sweep.h5)
+add_test(NAME smoke_sweep_fixture
+         COMMAND ${CMAKE_COMMAND} -E env bash -c "mkdir -p ${PROJECT_BINARY_DIR}/test_data && \
+                 ${PROJECT_BINARY_DIR}/bin/pullbounds-sweep ${PROJECT_SOURCE_DIR}/configs/smoke.yaml -o ${PULLBOUNDS_SMOKE_SWEEP} --threads 2")
+set_tests_properties(smoke_sweep_fixture PROPERTIES FIXTURES_SETUP smoke_sweep TIMEOUT 300)
 
 pullbounds_add_test(fourier_test)
 pullbounds_add_test(geometry_test)
@@ -44,7 +54,7 @@ pullbounds_add_test(shipped_tables_test)
 pullbounds_add_test(fast_vs_reference_test)
 pullbounds_add_test(cli_test)
 target_link_libraries(cli_test PRIVATE pullbounds_cli)  # the JSON formatters
-pullbounds_add_test(pipeline_test)
+pullbounds_add_test(pipeline_test FIXTURES_REQUIRED smoke_sweep ENVIRONMENT PULLBOUNDS_SMOKE_SWEEP=${PULLBOUNDS_SMOKE_SWEEP})
 pullbounds_add_test(propagation_test)
 pullbounds_add_test(guarantee_test)
 pullbounds_add_test(report_test)

@@ -8,6 +8,7 @@
 #include "pullbounds/table_diff.h"
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/h5io.h"
+#include "pullbounds_internal/sha256.h"
 #include "pullbounds_internal/table_digest.h"
 #include "sweep/sweep.h"
 #include "table/sweep_file.h"
@@ -17,6 +18,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -40,8 +43,18 @@ const std::vector<model::ObjectModel>& models() {
   static const auto m = model::build_models(smoke());
   return m;
 }
+// The smoke sweep at 2 threads: ctest's smoke_sweep_fixture writes it once
+// per run with pullbounds-sweep (PULLBOUNDS_SMOKE_SWEEP); without it (the
+// binary run by hand) it is computed here. A file of another config is refused.
 const sweep::SweepResult& full_sweep() {
-  static const auto r = sweep::run_sweep(smoke(), models(), sweep::Shard{}, 2);
+  static const auto r = [] {
+    const char* path = std::getenv("PULLBOUNDS_SMOKE_SWEEP");
+    if (!path || !fs::exists(path)) return sweep::run_sweep(smoke(), models(), sweep::Shard{}, 2);
+    std::string sha;
+    sweep::SweepResult s = table::read_sweep(path, &sha);
+    if (sha != io::sha256_hex(smoke().text)) throw std::runtime_error(std::string(path) + ": not the smoke config's sweep");
+    return s;
+  }();
   return r;
 }
 fs::path tmp(const std::string& name) {

@@ -1,6 +1,7 @@
 #include "fit/fourier_fit.h"
 
 #include "fit/dual_qp.h"
+#include "pullbounds/angles.h"
 
 #include <Eigen/Dense>
 
@@ -93,8 +94,8 @@ struct Attempt {
 // a strictly convex QP (a small ridge keeps G definite when there are fewer
 // rows than coefficients), solved by the dual active-set method (dual_qp.h).
 Attempt conservative_fit(const std::vector<double>& rho, const std::vector<double>& y,
-                         const std::vector<double>& weight, const std::vector<double>& rho_c, const std::vector<double>& y_c, Side side,
-                         const Basis& basis, double slack) {
+                         const std::vector<double>& weight, const std::vector<double>& rho_c,
+                         const std::vector<double>& y_c, Side side, const Basis& basis, double slack) {
   // f(0) = 0 is eliminated, not imposed: with e = row(0) (e_0 = 1),
   // c_0 = -sum_{j>=1} e_j c_j, so every row r becomes r_red = r[1:] - r_0 e[1:]
   // and the equilibrium holds exactly whatever the QP's round-off.
@@ -175,9 +176,9 @@ double cert_at(const CellTable& cells, double rho) {
   return (*cells.cert)[2 * k] + (*cells.cert)[2 * k + 1] * std::sin(rho);
 }
 
-// The objective rows of the conservative fit: the samples at weight 1 and,
-// with cells, the node certificates (the tightest the fit may come) for
-// |rho| <= kWeightedRange; rows there get the relative weight
+// The objective rows of the conservative fit: the samples at weight 1 and
+// the node certificates (node_r, node_t: the tightest the fit may come; none
+// without cells) for |rho| <= kWeightedRange; rows there get the relative weight
 //   w = W Y / (|t| + kWeightFloor Y) (max(|rho|, kWeightRhoFloor) / kWeightedRange)^(-1/2)
 // (W = equilibrium_weight, Y = max |y|, t the row's target), so the fit is
 // judged near the equilibrium by its relative error, as the distance to
@@ -185,26 +186,23 @@ double cert_at(const CellTable& cells, double rho) {
 // int drho / |gamma|, whose change is int (delta gamma / gamma^2) drho, and
 // the rows are uniform in rho while that integral is uniform in log rho
 // (hence the rho^-1/2 on a squared objective). Sample rows keep at least 1.
-constexpr double kWeightedRange = 1.5707963267948966;  // rad
+constexpr double kWeightedRange = 0.5 * kPi;  // rad
 constexpr double kWeightFloor = 0.01;
 constexpr double kWeightRhoFloor = 0.01;  // rad
 
-void objective_rows(const std::vector<double>& rho, const std::vector<double>& y, const CellTable* cells, Side side,
-                    double W, std::vector<double>& orho, std::vector<double>& oy, std::vector<double>& ow) {
+void objective_rows(const std::vector<double>& rho, const std::vector<double>& y, const std::vector<double>& node_r,
+                    const std::vector<double>& node_t, double W, std::vector<double>& orho, std::vector<double>& oy,
+                    std::vector<double>& ow) {
   orho = rho;
   oy = y;
   ow.assign(rho.size(), 1.0);
   if (!(W > 0.0)) return;
-  if (cells) {
-    std::vector<double> nr, nt;
-    node_targets(*cells, side, nr, nt);
-    for (size_t j = 0; j < nr.size(); ++j)
-      if (std::abs(nr[j]) <= kWeightedRange) {
-        orho.push_back(nr[j]);
-        oy.push_back(nt[j]);
-        ow.push_back(0.0);
-      }
-  }
+  for (size_t j = 0; j < node_r.size(); ++j)
+    if (std::abs(node_r[j]) <= kWeightedRange) {
+      orho.push_back(node_r[j]);
+      oy.push_back(node_t[j]);
+      ow.push_back(0.0);
+    }
   double Y = 0.0;
   for (double v : y) Y = std::max(Y, std::abs(v));
   if (!(Y > 0.0)) return;
@@ -245,6 +243,11 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
   DominationOptions dom;
   dom.slack = slack;
 
+  // Constraint targets and objective rows do not depend on the order K.
+  std::vector<double> node_r, node_t, orho, oy, ow;
+  if (use_cells) node_targets(*cells, side, node_r, node_t);
+  if (conservative) objective_rows(rho, y, node_r, node_t, options.equilibrium_weight, orho, oy, ow);
+
   auto fit_order = [&](int K) {
     CurveFit fit;
     const Basis basis{K, conservative};
@@ -257,14 +260,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
       c = A.colPivHouseholderQr().solve(
           Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size())));
     } else {
-      std::vector<double> cr = rho_check, cy = y_check;
-      if (use_cells) {
-        cr.clear();
-        cy.clear();
-        node_targets(*cells, side, cr, cy);
-      }
-      std::vector<double> orho, oy, ow;
-      objective_rows(rho, y, use_cells ? cells : nullptr, side, options.equilibrium_weight, orho, oy, ow);
+      std::vector<double> cr = use_cells ? node_r : rho_check, cy = use_cells ? node_t : y_check;
       bool have = false;
       for (int round = 0; round < (use_cells ? kDominationRounds : 1); ++round) {
         const Attempt at = conservative_fit(orho, oy, ow, cr, cy, side, basis, slack);
