@@ -19,11 +19,6 @@ namespace pullbounds::table {
 using pullbounds::CellTable;
 namespace {
 
-std::string contact_name(size_t k) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%s%03zu", schema::kContactPrefix, k);
-  return buf;
-}
 
 struct TaskFits {
   bool feasible = false;
@@ -136,8 +131,9 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       const h5::Node obn{og.id(), path, on.path + "/" + spec.name};
       write_object_geometry(obn, models[o]);
       for (size_t k = 0; k < spec.contacts.size(); ++k) {
-        h5::Handle cg = h5::create_group(obn, contact_name(k));
-        const h5::Node cn{cg.id(), path, obn.path + "/" + contact_name(k)};
+        const std::string cname = schema::contact_group(k);
+        h5::Handle cg = h5::create_group(obn, cname);
+        const h5::Node cn{cg.id(), path, obn.path + "/" + cname};
         h5::write_doubles(cn, schema::kContact, {spec.contacts[k].x(), spec.contacts[k].y()}, {2});
         h5::write_doubles(cn, schema::kCop, {spec.cops[k].x(), spec.cops[k].y()}, {2});
         h5::write_doubles(cn, schema::kRho, config.rho, {config.rho.size()});

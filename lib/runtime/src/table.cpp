@@ -147,8 +147,7 @@ Table Table::open(const std::string& path) {
       obj.support = points(finite_doubles(obn, schema::kSupport, 0, 2));
       const auto contacts = points(finite_doubles(obn, schema::kContacts, 0, 2));
       for (size_t k = 0; k < contacts.size(); ++k) {
-        char cname[32];
-        std::snprintf(cname, sizeof cname, "%s%03zu", schema::kContactPrefix, k);
+        const std::string cname = schema::contact_group(k);
         h5::Handle cg = h5::open_group(obn, cname);
         const h5::Node cn{cg.id(), path, obn.path + "/" + cname};
         ContactEntry c;

@@ -1,5 +1,7 @@
 #include "pullbounds/table_diff.h"
 
+#include "pullbounds/table_schema.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -59,9 +61,7 @@ TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, si
     for (size_t k = 0; k < oa.contacts.size(); ++k) {
       const ContactEntry& ca = oa.contacts[k];
       const ContactEntry& cb = ob->contacts[k];
-      char cname[32];
-      std::snprintf(cname, sizeof cname, "contact_%03zu", k);
-      const std::string base = oa.name + "/" + cname;
+      const std::string base = oa.name + "/" + schema::contact_group(k);
       if (ca.rho != cb.rho) {
         d.structural(base + "/rho: sample grids differ");
         continue;

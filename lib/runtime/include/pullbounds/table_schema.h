@@ -5,6 +5,11 @@
 // minor for additions a reader may ignore, major for anything else.
 
 #include "pullbounds/visibility.h"
+
+#include <cstddef>
+#include <cstdio>
+#include <string>
+
 PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds::schema {
 
@@ -50,7 +55,7 @@ inline constexpr const char* kContacts = "contacts";                 // (K, 2)
 inline constexpr const char* kCops = "cops";                         // (K, 2)
 inline constexpr const char* kContact = "contact";                   // (2,) per contact group
 inline constexpr const char* kCop = "cop";                           // (2,) per contact group
-inline constexpr const char* kContactPrefix = "contact_";            // contact_000 ...
+inline constexpr const char* kContactPrefix = "contact_";            // contact_000 ... (contact_group)
 inline constexpr const char* kRho = "rho";                           // (S,)
 inline constexpr const char* kOmegaLo = "omega_lo";                  // (S,)
 inline constexpr const char* kOmegaHi = "omega_hi";                  // (S,)
@@ -102,6 +107,13 @@ inline constexpr const char* kTasks = "tasks";         // group of task_NNNNN
 inline constexpr const char* kTaskPrefix = "task_";
 inline constexpr const char* kAttrEvaluations = "evaluations";            // LP solves of the point bounds
 inline constexpr const char* kAttrCellEvaluations = "cell_evaluations";  // LP solves of the cells
+
+// The group name of contact k: kContactPrefix and three digits (contact_007).
+inline std::string contact_group(size_t k) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%s%03zu", kContactPrefix, k);
+  return buf;
+}
 
 }  // namespace pullbounds::schema
 PULLBOUNDS_PUBLIC_END
