@@ -137,6 +137,9 @@ TEST(Config, FitEquilibriumWeightIsReadAndRangeChecked) {
   EXPECT_NE(error_of(with("{equilibrium_weight: .nan}")).find("must be a finite number"), std::string::npos);
   EXPECT_EQ(pc::parse_config(with("{equilibrium_weight: 2.5}"), "mem.yaml").fit.equilibrium_weight, 2.5);
   EXPECT_EQ(pc::parse_config(kGood, "mem.yaml").fit.equilibrium_weight, 0.1);  // the default
+  // The solver's tolerance rule is FastOptions', reported at its key.
+  EXPECT_EQ(error_of(good_with("rho: {count: 5}", "rho: {count: 5}\nsolver: {tolerance: 5}")),
+            "mem.yaml:3: solver.tolerance = 5: must be in [1e-14, 1] rad/m");
 }
 
 TEST(Config, RejectsDuplicateNamesAndBadContacts) {

@@ -8,6 +8,7 @@
 #include "geometry/polygon_validity.h"
 #include "geometry/random.h"
 #include "geometry/shapes.h"
+#include "solve/fast_solver.h"
 
 #include <algorithm>
 #include <cmath>
@@ -161,6 +162,21 @@ OutlineResult read_outline(const Ctx& c, const Node& node, const std::string& pa
              "must be one of polygon, csv, rectangle, ellipse, regular_polygon, npod");
   }
   return out;
+}
+
+// The Options structs state their own rules (validate(): "Type::field =
+// value: rule"); a config reports the first one broken at the YAML key that
+// set the field (`section.field`, its line), with the same rule text.
+void fail_on_first_rule(const Ctx& c, const Node& section, const std::string& name,
+                        const std::vector<std::string>& broken) {
+  if (broken.empty()) return;
+  const std::string& b = broken.front();
+  const size_t colons = b.find("::"), eq = b.find(" = "), rule = b.find(": ", eq == std::string::npos ? 0 : eq);
+  if (colons == std::string::npos || eq == std::string::npos || rule == std::string::npos)
+    throw std::logic_error("unexpected rule format: " + b);
+  const std::string field = b.substr(colons + 2, eq - colons - 2);
+  const Node key = section[field];
+  c.r.fail(key ? key : section, name + "." + field, b.substr(rule + 2));
 }
 
 std::vector<Vec2> read_contacts(const Ctx& c, const Node& node, const std::string& path,
@@ -348,11 +364,10 @@ Config parse_config(const std::string& text, const std::string& path) {
         c.r.fail(s["method"], "solver.method", e.what());
       }
     }
-    if (const Node t = s["tolerance"]) {
-      cfg.solver.tolerance = c.r.positive(t, "solver.tolerance");
-      if (!(cfg.solver.tolerance >= 1e-14 && cfg.solver.tolerance <= 1.0))
-        c.r.fail(t, "solver.tolerance", "must be in [1e-14, 1] rad/m");
-    }
+    if (s["tolerance"]) cfg.solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
+    solve::FastOptions fast;
+    fast.tolerance = cfg.solver.tolerance;
+    fail_on_first_rule(c, s, "solver", fast.validate());
   }
   if (const Node f = root["fit"]) {
     c.r.check_keys(f, "fit", {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight"});
@@ -368,13 +383,11 @@ Config parse_config(const std::string& text, const std::string& path) {
     if (f["max_order"]) cfg.fit.max_order = static_cast<int>(c.r.integer(f["max_order"], "fit.max_order", 0, 200));
     if (f["check_factor"])
       cfg.fit.check_factor = static_cast<int>(c.r.integer(f["check_factor"], "fit.check_factor", 1, 64));
-    if (const Node w = f["equilibrium_weight"]) {
-      cfg.fit.equilibrium_weight = c.r.number(w, "fit.equilibrium_weight");
-      if (!(cfg.fit.equilibrium_weight >= 0.0 && cfg.fit.equilibrium_weight <= 100.0))
-        c.r.fail(w, "fit.equilibrium_weight", "must be in [0, 100]");
-    }
+    if (f["equilibrium_weight"])
+      cfg.fit.equilibrium_weight = c.r.number(f["equilibrium_weight"], "fit.equilibrium_weight");
     if (cfg.fit.min_order > cfg.fit.max_order)
       c.r.fail(f["min_order"], "fit.min_order", "must be <= fit.max_order");
+    fail_on_first_rule(c, f, "fit", cfg.fit.validate());
   }
 
   const Node defaults = root["defaults"];
