@@ -5,6 +5,8 @@
 #include "mechanics/bound_class.h"
 #include "model/object_model.h"
 #include "online/online_object.h"
+#include "mechanics/outer_cells.h"
+#include "solve/outer_solver.h"
 #include "solve/solve_bound.h"
 
 #include <chrono>
@@ -22,7 +24,7 @@ const char* kUsage =
     "                        [--grid-spacing H] [--cop centroid|x,y|press_pull:W] [options]\n"
     "  RHO: --rho R | --rho R1,R2,... | --rho-count N (N values evenly on [-pi, pi]).\n"
     "  C: exact|fraction:F|peshkin. Options: [--solver fast|reference] [--tolerance TOL]\n"
-    "  [--support-csv OUT.csv] [--csv OUT.csv].\n"
+    "  [--support-csv OUT.csv] [--csv OUT.csv] [--outer [--outer-tolerance T]].\n"
     "  Prints one JSON line per rho: {omega_lo, omega_hi (rad per metre of contact travel), status,\n"
     "  n_points, cop, contact (body frame, m), seconds, ...}; with --csv, writes rho,status,omega_lo,\n"
     "  omega_hi (rad, -, rad/m, rad/m) there instead. --config mode: K is the 0-based contact of\n"
@@ -31,6 +33,10 @@ const char* kUsage =
     "  (default 0.004 m, in [1e-5, 10]), the CoP the area centroid (default), a point, or\n"
     "  press-pull with weight W in [0, 1). Ranges: |R| <= 100 rad (the bounds are 2 pi periodic),\n"
     "  at most 100000 rho, N in 2..100000, TOL in [1e-14, 1e-2] rad/m.\n"
+    "  --outer: also outer_lo, outer_hi (rad/m): bounds for the continuous object (the region itself,\n"
+    "  not its grid points; SPEC 10) from outside, within T (default 1e-6, in [1e-12, 1e-2]) rad/m of\n"
+    "  the relaxation's roots; outer_status, outer_evaluations, outer_leaves, outer_seconds. With\n"
+    "  --csv the columns outer_status,outer_lo,outer_hi follow.\n"
     "  Exit 0: answered (also status infeasible_class); 1: bad input or failure; 2: usage.";
 
 constexpr size_t kMaxQueryRho = 100000;
@@ -89,8 +95,8 @@ int main(int argc, char** argv) {
   return cli::run("pullbounds-query", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
                    {"--config", "--object", "--contact", "--rho", "--rho-count", "--class", "--solver", "--tolerance",
-                    "--support-csv", "--csv", "--polygon", "--grid-spacing", "--cop"},
-                   {});
+                    "--support-csv", "--csv", "--polygon", "--grid-spacing", "--cop", "--outer-tolerance"},
+                   {"--outer"});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
     const bool polygon_mode = args.get("--polygon").has_value();
     if (polygon_mode && (args.get("--config") || args.get("--object")))
@@ -109,6 +115,9 @@ int main(int argc, char** argv) {
     std::string name;
     long k = 0;
     mechanics::SupportSet set;
+    std::optional<mechanics::OuterSet> outer_set;
+    const bool outer = args.has("--outer");
+    if (!outer && args.get("--outer-tolerance")) throw cli::UsageError("--outer-tolerance goes with --outer");
     std::optional<config::Config> cfg;
     if (polygon_mode) {
       online::ObjectOptions oo;
@@ -117,6 +126,8 @@ int main(int argc, char** argv) {
       const auto xy = cli::parse_numbers(args.require("--contact"), 2, "--contact x,y", -100.0, 100.0, "m");
       const online::Object object(polygons_of(*args.get("--polygon")), oo);
       set = object.support_set({xy[0], xy[1]}, bc);
+      if (outer)
+        outer_set = mechanics::make_outer_set(object.outline(), oo.grid_spacing, set.contact, set.cop, bc, oo.peshkin);
       name = "polygon";
       k = -1;
     } else {
@@ -130,6 +141,8 @@ int main(int argc, char** argv) {
       k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
       const model::ObjectModel m = model::build_model(*spec);
       set = m.support_set(static_cast<size_t>(k), bc);
+      if (outer)
+        outer_set = mechanics::make_outer_set(spec->outline, spec->grid_spacing, set.contact, set.cop, bc, spec->peshkin);
     }
     const std::vector<double> rhos = rho_values(args);
     if (auto s = args.get("--solver")) {
@@ -146,12 +159,26 @@ int main(int argc, char** argv) {
     if (csv && args.get("--support-csv") && *csv == *args.get("--support-csv"))
       throw cli::UsageError("--csv and --support-csv name the same file");
 
+    solve::OuterOptions outer_options;
+    if (outer) outer_options.tolerance = args.number("--outer-tolerance", 1e-12, 1e-2, "rad/m", 1e-6);
     std::vector<solve::BoundResult> results(rhos.size());
-    std::vector<double> seconds(rhos.size());
+    std::vector<solve::OuterResult> outers(outer ? rhos.size() : 0);
+    std::vector<double> seconds(rhos.size()), outer_seconds(outers.size());
+    std::optional<solve::OuterSolver> outer_solver;
+    if (outer) outer_solver.emplace(outer_options);
     for (size_t j = 0; j < rhos.size(); ++j) {
       const auto t0 = std::chrono::steady_clock::now();
       results[j] = solve::solve_bound(set, rhos[j], method, tol);
-      seconds[j] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const auto t1 = std::chrono::steady_clock::now();
+      seconds[j] = std::chrono::duration<double>(t1 - t0).count();
+      if (!outer) continue;
+      // Start the outer searches at the inner bounds (inside the continuous
+      // interval for exact and Peshkin); any start gives a valid result.
+      const bool ok = results[j].status == solve::BoundStatus::Ok;
+      const double rho = std::remainder(rhos[j], 2.0 * M_PI);
+      outers[j] = outer_solver->solve(*outer_set, rho, rho, ok ? results[j].omega_lo : 0.0,
+                                      ok ? results[j].omega_hi : 0.0);
+      outer_seconds[j] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     if (auto csv = args.get("--support-csv")) {
       io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
@@ -172,11 +199,17 @@ int main(int argc, char** argv) {
       io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
       {
         std::ofstream f(out.temporary_path());
-        f << "rho,status,omega_lo,omega_hi\n";
+        f << "rho,status,omega_lo,omega_hi" << (outer ? ",outer_status,outer_lo,outer_hi" : "") << "\n";
         for (size_t j = 0; j < rhos.size(); ++j) {
           const bool ok = results[j].status == solve::BoundStatus::Ok;
           f << num(rhos[j]) << "," << solve::to_string(results[j].status) << "," << (ok ? num(results[j].omega_lo) : "")
-            << "," << (ok ? num(results[j].omega_hi) : "") << "\n";
+            << "," << (ok ? num(results[j].omega_hi) : "");
+          if (outer) {
+            const bool ook = outers[j].usable();
+            f << "," << solve::to_string(outers[j].status) << "," << (ook ? num(outers[j].outer_lo) : "") << ","
+              << (ook ? num(outers[j].outer_hi) : "");
+          }
+          f << "\n";
         }
         if (!f) throw std::runtime_error("cannot write " + *csv);
       }
@@ -184,7 +217,8 @@ int main(int argc, char** argv) {
     }
     for (size_t j = 0; j < rhos.size(); ++j) {
       const solve::BoundResult& r = results[j];
-      failed = failed || r.status == solve::BoundStatus::Failed;
+      failed = failed || r.status == solve::BoundStatus::Failed ||
+               (outer && outers[j].status == solve::BoundStatus::Failed);
       if (csv) continue;
       const bool ok = r.status == solve::BoundStatus::Ok;
       std::ostringstream js;
@@ -197,6 +231,15 @@ int main(int argc, char** argv) {
          << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations
          << ",\"seconds\":" << num(seconds[j]);
       if (!r.message.empty()) js << ",\"message\":" << cli::json_string(r.message);
+      if (outer) {
+        const solve::OuterResult& o = outers[j];
+        js << ",\"outer_status\":\"" << solve::to_string(o.status) << "\",\"outer_lo\":"
+           << (o.usable() ? num(o.outer_lo) : "null") << ",\"outer_hi\":" << (o.usable() ? num(o.outer_hi) : "null")
+           << ",\"outer_cells\":" << outer_set->size() << ",\"outer_grid_spacing\":" << num(outer_set->side)
+           << ",\"outer_tolerance\":" << num(outer_options.tolerance) << ",\"outer_evaluations\":" << o.evaluations
+           << ",\"outer_leaves\":" << o.leaves << ",\"outer_seconds\":" << num(outer_seconds[j]);
+        if (!o.message.empty()) js << ",\"outer_message\":" << cli::json_string(o.message);
+      }
       js << "}";
       std::cout << js.str() << "\n";
     }

@@ -1,6 +1,6 @@
 # pullbounds::core — configs, geometry, mechanics, solvers, sweep, fit and
 # table writers. CGAL is confined to geometry/polygon_validity.cpp and
-# solve/reference_solver.cpp.
+# solve/reference_solver.cpp (which also holds solve_exact_lp, exact_lp.h).
 add_library(pullbounds_core STATIC
   # The slowest translation units first (CGAL's exact LP ~30 s, then Eigen's
   # dense solvers): with make -j2 they overlap the many small ones instead of
@@ -24,11 +24,14 @@ add_library(pullbounds_core STATIC
   io/atomic_output.cpp
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
+  mechanics/outer_cells.cpp
   model/object_model.cpp
   online/online_object.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp
   solve/cell_solver.cpp
+  solve/outer_solver.cpp
+  solve/outer_reference.cpp
   solve/cor_breakpoints.cpp
   solve/fast_solver.cpp
   solve/frame_problem.cpp
@@ -43,7 +46,7 @@ add_library(pullbounds_core STATIC
 # The moment loops of the two solvers vectorise only without errno from sqrt
 # and without trapping on the lanes they discard; neither changes a result
 # (no code reads errno or FP exception flags).
-set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp PROPERTIES
+set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp solve/outer_solver.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

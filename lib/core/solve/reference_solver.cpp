@@ -1,6 +1,8 @@
 // One of the CGAL translation units: convex hull in 3-D and the exact LP solver.
 #include "solve/reference_solver.h"
 
+#include "solve/exact_lp.h"
+
 #include "mechanics/moment.h"
 #include "solve/cor_breakpoints.h"
 #include "solve/frame_problem.h"
@@ -274,6 +276,24 @@ BoundResult solve_reference(const mechanics::SupportSet& set, double rho,
   result.omega_lo = lo;
   result.omega_hi = hi;
   return result;
+}
+
+std::optional<double> solve_exact_lp(const ExactLp& in) {
+  Program lp(CGAL::EQUAL, true, 0.0, false, 0.0);
+  for (size_t i = 0; i < in.rows.size(); ++i) {
+    const int row = static_cast<int>(i);
+    for (const auto& e : in.rows[i].entries) lp.set_a(e.column, row, e.value);
+    lp.set_b(row, in.rows[i].rhs);
+    lp.set_r(row, in.rows[i].relation == ExactLp::Relation::Equal
+                      ? CGAL::EQUAL
+                      : (in.rows[i].relation == ExactLp::Relation::LessEqual ? CGAL::SMALLER : CGAL::LARGER));
+  }
+  for (int j = 0; j < in.columns; ++j) lp.set_c(j, in.cost[static_cast<size_t>(j)]);
+  CGAL::Quadratic_program_options options;
+  options.set_pricing_strategy(kPricing);
+  const Solution s = CGAL::solve_linear_program(lp, CGAL::Gmpzf(), options);
+  if (s.is_infeasible() || s.is_unbounded()) return std::nullopt;
+  return CGAL::to_double(s.objective_value());
 }
 
 }  // namespace pullbounds::solve

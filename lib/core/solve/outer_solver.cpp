@@ -1,0 +1,531 @@
+#include "solve/outer_solver.h"
+
+#include "mechanics/cell_moment.h"
+#include "mechanics/moment_curvature.h"
+#include "pullbounds_internal/option_rules.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pullbounds::solve {
+
+namespace {
+double polygon_area(const std::vector<mechanics::Vec2>& ring) {
+  double s = 0.0;
+  for (size_t i = 0, n = ring.size(); i < n; ++i) {
+    const auto& a = ring[i];
+    const auto& b = ring[(i + 1) % n];
+    s += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * std::abs(s) * (1.0 + 1e-12);  // rounded up: a cap may only grow
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kHalfSqrt2 = 0.70710678118654757;  // rounded up
+// Round-off allowance (scaled units, moments are O(1)): added to every
+// first-order remainder and, times (1 + |lambda|_1), to every certificate.
+constexpr double kOuterRoundoff = 1e-12;
+// Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
+constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
+constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
+}  // namespace
+
+std::vector<std::string> OuterOptions::validate() const {
+  options::Rules r("OuterOptions");
+  r.check(tolerance >= 1e-12 && tolerance <= 1.0, "tolerance", tolerance, "must be in [1e-12, 1] rad/m");
+  r.check(max_evaluations >= 4 && max_evaluations <= 10000, "max_evaluations", max_evaluations, "must be in 4..10000");
+  r.check(max_expansions >= 1 && max_expansions <= 200, "max_expansions", max_expansions, "must be in 1..200");
+  r.check(max_refine_depth >= 0 && max_refine_depth <= 10, "max_refine_depth", max_refine_depth, "must be in 0..10");
+  r.check(refine_share > 0.0 && refine_share <= 1e6, "refine_share", refine_share, "must be in (0, 1e6]");
+  r.check(max_rounds >= 0 && max_rounds <= 100, "max_rounds", max_rounds, "must be in 0..100");
+  return r.take();
+}
+
+OuterSolver::OuterSolver(const OuterOptions& options) : options_(options) {
+  if (const auto broken = options.validate(); !broken.empty()) throw std::invalid_argument(options::joined(broken));
+}
+
+void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double rho_b) {
+  if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * M_PI))
+    throw std::invalid_argument("OuterSolver: need rho_a <= rho_b < rho_a + pi/2");
+  if (set.size() == 0) throw std::invalid_argument("OuterSolver: the outer set has no cells");
+  if (set_ != &set || rho_a != rho_a_ || rho_b != rho_b_)
+    for (EndState* e : {&upper_[0], &upper_[1], &lower_[0], &lower_[1]}) *e = EndState{};
+  set_ = &set;
+  rho_a_ = rho_a;
+  rho_b_ = rho_b;
+  width_ = rho_b - rho_a;
+  const mechanics::ContactFrame fa = mechanics::contact_frame(set.contact, set.cop, rho_a);
+  const mechanics::ContactFrame fb = mechanics::contact_frame(set.contact, set.cop, rho_b);
+  ca_ = fa.cos_angle;
+  sa_ = fa.sin_angle;
+  cb_ = fb.cos_angle;
+  sb_ = fb.sin_angle;
+  const double half_diagonal = kHalfSqrt2 * set.side;
+  double reach = (set.cop - set.contact).norm();
+  for (const auto& c : set.centres) reach = std::max(reach, (c - set.contact).norm() + half_diagonal);
+  if (set.hull_offsets.size() != set.size() + 1 || set.caps.size() != set.size())
+    throw std::invalid_argument("OuterSolver: inconsistent outer set");
+  scale_ = reach;
+  const size_t n = set.size();
+  // Body frame relative to the contact, scaled: frame coordinates are one
+  // rotation away (R_a u, R_b u).
+  hull_.resize(set.hull_points.size());
+  for (size_t k = 0; k < hull_.size(); ++k) hull_[k] = (set.hull_points[k] - set.contact) / scale_;
+  square_.resize(n);
+  full_.resize(n);
+  const double hs = set.side / scale_;
+  for (size_t i = 0; i < n; ++i) {
+    square_[i] = (set.centres[i] - set.contact) / scale_;
+    // Interior cells: the hull is the whole square (children need no clipping).
+    const size_t b = set.hull_offsets[i], e = set.hull_offsets[i + 1];
+    double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+    for (size_t k = b; k < e; ++k) {
+      x0 = std::min(x0, hull_[k].x());
+      x1 = std::max(x1, hull_[k].x());
+      y0 = std::min(y0, hull_[k].y());
+      y1 = std::max(y1, hull_[k].y());
+    }
+    full_[i] = e - b == 4 && (x1 - x0) >= hs * (1 - 1e-12) && (y1 - y0) >= hs * (1 - 1e-12);
+  }
+  const mechanics::Vec2 c = fa.to_frame(set.cop) / scale_;
+  copx_ = c.x();
+  copy_ = c.y();
+  // Scaled leaf area -> cap: area * L^2 / (f area(R)).
+  leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
+  tau_ = options_.refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
+}
+
+void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square,
+                         double side, bool full, int depth, double w, bool upper) {
+  // Linearisation point: the centre of the polygon's bounding box (body
+  // frame, relative to the contact, scaled); hd bounds |y - x| over the polygon.
+  double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+  for (const auto& v : poly) {
+    x0 = std::min(x0, v.x());
+    x1 = std::max(x1, v.x());
+    y0 = std::min(y0, v.y());
+    y1 = std::max(y1, v.y());
+  }
+  const double ux = 0.5 * (x0 + x1), uy = 0.5 * (y0 + y1);
+  double hd2 = 0.0;
+  for (const auto& v : poly) hd2 = std::max(hd2, (v.x() - ux) * (v.x() - ux) + (v.y() - uy) * (v.y() - uy));
+  const double hd = std::sqrt(hd2) * (1.0 + 1e-15);
+  const double cxa = ca_ * ux - sa_ * uy, cya = sa_ * ux + ca_ * uy;
+  const double cxb = cb_ * ux - sb_ * uy, cyb = sb_ * ux + cb_ * uy;
+  const double rc = std::hypot(cxa, cya);
+  const double r_max = rc + hd;
+  // A box holding the leaf at every rho of the cell (frame a): its centre's
+  // arc, widened by the circumradius.
+  mechanics::Box box{cxa, cxa, cya, cya};
+  if (width_ > 0.0) {
+    const double t0 = std::atan2(cya, cxa);
+    box = mechanics::arc_box(rc, t0, t0 + width_);
+  }
+  box.xlo -= hd;
+  box.xhi += hd;
+  box.ylo -= hd;
+  box.yhi += hd;
+  const double d_min = w == 0.0 ? kInf : mechanics::box_to_axis_segment(box, -1.0 / w, -1.0 / w);
+  const double e_first = mechanics::moment_hessian_bound(r_max, d_min) * hd * hd / 2.0 +
+                         (width_ > 0.0 ? mechanics::moment_curvature_bound(r_max, d_min) * width_ * width_ / 8.0
+                                       : 0.0) +
+                         kOuterRoundoff;
+  const mechanics::MomentRange range = mechanics::box_moment_range(box, w);
+  const double error = std::min(std::isfinite(e_first) ? e_first : kInf, range.hi - range.lo);
+  // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
+  // nothing by splitting: both bounds are then set by the sweep.
+  const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
+  if (depth < options_.max_refine_depth && error > tau_ && !swept_out) {
+    const double q = 0.25 * side;
+    for (int k = 0; k < 4; ++k) {
+      const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));
+      std::vector<mechanics::Vec2> piece;
+      if (full) {
+        piece = {{child.x() - q, child.y() - q}, {child.x() + q, child.y() - q}, {child.x() + q, child.y() + q},
+                 {child.x() - q, child.y() + q}};
+      } else {
+        piece = mechanics::square_clip(poly, child, 0.5 * side);
+        if (piece.size() < 3) continue;  // the cell's hull misses this quarter: no mass there
+      }
+      refine(cell, piece, child, 0.5 * side, full, depth + 1, w, upper);
+    }
+    return;
+  }
+  ++leaves_;
+  // Column group: the cell (uncapped classes: groups only pick one column
+  // each for the restricted LP) or, for the fraction class, the leaf itself
+  // with its own cap area(leaf polygon) / (f area(R)) (the density bound holds
+  // on every subset; the polygon contains the leaf's part of R).
+  int group = cell;
+  if (set_->capped()) {
+    group = static_cast<int>(group_caps_.size());
+    group_caps_.push_back(full ? side * side * leaf_cap_per_area_ : polygon_area(poly) * leaf_cap_per_area_);
+  }
+  const size_t nv = poly.size();
+  bool first = std::isfinite(e_first);
+  const double sign = upper ? 1.0 : -1.0;
+  const size_t begin = columns_.size();
+  if (first) {
+    const mechanics::MomentGradient ga = mechanics::moment_gradient(cxa, cya, w);
+    const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
+    double worst = upper ? -kInf : kInf;
+    for (size_t k = 0; k < nv; ++k) {
+      const double dx = poly[k].x() - ux, dy = poly[k].y() - uy;
+      const double oxa = ca_ * dx - sa_ * dy, oya = sa_ * dx + ca_ * dy;
+      const double oxb = cb_ * dx - sb_ * dy, oyb = sb_ * dx + cb_ * dy;
+      const double va = ga.g + ga.gx * oxa + ga.gy * oya + sign * e_first;
+      const double vb = gb.g + gb.gx * oxb + gb.gy * oyb + sign * e_first;
+      worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
+      columns_.push_back(Column{cxa + oxa, cya + oya, sign * va, sign * vb, leaves_ - 1, group});
+    }
+    // Keep the tighter of the two valid forms (one form for both ends).
+    if (upper ? worst > range.hi : worst < range.lo) {
+      first = false;
+      columns_.resize(begin);
+    }
+  }
+  if (!first) {
+    const double v = upper ? range.hi : range.lo;
+    for (size_t k = 0; k < nv; ++k) {
+      const double x = ca_ * poly[k].x() - sa_ * poly[k].y(), y = sa_ * poly[k].x() + ca_ * poly[k].y();
+      columns_.push_back(Column{x, y, sign * v, sign * v, leaves_ - 1, group});
+    }
+  }
+}
+
+void OuterSolver::build_columns(double w, bool upper) {
+  columns_.clear();
+  group_caps_.clear();
+  leaves_ = 0;
+  const double hs = set_->side / scale_;
+  std::vector<mechanics::Vec2> poly;
+  for (size_t i = 0; i < set_->size(); ++i) {
+    poly.assign(hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1]));
+    refine(static_cast<int>(i), poly, square_[i], hs, full_[i] != 0, 0, w, upper);
+  }
+  if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
+}
+
+double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
+  // a_i = max over the cell's columns of v - lambda . y (a cell's columns are
+  // contiguous), the chosen column per cell, and the knapsack K(lambda).
+  const size_t m = columns_.size();
+  const bool capped = set_->capped();
+  double best_any = -kInf;
+  order_.clear();
+  chosen_.clear();
+  for (size_t k = 0; k < m;) {
+    const int cell = columns_[k].cell;
+    double a = -kInf;
+    size_t arg = k;
+    for (; k < m && columns_[k].cell == cell; ++k) {
+      const double ak = v[k] - lx * columns_[k].x - ly * columns_[k].y;
+      if (ak > a) {
+        a = ak;
+        arg = k;
+      }
+    }
+    chosen_.push_back(static_cast<int>(arg));
+    best_any = std::max(best_any, a);
+    if (capped) order_.emplace_back(a, cell);
+  }
+  double k_value = best_any;
+  if (capped) {
+    std::sort(order_.begin(), order_.end(), [](const auto& p, const auto& q) {
+      return p.first != q.first ? p.first > q.first : p.second < q.second;
+    });
+    double mass = 0.0, sum = 0.0;
+    solution_x_ = solution_y_ = solution_value_ = 0.0;
+    for (const auto& [a, cell] : order_) {
+      const double take = std::min(group_caps_[static_cast<size_t>(cell)], 1.0 - mass);
+      const size_t k = static_cast<size_t>(chosen_[static_cast<size_t>(cell)]);
+      sum += take * a;
+      mass += take;
+      solution_x_ += take * columns_[k].x;
+      solution_y_ += take * columns_[k].y;
+      solution_value_ += take * v[k];
+      if (mass >= 1.0) break;
+    }
+    if (mass < 1.0) return kInf;  // caps sum to 1 / f >= 1: unreachable
+    k_value = sum;
+  }
+  return lx * copx_ + ly * copy_ + k_value + 4.0 * kOuterRoundoff * (1.0 + std::abs(lx) + std::abs(ly));
+}
+
+double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
+  const Eigen::Vector3d b(1.0, copx_, copy_);
+  const size_t groups = group_caps_.size();
+  double best = kInf;
+  // Column generation: each round's restricted LP holds, per group, the best
+  // column under the current lambda, plus the columns the previous round's
+  // solution used elsewhere in their group (capped at their weight, the main
+  // column at the rest of the group's cap). The previous solution stays
+  // feasible, so the restricted value (a lower bound) never falls; any lambda
+  // gives a certificate (an upper bound), and the rounds stop when they meet.
+  if (set_->capped()) return capped_certificate(v, end, empty, primal);
+  std::vector<std::pair<int, double>> kept;  // (column, weight) of the last solution
+  for (int round = 0; round <= options_.max_rounds; ++round) {
+    best = std::min(best, price(v, end.lx, end.ly));
+    if (best - primal <= kOuterRoundoff * 16.0 || round == options_.max_rounds) break;
+    rx_.clear();
+    ry_.clear();
+    rcap_.clear();
+    rcost_.clear();
+    rmap_.clear();
+    used_.assign(groups, 0.0);
+    for (const auto& [k, w] : kept)
+      if (chosen_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
+        used_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] += w;
+    auto add = [&](int k, double cap) {
+      rx_.push_back(columns_[static_cast<size_t>(k)].x);
+      ry_.push_back(columns_[static_cast<size_t>(k)].y);
+      rcap_.push_back(cap);
+      rcost_.push_back(-v[static_cast<size_t>(k)]);
+      rmap_.push_back(k);
+    };
+    for (size_t g = 0; g < groups; ++g) add(chosen_[g], std::max(0.0, group_caps_[g] - used_[g]));
+    for (const auto& [k, w] : kept)
+      if (chosen_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
+        add(k, std::isfinite(group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)]) ? w : kInf);
+    const auto s = end.lp.solve({rx_.data(), ry_.data(), rcap_.data(), static_cast<int>(rx_.size())}, rcost_.data(), b);
+    if (s == ThreeRowSimplex::Status::Optimal) {
+      primal = std::max(primal, -end.lp.objective());
+      const Eigen::Vector3d pi = end.lp.duals();
+      end.lx = -pi[1];
+      end.ly = -pi[2];
+      kept.clear();
+      for (const auto& e : end.lp.support()) kept.emplace_back(rmap_[static_cast<size_t>(e.column)], e.value);
+      continue;
+    }
+    // One column per cell is too few (a CoP near the class's limit): the LP
+    // over every column, each capped by its cell's cap, is a relaxation:
+    // infeasible means the continuum class is empty; else its duals.
+    const size_t m = columns_.size();
+    px_.resize(m);
+    py_.resize(m);
+    cap_.resize(m);
+    cost_.resize(m);
+    for (size_t k = 0; k < m; ++k) {
+      px_[k] = columns_[k].x;
+      py_[k] = columns_[k].y;
+      cap_[k] = group_caps_[static_cast<size_t>(columns_[k].cell)];
+      cost_[k] = -v[k];
+    }
+    ThreeRowSimplex full;
+    const auto fs = full.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(), b);
+    if (fs == ThreeRowSimplex::Status::Infeasible) {
+      empty = true;
+      return kInf;
+    }
+    if (fs != ThreeRowSimplex::Status::Optimal) break;
+    if (!set_->capped()) primal = std::max(primal, -full.objective());
+    const Eigen::Vector3d pi = full.duals();
+    end.lx = -pi[1];
+    end.ly = -pi[2];
+  }
+  return best;
+}
+
+double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
+  // Dantzig-Wolfe on the group caps. Without the CoP rows the feasible set
+  // {w >= 0, sum w = 1, group sums <= caps} has the greedy knapsack fills as
+  // its extreme points; the master LP mixes the fills found so far (columns
+  // (1, CoP of the fill), value of the fill: three rows, uncapped), its CoP
+  // duals price the next fill (price()), which is also the certificate of
+  // that lambda. Master value: a lower bound; certificate: an upper bound.
+  const Eigen::Vector3d b(1.0, copx_, copy_);
+  double best = kInf;
+  mx_.clear();
+  my_.clear();
+  mcost_.clear();
+  auto add_fill = [&](double lx, double ly) {
+    best = std::min(best, price(v, lx, ly));
+    mx_.push_back(solution_x_);
+    my_.push_back(solution_y_);
+    mcost_.push_back(-solution_value_);
+  };
+  // Seeds: the last multipliers, none, and steep ones in eight directions
+  // (fills pushed to the region's extremes, so that the CoP is surrounded).
+  add_fill(end.lx, end.ly);
+  add_fill(0.0, 0.0);
+  for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * M_PI / 4), 1e3 * std::sin(k * M_PI / 4));
+  for (int round = 0; round < options_.max_rounds * 3; ++round) {
+    minf_.assign(mx_.size(), kInf);
+    ThreeRowSimplex master;
+    const auto s = master.solve({mx_.data(), my_.data(), minf_.data(), static_cast<int>(mx_.size())}, mcost_.data(), b);
+    if (s != ThreeRowSimplex::Status::Optimal) {
+      // No mix of the seeds has the CoP: the LP with every column capped by
+      // its group's cap (a relaxation) decides emptiness and gives lambda.
+      const size_t m = columns_.size();
+      px_.resize(m);
+      py_.resize(m);
+      cap_.resize(m);
+      cost_.resize(m);
+      for (size_t k = 0; k < m; ++k) {
+        px_[k] = columns_[k].x;
+        py_[k] = columns_[k].y;
+        cap_[k] = group_caps_[static_cast<size_t>(columns_[k].cell)];
+        cost_[k] = -v[k];
+      }
+      ThreeRowSimplex full;
+      const auto fs = full.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(), b);
+      if (fs == ThreeRowSimplex::Status::Infeasible) {
+        empty = true;
+        return kInf;
+      }
+      if (fs != ThreeRowSimplex::Status::Optimal || round > 0) break;
+      const Eigen::Vector3d pi = full.duals();
+      add_fill(-pi[1], -pi[2]);
+      continue;
+    }
+    primal = std::max(primal, -master.objective());
+    const Eigen::Vector3d pi = master.duals();
+    end.lx = -pi[1];
+    end.ly = -pi[2];
+    add_fill(end.lx, end.ly);
+    if (best - primal <= kOuterRoundoff * 16.0) break;
+  }
+  return best;
+}
+
+OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
+  build_columns(w, upper);
+  Certificate c;
+  const size_t m = columns_.size();
+  va_.resize(m);
+  vb_.resize(m);
+  for (size_t k = 0; k < m; ++k) {
+    va_[k] = columns_[k].va;
+    vb_[k] = columns_[k].vb;
+  }
+  double primal_a = -kInf, primal_b = -kInf;
+  EndState* ends = upper ? upper_ : lower_;
+  double value = end_certificate(va_, ends[0], c.empty, primal_a);
+  if (width_ > 0.0 && !c.empty) value = std::max(value, end_certificate(vb_, ends[1], c.empty, primal_b));
+  c.ok = std::isfinite(value) && !c.empty;
+  c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
+  c.primal = std::max(primal_a, primal_b);
+  return c;
+}
+
+OuterSolver::Certificate OuterSolver::certificate(const mechanics::OuterSet& set, double rho_a, double rho_b,
+                                                  double omega, bool upper) {
+  prepare(set, rho_a, rho_b);
+  Certificate c = evaluate_scaled(omega * scale_, upper);
+  c.value *= upper ? scale_ : -scale_;
+  c.primal *= upper ? scale_ : -scale_;
+  return c;
+}
+
+OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b,
+                                                double omega, bool upper) {
+  prepare(set, rho_a, rho_b);
+  build_columns(omega * scale_, upper);
+  Relaxation r;
+  const double sign = upper ? 1.0 : -1.0;
+  for (const Column& c : columns_) {
+    // Frame a back to the body: u = R_a^T x.
+    const double ux = ca_ * c.x + sa_ * c.y, uy = -sa_ * c.x + ca_ * c.y;
+    r.position.push_back(set.contact + mechanics::Vec2(ux, uy) * scale_);
+    r.value_a.push_back(sign * c.va * scale_);
+    r.value_b.push_back(sign * c.vb * scale_);
+    r.leaf.push_back(c.leaf);
+    r.group.push_back(c.cell);
+  }
+  r.group_cap = group_caps_;
+  r.cop = set.cop;
+  return r;
+}
+
+double OuterSolver::search(bool upper, double start, int& evaluations, BoundStatus& status, std::string& message) {
+  const double dir = upper ? 1.0 : -1.0;
+  const double tol = options_.tolerance * scale_;
+  bool empty = false;
+  // f < 0 proves the end (see 1 and 3 in the header); NaN = no certificate.
+  auto f = [&](double w) {
+    ++evaluations;
+    const Certificate c = evaluate_scaled(w, upper);
+    empty = empty || c.empty;
+    return c.ok ? c.value : std::numeric_limits<double>::quiet_NaN();
+  };
+  double step = std::max({4.0 * tol, 1e-3 * std::abs(start), 1e-4});
+  double u = start, fu = f(u);  // unproven side
+  double p = start, fp = fu;    // proven side
+  if (empty) {
+    status = BoundStatus::InfeasibleClass;
+    message = "the continuum class is empty (relaxed LP infeasible)";
+    return 0.0;
+  }
+  bool found = fp < 0.0;
+  if (found) {  // proven at the start: walk inwards to an unproven point
+    for (int k = 0; k < options_.max_expansions; ++k, step *= 4.0) {
+      u = p - dir * step;
+      fu = f(u);
+      if (!(fu < 0.0)) break;
+      p = u;
+      fp = fu;
+    }
+    if (fu < 0.0) return p;
+  } else {
+    for (int k = 0; k < options_.max_expansions && !found; ++k, step *= 4.0) {
+      p = u + dir * step;
+      fp = f(p);
+      if (fp < 0.0) found = true;
+      else {
+        u = p;
+        fu = fp;
+      }
+    }
+    if (!found) {
+      status = BoundStatus::Failed;
+      message = std::string("outer ") + (upper ? "upper" : "lower") + " end: no certified omega within " +
+                std::to_string(options_.max_expansions) + " expansions";
+      return 0.0;
+    }
+  }
+  // Illinois regula falsi between u (unproven) and p (proven).
+  int side = 0;
+  while (std::abs(p - u) > tol && evaluations < options_.max_evaluations) {
+    double m = 0.5 * (u + p);
+    if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
+      const double t = fu / (fu - fp);
+      const double lo = 0.02, hi = 0.98;  // keep away from the ends: guaranteed shrinkage
+      m = u + std::clamp(t, lo, hi) * (p - u);
+    }
+    const double fm = f(m);
+    if (fm < 0.0) {
+      p = m;
+      fp = fm;
+      if (side == 1) fu *= 0.5;
+      side = 1;
+    } else {
+      u = m;
+      fu = std::isfinite(fm) ? fm : std::numeric_limits<double>::quiet_NaN();
+      if (side == -1) fp *= 0.5;
+      side = -1;
+    }
+  }
+  return p;
+}
+
+OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, double rho_b, double lo_start,
+                               double hi_start) {
+  OuterResult r;
+  if (!(std::isfinite(lo_start) && std::isfinite(hi_start) && lo_start <= hi_start))
+    throw std::invalid_argument("OuterSolver: need finite lo_start <= hi_start");
+  prepare(set, rho_a, rho_b);
+  const double hi = search(true, hi_start * scale_, r.evaluations, r.status, r.message);
+  if (r.status != BoundStatus::Ok) return r;
+  const double lo = search(false, lo_start * scale_, r.evaluations, r.status, r.message);
+  if (r.status != BoundStatus::Ok) return r;
+  r.outer_hi = hi / scale_;
+  r.outer_lo = lo / scale_;
+  r.leaves = leaves_;
+  return r;
+}
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,210 @@
+#pragma once
+// Outer bounds for the continuous object (SPEC section 10), valid for every
+// rho of an interval J = [rho_a, rho_b] (SPEC 9; a point when rho_a = rho_b):
+//
+//   outer_lo <= omega_lo^cont(rho) <= omega_hi^cont(rho) <= outer_hi   for all rho in J,
+//
+// where omega^cont are the ends of the feasible set of the continuous class
+// on the region itself (mechanics/outer_cells.h), not of its grid points.
+//
+// 1. One certified point is enough. For every x the moment g(x; omega) is a
+//    non-increasing (at the COR set-valued, monotone) function of omega, so
+//    for every measure mu the moment M_mu(omega) is too, and so is m_max =
+//    sup over the class and selections. If some omega* has m_max(omega*; rho)
+//    < 0 for every rho in J, then every omega > omega* is infeasible on J:
+//    omega_hi^cont <= omega* on J (lower end mirrored). The relaxation below
+//    need not be monotone in omega, and no bracket has to be trusted: a bound
+//    rests only on the certificate at the omega it returns.
+//
+// 2. The relaxation at one omega. Cell i (mechanics/outer_cells.h: conv(C_i &
+//    R), a convex polygon in its square) is split into leaves (recursively
+//    quartered near the COR, see 4; a quarter of a polygon is the polygon
+//    clipped to the quarter square). A leaf L, polygon P_L, linearisation
+//    point x_L (centre of P_L's bounding box), carries mass q = mu(L) with
+//    centre of mass y in P_L; (q, q y) is a convex combination of P_L's
+//    vertices with weights summing to q. Its moment integral is bounded in
+//    one of two ways, chosen per leaf and used at both ends of J:
+//    - first order (P_L at a positive distance from the COR over all of J):
+//      at each end e, int_L g(x; rho_e) dmu <= q (g_e(x_L) + E) +
+//      grad g_e(x_L) . q (y - x_L), E = H r_L^2 / 2 (cell_moment.h; r_L the
+//      largest |vertex - x_L|), affine in (q, q y): the leaf becomes one
+//      column per vertex with value g_e + grad g_e . (vertex - x_L) + E;
+//    - zeroth order: int_L g dmu <= q S, S the box bound of cell_moment.h on
+//      a box containing P_L at every rho of J: the same columns, value S.
+//    Columns at the vertices of conv(C_i & R), not at the square's corners:
+//    a square can overhang the outline by h/2, which would cost O(h).
+//    The CoP rows stay equalities (sum of weight * vertex = sum of q y = c);
+//    in the fraction class each leaf's columns share the leaf's own cap
+//    area(P_L) / (f area(R)) (>= its share of R: the density bound holds on
+//    every subset), so with groups G (leaves; cells for uncapped classes)
+//      Mbar_e(omega) = max { sum_k w_k V_ek : w >= 0, sum w = 1,
+//                            sum w_k y_k = c, sum_{k in G} w_k <= cap_G }.
+//    Over the rho cell (SPEC 9), for rho = (1 - t) rho_a + t rho_b and a
+//    first-order leaf, g(x; rho) <= (1 - t) g(x; rho_a) + t g(x; rho_b) + E_rho,
+//    E_rho = M2 (rho_b - rho_a)^2 / 8 (moment_curvature.h, at the leaf's
+//    largest radius and smallest distance to the COR over J), added to E; a
+//    zeroth-order leaf is bounded by S throughout. The same measure is
+//    feasible at both ends (the class lives in the body frame), so
+//      m_max(omega; rho) <= (1 - t) Mbar_a + t Mbar_b <= max(Mbar_a, Mbar_b).
+//
+// 3. The certificate. Mbar_e is an LP whose optimum we do not trust; weak
+//    duality gives, for ANY lambda in R^2 (the CoP rows' multipliers),
+//      Mbar_e <= lambda . c + K(lambda),  K = max { sum_G p_G a_G(lambda) :
+//                                  0 <= p_G <= cap_G, sum p_G = 1 },
+//      a_G(lambda) = max_{k in G} (V_ek - lambda . y_k),
+//    a fractional knapsack (uncapped: K = max_G a_G), evaluated in O(n log n)
+//    with a round-off allowance. lambda comes from ThreeRowSimplex solves of
+//    restricted LPs (their values are attained, i.e. lower bounds; the rounds
+//    stop when the two bounds meet):
+//    - uncapped classes: column generation, per group the best column under
+//      the current lambda plus the previous solution's columns;
+//    - fraction class: Dantzig-Wolfe over the group caps: the knapsack fills
+//      are the extreme points of {w >= 0, sum w = 1, group sums <= caps}, a
+//      three-row master mixes those found so far, its duals price the next.
+//      A master that cannot reach the CoP falls back to the LP with every
+//      column capped by its group's cap (a relaxation: its infeasibility
+//      proves the continuum class empty).
+//    The smallest certificate wins.
+//
+// 4. Refinement near the COR. Far from the COR, E = O(h^2) and the bound is
+//    second-order tight; next to it H ~ r / D^2 explodes. A leaf is quartered
+//    while its error estimate min(E, S_hi - S_lo) exceeds refine_share times
+//    that of a cell at unit distance (0.79 h^2 + 0.64 w^2 in units of the
+//    object's reach), down to max_refine_depth levels; below that the
+//    zeroth-order bound, whose excess is at most the leaf's diameter, closes
+//    the gap.
+//
+// 5. Root search (scaled units of FrameProblem: lengths / L, omega * L, with
+//    L the reach of the cell corners from the contact). Upwards from a start
+//    (the inner bound, which lies inside the continuous interval for the
+//    exact and Peshkin classes): steps growing 4x until the certificate is
+//    negative, then Illinois regula falsi between the last unproven and the
+//    proven point until they are within `tolerance`; the proven point is
+//    returned. Mirrored downwards for the lower end.
+//
+// Inner <= continuous <= outer holds as a theorem for exact and Peshkin (a
+// discrete distribution on the support points, COR points included, is a
+// measure on R). For the fraction class the discrete model caps atoms at
+// 1 / (f N) while the continuum caps density; neither contains the other, so
+// there "outer contains inner" is measured, not implied.
+//
+// Not thread-safe: one OuterSolver per thread. Deterministic.
+
+#include "mechanics/outer_cells.h"
+#include "solve/bound_result.h"
+#include "solve/three_row_simplex.h"
+
+#include <string>
+#include <vector>
+
+namespace pullbounds::solve {
+
+struct OuterOptions {
+  double tolerance = 1e-6;    // rad/m: the returned end is within this of the relaxation's root
+  int max_evaluations = 120;  // per end
+  int max_expansions = 40;    // 4x steps looking for a proven point
+  int max_refine_depth = 8;   // leaves down to h / 256
+  double refine_share = 1.0;  // see 4 above
+  int max_rounds = 30;        // column-generation rounds per end problem (3 above)
+  std::vector<std::string> validate() const;  // "OuterOptions::field = value: rule" each
+};
+
+struct OuterResult {
+  BoundStatus status = BoundStatus::Ok;
+  double outer_lo = 0.0;  // rad/m
+  double outer_hi = 0.0;  // rad/m
+  int evaluations = 0;    // certificate evaluations (each: one or two end problems)
+  int leaves = 0;         // leaves of the last evaluation (cells after refinement)
+  std::string message;
+  bool usable() const { return status == BoundStatus::Ok; }
+};
+
+class OuterSolver {
+ public:
+  explicit OuterSolver(const OuterOptions& options = {});  // throws std::invalid_argument on bad options
+
+  // Bounds valid for every rho in [rho_a, rho_b] (0 <= rho_b - rho_a < pi/2).
+  // lo_start <= hi_start (rad/m): where the searches start, e.g. the inner
+  // bounds; any values give valid results, good ones give fewer evaluations.
+  OuterResult solve(const mechanics::OuterSet& set, double rho_a, double rho_b, double lo_start,
+                    double hi_start);
+
+  // The certificate of 3 at one omega (rad/m): an upper bound on m_max
+  // (upper = true) or a lower bound on m_min over J, in metres (moment per
+  // unit normal force). `empty` when the continuum class is proven empty.
+  struct Certificate {
+    bool ok = false;
+    bool empty = false;
+    double value = 0.0;
+    double primal = 0.0;  // best restricted LP value (a value the relaxation attains), metres
+  };
+  Certificate certificate(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
+
+  // The relaxation of 2 itself at one omega (rad/m), for independent checks
+  // (tests, the reference path): the columns of every leaf, body frame.
+  // upper: value_a/value_b bound g from above at rho_a/rho_b; lower: from below.
+  // Leaf L's columns are those with leaf[k] == L (contiguous); for every mass
+  // q in L with centre of mass y = sum_k w_k position_k (w >= 0, sum w = q),
+  //   int_L g(x; rho) dmu <= (>=) sum_k w_k ((1 - t) value_a[k] + t value_b[k]),
+  // rho = (1 - t) rho_a + t rho_b. Columns of a group share group_cap[group[k]].
+  struct Relaxation {
+    std::vector<mechanics::Vec2> position;  // metres, body frame
+    std::vector<double> value_a, value_b;   // metres
+    std::vector<int> leaf, group;
+    std::vector<double> group_cap;          // +inf: none
+    mechanics::Vec2 cop = mechanics::Vec2::Zero();
+  };
+  Relaxation relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
+
+ private:
+  struct Column {
+    double x, y;    // scaled frame-a position of a corner
+    double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
+    int leaf;
+    int cell;  // column group (see refine in the .cpp): its members share group_caps_[cell]
+  };
+  void prepare(const mechanics::OuterSet& set, double rho_a, double rho_b);
+  // Leaves and columns at scaled omega w, for the requested side.
+  void build_columns(double w, bool upper);
+  // Leaf polygon `poly` (body frame relative to the contact, scaled) inside the
+  // square (centre, side) of its quadtree node; `full`: poly is that square.
+  void refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square, double side,
+              bool full, int depth, double w, bool upper);
+  // One end problem's LP (warm-started) and the last multipliers of its CoP rows.
+  struct EndState {
+    ThreeRowSimplex lp;
+    double lx = 0.0, ly = 0.0;
+  };
+  // Upper bound on the end problem's max (scaled), from columns' values `v`.
+  double end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
+  // The fraction class: Dantzig-Wolfe over the knapsack fills (see the .cpp).
+  double capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
+  // lambda . c + K(lambda) with chosen_ set to each cell's best column (and,
+  // capped, solution_* to the fill's CoP and value).
+  double price(const std::vector<double>& v, double lx, double ly);
+  Certificate evaluate_scaled(double w, bool upper);
+  double search(bool upper, double start_scaled, int& evaluations, BoundStatus& status, std::string& message);
+
+  OuterOptions options_;
+  const mechanics::OuterSet* set_ = nullptr;
+  double scale_ = 1.0;          // L, metres
+  double width_ = 0.0;          // rho_b - rho_a
+  double ca_ = 1, sa_ = 0, cb_ = 1, sb_ = 0;  // frame a and b rotations
+  double copx_ = 0, copy_ = 0;  // scaled frame-a CoP
+  double tau_ = 0.0;            // refinement threshold (scaled)
+  std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
+  std::vector<char> full_;
+  std::vector<double> group_caps_;
+  double leaf_cap_per_area_ = 0.0;
+  std::vector<Column> columns_;
+  std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
+  std::vector<std::pair<double, int>> order_;  // knapsack scratch
+  std::vector<int> chosen_, rmap_;
+  std::vector<double> used_, mx_, my_, mcost_, minf_;
+  double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
+  EndState upper_[2], lower_[2];  // ends a and b of each side
+  double rho_a_ = 0.0, rho_b_ = 0.0;
+  int leaves_ = 0;
+};
+
+}  // namespace pullbounds::solve

@@ -1,0 +1,447 @@
+// Outer bounds for the continuous object (SPEC 10): the moment bounds of every
+// leaf hold at random points of the leaf and random rho of the cell (next to
+// the COR too, tiny and huge objects); the dual certificate is never below
+// the exact LP optimum (CGAL) and meets it; fast and reference roots agree;
+// every inner interval of a finer grid lies inside the outer interval
+// (random polygons and the MIT objects); the gap shrinks as h halves.
+#include "config/config.h"
+#include "geometry/discretize.h"
+#include "mechanics/moment.h"
+#include "mechanics/outer_cells.h"
+#include "model/object_model.h"
+#include "solve/fast_solver.h"
+#include "solve/outer_reference.h"
+#include "solve/outer_solver.h"
+#include "support/random_cases.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace pg = pullbounds::geometry;
+namespace pm = pullbounds::mechanics;
+namespace ps = pullbounds::solve;
+namespace pt = pullbounds::testing;
+using pm::BoundClass;
+using pm::ClassKind;
+
+namespace {
+
+const BoundClass kExact{ClassKind::Exact, 1.0};
+const BoundClass kHalf{ClassKind::Fraction, 0.5};
+const BoundClass kPeshkin{ClassKind::Peshkin, 1.0};
+
+pm::PeshkinDisc disc_for(double h) {
+  pm::PeshkinDisc d;
+  d.vertices = 32;
+  d.grid_spacing = 2.0 * h;
+  return d;
+}
+
+struct Object {
+  pg::Region outline;
+  pg::Vec2 contact, cop;
+  double h;
+};
+
+Object scaled(const pt::RandomCase& c, double s) {
+  Object o{c.outline, c.contact * s, c.cop * s, c.grid_spacing * s};
+  for (auto& p : o.outline)
+    for (auto& v : p.vertices) v *= s;
+  return o;
+}
+
+pm::OuterSet outer_set(const Object& o, const BoundClass& bc) {
+  return pm::make_outer_set(o.outline, o.h, o.contact, o.cop, bc, disc_for(o.h));
+}
+
+// The inner (discrete) problem of SPEC 3 on grid h / refine.
+pm::SupportSet inner_set(const Object& o, const BoundClass& bc, int refine) {
+  const double h = o.h / refine;
+  return pm::make_support_set(pg::discretize_support(o.outline, h), o.outline, o.contact, o.cop, bc, disc_for(h));
+}
+
+// A random convex combination (Dirichlet(1)) of the leaf's columns.
+std::vector<double> random_weights(std::mt19937_64& rng, size_t n) {
+  std::exponential_distribution<double> e(1.0);
+  std::vector<double> w(n);
+  double s = 0;
+  for (auto& x : w) s += (x = e(rng));
+  for (auto& x : w) x /= s;
+  return w;
+}
+
+}  // namespace
+
+// The core inequality of the relaxation, leaf by leaf: for a point mass at y
+// (the worst case of any measure on the leaf) and rho = (1 - t) rho_a + t rho_b,
+//   g(y; rho) <= sum_k w_k ((1 - t) Va_k + t Vb_k)   (upper; >= for lower),
+// where y = sum_k w_k position_k. Omegas put the COR inside, at and next to
+// the object, and far away.
+TEST(OuterSolver, LeafMomentBoundsHoldAtRandomPointsAndRho) {
+  std::mt19937_64 rng(20261214);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long checked = 0, violations = 0;
+  double worst = -1e300;
+  for (uint64_t seed = 1; seed <= 6; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed * 7919, 60);
+    for (double s : {1e-3, 1.0, 1e3}) {
+      const Object o = scaled(c, s);
+      const pm::OuterSet set = outer_set(o, kExact);
+      ps::OuterSolver solver;
+      for (double width : {0.0, 0.01, 0.3}) {
+        const double rho_a = u(rng) * 2 * M_PI - M_PI, rho_b = rho_a + width;
+        // COR positions: random support points' frame x1 (COR on them or on
+        // their line), the contact's neighbourhood, and far away.
+        const pm::ContactFrame fa = pm::contact_frame(o.contact, o.cop, rho_a);
+        std::vector<double> omegas{0.0, 0.1 / s, -0.1 / s};
+        for (int k = 0; k < 5; ++k) {
+          const pg::Vec2 p = fa.to_frame(set.centres[static_cast<size_t>(rng() % set.size())]);
+          if (std::abs(p.x()) > 1e-9 * s) omegas.push_back(-1.0 / p.x() * (1.0 + 0.01 * (u(rng) - 0.5)));
+        }
+        for (double omega : omegas)
+          for (bool upper : {true, false}) {
+            const auto r = solver.relaxation(set, rho_a, rho_b, omega, upper);
+            size_t k0 = 0;
+            while (k0 < r.position.size()) {
+              size_t k1 = k0;
+              while (k1 < r.position.size() && r.leaf[k1] == r.leaf[k0]) ++k1;
+              for (int trial = 0; trial < 2; ++trial) {
+                const auto w = random_weights(rng, k1 - k0);
+                const double t = trial == 0 ? (u(rng) < 0.5 ? 0.0 : 1.0) : u(rng);
+                pg::Vec2 y = pg::Vec2::Zero();
+                double bound = 0.0;
+                for (size_t k = k0; k < k1; ++k) {
+                  y += w[k - k0] * r.position[k];
+                  bound += w[k - k0] * ((1 - t) * r.value_a[k] + t * r.value_b[k]);
+                }
+                const pg::Vec2 x = pm::contact_frame(o.contact, o.cop, (1 - t) * rho_a + t * rho_b).to_frame(y);
+                const double g = pm::moment(x.x(), x.y(), omega).g;
+                const double excess = (upper ? g - bound : bound - g) / s;
+                ++checked;
+                worst = std::max(worst, excess);
+                if (excess > 1e-11) {
+                  ++violations;
+                  if (violations < 5)
+                    ADD_FAILURE() << "seed " << seed << " scale " << s << " width " << width << " omega " << omega
+                                  << (upper ? " upper" : " lower") << ": g " << g << " vs bound " << bound;
+                }
+              }
+              k0 = k1;
+            }
+          }
+      }
+    }
+  }
+  std::printf("leaf bounds: %ld points checked, %ld violations, worst excess %.3g (object units)\n", checked,
+              violations, worst);
+  EXPECT_EQ(violations, 0);
+  EXPECT_GT(checked, 100000);
+}
+
+// The dual certificate is an upper bound of the relaxation's exact optimum
+// (weak duality; checks the pricing and knapsack code) and, where the
+// alternating rounds converge, equal to it.
+TEST(OuterSolver, CertificateBoundsAndMeetsTheExactLpOptimum) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cases = 0, tight = 0;
+  for (uint64_t seed = 11; seed <= 14; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 12);
+    const Object o = scaled(c, 1.0);
+    for (const BoundClass& bc : {kExact, kHalf, kPeshkin}) {
+      const pm::OuterSet set = outer_set(o, bc);
+      const pm::SupportSet inner = inner_set(o, bc, 1);
+      ps::FastSolver fast;
+      // Shallow refinement keeps the exact LP small (the check is about the
+      // certificate, whatever the leaves).
+      ps::OuterOptions shallow;
+      shallow.max_refine_depth = 1;
+      ps::OuterSolver solver(shallow);
+      for (double width : {0.0, 0.05}) {
+        const double rho_a = u(rng) * 2 * M_PI - M_PI;
+        const ps::BoundResult b = fast.solve(inner, rho_a);
+        if (!b.usable()) continue;
+        for (double omega : {b.omega_lo, b.omega_hi, 0.5 * (b.omega_lo + b.omega_hi)})
+          for (bool upper : {true, false}) {
+            const auto cert = solver.certificate(set, rho_a, rho_a + width, omega, upper);
+            const auto relax = solver.relaxation(set, rho_a, rho_a + width, omega, upper);
+            double exact = upper ? -INFINITY : INFINITY;
+            bool feasible = true;
+            for (bool end_b : {false, true}) {
+              if (end_b && width == 0.0) break;
+              const auto v = ps::outer_relaxed_optimum(relax, upper, end_b);
+              if (!v) feasible = false;
+              else exact = upper ? std::max(exact, *v) : std::min(exact, *v);
+            }
+            if (!feasible) {
+              EXPECT_TRUE(cert.empty || !cert.ok) << "CGAL says infeasible, the certificate does not";
+              continue;
+            }
+            ASSERT_TRUE(cert.ok) << bc.to_string() << " seed " << seed;
+            const double scale = 0.1;  // metres: moments are O(object size)
+            ++cases;
+            if (upper) EXPECT_GE(cert.value, exact - 1e-10 * scale) << bc.to_string() << " seed " << seed;
+            else EXPECT_LE(cert.value, exact + 1e-10 * scale) << bc.to_string() << " seed " << seed;
+            if (std::abs(cert.value - exact) <= 1e-9 * scale) ++tight;
+            else
+              std::printf("  loose: %s width %g %s: certificate %.12g exact %.12g (%zu columns)\n",
+                          bc.to_string().c_str(), width, upper ? "upper" : "lower", cert.value, exact,
+                          relax.position.size());
+          }
+      }
+    }
+  }
+  std::printf("certificate vs exact LP: %d cases, %d within 1e-10 m\n", cases, tight);
+  EXPECT_GT(cases, 40);
+  EXPECT_GE(tight, cases * 9 / 10);
+}
+
+TEST(OuterSolver, FastRootsAgreeWithTheReferencePath) {
+  int compared = 0;
+  for (uint64_t seed = 21; seed <= 21; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 10);
+    const Object o = scaled(c, 1.0);
+    for (const BoundClass& bc : {kExact, kHalf}) {
+      const pm::OuterSet set = outer_set(o, bc);
+      const ps::BoundResult b = ps::FastSolver().solve(inner_set(o, bc, 1), c.rho);
+      if (!b.usable()) continue;
+      for (double width : {0.0, 0.02}) {
+        ps::OuterReferenceOptions ro;
+        ro.tolerance = 1e-6;
+        ro.relaxation.max_refine_depth = 1;  // a small exact LP
+        ps::OuterOptions fo = ro.relaxation;
+        fo.tolerance = 1e-7;
+        const ps::OuterResult f = ps::OuterSolver(fo).solve(set, c.rho, c.rho + width, b.omega_lo, b.omega_hi);
+        const ps::OuterResult r = ps::solve_outer_reference(set, c.rho, c.rho + width, b.omega_lo, b.omega_hi, ro);
+        ASSERT_TRUE(f.usable()) << f.message;
+        ASSERT_TRUE(r.usable()) << r.message;
+        // Both return a proven point within their tolerance of the first sign
+        // change above (below) the start; the relaxation is the same.
+        const double slack = 1e-5 * (1.0 + std::abs(r.outer_lo));
+        EXPECT_NEAR(f.outer_hi, r.outer_hi, slack) << bc.to_string() << " seed " << seed << " width " << width;
+        EXPECT_NEAR(f.outer_lo, r.outer_lo, slack) << bc.to_string() << " seed " << seed << " width " << width;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GE(compared, 3);
+}
+
+// Every distribution on the points of a finer grid is a measure on the
+// region, so (exact, Peshkin) its interval lies inside the outer one of grid h
+// at the same rho, and over the rho cell. The fraction class is measured only
+// (its discrete model is not a subset of the continuum class: outer_solver.h).
+TEST(OuterSolver, FinerInnerIntervalsLieInsideTheOuterOne) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long checked = 0, violations = 0, fraction_checked = 0, fraction_outside = 0;
+  double fraction_worst = 0.0;
+  auto check = [&](const Object& o, const std::string& what, int rho_count) {
+    for (const BoundClass& bc : {kExact, kPeshkin, kHalf}) {
+      const pm::OuterSet set = outer_set(o, bc);
+      ps::OuterSolver solver;
+      std::vector<pm::SupportSet> fine;
+      for (int refine : {1, 2, 4}) fine.push_back(inner_set(o, bc, refine));
+      for (int k = 0; k < rho_count; ++k) {
+        const double width = k % 2 ? 0.02 : 0.0;
+        const double rho_a = u(rng) * 2 * M_PI - M_PI;
+        std::vector<ps::BoundResult> in;
+        double lo = INFINITY, hi = -INFINITY;
+        for (const auto& s : fine)
+          for (double t : {0.0, 0.37, 1.0}) {
+            if (width == 0.0 && t > 0.0) continue;
+            const ps::BoundResult b = ps::FastSolver().solve(s, rho_a + t * width);
+            if (!b.usable()) continue;
+            in.push_back(b);
+            lo = std::min(lo, b.omega_lo);
+            hi = std::max(hi, b.omega_hi);
+          }
+        if (in.empty()) continue;
+        const ps::OuterResult r = solver.solve(set, rho_a, rho_a + width, lo, hi);
+        ASSERT_TRUE(r.usable()) << what << " " << bc.to_string() << ": " << r.message;
+        const double slack = 1e-9 * (1.0 + std::abs(lo));
+        for (const auto& b : in) {
+          const double out = std::max(r.outer_lo - b.omega_lo, b.omega_hi - r.outer_hi);
+          if (bc.kind == ClassKind::Fraction) {
+            ++fraction_checked;
+            if (out > slack) {
+              ++fraction_outside;
+              fraction_worst = std::max(fraction_worst, out / (1.0 + std::abs(b.omega_lo)));
+            }
+            continue;
+          }
+          ++checked;
+          if (out > slack) {
+            ++violations;
+            ADD_FAILURE() << what << " " << bc.to_string() << " rho " << rho_a << " width " << width << ": inner ["
+                          << b.omega_lo << ", " << b.omega_hi << "] outer [" << r.outer_lo << ", " << r.outer_hi << "]";
+          }
+        }
+      }
+    }
+  };
+  for (uint64_t seed = 31; seed <= 34; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 40);
+    check(scaled(c, 1.0), "random " + std::to_string(seed), 4);
+  }
+  const auto cfg = pullbounds::config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml");
+  for (const char* name : {"tri1", "butter"}) {
+    const auto* spec = cfg.find_object(name);
+    ASSERT_NE(spec, nullptr);
+    for (size_t k : {size_t{0}, size_t{6}}) {
+      // The MIT grid (4 mm) made coarser (8 mm) so that h / 4 stays cheap.
+      check(Object{spec->outline, spec->contacts[k], spec->cops[k], 2.0 * spec->grid_spacing},
+            std::string(name) + " contact " + std::to_string(k), 2);
+    }
+  }
+  std::printf("containment: %ld exact/peshkin intervals checked, %ld outside; fraction 0.5: %ld checked, %ld "
+              "outside (worst %.3g relative)\n",
+              checked, violations, fraction_checked, fraction_outside, fraction_worst);
+  EXPECT_EQ(violations, 0);
+  EXPECT_GT(checked, 100);
+}
+
+// The fraction class has no discrete inner model to check against (see
+// above), so check it against members of the continuum class itself: the
+// uniform density on the part of R beyond a random line holding 60% of its
+// area (density 1 / (0.6 area) < 1 / (0.5 area)), whose CoP becomes the CoP
+// of the problem. Its rotation rate omega* (the root of its own moment,
+// monotone in omega, by bisection on a fine quadrature grid, h / 16) must lie
+// in the outer interval of fraction 0.5 and of the exact class.
+TEST(OuterSolver, UniformHalfPlaneDensitiesLieInsideTheOuterInterval) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  double closest = INFINITY;
+  for (uint64_t seed = 61; seed <= 66; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 40);
+    const std::vector<pg::Vec2> fine = pg::discretize_interior_grid(c.outline, c.grid_spacing / 16);
+    for (int trial = 0; trial < 3; ++trial) {
+      const double theta = u(rng) * 2 * M_PI;
+      const pg::Vec2 n(std::cos(theta), std::sin(theta));
+      std::vector<double> proj;
+      for (const auto& p : fine) proj.push_back(n.dot(p));
+      std::vector<double> sorted = proj;
+      std::sort(sorted.begin(), sorted.end());
+      const double cut = sorted[static_cast<size_t>(0.4 * static_cast<double>(sorted.size()))];
+      std::vector<pg::Vec2> part;
+      pg::Vec2 cop = pg::Vec2::Zero();
+      for (size_t k = 0; k < fine.size(); ++k)
+        if (proj[k] >= cut) {
+          part.push_back(fine[k]);
+          cop += fine[k];
+        }
+      cop /= static_cast<double>(part.size());
+      const pg::Vec2 contact = pg::point_at_arc_length(c.outline[0], u(rng) * pg::perimeter(c.outline[0]));
+      if ((cop - contact).norm() < 0.2 * c.grid_spacing) continue;
+      const double rho = u(rng) * 2 * M_PI - M_PI;
+      const pm::ContactFrame frame = pm::contact_frame(contact, cop, rho);
+      std::vector<pg::Vec2> x;
+      for (const auto& p : part) x.push_back(frame.to_frame(p));
+      auto moment = [&](double omega) {
+        double m = 0.0;
+        for (const auto& p : x) m += pm::moment(p.x(), p.y(), omega).g;
+        return m / static_cast<double>(x.size());
+      };
+      double lo = -1e4, hi = 1e4;  // rad/m; the moment is non-increasing in omega
+      for (int it = 0; it < 200 && hi - lo > 1e-12 * (1 + std::abs(lo)); ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (moment(mid) > 0.0 ? lo : hi) = mid;
+      }
+      const double star = 0.5 * (lo + hi);
+      const Object o{c.outline, contact, cop, c.grid_spacing};
+      for (const BoundClass& bc : {kHalf, kExact}) {
+        const ps::OuterResult r = ps::OuterSolver().solve(outer_set(o, bc), rho, rho, star, star);
+        ASSERT_TRUE(r.usable()) << r.message;
+        // Quadrature: the fine grid's measure differs from the density by O(h/16).
+        const double slack = 1e-3 * (1.0 + std::abs(star));
+        EXPECT_LE(r.outer_lo, star + slack) << bc.to_string() << " seed " << seed;
+        EXPECT_GE(r.outer_hi, star - slack) << bc.to_string() << " seed " << seed;
+        closest = std::min(closest, std::min(star - r.outer_lo, r.outer_hi - star));
+        ++checked;
+      }
+    }
+  }
+  std::printf("uniform half-plane densities: %d checked, closest approach to an outer end %.3g rad/m\n", checked,
+              closest);
+  EXPECT_GE(checked, 24);
+}
+
+// Second order away from the COR: halving h must cut the gap between the
+// outer and the inner interval at least in half (summed over rho to smooth
+// out single configurations).
+TEST(OuterSolver, GapShrinksAtLeastByHalfAsTheGridHalves) {
+  const Object rect{{pg::Polygon{{{-0.0375, -0.025}, {0.0375, -0.025}, {0.0375, 0.025}, {-0.0375, 0.025}}}},
+                    {0.0, 0.025}, {0.0, 0.0}, 0.004};
+  const pt::RandomCase c = pt::random_case(41, 40);
+  const Object random = {c.outline, c.contact, c.cop, 0.006};
+  for (const Object* base : {&rect, &random}) {
+    std::vector<double> gaps;
+    for (double f : {1.0, 0.5, 0.25}) {
+      Object o = *base;
+      o.h *= f;
+      const pm::OuterSet set = outer_set(o, kExact);
+      const pm::SupportSet inner = inner_set(o, kExact, 1);
+      double gap = 0.0;
+      for (double rho : {0.3, 1.0, 2.5, -1.7}) {
+        const ps::BoundResult b = ps::FastSolver().solve(inner, rho);
+        ASSERT_TRUE(b.usable());
+        const ps::OuterResult r = ps::OuterSolver().solve(set, rho, rho, b.omega_lo, b.omega_hi);
+        ASSERT_TRUE(r.usable());
+        gap += (b.omega_lo - r.outer_lo) + (r.outer_hi - b.omega_hi);
+      }
+      gaps.push_back(gap);
+    }
+    std::printf("outer - inner, summed over 4 rho, at h, h/2, h/4: %.4g %.4g %.4g rad/m\n", gaps[0], gaps[1], gaps[2]);
+    EXPECT_LE(gaps[1], 0.5 * gaps[0]);
+    EXPECT_LE(gaps[2], 0.5 * gaps[1]);
+    EXPECT_GT(gaps[2], 0.0);
+  }
+}
+
+TEST(OuterSolver, EmptyContinuumClassIsReported) {
+  // CoP almost at a corner: no density <= 1 / (0.5 area) has it as its centre.
+  const Object o{{pg::Polygon{{{0, 0}, {0.05, 0}, {0.05, 0.05}, {0, 0.05}}}}, {0.025, 0.05}, {0.002, 0.002}, 0.005};
+  const pm::OuterSet set = outer_set(o, kHalf);
+  const ps::OuterResult r = ps::OuterSolver().solve(set, 0.4, 0.4, 0.0, 0.0);
+  EXPECT_EQ(r.status, ps::BoundStatus::InfeasibleClass) << r.message;
+}
+
+TEST(OuterSolver, RejectsBadOptionsAndIntervals) {
+  ps::OuterOptions bad;
+  bad.tolerance = 0.0;
+  bad.max_refine_depth = 11;
+  EXPECT_EQ(bad.validate().size(), 2u);
+  EXPECT_THROW(ps::OuterSolver{bad}, std::invalid_argument);
+  const Object o{{pg::Polygon{{{0, 0}, {0.05, 0}, {0.05, 0.05}, {0, 0.05}}}}, {0.025, 0.05}, {0.025, 0.025}, 0.005};
+  const pm::OuterSet set = outer_set(o, kExact);
+  ps::OuterSolver s;
+  EXPECT_THROW(s.solve(set, 0.5, 0.4, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(s.solve(set, 0.0, 2.0, 0.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(s.solve(set, 0.0, 0.0, 1.0, 0.0), std::invalid_argument);
+  EXPECT_THROW(pm::make_outer_set(o.outline, 0.0, o.contact, o.cop, kExact, {}), std::invalid_argument);
+  EXPECT_THROW(pm::make_outer_set(o.outline, 1e-6, o.contact, o.cop, kExact, {}), std::invalid_argument);
+}
+
+// The cells partition the region: their clipped areas sum to area(R), and
+// each hull lies in its square.
+TEST(OuterCells, ClippedAreasSumToTheRegionAndHullsStayInTheirSquares) {
+  for (uint64_t seed = 51; seed <= 58; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 50);
+    const pm::OuterSet set = pm::make_outer_set(c.outline, c.grid_spacing, c.contact, c.cop, kHalf, {});
+    double caps = 0.0;
+    for (size_t i = 0; i < set.size(); ++i) {
+      caps += set.caps[i];
+      for (size_t k = set.hull_offsets[i]; k < set.hull_offsets[i + 1]; ++k) {
+        const pg::Vec2 d = set.hull_points[k] - set.centres[i];
+        EXPECT_LE(std::max(std::abs(d.x()), std::abs(d.y())), 0.5 * set.side * (1 + 1e-12));
+      }
+    }
+    // sum cap_i = sum area_i / (f area) = 1 / f.
+    EXPECT_NEAR(caps, 2.0, 1e-9) << "seed " << seed;
+  }
+}
