@@ -32,9 +32,11 @@ test: build
 
 # Fast solver against the paper's Algorithm 1 on every MIT object and contact
 # at the full 4 mm protocol grid and 21 rho per contact (make test does it at
-# 10 mm and 3 rho): ~20-30 min.
+# 10 mm and 3 rho): ~20-30 min. Then the outer bounds (SPEC 10) against the
+# inner ones of grids h, h/2, h/4 on every MIT object and contact at 4 mm.
 verify: build
 	PULLBOUNDS_VERIFY_GRID=0.004 PULLBOUNDS_VERIFY_RHO=21 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
+	PULLBOUNDS_OUTER_FULL=1 $(BIN)/outer_bound_test --gtest_filter='OuterSolver.FinerInnerIntervalsLieInsideTheOuterOne'
 
 # `make tables` rebuilds a table only when its config, its data or a stage
 # binary is newer than it (a fresh clone rebuilds both: checkout times).
@@ -68,6 +70,9 @@ nightly: build
 # refreshes tables/mit.h5; the report reads it as it is.
 REPORTS := reports
 NPODS   := $(BUILD)/tables/npods.h5
+# The discretisation error (SPEC 10, pullbounds-outer): every OUTER_EVERY-th rho
+# of the configs' 201 (the outer bounds cost ~50x a point solve).
+OUTER_EVERY ?= 10
 # `make report NPOD_COUNT=150`: the n-pod families with 150 pods each instead of
 # 30 (a low-noise comparison; the standard errors in table1.md say how much).
 ifneq ($(NPOD_COUNT),)
@@ -85,6 +90,11 @@ report: build
 	@$(MAKE) --no-print-directory $(NPODS)
 	$(BIN)/pullbounds-report MIT=tables/mit.h5 $(NPODS) --families MIT,bipod,tripod,quadrapod --out-dir $(REPORTS)
 	@cat $(REPORTS)/table1.md
+	$(BIN)/pullbounds-outer configs/mit.yaml -o $(REPORTS)/discretization_mit.csv \
+	  --summary $(REPORTS)/discretization_mit.md --every $(OUTER_EVERY) > /dev/null
+	$(BIN)/pullbounds-outer configs/npods.yaml -o $(REPORTS)/discretization_npods.csv \
+	  --summary $(REPORTS)/discretization_npods.md --every $(OUTER_EVERY) > /dev/null
+	@cat $(REPORTS)/discretization_mit.md $(REPORTS)/discretization_npods.md
 
 $(BUILD)/tables/%.h5: configs/%.yaml $(STAGES)
 	@mkdir -p $(SWEEPS) $(BUILD)/tables

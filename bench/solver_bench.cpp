@@ -7,6 +7,11 @@
 // points on the dense check grid plus every certified cell), fourier_eval_ns,
 // online_curve_ms_exact / _fraction (201 rho of ~600 points through
 // online::Object on all cores).
+// outer_over_inner_sweep: the outer envelope of the continuous object (SPEC
+// 10, one cell per step of the 201-rho grid) against the inner sweep of the
+// same curves (point solves plus certified cells on that grid), acrylic plate
+// (75 x 50 mm, 2 mm grid), contact at the top edge's inset midpoint, exact and
+// fraction 0.25, one thread, measured in this run.
 // `pullbounds-bench --quick` skips the certified MIT sweep (minutes).
 #include "config/config.h"
 #include "pullbounds/fourier.h"
@@ -14,7 +19,10 @@
 #include "geometry/shapes.h"
 #include "model/object_model.h"
 #include "online/online_object.h"
+#include "mechanics/outer_cells.h"
+#include "solve/cell_solver.h"
 #include "solve/fast_solver.h"
+#include "solve/outer_envelope.h"
 #include "solve/reference_solver.h"
 #include "sweep/sweep.h"
 
@@ -158,6 +166,37 @@ int main(int argc, char** argv) {
                 "online curve", object.support_points().size(), omp_get_max_threads(), online_ms[0], online_ms[1]);
   }
 
+  double outer_ratio = 0.0, inner_curve_s = 0.0, outer_curve_s = 0.0;
+  {
+    const geometry::Region r{geometry::rectangle(0.075, 0.05)};
+    const auto support = geometry::discretize_support(r, 0.002);
+    const geometry::Vec2 contact(0.0, 0.019), cop(0.0, 0.0);
+    const std::vector<double> rho = online::uniform_rho(201);
+    for (const auto& bc : {exact, mechanics::BoundClass{mechanics::ClassKind::Fraction, 0.25}}) {
+      const auto set = mechanics::make_support_set(support, r, contact, cop, bc, {});
+      const auto t0 = Clock::now();
+      solve::NodeValues nodes;
+      solve::FastSolver fast;
+      for (double x : rho) {
+        const auto b = fast.solve(set, x);
+        nodes.omega_lo.push_back(b.omega_lo);
+        nodes.omega_hi.push_back(b.omega_hi);
+        nodes.status.push_back(b.status);
+      }
+      const auto cells = solve::certify_cells(set, rho, {}, &nodes);
+      const auto t1 = Clock::now();
+      const auto outer_set = mechanics::make_outer_set(r, 0.002, contact, cop, bc, {});
+      const auto env = solve::outer_envelope(outer_set, rho, nodes.omega_lo, nodes.omega_hi, nodes.status);
+      const auto t2 = Clock::now();
+      if (!env.message.empty() || cells.cells.empty()) throw std::runtime_error("outer bench: " + env.message);
+      inner_curve_s += std::chrono::duration<double>(t1 - t0).count();
+      outer_curve_s += std::chrono::duration<double>(t2 - t1).count();
+    }
+    outer_ratio = outer_curve_s / inner_curve_s;
+    std::printf("%-28s exact + fraction 0.25, 201 rho, 1 thread: inner %.2f s, outer %.2f s (%.1fx)\n",
+                "outer envelope (acrylic)", inner_curve_s, outer_curve_s, outer_ratio);
+  }
+
   const config::Config cfg = config::load_config(mit);
   const auto models = model::build_models(cfg);
   // The MIT protocol on the config's own 201 rho (no check grid).
@@ -189,9 +228,9 @@ int main(int argc, char** argv) {
       "{\"speedup_n600\": %.1f, \"speedup_n2500\": %.1f, \"speedup_fraction_n600\": %.1f, "
       "\"fraction_over_exact\": %.2f, \"growth_4n\": %.2f, \"mit_sweep_seconds\": %.2f, \"evals_per_bound\": %.2f, "
       "\"mit_certified_sweep_seconds\": %.2f, \"fourier_eval_ns\": %.1f, \"online_curve_ms_exact\": %.1f, "
-      "\"online_curve_ms_fraction\": %.1f}\n",
+      "\"online_curve_ms_fraction\": %.1f, \"outer_over_inner_sweep\": %.2f}\n",
       rows[0].ref / rows[0].fast, rows[1].ref / rows[1].fast, rows[2].ref / rows[2].fast, rows[2].fast / rows[0].fast,
-      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval, online_ms[0], online_ms[1]);
+      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval, online_ms[0], online_ms[1], outer_ratio);
   return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pullbounds-bench: error: %s\n", e.what());

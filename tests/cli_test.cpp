@@ -11,10 +11,13 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <random>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <iterator>
 #include <memory>
 #include <string>
@@ -53,6 +56,41 @@ TEST(QueryCli, PrintsOneJsonLineWithTheContractKeys) {
   for (std::string l; std::getline(f, l);) ++lines;
   const auto pos = r.out.find("\"n_points\":");
   EXPECT_EQ(lines, std::stoi(r.out.substr(pos + 11)));
+}
+
+// --outer: the continuous object's interval contains the inner one (exact
+// class); the inner keys keep their meaning; the CSV gains three columns.
+TEST(QueryCli, OuterAddsTheContinuousObjectsBoundsFromOutside) {
+  const auto d = temp_dir();
+  const RunResult r = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                          " --object square --contact 1 --rho 0.7,-2.1 --class exact --outer");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::istringstream lines(r.out);
+  int n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    auto value = [&](const std::string& key) {
+      const auto p = line.find("\"" + key + "\":");
+      EXPECT_NE(p, std::string::npos) << key << " in " << line;
+      return std::stod(line.substr(p + key.size() + 3));
+    };
+    EXPECT_NE(line.find("\"outer_status\":\"ok\""), std::string::npos) << line;
+    EXPECT_LE(value("outer_lo"), value("omega_lo"));
+    EXPECT_GE(value("outer_hi"), value("omega_hi"));
+    EXPECT_LT(value("outer_hi") - value("outer_lo"), 2.0 * (value("omega_hi") - value("omega_lo")) + 1.0) << line;
+  }
+  EXPECT_EQ(n, 2);
+  const std::string csv = (d / "q.csv").string();
+  const RunResult c = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                          " --object square --contact 1 --rho 0.7 --class exact --outer --csv " + csv);
+  ASSERT_EQ(c.code, 0) << c.out;
+  std::ifstream f(csv);
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header, "rho,status,omega_lo,omega_hi,outer_status,outer_lo,outer_hi");
+  const RunResult bad = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                            " --object square --contact 1 --rho 0.7 --class exact --outer-tolerance 1e-3");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--outer-tolerance goes with --outer"), std::string::npos) << bad.out;
 }
 
 TEST(QueryCli, ReferenceSolverIsSelectable) {
@@ -220,7 +258,7 @@ TEST(PlanCli, PlannerRulesComeFromPlannerOptionsWithTheFlagNamed) {
 TEST(AllClis, VersionNamesTheVersionAndTheCommit) {
   for (const char* name : {"pullbounds-discretize", "pullbounds-sweep", "pullbounds-merge", "pullbounds-fit",
                            "pullbounds-verify", "pullbounds-diff", "pullbounds-query", "pullbounds-report",
-                           "pullbounds-simulate", "pullbounds-plan", "pullbounds-experiment"}) {
+                           "pullbounds-simulate", "pullbounds-plan", "pullbounds-experiment", "pullbounds-outer"}) {
     const RunResult r = run(bin(name) + " --version");
     EXPECT_EQ(r.code, 0) << name << ": " << r.out;
     EXPECT_EQ(r.out.rfind(std::string(name) + " " + pullbounds::version_string() + " (commit ", 0), 0u) << r.out;

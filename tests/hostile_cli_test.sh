@@ -101,6 +101,12 @@ cases=(
 "$B/pullbounds-merge $C -o o.h5"
 "$B/pullbounds-discretize $C -o /dev/null"
 "$B/pullbounds-discretize fine.yaml -o o.h5"
+"$B/pullbounds-outer $C -o o.csv --every 0"
+"$B/pullbounds-outer $C -o o.csv --every 1e12"
+"$B/pullbounds-outer $C -o o.csv --outer-tolerance nan"
+"$B/pullbounds-outer $C -o $C"
+"$B/pullbounds-outer nosuch.yaml -o o.csv"
+"$Q --contact 0 --rho 0.5 --outer --outer-tolerance 1e300"
 "$B/pullbounds-bench --bogus"
 "$B/pullbounds-runtime-bench --bogus"
 )
@@ -108,11 +114,11 @@ pass=0; fail=0
 for c in "${cases[@]}"; do
   timeout 20 bash -c "$c" > out.txt 2> err.txt; rc=$?
   lines=$(wc -l < err.txt); first=$(head -1 err.txt)
-  left=$(ls -A | grep -E 'pullbounds-tmp|^o\.h5$|^d$' | tr '\n' ' ')
+  left=$(ls -A | grep -E 'pullbounds-tmp|^o\.h5$|^o\.csv$|^d$' | tr '\n' ' ')
   ok=1
   if [ $rc -eq 0 ] || [ $rc -gt 123 ]; then ok=0; fi  # 124: timeout (a hang), >128: a signal
   if [ $rc -eq 1 ] && [ $lines -ne 1 ]; then ok=0; fi
-  if [ -n "$left" ]; then ok=0; rm -rf o.h5 d; fi
+  if [ -n "$left" ]; then ok=0; rm -rf o.h5 o.csv d; fi
   [ -c /dev/null ] || { echo "/dev/null replaced!"; ok=0; }
   if [ $ok -eq 1 ]; then pass=$((pass+1)); else fail=$((fail+1)); echo "FAIL rc=$rc lines=$lines left=[$left] :: ${c#$B/} :: $first"; fi
 done

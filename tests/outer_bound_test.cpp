@@ -6,10 +6,12 @@
 // (random polygons and the MIT objects); the gap shrinks as h halves.
 #include "config/config.h"
 #include "geometry/discretize.h"
+#include "mechanics/cell_moment.h"
 #include "mechanics/moment.h"
 #include "mechanics/outer_cells.h"
 #include "model/object_model.h"
 #include "solve/fast_solver.h"
+#include "solve/outer_envelope.h"
 #include "solve/outer_reference.h"
 #include "solve/outer_solver.h"
 #include "support/random_cases.h"
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 namespace pg = pullbounds::geometry;
@@ -97,7 +100,7 @@ TEST(OuterSolver, LeafMomentBoundsHoldAtRandomPointsAndRho) {
         // COR positions: random support points' frame x1 (COR on them or on
         // their line), the contact's neighbourhood, and far away.
         const pm::ContactFrame fa = pm::contact_frame(o.contact, o.cop, rho_a);
-        std::vector<double> omegas{0.0, 0.1 / s, -0.1 / s};
+        std::vector<double> omegas{0.0, 0.1 / s, -0.1 / s, 1e-7 / s, -1e-9 / s};
         for (int k = 0; k < 5; ++k) {
           const pg::Vec2 p = fa.to_frame(set.centres[static_cast<size_t>(rng() % set.size())]);
           if (std::abs(p.x()) > 1e-9 * s) omegas.push_back(-1.0 / p.x() * (1.0 + 0.01 * (u(rng) - 0.5)));
@@ -140,6 +143,47 @@ TEST(OuterSolver, LeafMomentBoundsHoldAtRandomPointsAndRho) {
               violations, worst);
   EXPECT_EQ(violations, 0);
   EXPECT_GT(checked, 100000);
+}
+
+// The zeroth-order box bound and the first-order Taylor bound of
+// cell_moment.h, directly: random boxes (some holding the COR), omegas from
+// 1e-9 (|x_r| = 1e9 box sizes: cancellation) to the COR inside the box,
+// random points of the box.
+TEST(CellMoment, BoxAndTaylorBoundsHoldAtRandomPoints) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long checked = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const double cx = 2 * u(rng) - 1, cy = 2 * u(rng) - 1, half = std::pow(10.0, -4 * u(rng));
+    const pm::Box box{cx - half, cx + half, cy - half, cy + half};
+    double omega;
+    switch (trial % 4) {
+      case 0: omega = -1.0 / (cx + half * (2 * u(rng) - 1)); break;  // x_r over the box's x range
+      case 1: omega = (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, -9 * u(rng)); break;
+      case 2: omega = (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, 3 * u(rng)); break;
+      default: omega = 0.0;
+    }
+    const pm::MomentRange range = pm::box_moment_range(box, omega);
+    // Taylor about the centre, where the box keeps a distance from the COR.
+    const double xr = omega == 0.0 ? INFINITY : -1.0 / omega;
+    const double d_min = omega == 0.0 ? INFINITY : pm::box_to_axis_segment(box, xr, xr);
+    const double h = pm::moment_hessian_bound(std::hypot(std::abs(cx) + half, std::abs(cy) + half), d_min);
+    const pm::MomentGradient c = d_min > 0 ? pm::moment_gradient(cx, cy, omega) : pm::MomentGradient{0, 0, 0};
+    for (int k = 0; k < 20; ++k) {
+      const double x = box.xlo + u(rng) * 2 * half, y = box.ylo + u(rng) * 2 * half;
+      const double g = pm::moment(x, y, omega).g;
+      const double scale = 1e-12 * (1 + std::abs(g));
+      EXPECT_LE(g, range.hi + scale) << "box at " << cx << "," << cy << " half " << half << " omega " << omega;
+      EXPECT_GE(g, range.lo - scale) << "box at " << cx << "," << cy << " half " << half << " omega " << omega;
+      if (std::isfinite(h)) {
+        const double d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
+        const double lin = c.g + c.gx * (x - cx) + c.gy * (y - cy);
+        EXPECT_LE(std::abs(g - lin), 0.5 * h * d2 + scale) << "Taylor, omega " << omega;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 60000);
 }
 
 // The dual certificate is an upper bound of the relaxation's exact optimum
@@ -289,13 +333,16 @@ TEST(OuterSolver, FinerInnerIntervalsLieInsideTheOuterOne) {
     check(scaled(c, 1.0), "random " + std::to_string(seed), 4);
   }
   const auto cfg = pullbounds::config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml");
-  for (const char* name : {"tri1", "butter"}) {
-    const auto* spec = cfg.find_object(name);
-    ASSERT_NE(spec, nullptr);
-    for (size_t k : {size_t{0}, size_t{6}}) {
-      // The MIT grid (4 mm) made coarser (8 mm) so that h / 4 stays cheap.
-      check(Object{spec->outline, spec->contacts[k], spec->cops[k], 2.0 * spec->grid_spacing},
-            std::string(name) + " contact " + std::to_string(k), 2);
+  // make test: two objects, two contacts, the MIT grid (4 mm) made coarser
+  // (8 mm) so that h / 4 stays cheap. make verify (PULLBOUNDS_OUTER_FULL=1):
+  // every object and contact at the protocol's 4 mm grid.
+  const bool full = std::getenv("PULLBOUNDS_OUTER_FULL") != nullptr;
+  for (const auto& spec : cfg.objects) {
+    if (!full && spec.name != "tri1" && spec.name != "butter") continue;
+    for (size_t k = 0; k < spec.contacts.size(); ++k) {
+      if (!full && k != 0 && k != 6) continue;
+      check(Object{spec.outline, spec.contacts[k], spec.cops[k], (full ? 1.0 : 2.0) * spec.grid_spacing},
+            spec.name + " contact " + std::to_string(k), full ? 4 : 2);
     }
   }
   std::printf("containment: %ld exact/peshkin intervals checked, %ld outside; fraction 0.5: %ld checked, %ld "
@@ -401,6 +448,45 @@ TEST(OuterSolver, GapShrinksAtLeastByHalfAsTheGridHalves) {
     EXPECT_LE(gaps[2], 0.5 * gaps[1]);
     EXPECT_GT(gaps[2], 0.0);
   }
+}
+
+// The envelope over a whole rho grid (what tables store): point solves at
+// dense random rho, and of the finer grid, stay inside their cell's interval.
+TEST(OuterEnvelope, DenseInnerSolvesStayInsideTheirCells) {
+  const pt::RandomCase c = pt::random_case(71, 40);
+  const Object o = scaled(c, 1.0);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long checked = 0;
+  for (const BoundClass& bc : {kExact, kPeshkin}) {
+    const pm::SupportSet coarse = inner_set(o, bc, 1), fine = inner_set(o, bc, 2);
+    std::vector<double> rho, lo, hi;
+    std::vector<ps::BoundStatus> st;
+    for (int j = 0; j <= 40; ++j) {
+      rho.push_back(-M_PI + 2 * M_PI * j / 40);
+      const ps::BoundResult b = ps::FastSolver().solve(coarse, rho.back());
+      lo.push_back(b.omega_lo);
+      hi.push_back(b.omega_hi);
+      st.push_back(b.status);
+    }
+    const ps::OuterEnvelope e = ps::outer_envelope(outer_set(o, bc), rho, lo, hi, st);
+    for (size_t k = 0; k + 1 < rho.size(); ++k) {
+      ASSERT_EQ(e.status[k], ps::BoundStatus::Ok) << e.message;
+      for (int trial = 0; trial < 4; ++trial) {
+        const double r = rho[k] + u(rng) * (rho[k + 1] - rho[k]);
+        for (const pm::SupportSet* s : {&coarse, &fine}) {
+          const ps::BoundResult b = ps::FastSolver().solve(*s, r);
+          ASSERT_TRUE(b.usable());
+          EXPECT_LE(e.lower[k], b.omega_lo + 1e-9 * (1 + std::abs(b.omega_lo))) << bc.to_string() << " rho " << r;
+          EXPECT_GE(e.upper[k], b.omega_hi - 1e-9 * (1 + std::abs(b.omega_hi))) << bc.to_string() << " rho " << r;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2 * 40 * 4 * 2);
+  EXPECT_THROW(ps::outer_envelope(outer_set(o, kExact), {0.0, 2.0}, {0, 0}, {0, 0}, {ps::BoundStatus::Ok, ps::BoundStatus::Ok}),
+               std::invalid_argument);
 }
 
 TEST(OuterSolver, EmptyContinuumClassIsReported) {

@@ -15,6 +15,7 @@ add_library(pullbounds_core STATIC
   experiments/convergence_distance.cpp
   experiments/pulling_experiment.cpp
   experiments/table1.cpp
+  experiments/discretization_error.cpp
   fit/fit_options.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
@@ -32,6 +33,7 @@ add_library(pullbounds_core STATIC
   solve/cell_solver.cpp
   solve/outer_solver.cpp
   solve/outer_reference.cpp
+  solve/outer_envelope.cpp
   solve/cor_breakpoints.cpp
   solve/fast_solver.cpp
   solve/frame_problem.cpp

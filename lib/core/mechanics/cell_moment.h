@@ -35,7 +35,8 @@
 // through corners of B: the corner values are exact. At the COR itself the
 // moment is set-valued in [-|x_r|, |x_r|] (SPEC 3), inside these bounds. The
 // excess of the bound over the true extreme is at most D_max - D_min <=
-// diam(B), whatever |x_r| is: this is the fallback for the tiny cells next to
+// diam(B) (plus a rounding allowance of a few ulps of |x_r| + D_max + r_max,
+// which matters only when |x_r| >> D), whatever |x_r| is: this is the fallback for the tiny cells next to
 // the COR where H explodes.
 
 #include "mechanics/moment.h"
@@ -43,6 +44,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pullbounds::mechanics {
 
@@ -98,8 +100,12 @@ inline MomentRange box_moment_range(const Box& b, double omega) {
   if (straddles_axis && b.xhi >= xr) e1_max = 1.0;
   if (straddles_axis && b.xlo <= xr) e1_min = -1.0;
   const double d_min = box_to_axis_segment(b, xr, xr);
-  double hi = axr * e1_max + (omega > 0.0 ? -d_min : d_max);
-  double lo = axr * e1_min + (omega > 0.0 ? -d_max : d_min);
+  // |x_r| e1 - sgn D cancels when |x_r| >> D (omega -> 0): a rounding
+  // allowance of a few ulps of the terms keeps the bound on the safe side
+  // (there the first-order bound is the tighter and is chosen anyway).
+  const double slack = 16.0 * std::numeric_limits<double>::epsilon() * (axr + d_max + r_max);
+  double hi = axr * e1_max + (omega > 0.0 ? -d_min : d_max) + slack;
+  double lo = axr * e1_min + (omega > 0.0 ? -d_max : d_min) - slack;
   return {std::max(lo, -r_max), std::min(hi, r_max)};
 }
 

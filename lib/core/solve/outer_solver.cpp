@@ -138,7 +138,11 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
   // nothing by splitting: both bounds are then set by the sweep.
   const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
-  if (depth < options_.max_refine_depth && error > tau_ && !swept_out) {
+  // Capped classes: a leaf carries at most its own share of the mass, so its
+  // error counts in proportion to its area (relative to a whole cell's).
+  const double hs = set_->side / scale_;
+  const double weight = set_->capped() ? std::min(1.0, (full ? side * side : polygon_area(poly)) / (hs * hs)) : 1.0;
+  if (depth < options_.max_refine_depth && error * weight > tau_ && !swept_out) {
     const double q = 0.25 * side;
     for (int k = 0; k < 4; ++k) {
       const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));

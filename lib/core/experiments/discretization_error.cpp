@@ -1,0 +1,174 @@
+#include "experiments/discretization_error.h"
+
+#include "experiments/table1.h"
+#include "mechanics/outer_cells.h"
+#include "model/object_model.h"
+#include "parallel/parallel_for.h"
+#include "solve/outer_solver.h"
+#include "solve/solve_bound.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+namespace pullbounds::experiments {
+
+namespace {
+struct Task {
+  size_t object, contact, bound_class;
+};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const double t = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? (1 - t) * v[i] + t * v[i + 1] : v[i];
+}
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+std::vector<DiscretizationRow> discretization_error(const config::Config& config, const DiscretizationOptions& options,
+                                                    void (*progress)(size_t, size_t, void*), void* progress_data) {
+  if (options.every < 1 || options.every > 100000) throw std::invalid_argument("every must be in 1..100000");
+  if (!(options.outer_tolerance >= 1e-12 && options.outer_tolerance <= 1e-2))
+    throw std::invalid_argument("outer tolerance must be in [1e-12, 1e-2] rad/m");
+  std::string label = options.label;
+  if (label.empty()) {
+    label = config.name;
+    std::transform(label.begin(), label.end(), label.begin(), [](unsigned char c) { return std::toupper(c); });
+  }
+  const std::vector<model::ObjectModel> models = model::build_models(config);
+  std::vector<Task> tasks;
+  for (size_t o = 0; o < models.size(); ++o)
+    for (size_t k = 0; k < models[o].spec.contacts.size(); ++k)
+      for (size_t c = 0; c < config.classes.size(); ++c) tasks.push_back({o, k, c});
+  std::vector<size_t> rho_index;
+  for (size_t j = 0; j < config.rho.size(); j += static_cast<size_t>(options.every)) rho_index.push_back(j);
+  std::vector<std::vector<DiscretizationRow>> out(tasks.size());
+  std::mutex mutex;
+  size_t done = 0;
+  solve::OuterOptions oo;
+  oo.tolerance = options.outer_tolerance;
+  parallel::for_each_index(static_cast<long>(tasks.size()), options.threads, [&](long t) {
+    const Task& task = tasks[static_cast<size_t>(t)];
+    const model::ObjectModel& m = models[task.object];
+    const mechanics::BoundClass& bc = config.classes[task.bound_class];
+    const mechanics::SupportSet set = m.support_set(task.contact, bc);
+    const mechanics::OuterSet outer = mechanics::make_outer_set(m.spec.outline, m.spec.grid_spacing, set.contact,
+                                                                set.cop, bc, m.spec.peshkin);
+    solve::OuterSolver solver(oo);
+    for (size_t j : rho_index) {
+      DiscretizationRow row;
+      row.object = m.spec.name;
+      row.family = family_of(m.spec.name, label);
+      row.bound_class = bc.key();
+      row.contact = static_cast<int>(task.contact);
+      row.rho = config.rho[j];
+      const solve::BoundResult b = solve::solve_bound(set, row.rho, solve::SolverMethod::Fast, config.solver.tolerance);
+      row.status = solve::to_string(b.status);
+      row.omega_lo = b.omega_lo;
+      row.omega_hi = b.omega_hi;
+      const auto t0 = std::chrono::steady_clock::now();
+      const double rho = std::remainder(row.rho, 2.0 * M_PI);
+      const solve::OuterResult r =
+          solver.solve(outer, rho, rho, b.usable() ? b.omega_lo : 0.0, b.usable() ? b.omega_hi : 0.0);
+      row.outer_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      row.outer_status = solve::to_string(r.status);
+      row.outer_lo = r.outer_lo;
+      row.outer_hi = r.outer_hi;
+      row.outer_evaluations = r.evaluations;
+      out[static_cast<size_t>(t)].push_back(row);
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (progress) progress(done, tasks.size(), progress_data);
+  });
+  std::vector<DiscretizationRow> rows;
+  for (auto& v : out) rows.insert(rows.end(), v.begin(), v.end());
+  return rows;
+}
+
+std::vector<DiscretizationSummary> summarize(const std::vector<DiscretizationRow>& rows) {
+  std::vector<std::pair<std::string, std::string>> order;
+  std::map<std::pair<std::string, std::string>, std::vector<const DiscretizationRow*>> groups;
+  for (const auto& r : rows) {
+    const auto key = std::make_pair(r.family, r.bound_class);
+    if (!groups.count(key)) order.push_back(key);
+    groups[key].push_back(&r);
+  }
+  std::vector<DiscretizationSummary> out;
+  for (const auto& key : order) {
+    DiscretizationSummary s;
+    s.family = key.first;
+    s.bound_class = key.second;
+    std::vector<double> e, rel;
+    for (const DiscretizationRow* r : groups[key]) {
+      if (!r->usable()) continue;
+      const double inner = r->omega_hi - r->omega_lo;
+      const double d = (r->outer_hi - r->outer_lo) - inner;
+      e.push_back(d);
+      if (inner > 0) rel.push_back(d / inner);
+      s.negative += d < 0 ? 1 : 0;
+    }
+    s.n = static_cast<int>(e.size());
+    s.median = quantile(e, 0.5);
+    s.p95 = quantile(e, 0.95);
+    s.median_relative = quantile(rel, 0.5);
+    s.p95_relative = quantile(rel, 0.95);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string discretization_csv(const std::vector<DiscretizationRow>& rows) {
+  std::ostringstream f;
+  f << "object,family,contact,class,rho,status,omega_lo,omega_hi,outer_status,outer_lo,outer_hi,outer_evaluations,"
+       "outer_seconds\n";
+  for (const auto& r : rows) {
+    const bool ok = r.status == "ok", ook = r.outer_status == "ok";
+    f << r.object << "," << r.family << "," << r.contact << "," << r.bound_class << "," << num(r.rho) << ","
+      << r.status << "," << (ok ? num(r.omega_lo) : "") << "," << (ok ? num(r.omega_hi) : "") << "," << r.outer_status
+      << "," << (ook ? num(r.outer_lo) : "") << "," << (ook ? num(r.outer_hi) : "") << "," << r.outer_evaluations
+      << "," << num(r.outer_seconds) << "\n";
+  }
+  return f.str();
+}
+
+std::string discretization_markdown(const std::vector<DiscretizationSummary>& summaries, const std::string& title) {
+  std::ostringstream f;
+  char buf[256];
+  f << "### " << title << "\n\n"
+    << "e = outer width - inner width (rad/m; outer: the continuous object, SPEC 10), relative to the inner width.\n"
+    << "n: configurations x rho with both bounds; e < 0: the discrete interval is wider than the continuum's\n"
+    << "outer one (possible only for the fraction class, whose discrete model is not a subset).\n\n"
+    << "| family | class | n | median e | p95 e | median e/width | p95 e/width | e < 0 |\n"
+    << "|---|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& s : summaries) {
+    auto pct = [](double v) {
+      char b[32];
+      if (std::isnan(v)) return std::string("n/a");
+      std::snprintf(b, sizeof b, "%.2f%%", 100 * v);
+      return std::string(b);
+    };
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %.4f | %.4f | %s | %s | %d |\n", s.family.c_str(),
+                  s.bound_class.c_str(), s.n, s.median, s.p95, pct(s.median_relative).c_str(),
+                  pct(s.p95_relative).c_str(), s.negative);
+    f << buf;
+  }
+  return f.str();
+}
+
+}  // namespace pullbounds::experiments
