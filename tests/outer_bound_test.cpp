@@ -495,6 +495,17 @@ TEST(OuterSolver, EmptyContinuumClassIsReported) {
   const pm::OuterSet set = outer_set(o, kHalf);
   const ps::OuterResult r = ps::OuterSolver().solve(set, 0.4, 0.4, 0.0, 0.0);
   EXPECT_EQ(r.status, ps::BoundStatus::InfeasibleClass) << r.message;
+  // The MIT protocol's press-pull CoP at tri1's contact 2 (SPEC 3: no
+  // fraction-0.5 distribution): the relaxed LP is feasible there, the
+  // certificates exclude every omega.
+  const auto cfg = pullbounds::config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml");
+  const auto* tri1 = cfg.find_object("tri1");
+  ASSERT_NE(tri1, nullptr);
+  const Object t{tri1->outline, tri1->contacts[2], tri1->cops[2], tri1->grid_spacing};
+  for (double rho : {-2.5, -1.0, 0.7, 2.2}) {
+    const ps::OuterResult e = ps::OuterSolver().solve(outer_set(t, kHalf), rho, rho, 0.0, 0.0);
+    EXPECT_EQ(e.status, ps::BoundStatus::InfeasibleClass) << "rho " << rho << ": [" << e.outer_lo << ", " << e.outer_hi << "]";
+  }
 }
 
 TEST(OuterSolver, RejectsBadOptionsAndIntervals) {

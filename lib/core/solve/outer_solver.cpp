@@ -51,11 +51,12 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
   if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * M_PI))
     throw std::invalid_argument("OuterSolver: need rho_a <= rho_b < rho_a + pi/2");
   if (set.size() == 0) throw std::invalid_argument("OuterSolver: the outer set has no cells");
-  if (set_ != &set || rho_a != rho_a_ || rho_b != rho_b_)
+  // The multipliers carry over between calls on the same set (neighbouring
+  // rho have similar ones); they only choose where the search for a
+  // certificate starts, so results stay deterministic for a given call order.
+  if (set_ != &set)
     for (EndState* e : {&upper_[0], &upper_[1], &lower_[0], &lower_[1]}) *e = EndState{};
   set_ = &set;
-  rho_a_ = rho_a;
-  rho_b_ = rho_b;
   width_ = rho_b - rho_a;
   const mechanics::ContactFrame fa = mechanics::contact_frame(set.contact, set.cop, rho_a);
   const mechanics::ContactFrame fb = mechanics::contact_frame(set.contact, set.cop, rho_b);
@@ -526,9 +527,18 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   if (r.status != BoundStatus::Ok) return r;
   const double lo = search(false, lo_start * scale_, r.evaluations, r.status, r.message);
   if (r.status != BoundStatus::Ok) return r;
+  r.leaves = leaves_;
+  if (lo > hi) {
+    // Every omega above lo and every omega below hi is proven infeasible, so
+    // all are: the continuum class has no distribution with this CoP (the
+    // per-column-capped relaxation that decides emptiness directly can miss
+    // it; the certificates cannot).
+    r.status = BoundStatus::InfeasibleClass;
+    r.message = "the certificates exclude every omega: the continuum class is empty at this CoP";
+    return r;
+  }
   r.outer_hi = hi / scale_;
   r.outer_lo = lo / scale_;
-  r.leaves = leaves_;
   return r;
 }
 

@@ -82,13 +82,19 @@
 //    proven point until they are within `tolerance`; the proven point is
 //    returned. Mirrored downwards for the lower end.
 //
+// Empty classes: the LP with every column capped by its group's cap decides
+// emptiness when it is infeasible; otherwise, when the class is empty, both
+// ends' certificates hold everywhere, the searches return outer_lo > outer_hi,
+// which proves the feasible set empty: status InfeasibleClass.
+//
 // Inner <= continuous <= outer holds as a theorem for exact and Peshkin (a
 // discrete distribution on the support points, COR points included, is a
 // measure on R). For the fraction class the discrete model caps atoms at
 // 1 / (f N) while the continuum caps density; neither contains the other, so
 // there "outer contains inner" is measured, not implied.
 //
-// Not thread-safe: one OuterSolver per thread. Deterministic.
+// Not thread-safe: one OuterSolver per thread. Deterministic for a given
+// sequence of calls (the CoP multipliers of the last call seed the next).
 
 #include "mechanics/outer_cells.h"
 #include "solve/bound_result.h"
@@ -203,7 +209,6 @@ class OuterSolver {
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
   EndState upper_[2], lower_[2];  // ends a and b of each side
-  double rho_a_ = 0.0, rho_b_ = 0.0;
   int leaves_ = 0;
 };
 
