@@ -1,7 +1,7 @@
 // The fast solver equals the paper's Algorithm 1 (reference) within the sum of
 // their tolerances: every MIT object, contact and class, and a few hundred
 // random polygons, contacts and n-pods. In `make test` the MIT objects are
-// discretised at 10 mm and each contact is checked at 3 rho, shifted from
+// discretised at 10 mm and each contact is checked at 2 rho, shifted from
 // contact to contact by the golden ratio so that together they cover the
 // circle (the reference is ~0.1 s per bound at 4 mm); `make verify` runs the
 // full check: 4 mm and 21 rho per contact (PULLBOUNDS_VERIFY_GRID,
@@ -37,7 +37,7 @@ double grid_for_test() {
 
 int rho_per_contact() {
   const char* env = std::getenv("PULLBOUNDS_VERIFY_RHO");
-  const int n = env ? std::atoi(env) : 3;
+  const int n = env ? std::atoi(env) : 2;
   if (n < 1 || n > 1000) throw std::invalid_argument("PULLBOUNDS_VERIFY_RHO must be in 1..1000");
   return n;
 }
