@@ -186,6 +186,40 @@ TEST(CellMoment, BoxAndTaylorBoundsHoldAtRandomPoints) {
   EXPECT_EQ(checked, 60000);
 }
 
+// The pinning of capped full cells (outer_solver.cpp, refine): a mass q of a
+// density <= Q / s^2 on a square of side s has its centre within
+// (s/2) min(q, Q/4, Q - q) / q of the square's centre along each axis. Random
+// sub-densities (random values in [0, 1] on a 40 x 40 grid, some sharpened
+// towards slabs and corners, the extremes) never leave that box.
+TEST(OuterSolver, CappedCellsCentreOfMassStaysInThePinnedBox) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = 40;
+  const double s = 1.0, Q = 1.0;  // density cap Q / s^2 = 1
+  double worst = -INFINITY;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double power = std::pow(10.0, 2 * u(rng) - 1);  // sharpen or flatten
+    const double dx = 2 * u(rng) - 1, dy = 2 * u(rng) - 1, level = u(rng);
+    double mass = 0, mx = 0, my = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double x = (i + 0.5) / n - 0.5, y = (j + 0.5) / n - 0.5;
+        // Every third trial: an exact slab or corner fill (the extremes).
+        double phi = trial % 3 == 0 ? (dx * x + dy * y > level - 0.5 ? 1.0 : 0.0) : std::pow(u(rng), power);
+        const double w = phi / (n * n);
+        mass += w;
+        mx += w * x;
+        my += w * y;
+      }
+    if (mass <= 1e-9) continue;
+    const double bound = 0.5 * s * std::min({mass, Q / 4, Q - mass}) / mass;
+    worst = std::max(worst, std::max(std::abs(mx / mass), std::abs(my / mass)) - bound);
+  }
+  // The grid's own discretisation (cell centres) adds at most half a cell.
+  EXPECT_LE(worst, 0.5 / n);
+  std::printf("pinned box: worst excess over the bound %.3g (grid half-cell %.3g)\n", worst, 0.5 / n);
+}
+
 // The dual certificate is an upper bound of the relaxation's exact optimum
 // (weak duality; checks the pricing and knapsack code) and, where the
 // alternating rounds converge, equal to it.
@@ -282,7 +316,7 @@ TEST(OuterSolver, FastRootsAgreeWithTheReferencePath) {
 TEST(OuterSolver, FinerInnerIntervalsLieInsideTheOuterOne) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  long checked = 0, violations = 0, fraction_checked = 0, fraction_outside = 0;
+  long checked = 0, violations = 0, fraction_checked = 0, fraction_outside = 0, fraction_empty = 0;
   double fraction_worst = 0.0;
   auto check = [&](const Object& o, const std::string& what, int rho_count) {
     for (const BoundClass& bc : {kExact, kPeshkin, kHalf}) {
@@ -306,6 +340,10 @@ TEST(OuterSolver, FinerInnerIntervalsLieInsideTheOuterOne) {
           }
         if (in.empty()) continue;
         const ps::OuterResult r = solver.solve(set, rho_a, rho_a + width, lo, hi);
+        if (bc.kind == ClassKind::Fraction && r.status == ps::BoundStatus::InfeasibleClass) {
+          ++fraction_empty;  // the continuum class can be empty where the discrete one is not
+          continue;
+        }
         ASSERT_TRUE(r.usable()) << what << " " << bc.to_string() << ": " << r.message;
         const double slack = 1e-9 * (1.0 + std::abs(lo));
         for (const auto& b : in) {
@@ -346,8 +384,8 @@ TEST(OuterSolver, FinerInnerIntervalsLieInsideTheOuterOne) {
     }
   }
   std::printf("containment: %ld exact/peshkin intervals checked, %ld outside; fraction 0.5: %ld checked, %ld "
-              "outside (worst %.3g relative)\n",
-              checked, violations, fraction_checked, fraction_outside, fraction_worst);
+              "outside (worst %.3g relative), %ld configurations empty in the continuum\n",
+              checked, violations, fraction_checked, fraction_outside, fraction_worst, fraction_empty);
   EXPECT_EQ(violations, 0);
   EXPECT_GT(checked, 100);
 }

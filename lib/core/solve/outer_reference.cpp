@@ -37,13 +37,13 @@ std::optional<double> outer_relaxed_optimum(const OuterSolver::Relaxation& r, bo
     lp.rows[2].entries.push_back({j, snap((r.position[k].y() - r.cop.y()) / scale)});
     const int g = r.group[k];
     const double cap = r.group_cap[static_cast<size_t>(g)];
-    if (std::isfinite(cap)) {
+    if (std::isfinite(cap)) {  // sum_k u_k / column_cap_k <= 1, times the group's cap
       auto it = group_row.find(g);
       if (it == group_row.end()) {
         it = group_row.emplace(g, lp.rows.size()).first;
         lp.rows.push_back({{}, ExactLp::Relation::LessEqual, cap});
       }
-      lp.rows[it->second].entries.push_back({j, 1.0});
+      lp.rows[it->second].entries.push_back({j, cap / r.column_cap[k]});
     }
     const double v = (end_b ? r.value_b[k] : r.value_a[k]) / scale;
     lp.cost[k] = snap(upper ? -v : v);  // minimised

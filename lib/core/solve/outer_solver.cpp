@@ -27,6 +27,10 @@ constexpr double kHalfSqrt2 = 0.70710678118654757;  // rounded up
 // Round-off allowance (scaled units, moments are O(1)): added to every
 // first-order remainder and, times (1 + |lambda|_1), to every certificate.
 constexpr double kOuterRoundoff = 1e-12;
+// Dantzig-Wolfe stops when certificate - master value <= this (scaled
+// moment, ~1e-9 of the object's size): the certificate stays valid, it is
+// only that much above the relaxation's optimum (~1e-7 rad/m at the root).
+constexpr double kFillGap = 1e-9;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
 constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
 constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
@@ -162,14 +166,35 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   ++leaves_;
   // Column group: the cell (uncapped classes: groups only pick one column
   // each for the restricted LP) or, for the fraction class, the leaf itself
-  // with its own cap area(leaf polygon) / (f area(R)) (the density bound holds
-  // on every subset; the polygon contains the leaf's part of R).
+  // with its own cap Q = area(leaf polygon) / (f area(R)) (the density bound
+  // holds on every subset; the polygon contains the leaf's part of R).
   int group = cell;
+  double cap = kInf;
   if (set_->capped()) {
     group = static_cast<int>(group_caps_.size());
-    group_caps_.push_back(full ? side * side * leaf_cap_per_area_ : polygon_area(poly) * leaf_cap_per_area_);
+    cap = (full ? side * side : polygon_area(poly)) * leaf_cap_per_area_;
+    group_caps_.push_back(cap);
   }
-  const size_t nv = poly.size();
+  // Sites (body offsets from the linearisation point) and their mass caps.
+  // Capped class, whole square (side s, so density <= Q / s^2 on it): a mass
+  // q has its centre within (s/2) phi(q) / q of the centre per body axis,
+  // phi(q) = q (1 - q/Q) (the farthest slab; a part of the square can only
+  // do less), and phi <= min(q, Q/4, Q - q) (tangents at 0, Q/2, Q): the
+  // (mass, first moment) pairs lie in the hull of the origin, the corners
+  // at mass Q/4 (offsets s/2), the corners at 3Q/4 (offsets s/6) and the
+  // centre at Q. A mass u_k on site k uses u_k / cap_k of the group:
+  // sum_k u_k / cap_k <= 1. A full cell is thus pinned to its centre, where
+  // vertex columns would let it shift by s/2 (an O(h) error). Otherwise: the
+  // polygon's vertices, each with the group's cap.
+  sites_.clear();
+  const double h2 = 0.5 * side;
+  if (set_->capped() && full) {
+    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 : -h2, (k & 2) ? h2 : -h2, 0.25 * cap});
+    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 / 3 : -h2 / 3, (k & 2) ? h2 / 3 : -h2 / 3, 0.75 * cap});
+    sites_.push_back({0.0, 0.0, cap});
+  } else {
+    for (const auto& v : poly) sites_.push_back({v.x() - ux, v.y() - uy, cap});
+  }
   bool first = std::isfinite(e_first);
   const double sign = upper ? 1.0 : -1.0;
   const size_t begin = columns_.size();
@@ -177,14 +202,13 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
     const mechanics::MomentGradient ga = mechanics::moment_gradient(cxa, cya, w);
     const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
     double worst = upper ? -kInf : kInf;
-    for (size_t k = 0; k < nv; ++k) {
-      const double dx = poly[k].x() - ux, dy = poly[k].y() - uy;
-      const double oxa = ca_ * dx - sa_ * dy, oya = sa_ * dx + ca_ * dy;
-      const double oxb = cb_ * dx - sb_ * dy, oyb = sb_ * dx + cb_ * dy;
+    for (const Site& st : sites_) {
+      const double oxa = ca_ * st.dx - sa_ * st.dy, oya = sa_ * st.dx + ca_ * st.dy;
+      const double oxb = cb_ * st.dx - sb_ * st.dy, oyb = sb_ * st.dx + cb_ * st.dy;
       const double va = ga.g + ga.gx * oxa + ga.gy * oya + sign * e_first;
       const double vb = gb.g + gb.gx * oxb + gb.gy * oyb + sign * e_first;
       worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
-      columns_.push_back(Column{cxa + oxa, cya + oya, sign * va, sign * vb, leaves_ - 1, group});
+      columns_.push_back(Column{cxa + oxa, cya + oya, sign * va, sign * vb, st.cap, leaves_ - 1, group});
     }
     // Keep the tighter of the two valid forms (one form for both ends).
     if (upper ? worst > range.hi : worst < range.lo) {
@@ -194,9 +218,9 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   }
   if (!first) {
     const double v = upper ? range.hi : range.lo;
-    for (size_t k = 0; k < nv; ++k) {
-      const double x = ca_ * poly[k].x() - sa_ * poly[k].y(), y = sa_ * poly[k].x() + ca_ * poly[k].y();
-      columns_.push_back(Column{x, y, sign * v, sign * v, leaves_ - 1, group});
+    for (const Site& st : sites_) {
+      const double x = cxa + ca_ * st.dx - sa_ * st.dy, y = cya + sa_ * st.dx + ca_ * st.dy;
+      columns_.push_back(Column{x, y, sign * v, sign * v, st.cap, leaves_ - 1, group});
     }
   }
 }
@@ -240,20 +264,94 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
   }
   double k_value = best_any;
   if (capped) {
-    std::sort(order_.begin(), order_.end(), [](const auto& p, const auto& q) {
-      return p.first != q.first ? p.first > q.first : p.second < q.second;
-    });
+    // Per group the upper concave envelope of (0, 0) and the points
+    // (cap_k, cap_k a_k) (the best value of a group mass m: sum_k u_k/cap_k
+    // <= 1 mixes its sites with the origin); the knapsack takes the
+    // envelopes' pieces by decreasing slope until the mass is 1.
+    pieces_.clear();
+    for (size_t k0 = 0; k0 < m;) {
+      size_t k1 = k0;
+      while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
+      hull_pts_.clear();
+      for (size_t k = k0; k < k1; ++k) {
+        const double a = v[k] - lx * columns_[k].x - ly * columns_[k].y;
+        hull_pts_.push_back({columns_[k].cap, columns_[k].cap * a, static_cast<int>(k)});
+      }
+      std::sort(hull_pts_.begin(), hull_pts_.end(), [](const HullPoint& p, const HullPoint& q) {
+        return p.mass != q.mass ? p.mass < q.mass : (p.value != q.value ? p.value > q.value : p.column < q.column);
+      });
+      chain_.assign(1, HullPoint{0.0, 0.0, -1});
+      for (const HullPoint& p : hull_pts_) {
+        if (p.mass == chain_.back().mass) continue;  // same mass, lower value
+        while (chain_.size() >= 2) {
+          const HullPoint& o = chain_[chain_.size() - 2];
+          const HullPoint& q = chain_.back();
+          // Drop q unless it lies strictly above the chord o -> p.
+          if ((q.mass - o.mass) * (p.value - o.value) - (q.value - o.value) * (p.mass - o.mass) >= 0.0) chain_.pop_back();
+          else break;
+        }
+        chain_.push_back(p);
+      }
+      for (size_t i = 1; i < chain_.size(); ++i) {
+        const double length = chain_[i].mass - chain_[i - 1].mass;
+        pieces_.push_back({(chain_[i].value - chain_[i - 1].value) / length, length, columns_[k0].cell,
+                           static_cast<int>(i), chain_[i - 1].column, chain_[i].column});
+      }
+      k0 = k1;
+    }
+    auto by_slope = [](const Piece& p, const Piece& q) {
+      if (p.slope != q.slope) return p.slope > q.slope;
+      return p.group != q.group ? p.group < q.group : p.order < q.order;
+    };
     double mass = 0.0, sum = 0.0;
     solution_x_ = solution_y_ = solution_value_ = 0.0;
-    for (const auto& [a, cell] : order_) {
-      const double take = std::min(group_caps_[static_cast<size_t>(cell)], 1.0 - mass);
-      const size_t k = static_cast<size_t>(chosen_[static_cast<size_t>(cell)]);
-      sum += take * a;
+    // A point of a piece: (cap, cap * y, cap * v) of its column (origin: 0).
+    auto moment_of = [&](int k, double& mx, double& my, double& mv) {
+      if (k < 0) {
+        mx = my = mv = 0.0;
+        return;
+      }
+      const Column& c = columns_[static_cast<size_t>(k)];
+      mx = c.cap * c.x;
+      my = c.cap * c.y;
+      mv = c.cap * v[static_cast<size_t>(k)];
+    };
+    auto take_piece = [&](const Piece& p, double take) {
+      const double t = take / p.length;
+      double ax, ay, av, bx, by, bv;
+      moment_of(p.from, ax, ay, av);
+      moment_of(p.to, bx, by, bv);
+      sum += take * p.slope;
       mass += take;
-      solution_x_ += take * columns_[k].x;
-      solution_y_ += take * columns_[k].y;
-      solution_value_ += take * v[k];
-      if (mass >= 1.0) break;
+      solution_x_ += t * (bx - ax);
+      solution_y_ += t * (by - ay);
+      solution_value_ += t * (bv - av);
+    };
+    // Weighted quickselect instead of a full sort (the sort was most of the
+    // time): [0, lo) are taken whole, [hi, n) not at all; a range is split at
+    // its median until the piece where the mass reaches 1 is in a short range.
+    // Within a group slopes strictly decrease, so its pieces are taken in order.
+    size_t lo = 0, hi = pieces_.size();
+    while (hi - lo > 32) {
+      const size_t mid = lo + (hi - lo) / 2;
+      std::nth_element(pieces_.begin() + static_cast<long>(lo), pieces_.begin() + static_cast<long>(mid),
+                       pieces_.begin() + static_cast<long>(hi), by_slope);
+      double m_top = 0.0;
+      for (size_t i = lo; i < mid; ++i) m_top += pieces_[i].length;
+      if (mass + m_top >= 1.0) {
+        hi = mid;
+      } else {
+        for (size_t i = lo; i < mid; ++i) take_piece(pieces_[i], pieces_[i].length);
+        lo = mid;
+      }
+    }
+    std::sort(pieces_.begin() + static_cast<long>(lo), pieces_.begin() + static_cast<long>(hi), by_slope);
+    for (size_t i = lo; i < hi && mass < 1.0; ++i) take_piece(pieces_[i], std::min(pieces_[i].length, 1.0 - mass));
+    if (mass < 1.0 && hi < pieces_.size()) {
+      // Round-off at the split: continue into the rest in order.
+      std::sort(pieces_.begin() + static_cast<long>(hi), pieces_.end(), by_slope);
+      for (size_t i = hi; i < pieces_.size() && mass < 1.0; ++i)
+        take_piece(pieces_[i], std::min(pieces_[i].length, 1.0 - mass));
     }
     if (mass < 1.0) return kInf;  // caps sum to 1 / f >= 1: unreachable
     k_value = sum;
@@ -373,7 +471,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
       for (size_t k = 0; k < m; ++k) {
         px_[k] = columns_[k].x;
         py_[k] = columns_[k].y;
-        cap_[k] = group_caps_[static_cast<size_t>(columns_[k].cell)];
+        cap_[k] = columns_[k].cap;
         cost_[k] = -v[k];
       }
       ThreeRowSimplex full;
@@ -392,7 +490,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     end.lx = -pi[1];
     end.ly = -pi[2];
     add_fill(end.lx, end.ly);
-    if (best - primal <= kOuterRoundoff * 16.0) break;
+    if (best - primal <= kFillGap) break;
   }
   return best;
 }
@@ -410,7 +508,8 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
   double value = end_certificate(va_, ends[0], c.empty, primal_a);
-  if (width_ > 0.0 && !c.empty) value = std::max(value, end_certificate(vb_, ends[1], c.empty, primal_b));
+  if (width_ > 0.0 && !c.empty)
+    value = std::max(value, end_certificate(vb_, ends[1], c.empty, primal_b));
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
   c.primal = std::max(primal_a, primal_b);
@@ -440,6 +539,7 @@ OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, 
     r.value_b.push_back(sign * c.vb * scale_);
     r.leaf.push_back(c.leaf);
     r.group.push_back(c.cell);
+    r.column_cap.push_back(c.cap);
   }
   r.group_cap = group_caps_;
   r.cop = set.cop;
@@ -524,8 +624,8 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
     throw std::invalid_argument("OuterSolver: need finite lo_start <= hi_start");
   prepare(set, rho_a, rho_b);
   const double hi = search(true, hi_start * scale_, r.evaluations, r.status, r.message);
-  if (r.status != BoundStatus::Ok) return r;
-  const double lo = search(false, lo_start * scale_, r.evaluations, r.status, r.message);
+  const double lo = r.status == BoundStatus::Ok ? search(false, lo_start * scale_, r.evaluations, r.status, r.message)
+                                                : 0.0;
   if (r.status != BoundStatus::Ok) return r;
   r.leaves = leaves_;
   if (lo > hi) {

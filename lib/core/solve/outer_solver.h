@@ -33,12 +33,18 @@
 //      a box containing P_L at every rho of J: the same columns, value S.
 //    Columns at the vertices of conv(C_i & R), not at the square's corners:
 //    a square can overhang the outline by h/2, which would cost O(h).
-//    The CoP rows stay equalities (sum of weight * vertex = sum of q y = c);
-//    in the fraction class each leaf's columns share the leaf's own cap
-//    area(P_L) / (f area(R)) (>= its share of R: the density bound holds on
-//    every subset), so with groups G (leaves; cells for uncapped classes)
+//    The CoP rows stay equalities (sum of weight * vertex = sum of q y = c).
+//    In the fraction class each leaf's mass is capped by Q_L = area(P_L) /
+//    (f area(R)) (>= its share of R: the density bound holds on every
+//    subset), and a leaf that is a whole square is also *pinned*: a mass q
+//    of density <= Q_L / s^2 has its centre within (s/2) min(q, Q_L/4,
+//    Q_L - q) / q of the square's centre per axis, so its sites are the
+//    corners at mass Q_L/4, the corners at s/6 at mass 3 Q_L/4 and the centre
+//    at mass Q_L (vertex columns would let a full cell's mass sit at a
+//    corner: an O(h) error). Each column k has a mass cap u_k and a group G
+//    (the leaf; the cell for uncapped classes) shares them:
 //      Mbar_e(omega) = max { sum_k w_k V_ek : w >= 0, sum w = 1,
-//                            sum w_k y_k = c, sum_{k in G} w_k <= cap_G }.
+//                            sum w_k y_k = c, sum_{k in G} w_k / u_k <= 1 }.
 //    Over the rho cell (SPEC 9), for rho = (1 - t) rho_a + t rho_b and a
 //    first-order leaf, g(x; rho) <= (1 - t) g(x; rho_a) + t g(x; rho_b) + E_rho,
 //    E_rho = M2 (rho_b - rho_a)^2 / 8 (moment_curvature.h, at the leaf's
@@ -49,20 +55,22 @@
 //
 // 3. The certificate. Mbar_e is an LP whose optimum we do not trust; weak
 //    duality gives, for ANY lambda in R^2 (the CoP rows' multipliers),
-//      Mbar_e <= lambda . c + K(lambda),  K = max { sum_G p_G a_G(lambda) :
-//                                  0 <= p_G <= cap_G, sum p_G = 1 },
-//      a_G(lambda) = max_{k in G} (V_ek - lambda . y_k),
-//    a fractional knapsack (uncapped: K = max_G a_G), evaluated in O(n log n)
+//      Mbar_e <= lambda . c + K(lambda),
+//      K = max { sum_k w_k a_k(lambda) : w >= 0, sum w = 1, group rows },
+//      a_k(lambda) = V_ek - lambda . y_k,
+//    a fractional knapsack (uncapped: K = max_k a_k; capped: per group the
+//    upper concave envelope of (0, 0) and (u_k, u_k a_k), whose pieces are
+//    taken by decreasing slope until the mass is 1), evaluated in O(n log n)
 //    with a round-off allowance. lambda comes from ThreeRowSimplex solves of
 //    restricted LPs (their values are attained, i.e. lower bounds; the rounds
 //    stop when the two bounds meet):
 //    - uncapped classes: column generation, per group the best column under
 //      the current lambda plus the previous solution's columns;
-//    - fraction class: Dantzig-Wolfe over the group caps: the knapsack fills
-//      are the extreme points of {w >= 0, sum w = 1, group sums <= caps}, a
+//    - fraction class: Dantzig-Wolfe over the group rows: the knapsack fills
+//      are the extreme points of {w >= 0, sum w = 1, group rows}, a
 //      three-row master mixes those found so far, its duals price the next.
 //      A master that cannot reach the CoP falls back to the LP with every
-//      column capped by its group's cap (a relaxation: its infeasibility
+//      column capped by its own u_k (a relaxation: its infeasibility
 //      proves the continuum class empty).
 //    The smallest certificate wins.
 //
@@ -82,7 +90,7 @@
 //    proven point until they are within `tolerance`; the proven point is
 //    returned. Mirrored downwards for the lower end.
 //
-// Empty classes: the LP with every column capped by its group's cap decides
+// Empty classes: the LP with every column capped by its own u_k decides
 // emptiness when it is infeasible; otherwise, when the class is empty, both
 // ends' certificates hold everywhere, the searches return outer_lo > outer_hi,
 // which proves the feasible set empty: status InfeasibleClass.
@@ -152,12 +160,14 @@ class OuterSolver {
   // Leaf L's columns are those with leaf[k] == L (contiguous); for every mass
   // q in L with centre of mass y = sum_k w_k position_k (w >= 0, sum w = q),
   //   int_L g(x; rho) dmu <= (>=) sum_k w_k ((1 - t) value_a[k] + t value_b[k]),
-  // rho = (1 - t) rho_a + t rho_b. Columns of a group share group_cap[group[k]].
+  // rho = (1 - t) rho_a + t rho_b. The masses u_k of a group's columns obey
+  // sum_k u_k / column_cap[k] <= 1 (column_cap = group_cap for vertex columns).
   struct Relaxation {
     std::vector<mechanics::Vec2> position;  // metres, body frame
     std::vector<double> value_a, value_b;   // metres
     std::vector<int> leaf, group;
     std::vector<double> group_cap;          // +inf: none
+    std::vector<double> column_cap;         // +inf: none
     mechanics::Vec2 cop = mechanics::Vec2::Zero();
   };
   Relaxation relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
@@ -166,6 +176,7 @@ class OuterSolver {
   struct Column {
     double x, y;    // scaled frame-a position of a corner
     double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
+    double cap;  // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
     int leaf;
     int cell;  // column group (see refine in the .cpp): its members share group_caps_[cell]
   };
@@ -207,6 +218,20 @@ class OuterSolver {
   std::vector<std::pair<double, int>> order_;  // knapsack scratch
   std::vector<int> chosen_, rmap_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
+  struct Site {
+    double dx, dy, cap;
+  };
+  struct HullPoint {
+    double mass, value;
+    int column;  // -1: the origin
+  };
+  struct Piece {
+    double slope, length;
+    int group, order, from, to;  // from/to: columns (-1: the origin)
+  };
+  std::vector<Site> sites_;
+  std::vector<HullPoint> hull_pts_, chain_;
+  std::vector<Piece> pieces_;
   double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
   EndState upper_[2], lower_[2];  // ends a and b of each side
   int leaves_ = 0;
