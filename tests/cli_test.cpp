@@ -93,6 +93,39 @@ TEST(QueryCli, OuterAddsTheContinuousObjectsBoundsFromOutside) {
   EXPECT_NE(bad.out.find("--outer-tolerance goes with --outer"), std::string::npos) << bad.out;
 }
 
+// pullbounds-outer: the CSV contract, and for the exact and Peshkin classes
+// every row's outer interval contains its inner one.
+TEST(OuterCli, WritesTheContractColumnsAndOuterContainsInner) {
+  const auto d = temp_dir();
+  const std::string csv = (d / "o.csv").string(), md = (d / "o.md").string();
+  const RunResult r = run(bin("pullbounds-outer") + " " + src("configs/smoke.yaml") + " -o " + csv + " --summary " +
+                          md + " --every 7 --threads 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line, "object,family,contact,class,rho,status,omega_lo,omega_hi,outer_status,outer_lo,outer_hi,"
+                  "outer_evaluations,outer_seconds");
+  int rows = 0, checked = 0;
+  while (std::getline(f, line)) {
+    ++rows;
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    ASSERT_GE(c.size(), 11u) << line;
+    if (c[3] == "fraction_0.5" || c[5] != "ok" || c[8] != "ok") continue;
+    EXPECT_LE(std::stod(c[9]), std::stod(c[6]) + 1e-9) << line;
+    EXPECT_GE(std::stod(c[10]), std::stod(c[7]) - 1e-9) << line;
+    ++checked;
+  }
+  EXPECT_GT(rows, 20);
+  EXPECT_GT(checked, 10);
+  std::ifstream m(md);
+  std::stringstream all;
+  all << m.rdbuf();
+  EXPECT_NE(all.str().find("| SMOKE | exact |"), std::string::npos) << all.str();
+}
+
 TEST(QueryCli, ReferenceSolverIsSelectable) {
   const RunResult r = run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
                     " --object tri1 --contact 0 --rho -1.1 --class fraction:0.5 --solver reference");

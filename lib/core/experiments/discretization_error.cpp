@@ -1,6 +1,7 @@
 #include "experiments/discretization_error.h"
 
 #include "experiments/table1.h"
+#include "mechanics/bound_class.h"
 #include "mechanics/outer_cells.h"
 #include "model/object_model.h"
 #include "parallel/parallel_for.h"
@@ -33,11 +34,7 @@ double quantile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? (1 - t) * v[i] + t * v[i + 1] : v[i];
 }
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string num(double v) { return mechanics::format_number(v); }  // shortest round-trip
 }  // namespace
 
 std::vector<DiscretizationRow> discretization_error(const config::Config& config, const DiscretizationOptions& options,

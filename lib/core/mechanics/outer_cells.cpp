@@ -31,15 +31,7 @@ std::vector<Vec2> clip_half_plane(const std::vector<Vec2>& ring, int axis, doubl
   return out;
 }
 
-double ring_area(const std::vector<Vec2>& ring) {
-  double s = 0.0;
-  for (size_t i = 0, n = ring.size(); i < n; ++i) {
-    const Vec2& a = ring[i];
-    const Vec2& b = ring[(i + 1) % n];
-    s += a.x() * b.y() - b.x() * a.y();
-  }
-  return 0.5 * s;
-}
+double ring_area(const std::vector<Vec2>& ring) { return geometry::signed_area(geometry::Polygon{ring}); }
 }  // namespace
 
 std::vector<Vec2> square_clip(const std::vector<Vec2>& input, const Vec2& centre, double side) {

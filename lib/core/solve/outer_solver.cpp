@@ -1,5 +1,6 @@
 #include "solve/outer_solver.h"
 
+#include "geometry/polygon.h"
 #include "mechanics/cell_moment.h"
 #include "mechanics/moment_curvature.h"
 #include "pullbounds_internal/option_rules.h"
@@ -12,14 +13,9 @@
 namespace pullbounds::solve {
 
 namespace {
+// Area of a leaf polygon, rounded up (a cap may only grow).
 double polygon_area(const std::vector<mechanics::Vec2>& ring) {
-  double s = 0.0;
-  for (size_t i = 0, n = ring.size(); i < n; ++i) {
-    const auto& a = ring[i];
-    const auto& b = ring[(i + 1) % n];
-    s += a.x() * b.y() - b.x() * a.y();
-  }
-  return 0.5 * std::abs(s) * (1.0 + 1e-12);  // rounded up: a cap may only grow
+  return std::abs(geometry::signed_area(geometry::Polygon{ring})) * (1.0 + 1e-12);
 }
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
