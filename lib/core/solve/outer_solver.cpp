@@ -545,6 +545,7 @@ OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, 
 double OuterSolver::search(bool upper, double start, int& evaluations, BoundStatus& status, std::string& message) {
   const double dir = upper ? 1.0 : -1.0;
   const double tol = options_.tolerance * scale_;
+  const int first_evaluation = evaluations;  // max_evaluations counts per end
   bool empty = false;
   // f < 0 proves the end (see 1 and 3 in the header); NaN = no certificate.
   auto f = [&](double w) {
@@ -590,7 +591,7 @@ double OuterSolver::search(bool upper, double start, int& evaluations, BoundStat
   }
   // Illinois regula falsi between u (unproven) and p (proven).
   int side = 0;
-  while (std::abs(p - u) > tol && evaluations < options_.max_evaluations) {
+  while (std::abs(p - u) > tol && evaluations - first_evaluation < options_.max_evaluations) {
     double m = 0.5 * (u + p);
     if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
       const double t = fu / (fu - fp);
