@@ -20,14 +20,8 @@ std::vector<Vec2> discretize_outline(const Polygon& polygon, double h) {
 
 std::vector<Vec2> discretize_interior_grid(const Region& region, double h) {
   assert(h > 0 && "grid spacing must be positive");
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (const auto& p : region)
-    for (const Vec2& v : p.vertices) {
-      xmin = std::min(xmin, v.x());
-      xmax = std::max(xmax, v.x());
-      ymin = std::min(ymin, v.y());
-      ymax = std::max(ymax, v.y());
-    }
+  const Bounds box = bounding_box(region);
+  const double xmin = box.lo.x(), xmax = box.hi.x(), ymin = box.lo.y(), ymax = box.hi.y();
   std::vector<Vec2> out;
   const long i0 = static_cast<long>(std::floor(xmin / h)), i1 = static_cast<long>(std::ceil(xmax / h));
   const long j0 = static_cast<long>(std::floor(ymin / h)), j1 = static_cast<long>(std::ceil(ymax / h));

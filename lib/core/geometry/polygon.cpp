@@ -9,6 +9,27 @@ namespace {
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 }  // namespace
 
+Bounds bounding_box(const Vec2* first, const Vec2* last) {
+  Bounds b{Vec2::Constant(INFINITY), Vec2::Constant(-INFINITY)};
+  for (; first != last; ++first) {
+    b.lo = b.lo.cwiseMin(*first);
+    b.hi = b.hi.cwiseMax(*first);
+  }
+  return b;
+}
+
+Bounds bounding_box(const std::vector<Vec2>& points) { return bounding_box(points.data(), points.data() + points.size()); }
+
+Bounds bounding_box(const Region& region) {
+  Bounds b{Vec2::Constant(INFINITY), Vec2::Constant(-INFINITY)};
+  for (const auto& p : region) {
+    const Bounds q = bounding_box(p.vertices);
+    b.lo = b.lo.cwiseMin(q.lo);
+    b.hi = b.hi.cwiseMax(q.hi);
+  }
+  return b;
+}
+
 double signed_area(const Polygon& polygon) {
   const auto& v = polygon.vertices;
   double twice = 0.0;

@@ -17,6 +17,17 @@ struct Polygon {
 
 using Region = std::vector<Polygon>;  // disjoint polygons whose union is the support
 
+// Axis-aligned bounding box of points (of a region's vertices); lo = +inf,
+// hi = -inf when there are none.
+struct Bounds {
+  Vec2 lo, hi;
+  Vec2 centre() const { return 0.5 * (lo + hi); }
+  Vec2 size() const { return hi - lo; }
+};
+Bounds bounding_box(const Vec2* first, const Vec2* last);
+Bounds bounding_box(const std::vector<Vec2>& points);
+Bounds bounding_box(const Region& region);
+
 // Shoelace area, positive for counter-clockwise vertices.
 double signed_area(const Polygon& polygon);
 double perimeter(const Polygon& polygon);

@@ -61,14 +61,8 @@ OuterSet make_outer_set(const Region& outline, double h, const Vec2& contact, co
     region = Region{geometry::regular_polygon(disc.vertices, r, cop)};
   }
   set.side = h;
-  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
-  for (const auto& p : region)
-    for (const Vec2& v : p.vertices) {
-      xmin = std::min(xmin, v.x());
-      xmax = std::max(xmax, v.x());
-      ymin = std::min(ymin, v.y());
-      ymax = std::max(ymax, v.y());
-    }
+  const geometry::Bounds box = geometry::bounding_box(region);
+  const double xmin = box.lo.x(), xmax = box.hi.x(), ymin = box.lo.y(), ymax = box.hi.y();
   const double i0 = std::floor(xmin / h - 0.5), i1 = std::ceil(xmax / h + 0.5);
   const double j0 = std::floor(ymin / h - 0.5), j1 = std::ceil(ymax / h + 0.5);
   if ((i1 - i0 + 1) * (j1 - j0 + 1) > static_cast<double>(kMaxOuterCells))
@@ -94,14 +88,8 @@ OuterSet make_outer_set(const Region& outline, double h, const Vec2& contact, co
         // more than kMaxHullVertices vertices (curved outlines cut finely)
         // fall back to the hull's bounding box, which contains it.
         if (hull.size() > kMaxHullVertices || hull.size() < 3) {
-          double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-          for (const Vec2& v : pieces) {
-            x0 = std::min(x0, v.x());
-            x1 = std::max(x1, v.x());
-            y0 = std::min(y0, v.y());
-            y1 = std::max(y1, v.y());
-          }
-          hull = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+          const geometry::Bounds b = geometry::bounding_box(pieces);
+          hull = {b.lo, {b.hi.x(), b.lo.y()}, b.hi, {b.lo.x(), b.hi.y()}};
         }
         set.centres.push_back(c);
         areas.push_back(a);

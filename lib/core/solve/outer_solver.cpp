@@ -82,14 +82,8 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
     square_[i] = (set.centres[i] - set.contact) / scale_;
     // Interior cells: the hull is the whole square (children need no clipping).
     const size_t b = set.hull_offsets[i], e = set.hull_offsets[i + 1];
-    double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
-    for (size_t k = b; k < e; ++k) {
-      x0 = std::min(x0, hull_[k].x());
-      x1 = std::max(x1, hull_[k].x());
-      y0 = std::min(y0, hull_[k].y());
-      y1 = std::max(y1, hull_[k].y());
-    }
-    full_[i] = e - b == 4 && (x1 - x0) >= hs * (1 - 1e-12) && (y1 - y0) >= hs * (1 - 1e-12);
+    const mechanics::Vec2 size = geometry::bounding_box(hull_.data() + b, hull_.data() + e).size();
+    full_[i] = e - b == 4 && size.x() >= hs * (1 - 1e-12) && size.y() >= hs * (1 - 1e-12);
   }
   const mechanics::Vec2 c = fa.to_frame(set.cop) / scale_;
   copx_ = c.x();
@@ -103,14 +97,8 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
                          double side, bool full, int depth, double w, bool upper) {
   // Linearisation point: the centre of the polygon's bounding box (body
   // frame, relative to the contact, scaled); hd bounds |y - x| over the polygon.
-  double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
-  for (const auto& v : poly) {
-    x0 = std::min(x0, v.x());
-    x1 = std::max(x1, v.x());
-    y0 = std::min(y0, v.y());
-    y1 = std::max(y1, v.y());
-  }
-  const double ux = 0.5 * (x0 + x1), uy = 0.5 * (y0 + y1);
+  const mechanics::Vec2 centre = geometry::bounding_box(poly).centre();
+  const double ux = centre.x(), uy = centre.y();
   double hd2 = 0.0;
   for (const auto& v : poly) hd2 = std::max(hd2, (v.x() - ux) * (v.x() - ux) + (v.y() - uy) * (v.y() - uy));
   const double hd = std::sqrt(hd2) * (1.0 + 1e-15);
@@ -355,6 +343,25 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
   return lx * copx_ + ly * copy_ + k_value + 4.0 * kOuterRoundoff * (1.0 + std::abs(lx) + std::abs(ly));
 }
 
+ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double>& v, ThreeRowSimplex& lp) {
+  // Every column, each capped by its own u_k alone (group rows dropped: a
+  // relaxation): infeasible proves the continuum class empty; else its
+  // duals are a lambda to start from.
+  const size_t m = columns_.size();
+  px_.resize(m);
+  py_.resize(m);
+  cap_.resize(m);
+  cost_.resize(m);
+  for (size_t k = 0; k < m; ++k) {
+    px_[k] = columns_[k].x;
+    py_[k] = columns_[k].y;
+    cap_[k] = columns_[k].cap;
+    cost_[k] = -v[k];
+  }
+  return lp.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(),
+                  Eigen::Vector3d(1.0, copx_, copy_));
+}
+
 double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
   const Eigen::Vector3d b(1.0, copx_, copy_);
   const size_t groups = group_caps_.size();
@@ -400,22 +407,9 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       for (const auto& e : end.lp.support()) kept.emplace_back(rmap_[static_cast<size_t>(e.column)], e.value);
       continue;
     }
-    // One column per cell is too few (a CoP near the class's limit): the LP
-    // over every column, each capped by its cell's cap, is a relaxation:
-    // infeasible means the continuum class is empty; else its duals.
-    const size_t m = columns_.size();
-    px_.resize(m);
-    py_.resize(m);
-    cap_.resize(m);
-    cost_.resize(m);
-    for (size_t k = 0; k < m; ++k) {
-      px_[k] = columns_[k].x;
-      py_[k] = columns_[k].y;
-      cap_[k] = group_caps_[static_cast<size_t>(columns_[k].cell)];
-      cost_[k] = -v[k];
-    }
+    // One column per cell is too few (a CoP near the class's limit).
     ThreeRowSimplex full;
-    const auto fs = full.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(), b);
+    const auto fs = solve_every_column(v, full);
     if (fs == ThreeRowSimplex::Status::Infeasible) {
       empty = true;
       return kInf;
@@ -457,21 +451,9 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     ThreeRowSimplex master;
     const auto s = master.solve({mx_.data(), my_.data(), minf_.data(), static_cast<int>(mx_.size())}, mcost_.data(), b);
     if (s != ThreeRowSimplex::Status::Optimal) {
-      // No mix of the seeds has the CoP: the LP with every column capped by
-      // its group's cap (a relaxation) decides emptiness and gives lambda.
-      const size_t m = columns_.size();
-      px_.resize(m);
-      py_.resize(m);
-      cap_.resize(m);
-      cost_.resize(m);
-      for (size_t k = 0; k < m; ++k) {
-        px_[k] = columns_[k].x;
-        py_[k] = columns_[k].y;
-        cap_[k] = columns_[k].cap;
-        cost_[k] = -v[k];
-      }
+      // No mix of the seeds has the CoP.
       ThreeRowSimplex full;
-      const auto fs = full.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(), b);
+      const auto fs = solve_every_column(v, full);
       if (fs == ThreeRowSimplex::Status::Infeasible) {
         empty = true;
         return kInf;

@@ -194,6 +194,8 @@ class OuterSolver {
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
   double end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
+  // The LP over every column with its own cap u_k (a relaxation of the group rows).
+  ThreeRowSimplex::Status solve_every_column(const std::vector<double>& v, ThreeRowSimplex& lp);
   // The fraction class: Dantzig-Wolfe over the knapsack fills (see the .cpp).
   double capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
   // lambda . c + K(lambda) with chosen_ set to each cell's best column (and,
