@@ -323,9 +323,15 @@ AffineBound affine_majorant(double ra, double rb, const std::vector<double>& y, 
       r = {0.0, -a / (b - a) - kAffineShrink};  // t < -a / (b - a)
     }
     sets[k] = r;
-    for (double t : {r.lo, r.hi})
-      if (t > 0.0 && t < 1.0) cuts.push_back(t);
   }
+  // Chain (levels ascending): a level holds where every level above it holds.
+  for (size_t k = n; k-- > 1;) {
+    sets[k - 1].lo = std::max(sets[k - 1].lo, sets[k].lo);
+    sets[k - 1].hi = std::min(sets[k - 1].hi, sets[k].hi);
+  }
+  for (size_t k = 0; k < n; ++k)
+    for (double t : {sets[k].lo, sets[k].hi})
+      if (t > 0.0 && t < 1.0) cuts.push_back(t);
   std::sort(cuts.begin(), cuts.end());
   cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
   std::vector<double> u, v;  // constraint points: sin(rho) and the staircase value there
@@ -727,39 +733,68 @@ class Certifier {
       if (ymax > (upper ? W_hi : -W_lo)) continue;  // clamped: leave the cell as it is
       const double ymin = std::min(ya, yb), spread = ymax - ymin;
       const double step = options_.affine_step + options_.affine_relative * std::abs(ymin);
-      if (!(spread > step)) continue;
-      const int n = static_cast<int>(std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0));
-      if (n < 1) continue;
-      // n evenly spaced levels, plus one a quarter step below ymax: the top
-      // step (where only ymax is proven) then ends close to the cell's high
-      // end, which is what lets the line come down to the curve there.
+      // The point values at the ends: the true curve there (no level below
+      // the smaller can hold at that end).
+      const double pa = sigma * (upper ? point_hi_[c] : point_lo_[c]);
+      const double pb = sigma * (upper ? point_hi_[c + 1] : point_lo_[c + 1]);
+      const double pmin = std::min(pa, pb), pmax = std::max(pa, pb);
       std::vector<double> level;
-      for (int k = 1; k <= n; ++k) level.push_back(ymin + spread * k / (n + 1));
-      level.push_back(ymax - 0.25 * spread / (n + 1));
-      // The omega range the lifts must cover (rad/m), inside one COR piece at each end.
-      const double from = std::min(sigma * level.front(), sigma * ymax), to = std::max(sigma * level.front(), sigma * ymax);
-      bool cor[2] = {false, false}, one_piece = true;
-      for (int e = 0; e < 2 && one_piece; ++e) {
-        const double L = ends[e].fp.scale;
-        one_piece = false;
-        for (const Piece& p : ends[e].pieces)
-          if (p.lo <= from * L && p.hi >= to * L) {
-            cor[e] = p.cor;
-            one_piece = true;
-            break;
-          }
+      if (spread > step) {
+        const int n = static_cast<int>(std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0));
+        // n evenly spaced levels, plus one a quarter step below ymax: the top
+        // step (where only ymax is proven) then ends close to the cell's high
+        // end, which is what lets the line come down to the curve there.
+        for (int k = 1; k <= n; ++k) level.push_back(ymin + spread * k / (n + 1));
+        level.push_back(ymax - 0.25 * spread / (n + 1));
       }
-      if (!one_piece) continue;
-      for (End& end : ends) end.prob.set_range(from * end.fp.scale, to * end.fp.scale);
+      // A spike: both node roots far beyond the curve (their lifts must hold
+      // on the whole omega range up to the root, and somewhere in it the COR
+      // passes a support point, whose moment is then only |g| <= r). Levels
+      // between the point values, each with lifts for its own omega, usually
+      // prove the curve itself.
+      const bool spike = options_.spike_levels > 0 && ymin - pmax > 4.0 * step && pmax < ymax;
+      if (spike) {
+        const int m = options_.spike_levels;
+        const double top = std::min(ymin, pmax + 2.0 * step + (pmax - pmin));
+        for (int k = 0; k <= m; ++k) level.push_back(pmin + (top - pmin) * k / m);
+      }
+      if (level.empty()) continue;
+      std::sort(level.begin(), level.end());
+      level.erase(std::unique(level.begin(), level.end()), level.end());
+      if (!(level.back() < ymax)) continue;
+      // Level k carries the lifts of its own omega interval [y_k, y_k+1]
+      // (y_n = ymax), inside one COR piece at each end: there the relaxation
+      // is non-increasing (lifts constant, as for the node problems), so
+      // C_t(y_k) < 0 proves m_max < 0 on [y_k, y_k+1] at rho_t. A level holds
+      // at t only if every level above it does too (affine_majorant's chain),
+      // and above ymax the node relaxations hold: so omega_hi(rho_t) <= y_k.
+      // Narrow intervals keep the lifts small where the COR passes a support
+      // point at some omega between the curve and the node roots.
       const NodeProblem::Side ps = upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower;
       const int levels = static_cast<int>(level.size());
       std::vector<double> A(level.size()), B(level.size());
       bool ok = true;
       for (int k = 0; k < levels && ok; ++k) {
-        double value[2];
-        for (int e = 0; e < 2 && ok; ++e) {
+        const double y0 = level[static_cast<size_t>(k)];
+        const double y1 = k + 1 < levels ? level[static_cast<size_t>(k) + 1] : ymax;
+        const double from = std::min(sigma * y0, sigma * y1), to = std::max(sigma * y0, sigma * y1);  // rad/m
+        // One COR piece holding [from, to] at each end, else the level holds nowhere.
+        bool cor[2] = {false, false}, one_piece = true;
+        for (int e = 0; e < 2 && one_piece; ++e) {
           const double L = ends[e].fp.scale;
-          const RootEval ev = ends[e].prob.evaluate(upper ? lp_hi_ : lp_lo_, ps, sigma * level[static_cast<size_t>(k)] * L, cor[e]);
+          one_piece = false;
+          for (const Piece& p : ends[e].pieces)
+            if (p.lo <= from * L && p.hi >= to * L) {
+              cor[e] = p.cor;
+              one_piece = true;
+              break;
+            }
+        }
+        double value[2] = {1.0, 1.0};  // >= 0 at both ends: the level holds for no t
+        for (int e = 0; e < 2 && ok && one_piece; ++e) {
+          const double L = ends[e].fp.scale;
+          ends[e].prob.set_range(from * L, to * L);
+          const RootEval ev = ends[e].prob.evaluate(upper ? lp_hi_ : lp_lo_, ps, sigma * y0 * L, cor[e]);
           ++out.evaluations;
           ok = ev.ok;
           value[e] = sigma * ev.value * L;  // scaled moments are metres / L
@@ -768,11 +803,12 @@ class Certifier {
         B[static_cast<size_t>(k)] = value[1];
       }
       if (!ok) continue;
+      const double stepsize = spread > step ? spread / (std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0) + 1) : step;
       // The line may end above the constant at the cell's high end (the top
       // step reaches ymax just before that end): by about a quarter step when
       // the curve is straight; at most one step is accepted. The neighbouring
       // cell's bound at the shared node is about a step above ymax anyway.
-      const AffineBound line = affine_majorant(ra, rb, level, A, B, ymax, ymax + spread / (n + 1));
+      const AffineBound line = affine_majorant(ra, rb, level, A, B, ymax, ymax + stepsize);
       if (!line.ok) continue;
       // Replace the cell's current form (constant, or sine where that was
       // tighter) only if the line is tighter, by the sum at the ends.

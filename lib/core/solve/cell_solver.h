@@ -63,18 +63,27 @@
 //     m_max(omega; rho) <= C_t(omega) = (1 - t) Mbar_a(omega) + t Mbar_b(omega)
 //   for omega in W (max of a sum <= sum of the maxima, the class being the
 //   same at both ends; COR columns carry constant moments, the same in both).
-//   On one COR piece both Mbar are non-increasing in omega, so C_t is too; so
-//   if W = [y_1, y_max] lies in one piece of each end and C_t(y_k) < 0 at a
-//   level y_k in W, then m_max(omega; rho) < 0 on [y_k, y_max], and above
-//   y_max (the constant bound) the node relaxations already show it: hence
-//   omega_hi(rho) <= y_k. C_t(y_k) < 0 is linear in t, so each level holds on
-//   an interval of t; over levels y_1 < ... < y_n between the smaller root
-//   and y_max this proves a staircase in rho with steps ~ (y_max - y_min) / (n + 1),
-//   and the stored bound is the tightest line in sin(rho) above it (sin is
-//   monotone on the cell: checked, else the cell stays constant). Lower
-//   mirrors it with m_min. Cost: 2 LP solves per level and side, no root
-//   search. Any doubt (a COR breakpoint inside W, a failed LP, a clamped
-//   constant) keeps the constant, which remains valid.
+//   On one COR piece both Mbar are non-increasing in omega, so C_t is too.
+//   Levels y_1 < ... < y_n below y_max (the constant bound): level k carries
+//   the lifts of its own omega interval W_k = [y_k, y_k+1] (y_n+1 = y_max),
+//   which must lie in one COR piece at each end (else the level holds
+//   nowhere); then C_t(y_k) < 0 proves m_max(omega; rho_t) < 0 on all of
+//   W_k. A level holds at t only where every level above it holds as well
+//   (a chain: W_k, W_k+1, ..., up to y_max, and beyond y_max the node
+//   relaxations), and then omega_hi(rho_t) <= y_k. C_t(y_k) < 0 is linear in
+//   t, so each level's set is an interval of t and the chain intersects
+//   them. Levels: up to affine_levels evenly between the node roots, which
+//   turns the staircase into steps ~ (y_max - y_min) / (n + 1), and, for a
+//   spike cell (both node roots far beyond the point values at the cell's
+//   ends: the node lifts must hold on the whole omega range up to the root,
+//   and somewhere in it the COR passes a support point, whose moment is then
+//   only |g| <= r), spike_levels + 1 more between the point values, whose
+//   narrow intervals W_k keep the lifts small. The stored bound is the
+//   tightest line in sin(rho) above the staircase (sin is monotone on the
+//   cell: checked, else the cell stays constant). Lower mirrors it with
+//   m_min. Cost: 2 LP solves per level and side, no root search. Any doubt
+//   (a COR breakpoint inside W_k, a failed LP, a clamped constant) keeps the
+//   constant, which remains valid.
 //
 // Sine cells (constant = 0), for the cells that touch rho = 0 or rho = pi
 // (there a constant bound would contradict omega(0) = 0 and the fits' f(0) = 0),
@@ -140,6 +149,10 @@ struct CellOptions {
   int affine_levels = 16;
   double affine_step = 5e-4;      // rad/m
   double affine_relative = 5e-4;
+  // Spike cells (both node roots more than 4 steps beyond the larger point
+  // value at the cell's ends): spike_levels + 1 more levels between the
+  // point values (see the header); 0: none.
+  int spike_levels = 16;
 };
 
 struct CellCertificate {
