@@ -48,8 +48,14 @@ add_library(pullbounds_core STATIC
 # The moment loops of the two solvers vectorise only without errno from sqrt
 # and without trapping on the lanes they discard; neither changes a result
 # (no code reads errno or FP exception flags).
-set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp solve/outer_solver.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+# The moment pass (fast_solver.cpp) and the simplex pricing (three_row_simplex.cpp)
+# have one clone per vector width (AVX-512, AVX2, baseline); -ffp-contract=off
+# keeps every clone's results bit-identical (no FMA). -fno-rounding-math undoes
+# CGAL's -frounding-math (it reaches every core file through the link
+# interface) for these files, which never change the rounding mode: with it
+# GCC keeps the loops scalar; the results are the same (round to nearest).
+set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp solve/outer_solver.cpp solve/three_row_simplex.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_core

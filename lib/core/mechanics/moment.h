@@ -31,10 +31,15 @@ inline MomentValue moment(double x1, double x2, double omega) {
   const double speed = std::sqrt(speed2);
   // Branch-free (a select, not a jump) so that loops over the support points
   // vectorise where the caller's file allows it (-fno-math-errno
-  // -fno-trapping-math: the discarded lane divides by zero).
+  // -fno-trapping-math).
   const bool at_cor = speed < kCorSpeedEpsilon;
-  const double g = -(x1 * v2 - x2 * v1) / speed;
-  const double dg = -x2 * x2 / (speed2 * speed);
+  // The divisors are replaced by 1 on the discarded lane, so no lane divides
+  // by zero: without that GCC keeps the select as control flow and the loop
+  // stays scalar. Off the COR the arithmetic is unchanged (bit-identical).
+  const double s = at_cor ? 1.0 : speed;
+  const double s2 = at_cor ? 1.0 : speed2;
+  const double g = -(x1 * v2 - x2 * v1) / s;
+  const double dg = -x2 * x2 / (s2 * s);
   return {at_cor ? 0.0 : g, at_cor ? 0.0 : dg};
 }
 

@@ -23,15 +23,27 @@ std::vector<std::string> FastOptions::validate() const {
 FastSolver::FastSolver(const FastOptions& options) : options_(options) {
   if (const auto broken = options.validate(); !broken.empty()) throw std::invalid_argument(options::joined(broken));
 }
+namespace {
+// The moment pass over the support points (the hot loop, ~40% of a solve):
+// one clone per vector width, picked at load time (ifunc). Bit-identical in
+// every clone: the same IEEE operations per point (sqrt and division are
+// correctly rounded at any width) and no fused multiply-add (this file is
+// compiled with -ffp-contract=off).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void moment_pass(const double* x1, const double* x2, int n, double w, double sign, double* cost, double* dcost) {
+  for (int j = 0; j < n; ++j) {  // vectorised (see mechanics::moment)
+    const mechanics::MomentValue m = mechanics::moment(x1[j], x2[j], w);
+    cost[j] = sign * m.g;
+    dcost[j] = sign * m.dg;
+  }
+}
+}  // namespace
+
 FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem& fp,
                                       double w) {
   const int n = fp.size();
   const double sign = which == Which::Lower ? 1.0 : -1.0;  // minimise sign * g
-  for (int j = 0; j < n; ++j) {  // vectorised (see mechanics::moment)
-    const mechanics::MomentValue m = mechanics::moment(fp.x1[j], fp.x2[j], w);
-    cost_[j] = sign * m.g;
-    dcost_[j] = sign * m.dg;
-  }
+  moment_pass(fp.x1.data(), fp.x2.data(), n, w, sign, cost_.data(), dcost_.data());
   // The two COR columns (moments -|x_r| and +|x_r|) exist only while the COR is inside.
   double dxr = 0.0;
   if (fp.cor_inside(w / fp.scale)) {

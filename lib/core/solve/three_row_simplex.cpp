@@ -16,6 +16,37 @@ constexpr double kDegenerateStep = 1e-14;
 // Dual path: pivots before falling back to the primal simplex. Warm-started
 // solves need a handful; a cold start one per basic column plus the rows.
 constexpr int kDualIterationCap = 200;
+
+// Dantzig pricing over the n real columns, vectorised: gain[j] = the
+// improvement rate of moving column j off its bound (d_j = c_j - pi . a_j,
+// gain -d_j at the lower bound, d_j at the upper), 0 for basic and fixed
+// columns; returns max(0, max_j gain[j]). The same arithmetic per column as a
+// scalar loop (no FMA: -ffp-contract=off), so the entering column, the first
+// index attaining the maximum, is the one the scalar rule picks. One clone
+// per vector width (ifunc).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+double price_columns(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
+                     const double* __restrict up, const int8_t* __restrict st, int n, double p0, double p1, double p2,
+                     bool phase_one, double* __restrict gain) {
+  for (int j = 0; j < n; ++j) {
+    const double s = st[j];  // 0 lower, 1 upper, 2 basic (ThreeRowSimplex's codes)
+    const double c = phase_one ? 0.0 : cost[j];
+    const double d = c - (p0 + p1 * x[j] + p2 * y[j]);
+    const bool live = (s != 2.0) & (up[j] > 0.0);
+    gain[j] = live ? (s == 0.0 ? -d : d) : 0.0;
+  }
+  // Four independent maxima (the reduction does not vectorise; this keeps the pipeline full).
+  double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    m0 = gain[j] > m0 ? gain[j] : m0;
+    m1 = gain[j + 1] > m1 ? gain[j + 1] : m1;
+    m2 = gain[j + 2] > m2 ? gain[j + 2] : m2;
+    m3 = gain[j + 3] > m3 ? gain[j + 3] : m3;
+  }
+  for (; j < n; ++j) m0 = gain[j] > m0 ? gain[j] : m0;
+  return std::max(std::max(m0, m1), std::max(m2, m3));
+}
 }  // namespace
 
 const char* to_string(ThreeRowSimplex::Status status) {
@@ -127,15 +158,25 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     const double* y = cols_.y;
     const double* up = cols_.upper;
     const int8_t* st = status_.data();
-    for (int j = 0; j < n_; ++j) {
-      const int8_t s = st[j];
-      if (s == kBasic || !(up[j] > 0.0)) continue;  // basic, or fixed at zero
-      const double d = (phase_one ? 0.0 : cost[j]) - (p0 + p1 * x[j] + p2 * y[j]);
-      const double gain = (s == kLower) ? -d : d;
-      if (gain > kOptimalityTolerance && (bland ? enter < 0 : gain > best)) {
-        best = gain;
-        enter = j;
-        if (bland) break;
+    if (bland) {
+      for (int j = 0; j < n_; ++j) {
+        const int8_t s = st[j];
+        if (s == kBasic || !(up[j] > 0.0)) continue;  // basic, or fixed at zero
+        const double d = (phase_one ? 0.0 : cost[j]) - (p0 + p1 * x[j] + p2 * y[j]);
+        const double gain = (s == kLower) ? -d : d;
+        if (gain > kOptimalityTolerance) {
+          best = gain;
+          enter = j;
+          break;
+        }
+      }
+    } else {
+      static_assert(kLower == 0 && kUpper == 1 && kBasic == 2, "price_columns' status codes");
+      gain_.resize(static_cast<size_t>(n_));
+      const double top = price_columns(cost, x, y, up, st, n_, p0, p1, p2, phase_one, gain_.data());
+      if (top > kOptimalityTolerance) {
+        best = top;
+        enter = static_cast<int>(std::find(gain_.begin(), gain_.end(), top) - gain_.begin());
       }
     }
     for (int j = n_; j < n_ + kExtra && !(bland && enter >= 0); ++j) {

@@ -144,6 +144,7 @@ class ThreeRowSimplex {
   bool basis_valid_ = false;
   bool warm_started_ = false;
   std::vector<int8_t> status_;
+  std::vector<double> gain_;  // pricing scratch, one per real column
   int basis_[3] = {0, 0, 0};
   Eigen::Vector3d artificial_sign_ = Eigen::Vector3d::Ones();
   bool artificial_fixed_ = false;  // after phase 1: artificials bounded to [0, 0]
