@@ -47,6 +47,32 @@ double price_columns(const double* __restrict cost, const double* __restrict x, 
   for (; j < n; ++j) m0 = gain[j] > m0 ? gain[j] : m0;
   return std::max(std::max(m0, m1), std::max(m2, m3));
 }
+
+// The dual ratio test's per-column arithmetic, vectorised (clones as above):
+// for row r of B^-1 (r0, r1, r2) and duals (p0, p1, p2), column j's pivot
+// alpha_j, its reduced cost, and whether moving it off its bound helps
+// (take_j); ratio_j = max(d_j, 0) / |alpha_j|, weight_j = |alpha_j| u_j. The
+// same operations per column as the scalar loop it replaced.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void dual_candidates(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
+                     const double* __restrict up, const int8_t* __restrict st, int n, double r0, double r1, double r2,
+                     double p0, double p1, double p2, double toward, double pivot_floor, double* __restrict ratio,
+                     double* __restrict weight, double* __restrict pivot, int8_t* __restrict take) {
+  for (int j = 0; j < n; ++j) {
+    const double s = st[j];  // 0 lower, 1 upper, 2 basic
+    const double u = up[j];
+    const double alpha = r0 + r1 * x[j] + r2 * y[j];
+    const double red = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
+    const double side = s == 0.0 ? toward : -toward;  // alpha * side > 0: the column helps
+    const double a = std::abs(alpha);
+    const double d = std::max(s == 0.0 ? red : -red, 0.0);
+    const bool ok = (s != 2.0) & (u > 0.0) & (alpha * side > 0.0) & (a > pivot_floor);
+    ratio[j] = d / (ok ? a : 1.0);  // a > 0 wherever it is used
+    weight[j] = a * u;
+    pivot[j] = a;
+    take[j] = ok ? 1 : 0;
+  }
+}
 }  // namespace
 
 const char* to_string(ThreeRowSimplex::Status status) {
@@ -440,17 +466,15 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     const double toward = delta < 0 ? -1.0 : 1.0;  // sign of alpha that helps a column at 0
     Candidate* slot = candidates_.data();
     size_t count = 0;
+    ratio_.resize(static_cast<size_t>(n_));
+    weight_.resize(static_cast<size_t>(n_));
+    pivot_.resize(static_cast<size_t>(n_));
+    take_.resize(static_cast<size_t>(n_));
+    dual_candidates(cost, x, y, up, st, n_, r0, r1, r2, p0, p1, p2, toward, pivot_floor, ratio_.data(), weight_.data(),
+                    pivot_.data(), take_.data());
     for (int j = 0; j < n_; ++j) {
-      const int8_t s = st[j];
-      const double u = up[j];
-      const double alpha = r0 + r1 * x[j] + r2 * y[j];
-      const double red = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
-      const double side = s == kLower ? toward : -toward;  // alpha * side > 0: the column helps
-      const double a = std::abs(alpha);
-      const double d = std::max(s == kLower ? red : -red, 0.0);
-      const bool take = s != kBasic && u > 0.0 && alpha * side > 0.0 && a > pivot_floor;
-      slot[count] = {d / a, a * u, a, j};
-      count += take ? 1 : 0;
+      slot[count] = {ratio_[j], weight_[j], pivot_[j], j};
+      count += static_cast<size_t>(take_[j]);
     }
     for (int j = n_; j < total; ++j) {
       const int8_t s = st[j];

@@ -145,6 +145,8 @@ class ThreeRowSimplex {
   bool warm_started_ = false;
   std::vector<int8_t> status_;
   std::vector<double> gain_;  // pricing scratch, one per real column
+  std::vector<double> ratio_, weight_, pivot_;  // dual ratio test scratch, one per real column
+  std::vector<int8_t> take_;
   int basis_[3] = {0, 0, 0};
   Eigen::Vector3d artificial_sign_ = Eigen::Vector3d::Ones();
   bool artificial_fixed_ = false;  // after phase 1: artificials bounded to [0, 0]
