@@ -130,6 +130,26 @@ std::vector<double> arc_event_radii(const FramePolygons& polys, const CorArc& ar
   return radii;
 }
 
+// The lifted moments of NodeProblem::evaluate (the cell solver's hot loop),
+// one clone per vector width like the fast solver's moment pass; the same
+// IEEE operations per point in every clone (no FMA in this file).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void lifted_moment_pass(const double* __restrict x1, const double* __restrict x2, const double* __restrict lift,
+                        const double* __restrict floor_radius, int n, double w, double sign, double up, double roundoff,
+                        double* __restrict cost, double* __restrict dcost) {
+  for (int j = 0; j < n; ++j) {
+    const mechanics::MomentValue m = mechanics::moment(x1[j], x2[j], w);
+    const double g = m.g, dg = m.dg;
+    const double shifted = g + up * lift[j];     // g + lift, or g - lift (up * lift is exact)
+    const double floor = up * floor_radius[j];   // r, or -r (when used)
+    // upper: shifted < r; lower: shifted > -r, i.e. -shifted < r (negation is exact).
+    const bool use_floor = up * shifted < floor_radius[j];
+    const double G = (use_floor ? floor : shifted) + roundoff;
+    cost[j] = sign * G;
+    dcost[j] = sign * (use_floor ? 0.0 : dg);
+  }
+}
+
 struct Piece {
   double lo, hi;  // scaled omega
   bool cor;       // COR columns included on this piece
@@ -227,17 +247,7 @@ class NodeProblem {
     const bool upper = side == Side::Upper;
     const double up = upper ? 1.0 : -1.0;
     const double roundoff = upper ? kCellRoundoff : -kCellRoundoff;
-    for (int j = 0; j < n; ++j) {
-      const mechanics::MomentValue m = mechanics::moment(x1[j], x2[j], w);
-      const double g = m.g, dg = m.dg;
-      const double shifted = g + up * lift[j];     // g + lift, or g - lift (up * lift is exact)
-      const double floor = up * floor_radius[j];   // r, or -r (when used)
-      // upper: shifted < r; lower: shifted > -r, i.e. -shifted < r (negation is exact).
-      const bool use_floor = up * shifted < floor_radius[j];
-      const double G = (use_floor ? floor : shifted) + roundoff;
-      cost[j] = sign * G;
-      dcost[j] = sign * (use_floor ? 0.0 : dg);
-    }
+    lifted_moment_pass(x1, x2, lift, floor_radius, n, w, sign, up, roundoff, cost, dcost);
     double range = 0.0;
     for (int k = 0; k < kCorColumns; ++k) cap_[n + k] = 0.0;
     if (cor && w != 0.0) {
