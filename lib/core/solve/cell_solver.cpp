@@ -300,11 +300,13 @@ class NodeProblem {
 // The tightest line y = q0 + q1 sin(rho) (smallest value at the cell's
 // midpoint, not above `cap` at either end) above the staircase that the
 // levels prove on the cell [ra, rb].
-// With t = (rho - ra) / (rb - ra): level k proves y(rho_t) <= y_k wherever
-// (1 - t) A_k + t B_k < 0 (A_k, B_k the sign-oriented lifted end values at
-// y_k); ymax holds everywhere. Each level's t-set is an interval (linear
-// condition), shrunk by kAffineShrink so that round-off in its end cannot
-// enlarge it; the staircase is constant between the sets' ends, and since sin
+// With t = (rho - ra) / (rb - ra) and the levels ascending: level k proves
+// y(rho_t) <= y_k wherever (1 - t) A_k + t B_k < 0 (A_k, B_k the
+// sign-oriented lifted end values at y_k, with lifts for [y_k, y_k+1] only)
+// AND every level above it holds at t (the chain: together they cover
+// [y_k, ymax]); ymax holds everywhere. Each level's t-set is an interval
+// (linear condition, intersected with the next level's), shrunk by
+// kAffineShrink so that round-off in its end cannot enlarge it; the staircase is constant between the sets' ends, and since sin
 // is monotone on the cell (the caller checks), a line that is above each
 // step's value at both ends of the step is above it on the whole step.
 struct AffineBound {
