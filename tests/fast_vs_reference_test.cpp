@@ -1,7 +1,7 @@
 // The fast solver equals the paper's Algorithm 1 (reference) within the sum of
 // their tolerances: every MIT object, contact and class, and a few hundred
 // random polygons, contacts and n-pods. In `make test` the MIT objects are
-// discretised at 10 mm and each contact is checked at 2 rho, shifted from
+// discretised at 10 mm and each contact is checked at 2 rho (butter: 1), shifted from
 // contact to contact by the golden ratio so that together they cover the
 // circle (the reference is ~0.1 s per bound at 4 mm); `make verify` runs the
 // full check: 4 mm and 21 rho per contact (PULLBOUNDS_VERIFY_GRID,
@@ -35,9 +35,9 @@ double grid_for_test() {
   return h;
 }
 
-int rho_per_contact() {
+int rho_per_contact(int default_count) {
   const char* env = std::getenv("PULLBOUNDS_VERIFY_RHO");
-  const int n = env ? std::atoi(env) : 2;
+  const int n = env ? std::atoi(env) : default_count;
   if (n < 1 || n > 1000) throw std::invalid_argument("PULLBOUNDS_VERIFY_RHO must be in 1..1000");
   return n;
 }
@@ -54,7 +54,10 @@ TEST_P(MitObject, FastEqualsReferenceForEveryContactAndClass) {
   coarse.peshkin.grid_spacing = 1.25 * coarse.grid_spacing;
   const auto model = pullbounds::model::build_model(coarse);
   int compared = 0, infeasible = 0;
-  const int n_rho = rho_per_contact();
+  // butter has the largest support set and its reference solves were a
+  // quarter of make test's test time: one rho per contact there (the golden
+  // ratio shift still spreads its 10 contacts' rho over the circle).
+  const int n_rho = rho_per_contact(GetParam() == "butter" ? 1 : 2);
   for (size_t k = 0; k < coarse.contacts.size(); ++k)
     for (const auto& bc : cfg.classes) {
       const auto set = model.support_set(k, bc);
