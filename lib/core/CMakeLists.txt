@@ -48,8 +48,9 @@ add_library(pullbounds_core STATIC
 # The moment loops of the two solvers vectorise only without errno from sqrt
 # and without trapping on the lanes they discard; neither changes a result
 # (no code reads errno or FP exception flags).
-# The moment pass (fast_solver.cpp) and the simplex pricing (three_row_simplex.cpp)
-# have one clone per vector width (AVX-512, AVX2, baseline); -ffp-contract=off
+# The hot loops (the moment passes of fast_solver.cpp and cell_solver.cpp, the
+# simplex pricing and dual ratio test of three_row_simplex.cpp) have one clone
+# per vector width (AVX-512, AVX2, baseline); -ffp-contract=off
 # keeps every clone's results bit-identical (no FMA). -fno-rounding-math undoes
 # CGAL's -frounding-math (it reaches every core file through the link
 # interface) for these files, which never change the rounding mode: with it

@@ -751,8 +751,11 @@ class Certifier {
       const double pb = sigma * (upper ? point_hi_[c + 1] : point_lo_[c + 1]);
       const double pmin = std::min(pa, pb), pmax = std::max(pa, pb);
       std::vector<double> level;
-      if (spread > step) {
-        const int n = static_cast<int>(std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0));
+      // Levels between the node roots (none when their spread is within a step).
+      const int n = spread > step
+                        ? static_cast<int>(std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0))
+                        : 0;
+      if (n > 0) {
         // n evenly spaced levels, plus one a quarter step below ymax: the top
         // step (where only ymax is proven) then ends close to the cell's high
         // end, which is what lets the line come down to the curve there.
@@ -815,7 +818,7 @@ class Certifier {
         B[static_cast<size_t>(k)] = value[1];
       }
       if (!ok) continue;
-      const double stepsize = spread > step ? spread / (std::min<double>(options_.affine_levels, std::ceil(spread / step) - 1.0) + 1) : step;
+      const double stepsize = n > 0 ? spread / (n + 1) : step;
       // The line may end above the constant at the cell's high end (the top
       // step reaches ymax just before that end): by about a quarter step when
       // the curve is straight; at most one step is accepted. The neighbouring

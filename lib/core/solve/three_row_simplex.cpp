@@ -165,6 +165,7 @@ void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
 }
 
 ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_one) {
+  gain_.resize(static_cast<size_t>(n_));  // pricing scratch
   const int cap = std::max(kMinIterationCap, kIterationsPerColumn * (n_ + kExtra));
   int degenerate_run = 0;
   for (int it = 0; it < cap; ++it) {
@@ -184,26 +185,19 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     const double* y = cols_.y;
     const double* up = cols_.upper;
     const int8_t* st = status_.data();
+    static_assert(kLower == 0 && kUpper == 1 && kBasic == 2, "price_columns' status codes");
+    const double top = price_columns(cost, x, y, up, st, n_, p0, p1, p2, phase_one, gain_.data());
     if (bland) {
-      for (int j = 0; j < n_; ++j) {
-        const int8_t s = st[j];
-        if (s == kBasic || !(up[j] > 0.0)) continue;  // basic, or fixed at zero
-        const double d = (phase_one ? 0.0 : cost[j]) - (p0 + p1 * x[j] + p2 * y[j]);
-        const double gain = (s == kLower) ? -d : d;
-        if (gain > kOptimalityTolerance) {
-          best = gain;
-          enter = j;
-          break;
-        }
+      // Bland: the first column that improves (basic and fixed columns have gain 0).
+      const auto first = std::find_if(gain_.begin(), gain_.end(), [](double g) { return g > kOptimalityTolerance; });
+      if (first != gain_.end()) {
+        best = *first;
+        enter = static_cast<int>(first - gain_.begin());
       }
-    } else {
-      static_assert(kLower == 0 && kUpper == 1 && kBasic == 2, "price_columns' status codes");
-      gain_.resize(static_cast<size_t>(n_));
-      const double top = price_columns(cost, x, y, up, st, n_, p0, p1, p2, phase_one, gain_.data());
-      if (top > kOptimalityTolerance) {
-        best = top;
-        enter = static_cast<int>(std::find(gain_.begin(), gain_.end(), top) - gain_.begin());
-      }
+    } else if (top > kOptimalityTolerance) {
+      // Dantzig: the first column attaining the largest gain.
+      best = top;
+      enter = static_cast<int>(std::find(gain_.begin(), gain_.end(), top) - gain_.begin());
     }
     for (int j = n_; j < n_ + kExtra && !(bland && enter >= 0); ++j) {
       const int8_t s = st[j];
@@ -389,6 +383,8 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   warm_started_ = warm;
   artificial_fixed_ = true;
   candidates_.resize(static_cast<size_t>(total));
+  for (auto* v : {&ratio_, &weight_, &pivot_}) v->resize(static_cast<size_t>(n_));
+  take_.resize(static_cast<size_t>(n_));
   const double* x = cols_.x;
   const double* y = cols_.y;
   const double* up = cols_.upper;
@@ -466,10 +462,6 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     const double toward = delta < 0 ? -1.0 : 1.0;  // sign of alpha that helps a column at 0
     Candidate* slot = candidates_.data();
     size_t count = 0;
-    ratio_.resize(static_cast<size_t>(n_));
-    weight_.resize(static_cast<size_t>(n_));
-    pivot_.resize(static_cast<size_t>(n_));
-    take_.resize(static_cast<size_t>(n_));
     dual_candidates(cost, x, y, up, st, n_, r0, r1, r2, p0, p1, p2, toward, pivot_floor, ratio_.data(), weight_.data(),
                     pivot_.data(), take_.data());
     for (int j = 0; j < n_; ++j) {
