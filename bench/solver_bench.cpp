@@ -7,8 +7,10 @@
 // points on the dense check grid plus every certified cell), fourier_eval_ns,
 // online_curve_ms_exact / _fraction (201 rho of ~600 points through
 // online::Object on all cores).
-// outer_over_inner_sweep: the outer envelope of the continuous object (SPEC
-// 10, one cell per step of the 201-rho grid) against the inner sweep of the
+// outer_over_inner_sweep: the outer cells of the continuous object (SPEC
+// 10, solve::outer_cells as the sweep makes them for fit.dominate = outer: one
+// cell per step of the 201-rho grid, split next to the zeros of sin, root
+// tolerance sweep::kTableOuterTolerance) against the inner sweep of the
 // same curves (point solves plus certified cells on that grid), acrylic plate
 // (75 x 50 mm, 2 mm grid), contact at the top edge's inset midpoint, exact and
 // fraction 0.25, one thread, measured in this run.
@@ -185,8 +187,17 @@ int main(int argc, char** argv) {
       }
       const auto cells = solve::certify_cells(set, rho, {}, &nodes);
       const auto t1 = Clock::now();
+      // What tables with fit.dominate = outer compute (sweep::outer_task): outer
+      // cells on the same grid, searches started from the point solves.
       const auto outer_set = mechanics::make_outer_set(r, 0.002, contact, cop, bc, {});
-      const auto env = solve::outer_envelope(outer_set, rho, nodes.omega_lo, nodes.omega_hi, nodes.status);
+      std::vector<double> lo, hi;
+      for (size_t c = 0; c + 1 < rho.size(); ++c) {
+        lo.push_back(std::min(nodes.omega_lo[c], nodes.omega_lo[c + 1]));
+        hi.push_back(std::max(nodes.omega_hi[c], nodes.omega_hi[c + 1]));
+      }
+      solve::OuterOptions oo;
+      oo.tolerance = sweep::kTableOuterTolerance;
+      const auto env = solve::outer_cells(outer_set, rho, lo, hi, oo);
       const auto t2 = Clock::now();
       if (!env.message.empty() || cells.cells.empty()) throw std::runtime_error("outer bench: " + env.message);
       inner_curve_s += std::chrono::duration<double>(t1 - t0).count();

@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <random>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -327,6 +328,109 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
   } catch (const TableError& e) {
     EXPECT_NE(std::string(e.what()).find("schema_major = 3"), std::string::npos) << e.what();
   }
+}
+
+// fit.dominate = outer (SPEC 10): the sweep adds outer cells of the
+// continuous object, the fits dominate them and the inner cells, the table
+// says so (schema 2.2) and every loader re-proves both; a lifted outer cell or
+// a missing `dominates` attribute is refused by the C++ and Python readers.
+TEST(Table, OuterDominatedFitsHoldForTheContinuousObjectAndAreReproven) {
+  const config::Config cfg = config::parse_config(R"(name: outer_smoke
+rho: {count: 9}
+classes: [exact, "fraction:0.5"]
+solver: {method: fast, tolerance: 1.0e-10}
+fit: {method: conservative, tolerance: 0.5, max_order: 8, check_factor: 2, dominate: outer}
+objects:
+  - name: plate
+    outline: {type: rectangle, width: 0.06, height: 0.04}
+    grid_spacing: 0.01
+    cop: {rule: centroid}
+    contacts: {rule: points, points: [[0.0, 0.02], [0.03, -0.01]]}
+)", "outer_smoke.yaml");
+  ASSERT_EQ(cfg.fit.dominate, fit::Dominate::Outer);
+  const auto ms = model::build_models(cfg);
+  const sweep::SweepResult one = sweep::run_sweep(cfg, ms, sweep::Shard{}, 1);
+  const sweep::SweepResult two = sweep::run_sweep(cfg, ms, sweep::Shard{}, 2);
+  long inside = 0;
+  for (size_t t = 0; t < two.tasks.size(); ++t) {
+    const auto& r = two.tasks[t];
+    ASSERT_FALSE(r.outer_rho.empty());
+    EXPECT_EQ(r.outer_upper, one.tasks[t].outer_upper);  // bit-identical at any thread count
+    EXPECT_EQ(r.outer_lower, one.tasks[t].outer_lower);
+    EXPECT_GT(r.outer_rho.size(), cfg.rho.size());  // split next to the zeros
+    if (sweep::enumerate_tasks(cfg)[t].bound_class != 0) continue;
+    // Exact class: the discrete interval lies inside the continuous one (SPEC 10).
+    for (size_t j = 0; j < two.rho_dense.size(); ++j) {
+      const double x = two.rho_dense[j];
+      for (size_t c = 0; c + 1 < r.outer_rho.size(); ++c) {
+        if (x < r.outer_rho[c] || x > r.outer_rho[c + 1] || r.outer_status[c] != 0) continue;
+        const double slack = 1e-9 * (1.0 + std::abs(r.omega_hi[j]) + std::abs(r.omega_lo[j]));
+        EXPECT_GE(r.outer_upper[2 * c] + r.outer_upper[2 * c + 1] * std::sin(x), r.omega_hi[j] - slack) << "rho " << x;
+        EXPECT_LE(r.outer_lower[2 * c] + r.outer_lower[2 * c + 1] * std::sin(x), r.omega_lo[j] + slack) << "rho " << x;
+        ++inside;
+      }
+    }
+  }
+  EXPECT_GT(inside, 30);
+  const fs::path p = tmp("outer.h5");
+  table::write_table(cfg, ms, two, p.string(), 2);
+  const Table t = Table::open(p.string());
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (const auto& obj : t.objects())
+    for (const auto& c : obj.contacts)
+      for (const auto& b : c.classes) {
+        ASSERT_TRUE(b.feasible) << b.class_key;
+        EXPECT_EQ(b.dominates, "outer");
+        ASSERT_GE(b.outer_cell_rho.size(), 2u);
+        for (int k = 0; k < 500; ++k) {
+          const double x = k < 40 ? std::pow(10.0, -8.0 + 0.2 * k) * (k % 2 ? 1 : -1) : u(rng);
+          const auto it = std::upper_bound(b.outer_cell_rho.begin(), b.outer_cell_rho.end(), x);
+          const size_t cc = static_cast<size_t>(std::max<long>(0, (it - b.outer_cell_rho.begin()) - 1));
+          if (cc + 1 >= b.outer_cell_rho.size() || b.outer_cell_status[cc] != 0) continue;
+          EXPECT_GE(b.upper.value(x), b.outer_cell_upper[2 * cc] + b.outer_cell_upper[2 * cc + 1] * std::sin(x) - 1e-9);
+          EXPECT_LE(b.lower.value(x), b.outer_cell_lower[2 * cc] + b.outer_cell_lower[2 * cc + 1] * std::sin(x) + 1e-9);
+        }
+      }
+  const std::string py = "/usr/bin/python3 " + std::string(PULLBOUNDS_SOURCE_DIR) + "/tools/read_table.py ";
+  EXPECT_EQ(std::system((py + p.string() + " --eval plate 0 exact 0.5 > /dev/null").c_str()), 0);
+  // An outer cell lifted above the fit, re-signed: refused by both readers.
+  const fs::path lifted = tmp("outer_lifted.h5");
+  fs::copy_file(p, lifted, fs::copy_options::overwrite_existing);
+  {
+    hid_t f = H5Fopen(lifted.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t d = H5Dopen2(f, "/objects/plate/contact_000/exact/outer_upper", H5P_DEFAULT);
+    std::vector<double> v(static_cast<size_t>(H5Sget_simple_extent_npoints(H5Dget_space(d))));
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    v[2 * (v.size() / 4)] += 5.0;  // k0 of a middle cell, +5 rad/m
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Dclose(d);
+    H5Fclose(f);
+  }
+  resign(lifted);
+  try {
+    Table::open(lifted.string());
+    FAIL() << "a lifted outer cell was accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find("safe side of its outer cells"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(std::system((py + lifted.string() + " --eval plate 0 exact 0.5 > /dev/null 2>&1").c_str()), 0);
+  // The required attribute deleted, re-signed.
+  const fs::path bare = tmp("outer_bare.h5");
+  fs::copy_file(p, bare, fs::copy_options::overwrite_existing);
+  {
+    hid_t f = H5Fopen(bare.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(H5Adelete_by_name(f, "/objects/plate/contact_001/fraction_0.5", schema::kAttrDominates, H5P_DEFAULT), 0);
+    H5Fclose(f);
+  }
+  resign(bare);
+  try {
+    Table::open(bare.string());
+    FAIL() << "a table without @dominates was accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find("@dominates: required attribute is missing"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(std::system((py + bare.string() + " --eval plate 0 exact 0.5 > /dev/null 2>&1").c_str()), 0);
 }
 
 TEST(Table, PythonReaderAgreesWithTheRuntime) {

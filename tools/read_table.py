@@ -199,8 +199,20 @@ def dominates(f, upper, rho_cells, cert, status, slack, max_depth=24):
     return False, (float(s[0]), float(t[0]))
 
 
+def _cells(group, where, prefix_rho, upper, lower, status):
+    rho_cells = _finite(group, prefix_rho)
+    cu, cl = _finite(group, upper), _finite(group, lower)
+    st = group[status][:]
+    if len(rho_cells) < 2 or np.any(np.diff(rho_cells) <= 0):
+        raise TableError(f"{where}/{prefix_rho}: must increase strictly")
+    n = len(rho_cells) - 1
+    if cu.shape != (n, 2) or cl.shape != (n, 2) or st.shape != (n,):
+        raise TableError(f"{where}: cell datasets do not match {prefix_rho}")
+    return rho_cells, cu, cl, st
+
+
 class Curves:
-    def __init__(self, group, rho):
+    def __init__(self, group, rho, schema_minor):
         self.key = group.name.rsplit("/", 1)[-1]
         self.rho = rho
         self.omega_lo = group["omega_lo"][:]
@@ -208,27 +220,35 @@ class Curves:
         self.status = group["status"][:]
         self.feasible = bool(group.attrs["feasible"])
         self.upper = self.lower = None
-        self.cell_rho = _finite(group, "rho_cells")
-        self.cell_upper = _finite(group, "cell_upper")
-        self.cell_lower = _finite(group, "cell_lower")
-        self.cell_status = group["cell_status"][:]
         where = f"{group.file.filename}:{group.name}"
-        if len(self.cell_rho) < 2 or np.any(np.diff(self.cell_rho) <= 0):
-            raise TableError(f"{where}/rho_cells: must increase strictly")
-        n = len(self.cell_rho) - 1
-        if self.cell_upper.shape != (n, 2) or self.cell_lower.shape != (n, 2) or self.cell_status.shape != (n,):
-            raise TableError(f"{where}: cell datasets do not match rho_cells")
+        self.cell_rho, self.cell_upper, self.cell_lower, self.cell_status = _cells(
+            group, where, "rho_cells", "cell_upper", "cell_lower", "cell_status")
+        # Schema 2.2: what the fits dominate (required, never defaulted); older
+        # tables dominate their inner cells.
+        self.dominates = "inner_cells"
+        if schema_minor >= 2:
+            if "dominates" not in group.attrs:
+                raise TableError(f"{where}/@dominates: required attribute is missing")
+            self.dominates = _text(group.attrs["dominates"])
+            if self.dominates not in ("inner_cells", "outer"):
+                raise TableError(f"{where}/@dominates: is '{self.dominates}': must be inner_cells or outer")
+        cell_sets = [("certified", self.cell_rho, self.cell_upper, self.cell_lower, self.cell_status)]
+        self.outer_rho = self.outer_upper = self.outer_lower = self.outer_status = None
+        if self.dominates == "outer":
+            self.outer_rho, self.outer_upper, self.outer_lower, self.outer_status = _cells(
+                group, where, "outer_rho_cells", "outer_upper", "outer_lower", "outer_status")
+            cell_sets.append(("outer", self.outer_rho, self.outer_upper, self.outer_lower, self.outer_status))
         if self.feasible:
             self.upper = _series(group["upper"])
             self.lower = _series(group["lower"])
             scale = 1.0 + max(np.max(np.abs(self.omega_hi)), np.max(np.abs(self.omega_lo)))
-            for side, fit, cert in (("upper", self.upper, self.cell_upper), ("lower", self.lower, self.cell_lower)):
-                proven, where_bad = dominates(fit, side == "upper", self.cell_rho, cert, self.cell_status,
-                                              DOMINATION_SLACK * scale)
-                if not proven:
-                    raise TableError(f"{where}/{side}: the {side} fit is not proven on the safe side of its "
-                                     f"certified cells on rho in [{where_bad[0]!r}, {where_bad[1]!r}]: the table "
-                                     "is damaged or was not built by pullbounds-fit")
+            for kind, cr, cu, cl, cs in cell_sets:
+                for side, fit, cert in (("upper", self.upper, cu), ("lower", self.lower, cl)):
+                    proven, where_bad = dominates(fit, side == "upper", cr, cert, cs, DOMINATION_SLACK * scale)
+                    if not proven:
+                        raise TableError(f"{where}/{side}: the {side} fit is not proven on the safe side of its "
+                                         f"{kind} cells on rho in [{where_bad[0]!r}, {where_bad[1]!r}]: the table "
+                                         "is damaged or was not built by pullbounds-fit")
             probe = np.array([-3.0, -2.0, -1.0, -0.5, 0.5, 1.0, 2.0, 3.0])
             if np.any(self.upper(probe) < self.lower(probe) - DOMINATION_SLACK * scale):
                 raise TableError(f"{where}/upper: the upper fit falls below the lower fit")
@@ -255,6 +275,7 @@ class Table:
             if _text(f.attrs.get("format", b"")) != "pullbounds-table":
                 raise TableError(f"{path}: not a pullbounds table")
             major = int(f.attrs["schema_major"])
+            minor = int(f.attrs["schema_minor"])
             if major != SCHEMA_MAJOR:
                 raise TableError(f"{path}: schema_major = {major}: this reader supports {SCHEMA_MAJOR}.x")
             if "content_sha256" not in f.attrs:
@@ -274,7 +295,7 @@ class Table:
                     rho = cg["rho"][:]
                     contacts.append({
                         "contact": cg["contact"][:], "cop": cg["cop"][:], "rho": rho,
-                        "classes": {key: Curves(cg[key], rho) for key in self.classes},
+                        "classes": {key: Curves(cg[key], rho, minor) for key in self.classes},
                     })
                     k += 1
                 self.objects[name] = {

@@ -17,6 +17,7 @@ add_library(pullbounds_core STATIC
   experiments/table1.cpp
   experiments/discretization_error.cpp
   fit/fit_options.cpp
+  fit/cell_union.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp

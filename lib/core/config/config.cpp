@@ -370,12 +370,20 @@ Config parse_config(const std::string& text, const std::string& path) {
     fail_on_first_rule(c, s, "solver", fast.validate());
   }
   if (const Node f = root["fit"]) {
-    c.r.check_keys(f, "fit", {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight"});
+    c.r.check_keys(f, "fit",
+                   {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight", "dominate"});
     if (f["method"]) {
       try {
         cfg.fit.method = parse_fit_method(c.r.string(f["method"], "fit.method"));
       } catch (const std::invalid_argument& e) {
         c.r.fail(f["method"], "fit.method", e.what());
+      }
+    }
+    if (f["dominate"]) {
+      try {
+        cfg.fit.dominate = fit::parse_dominate(c.r.string(f["dominate"], "fit.dominate"));
+      } catch (const std::invalid_argument& e) {
+        c.r.fail(f["dominate"], "fit.dominate", e.what());
       }
     }
     if (f["tolerance"]) cfg.fit.tolerance = c.r.positive(f["tolerance"], "fit.tolerance");

@@ -12,6 +12,13 @@ enum class FitMethod { LeastSquares, Conservative };
 const char* to_string(FitMethod method);              // "least_squares", "conservative"
 FitMethod parse_fit_method(const std::string& text);  // throws std::invalid_argument
 
+// What a conservative fit is proven to dominate (configs/README.md, SPEC 9-10):
+// the inner (discrete support) certified cells, or those and the outer cells
+// of the continuous object as well (the sweep then computes the outer cells).
+enum class Dominate { InnerCells, Outer };
+const char* to_string(Dominate d);                  // "inner_cells", "outer"
+Dominate parse_dominate(const std::string& text);   // throws std::invalid_argument
+
 struct FitOptions {
   FitMethod method = FitMethod::Conservative;
   double tolerance = 0.02;   // worst |fit - sample| allowed, rad/m; K grows until met
@@ -24,6 +31,7 @@ struct FitOptions {
   // there is a large relative one: it is what sets the distance to
   // convergence and the planner's final widths. In [0, 100].
   double equilibrium_weight = 0.1;
+  Dominate dominate = Dominate::InnerCells;
   std::vector<std::string> validate() const;  // empty: valid
 };
 

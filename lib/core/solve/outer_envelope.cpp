@@ -1,5 +1,7 @@
 #include "solve/outer_envelope.h"
 
+#include "solve/cell_solver.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -36,6 +38,102 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
     if (r.status == BoundStatus::Failed && e.message.empty()) e.message = r.message;
   }
   return e;
+}
+
+namespace {
+
+constexpr double kZeroOfSin = 1e-9;
+// Cells touching a zero are halved until their sine speed is below this (the
+// excess of the sine form is first order in it; each halving adds one cell).
+constexpr double kOuterSineTouchSpeed = 0.05;  // |sin| at a node this small: the node is a zero (as cell_solver.cpp)
+
+struct OuterCellBuilder {
+  const mechanics::OuterSet& set;
+  OuterSolver solver;
+  OuterCells& out;
+
+  void emit(double b, const double up[2], const double lo[2], int32_t kind, BoundStatus st) {
+    out.rho.push_back(b);
+    out.upper.insert(out.upper.end(), {up[0], up[1]});
+    out.lower.insert(out.lower.end(), {lo[0], lo[1]});
+    out.kind.push_back(kind);
+    out.status.push_back(st);
+    if (st == BoundStatus::Failed && out.message.empty()) out.message = "outer cell failed";
+  }
+
+  // Cell [a, b]; the grid already ends at a.
+  void cell(double a, double b, double lo_start, double hi_start, int splits) {
+    const double zero[2] = {0.0, 0.0};
+    const bool za = std::abs(std::sin(a)) <= kZeroOfSin, zb = std::abs(std::sin(b)) <= kZeroOfSin;
+    const OuterSolver::SineResult sr = solver.solve_sine(set, a, b, za || zb ? kOuterSineTouchSpeed : 0.45);
+    out.evaluations += sr.evaluations;
+    const bool positive = std::sin(0.5 * (a + b)) > 0.0;
+    const double sine_up[2] = {0.0, positive ? sr.nu_hi : sr.nu_lo};
+    const double sine_lo[2] = {0.0, positive ? sr.nu_lo : sr.nu_hi};
+    if (za || zb) {
+      if (sr.applicable && sr.status != BoundStatus::Failed) {
+        ++out.sine_cells;
+        emit(b, sine_up, sine_lo, static_cast<int32_t>(CellKind::Sine), sr.status);
+        return;
+      }
+      if (splits < kMaxOuterSineSplits && !(za && zb)) {
+        const double m = 0.5 * (a + b);
+        // The half at the zero is split again; the other half is an ordinary cell.
+        cell(a, m, lo_start, hi_start, za ? splits + 1 : kMaxOuterSineSplits);
+        cell(m, b, lo_start, hi_start, zb ? splits + 1 : kMaxOuterSineSplits);
+        return;
+      }
+      if (out.message.empty()) out.message = "outer cell at a zero of sin: the sine form does not apply: " + sr.message;
+      emit(b, zero, zero, 0, BoundStatus::Failed);
+      return;
+    }
+    const OuterResult r = solver.solve(set, a, b, lo_start, hi_start);
+    out.evaluations += r.evaluations;
+    if (r.status != BoundStatus::Ok) {
+      if (r.status == BoundStatus::Failed && out.message.empty()) out.message = r.message;
+      emit(b, zero, zero, 0, r.status);
+      return;
+    }
+    double up[2] = {r.outer_hi, 0.0}, lo[2] = {r.outer_lo, 0.0};
+    int32_t kind = 0;
+    if (sr.applicable && sr.status == BoundStatus::Ok) {
+      const double ss = std::sin(a) + std::sin(b);
+      if (sine_up[1] * ss < 2.0 * r.outer_hi) {
+        up[0] = 0.0;
+        up[1] = sine_up[1];
+        kind = static_cast<int32_t>(CellKind::Sine);
+      }
+      if (sine_lo[1] * ss > 2.0 * r.outer_lo) {
+        lo[0] = 0.0;
+        lo[1] = sine_lo[1];
+        kind = static_cast<int32_t>(CellKind::Sine);
+      }
+      if (kind != 0) ++out.sine_cells;
+    }
+    emit(b, up, lo, kind, BoundStatus::Ok);
+  }
+};
+
+}  // namespace
+
+OuterCells outer_cells(const mechanics::OuterSet& set, const std::vector<double>& rho,
+                       const std::vector<double>& start_lo, const std::vector<double>& start_hi,
+                       const OuterOptions& options) {
+  const size_t n = rho.size();
+  if (n < 2 || start_lo.size() != n - 1 || start_hi.size() != n - 1)
+    throw std::invalid_argument("outer_cells: need >= 2 nodes and one start per cell");
+  for (size_t j = 0; j + 1 < n; ++j)
+    if (!(rho[j + 1] > rho[j]) || !(rho[j + 1] - rho[j] < 0.5 * M_PI))
+      throw std::invalid_argument("outer_cells: rho must increase in steps < pi/2");
+  OuterCells out;
+  OuterCellBuilder b{set, OuterSolver(options), out};
+  out.rho.push_back(rho[0]);
+  for (size_t c = 0; c + 1 < n; ++c) {
+    double lo = start_lo[c], hi = start_hi[c];
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi)) lo = hi = 0.0;
+    b.cell(rho[c], rho[c + 1], lo, hi, 0);
+  }
+  return out;
 }
 
 }  // namespace pullbounds::solve

@@ -10,6 +10,8 @@
 #include "solve/bound_result.h"
 #include "solve/outer_solver.h"
 
+#include <cstdint>
+#include <string>
 #include <vector>
 
 namespace pullbounds::solve {
@@ -26,5 +28,34 @@ struct OuterEnvelope {
 OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<double>& rho,
                              const std::vector<double>& inner_lo, const std::vector<double>& inner_hi,
                              const std::vector<BoundStatus>& inner_status, const OuterOptions& options = {});
+
+// Outer cells in the form tables store (the inner cells' form, cell_solver.h):
+// per cell J_c of `rho`, upper_c(rho) = k0 + k1 sin(rho) >= omega_hi^cont(rho)
+// and lower_c(rho) <= omega_lo^cont(rho) at every rho of J_c.
+// - A cell touching a zero of sin (rho = 0, +-pi) takes the sine form of
+//   OuterSolver::solve_sine (k0 = 0: it vanishes there, as the truth does, so a
+//   fit with f(0) = 0 can dominate it); where the sine conditions fail the cell
+//   is halved towards the zero (the grid gains nodes, at most
+//   kMaxOuterSineSplits per cell) and the far half is treated as any other.
+// - Any other cell: the constant form (OuterSolver::solve over the cell); where
+//   the sine conditions hold too, each side keeps the tighter form (judged by
+//   the sum of its values at the cell's ends).
+// Searches start from `start_lo` / `start_hi` (rad/m, one per cell of `rho`,
+// e.g. the inner cells' extremes; any finite values are valid).
+inline constexpr int kMaxOuterSineSplits = 30;
+
+struct OuterCells {
+  std::vector<double> rho;           // cell grid: `rho` plus the nodes sine splitting added
+  std::vector<double> upper, lower;  // (C, 2) row-major: k0, k1 (rad/m)
+  std::vector<int32_t> kind;         // 0 constant, 1 a side uses the sine form (CellKind)
+  std::vector<BoundStatus> status;   // Ok cells carry a claim; InfeasibleClass: the continuum class is empty
+  long evaluations = 0;
+  long sine_cells = 0;
+  std::string message;  // first failure
+};
+
+OuterCells outer_cells(const mechanics::OuterSet& set, const std::vector<double>& rho,
+                       const std::vector<double>& start_lo, const std::vector<double>& start_hi,
+                       const OuterOptions& options = {});
 
 }  // namespace pullbounds::solve

@@ -30,6 +30,56 @@ constexpr double kFillGap = 1e-9;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
 constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
 constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
+// Sine cells (6 in the header): |omega| r below this on the cell keeps
+// 1 + 2 omega x1 >= 0.1 in the bound of I.
+constexpr double kSineMaxSpeed = 0.45;
+// int_0^1 (1 + t e)^(-3/2) dt = 2 / (p (p + 1)), p = sqrt(1 + e), e > -1: the
+// bound of I in 6 of the header (upper with e = 2 a_min, as |v|^2 >= 1 + 2 t
+// omega x1; lower with e = 2 a_max + b_max, as |v|^2 <= 1 + t (2 omega x1 +
+// omega^2 r^2) for t in [0, 1]).
+double sine_integral(double e) {
+  const double p = std::sqrt(1.0 + e);
+  return 2.0 / (p * (p + 1.0));
+}
+
+// Illinois regula falsi between u (unproven) and p (proven) until they are
+// within tol or `budget` more evaluations are spent; returns the proven side.
+// What the searches interpolate: the relaxation's optimum lies between the
+// attained value (primal) and the certificate (value); with the rounds cut
+// short (sign_only_) the midpoint is the better estimate, taken only where it
+// keeps the sign (negative exactly when the certificate is: the proof).
+double search_value(const OuterSolver::Certificate& c) {
+  if (!std::isfinite(c.primal)) return c.value;
+  const double mid = 0.5 * (c.primal + c.value);
+  if (c.value < 0.0) return mid;  // primal <= value < 0
+  return c.primal >= 0.0 ? mid : c.value;
+}
+
+template <class F>
+double illinois(F& f, double u, double fu, double p, double fp, double tol, int budget) {
+  int side = 0;
+  for (int used = 0; std::abs(p - u) > tol && used < budget; ++used) {
+    double m = 0.5 * (u + p);
+    if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
+      const double t = fu / (fu - fp);
+      const double lo = 0.02, hi = 0.98;  // keep away from the ends: guaranteed shrinkage
+      m = u + std::clamp(t, lo, hi) * (p - u);
+    }
+    const double fm = f(m);
+    if (fm < 0.0) {
+      p = m;
+      fp = fm;
+      if (side == 1) fu *= 0.5;
+      side = 1;
+    } else {
+      u = m;
+      fu = std::isfinite(fm) ? fm : std::numeric_limits<double>::quiet_NaN();
+      if (side == -1) fp *= 0.5;
+      side = -1;
+    }
+  }
+  return p;
+}
 }  // namespace
 
 std::vector<std::string> OuterOptions::validate() const {
@@ -170,15 +220,7 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   // sum_k u_k / cap_k <= 1. A full cell is thus pinned to its centre, where
   // vertex columns would let it shift by s/2 (an O(h) error). Otherwise: the
   // polygon's vertices, each with the group's cap.
-  sites_.clear();
-  const double h2 = 0.5 * side;
-  if (set_->capped() && full) {
-    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 : -h2, (k & 2) ? h2 : -h2, 0.25 * cap});
-    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 / 3 : -h2 / 3, (k & 2) ? h2 / 3 : -h2 / 3, 0.75 * cap});
-    sites_.push_back({0.0, 0.0, cap});
-  } else {
-    for (const auto& v : poly) sites_.push_back({v.x() - ux, v.y() - uy, cap});
-  }
+  make_sites(poly, ux, uy, side, set_->capped() && full, cap);
   bool first = std::isfinite(e_first);
   const double sign = upper ? 1.0 : -1.0;
   const size_t begin = columns_.size();
@@ -206,6 +248,19 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
       const double x = cxa + ca_ * st.dx - sa_ * st.dy, y = cya + sa_ * st.dx + ca_ * st.dy;
       columns_.push_back(Column{x, y, sign * v, sign * v, st.cap, leaves_ - 1, group});
     }
+  }
+}
+
+void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
+                             double cap) {
+  sites_.clear();
+  const double h2 = 0.5 * side;
+  if (pinned) {
+    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 : -h2, (k & 2) ? h2 : -h2, 0.25 * cap});
+    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 / 3 : -h2 / 3, (k & 2) ? h2 / 3 : -h2 / 3, 0.75 * cap});
+    sites_.push_back({0.0, 0.0, cap});
+  } else {
+    for (const auto& v : poly) sites_.push_back({v.x() - ux, v.y() - uy, cap});
   }
 }
 
@@ -377,6 +432,7 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
   for (int round = 0; round <= options_.max_rounds; ++round) {
     best = std::min(best, price(v, end.lx, end.ly));
     if (best - primal <= kOuterRoundoff * 16.0 || round == options_.max_rounds) break;
+    if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
     rx_.clear();
     ry_.clear();
     rcap_.clear();
@@ -446,6 +502,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   add_fill(end.lx, end.ly);
   add_fill(0.0, 0.0);
   for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * M_PI / 4), 1e3 * std::sin(k * M_PI / 4));
+  if (sign_only_ && best < 0.0) return best;
   for (int round = 0; round < options_.max_rounds * 3; ++round) {
     minf_.assign(mx_.size(), kInf);
     ThreeRowSimplex master;
@@ -469,12 +526,91 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     end.ly = -pi[2];
     add_fill(end.lx, end.ly);
     if (best - primal <= kFillGap) break;
+    if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
   }
   return best;
 }
 
 OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
   build_columns(w, upper);
+  return certify_columns(upper);
+}
+
+OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, bool upper) {
+  build_sine_columns(nu, upper);
+  return certify_columns(upper);
+}
+
+void OuterSolver::build_sine_columns(double nu, bool upper) {
+  // 6 in the header; leaves are the cells themselves (no refinement: the COR
+  // is beyond the region on the whole cell).
+  columns_.clear();
+  group_caps_.clear();
+  leaves_ = 0;
+  const double u = std::max(0.0, -nu);
+  const double hs = set_->side / scale_;
+  const double rho_lift = 0.25 * width_ * width_;  // times r_L^2: the interpolation error of x2^2 over J
+  const bool capped = set_->capped();
+  std::vector<mechanics::Vec2> poly;
+  for (size_t i = 0; i < set_->size(); ++i) {
+    poly.assign(hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1]));
+    const mechanics::Vec2 centre = geometry::bounding_box(poly).centre();
+    const double ux = centre.x(), uy = centre.y();
+    double r2 = 0.0;
+    for (const auto& v : poly) r2 = std::max(r2, v.squaredNorm());
+    const double r_leaf = std::sqrt(r2) * (1.0 + 1e-15);
+    // I's range on the leaf and the cell (6 in the header): a = omega x1 over
+    // omega = nu s, s in [s_lo, s_hi], and x1 over the vertices' arcs.
+    double x1lo = kInf, x1hi = -kInf;
+    for (const auto& v : poly) {
+      const double vx = ca_ * v.x() - sa_ * v.y(), vy = sa_ * v.x() + ca_ * v.y();
+      const double t0 = std::atan2(vy, vx);
+      const mechanics::Box box = mechanics::arc_box(std::hypot(vx, vy), t0, t0 + width_);
+      x1lo = std::min(x1lo, box.xlo);
+      x1hi = std::max(x1hi, box.xhi);
+    }
+    const double om_a = nu * sine_slo_, om_b = nu * sine_shi_;
+    const double a_min = std::min({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
+    const double a_max = std::max({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
+    const double b_max = std::max(om_a * om_a, om_b * om_b) * r2;
+    const double f3 = upper ? sine_integral(2.0 * a_min) * (1.0 + 1e-14)
+                            : sine_integral(2.0 * a_max + b_max) * (1.0 - 1e-14);
+    const bool full = full_[i] != 0;
+    int group = static_cast<int>(i);
+    double cap = kInf;
+    if (capped) {
+      group = static_cast<int>(group_caps_.size());
+      cap = (full ? hs * hs : polygon_area(poly)) * leaf_cap_per_area_;
+      group_caps_.push_back(cap);
+    }
+    const bool pinned = capped && full;
+    make_sites(poly, ux, uy, hs, pinned, cap);
+    const double lift = r_leaf * r_leaf * rho_lift + (upper && pinned ? 0.5 * hs * hs : 0.0);
+    const double aa = sa_ * ux + ca_ * uy, ab = sb_ * ux + cb_ * uy;  // x2 of the centre at the ends
+    ++leaves_;
+    for (const Site& st : sites_) {
+      const double px = ux + st.dx, py = uy + st.dy;
+      const double x2a = sa_ * px + ca_ * py, x2b = sb_ * px + cb_ * py;
+      double va, vb;
+      if (upper) {
+        va = u * f3 * (x2a * x2a + lift);
+        vb = u * f3 * (x2b * x2b + lift);
+        va += kOuterRoundoff * (1.0 + va) - sine_d_;
+        vb += kOuterRoundoff * (1.0 + vb) - sine_d_;
+      } else {
+        const double la = u * f3 * (2.0 * aa * x2a - aa * aa - lift);
+        const double lb = u * f3 * (2.0 * ab * x2b - ab * ab - lift);
+        va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_d_;
+        vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_d_;
+      }
+      columns_.push_back(Column{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group});
+    }
+  }
+  if (!capped) group_caps_.assign(set_->size(), kInf);
+}
+
+OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   Certificate c;
   const size_t m = columns_.size();
   va_.resize(m);
@@ -486,7 +622,7 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
   double value = end_certificate(va_, ends[0], c.empty, primal_a);
-  if (width_ > 0.0 && !c.empty)
+  if (width_ > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
     value = std::max(value, end_certificate(vb_, ends[1], c.empty, primal_b));
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
@@ -497,6 +633,7 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
 OuterSolver::Certificate OuterSolver::certificate(const mechanics::OuterSet& set, double rho_a, double rho_b,
                                                   double omega, bool upper) {
   prepare(set, rho_a, rho_b);
+  sign_only_ = false;  // the full certificate (tests compare it with the LP optimum)
   Certificate c = evaluate_scaled(omega * scale_, upper);
   c.value *= upper ? scale_ : -scale_;
   c.primal *= upper ? scale_ : -scale_;
@@ -534,7 +671,7 @@ double OuterSolver::search(bool upper, double start, int& evaluations, BoundStat
     ++evaluations;
     const Certificate c = evaluate_scaled(w, upper);
     empty = empty || c.empty;
-    return c.ok ? c.value : std::numeric_limits<double>::quiet_NaN();
+    return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
   };
   double step = std::max({4.0 * tol, 1e-3 * std::abs(start), 1e-4});
   double u = start, fu = f(u);  // unproven side
@@ -571,29 +708,7 @@ double OuterSolver::search(bool upper, double start, int& evaluations, BoundStat
       return 0.0;
     }
   }
-  // Illinois regula falsi between u (unproven) and p (proven).
-  int side = 0;
-  while (std::abs(p - u) > tol && evaluations - first_evaluation < options_.max_evaluations) {
-    double m = 0.5 * (u + p);
-    if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
-      const double t = fu / (fu - fp);
-      const double lo = 0.02, hi = 0.98;  // keep away from the ends: guaranteed shrinkage
-      m = u + std::clamp(t, lo, hi) * (p - u);
-    }
-    const double fm = f(m);
-    if (fm < 0.0) {
-      p = m;
-      fp = fm;
-      if (side == 1) fu *= 0.5;
-      side = 1;
-    } else {
-      u = m;
-      fu = std::isfinite(fm) ? fm : std::numeric_limits<double>::quiet_NaN();
-      if (side == -1) fp *= 0.5;
-      side = -1;
-    }
-  }
-  return p;
+  return illinois(f, u, fu, p, fp, tol, options_.max_evaluations - (evaluations - first_evaluation));
 }
 
 OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, double rho_b, double lo_start,
@@ -602,6 +717,7 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   if (!(std::isfinite(lo_start) && std::isfinite(hi_start) && lo_start <= hi_start))
     throw std::invalid_argument("OuterSolver: need finite lo_start <= hi_start");
   prepare(set, rho_a, rho_b);
+  sign_only_ = set.capped();  // measured: halves the fraction class's time, costs the others 10%
   const double hi = search(true, hi_start * scale_, r.evaluations, r.status, r.message);
   const double lo = r.status == BoundStatus::Ok ? search(false, lo_start * scale_, r.evaluations, r.status, r.message)
                                                 : 0.0;
@@ -618,6 +734,87 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   }
   r.outer_hi = hi / scale_;
   r.outer_lo = lo / scale_;
+  return r;
+}
+
+double OuterSolver::search_sine(bool upper, double numax, int& evaluations, BoundStatus& status,
+                                std::string& message) {
+  const double tol = options_.tolerance * scale_;
+  const int first_evaluation = evaluations;
+  bool empty = false;
+  auto f = [&](double nu) {
+    ++evaluations;
+    const Certificate c = evaluate_sine(nu, upper);
+    empty = empty || c.empty;
+    return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
+  };
+  double u = 0.0, fu = 0.0, p = 0.0, fp = 0.0;  // unproven and proven sides
+  if (upper) {
+    p = 0.0;
+    fp = f(p);
+    if (!empty && !(fp < 0.0)) {
+      status = BoundStatus::Failed;
+      message = "outer sine cell: the upper side is not proven at nu = 0";
+      return 0.0;
+    }
+    if (!empty) {
+      u = -numax;
+      fu = f(u);
+      if (fu < 0.0) return u;  // proven on the whole bracket
+    }
+  } else {
+    u = 0.0;
+    fu = f(u);
+    if (!empty) {
+      p = -numax;
+      fp = f(p);
+      if (!(fp < 0.0)) return -numax;  // not provable: the bisector bracket bounds it
+    }
+  }
+  if (empty) {
+    status = BoundStatus::InfeasibleClass;
+    message = "the continuum class is empty (relaxed LP infeasible)";
+    return 0.0;
+  }
+  return illinois(f, u, fu, p, fp, tol, options_.max_evaluations - (evaluations - first_evaluation));
+}
+
+OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b,
+                                                double max_speed) {
+  if (!(rho_b > rho_a) || !(rho_b - rho_a < 0.5 * M_PI))
+    throw std::invalid_argument("OuterSolver::solve_sine: need rho_a < rho_b < rho_a + pi/2");
+  SineResult r;
+  const double s_a = std::sin(rho_a), s_b = std::sin(rho_b);
+  if (s_a * s_b < 0.0) return r;  // a zero of sin inside the cell
+  prepare(set, rho_a, rho_b);
+  // S >= |sin| on the cell: the larger end, or 1 when cos changes sign inside.
+  const double S = std::cos(rho_a) * std::cos(rho_b) < 0.0 ? 1.0 : std::max(std::abs(s_a), std::abs(s_b)) * (1.0 + 1e-15);
+  const double d = (set.cop - set.contact).norm() / scale_;
+  double r_max = 0.0;
+  for (const auto& v : hull_) r_max = std::max(r_max, v.norm());
+  r.speed = kInf;
+  if (!(d > 0.0)) return r;
+  const double numax = 2.0 / d * (1.0 + 1e-15);  // the bisector bracket, rounded outwards
+  r.speed = numax * S * r_max * (1.0 + 1e-12);
+  if (!(r.speed < std::min(max_speed, kSineMaxSpeed))) return r;
+  r.applicable = true;
+  sign_only_ = set.capped();
+  sine_s_ = S;
+  sine_d_ = d;
+  // The range of sin on the cell (monotone between extrema of sin).
+  sine_slo_ = std::min(s_a, s_b);
+  sine_shi_ = std::max(s_a, s_b);
+  if (std::cos(rho_a) * std::cos(rho_b) < 0.0) (std::cos(rho_a) > 0.0 ? sine_shi_ : sine_slo_) = std::cos(rho_a) > 0.0 ? 1.0 : -1.0;
+  const double hi = search_sine(true, numax, r.evaluations, r.status, r.message);
+  const double lo = r.status == BoundStatus::Ok ? search_sine(false, numax, r.evaluations, r.status, r.message) : 0.0;
+  if (r.status != BoundStatus::Ok) return r;
+  if (lo > hi) {
+    r.status = BoundStatus::InfeasibleClass;
+    r.message = "the certificates exclude every nu: the continuum class is empty at this CoP";
+    return r;
+  }
+  r.nu_hi = hi / scale_;
+  r.nu_lo = lo / scale_;
   return r;
 }
 

@@ -90,6 +90,51 @@
 //    proven point until they are within `tolerance`; the proven point is
 //    returned. Mirrored downwards for the lower end.
 //
+// 6. Sine cells (next to rho = 0 and pi, where omega vanishes and a constant
+//    bound over a cell could not be dominated by fits with f(0) = 0). The
+//    inner form (cell_solver.h, "Sine cells") divided the problem by
+//    s = sin(rho): with nu = omega / s, at every rho of J
+//      m_mu(nu s; rho) / s = H_mu(nu; rho) = int q(x; nu, rho) dmu - d,
+//      q = (g(x; nu s) - g(x; 0)) / s = u x2^2 I,  u = -nu >= 0,
+//      I = int_0^1 |v(x; t nu s)|^-3 dt,
+//    (SPEC 4: dg/domega = -x2^2 / |v|^3, |v|^2 = 1 + 2 omega x1 + omega^2 |x|^2;
+//    int g(x; 0) dmu = g(c; 0) = -d s exactly, g(.; 0) being linear and the
+//    CoP fixed), x2 the point's second contact-frame coordinate at rho, r
+//    its distance to the contact, S = max |s| on J, d = |c - contact|. q is
+//    non-increasing in nu for either sign of s (g is non-increasing in
+//    omega), so the feasible nu lie between the ends nu_lo <= nu_hi of
+//    {max H >= 0} and {min H <= 0}, inside the bisector bracket [-2/d, 0]
+//    (SPEC 4), and omega_hi <= nu_hi s, omega_lo >= nu_lo s for s > 0 (the
+//    two swap for s < 0): bounds that vanish at the zero, as the truth does.
+//    A certificate at one nu again proves a whole side (1 above).
+//    With a = omega x1 over the leaf and the cell (omega = nu s over s's
+//    range, x1 over the vertices' arcs) and b = omega^2 r^2:
+//      fmin = int_0^1 (1 + t (2 a_max + b_max))^-3/2 dt <= I <= int_0^1 (1 + 2 t a_min)^-3/2 dt = fmax
+//    (|v|^2 >= 1 + 2 t a_min, and <= 1 + t (2 a_max + b_max) for t in [0, 1]),
+//    both 2 / (p (p + 1)), p = sqrt(1 + e): first order 1 - 1.5 omega x1,
+//    the truth's own. The leaf bounds (leaves = the cells, no refinement:
+//    (2/d) S r < 0.45 is required, so 1 + 2 a >= 0.1 and the COR stays
+//    beyond the region):
+//    - x2(y; rho)^2 over rho in J: |d^2/drho^2 x2^2| = 2 |x1^2 - x2^2| <= 2 |y|^2,
+//      so x2(y; rho)^2 lies within r_L^2 w^2 / 4 of the interpolation
+//      (1 - t) x2(y; rho_a)^2 + t x2(y; rho_b)^2 (w = rho_b - rho_a, r_L the
+//      leaf's largest vertex distance), and the two end problems bound
+//      every rho of J as in 2.
+//    - upper, at an end: int_L x2^2 dmu <= sum_k w_k x2(v_k)^2 for the vertex
+//      weights of mu (x2^2 is convex: below its chord); on a pinned square
+//      (fraction class, 2) int_L x2^2 dmu = q x2(ybar)^2 + q Var <= sum_k u_k
+//      x2(site_k)^2 + q s^2 / 2 (the sites' convex combination is ybar; the
+//      variance of x2 over a square of side s is at most (s sqrt 2 / 2)^2).
+//      Column value u fmax_L (x2(site)^2 + r_L^2 w^2 / 4 [+ s^2 / 2]) - d.
+//    - lower: int_L x2^2 dmu >= q x2(ybar)^2 (Jensen) >= q (2 z x2(ybar) - z^2),
+//      z = x2(x_L), the tangent at the leaf's centre, which is affine in
+//      ybar, so every column takes its own site's value: column value
+//      -(u fmin_L (2 z x2(site) - z^2 - r_L^2 w^2 / 4)) + d (max form of -H),
+//      valid because q >= u fmin x2^2 pointwise (x2^2 >= 0).
+//    Search: bracketed Illinois regula falsi on [-2/d, 0] between a proven
+//    and an unproven nu; the upper side is proven at nu = 0 (H = -d); the
+//    lower side, if not proven at -2/d, is clamped there (the bracket).
+//
 // Empty classes: the LP with every column capped by its own u_k decides
 // emptiness when it is infeasible; otherwise, when the class is empty, both
 // ends' certificates hold everywhere, the searches return outer_lo > outer_hi,
@@ -154,6 +199,23 @@ class OuterSolver {
   };
   Certificate certificate(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
 
+  // Sine cell of 6 over [rho_a, rho_b] (0 < rho_b - rho_a < pi/2).
+  // applicable = false when sin changes sign inside or the conditions of 6 fail
+  // (then use solve() or a narrower cell); else, with s = sin(rho),
+  //   nu_lo s <= omega_lo^cont <= omega_hi^cont <= nu_hi s  (s > 0; swapped for s < 0)
+  // on the whole cell, nu in rad/m per unit sin(rho).
+  struct SineResult {
+    bool applicable = false;
+    double speed = 0.0;  // (2/d) S r_max: applicable when below min(max_speed, 0.45); +inf if d = 0
+    BoundStatus status = BoundStatus::Ok;
+    double nu_lo = 0.0, nu_hi = 0.0;
+    int evaluations = 0;
+    std::string message;
+  };
+  // The bound of I is first order in the speed: a smaller max_speed (narrower
+  // cells) gives tighter cells.
+  SineResult solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b, double max_speed = 0.45);
+
   // The relaxation of 2 itself at one omega (rad/m), for independent checks
   // (tests, the reference path): the columns of every leaf, body frame.
   // upper: value_a/value_b bound g from above at rho_a/rho_b; lower: from below.
@@ -202,6 +264,16 @@ class OuterSolver {
   // capped, solution_* to the fill's CoP and value).
   double price(const std::vector<double>& v, double lx, double ly);
   Certificate evaluate_scaled(double w, bool upper);
+  // The certificate of the columns just built (both ends when the cell has width).
+  Certificate certify_columns(bool upper);
+  // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
+  void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
+  // Columns of 6 at scaled nu for one side (values include the -d / +d shift).
+  void build_sine_columns(double nu, bool upper);
+  // The certificate of 6 at scaled nu: upper bound on max H (upper) or on max -H.
+  Certificate evaluate_sine(double nu, bool upper);
+  // Bracketed search of 6 for one side on [-numax, 0] (scaled).
+  double search_sine(bool upper, double numax, int& evaluations, BoundStatus& status, std::string& message);
   double search(bool upper, double start_scaled, int& evaluations, BoundStatus& status, std::string& message);
 
   OuterOptions options_;
@@ -237,6 +309,15 @@ class OuterSolver {
   double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
   EndState upper_[2], lower_[2];  // ends a and b of each side
   int leaves_ = 0;
+  // Searches only need the certificate's sign: the rounds of 3 stop once the
+  // certificate is negative (a proof) or the restricted value is >= 0 (no
+  // certificate can be negative), and end b is skipped when end a is unproven.
+  // Used for the fraction class (Dantzig-Wolfe rounds are most of its cost;
+  // measured on acrylic, 400 cells: 214 s -> 147 s); for the others the
+  // cruder values cost the regula falsi more evaluations than they save.
+  bool sign_only_ = false;
+  double sine_s_ = 0.0, sine_d_ = 0.0;  // S and d (scaled) of the current sine cell
+  double sine_slo_ = 0.0, sine_shi_ = 0.0;  // range of sin(rho) on it
 };
 
 }  // namespace pullbounds::solve

@@ -2,6 +2,7 @@
 
 #include "parallel/parallel_for.h"
 #include "solve/cell_solver.h"
+#include "solve/outer_envelope.h"
 #include "solve/fast_solver.h"
 #include "solve/solve_bound.h"
 
@@ -83,6 +84,34 @@ void certify_task(const mechanics::SupportSet& set, const std::vector<double>& r
   r.cell_evaluations = cert.evaluations;
 }
 
+void outer_task(const mechanics::OuterSet& set, const std::vector<double>& samples, const std::vector<double>& rho_dense,
+                int factor, TaskResult& r) {
+  const size_t cells = samples.size() - 1;
+  std::vector<double> lo(cells, 0.0), hi(cells, 0.0);
+  for (size_t c = 0; c < cells; ++c) {
+    double l = INFINITY, h = -INFINITY;
+    for (size_t j = c * static_cast<size_t>(factor); j <= (c + 1) * static_cast<size_t>(factor) && j < rho_dense.size(); ++j)
+      if (r.status[j] == static_cast<int32_t>(solve::BoundStatus::Ok)) {
+        l = std::min(l, r.omega_lo[j]);
+        h = std::max(h, r.omega_hi[j]);
+      }
+    if (l <= h) {
+      lo[c] = l;
+      hi[c] = h;
+    }
+  }
+  solve::OuterOptions options;
+  options.tolerance = kTableOuterTolerance;
+  const solve::OuterCells oc = solve::outer_cells(set, samples, lo, hi, options);
+  r.outer_rho = oc.rho;
+  r.outer_upper = oc.upper;
+  r.outer_lower = oc.lower;
+  r.outer_kind = oc.kind;
+  r.outer_status.clear();
+  for (solve::BoundStatus s : oc.status) r.outer_status.push_back(static_cast<int32_t>(s));
+  r.outer_evaluations = oc.evaluations;
+}
+
 std::vector<TaskIndex> enumerate_tasks(const config::Config& config) {
   std::vector<TaskIndex> tasks;
   for (size_t o = 0; o < config.objects.size(); ++o)
@@ -126,6 +155,12 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
       }
     }
     if (certify) certify_task(set, result.rho_dense, config.solver.tolerance, r);
+    if (certify && config.fit.dominate == fit::Dominate::Outer) {
+      const model::ObjectModel& m = models[ti.object];
+      const mechanics::OuterSet outer = mechanics::make_outer_set(m.spec.outline, m.spec.grid_spacing, set.contact,
+                                                                  set.cop, config.classes[ti.bound_class], m.spec.peshkin);
+      outer_task(outer, config.rho, result.rho_dense, config.fit.check_factor, r);
+    }
   };
   parallel::for_each_index(n_mine, threads, [&](long i) {
     run_task(mine[static_cast<size_t>(i)]);

@@ -12,6 +12,7 @@
 // result is bit-identical at any thread count and any sharding.
 
 #include "config/config.h"
+#include "mechanics/outer_cells.h"
 #include "model/object_model.h"
 
 #include <cstdint>
@@ -44,6 +45,15 @@ struct TaskResult {
   std::vector<int32_t> cell_kind;              // solve::CellKind per cell
   std::vector<int32_t> cell_status;            // solve::BoundStatus per cell
   long cell_evaluations = 0;
+  // Outer cells of the continuous object (SPEC 10; solve/outer_envelope.h:
+  // outer_cells) on the sample grid refined next to the zeros of sin, when
+  // the config's fit.dominate is outer (else empty): omega_hi^cont <=
+  // outer_upper[2c] + outer_upper[2c+1] sin(rho) on [outer_rho[c], outer_rho[c+1]],
+  // the lower side mirrored.
+  std::vector<double> outer_rho;
+  std::vector<double> outer_upper, outer_lower;  // (cells, 2)
+  std::vector<int32_t> outer_kind, outer_status;
+  long outer_evaluations = 0;
 };
 
 struct SweepResult {
@@ -55,6 +65,13 @@ struct SweepResult {
 
 // Fills r's cell fields from its point solves on `rho` (thread-safe).
 void certify_task(const mechanics::SupportSet& set, const std::vector<double>& rho, double tolerance, TaskResult& r);
+
+// Fills r's outer fields (thread-safe): outer cells on the sample grid
+// `samples` (every factor-th dense node), searches started from the dense
+// point solves inside each cell.
+inline constexpr double kTableOuterTolerance = 1e-4;  // rad/m: root tolerance of the outer cells
+void outer_task(const mechanics::OuterSet& set, const std::vector<double>& samples, const std::vector<double>& rho_dense,
+                int factor, TaskResult& r);
 
 std::vector<double> dense_grid(const std::vector<double>& samples, int factor);
 

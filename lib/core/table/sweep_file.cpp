@@ -30,6 +30,16 @@ void write_cells(const h5::Node& node, const TaskResult& r) {
   h5::write_ints(node, schema::kCellStatus, r.cell_status, {c});
 }
 
+void write_outer_cells(const h5::Node& node, const TaskResult& r) {
+  if (r.outer_rho.empty()) return;
+  const hsize_t c = r.outer_kind.size();
+  h5::write_doubles(node, schema::kOuterRhoCells, r.outer_rho, {c + 1});
+  h5::write_doubles(node, schema::kOuterUpper, r.outer_upper, {c, 2});
+  h5::write_doubles(node, schema::kOuterLower, r.outer_lower, {c, 2});
+  h5::write_ints(node, schema::kOuterKind, r.outer_kind, {c});
+  h5::write_ints(node, schema::kOuterStatus, r.outer_status, {c});
+}
+
 void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path) {
   io::AtomicOutput out(path);
   {
@@ -56,6 +66,8 @@ void write_sweep(const config::Config& config, const SweepResult& result, const 
       h5::write_attr(gn, schema::kAttrEvaluations, int64_t{r.evaluations});
       write_cells(gn, r);
       h5::write_attr(gn, schema::kAttrCellEvaluations, int64_t{r.cell_evaluations});
+      write_outer_cells(gn, r);
+      if (!r.outer_rho.empty()) h5::write_attr(gn, schema::kAttrOuterEvaluations, int64_t{r.outer_evaluations});
     }
     file.close();
   }
@@ -101,6 +113,18 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
         tr.cell_lower.size() != 2 * cells)
       throw std::runtime_error(gn.where("") + ": cell datasets do not match rho_cells in length");
     tr.cell_evaluations = h5::read_attr_int(gn, schema::kAttrCellEvaluations);
+    if (h5::exists(gn, schema::kOuterRhoCells)) {
+      tr.outer_rho = h5::read_doubles(gn, schema::kOuterRhoCells);
+      tr.outer_upper = h5::read_doubles(gn, schema::kOuterUpper);
+      tr.outer_lower = h5::read_doubles(gn, schema::kOuterLower);
+      tr.outer_kind = h5::read_ints(gn, schema::kOuterKind);
+      tr.outer_status = h5::read_ints(gn, schema::kOuterStatus);
+      const size_t oc = tr.outer_rho.size() < 2 ? 0 : tr.outer_rho.size() - 1;
+      if (oc == 0 || tr.outer_kind.size() != oc || tr.outer_status.size() != oc || tr.outer_upper.size() != 2 * oc ||
+          tr.outer_lower.size() != 2 * oc)
+        throw std::runtime_error(gn.where("") + ": outer cell datasets do not match outer_rho_cells in length");
+      tr.outer_evaluations = h5::read_attr_int(gn, schema::kAttrOuterEvaluations);
+    }
   }
   return r;
 }

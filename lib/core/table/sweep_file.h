@@ -15,6 +15,8 @@ namespace pullbounds::table {
 // A task's certified cells (rho_cells, cell_upper, cell_lower, cell_kind,
 // cell_status) under `node`: the same datasets in sweep files and tables.
 void write_cells(const h5::Node& node, const sweep::TaskResult& r);
+// The outer cells (schema 2.2), when r has them; nothing otherwise.
+void write_outer_cells(const h5::Node& node, const sweep::TaskResult& r);
 
 void write_sweep(const config::Config& config, const sweep::SweepResult& result, const std::string& path);
 // Reads a sweep file; `config_sha256_out` receives the config hash it was made from.

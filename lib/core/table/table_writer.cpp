@@ -1,5 +1,6 @@
 #include "table/table_writer.h"
 
+#include "fit/cell_union.h"
 #include "fit/fourier_fit.h"
 #include "io/atomic_output.h"
 #include "parallel/parallel_for.h"
@@ -84,8 +85,26 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       f.status.push_back(r.status[j]);
     }
     if (!f.feasible) return report();
-    const CellTable up{&r.cell_rho, &r.cell_upper, &r.cell_status};
-    const CellTable low{&r.cell_rho, &r.cell_lower, &r.cell_status};
+    // fit.dominate = outer: the union of the inner and the outer cells (fit/cell_union.h).
+    fit::CellUnion both;
+    const bool outer = config.fit.dominate == fit::Dominate::Outer;
+    if (outer) {
+      if (r.outer_rho.empty()) {
+        f.message = "fit.dominate is outer but the sweep has no outer cells (re-run pullbounds-sweep)";
+        return report();
+      }
+      for (int32_t s : r.outer_status)
+        if (s == static_cast<int32_t>(solve::BoundStatus::Failed)) {
+          f.message = "an outer cell failed: the fits cannot be proven for the continuous object";
+          return report();
+        }
+      both = fit::unite_cells({&r.cell_rho, &r.cell_upper, &r.cell_lower, &r.cell_status},
+                              {&r.outer_rho, &r.outer_upper, &r.outer_lower, &r.outer_status});
+    }
+    const CellTable up = outer ? CellTable{&both.rho, &both.upper, &both.status}
+                               : CellTable{&r.cell_rho, &r.cell_upper, &r.cell_status};
+    const CellTable low = outer ? CellTable{&both.rho, &both.lower, &both.status}
+                                : CellTable{&r.cell_rho, &r.cell_lower, &r.cell_status};
     f.upper = fit::fit_curve(config.rho, f.hi, sweep.rho_dense, r.omega_hi, fit::Side::Upper, config.fit, &up);
     f.lower = fit::fit_curve(config.rho, f.lo, sweep.rho_dense, r.omega_lo, fit::Side::Lower, config.fit, &low);
     report();
@@ -146,6 +165,10 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
           h5::write_ints(kn, schema::kStatus, f.status, {f.status.size()});
           h5::write_attr(kn, schema::kAttrFeasible, int64_t{f.feasible ? 1 : 0});
           write_cells(kn, sweep.tasks[t]);
+          h5::write_attr(kn, schema::kAttrDominates,
+                         std::string(config.fit.dominate == fit::Dominate::Outer ? schema::kDominatesOuter
+                                                                                  : schema::kDominatesInner));
+          if (config.fit.dominate == fit::Dominate::Outer) write_outer_cells(kn, sweep.tasks[t]);
           h5::write_attr(kn, schema::kAttrNPoints, int64_t{sweep.tasks[t].n_points});
           h5::write_attr(kn, schema::kAttrMassCap,  // 0 = no cap (exact, peshkin)
                          std::isfinite(sweep.tasks[t].mass_cap) ? sweep.tasks[t].mass_cap : 0.0);

@@ -72,16 +72,21 @@ void verify_curves(const h5::Node& kn, const BoundCurves& b) {
   DominationOptions o;
   o.slack = kDominationSlack * scale;
   o.max_failures = 1;
-  for (int side = 0; side < 2; ++side) {
-    const bool up = side == 0;
-    const CellTable cells{&b.cell_rho, up ? &b.cell_upper : &b.cell_lower, &b.cell_status};
+  const bool outer = b.dominates == schema::kDominatesOuter;
+  for (int pass = 0; pass < (outer ? 4 : 2); ++pass) {
+    const bool up = pass % 2 == 0, outer_pass = pass >= 2;
+    const CellTable cells = outer_pass
+                                ? CellTable{&b.outer_cell_rho, up ? &b.outer_cell_upper : &b.outer_cell_lower,
+                                            &b.outer_cell_status}
+                                : CellTable{&b.cell_rho, up ? &b.cell_upper : &b.cell_lower, &b.cell_status};
     const DominationReport rep = check_domination(up ? b.upper : b.lower, up ? BoundSide::Upper : BoundSide::Lower, cells, o);
     if (!rep.ok) {
       std::ostringstream os;
       os.precision(17);
-      os << "the " << (up ? "upper" : "lower") << " fit is not proven on the safe side of its certified cells on rho in ["
-         << rep.failures.front().rho_lo << ", " << rep.failures.front().rho_hi << "] (short by "
-         << rep.failures.front().deficit << " rad/m): the table is damaged or was not built by pullbounds-fit";
+      os << "the " << (up ? "upper" : "lower") << " fit is not proven on the safe side of its "
+         << (outer_pass ? "outer" : "certified") << " cells on rho in [" << rep.failures.front().rho_lo << ", "
+         << rep.failures.front().rho_hi << "] (short by " << rep.failures.front().deficit
+         << " rad/m): the table is damaged or was not built by pullbounds-fit";
       fail(kn.where(up ? schema::kUpper : schema::kLower), os.str());
     }
   }
@@ -174,6 +179,27 @@ Table Table::open(const std::string& path) {
           b.cell_lower = finite_doubles(kn, schema::kCellLower, ncell, 2);
           b.cell_status = h5::read_ints(kn, schema::kCellStatus);
           if (b.cell_status.size() != ncell) fail(kn.where(schema::kCellStatus), "does not match rho_cells");
+          if (t.schema_minor_ >= 2) {
+            // Required from 2.2 on: never a default.
+            if (!h5::has_attr(kn, schema::kAttrDominates))
+              fail(kn.where(std::string("@") + schema::kAttrDominates), "required attribute is missing");
+            b.dominates = h5::read_attr_string(kn, schema::kAttrDominates);
+            if (b.dominates != schema::kDominatesInner && b.dominates != schema::kDominatesOuter)
+              fail(kn.where(std::string("@") + schema::kAttrDominates),
+                   "is '" + b.dominates + "': must be inner_cells or outer");
+          }
+          if (b.dominates == schema::kDominatesOuter) {
+            b.outer_cell_rho = finite_doubles(kn, schema::kOuterRhoCells, 0, 0);
+            if (b.outer_cell_rho.size() < 2) fail(kn.where(schema::kOuterRhoCells), "needs at least two nodes");
+            for (size_t i = 0; i + 1 < b.outer_cell_rho.size(); ++i)
+              if (!(b.outer_cell_rho[i + 1] > b.outer_cell_rho[i]))
+                fail(kn.where(schema::kOuterRhoCells), "must increase strictly");
+            const size_t nouter = b.outer_cell_rho.size() - 1;
+            b.outer_cell_upper = finite_doubles(kn, schema::kOuterUpper, nouter, 2);
+            b.outer_cell_lower = finite_doubles(kn, schema::kOuterLower, nouter, 2);
+            b.outer_cell_status = h5::read_ints(kn, schema::kOuterStatus);
+            if (b.outer_cell_status.size() != nouter) fail(kn.where(schema::kOuterStatus), "does not match outer_rho_cells");
+          }
           if (b.feasible) {
             b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
             b.lower = read_series(kn, schema::kLower, b.fit_method, b.max_error_check_lower);

@@ -58,6 +58,14 @@ struct BoundCurves {
   // whole interval, so upper.value(rho) >= omega_hi(rho) at EVERY rho.
   std::vector<double> cell_rho, cell_upper, cell_lower;
   std::vector<int32_t> cell_status;
+  // What the fits are proven to dominate (schema 2.2; "inner_cells" for older
+  // tables): "outer" adds the outer cells of the continuous object (SPEC 10),
+  // same form, own grid; open() has proven the fits on the safe side of those
+  // too, so the fits bound every motion of the real (continuous) object's
+  // class as well as the discrete one's.
+  std::string dominates = "inner_cells";
+  std::vector<double> outer_cell_rho, outer_cell_upper, outer_cell_lower;
+  std::vector<int32_t> outer_cell_status;
 };
 
 struct ContactEntry {

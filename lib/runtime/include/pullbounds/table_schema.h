@@ -17,8 +17,11 @@ namespace pullbounds::schema {
 // reader would take a 2.0 table's fits as guaranteed without the cells.
 // 2.1: cell_kind 2 (affine cells; still k0 + k1 sin rho), fit attribute
 // equilibrium_weight. A 2.0 reader reads 2.1 tables correctly.
+// 2.2: outer cells of the continuous object (SPEC 10) and the class attribute
+// `dominates`; a 2.1 reader ignores both and still reads correct fits (a fit
+// that dominates the outer cells dominates the inner ones too).
 inline constexpr int kMajor = 2;
-inline constexpr int kMinor = 1;
+inline constexpr int kMinor = 2;
 
 inline constexpr const char* kFormatTable = "pullbounds-table";
 inline constexpr const char* kFormatDiscretization = "pullbounds-discretization";
@@ -70,6 +73,16 @@ inline constexpr const char* kCellUpper = "cell_upper";    // (C, 2): omega_hi <
 inline constexpr const char* kCellLower = "cell_lower";    // (C, 2): omega_lo >= [c,0] + [c,1] sin(rho)
 inline constexpr const char* kCellKind = "cell_kind";      // (C,) int32: 0 constant, 1 sine, 2 affine
 inline constexpr const char* kCellStatus = "cell_status";  // (C,) int32: as status
+// Outer cells (schema 2.2), per class group, present when dominates = "outer":
+// the continuous object's omega range, same (k0, k1) form on their own grid.
+inline constexpr const char* kOuterRhoCells = "outer_rho_cells";  // (C' + 1,)
+inline constexpr const char* kOuterUpper = "outer_upper";          // (C', 2)
+inline constexpr const char* kOuterLower = "outer_lower";          // (C', 2)
+inline constexpr const char* kOuterKind = "outer_kind";            // (C',) int32: 0 constant, 1 sine
+inline constexpr const char* kOuterStatus = "outer_status";        // (C',) int32: as status
+inline constexpr const char* kAttrDominates = "dominates";         // class attr: "inner_cells" or "outer" (2.2)
+inline constexpr const char* kDominatesInner = "inner_cells";
+inline constexpr const char* kDominatesOuter = "outer";
 // Integrity (schema 2.0): SHA-256 over every dataset and numeric attribute, root attribute.
 inline constexpr const char* kAttrDigest = "content_sha256";
 
@@ -107,6 +120,7 @@ inline constexpr const char* kTasks = "tasks";         // group of task_NNNNN
 inline constexpr const char* kTaskPrefix = "task_";
 inline constexpr const char* kAttrEvaluations = "evaluations";            // LP solves of the point bounds
 inline constexpr const char* kAttrCellEvaluations = "cell_evaluations";  // LP solves of the cells
+inline constexpr const char* kAttrOuterEvaluations = "outer_evaluations";  // certificates of the outer cells
 
 // The group name of contact k: kContactPrefix and three digits (contact_007).
 inline std::string contact_group(size_t k) {

@@ -1,0 +1,97 @@
+#include "fit/cell_union.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace pullbounds::fit {
+
+namespace {
+
+void check(const CellSet& s, const char* name) {
+  if (!s.rho || !s.upper || !s.lower || !s.status || s.rho->size() < 2)
+    throw std::invalid_argument(std::string("unite_cells: set ") + name + " is empty");
+  const size_t n = s.rho->size() - 1;
+  if (s.upper->size() != 2 * n || s.lower->size() != 2 * n || s.status->size() != n)
+    throw std::invalid_argument(std::string("unite_cells: set ") + name + " has datasets of different sizes");
+  for (size_t i = 0; i < n; ++i)
+    if (!((*s.rho)[i + 1] > (*s.rho)[i]))
+      throw std::invalid_argument(std::string("unite_cells: set ") + name + "'s grid does not increase");
+}
+
+// The chord of the max (upper) or min of the given lines over [s_lo, s_hi].
+void chord(const double* lines[2], int count, double s_lo, double s_hi, bool upper, double& k0, double& k1) {
+  const double dir = upper ? 1.0 : -1.0;
+  double m_lo = -dir * std::numeric_limits<double>::infinity(), m_hi = m_lo;
+  for (int i = 0; i < count; ++i) {
+    const double v_lo = lines[i][0] + lines[i][1] * s_lo, v_hi = lines[i][0] + lines[i][1] * s_hi;
+    m_lo = upper ? std::max(m_lo, v_lo) : std::min(m_lo, v_lo);
+    m_hi = upper ? std::max(m_hi, v_hi) : std::min(m_hi, v_hi);
+  }
+  if (s_hi > s_lo) {
+    k1 = (m_hi - m_lo) / (s_hi - s_lo);
+    k0 = m_lo - k1 * s_lo;
+  } else {
+    k1 = 0.0;
+    k0 = upper ? std::max(m_lo, m_hi) : std::min(m_lo, m_hi);
+  }
+  const double out = dir * std::numeric_limits<double>::infinity();
+  // Outwards by ulps until both end values are on the safe side in floating point.
+  for (int guard = 0; guard < 64 && dir * (k0 + k1 * s_lo - m_lo) < 0.0; ++guard) {
+    if (s_lo == 0.0) break;  // k0 = m_lo exactly there
+    k0 = std::nextafter(k0, out);
+  }
+  for (int guard = 0; guard < 64 && dir * (k0 + k1 * s_hi - m_hi) < 0.0; ++guard) {
+    if (s_hi > 0.0) k1 = std::nextafter(k1, out);
+    else if (s_hi < 0.0) k1 = std::nextafter(k1, -out);
+    else k0 = std::nextafter(k0, out);
+  }
+}
+
+}  // namespace
+
+CellUnion unite_cells(const CellSet& a, const CellSet& b) {
+  check(a, "a");
+  check(b, "b");
+  const auto& ra = *a.rho;
+  const auto& rb = *b.rho;
+  if (ra.front() != rb.front() || ra.back() != rb.back())
+    throw std::invalid_argument("unite_cells: the two grids span different rho ranges");
+  CellUnion u;
+  std::merge(ra.begin(), ra.end(), rb.begin(), rb.end(), std::back_inserter(u.rho));
+  u.rho.erase(std::unique(u.rho.begin(), u.rho.end()), u.rho.end());
+  size_t ca = 0, cb = 0;
+  for (size_t i = 0; i + 1 < u.rho.size(); ++i) {
+    const double x = u.rho[i], y = u.rho[i + 1];
+    while (ra[ca + 1] <= x) ++ca;
+    while (rb[cb + 1] <= x) ++cb;
+    const bool ok_a = (*a.status)[ca] == 0, ok_b = (*b.status)[cb] == 0;
+    double s_lo = std::min(std::sin(x), std::sin(y)), s_hi = std::max(std::sin(x), std::sin(y));
+    for (double k = -2.0; k <= 2.0; k += 1.0) {  // extrema of sin inside (x, y)
+      const double peak = M_PI / 2 + k * M_PI;
+      if (x < peak && peak < y) (std::sin(peak) > 0 ? s_hi : s_lo) = std::sin(peak) > 0 ? 1.0 : -1.0;
+    }
+    for (int side = 0; side < 2; ++side) {
+      const bool upper = side == 0;
+      const std::vector<double>& la = upper ? *a.upper : *a.lower;
+      const std::vector<double>& lb = upper ? *b.upper : *b.lower;
+      const double* lines[2];
+      int count = 0;
+      if (ok_a) lines[count++] = la.data() + 2 * ca;
+      if (ok_b) lines[count++] = lb.data() + 2 * cb;
+      double k0 = 0.0, k1 = 0.0;
+      if (count == 1 || (count == 2 && lines[0][0] == lines[1][0] && lines[0][1] == lines[1][1])) {
+        k0 = lines[0][0];
+        k1 = lines[0][1];
+      } else if (count == 2) {
+        chord(lines, count, s_lo, s_hi, upper, k0, k1);
+      }
+      (upper ? u.upper : u.lower).insert((upper ? u.upper : u.lower).end(), {k0, k1});
+    }
+    u.status.push_back(ok_a || ok_b ? 0 : (*a.status)[ca]);
+  }
+  return u;
+}
+
+}  // namespace pullbounds::fit
