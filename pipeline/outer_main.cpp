@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
       file.commit();
     };
     write(out, experiments::discretization_csv(rows));
-    const std::string md = experiments::discretization_markdown(summaries, "Discretisation error: " + cfg.name);
+    const std::string md = experiments::discretization_markdown(summaries, "Discretisation error: " + cfg.name) +
+                           experiments::table1_markdown(experiments::table1_from_rows(rows));
     if (summary_path) write(*summary_path, md);
     std::cout << md;
     line.finish(std::to_string(rows.size()) + " rows, " + std::to_string(failed) + " outer failures");

@@ -2,6 +2,7 @@
 // forms, and the Table I report on the smoke config: the contract columns and
 // the ordering the class nesting implies.
 #include "experiments/convergence_distance.h"
+#include "experiments/discretization_error.h"
 #include "support/run_command.h"
 
 #include <gtest/gtest.h>
@@ -140,3 +141,54 @@ TEST(Report, SmokeTableOrdersTheClassesAndKeepsTheContractColumns) {
 }
 
 }  // namespace
+
+// Table I from the discretisation rows (experiments/discretization_error.h):
+// on bounds linear in rho the distance is analytic, ln(90) / k for
+// rho' = -k rho (rho = rho0 exp(-k s) from 90 to 1 degree), and linear
+// interpolation between rows reproduces a linear curve exactly.
+TEST(DiscretizationTable1, LinearBoundsGiveTheAnalyticDistances) {
+  namespace pe = pullbounds::experiments;
+  std::vector<pe::DiscretizationRow> rows;
+  const double ks[] = {2.0, 4.0};
+  for (int c = 0; c < 2; ++c)
+    for (double rho : {-1.0, 0.0, 0.5, 1.0, 1.5707963267948966, 2.5}) {
+      pe::DiscretizationRow r;
+      r.object = "obj";
+      r.family = "F";
+      r.bound_class = "exact";
+      r.contact = c;
+      r.rho = rho;
+      r.status = r.outer_status = "ok";
+      const double k = ks[c];
+      r.omega_hi = -k * rho;
+      r.omega_lo = -2 * k * rho;
+      r.outer_hi = -0.5 * k * rho;
+      r.outer_lo = -3 * k * rho;
+      rows.push_back(r);
+    }
+  rows.push_back(rows.front());  // a third configuration with an unusable row counts nowhere
+  rows.back().contact = 7;
+  rows.back().rho = 0.7;
+  rows.back().outer_status = "failed";
+  const auto t = pe::table1_from_rows(rows);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_EQ(t[0].configurations, 2);
+  const double l90 = std::log(90.0);
+  auto mean_sd = [&](double factor, double& mean, double& sd) {  // over k = 2, 4 of ln(90) / (factor k)
+    const double a = l90 / (factor * 2.0), b = l90 / (factor * 4.0);
+    mean = 0.5 * (a + b);
+    sd = std::abs(a - b) / std::sqrt(2.0);
+  };
+  double m, s;
+  mean_sd(1.0, m, s);
+  EXPECT_NEAR(t[0].inner_mean[0], m, 1e-6);
+  EXPECT_NEAR(t[0].inner_sd[0], s, 1e-6);
+  mean_sd(2.0, m, s);
+  EXPECT_NEAR(t[0].inner_mean[1], m, 1e-6);
+  mean_sd(0.5, m, s);
+  EXPECT_NEAR(t[0].outer_mean[0], m, 1e-6);
+  mean_sd(3.0, m, s);
+  EXPECT_NEAR(t[0].outer_mean[1], m, 1e-6);
+  EXPECT_EQ(t[0].outer_converged[0], 2);
+  EXPECT_NE(pe::table1_markdown(t).find("| F | exact | 2 |"), std::string::npos);
+}

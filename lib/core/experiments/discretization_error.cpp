@@ -1,5 +1,7 @@
 #include "experiments/discretization_error.h"
 
+#include "experiments/convergence_distance.h"
+
 #include "experiments/table1.h"
 #include "mechanics/bound_class.h"
 #include "mechanics/outer_cells.h"
@@ -16,6 +18,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <tuple>
 #include <stdexcept>
 
 namespace pullbounds::experiments {
@@ -128,6 +131,94 @@ std::vector<DiscretizationSummary> summarize(const std::vector<DiscretizationRow
     out.push_back(s);
   }
   return out;
+}
+
+std::vector<DiscretizationTable1> table1_from_rows(const std::vector<DiscretizationRow>& rows) {
+  // Configurations in first-seen order, rows of each sorted by rho.
+  using Key = std::tuple<std::string, std::string, int, std::string>;  // family, object, contact, class
+  std::vector<Key> order;
+  std::map<Key, std::vector<const DiscretizationRow*>> configs;
+  for (const auto& r : rows) {
+    const Key k{r.family, r.object, r.contact, r.bound_class};
+    if (!configs.count(k)) {
+      order.push_back(k);
+      configs[k];  // seen, possibly without a row in range
+    }
+    if (r.rho >= 0.0 && r.rho <= 0.5 * M_PI + 1e-12) configs[k].push_back(&r);
+  }
+  std::vector<DiscretizationTable1> out;
+  std::map<std::pair<std::string, std::string>, size_t> index;
+  std::map<std::pair<std::string, std::string>, std::vector<double>> inner[2], outer[2];
+  for (const Key& k : order) {
+    const auto fk = std::make_pair(std::get<0>(k), std::get<3>(k));
+    if (!index.count(fk)) {
+      index[fk] = out.size();
+      out.push_back({});
+      out.back().family = fk.first;
+      out.back().bound_class = fk.second;
+    }
+    auto& v = configs[k];
+    std::sort(v.begin(), v.end(), [](const DiscretizationRow* a, const DiscretizationRow* b) { return a->rho < b->rho; });
+    if (v.size() < 2 || v.front()->rho > 0.0 || v.back()->rho < 0.5 * M_PI - 1e-9) continue;
+    if (!std::all_of(v.begin(), v.end(), [](const DiscretizationRow* r) { return r->usable(); })) continue;
+    ++out[index[fk]].configurations;
+    std::vector<double> rho, curves[4];  // inner hi, inner lo, outer hi, outer lo
+    for (const DiscretizationRow* r : v) {
+      rho.push_back(r->rho);
+      curves[0].push_back(r->omega_hi);
+      curves[1].push_back(r->omega_lo);
+      curves[2].push_back(r->outer_hi);
+      curves[3].push_back(r->outer_lo);
+    }
+    for (int c = 0; c < 4; ++c) {
+      const ConvergenceDistance d = distance_to_converge(linear_interpolant(rho, curves[c]));
+      if (d.usable()) (c < 2 ? inner : outer)[c % 2][fk].push_back(d.distance);
+    }
+  }
+  for (auto& t : out) {
+    const auto fk = std::make_pair(t.family, t.bound_class);
+    for (int s = 0; s < 2; ++s) {
+      auto stats = [](const std::vector<double>& x, double& mean, double& sd) {
+        mean = sd = 0.0;
+        if (x.empty()) return;
+        for (double v : x) mean += v;
+        mean /= static_cast<double>(x.size());
+        for (double v : x) sd += (v - mean) * (v - mean);
+        sd = x.size() > 1 ? std::sqrt(sd / static_cast<double>(x.size() - 1)) : 0.0;
+      };
+      stats(inner[s][fk], t.inner_mean[s], t.inner_sd[s]);
+      stats(outer[s][fk], t.outer_mean[s], t.outer_sd[s]);
+      t.inner_converged[s] = static_cast<int>(inner[s][fk].size());
+      t.outer_converged[s] = static_cast<int>(outer[s][fk].size());
+    }
+  }
+  return out;
+}
+
+std::string table1_markdown(const std::vector<DiscretizationTable1>& t) {
+  std::ostringstream f;
+  char buf[320];
+  f << "\n### Table I from the inner and the outer bounds (at these rows)\n\n"
+    << "Distance to converge from rho = 90 to 1 degree (m, mean +- sample sd over the configurations that\n"
+    << "converge), the rows at 0 <= rho <= pi/2 joined linearly: the same coarse grid for both columns, so\n"
+    << "they differ only by the bounds (pullbounds-report has the sample-grid Table I).\n\n"
+    << "| family | class | configurations | inner upper | outer upper | inner lower | outer lower |\n"
+    << "|---|---|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : t) {
+    auto cell = [](double mean, double sd, int n) {
+      char b[64];
+      if (n == 0) return std::string("n/a");
+      std::snprintf(b, sizeof b, "%.4f +- %.4f (%d)", mean, sd, n);
+      return std::string(b);
+    };
+    std::snprintf(buf, sizeof buf, "| %s | %s | %d | %s | %s | %s | %s |\n", r.family.c_str(), r.bound_class.c_str(),
+                  r.configurations, cell(r.inner_mean[0], r.inner_sd[0], r.inner_converged[0]).c_str(),
+                  cell(r.outer_mean[0], r.outer_sd[0], r.outer_converged[0]).c_str(),
+                  cell(r.inner_mean[1], r.inner_sd[1], r.inner_converged[1]).c_str(),
+                  cell(r.outer_mean[1], r.outer_sd[1], r.outer_converged[1]).c_str());
+    f << buf;
+  }
+  return f.str();
 }
 
 std::string discretization_csv(const std::vector<DiscretizationRow>& rows) {

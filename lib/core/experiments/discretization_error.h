@@ -56,6 +56,24 @@ std::vector<DiscretizationRow> discretization_error(const config::Config& config
 
 std::vector<DiscretizationSummary> summarize(const std::vector<DiscretizationRow>& rows);
 
+// Table I (SPEC 5: distance to converge from rho = 90 to 1 degree) from the
+// rows themselves: per configuration the rows at 0 <= rho <= pi/2 joined
+// linearly (experiments/convergence_distance.h), once with the inner bounds
+// and once with the outer ones, so that the two columns differ only by the
+// bounds (the coarse rho of the rows costs both the same interpolation
+// error; the sample-grid Table I is pullbounds-report's). A configuration
+// counts when every row of that range is usable, its distances are the mean
+// and sample standard deviation over the converged ones (m).
+struct DiscretizationTable1 {
+  std::string family, bound_class;
+  int configurations = 0;                     // with every row usable
+  int inner_converged[2] = {0, 0}, outer_converged[2] = {0, 0};  // upper, lower
+  double inner_mean[2] = {0, 0}, inner_sd[2] = {0, 0};
+  double outer_mean[2] = {0, 0}, outer_sd[2] = {0, 0};
+};
+std::vector<DiscretizationTable1> table1_from_rows(const std::vector<DiscretizationRow>& rows);
+std::string table1_markdown(const std::vector<DiscretizationTable1>& t);
+
 // CSV (object,family,contact,class,rho,status,omega_lo,omega_hi,outer_status,outer_lo,outer_hi,
 // outer_evaluations,outer_seconds) and a markdown table of the summaries.
 std::string discretization_csv(const std::vector<DiscretizationRow>& rows);
