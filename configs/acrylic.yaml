@@ -6,7 +6,7 @@ name: acrylic
 rho: {count: 201}
 classes: ["fraction:0.25", exact]
 solver: {method: fast, tolerance: 1.0e-10}
-fit: {method: conservative, tolerance: 0.02, max_order: 30, check_factor: 4}
+fit: {method: conservative, tolerance: 0.02, max_order: 30, check_factor: 4, dominate: outer}
 objects:
   - name: acrylic
     outline: {type: rectangle, width: 0.075, height: 0.050}

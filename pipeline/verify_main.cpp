@@ -26,16 +26,18 @@ int main(int argc, char** argv) {
     for (const std::string& path : args.positionals()) {
       try {
         const Table t = Table::open(path);
-        size_t curves = 0, cells = 0;
+        size_t curves = 0, cells = 0, outer = 0;
         for (const auto& o : t.objects())
           for (const auto& c : o.contacts)
             for (const auto& k : c.classes)
               if (k.feasible) {
                 curves += 2;
                 cells += 2 * (k.cell_rho.size() - 1);
+                if (!k.outer_cell_rho.empty()) outer += 2 * (k.outer_cell_rho.size() - 1);
               }
-        std::printf("%s: ok (schema %d.%d, %zu fitted curves proven over %zu certified cells)\n", path.c_str(),
-                    t.schema_major(), t.schema_minor(), curves, cells);
+        const std::string outer_text = outer ? " and " + std::to_string(outer) + " outer cells" : std::string();
+        std::printf("%s: ok (schema %d.%d, %zu fitted curves proven over %zu certified cells%s)\n", path.c_str(),
+                    t.schema_major(), t.schema_minor(), curves, cells, outer_text.c_str());
       } catch (const std::exception& e) {
         ++bad;
         std::fprintf(stderr, "pullbounds-verify: error: %s\n", e.what());

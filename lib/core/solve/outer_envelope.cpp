@@ -45,7 +45,8 @@ namespace {
 constexpr double kZeroOfSin = 1e-9;
 // Cells touching a zero are halved until their sine speed is below this (the
 // excess of the sine form is first order in it; each halving adds one cell).
-constexpr double kOuterSineTouchSpeed = 0.05;  // |sin| at a node this small: the node is a zero (as cell_solver.cpp)
+constexpr double kOuterSineTouchSpeed = 0.05;
+constexpr double kOuterSineMaxSin = 0.5;  // |sin| at a node this small: the node is a zero (as cell_solver.cpp)
 
 struct OuterCellBuilder {
   const mechanics::OuterSet& set;
@@ -65,7 +66,12 @@ struct OuterCellBuilder {
   void cell(double a, double b, double lo_start, double hi_start, int splits) {
     const double zero[2] = {0.0, 0.0};
     const bool za = std::abs(std::sin(a)) <= kZeroOfSin, zb = std::abs(std::sin(b)) <= kZeroOfSin;
-    const OuterSolver::SineResult sr = solver.solve_sine(set, a, b, za || zb ? kOuterSineTouchSpeed : 0.45);
+    // Sine forms are tried where sin is small (|sin| <= kOuterSineMaxSin on the
+    // cell); elsewhere the constant form is the tighter anyway.
+    const double smax = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
+    OuterSolver::SineResult sr;
+    if (za || zb) sr = solver.solve_sine(set, a, b, kOuterSineTouchSpeed);
+    else if (smax <= kOuterSineMaxSin) sr = solver.solve_sine(set, a, b);
     out.evaluations += sr.evaluations;
     const bool positive = std::sin(0.5 * (a + b)) > 0.0;
     const double sine_up[2] = {0.0, positive ? sr.nu_hi : sr.nu_lo};

@@ -30,9 +30,11 @@ constexpr double kFillGap = 1e-9;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
 constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
 constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
-// Sine cells (6 in the header): |omega| r below this on the cell keeps
-// 1 + 2 omega x1 >= 0.1 in the bound of I.
-constexpr double kSineMaxSpeed = 0.45;
+// Sine cells (6 in the header): an evaluation is valid when every leaf has
+// 1 + 2 a_min >= this (the bound of I stays finite and the COR stays off the
+// leaf along the whole path 0 -> omega); |nu| S r_max <= 0.45 guarantees it.
+constexpr double kSineMinQ = 0.1;
+constexpr double kSineSafeSpeed = 0.45;
 // int_0^1 (1 + t e)^(-3/2) dt = 2 / (p (p + 1)), p = sqrt(1 + e), e > -1: the
 // bound of I in 6 of the header (upper with e = 2 a_min, as |v|^2 >= 1 + 2 t
 // omega x1; lower with e = 2 a_max + b_max, as |v|^2 <= 1 + t (2 omega x1 +
@@ -538,6 +540,7 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
 
 OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, bool upper) {
   build_sine_columns(nu, upper);
+  if (!sine_valid_) return Certificate{};  // ok = false: the search treats nu as unproven
   return certify_columns(upper);
 }
 
@@ -547,6 +550,7 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
   columns_.clear();
   group_caps_.clear();
   leaves_ = 0;
+  sine_valid_ = true;
   const double u = std::max(0.0, -nu);
   const double hs = set_->side / scale_;
   const double rho_lift = 0.25 * width_ * width_;  // times r_L^2: the interpolation error of x2^2 over J
@@ -574,6 +578,7 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
     const double a_min = std::min({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
     const double a_max = std::max({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
     const double b_max = std::max(om_a * om_a, om_b * om_b) * r2;
+    if (!(1.0 + 2.0 * a_min >= kSineMinQ)) sine_valid_ = false;  // no certificate at this nu
     const double f3 = upper ? sine_integral(2.0 * a_min) * (1.0 + 1e-14)
                             : sine_integral(2.0 * a_max + b_max) * (1.0 - 1e-14);
     const bool full = full_[i] != 0;
@@ -766,7 +771,8 @@ double OuterSolver::search_sine(bool upper, double numax, int& evaluations, Boun
     u = 0.0;
     fu = f(u);
     if (!empty) {
-      p = -numax;
+      // The most negative nu where every evaluation is valid (or the bracket).
+      p = -std::min(numax, kSineSafeSpeed / std::max(sine_s_ * sine_rmax_, 1e-300));
       fp = f(p);
       if (!(fp < 0.0)) return -numax;  // not provable: the bisector bracket bounds it
     }
@@ -796,11 +802,12 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   if (!(d > 0.0)) return r;
   const double numax = 2.0 / d * (1.0 + 1e-15);  // the bisector bracket, rounded outwards
   r.speed = numax * S * r_max * (1.0 + 1e-12);
-  if (!(r.speed < std::min(max_speed, kSineMaxSpeed))) return r;
+  if (!(r.speed < max_speed)) return r;
   r.applicable = true;
   sign_only_ = set.capped();
   sine_s_ = S;
   sine_d_ = d;
+  sine_rmax_ = r_max;
   // The range of sin on the cell (monotone between extrema of sin).
   sine_slo_ = std::min(s_a, s_b);
   sine_shi_ = std::max(s_a, s_b);

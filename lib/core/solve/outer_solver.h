@@ -112,9 +112,10 @@
 //      fmin = int_0^1 (1 + t (2 a_max + b_max))^-3/2 dt <= I <= int_0^1 (1 + 2 t a_min)^-3/2 dt = fmax
 //    (|v|^2 >= 1 + 2 t a_min, and <= 1 + t (2 a_max + b_max) for t in [0, 1]),
 //    both 2 / (p (p + 1)), p = sqrt(1 + e): first order 1 - 1.5 omega x1,
-//    the truth's own. The leaf bounds (leaves = the cells, no refinement:
-//    (2/d) S r < 0.45 is required, so 1 + 2 a >= 0.1 and the COR stays
-//    beyond the region):
+//    the truth's own. An evaluation at nu is valid only when every leaf has
+//    1 + 2 a_min >= 0.1 (then |v| > 0 on the whole path 0 -> omega: no COR on
+//    the leaf either); otherwise it proves nothing (counted as unproven).
+//    The leaf bounds (leaves = the cells, no refinement):
 //    - x2(y; rho)^2 over rho in J: |d^2/drho^2 x2^2| = 2 |x1^2 - x2^2| <= 2 |y|^2,
 //      so x2(y; rho)^2 lies within r_L^2 w^2 / 4 of the interpolation
 //      (1 - t) x2(y; rho_a)^2 + t x2(y; rho_b)^2 (w = rho_b - rho_a, r_L the
@@ -133,7 +134,9 @@
 //      valid because q >= u fmin x2^2 pointwise (x2^2 >= 0).
 //    Search: bracketed Illinois regula falsi on [-2/d, 0] between a proven
 //    and an unproven nu; the upper side is proven at nu = 0 (H = -d); the
-//    lower side, if not proven at -2/d, is clamped there (the bracket).
+//    lower side starts at the most negative nu that is valid for sure
+//    (|nu| S r_max <= 0.45) and, if not proven there, is clamped at -2/d
+//    (the bracket).
 //
 // Empty classes: the LP with every column capped by its own u_k decides
 // emptiness when it is infeasible; otherwise, when the class is empty, both
@@ -153,6 +156,7 @@
 #include "solve/bound_result.h"
 #include "solve/three_row_simplex.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -206,15 +210,17 @@ class OuterSolver {
   // on the whole cell, nu in rad/m per unit sin(rho).
   struct SineResult {
     bool applicable = false;
-    double speed = 0.0;  // (2/d) S r_max: applicable when below min(max_speed, 0.45); +inf if d = 0
+    double speed = 0.0;  // (2/d) S r_max: applicable when below max_speed; +inf if d = 0
     BoundStatus status = BoundStatus::Ok;
     double nu_lo = 0.0, nu_hi = 0.0;
     int evaluations = 0;
     std::string message;
   };
   // The bound of I is first order in the speed: a smaller max_speed (narrower
-  // cells) gives tighter cells.
-  SineResult solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b, double max_speed = 0.45);
+  // cells) gives tighter cells. Any speed is valid: each evaluation checks
+  // its own leaves (6), an invalid one counts as unproven.
+  SineResult solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b,
+                        double max_speed = std::numeric_limits<double>::infinity());
 
   // The relaxation of 2 itself at one omega (rad/m), for independent checks
   // (tests, the reference path): the columns of every leaf, body frame.
@@ -318,6 +324,8 @@ class OuterSolver {
   bool sign_only_ = false;
   double sine_s_ = 0.0, sine_d_ = 0.0;  // S and d (scaled) of the current sine cell
   double sine_slo_ = 0.0, sine_shi_ = 0.0;  // range of sin(rho) on it
+  double sine_rmax_ = 0.0;                  // the region's reach from the contact (scaled)
+  bool sine_valid_ = true;                  // the last build_sine_columns gave valid bounds
 };
 
 }  // namespace pullbounds::solve

@@ -79,6 +79,18 @@ TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, si
           d.structural(where + ": feasible in one table only");
           continue;
         }
+        if (ka.dominates != kb->dominates) {
+          d.structural(where + ": the fits dominate " + ka.dominates + " in one table, " + kb->dominates + " in the other");
+          continue;
+        }
+        if (ka.outer_cell_rho != kb->outer_cell_rho) {
+          d.structural(where + "/outer_rho_cells: outer cell grids differ");
+          continue;
+        }
+        if (!ka.outer_cell_rho.empty()) {
+          d.series(where + "/outer_upper", ka.outer_cell_upper, kb->outer_cell_upper, nullptr);
+          d.series(where + "/outer_lower", ka.outer_cell_lower, kb->outer_cell_lower, nullptr);
+        }
         d.series(where + "/omega_lo", ka.omega_lo, kb->omega_lo, &ca.rho);
         d.series(where + "/omega_hi", ka.omega_hi, kb->omega_hi, &ca.rho);
         if (ka.feasible) {
