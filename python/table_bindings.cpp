@@ -194,6 +194,11 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
                              "centre of pressure, body frame, m")
       .def_property_readonly("cell_rho", [](const Curves& c) { return vector_array(c.curves->cell_rho); },
                              "certified cell edges, rad")
+      .def_property_readonly("dominates", [](const Curves& c) { return c.curves->dominates; },
+                             "what the fits are proven to dominate: 'inner_cells' or 'outer' (also the "
+                             "continuous object's outer cells, SPEC 10)")
+      .def_property_readonly("outer_cell_rho", [](const Curves& c) { return vector_array(c.curves->outer_cell_rho); },
+                             "outer cell edges, rad (empty unless dominates == 'outer')")
       .def_property_readonly("n_points", [](const Curves& c) { return c.curves->n_points; })
       .def("__repr__", [](const Curves& c) {
         return "<pullbounds.Curves " + c.curves->class_key + (c.curves->feasible ? "" : " (empty class)") + " at (" +

@@ -43,6 +43,9 @@ class TableAndCurves(unittest.TestCase):
             for key in self.t.class_keys:
                 c, r = self.t.curves(obj, k, key), self.ref.curves(obj, k, key)
                 self.assertEqual(c.feasible, r.feasible)
+                self.assertEqual(c.dominates, r.dominates)  # the shipped acrylic table: "outer"
+                if r.outer_rho is not None:
+                    np.testing.assert_array_equal(c.outer_cell_rho, r.outer_rho)
                 np.testing.assert_array_equal(c.omega_lo, r.omega_lo)
                 np.testing.assert_array_equal(c.omega_hi, r.omega_hi)
                 np.testing.assert_array_equal(c.rho, r.rho)
