@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
     }
     outer_ratio = outer_curve_s / inner_curve_s;
     std::printf("%-28s exact + fraction 0.25, 201 rho, 1 thread: inner %.2f s, outer %.2f s (%.1fx)\n",
-                "outer envelope (acrylic)", inner_curve_s, outer_curve_s, outer_ratio);
+                "outer cells (acrylic)", inner_curve_s, outer_curve_s, outer_ratio);
   }
 
   const config::Config cfg = config::load_config(mit);

@@ -42,11 +42,12 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
 
 namespace {
 
-constexpr double kZeroOfSin = 1e-9;
+constexpr double kZeroOfSin = 1e-9;  // |sin| at a node this small: the node is a zero (as cell_solver.cpp)
 // Cells touching a zero are halved until their sine speed is below this (the
 // excess of the sine form is first order in it; each halving adds one cell).
 constexpr double kOuterSineTouchSpeed = 0.05;
-constexpr double kOuterSineMaxSin = 0.5;  // |sin| at a node this small: the node is a zero (as cell_solver.cpp)
+// Other cells try the sine form where |sin| <= this on the cell.
+constexpr double kOuterSineMaxSin = 0.5;
 
 struct OuterCellBuilder {
   const mechanics::OuterSet& set;

@@ -34,12 +34,12 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
 // and lower_c(rho) <= omega_lo^cont(rho) at every rho of J_c.
 // - A cell touching a zero of sin (rho = 0, +-pi) takes the sine form of
 //   OuterSolver::solve_sine (k0 = 0: it vanishes there, as the truth does, so a
-//   fit with f(0) = 0 can dominate it); where the sine conditions fail the cell
-//   is halved towards the zero (the grid gains nodes, at most
-//   kMaxOuterSineSplits per cell) and the far half is treated as any other.
+//   fit with f(0) = 0 can dominate it); it is halved towards the zero until
+//   its sine speed (2/d) S r_max is below 0.05 (the grid gains nodes, at most
+//   kMaxOuterSineSplits per cell), the far half treated as any other cell.
 // - Any other cell: the constant form (OuterSolver::solve over the cell); where
-//   the sine conditions hold too, each side keeps the tighter form (judged by
-//   the sum of its values at the cell's ends).
+//   |sin| <= 0.5 on the cell the sine form is tried too and each side keeps
+//   the tighter form (judged by the sum of its values at the cell's ends).
 // Searches start from `start_lo` / `start_hi` (rad/m, one per cell of `rho`,
 // e.g. the inner cells' extremes; any finite values are valid).
 inline constexpr int kMaxOuterSineSplits = 30;

@@ -44,8 +44,6 @@ double sine_integral(double e) {
   return 2.0 / (p * (p + 1.0));
 }
 
-// Illinois regula falsi between u (unproven) and p (proven) until they are
-// within tol or `budget` more evaluations are spent; returns the proven side.
 // What the searches interpolate: the relaxation's optimum lies between the
 // attained value (primal) and the certificate (value); with the rounds cut
 // short (sign_only_) the midpoint is the better estimate, taken only where it
@@ -57,6 +55,8 @@ double search_value(const OuterSolver::Certificate& c) {
   return c.primal >= 0.0 ? mid : c.value;
 }
 
+// Illinois regula falsi between u (unproven) and p (proven) until they are
+// within tol or `budget` more evaluations are spent; returns the proven side.
 template <class F>
 double illinois(F& f, double u, double fu, double p, double fp, double tol, int budget) {
   int side = 0;
