@@ -253,6 +253,24 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   }
 }
 
+void OuterSolver::order_by_mass() {
+  // Within each group (contiguous), column indices by increasing mass cap,
+  // then index: price() walks them instead of sorting on every call.
+  const size_t m = columns_.size();
+  mass_order_.resize(m);
+  for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
+  for (size_t k0 = 0; k0 < m;) {
+    size_t k1 = k0;
+    while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
+    std::sort(mass_order_.begin() + static_cast<long>(k0), mass_order_.begin() + static_cast<long>(k1),
+              [this](int a, int b) {
+                const double ma = columns_[static_cast<size_t>(a)].cap, mb = columns_[static_cast<size_t>(b)].cap;
+                return ma != mb ? ma < mb : a < b;
+              });
+    k0 = k1;
+  }
+}
+
 void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
                              double cap) {
   sites_.clear();
@@ -278,17 +296,18 @@ void OuterSolver::build_columns(double w, bool upper) {
     refine(static_cast<int>(i), poly, square_[i], hs, full_[i] != 0, 0, w, upper);
   }
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
+  else order_by_mass();
 }
 
 double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
-  // a_i = max over the cell's columns of v - lambda . y (a cell's columns are
-  // contiguous), the chosen column per cell, and the knapsack K(lambda).
+  // Uncapped: a_i = max over the cell's columns of v - lambda . y (a cell's
+  // columns are contiguous), the chosen column per cell (column generation
+  // reads it), K = max_i a_i. Capped: the knapsack below.
   const size_t m = columns_.size();
   const bool capped = set_->capped();
   double best_any = -kInf;
-  order_.clear();
   chosen_.clear();
-  for (size_t k = 0; k < m;) {
+  for (size_t k = 0; k < m && !capped;) {
     const int cell = columns_[k].cell;
     double a = -kInf;
     size_t arg = k;
@@ -301,7 +320,6 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
     }
     chosen_.push_back(static_cast<int>(arg));
     best_any = std::max(best_any, a);
-    if (capped) order_.emplace_back(a, cell);
   }
   double k_value = best_any;
   if (capped) {
@@ -313,17 +331,25 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
     for (size_t k0 = 0; k0 < m;) {
       size_t k1 = k0;
       while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
+      // Per distinct mass (in increasing order: mass_order_, fixed per build)
+      // the best point, the lowest column among equal values: what sorting
+      // by (mass, -value, column) and keeping the first of each mass gave.
       hull_pts_.clear();
-      for (size_t k = k0; k < k1; ++k) {
-        const double a = v[k] - lx * columns_[k].x - ly * columns_[k].y;
-        hull_pts_.push_back({columns_[k].cap, columns_[k].cap * a, static_cast<int>(k)});
+      for (size_t i = k0; i < k1;) {
+        const size_t k = static_cast<size_t>(mass_order_[i]);
+        const double mass = columns_[k].cap;
+        HullPoint best{mass, mass * (v[k] - lx * columns_[k].x - ly * columns_[k].y), static_cast<int>(k)};
+        for (++i; i < k1 && columns_[static_cast<size_t>(mass_order_[i])].cap == mass; ++i) {
+          const size_t j = static_cast<size_t>(mass_order_[i]);
+          const double value = mass * (v[j] - lx * columns_[j].x - ly * columns_[j].y);
+          if (value > best.value || (value == best.value && static_cast<int>(j) < best.column))
+            best = {mass, value, static_cast<int>(j)};
+        }
+        hull_pts_.push_back(best);
       }
-      std::sort(hull_pts_.begin(), hull_pts_.end(), [](const HullPoint& p, const HullPoint& q) {
-        return p.mass != q.mass ? p.mass < q.mass : (p.value != q.value ? p.value > q.value : p.column < q.column);
-      });
       chain_.assign(1, HullPoint{0.0, 0.0, -1});
       for (const HullPoint& p : hull_pts_) {
-        if (p.mass == chain_.back().mass) continue;  // same mass, lower value
+        if (p.mass == chain_.back().mass) continue;  // a zero mass: the origin is better
         while (chain_.size() >= 2) {
           const HullPoint& o = chain_[chain_.size() - 2];
           const HullPoint& q = chain_.back();
@@ -613,6 +639,7 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
     }
   }
   if (!capped) group_caps_.assign(set_->size(), kInf);
+  else order_by_mass();
 }
 
 OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {

@@ -272,6 +272,8 @@ class OuterSolver {
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);
+  // mass_order_ for the columns just built (capped classes).
+  void order_by_mass();
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
   // Columns of 6 at scaled nu for one side (values include the -d / +d shift).
@@ -295,8 +297,7 @@ class OuterSolver {
   double leaf_cap_per_area_ = 0.0;
   std::vector<Column> columns_;
   std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
-  std::vector<std::pair<double, int>> order_;  // knapsack scratch
-  std::vector<int> chosen_, rmap_;
+  std::vector<int> chosen_, rmap_, mass_order_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   struct Site {
     double dx, dy, cap;
