@@ -82,15 +82,18 @@ struct MomentRange {
 inline MomentRange box_moment_range(const Box& b, double omega) {
   const double cx[4] = {b.xlo, b.xhi, b.xhi, b.xlo}, cy[4] = {b.ylo, b.ylo, b.yhi, b.yhi};
   double r_max = 0.0;
-  for (int k = 0; k < 4; ++k) r_max = std::max(r_max, std::hypot(cx[k], cy[k]));
+  // sqrt rounded up instead of hypot (the outer solver's hot path; coordinates are scaled, O(1)).
+  const double up = 1.0 + 4.0 * std::numeric_limits<double>::epsilon();
+  for (int k = 0; k < 4; ++k) r_max = std::max(r_max, std::sqrt(cx[k] * cx[k] + cy[k] * cy[k]) * up);
   if (omega == 0.0) return {-b.xhi, -b.xlo};  // g = -x1 exactly
   const double xr = rotation_centre(omega);
   const double axr = std::abs(xr);
   double e1_max = -1.0, e1_min = 1.0, d_max = 0.0;
   for (int k = 0; k < 4; ++k) {
     const double dx = cx[k] - xr, dy = cy[k];
-    const double d = std::hypot(dx, dy);
-    d_max = std::max(d_max, d);
+    // e1 = dx / d: the slack below covers the rounding; hypot only where dx^2 could overflow.
+    const double d = axr < 1e100 ? std::sqrt(dx * dx + dy * dy) : std::hypot(dx, dy);
+    d_max = std::max(d_max, d * up);
     if (d > 0.0) {
       e1_max = std::max(e1_max, dx / d);
       e1_min = std::min(e1_min, dx / d);

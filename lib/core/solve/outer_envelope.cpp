@@ -53,6 +53,7 @@ struct OuterCellBuilder {
   const mechanics::OuterSet& set;
   OuterSolver solver;
   OuterCells& out;
+  double lo_offset = 0.0, hi_offset = 0.0;  // last constant cell: outer bound beyond its start, rad/m
 
   void emit(double b, const double up[2], const double lo[2], int32_t kind, BoundStatus st) {
     out.rho.push_back(b);
@@ -94,8 +95,16 @@ struct OuterCellBuilder {
       emit(b, zero, zero, 0, BoundStatus::Failed);
       return;
     }
-    const OuterResult r = solver.solve(set, a, b, lo_start, hi_start);
+    // Start where the neighbouring cell put the outer bound relative to its
+    // start (the discretisation offset varies slowly with rho): fewer
+    // expansions. Any start is valid; this only changes the work.
+    const double lo_guess = lo_start - lo_offset, hi_guess = hi_start + hi_offset;
+    const OuterResult r = solver.solve(set, a, b, std::min(lo_guess, hi_guess), std::max(lo_guess, hi_guess));
     out.evaluations += r.evaluations;
+    if (r.status == BoundStatus::Ok) {
+      hi_offset = std::max(0.0, r.outer_hi - hi_start);
+      lo_offset = std::max(0.0, lo_start - r.outer_lo);
+    }
     if (r.status != BoundStatus::Ok) {
       if (r.status == BoundStatus::Failed && out.message.empty()) out.message = r.message;
       emit(b, zero, zero, 0, r.status);

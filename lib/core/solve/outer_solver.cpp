@@ -44,6 +44,24 @@ double sine_integral(double e) {
   return 2.0 / (p * (p + 1.0));
 }
 
+// |(x, y)| rounded up (no hypot: scaled coordinates are O(1), and this is
+// the hot path of the column builds).
+double norm_up(double x, double y) { return std::sqrt(x * x + y * y) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon()); }
+
+// The box of the counter-clockwise arc of radius r from (xa, ya) to (xb, yb)
+// (an angle below pi/2, so at most one half-axis is crossed): the ends, and
+// +-r where a half-axis is crossed (y turns positive at x > 0: the +x
+// half-axis, x turns negative at y > 0: +y, and so on). The same box as
+// mechanics::arc_box without its trigonometry.
+mechanics::Box arc_box_ends(double xa, double ya, double xb, double yb, double r) {
+  mechanics::Box b{std::min(xa, xb), std::max(xa, xb), std::min(ya, yb), std::max(ya, yb)};
+  if (ya < 0.0 && yb >= 0.0) b.xhi = r;
+  if (xa > 0.0 && xb <= 0.0) b.yhi = r;
+  if (ya > 0.0 && yb <= 0.0) b.xlo = -r;
+  if (xa < 0.0 && xb >= 0.0) b.ylo = -r;
+  return b;
+}
+
 // What the searches interpolate: the relaxation's optimum lies between the
 // attained value (primal) and the certificate (value); with the rounds cut
 // short (sign_only_) the midpoint is the better estimate, taken only where it
@@ -156,15 +174,12 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   const double hd = std::sqrt(hd2) * (1.0 + 1e-15);
   const double cxa = ca_ * ux - sa_ * uy, cya = sa_ * ux + ca_ * uy;
   const double cxb = cb_ * ux - sb_ * uy, cyb = sb_ * ux + cb_ * uy;
-  const double rc = std::hypot(cxa, cya);
+  const double rc = norm_up(cxa, cya);
   const double r_max = rc + hd;
   // A box holding the leaf at every rho of the cell (frame a): its centre's
-  // arc, widened by the circumradius.
+  // arc from frame a to frame b, widened by the circumradius.
   mechanics::Box box{cxa, cxa, cya, cya};
-  if (width_ > 0.0) {
-    const double t0 = std::atan2(cya, cxa);
-    box = mechanics::arc_box(rc, t0, t0 + width_);
-  }
+  if (width_ > 0.0) box = arc_box_ends(cxa, cya, cxb, cyb, rc);
   box.xlo -= hd;
   box.xhi += hd;
   box.ylo -= hd;
@@ -595,8 +610,8 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
     double x1lo = kInf, x1hi = -kInf;
     for (const auto& v : poly) {
       const double vx = ca_ * v.x() - sa_ * v.y(), vy = sa_ * v.x() + ca_ * v.y();
-      const double t0 = std::atan2(vy, vx);
-      const mechanics::Box box = mechanics::arc_box(std::hypot(vx, vy), t0, t0 + width_);
+      const double wx = cb_ * v.x() - sb_ * v.y(), wy = sb_ * v.x() + cb_ * v.y();
+      const mechanics::Box box = arc_box_ends(vx, vy, wx, wy, norm_up(v.x(), v.y()));
       x1lo = std::min(x1lo, box.xlo);
       x1hi = std::max(x1hi, box.xhi);
     }
