@@ -112,11 +112,29 @@ plots: report
 # The tabletop pulling experiment in simulation (SPEC 7): 80 seeded
 # start/goal pairs, plans over all 8 contacts, executed with random
 # distributions of the fraction-0.25 class; reports/pulling.json + figure.
+# The shipped table's fits dominate the outer cells of the continuous plate
+# (fit.dominate: outer); the same trials are run on a table built here with
+# fits that dominate the inner cells only (build/tables/acrylic_inner.h5,
+# ~45 s), and both final widths are printed (reports/inner_cells/).
 EXPERIMENT_TRIALS ?= 80
+ACRYLIC_INNER := $(BUILD)/tables/acrylic_inner.h5
+$(BUILD)/configs/acrylic_inner.yaml: configs/acrylic.yaml
+	@mkdir -p $(BUILD)/configs
+	sed 's/dominate: outer/dominate: inner_cells/' $< > $@
+$(ACRYLIC_INNER): $(BUILD)/configs/acrylic_inner.yaml $(STAGES)
+	@mkdir -p $(SWEEPS) $(BUILD)/tables
+	$(BIN)/pullbounds-sweep $< -o $(SWEEPS)/acrylic_inner.sweep.h5
+	$(BIN)/pullbounds-fit $< $(SWEEPS)/acrylic_inner.sweep.h5 -o $@
 experiment: build
+	@$(MAKE) --no-print-directory $(ACRYLIC_INNER)
 	$(BIN)/pullbounds-experiment --table tables/acrylic.h5 --class fraction:0.25 --trials $(EXPERIMENT_TRIALS) \
 	  --seed 2017 --workspace 0.91,0.61 --out-dir $(REPORTS)
+	$(BIN)/pullbounds-experiment --table $(ACRYLIC_INNER) --class fraction:0.25 --trials $(EXPERIMENT_TRIALS) \
+	  --seed 2017 --workspace 0.91,0.61 --out-dir $(REPORTS)/inner_cells
 	$(PYTHON) tools/plot_pulling.py --table tables/acrylic.h5 --dir $(REPORTS) -o $(REPORTS)/pulling_trial.png
+	@$(PYTHON) -c 'import json; \
+	  o, i = (json.load(open(p))["final_width_deg"] for p in ("$(REPORTS)/pulling.json", "$(REPORTS)/inner_cells/pulling.json")); \
+	  print("final guaranteed width, deg (mean / max): outer-dominated table %.2f / %.2f, inner-only %.2f / %.2f" % (o["mean"], o["max"], i["mean"], i["max"]))'
 
 # Each harness prints its table and a JSON line; the last line of `make bench`
 # is all of them joined (one run, so ratios compare like with like).
