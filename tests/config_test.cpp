@@ -130,6 +130,18 @@ TEST(Config, RejectsBadRhoAndClasses) {
   EXPECT_NE(error_of(good_with("peshkin]", "peshkn]")).find("class must be exact, fraction:F or peshkin"), std::string::npos);
 }
 
+TEST(Config, FitDominateIsReadAndChecked) {
+  const auto with = [](const std::string& fit) { return good_with("rho: {count: 5}", "rho: {count: 5}\nfit: " + fit); };
+  EXPECT_EQ(pc::parse_config(kGood, "mem.yaml").fit.dominate, pullbounds::fit::Dominate::InnerCells);  // the default
+  EXPECT_EQ(pc::parse_config(with("{dominate: outer}"), "mem.yaml").fit.dominate, pullbounds::fit::Dominate::Outer);
+  EXPECT_EQ(pc::parse_config(with("{dominate: inner_cells}"), "mem.yaml").fit.dominate,
+            pullbounds::fit::Dominate::InnerCells);
+  const std::string e = error_of(with("{dominate: inner}"));
+  EXPECT_EQ(e.rfind("mem.yaml:3: fit.dominate", 0), 0u) << e;
+  EXPECT_NE(e.find("must be inner_cells or outer"), std::string::npos) << e;
+  EXPECT_NE(error_of(with("{dominate: [outer]}")).find("fit.dominate"), std::string::npos);
+}
+
 TEST(Config, FitEquilibriumWeightIsReadAndRangeChecked) {
   const auto with = [](const std::string& fit) { return good_with("rho: {count: 5}", "rho: {count: 5}\nfit: " + fit); };
   EXPECT_EQ(error_of(with("{equilibrium_weight: -0.1}")),
