@@ -1,5 +1,7 @@
 #include "fit/cell_union.h"
 
+#include "mechanics/sin_range.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -67,11 +69,8 @@ CellUnion unite_cells(const CellSet& a, const CellSet& b) {
     while (ra[ca + 1] <= x) ++ca;
     while (rb[cb + 1] <= x) ++cb;
     const bool ok_a = (*a.status)[ca] == 0, ok_b = (*b.status)[cb] == 0;
-    double s_lo = std::min(std::sin(x), std::sin(y)), s_hi = std::max(std::sin(x), std::sin(y));
-    for (double k = -2.0; k <= 2.0; k += 1.0) {  // extrema of sin inside (x, y)
-      const double peak = M_PI / 2 + k * M_PI;
-      if (x < peak && peak < y) (std::sin(peak) > 0 ? s_hi : s_lo) = std::sin(peak) > 0 ? 1.0 : -1.0;
-    }
+    double s_lo, s_hi;
+    mechanics::sin_range(x, y, s_lo, s_hi);
     for (int side = 0; side < 2; ++side) {
       const bool upper = side == 0;
       const std::vector<double>& la = upper ? *a.upper : *a.lower;

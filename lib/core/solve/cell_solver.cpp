@@ -2,6 +2,7 @@
 
 #include "mechanics/moment.h"
 #include "mechanics/moment_curvature.h"
+#include "mechanics/sin_range.h"
 #include "solve/fast_solver.h"
 #include "solve/frame_problem.h"
 #include "solve/monotone_root.h"
@@ -36,13 +37,7 @@ constexpr int kCorColumns = 6;
 
 using geometry::Vec2;
 
-// Range of sin over [a, b] (b - a < 2 pi).
-void sin_range(double a, double b, double& lo, double& hi) {
-  lo = std::min(std::sin(a), std::sin(b));
-  hi = std::max(std::sin(a), std::sin(b));
-  for (double k = std::ceil((a - 0.5 * M_PI) / (2 * M_PI)); 0.5 * M_PI + 2 * M_PI * k <= b; k += 1) hi = 1.0;
-  for (double k = std::ceil((a + 0.5 * M_PI) / (2 * M_PI)); -0.5 * M_PI + 2 * M_PI * k <= b; k += 1) lo = -1.0;
-}
+using mechanics::sin_range;
 
 // Angle difference wrapped to (-pi, pi].
 double wrap(double a) {

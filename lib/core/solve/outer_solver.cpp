@@ -3,6 +3,7 @@
 #include "geometry/polygon.h"
 #include "mechanics/cell_moment.h"
 #include "mechanics/moment_curvature.h"
+#include "mechanics/sin_range.h"
 #include "pullbounds_internal/option_rules.h"
 
 #include <algorithm>
@@ -835,8 +836,9 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   const double s_a = std::sin(rho_a), s_b = std::sin(rho_b);
   if (s_a * s_b < 0.0) return r;  // a zero of sin inside the cell
   prepare(set, rho_a, rho_b);
-  // S >= |sin| on the cell: the larger end, or 1 when cos changes sign inside.
-  const double S = std::cos(rho_a) * std::cos(rho_b) < 0.0 ? 1.0 : std::max(std::abs(s_a), std::abs(s_b)) * (1.0 + 1e-15);
+  // The range of sin on the cell; S >= |sin| there.
+  mechanics::sin_range(rho_a, rho_b, sine_slo_, sine_shi_);
+  const double S = std::max(std::abs(sine_slo_), std::abs(sine_shi_)) * (1.0 + 1e-15);
   const double d = (set.cop - set.contact).norm() / scale_;
   double r_max = 0.0;
   for (const auto& v : hull_) r_max = std::max(r_max, v.norm());
@@ -850,10 +852,6 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   sine_s_ = S;
   sine_d_ = d;
   sine_rmax_ = r_max;
-  // The range of sin on the cell (monotone between extrema of sin).
-  sine_slo_ = std::min(s_a, s_b);
-  sine_shi_ = std::max(s_a, s_b);
-  if (std::cos(rho_a) * std::cos(rho_b) < 0.0) (std::cos(rho_a) > 0.0 ? sine_shi_ : sine_slo_) = std::cos(rho_a) > 0.0 ? 1.0 : -1.0;
   const double hi = search_sine(true, numax, r.evaluations, r.status, r.message);
   const double lo = r.status == BoundStatus::Ok ? search_sine(false, numax, r.evaluations, r.status, r.message) : 0.0;
   if (r.status != BoundStatus::Ok) return r;
