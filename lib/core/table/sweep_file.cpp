@@ -19,25 +19,46 @@ std::string task_name(size_t t) {
   std::snprintf(buf, sizeof buf, "%s%05zu", schema::kTaskPrefix, t);
   return buf;
 }
+
+// The dataset names of one set of cells (the certified ones, or the outer
+// ones), so that writing and reading are one code each.
+struct CellNames {
+  const char *rho, *upper, *lower, *kind, *status;
+};
+constexpr CellNames kCertified{schema::kRhoCells, schema::kCellUpper, schema::kCellLower, schema::kCellKind,
+                               schema::kCellStatus};
+constexpr CellNames kOuter{schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower, schema::kOuterKind,
+                           schema::kOuterStatus};
+void write_cell_set(const h5::Node& node, const CellNames& n, const std::vector<double>& rho,
+                    const std::vector<double>& upper, const std::vector<double>& lower,
+                    const std::vector<int32_t>& kind, const std::vector<int32_t>& status) {
+  const hsize_t c = kind.size();
+  h5::write_doubles(node, n.rho, rho, {c + 1});
+  h5::write_doubles(node, n.upper, upper, {c, 2});
+  h5::write_doubles(node, n.lower, lower, {c, 2});
+  h5::write_ints(node, n.kind, kind, {c});
+  h5::write_ints(node, n.status, status, {c});
+}
+void read_cell_set(const h5::Node& gn, const CellNames& n, std::vector<double>& rho, std::vector<double>& upper,
+                   std::vector<double>& lower, std::vector<int32_t>& kind, std::vector<int32_t>& status) {
+  rho = h5::read_doubles(gn, n.rho);
+  upper = h5::read_doubles(gn, n.upper);
+  lower = h5::read_doubles(gn, n.lower);
+  kind = h5::read_ints(gn, n.kind);
+  status = h5::read_ints(gn, n.status);
+  const size_t c = rho.size() < 2 ? 0 : rho.size() - 1;
+  if (c == 0 || kind.size() != c || status.size() != c || upper.size() != 2 * c || lower.size() != 2 * c)
+    throw std::runtime_error(gn.where("") + ": cell datasets do not match " + n.rho + " in length");
+}
 }  // namespace
 
 void write_cells(const h5::Node& node, const TaskResult& r) {
-  const hsize_t c = r.cell_kind.size();
-  h5::write_doubles(node, schema::kRhoCells, r.cell_rho, {c + 1});
-  h5::write_doubles(node, schema::kCellUpper, r.cell_upper, {c, 2});
-  h5::write_doubles(node, schema::kCellLower, r.cell_lower, {c, 2});
-  h5::write_ints(node, schema::kCellKind, r.cell_kind, {c});
-  h5::write_ints(node, schema::kCellStatus, r.cell_status, {c});
+  write_cell_set(node, kCertified, r.cell_rho, r.cell_upper, r.cell_lower, r.cell_kind, r.cell_status);
 }
 
 void write_outer_cells(const h5::Node& node, const TaskResult& r) {
-  if (r.outer_rho.empty()) return;
-  const hsize_t c = r.outer_kind.size();
-  h5::write_doubles(node, schema::kOuterRhoCells, r.outer_rho, {c + 1});
-  h5::write_doubles(node, schema::kOuterUpper, r.outer_upper, {c, 2});
-  h5::write_doubles(node, schema::kOuterLower, r.outer_lower, {c, 2});
-  h5::write_ints(node, schema::kOuterKind, r.outer_kind, {c});
-  h5::write_ints(node, schema::kOuterStatus, r.outer_status, {c});
+  if (!r.outer_rho.empty())
+    write_cell_set(node, kOuter, r.outer_rho, r.outer_upper, r.outer_lower, r.outer_kind, r.outer_status);
 }
 
 void write_sweep(const config::Config& config, const SweepResult& result, const std::string& path) {
@@ -103,26 +124,10 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
     tr.n_points = static_cast<int>(h5::read_attr_int(gn, schema::kAttrNPoints));
     tr.mass_cap = h5::read_attr_double(gn, schema::kAttrMassCap);
     tr.evaluations = h5::read_attr_int(gn, schema::kAttrEvaluations);
-    tr.cell_rho = h5::read_doubles(gn, schema::kRhoCells);
-    tr.cell_upper = h5::read_doubles(gn, schema::kCellUpper);
-    tr.cell_lower = h5::read_doubles(gn, schema::kCellLower);
-    tr.cell_kind = h5::read_ints(gn, schema::kCellKind);
-    tr.cell_status = h5::read_ints(gn, schema::kCellStatus);
-    const size_t cells = tr.cell_rho.size() - 1;
-    if (tr.cell_kind.size() != cells || tr.cell_status.size() != cells || tr.cell_upper.size() != 2 * cells ||
-        tr.cell_lower.size() != 2 * cells)
-      throw std::runtime_error(gn.where("") + ": cell datasets do not match rho_cells in length");
+    read_cell_set(gn, kCertified, tr.cell_rho, tr.cell_upper, tr.cell_lower, tr.cell_kind, tr.cell_status);
     tr.cell_evaluations = h5::read_attr_int(gn, schema::kAttrCellEvaluations);
     if (h5::exists(gn, schema::kOuterRhoCells)) {
-      tr.outer_rho = h5::read_doubles(gn, schema::kOuterRhoCells);
-      tr.outer_upper = h5::read_doubles(gn, schema::kOuterUpper);
-      tr.outer_lower = h5::read_doubles(gn, schema::kOuterLower);
-      tr.outer_kind = h5::read_ints(gn, schema::kOuterKind);
-      tr.outer_status = h5::read_ints(gn, schema::kOuterStatus);
-      const size_t oc = tr.outer_rho.size() < 2 ? 0 : tr.outer_rho.size() - 1;
-      if (oc == 0 || tr.outer_kind.size() != oc || tr.outer_status.size() != oc || tr.outer_upper.size() != 2 * oc ||
-          tr.outer_lower.size() != 2 * oc)
-        throw std::runtime_error(gn.where("") + ": outer cell datasets do not match outer_rho_cells in length");
+      read_cell_set(gn, kOuter, tr.outer_rho, tr.outer_upper, tr.outer_lower, tr.outer_kind, tr.outer_status);
       tr.outer_evaluations = h5::read_attr_int(gn, schema::kAttrOuterEvaluations);
     }
   }

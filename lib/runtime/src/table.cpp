@@ -63,6 +63,25 @@ FourierSeries read_series(const h5::Node& n, const std::string& name, std::strin
   return s;
 }
 
+// One set of cells (the certified ones, or the outer ones of schema 2.2): a
+// strictly increasing grid of >= 2 nodes, finite (C, 2) certificates and one
+// status per cell.
+struct CellNames {
+  const char *rho, *upper, *lower, *status;
+};
+void read_cells(const h5::Node& kn, const CellNames& names, std::vector<double>& rho, std::vector<double>& upper,
+                std::vector<double>& lower, std::vector<int32_t>& status) {
+  rho = finite_doubles(kn, names.rho, 0, 0);
+  if (rho.size() < 2) fail(kn.where(names.rho), "needs at least two nodes");
+  for (size_t i = 0; i + 1 < rho.size(); ++i)
+    if (!(rho[i + 1] > rho[i])) fail(kn.where(names.rho), "must increase strictly");
+  const size_t n = rho.size() - 1;
+  upper = finite_doubles(kn, names.upper, n, 2);
+  lower = finite_doubles(kn, names.lower, n, 2);
+  status = h5::read_ints(kn, names.status);
+  if (status.size() != n) fail(kn.where(names.status), std::string("does not match ") + names.rho);
+}
+
 // The semantics that are cheap to prove (SPEC 11): fits on the safe side of
 // every certified cell over the whole interval, upper >= lower at the samples.
 void verify_curves(const h5::Node& kn, const BoundCurves& b) {
@@ -170,15 +189,8 @@ Table Table::open(const std::string& path) {
           b.omega_hi = finite_doubles(kn, schema::kOmegaHi, c.rho.size(), 0);
           b.feasible = h5::read_attr_int(kn, schema::kAttrFeasible) != 0;
           b.n_points = static_cast<int>(h5::read_attr_int(kn, schema::kAttrNPoints));
-          b.cell_rho = finite_doubles(kn, schema::kRhoCells, 0, 0);
-          if (b.cell_rho.size() < 2) fail(kn.where(schema::kRhoCells), "needs at least two nodes");
-          for (size_t i = 0; i + 1 < b.cell_rho.size(); ++i)
-            if (!(b.cell_rho[i + 1] > b.cell_rho[i])) fail(kn.where(schema::kRhoCells), "must increase strictly");
-          const size_t ncell = b.cell_rho.size() - 1;
-          b.cell_upper = finite_doubles(kn, schema::kCellUpper, ncell, 2);
-          b.cell_lower = finite_doubles(kn, schema::kCellLower, ncell, 2);
-          b.cell_status = h5::read_ints(kn, schema::kCellStatus);
-          if (b.cell_status.size() != ncell) fail(kn.where(schema::kCellStatus), "does not match rho_cells");
+          read_cells(kn, {schema::kRhoCells, schema::kCellUpper, schema::kCellLower, schema::kCellStatus}, b.cell_rho,
+                     b.cell_upper, b.cell_lower, b.cell_status);
           if (t.schema_minor_ >= 2) {
             // Required from 2.2 on: never a default.
             if (!h5::has_attr(kn, schema::kAttrDominates))
@@ -188,18 +200,9 @@ Table Table::open(const std::string& path) {
               fail(kn.where(std::string("@") + schema::kAttrDominates),
                    "is '" + b.dominates + "': must be inner_cells or outer");
           }
-          if (b.dominates == schema::kDominatesOuter) {
-            b.outer_cell_rho = finite_doubles(kn, schema::kOuterRhoCells, 0, 0);
-            if (b.outer_cell_rho.size() < 2) fail(kn.where(schema::kOuterRhoCells), "needs at least two nodes");
-            for (size_t i = 0; i + 1 < b.outer_cell_rho.size(); ++i)
-              if (!(b.outer_cell_rho[i + 1] > b.outer_cell_rho[i]))
-                fail(kn.where(schema::kOuterRhoCells), "must increase strictly");
-            const size_t nouter = b.outer_cell_rho.size() - 1;
-            b.outer_cell_upper = finite_doubles(kn, schema::kOuterUpper, nouter, 2);
-            b.outer_cell_lower = finite_doubles(kn, schema::kOuterLower, nouter, 2);
-            b.outer_cell_status = h5::read_ints(kn, schema::kOuterStatus);
-            if (b.outer_cell_status.size() != nouter) fail(kn.where(schema::kOuterStatus), "does not match outer_rho_cells");
-          }
+          if (b.dominates == schema::kDominatesOuter)
+            read_cells(kn, {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower, schema::kOuterStatus},
+                       b.outer_cell_rho, b.outer_cell_upper, b.outer_cell_lower, b.outer_cell_status);
           if (b.feasible) {
             b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
             b.lower = read_series(kn, schema::kLower, b.fit_method, b.max_error_check_lower);
