@@ -67,6 +67,28 @@ pm::SupportSet inner_set(const Object& o, const BoundClass& bc, int refine) {
   return pm::make_support_set(pg::discretize_support(o.outline, h), o.outline, o.contact, o.cop, bc, disc_for(h));
 }
 
+// The rotation rate (rad/m) of the uniform measure on `points` (body frame,
+// its CoP `cop`) pulled at `contact` at deviation rho: the root of its mean
+// moment, which is non-increasing in omega, bisected on [-bound, bound] until
+// the bracket is below rel (1 + |lower end|).
+double uniform_rate(const std::vector<pg::Vec2>& points, const pg::Vec2& contact, const pg::Vec2& cop, double rho,
+                    double bound, double rel) {
+  const pm::ContactFrame frame = pm::contact_frame(contact, cop, rho);
+  std::vector<pg::Vec2> x;
+  for (const auto& p : points) x.push_back(frame.to_frame(p));
+  auto moment = [&](double omega) {
+    double m = 0.0;
+    for (const auto& p : x) m += pm::moment(p.x(), p.y(), omega).g;
+    return m / static_cast<double>(x.size());
+  };
+  double lo = -bound, hi = bound;
+  for (int it = 0; it < 200 && hi - lo > rel * (1 + std::abs(lo)); ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (moment(mid) > 0.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 // A random convex combination (Dirichlet(1)) of the leaf's columns.
 std::vector<double> random_weights(std::mt19937_64& rng, size_t n) {
   std::exponential_distribution<double> e(1.0);
@@ -424,20 +446,7 @@ TEST(OuterSolver, UniformHalfPlaneDensitiesLieInsideTheOuterInterval) {
       const pg::Vec2 contact = pg::point_at_arc_length(c.outline[0], u(rng) * pg::perimeter(c.outline[0]));
       if ((cop - contact).norm() < 0.2 * c.grid_spacing) continue;
       const double rho = u(rng) * 2 * M_PI - M_PI;
-      const pm::ContactFrame frame = pm::contact_frame(contact, cop, rho);
-      std::vector<pg::Vec2> x;
-      for (const auto& p : part) x.push_back(frame.to_frame(p));
-      auto moment = [&](double omega) {
-        double m = 0.0;
-        for (const auto& p : x) m += pm::moment(p.x(), p.y(), omega).g;
-        return m / static_cast<double>(x.size());
-      };
-      double lo = -1e4, hi = 1e4;  // rad/m; the moment is non-increasing in omega
-      for (int it = 0; it < 200 && hi - lo > 1e-12 * (1 + std::abs(lo)); ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (moment(mid) > 0.0 ? lo : hi) = mid;
-      }
-      const double star = 0.5 * (lo + hi);
+      const double star = uniform_rate(part, contact, cop, rho, 1e4, 1e-12);
       const Object o{c.outline, contact, cop, c.grid_spacing};
       for (const BoundClass& bc : {kHalf, kExact}) {
         const ps::OuterResult r = ps::OuterSolver().solve(outer_set(o, bc), rho, rho, star, star);
@@ -604,20 +613,7 @@ TEST(OuterCells, InnerSolvesAndUniformDensityStayInsideUpToTheZeros) {
           const std::vector<double> rs = random_rho(c, oc);
           for (size_t i = 0; i < rs.size(); i += 2) {  // every other one: the quadrature is the cost
             const double r = rs[i];
-            const pm::ContactFrame frame = pm::contact_frame(uo.contact, uo.cop, r);
-            std::vector<pg::Vec2> x;
-            for (const auto& p : quad) x.push_back(frame.to_frame(p));
-            auto moment = [&](double omega) {
-              double m = 0.0;
-              for (const auto& p : x) m += pm::moment(p.x(), p.y(), omega).g;
-              return m / static_cast<double>(x.size());
-            };
-            double a = -1e4 / scale, b = 1e4 / scale;  // rad/m; the moment is non-increasing in omega
-            for (int it = 0; it < 200 && b - a > 1e-13 * (1 + std::abs(a)); ++it) {
-              const double mid = 0.5 * (a + b);
-              (moment(mid) > 0.0 ? a : b) = mid;
-            }
-            const double star = 0.5 * (a + b);
+            const double star = uniform_rate(quad, uo.contact, uo.cop, r, 1e4 / scale, 1e-13);
             // Quadrature: the grid's measure differs from the density by O(h / 16),
             // relative to the rate; next to a zero the rate itself is ~ sin(rho).
             const double slack = 1e-3 * std::abs(star) + 1e-9 / scale;

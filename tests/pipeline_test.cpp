@@ -33,6 +33,20 @@ using namespace pullbounds;
 namespace {
 // Re-signs a table after a deliberate edit, so that a test reaches the checks behind the digest.
 void resign(const std::filesystem::path& path) { h5::write_content_digest(path.string()); }
+// Edits a float64 dataset of a table in place (a deliberate damage; the digest then no longer matches).
+template <class Edit>
+void edit_doubles(const std::filesystem::path& path, const char* dataset, Edit edit) {
+  hid_t f = H5Fopen(path.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t d = H5Dopen2(f, dataset, H5P_DEFAULT);
+  hid_t space = H5Dget_space(d);
+  std::vector<double> v(static_cast<size_t>(H5Sget_simple_extent_npoints(space)));
+  H5Sclose(space);
+  H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  edit(v);
+  H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+  H5Dclose(d);
+  H5Fclose(f);
+}
 }  // namespace
 
 namespace {
@@ -285,16 +299,7 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
   // A NaN in one dataset, and an unknown schema major.
   const fs::path bad = tmp("nan.h5");
   fs::copy_file(p, bad, fs::copy_options::overwrite_existing);
-  {
-    hid_t f = H5Fopen(bad.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    hid_t d = H5Dopen2(f, "/objects/square/contact_001/exact/omega_hi", H5P_DEFAULT);
-    std::vector<double> v(static_cast<size_t>(smoke().rho.size()));
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    v[3] = NAN;
-    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(d);
-    H5Fclose(f);
-  }
+  edit_doubles(bad, "/objects/square/contact_001/exact/omega_hi", [](std::vector<double>& v) { v[3] = NAN; });
   // The digest sees the edit first, naming the file.
   try {
     Table::open(bad.string());
@@ -397,16 +402,8 @@ objects:
   // An outer cell lifted above the fit, re-signed: refused by both readers.
   const fs::path lifted = tmp("outer_lifted.h5");
   fs::copy_file(p, lifted, fs::copy_options::overwrite_existing);
-  {
-    hid_t f = H5Fopen(lifted.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    hid_t d = H5Dopen2(f, "/objects/plate/contact_000/exact/outer_upper", H5P_DEFAULT);
-    std::vector<double> v(static_cast<size_t>(H5Sget_simple_extent_npoints(H5Dget_space(d))));
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    v[2 * (v.size() / 4)] += 5.0;  // k0 of a middle cell, +5 rad/m
-    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(d);
-    H5Fclose(f);
-  }
+  edit_doubles(lifted, "/objects/plate/contact_000/exact/outer_upper",
+               [](std::vector<double>& v) { v[2 * (v.size() / 4)] += 5.0; });  // k0 of a middle cell, +5 rad/m
   resign(lifted);
   try {
     Table::open(lifted.string());
@@ -461,16 +458,7 @@ TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
   const fs::path p = tmp("smoke_d.h5"), q = tmp("smoke_d2.h5");
   table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
   fs::copy_file(p, q, fs::copy_options::overwrite_existing);
-  {
-    hid_t f = H5Fopen(q.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    hid_t d = H5Dopen2(f, "/objects/square/contact_001/exact/omega_hi", H5P_DEFAULT);
-    std::vector<double> v(smoke().rho.size());
-    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    v[3] += 1e-6;
-    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
-    H5Dclose(d);
-    H5Fclose(f);
-  }
+  edit_doubles(q, "/objects/square/contact_001/exact/omega_hi", [](std::vector<double>& v) { v[3] += 1e-6; });
   resign(q);  // a sample moved upwards stays on the safe side: only the digest would refuse it
   const auto r = diff_tables(Table::open(p.string()), Table::open(q.string()), 1e-9);
   ASSERT_EQ(r.beyond_count, 1u);
