@@ -11,6 +11,7 @@
 #include <atomic>
 #include <exception>
 #include <stdexcept>
+#include <utility>
 
 namespace pullbounds::sweep {
 
@@ -102,11 +103,11 @@ void outer_task(const mechanics::OuterSet& set, const std::vector<double>& sampl
   }
   solve::OuterOptions options;
   options.tolerance = kTableOuterTolerance;
-  const solve::OuterCells oc = solve::outer_cells(set, samples, lo, hi, options);
-  r.outer_rho = oc.rho;
-  r.outer_upper = oc.upper;
-  r.outer_lower = oc.lower;
-  r.outer_kind = oc.kind;
+  solve::OuterCells oc = solve::outer_cells(set, samples, lo, hi, options);
+  r.outer_rho = std::move(oc.rho);
+  r.outer_upper = std::move(oc.upper);
+  r.outer_lower = std::move(oc.lower);
+  r.outer_kind = std::move(oc.kind);
   r.outer_status.clear();
   for (solve::BoundStatus s : oc.status) r.outer_status.push_back(static_cast<int32_t>(s));
   r.outer_evaluations = oc.evaluations;
