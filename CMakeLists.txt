@@ -21,6 +21,11 @@ option(PULLBOUNDS_BUILD_PYTHON "Build the Python module pullbounds (pybind11)" O
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Bit-identical results at any thread count: Eigen would otherwise run its
+# large products on OpenMP threads when called outside a parallel region
+# (e.g. pullbounds-fit --threads 1), summing in a different order than the
+# same product inside a parallel region. Our parallelism is over tasks.
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_subdirectory(lib/runtime)

@@ -2,6 +2,7 @@
 // cell's interval, wherever we try hardest to break it (dense random rho,
 // rho next to 0 and pi, around COR events, tiny and huge objects), and the
 // second-order excess falls ~4x per halving of the cell width.
+#include "geometry/discretize.h"
 #include "solve/cell_solver.h"
 #include "solve/fast_solver.h"
 #include "support/random_cases.h"
@@ -17,6 +18,7 @@
 namespace pm = pullbounds::mechanics;
 namespace ps = pullbounds::solve;
 namespace pt = pullbounds::testing;
+namespace geometry = pullbounds::geometry;
 using pm::BoundClass;
 using pm::ClassKind;
 
@@ -230,6 +232,55 @@ TEST(CellSolver, SpikeLevelsHoldAndCutTheSpikes) {
     std::printf("%s: summed excess over the end point values %.4g -> %.4g rad/m\n", what.c_str(), excess_before,
                 excess_after);
     EXPECT_LE(excess_after, excess_before) << what;
+  }
+}
+
+TEST(CellSolver, CellsAtTheTopsOfSinAreAsTightOnBothSides) {
+  // rho = +-pi/2 round to doubles a few 1e-17 inside the true extrema of sin.
+  // A cell starting at the double pi/2 is monotone in sin (up to that sliver)
+  // and must get the same affine and spike levels as its mirror image; they
+  // were once refused there, and where the node's point solve puts the COR
+  // on a support point (a square pulled at a corner, CoP on the diagonal
+  // at a third: MIT rect1, contact 4) such a cell was left at the bracket
+  // end omega = 0 instead of ~-7.9 rad/m. Symmetric about the diagonal: the
+  // curve is smooth and symmetric about +-pi/2, so every cell near there must
+  // be within a small excess of the point values at its ends, on both sides.
+  pt::RandomCase c;
+  geometry::Polygon square;
+  for (auto [x, y] : {std::pair{0.045, 0.045}, {-0.045, 0.045}, {-0.045, -0.045}, {0.045, -0.045}})
+    square.vertices.emplace_back(x, y);
+  c.outline = {square};
+  c.grid_spacing = 0.004;
+  c.support = geometry::discretize_support(c.outline, c.grid_spacing);
+  c.contact = geometry::Vec2(0.045, 0.045);
+  c.cop = geometry::Vec2(0.015, 0.015);
+  const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Exact, 1.0});
+  ps::FastSolver fast(ps::FastOptions{kTol});
+  const double h = 2.0 * M_PI / 800;  // an MIT table's cell width
+  for (double top : {0.5 * M_PI, -0.5 * M_PI}) {
+    std::vector<double> grid;
+    for (int k = -3; k <= 3; ++k) grid.push_back(k == 0 ? top : top + k * h);
+    const ps::CellCertificate cert = ps::certify_cells(set, grid);
+    std::mt19937_64 rng(5);
+    Tally tally;
+    check_cells(set, cert, rng, 4, tally, "top " + std::to_string(top));
+    EXPECT_EQ(tally.violations, 0);
+    double worst = 0.0;
+    for (size_t k = 0; k < cert.cells.size(); ++k) {
+      const auto& cell = cert.cells[k];
+      ASSERT_EQ(cell.status, ps::BoundStatus::Ok);
+      const auto a = fast.solve(set, cert.rho[k]), b = fast.solve(set, cert.rho[k + 1]);
+      const double hi = std::max(a.omega_hi, b.omega_hi), lo = std::min(a.omega_lo, b.omega_lo);
+      const double excess = std::max({cell.upper.at(cert.rho[k]) - hi, cell.upper.at(cert.rho[k + 1]) - hi,
+                                      lo - cell.lower.at(cert.rho[k]), lo - cell.lower.at(cert.rho[k + 1])});
+      worst = std::max(worst, excess / (1.0 + std::max(std::abs(hi), std::abs(lo))));
+      EXPECT_LT(excess, 0.05 + 0.005 * std::max(std::abs(hi), std::abs(lo)))
+          << "cell [" << cert.rho[k] << ", " << cert.rho[k + 1] << "] kind " << static_cast<int>(cell.kind)
+          << ": [" << cell.lower.at(cert.rho[k]) << ", " << cell.upper.at(cert.rho[k]) << "] vs points [" << lo
+          << ", " << hi << "]";
+    }
+    std::printf("top %+.4f: %zu cells, worst excess over the end point values %.3g (relative to 1 + |omega|)\n", top,
+                cert.cells.size(), worst);
   }
 }
 

@@ -16,4 +16,17 @@ inline void sin_range(double a, double b, double& lo, double& hi) {
   for (double k = std::ceil((a + 0.5 * M_PI) / (2 * M_PI)); -0.5 * M_PI + 2 * M_PI * k <= b; k += 1) lo = -1.0;
 }
 
+// True when sin is monotone on [a, b] (b - a < pi) up to its ends: no
+// extremum pi/2 + k pi lies inside (a + e, b - e), e = 1e-15 (1 + |a| + |b|).
+// The allowance e matters at the grid nodes +-pi/2, which round to doubles a
+// few 1e-17 away from the true extremum: a cell ending there is monotone but
+// for a sliver over which sin varies by < e^2 / 2 (< 1e-29), far below the
+// round-off padding every caller adds to its lines in sin(rho). Without it
+// (cos(a) cos(b) > 0) every cell starting at the double pi/2 was refused.
+inline bool sin_monotone(double a, double b) {
+  const double e = 1e-15 * (1.0 + std::abs(a) + std::abs(b));
+  const double k = std::ceil((a + e - 0.5 * M_PI) / M_PI);
+  return !(0.5 * M_PI + M_PI * k < b - e);
+}
+
 }  // namespace pullbounds::mechanics

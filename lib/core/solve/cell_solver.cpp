@@ -446,8 +446,9 @@ class Certifier {
 
   // Cells, then adaptive halving of the constant cells whose excess over the
   // point values at their ends exceeds the tolerance (CellOptions), up to
-  // max_refine_depth halvings of an original cell. Only the nodes next to a
-  // split cell are solved again (node_cache_).
+  // max_refine_depth halvings of an original cell, and up to max_gross_depth
+  // for cells still grossly loose. Only the nodes next to a split cell are
+  // solved again (node_cache_).
   CellCertificate run_adaptive() {
     std::vector<int> depth(rho_.size() - 1, 0);
     long evaluations = 0;
@@ -459,11 +460,15 @@ class Certifier {
       bool any = false;
       for (size_t c = 0; c < out.cells.size(); ++c) {
         const CellResult& cell = out.cells[c];
-        if (cell.status != BoundStatus::Ok || cell.kind != CellKind::Constant || depth[c] >= options_.max_refine_depth)
+        if (cell.status != BoundStatus::Ok || cell.kind != CellKind::Constant ||
+            depth[c] >= std::max(options_.max_refine_depth, options_.max_gross_depth))
           continue;
         const double hi = std::max(point_hi_[c], point_hi_[c + 1]), lo = std::min(point_lo_[c], point_lo_[c + 1]);
         const double excess = std::max(cell.upper.constant - hi, lo - cell.lower.constant);
-        const double tol = options_.refine_tolerance + options_.refine_relative * std::max(std::abs(hi), std::abs(lo));
+        const double scale = std::max(std::abs(hi), std::abs(lo));
+        const double tol = depth[c] < options_.max_refine_depth
+                               ? options_.refine_tolerance + options_.refine_relative * scale
+                               : options_.gross_excess + options_.gross_relative * scale;
         if (excess > tol) split[c] = any = true;
       }
       if (!any) {
@@ -710,7 +715,7 @@ class Certifier {
     CellResult& r = out.cells[c];
     if (r.status != BoundStatus::Ok || is_sine_cell(c)) return;  // cells at 0 and pi keep vanishing there
     const double ra = rho_[c], rb = rho_[c + 1], w = rb - ra;
-    if (!(std::cos(ra) * std::cos(rb) > 0.0)) return;  // sin monotone on the cell
+    if (!mechanics::sin_monotone(ra, rb)) return;
     const NodeRoot na = solve_node(c, out), nb = solve_node(c + 1, out);  // cached: the cell's own roots
     if (na.status != BoundStatus::Ok || nb.status != BoundStatus::Ok) return;
     // Each end in its own scaled frame (the scales agree to round-off; every
@@ -757,12 +762,12 @@ class Certifier {
         for (int k = 1; k <= n; ++k) level.push_back(ymin + spread * k / (n + 1));
         level.push_back(ymax - 0.25 * spread / (n + 1));
       }
-      // A spike: both node roots far beyond the curve (their lifts must hold
+      // A spike: a node root far beyond the curve (its lifts must hold
       // on the whole omega range up to the root, and somewhere in it the COR
       // passes a support point, whose moment is then only |g| <= r). Levels
       // between the point values, each with lifts for its own omega, usually
       // prove the curve itself.
-      const bool spike = options_.spike_levels > 0 && ymin - pmax > 4.0 * step && pmax < ymax;
+      const bool spike = options_.spike_levels > 0 && ymax - pmax > 4.0 * step && pmax < ymax;
       if (spike) {
         const int m = options_.spike_levels;
         const double top = std::min(ymin, pmax + 2.0 * step + (pmax - pmin));

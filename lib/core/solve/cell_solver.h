@@ -74,7 +74,7 @@
 //   t, so each level's set is an interval of t and the chain intersects
 //   them. Levels: up to affine_levels evenly between the node roots, which
 //   turns the staircase into steps ~ (y_max - y_min) / (n + 1), and, for a
-//   spike cell (both node roots far beyond the point values at the cell's
+//   spike cell (a node root far beyond the point values at the cell's
 //   ends: the node lifts must hold on the whole omega range up to the root,
 //   and somewhere in it the COR passes a support point, whose moment is then
 //   only |g| <= r), spike_levels + 1 more between the point values, whose
@@ -143,13 +143,23 @@ struct CellOptions {
   double refine_tolerance = 1e-2;  // rad/m
   double refine_relative = 1e-3;
   int max_refine_depth = 3;
+  // Gross cells (excess above gross_excess + gross_relative |omega|, rad/m) may
+  // be halved up to max_gross_depth times: where a node's point solve puts the
+  // COR on a support point, that point's moment is only |g| <= r over the
+  // whole lift range and the cell can sit at the bracket end (omega = 0 at
+  // the top of a diagonal-symmetric square, 7.9 rad/m beyond the curve);
+  // three more halvings (width ~1.2e-4 rad at a table's grid) let the spike
+  // levels prove the curve. Few cells are that loose, so this costs little.
+  int max_gross_depth = 6;
+  double gross_excess = 1.0;     // rad/m
+  double gross_relative = 0.1;
   // Affine cells (see the header): up to affine_levels levels per side, spaced
   // so that a step is about affine_step + affine_relative |omega| (rad/m); 0
   // levels keeps every cell constant.
   int affine_levels = 16;
   double affine_step = 5e-4;      // rad/m
   double affine_relative = 5e-4;
-  // Spike cells (both node roots more than 4 steps beyond the larger point
+  // Spike cells (the larger node root more than 4 steps beyond the larger point
   // value at the cell's ends): spike_levels + 1 more levels between the
   // point values (see the header); 0: none.
   int spike_levels = 16;
