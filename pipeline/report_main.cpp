@@ -70,11 +70,17 @@ int main(int argc, char** argv) {
     io::write_text_atomically(dir + "/table1.md", experiments::table1_markdown(t1));
     io::write_text_atomically(dir + "/table1.csv", experiments::table1_csv(t1));
     io::write_text_atomically(dir + "/convergence.csv", experiments::configurations_csv(t1));
-    int flagged = 0;
-    for (const auto& c : t1.configurations) flagged += c.flagged ? 1 : 0;
+    int flagged = 0, flagged_certified = 0;
+    for (const auto& c : t1.configurations) {
+      flagged += c.flagged ? 1 : 0;
+      flagged_certified += c.flagged_certified ? 1 : 0;
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "pullbounds-report: %zu families, %zu distances, %d flagged (> %.0f%%) -> %s/table1.md in %.1f s\n",
-                 t1.families.size(), t1.configurations.size() * 2, flagged, 100 * threshold, dir.c_str(), seconds);
+    std::fprintf(stderr,
+                 "pullbounds-report: %zu families, %zu (configuration, class, bound) distances, %d flagged from the "
+                 "fits and %d from the certified curves (> %.0f%% from the samples) -> %s/table1.md in %.1f s\n",
+                 t1.families.size(), t1.configurations.size(), flagged, flagged_certified, 100 * threshold,
+                 dir.c_str(), seconds);
     return 0;
   });
 }

@@ -173,13 +173,33 @@ void bind_table(py::module_& m) {
   py::class_<Curves>(m, "Curves", R"(Bounds of one class at one contact: samples, fits, certified cells.
 
 upper(rho) / lower(rho): the conservative fits alpha_hat >= omega_hi and
-beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); rho in rad (a float
+beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); certified_upper /
+certified_lower: the tighter min(fit, cell envelope) / max(...) that
+propagate() integrates, also proven at every rho; rho in rad (a float
 or an array of any shape), result in rad per metre of contact travel (CCW
 positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
       .def("upper", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->upper, rho); },
            py::arg("rho"), "alpha_hat(rho), rad/m; rho in rad (float or array)")
       .def("lower", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->lower, rho); },
            py::arg("rho"), "beta_hat(rho), rad/m; rho in rad (float or array)")
+      .def(
+          "certified_upper",
+          [](const Curves& c, py::handle rho) {
+            if (!c.curves->feasible) throw EmptyClassError("class '" + c.curves->class_key + "' is empty at this contact");
+            const CertifiedCurve& u = c.get_propagator().certified_upper();
+            return map_rho(rho, "rho", [&u](double x) { return u.value(x); });
+          },
+          py::arg("rho"),
+          "min(alpha_hat, cell envelope)(rho), rad/m: the upper bound propagate() integrates, proven at every "
+          "rho and never above upper(rho) (pullbounds/cell_envelope.h); rho in rad (float or array)")
+      .def(
+          "certified_lower",
+          [](const Curves& c, py::handle rho) {
+            if (!c.curves->feasible) throw EmptyClassError("class '" + c.curves->class_key + "' is empty at this contact");
+            const CertifiedCurve& l = c.get_propagator().certified_lower();
+            return map_rho(rho, "rho", [&l](double x) { return l.value(x); });
+          },
+          py::arg("rho"), "max(beta_hat, cell envelope)(rho), rad/m: the lower bound propagate() integrates")
       .def_property_readonly("rho", [](const Curves& c) { return vector_array(c.rho); }, "sample grid, rad")
       .def_property_readonly("omega_lo", [](const Curves& c) { return vector_array(c.curves->omega_lo); },
                              "beta at the samples, rad/m")

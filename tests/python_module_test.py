@@ -53,6 +53,14 @@ class TableAndCurves(unittest.TestCase):
                     continue
                 np.testing.assert_allclose(c.upper(rho), r.upper(rho), rtol=0, atol=1e-11)
                 np.testing.assert_allclose(c.lower(rho), r.lower(rho), rtol=0, atol=1e-11)
+                # Certified curves: the module's (tabulated fit, ~1e-8 above the
+                # series) against the reader's own envelope (the series itself).
+                cu, cl = c.certified_upper(rho), c.certified_lower(rho)
+                np.testing.assert_allclose(cu, r.certified_upper(rho), rtol=0, atol=1e-6)
+                np.testing.assert_allclose(cl, r.certified_lower(rho), rtol=0, atol=1e-6)
+                self.assertTrue(np.all(cu <= c.upper(rho) + 1e-6) and np.all(cl >= c.lower(rho) - 1e-6))
+                self.assertTrue(np.all(c.certified_upper(c.rho) >= c.omega_hi - 1e-9))
+                self.assertTrue(np.all(c.certified_lower(c.rho) <= c.omega_lo + 1e-9))
                 checked += 1
         self.assertGreater(checked, 8)
 

@@ -112,10 +112,22 @@ TEST(Report, SmokeTableOrdersTheClassesAndKeepsTheContractColumns) {
   }
   const auto rows = read_csv((dir / "rep/convergence.csv").string());
   std::map<std::string, double> d;  // object/contact/class/bound -> distance
+  int certified = 0;
   for (const auto& row : rows)
-    if (row.at("feasible") == "1")
+    if (row.at("feasible") == "1") {
       d[row.at("object") + "/" + row.at("contact") + "/" + row.at("class") + "/" + row.at("bound")] =
           std::stod(row.at("distance_samples_m"));
+      // The certified curve is min(fit, cells) for the upper bound (max for
+      // the lower): never slower to converge than the fit's upper distance,
+      // never faster than its lower one.
+      const double fit = std::stod(row.at("distance_fourier_m")), cert = std::stod(row.at("distance_certified_m"));
+      if (!std::isfinite(fit)) continue;
+      ASSERT_TRUE(std::isfinite(cert)) << row.at("object") << " " << row.at("bound");
+      if (row.at("bound") == "upper") EXPECT_LE(cert, fit * (1 + 1e-9)) << row.at("object");
+      else EXPECT_GE(cert, fit * (1 - 1e-9)) << row.at("object");
+      ++certified;
+    }
+  EXPECT_GT(certified, 20);
   int checked = 0;
   for (const auto& [key, pesh] : d) {
     if (key.find("/peshkin/") == std::string::npos) continue;

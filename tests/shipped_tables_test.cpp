@@ -1,11 +1,13 @@
 // The shipped tables keep their promise off every grid (the certified-tables acceptance
-// test): at held-out rho the fits are never on the unsafe side of a direct
-// solve (fast solver, same discretisation as the table, rebuilt from the
+// test): at held-out rho the fits, and the certified curves the propagation
+// integrates (min of fit and cell envelope, cell_envelope.h), are never on
+// the unsafe side of a direct solve (fast solver, same discretisation as the table, rebuilt from the
 // config the table records). The rho are ours, not the sweep's: uniform
 // random, log-spaced toward 0 and pi from both sides, and clusters around the
 // steepest steps of each sampled curve.
 #include "config/config.h"
 #include "model/object_model.h"
+#include "pullbounds/cell_envelope.h"
 #include "pullbounds/table.h"
 #include "solve/fast_solver.h"
 
@@ -51,7 +53,7 @@ void check_table(const std::string& name, int contacts_per_object, int uniform) 
   const auto models = model::build_models(cfg);
   std::mt19937_64 rng(4711);
   long checked = 0;
-  double worst = -1e300;
+  double worst = -1e300, worst_certified = -1e300, width_fit = 0.0, width_certified = 0.0;
   for (size_t o = 0; o < cfg.objects.size(); ++o) {
     const auto& spec = cfg.objects[o];
     const ObjectEntry& entry = t.object(spec.name);
@@ -66,6 +68,8 @@ void check_table(const std::string& name, int contacts_per_object, int uniform) 
         if (!curves.feasible) continue;
         const auto set = models[o].support_set(k, cfg.classes[c]);
         solve::FastSolver fast(solve::FastOptions{1e-12});
+        const CertifiedCurve cu(curves, CertifiedCurve::Side::Upper), cl(curves, CertifiedCurve::Side::Lower);
+        EXPECT_TRUE(cu.uses_cells() && cl.uses_cells()) << spec.name << " contact " << k;
         for (double r : held_out_rho(curves, entry.contacts[k].rho, rng, uniform)) {
           const solve::BoundResult b = fast.solve(set, r);
           ASSERT_EQ(b.status, solve::BoundStatus::Ok) << spec.name << " contact " << k << " rho " << r;
@@ -76,12 +80,25 @@ void check_table(const std::string& name, int contacts_per_object, int uniform) 
                                               << curves.class_key << " rho " << r << ": solve [" << b.omega_lo << ", "
                                               << b.omega_hi << "], fits [" << curves.lower.value(r) << ", "
                                               << curves.upper.value(r) << "]";
+          const double hi = cu.value(r), lo = cl.value(r);
+          const double unsafe_certified = std::max(b.omega_hi - hi, lo - b.omega_lo);
+          worst_certified = std::max(worst_certified, unsafe_certified);
+          width_fit += curves.upper.value(r) - curves.lower.value(r);
+          width_certified += hi - lo;
+          EXPECT_LE(unsafe_certified, kUnsafeTolerance)
+              << name << " " << spec.name << " contact " << k << " " << curves.class_key << " rho " << r
+              << ": solve [" << b.omega_lo << ", " << b.omega_hi << "], certified [" << lo << ", " << hi << "]";
+          // Never looser than the fits (up to the tabulation's shift, ~1e-8).
+          EXPECT_LE(hi, curves.upper.value(r) + 1e-6);
+          EXPECT_GE(lo, curves.lower.value(r) - 1e-6);
         }
       }
     }
   }
   EXPECT_GT(checked, 500);
-  std::printf("%s: %ld held-out rho checked, worst unsafe excursion %.3g rad/m\n", name.c_str(), checked, worst);
+  std::printf("%s: %ld held-out rho checked, worst unsafe excursion %.3g rad/m (fits), %.3g rad/m (certified "
+              "curves); summed width certified / fits %.4f\n",
+              name.c_str(), checked, worst, worst_certified, width_certified / width_fit);
 }
 }  // namespace
 

@@ -211,7 +211,52 @@ def _cells(group, where, prefix_rho, upper, lower, status):
     return rho_cells, cu, cl, st
 
 
+def _envelope(cell_rho, cert, upper, rho):
+    """The continuous envelope of a certified cell set at rho (lib/runtime/include/
+    pullbounds/cell_envelope.h): each cell's k0 + k1 sin(rho) plus linear ramps up
+    (upper; down for lower) to the stricter of the two cells' values at every node."""
+    sgn = 1.0 if upper else -1.0
+    n = len(cell_rho) - 1
+    ua = cert[:, 0] + cert[:, 1] * np.sin(cell_rho[:-1])
+    ub = cert[:, 0] + cert[:, 1] * np.sin(cell_rho[1:])
+    v = np.empty(n + 1)
+    v[1:-1] = sgn * np.maximum(sgn * ub[:-1], sgn * ua[1:])
+    v[0] = v[-1] = sgn * max(sgn * ua[0], sgn * ub[-1])
+    a = sgn * np.maximum(0.0, sgn * (v[:-1] - ua))
+    b = sgn * np.maximum(0.0, sgn * (v[1:] - ub))
+    x = np.asarray(rho, dtype=float)
+    r = x - 2.0 * np.pi * np.floor((x - cell_rho[0]) / (2.0 * np.pi))
+    i = np.clip(np.searchsorted(cell_rho, r, side="right") - 1, 0, n - 1)
+    t = (r - cell_rho[i]) / (cell_rho[i + 1] - cell_rho[i])
+    e = cert[i, 0] + cert[i, 1] * np.sin(r) + a[i] * (1.0 - t) + b[i] * t
+    pad = 1e-12 * (1.0 + np.max(np.abs(cert[:, 0]) + np.abs(cert[:, 1]) + np.abs(a) + np.abs(b)))
+    return e + sgn * pad
+
+
 class Curves:
+    def certified_upper(self, rho):
+        """min(upper fit, cell envelope) at rho (rad -> rad/m): the upper bound the
+        C++ propagation integrates, proven at every rho (README, cell_envelope.h)."""
+        return self._certified(rho, True)
+
+    def certified_lower(self, rho):
+        """max(lower fit, cell envelope): the certified lower bound."""
+        return self._certified(rho, False)
+
+    def _certified(self, rho, upper):
+        if not self.feasible:
+            raise TableError(f"{self.key}: the class is empty at this contact")
+        fit = (self.upper if upper else self.lower)(rho)
+        if np.any(self.cell_status != 0):
+            return fit
+        e = _envelope(self.cell_rho, self.cell_upper if upper else self.cell_lower, upper, rho)
+        if self.dominates == "outer":
+            if np.any(self.outer_status != 0):
+                return fit
+            o = _envelope(self.outer_rho, self.outer_upper if upper else self.outer_lower, upper, rho)
+            e = np.maximum(e, o) if upper else np.minimum(e, o)
+        return np.minimum(fit, e) if upper else np.maximum(fit, e)
+
     def __init__(self, group, rho, schema_minor):
         self.key = group.name.rsplit("/", 1)[-1]
         self.rho = rho

@@ -35,6 +35,7 @@ add_library(pullbounds_runtime SHARED
   src/propagation.cpp
   src/pull_step.cpp
   src/tabulated_curve.cpp
+  src/cell_envelope.cpp
   src/cell_domination.cpp
   src/dubins.cpp
   src/pull_ddp.cpp

@@ -1,6 +1,7 @@
 #include "experiments/table1.h"
 
 #include "parallel/parallel_for.h"
+#include "pullbounds/cell_envelope.h"
 
 #include <cmath>
 #include <cstdio>
@@ -94,11 +95,17 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
     const FourierSeries& fit = upper ? job.curves->upper : job.curves->lower;
     c.samples = distance_to_converge(sampled, options);
     c.fourier = distance_to_converge([&fit](double r) { return fit.value(r); }, options);
-    if (c.samples.usable() && c.fourier.usable())
-      c.relative_difference = std::abs(c.fourier.distance - c.samples.distance) / c.samples.distance;
-    else if (c.samples.usable() != c.fourier.usable())
-      c.relative_difference = std::numeric_limits<double>::infinity();
+    const CertifiedCurve certified(*job.curves, upper ? CertifiedCurve::Side::Upper : CertifiedCurve::Side::Lower);
+    c.certified = distance_to_converge([&certified](double r) { return certified.value(r); }, options);
+    auto relative = [&](const ConvergenceDistance& d) {
+      if (c.samples.usable() && d.usable()) return std::abs(d.distance - c.samples.distance) / c.samples.distance;
+      if (c.samples.usable() != d.usable()) return std::numeric_limits<double>::infinity();
+      return 0.0;
+    };
+    c.relative_difference = relative(c.fourier);
     c.flagged = c.relative_difference > flag_threshold;
+    c.relative_difference_certified = relative(c.certified);
+    c.flagged_certified = c.relative_difference_certified > flag_threshold;
   });
   for (const std::string& family : out.families)
     for (const std::string& key : out.classes)
@@ -107,7 +114,7 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
         cell.family = family;
         cell.class_key = key;
         cell.bound = bound;
-        std::vector<double> s, f;
+        std::vector<double> s, f, g;
         for (const auto& c : out.configurations) {
           if (c.family != family || c.class_key != key || c.bound != bound) continue;
           if (!c.feasible) {
@@ -115,16 +122,19 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
             continue;
           }
           if (c.flagged) ++cell.flagged;
+          if (c.flagged_certified) ++cell.flagged_certified;
           if (!c.samples.usable()) {
             ++cell.not_converged;
             continue;
           }
           s.push_back(c.samples.distance);
           if (c.fourier.usable()) f.push_back(c.fourier.distance);
+          if (c.certified.usable()) g.push_back(c.certified.distance);
         }
         cell.n = static_cast<int>(s.size());
         mean_std(s, cell.mean, cell.std);
         mean_std(f, cell.mean_fourier, cell.std_fourier);
+        mean_std(g, cell.mean_certified, cell.std_certified);
         out.cells.push_back(cell);
       }
   return out;
@@ -166,53 +176,71 @@ std::string table1_markdown(const Table1& t) {
       }
       md << "\n";
     }
-  md << "\n## From the Fourier fits (conservative)\n\n";
-  header();
-  int flagged = 0;
-  for (const auto& family : t.families)
-    for (const char* bound : {"upper", "lower"}) {
-      md << "| " << family << " | " << bound << " |";
-      for (const auto& k : t.classes) {
-        const auto& c = cell(family, k, bound);
-        md << " " << fmt(c.mean_fourier, "%.4f") << " +- " << fmt(c.std_fourier, "%.4f");
-        if (c.flagged) md << " (" << c.flagged << " differ > " << fmt(100 * t.flag_threshold, "%.0f") << "%)";
-        flagged += c.flagged;
-        md << " |";
+  // A section of distances from a bound curve derived from the samples,
+  // with the count of configurations that differ from the samples' distance.
+  auto derived = [&](const char* title, auto mean_of, auto std_of, auto flagged_of) {
+    md << "\n## " << title << "\n\n";
+    header();
+    int flagged = 0;
+    for (const auto& family : t.families)
+      for (const char* bound : {"upper", "lower"}) {
+        md << "| " << family << " | " << bound << " |";
+        for (const auto& k : t.classes) {
+          const auto& c = cell(family, k, bound);
+          md << " " << fmt(mean_of(c), "%.4f") << " +- " << fmt(std_of(c), "%.4f");
+          if (flagged_of(c)) md << " (" << flagged_of(c) << " differ > " << fmt(100 * t.flag_threshold, "%.0f") << "%)";
+          flagged += flagged_of(c);
+          md << " |";
+        }
+        md << "\n";
       }
-      md << "\n";
-    }
-  md << "\n" << flagged << " of " << t.configurations.size()
-     << " (configuration, class, bound) distances differ by more than " << fmt(100 * t.flag_threshold, "%.0f")
-     << "% between the fits and the samples; they are listed with flag = 1 in convergence.csv.\n";
+    return flagged;
+  };
+  const int flagged = derived(
+      "From the Fourier fits (conservative)", [](const Table1Cell& c) { return c.mean_fourier; },
+      [](const Table1Cell& c) { return c.std_fourier; }, [](const Table1Cell& c) { return c.flagged; });
+  const int flagged_certified = derived(
+      "From the certified curves (min of fit and cell envelope: what the propagation integrates)",
+      [](const Table1Cell& c) { return c.mean_certified; }, [](const Table1Cell& c) { return c.std_certified; },
+      [](const Table1Cell& c) { return c.flagged_certified; });
+  const size_t n = t.configurations.size();
+  md << "\n" << flagged << " of " << n << " (configuration, class, bound) distances differ by more than "
+     << fmt(100 * t.flag_threshold, "%.0f") << "% between the fits and the samples (flag = 1 in convergence.csv); "
+     << flagged_certified << " of " << n << " between the certified curves and the samples (flag_certified = 1).\n";
   return md.str();
 }
 
 std::string table1_csv(const Table1& t) {
   std::ostringstream csv;
-  csv << "family,class,bound,mean,std,n,excluded,not_converged,mean_fourier,std_fourier,flagged,std_error\n";
+  csv << "family,class,bound,mean,std,n,excluded,not_converged,mean_fourier,std_fourier,flagged,std_error,"
+         "mean_certified,std_certified,flagged_certified\n";
   for (const auto& family : t.families)
     for (const auto& c : t.cells) {
       if (c.family != family) continue;
       csv << c.family << "," << c.class_key << "," << c.bound << "," << fmt(c.mean, "%.9g") << "," << fmt(c.std, "%.9g")
         << "," << c.n << "," << c.excluded << "," << c.not_converged << "," << fmt(c.mean_fourier, "%.9g") << ","
         << fmt(c.std_fourier, "%.9g") << "," << c.flagged << ","
-        << fmt(c.n > 0 ? c.std / std::sqrt(static_cast<double>(c.n)) : NAN, "%.9g") << "\n";
+        << fmt(c.n > 0 ? c.std / std::sqrt(static_cast<double>(c.n)) : NAN, "%.9g") << ","
+        << fmt(c.mean_certified, "%.9g") << "," << fmt(c.std_certified, "%.9g") << "," << c.flagged_certified << "\n";
     }
   return csv.str();
 }
 
 std::string configurations_csv(const Table1& t) {
   std::ostringstream csv;
-  csv << "family,object,contact,class,bound,feasible,distance_samples_m,distance_fourier_m,relative_difference,flag\n";
+  csv << "family,object,contact,class,bound,feasible,distance_samples_m,distance_fourier_m,relative_difference,flag,"
+         "distance_certified_m,relative_difference_certified,flag_certified\n";
   for (const auto& c : t.configurations) {
     csv << c.family << "," << c.object << "," << c.contact << "," << c.class_key << "," << c.bound << ","
         << (c.feasible ? 1 : 0) << ",";
     if (c.feasible) {
       csv << (c.samples.usable() ? fmt(c.samples.distance, "%.9g") : std::string("inf")) << ","
           << (c.fourier.usable() ? fmt(c.fourier.distance, "%.9g") : std::string("inf")) << ","
-          << fmt(c.relative_difference, "%.6g") << "," << (c.flagged ? 1 : 0) << "\n";
+          << fmt(c.relative_difference, "%.6g") << "," << (c.flagged ? 1 : 0) << ","
+          << (c.certified.usable() ? fmt(c.certified.distance, "%.9g") : std::string("inf")) << ","
+          << fmt(c.relative_difference_certified, "%.6g") << "," << (c.flagged_certified ? 1 : 0) << "\n";
     } else {
-      csv << ",,,0\n";
+      csv << ",,,0,,,0\n";
     }
   }
   return csv.str();

@@ -2,9 +2,10 @@
 // The paper's Table I from bound tables: the distance to convergence
 // (convergence_distance.h) of every configuration (object, contact) of a
 // family, for every class and both bounds, once from the sampled curves
-// (linear interpolation of the table's rho samples) and once from the
-// Fourier fits; mean and sample standard deviation per family, class and
-// bound. Configurations whose class is empty (SPEC 3) are excluded from the
+// (linear interpolation of the table's rho samples), once from the
+// Fourier fits and once from the certified curves the propagation integrates
+// (min of fit and cell envelope, pullbounds/cell_envelope.h); mean and sample
+// standard deviation per family, class and bound. Configurations whose class is empty (SPEC 3) are excluded from the
 // cell and counted (`excluded`); configurations whose bound never brings rho
 // down to 1 degree are counted as `not_converged` and excluded too.
 
@@ -25,20 +26,25 @@ struct ConfigurationDistance {
   std::string family, object, class_key, bound;  // bound: "upper" | "lower"
   int contact = 0;
   bool feasible = true;
-  ConvergenceDistance samples, fourier;
+  ConvergenceDistance samples, fourier, certified;
   // |fourier - samples| / samples when both converged; +inf when only one did.
   double relative_difference = 0;
   bool flagged = false;  // relative_difference > flag_threshold
+  // The same for the certified curves.
+  double relative_difference_certified = 0;
+  bool flagged_certified = false;
 };
 
 struct Table1Cell {
   std::string family, class_key, bound;
   double mean = 0, std = 0;               // sampled curves, m
   double mean_fourier = 0, std_fourier = 0;  // Fourier fits, m
+  double mean_certified = 0, std_certified = 0;  // certified curves (min of fit and cells), m
   int n = 0;             // configurations in the mean
   int excluded = 0;      // class empty for the configuration
   int not_converged = 0; // sampled bound never reaches 1 degree
   int flagged = 0;       // fits and samples differ by more than the threshold
+  int flagged_certified = 0;  // certified curves and samples differ by more than the threshold
 };
 
 struct Table1 {

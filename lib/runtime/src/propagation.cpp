@@ -30,8 +30,8 @@ std::vector<std::string> PropagationOptions::validate() const {
 }
 
 BoundPropagator::BoundPropagator(const BoundCurves& curves, int cells)
-    : upper_(require_feasible(curves).upper, TabulatedCurve::Side::Upper, cells),
-      lower_(curves.lower, TabulatedCurve::Side::Lower, cells) {}
+    : upper_(require_feasible(curves), TabulatedCurve::Side::Upper, cells),
+      lower_(curves, TabulatedCurve::Side::Lower, cells) {}
 
 BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const OrientationInterval& start_bounds,
                                            const std::vector<Segment>& path, const PropagationOptions& options) const {
