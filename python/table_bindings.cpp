@@ -174,8 +174,8 @@ void bind_table(py::module_& m) {
 
 upper(rho) / lower(rho): the conservative fits alpha_hat >= omega_hi and
 beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); certified_upper /
-certified_lower: the tighter min(fit, cell envelope) / max(...) that
-propagate() integrates, also proven at every rho; rho in rad (a float
+certified_lower: the tighter min(fit, cell envelope) / max(...), also
+proven at every rho (propagate() integrates the fits); rho in rad (a float
 or an array of any shape), result in rad per metre of contact travel (CCW
 positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
       .def("upper", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->upper, rho); },
@@ -190,8 +190,8 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
             return map_rho(rho, "rho", [&u](double x) { return u.value(x); });
           },
           py::arg("rho"),
-          "min(alpha_hat, cell envelope)(rho), rad/m: the upper bound propagate() integrates, proven at every "
-          "rho and never above upper(rho) (pullbounds/cell_envelope.h); rho in rad (float or array)")
+          "min(alpha_hat, cell envelope)(rho), rad/m: an upper bound proven at every rho and never above "
+          "upper(rho) (pullbounds/cell_envelope.h); rho in rad (float or array)")
       .def(
           "certified_lower",
           [](const Curves& c, py::handle rho) {
@@ -199,7 +199,7 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
             const CertifiedCurve& l = c.get_propagator().certified_lower();
             return map_rho(rho, "rho", [&l](double x) { return l.value(x); });
           },
-          py::arg("rho"), "max(beta_hat, cell envelope)(rho), rad/m: the lower bound propagate() integrates")
+          py::arg("rho"), "max(beta_hat, cell envelope)(rho), rad/m: the certified lower bound")
       .def_property_readonly("rho", [](const Curves& c) { return vector_array(c.rho); }, "sample grid, rad")
       .def_property_readonly("omega_lo", [](const Curves& c) { return vector_array(c.curves->omega_lo); },
                              "beta at the samples, rad/m")

@@ -235,8 +235,8 @@ def _envelope(cell_rho, cert, upper, rho):
 
 class Curves:
     def certified_upper(self, rho):
-        """min(upper fit, cell envelope) at rho (rad -> rad/m): the upper bound the
-        C++ propagation integrates, proven at every rho (README, cell_envelope.h)."""
+        """min(upper fit, cell envelope) at rho (rad -> rad/m): an upper bound proven
+        at every rho, never above the fit (README, cell_envelope.h)."""
         return self._certified(rho, True)
 
     def certified_lower(self, rho):

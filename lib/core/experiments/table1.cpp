@@ -200,7 +200,7 @@ std::string table1_markdown(const Table1& t) {
       "From the Fourier fits (conservative)", [](const Table1Cell& c) { return c.mean_fourier; },
       [](const Table1Cell& c) { return c.std_fourier; }, [](const Table1Cell& c) { return c.flagged; });
   const int flagged_certified = derived(
-      "From the certified curves (min of fit and cell envelope: what the propagation integrates)",
+      "From the certified curves (min of fit and cell envelope, proven at every rho)",
       [](const Table1Cell& c) { return c.mean_certified; }, [](const Table1Cell& c) { return c.std_certified; },
       [](const Table1Cell& c) { return c.flagged_certified; });
   const size_t n = t.configurations.size();

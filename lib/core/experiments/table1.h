@@ -3,8 +3,8 @@
 // (convergence_distance.h) of every configuration (object, contact) of a
 // family, for every class and both bounds, once from the sampled curves
 // (linear interpolation of the table's rho samples), once from the
-// Fourier fits and once from the certified curves the propagation integrates
-// (min of fit and cell envelope, pullbounds/cell_envelope.h); mean and sample
+// Fourier fits and once from the certified curves (min of fit and cell
+// envelope, pullbounds/cell_envelope.h); mean and sample
 // standard deviation per family, class and bound. Configurations whose class is empty (SPEC 3) are excluded from the
 // cell and counted (`excluded`); configurations whose bound never brings rho
 // down to 1 degree are counted as `not_converged` and excluded too.

@@ -55,7 +55,8 @@ BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const Orie
     // rho = theta - phi + pi; the curves are periodic, so no wrapping.
     const double shift = M_PI - seg.heading;
     auto rhs = [&](const std::array<double, 2>& ul) {
-      return std::array<double, 2>{upper_.value(ul[0] + shift), lower_.value(ul[1] + shift)};
+      // The fits (smooth): see the header for why not the certified curves.
+      return std::array<double, 2>{upper_.fit().value(ul[0] + shift), lower_.fit().value(ul[1] + shift)};
     };
     const auto ul = detail::dormand_prince<2>(rhs, std::array<double, 2>{node.bounds.upper, node.bounds.lower},
                                               seg.length, options.tolerance, hint, options.max_steps_per_segment,

@@ -5,8 +5,8 @@
 // Cells (table.h, BoundCurves): on cell c = [r_c, r_c+1] the table proves
 // omega_hi(rho) <= u_c(rho) = k0_c + k1_c sin(rho) (upper; lower mirrored).
 // The cells alone are a staircase of such pieces, discontinuous at the
-// nodes, and the comparison argument of the propagation (propagation.h)
-// wants a continuous right-hand side. The envelope E closes the gaps:
+// nodes; a bound ODE's comparison argument (propagation.h) wants a
+// continuous right-hand side. The envelope E closes the gaps:
 //
 //   V_j = max(u_c-1(r_j), u_c(r_j))            (the stricter side at node j)
 //   E(rho) = u_c(rho) + (V_c - u_c(r_c)) (r_c+1 - rho) / w_c
