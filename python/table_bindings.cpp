@@ -95,6 +95,12 @@ py::object evaluate_fit(const Curves& c, const FourierSeries& f, py::handle rho)
   return map_rho(rho, "rho", [&f](double x) { return f.value(x); });
 }
 
+py::object evaluate_certified(const Curves& c, bool upper, py::handle rho) {
+  if (!c.curves->feasible) throw EmptyClassError("class '" + c.curves->class_key + "' is empty at this contact");
+  const CertifiedCurve& curve = upper ? c.get_propagator().certified_upper() : c.get_propagator().certified_lower();
+  return map_rho(rho, "rho", [&curve](double x) { return curve.value(x); });
+}
+
 struct PlanResult {
   std::string status, message, dubins_word, ddp_status;
   std::optional<int> contact;
@@ -183,22 +189,12 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
       .def("lower", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->lower, rho); },
            py::arg("rho"), "beta_hat(rho), rad/m; rho in rad (float or array)")
       .def(
-          "certified_upper",
-          [](const Curves& c, py::handle rho) {
-            if (!c.curves->feasible) throw EmptyClassError("class '" + c.curves->class_key + "' is empty at this contact");
-            const CertifiedCurve& u = c.get_propagator().certified_upper();
-            return map_rho(rho, "rho", [&u](double x) { return u.value(x); });
-          },
+          "certified_upper", [](const Curves& c, py::handle rho) { return evaluate_certified(c, true, rho); },
           py::arg("rho"),
           "min(alpha_hat, cell envelope)(rho), rad/m: an upper bound proven at every rho and never above "
           "upper(rho) (pullbounds/cell_envelope.h); rho in rad (float or array)")
       .def(
-          "certified_lower",
-          [](const Curves& c, py::handle rho) {
-            if (!c.curves->feasible) throw EmptyClassError("class '" + c.curves->class_key + "' is empty at this contact");
-            const CertifiedCurve& l = c.get_propagator().certified_lower();
-            return map_rho(rho, "rho", [&l](double x) { return l.value(x); });
-          },
+          "certified_lower", [](const Curves& c, py::handle rho) { return evaluate_certified(c, false, rho); },
           py::arg("rho"), "max(beta_hat, cell envelope)(rho), rad/m: the certified lower bound")
       .def_property_readonly("rho", [](const Curves& c) { return vector_array(c.rho); }, "sample grid, rad")
       .def_property_readonly("omega_lo", [](const Curves& c) { return vector_array(c.curves->omega_lo); },
