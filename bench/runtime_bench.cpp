@@ -1,5 +1,7 @@
 // Timing harness of the runtime library (never a timed unit test): bound
-// propagation along a 100-segment path. Prints a table and, last, one JSON
+// propagation along a 100-segment path (propagate_100_us: the default
+// Rates::Certified, exact flow; propagate_fits_100_us: Rates::Fits,
+// Dormand-Prince), planning. Prints a table and, last, one JSON
 // line. Goals: propagate_100_us < 50; plan_contact_ms < 20 and
 // plan_all_ms < 200.
 #include "geometry/random.h"
@@ -76,33 +78,43 @@ namespace {
 int run_bench(const std::string& table_path) {
   const Table t = Table::open(table_path);
   const std::string object = t.objects().front().name;
-  PropagationOptions options;
+  // Timed: the default (Rates::Certified, exact flow); the accuracy check and
+  // a second timing: Rates::Fits (Dormand-Prince at the tolerance).
+  PropagationOptions certified, options;
+  options.rates = Rates::Fits;
   if (const char* tol = std::getenv("PULLBOUNDS_BENCH_TOL")) {
     options.tolerance = std::atof(tol);
     if (!(options.tolerance > 0.0 && options.tolerance < 1.0))
       throw std::invalid_argument("PULLBOUNDS_BENCH_TOL must be in (0, 1) rad");
   }
-  std::vector<double> per_path_us;
+  std::vector<double> per_path_us, per_path_fits_us;
   int not_contained = 0;
   double worst_widening = 0.0;
-  int steps = 0, paths = 0;
+  long steps = 0, pieces = 0;
+  int paths = 0;
   double sink = 0.0;
   for (size_t k = 0; k < t.objects().front().contacts.size(); ++k) {
     const BoundPropagator c(t.curves(object, k, "fraction_0.25"));
     for (uint64_t seed = 1; seed <= 20; ++seed) {
       const auto path = planner_like_path(seed);
       const double theta0 = path.front().heading - M_PI + 0.5;  // 0.5 rad off the stable pose
-      std::vector<double> runs;
+      std::vector<double> runs, runs_fits;
       for (int rep = 0; rep < 25; ++rep) {
-        const auto t0 = Clock::now();
-        const auto b = c.propagate({0, 0}, {theta0, theta0}, path, options);
+        auto t0 = Clock::now();
+        const auto b = c.propagate({0, 0}, {theta0, theta0}, path, certified);
         runs.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
         sink += b.final_bounds().width();
-        if (rep == 0) steps += b.steps;
+        t0 = Clock::now();
+        const auto f = c.propagate({0, 0}, {theta0, theta0}, path, options);
+        runs_fits.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        sink += f.final_bounds().width();
+        if (rep == 0) steps += f.steps;
+        if (rep == 0) pieces += b.steps;
       }
       per_path_us.push_back(median(runs));
+      per_path_fits_us.push_back(median(runs_fits));
       // Accuracy against a 1e-12 reference: containment and widening.
-      PropagationOptions fine;
+      PropagationOptions fine = options;
       fine.tolerance = 1e-12;
       const auto ref = c.propagate({0, 0}, {theta0, theta0}, path, fine).final_bounds();
       const auto got = c.propagate({0, 0}, {theta0, theta0}, path, options).final_bounds();
@@ -113,13 +125,15 @@ int run_bench(const std::string& table_path) {
   }
   const double med = median(per_path_us);
   const double worst = *std::max_element(per_path_us.begin(), per_path_us.end());
-  std::printf("%-34s %d paths (8 contacts x 20), K = %d: median %.1f us, max %.1f us, %.1f RK steps per path "
+  const double med_fits = median(per_path_fits_us);
+  std::printf("%-34s %d paths (8 contacts x 20): median %.1f us, max %.1f us, %.1f pieces per path "
               "(checksum %.3f)\n",
-              "propagate 100 segments (acrylic)", paths, t.curves(object, 0, "fraction_0.25").upper.order(), med, worst,
-              static_cast<double>(steps) / paths, sink);
+              "propagate 100 segments, certified", paths, med, worst, static_cast<double>(pieces) / paths, sink);
+  std::printf("%-34s K = %d: median %.1f us, %.1f RK steps per path\n", "propagate 100 segments, fits",
+              t.curves(object, 0, "fraction_0.25").upper.order(), med_fits, static_cast<double>(steps) / paths);
   std::printf("%-34s tolerance %.0e: final interval contains the 1e-12 solution on %d of %d paths, "
               "widened by at most %.2e rad\n",
-              "propagation accuracy", options.tolerance, paths - not_contained, paths, worst_widening);
+              "propagation accuracy (fits)", options.tolerance, paths - not_contained, paths, worst_widening);
   // Planning: seeded start/goal pairs in the 0.91 m x 0.61 m workspace, as
   // the experiment draws them; one DDP solve per contact (one turning radius)
   // and the full plan over all contacts and radii.
@@ -157,9 +171,10 @@ int run_bench(const std::string& table_path) {
   std::printf("%-34s %zu pairs, %u threads: median %.1f ms, max %.1f ms\n", "plan all contacts (all cores)",
               all_parallel_ms.size(), std::max(1u, std::thread::hardware_concurrency()), median(all_parallel_ms),
               *std::max_element(all_parallel_ms.begin(), all_parallel_ms.end()));
-  std::printf("{\"propagate_100_us\": %.1f, \"propagate_100_us_max\": %.1f, \"rk_steps_per_path\": %.1f, "
+  std::printf("{\"propagate_100_us\": %.1f, \"propagate_100_us_max\": %.1f, \"propagate_fits_100_us\": %.1f, "
+              "\"pieces_per_path\": %.1f, \"rk_steps_per_path\": %.1f, "
               "\"not_contained\": %d, \"widening_rad\": %.2e, \"plan_contact_ms\": %.2f, \"plan_contact_3radii_ms\": %.2f, \"plan_all_ms\": %.1f, \"plan_all_parallel_ms\": %.1f}\n",
-              med, worst, static_cast<double>(steps) / paths, not_contained, worst_widening, one_med, median(radii_ms),
+              med, worst, med_fits, static_cast<double>(pieces) / paths, static_cast<double>(steps) / paths, not_contained, worst_widening, one_med, median(radii_ms),
               all_med, median(all_parallel_ms));
   return 0;
 }

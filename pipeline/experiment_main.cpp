@@ -14,13 +14,15 @@ namespace {
 const char* kUsage =
     "usage: pullbounds-experiment --table T.h5 --out-dir DIR [--object NAME] [--class fraction:0.25]\n"
     "                             [--trials 80] [--seed 2017] [--workspace 0.91,0.61] [--margin 0.1]\n"
-    "                             [--distance 0.15,0.45] [--figure-trial I]\n"
+    "                             [--distance 0.15,0.45] [--figure-trial I] [--rates certified|fits]\n"
     "  Start poses uniform in the workspace shrunk by the margin (m), goals at a uniform distance\n"
     "  in the given range (m) in a uniform direction (redrawn until inside), orientations uniform.\n"
     "  Plans over every contact, executes each plan in the simulator with a random distribution\n"
     "  of the class. Writes DIR/pulling.json (summary), DIR/pulling_trials.csv (one row per trial)\n"
     "  and DIR/pulling_trial.csv (every step of trial I). Limits: --trials 1..100000, --seed\n"
     "  0..2^53, --margin [0, 10] m, --workspace and --distance (0, 1000] m, I 0..trials-1.\n"
+    "  --rates: what the guaranteed bounds integrate (pullbounds/propagation.h): certified\n"
+    "  (default: the exact flow of the piecewise-linear bound under min(fit, cells)) or fits.\n"
     "  Exit 0: done, every simulated orientation inside its bounds; 3: some left them (the\n"
     "  goals are not met); 1: bad input or failure; 2: usage.";
 
@@ -31,7 +33,7 @@ int main(int argc, char** argv) {
   return cli::run("pullbounds-experiment", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
                    {"--table", "--object", "--class", "--trials", "--seed", "--workspace", "--margin", "--distance",
-                    "--out-dir", "--figure-trial"},
+                    "--out-dir", "--figure-trial", "--rates"},
                    {});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
     const Table table = Table::open(args.require("--table"));
@@ -51,6 +53,10 @@ int main(int argc, char** argv) {
     o.min_distance = d[0];
     o.max_distance = d[1];
     o.figure_trial = static_cast<int>(args.integer("--figure-trial", 0, o.trials - 1, 0));
+    const std::string rates = args.get("--rates").value_or("certified");
+    if (rates != "certified" && rates != "fits")
+      throw cli::UsageError("--rates '" + rates + "': must be certified or fits");
+    o.planner.propagation.rates = rates == "fits" ? Rates::Fits : Rates::Certified;
     try {
       o.validate();
     } catch (const std::invalid_argument& e) {

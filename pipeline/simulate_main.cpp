@@ -17,13 +17,16 @@ namespace {
 const char* kUsage =
     "usage: pullbounds-simulate --table T.h5 --object O --contact K --class C --path PATH.csv\n"
     "                           --start x,y,theta [--distribution uniform|random:SEED|extreme:SEED]\n"
-    "                           [--start-bounds LOWER,UPPER] [--tolerance TOL] [-o OUT.csv]\n"
+    "                           [--start-bounds LOWER,UPPER] [--tolerance TOL] [--rates certified|fits]\n"
+    "                           [-o OUT.csv]\n"
     "  PATH.csv: one segment per line 'd,phi' (length m, world heading rad). --start: contact\n"
     "  position (m) and theta, the world angle of contact -> CoP (rad, SPEC 2); the bounds start\n"
     "  at [theta, theta] unless --start-bounds. Writes CSV 's,x,y,theta_true,lower,upper' (m, m, m,\n"
     "  rad, rad, rad; one row per segment end, the start first) to OUT.csv or stdout, and one\n"
     "  summary line to stderr. Limits: segments <= 100 m, path <= 10000 m, |phi| <= 1000 rad,\n"
     "  start x, y in [-1e4, 1e4] m, angles in [-1000, 1000] rad, TOL in [1e-14, 1e-2] rad.\n"
+    "  --rates: what the bounds integrate (pullbounds/propagation.h): certified (default: exact\n"
+    "  flow of the piecewise-linear certified bound) or fits (Dormand-Prince at TOL).\n"
     "  Exit 0: simulated; 1: bad input or failure; 2: usage.";
 }  // namespace
 
@@ -32,7 +35,7 @@ int main(int argc, char** argv) {
   return cli::run("pullbounds-simulate", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
                    {"--table", "--object", "--contact", "--class", "--path", "--start", "--distribution",
-                    "--start-bounds", "--tolerance", "-o", "--output"},
+                    "--start-bounds", "--tolerance", "--rates", "-o", "--output"},
                    {});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
     const Table table = Table::open(args.require("--table"));
@@ -68,6 +71,9 @@ int main(int argc, char** argv) {
     const auto truth = motion.simulate({start[0], start[1]}, start[2], path, tol);
     PropagationOptions po;
     po.tolerance = tol;
+    const std::string rates = args.get("--rates").value_or("certified");
+    if (rates != "certified" && rates != "fits") throw cli::UsageError("--rates '" + rates + "': must be certified or fits");
+    po.rates = rates == "fits" ? Rates::Fits : Rates::Certified;
     const auto bounds = propagate_bounds(curves, {start[0], start[1]}, {sb[0], sb[1]}, path, po);
 
     std::ostringstream csv;

@@ -262,14 +262,17 @@ the file and dataset otherwise.)")
 
   m.def(
       "propagate",
-      [](const Curves& curves, py::handle contact_xy, py::handle bounds, py::handle path, double tolerance) {
+      [](const Curves& curves, py::handle contact_xy, py::handle bounds, py::handle path, double tolerance,
+         const std::string& rates) {
         const auto c = numbers_of(contact_xy, 2, "contact_xy (x, y)");
         const auto b = numbers_of(bounds, 2, "bounds (lower, upper)");
         const std::vector<Segment> segments = path_of(path);
         if (!(tolerance >= 1e-14 && tolerance <= 1e-2)) throw py::value_error("tolerance must be in [1e-14, 1e-2] rad");
+        if (rates != "certified" && rates != "fits") throw py::value_error("rates must be 'certified' or 'fits'");
         const BoundPropagator& p = curves.get_propagator();
         PropagationOptions o;
         o.tolerance = tolerance;
+        o.rates = rates == "fits" ? Rates::Fits : Rates::Certified;
         BoundsAlongPath r;
         {
           py::gil_scoped_release release;
@@ -278,6 +281,7 @@ the file and dataset otherwise.)")
         return node_array(r);
       },
       py::arg("curves"), py::arg("contact_xy"), py::arg("bounds"), py::arg("path"), py::arg("tolerance") = 1e-7,
+      py::arg("rates") = "certified",
       R"(Guaranteed orientation bounds along a pull (SPEC 5).
 
 curves: a Curves; contact_xy: the contact's start (x, y), world, m;
@@ -285,7 +289,9 @@ bounds: (lower, upper) of theta at the start, rad (theta: world angle of
 contact -> CoP); path: (n, 2) array of segments (d, phi): length m, world
 heading rad. Returns an (n + 1, 5) array of s, x, y, lower, upper
 (m, m, m, rad, rad): row 0 the start, row i after segment i - 1, the same
-numbers as the C++ BoundPropagator.)");
+numbers as the C++ BoundPropagator. rates: 'certified' (default: the exact
+flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
+(Dormand-Prince at tolerance, rad per step).)");
 
   py::class_<PlanResult>(m, "PlanResult", "Result of pullbounds.plan")
       .def_readonly("status", &PlanResult::status, "'planned', 'no_plan_inside_workspace' or 'no_feasible_contact'")

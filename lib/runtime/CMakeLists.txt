@@ -36,6 +36,7 @@ add_library(pullbounds_runtime SHARED
   src/pull_step.cpp
   src/tabulated_curve.cpp
   src/cell_envelope.cpp
+  src/linear_bound.cpp
   src/cell_domination.cpp
   src/dubins.cpp
   src/pull_ddp.cpp

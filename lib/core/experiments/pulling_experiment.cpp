@@ -133,7 +133,8 @@ std::string pulling_json(const PullingExperimentResult& r) {
   const Stats P = stats(pe), O = stats(oe), W = stats(w), T = stats(ms);
   std::ostringstream js;
   js << "{\n  \"table\": \"" << r.table_path << "\",\n  \"object\": \"" << r.options.object << "\",\n  \"class\": \""
-     << r.class_key << "\",\n  \"seed\": " << r.options.seed << ",\n  \"workspace_m\": [" << num(r.options.workspace.width)
+     << r.class_key << "\",\n  \"rates\": \"" << to_string(r.options.planner.propagation.rates)
+     << "\",\n  \"seed\": " << r.options.seed << ",\n  \"workspace_m\": [" << num(r.options.workspace.width)
      << ", " << num(r.options.workspace.height) << "],\n  \"trials\": " << r.trials.size() << ",\n  \"planned\": "
      << r.planned << ",\n  \"position_error_mm\": {\"mean\": " << num(P.mean) << ", \"std\": " << num(P.std)
      << "},\n  \"orientation_error_deg\": {\"mean\": " << num(O.mean) << ", \"std\": " << num(O.std)

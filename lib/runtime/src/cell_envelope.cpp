@@ -77,12 +77,21 @@ size_t CellEnvelope::cell_of(double r) const {
   return c;
 }
 
-double CellEnvelope::value(double rho) const {
-  // Wrap into [rho_0, rho_0 + 2 pi): the grid spans the circle.
-  const double r0 = rho_.front();
+namespace {
+// rho wrapped into [r0, r1] (the grid spans the circle: r1 = r0 + 2 pi).
+double wrapped(double rho, double r0, double r1) {
   double r = rho;
-  if (r < r0 || r > rho_.back()) r -= 2.0 * kPi * std::floor((r - r0) / (2.0 * kPi));
-  r = std::clamp(r, r0, rho_.back());
+  if (r < r0 || r > r1) r -= 2.0 * kPi * std::floor((r - r0) / (2.0 * kPi));
+  return std::clamp(r, r0, r1);
+}
+}  // namespace
+
+double CellEnvelope::curvature_at(double rho) const {
+  return std::abs(coef_[4 * cell_of(wrapped(rho, rho_.front(), rho_.back())) + 1]);
+}
+
+double CellEnvelope::value(double rho) const {
+  const double r = wrapped(rho, rho_.front(), rho_.back());
   const size_t c = cell_of(r);
   const double* k = &coef_[4 * c];
   const double w = rho_[c + 1] - rho_[c];

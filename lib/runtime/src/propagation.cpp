@@ -29,9 +29,13 @@ std::vector<std::string> PropagationOptions::validate() const {
   return r.take();
 }
 
+const char* to_string(Rates rates) { return rates == Rates::Certified ? "certified" : "fits"; }
+
 BoundPropagator::BoundPropagator(const BoundCurves& curves, int cells)
     : upper_(require_feasible(curves), TabulatedCurve::Side::Upper, cells),
-      lower_(curves, TabulatedCurve::Side::Lower, cells) {}
+      lower_(curves, TabulatedCurve::Side::Lower, cells),
+      linear_upper_(curves, LinearBound::Side::Upper),
+      linear_lower_(curves, LinearBound::Side::Lower) {}
 
 BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const OrientationInterval& start_bounds,
                                            const std::vector<Segment>& path, const PropagationOptions& options) const {
@@ -54,6 +58,20 @@ BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const Orie
       throw std::invalid_argument("segment lengths must be finite and >= 0, headings finite");
     // rho = theta - phi + pi; the curves are periodic, so no wrapping.
     const double shift = M_PI - seg.heading;
+    if (options.rates == Rates::Certified) {
+      // Exact flows of the piecewise-linear bounds (linear_bound.h), each
+      // moved to its safe side; u and l are independent scalar ODEs.
+      long pieces = 0;
+      const double u = linear_upper_.advance(node.bounds.upper + shift, seg.length, &pieces) - shift;
+      const double l = linear_lower_.advance(node.bounds.lower + shift, seg.length, &pieces) - shift;
+      out.steps += static_cast<int>(std::min<long>(pieces, 1 << 30));
+      node.bounds = {l, u};
+      node.s += seg.length;
+      node.x += seg.length * std::cos(seg.heading);
+      node.y += seg.length * std::sin(seg.heading);
+      out.nodes.push_back(node);
+      continue;
+    }
     auto rhs = [&](const std::array<double, 2>& ul) {
       // The fits (smooth): see the header for why not the certified curves.
       return std::array<double, 2>{upper_.fit().value(ul[0] + shift), lower_.fit().value(ul[1] + shift)};

@@ -66,6 +66,9 @@ class CellEnvelope {
   // round-off allowance. Must not be called on an empty envelope.
   double value(double rho) const;
   double max_slope() const { return slope_; }  // S, rad/m per rad
+  const std::vector<double>& grid() const { return rho_; }  // the cell nodes
+  // |k1| of the cell holding rho (wrapped): E'' = -k1 sin(rho) there.
+  double curvature_at(double rho) const;
 
  private:
   size_t cell_of(double rho) const;  // rho in [rho_.front(), rho_.back()]
@@ -85,6 +88,9 @@ class CertifiedCurve {
   // envelope of the cells the fit was proven against. Throws
   // std::invalid_argument for an empty class or malformed cells.
   CertifiedCurve(const BoundCurves& curves, Side side, int cells = 4096);
+  // The cell envelopes in use (empty when the fit alone is used).
+  const CellEnvelope& inner() const { return inner_; }
+  const CellEnvelope& outer() const { return outer_; }
 
   double value(double rho) const {
     const double f = fit_.value(rho);

@@ -28,6 +28,7 @@
 // 2 pi-periodic so rho needs no wrapping either. Thread-safe (pure).
 
 #include "pullbounds/cell_envelope.h"
+#include "pullbounds/linear_bound.h"
 #include "pullbounds/path.h"
 #include "pullbounds/table.h"
 #include "pullbounds/tabulated_curve.h"
@@ -51,7 +52,17 @@ struct OrientationInterval {
 // exact solution of the bound ODEs as far as the estimates do (they bound the
 // 4th-order solution's error; the 5th-order one is kept). Widening costs
 // about tolerance x (steps) rad over a path: ~2e-5 rad over 100 cm at 1e-7.
+// What is integrated (SPEC 5 holds for both):
+//   Fits: the conservative fits, Dormand-Prince with the error control above.
+//   Certified: the continuous piecewise-linear bound of linear_bound.h below
+//     min(fit, cell envelope) up to w^2 terms, integrated EXACTLY piece by
+//     piece (closed-form flow; tolerance and initial_step are not used):
+//     tighter near the equilibrium, and no error estimate to trust.
+enum class Rates { Fits, Certified };
+const char* to_string(Rates rates);  // "fits", "certified"
+
 struct PropagationOptions {
+  Rates rates = Rates::Certified;
   double tolerance = 1e-7;         // rad, local error per accepted step (each bound)
   double initial_step = 0.01;      // m, first trial step
   int max_steps_per_segment = 100000;
@@ -67,7 +78,7 @@ struct BoundsAlongPath {
     OrientationInterval bounds;
   };
   std::vector<Node> nodes;  // nodes[0] = the start, nodes[i] = after segment i-1
-  int steps = 0;            // accepted Runge-Kutta steps
+  int steps = 0;            // accepted Runge-Kutta steps (Rates::Certified: pieces traversed)
   int rejected = 0;         // rejected trial steps
   OrientationInterval final_bounds() const { return nodes.back().bounds; }
 };
@@ -94,9 +105,13 @@ class BoundPropagator {
   // Python); propagate() integrates the fits (see the header).
   const CertifiedCurve& certified_upper() const { return upper_; }
   const CertifiedCurve& certified_lower() const { return lower_; }
+  // What Rates::Certified integrates.
+  const LinearBound& linear_upper() const { return linear_upper_; }
+  const LinearBound& linear_lower() const { return linear_lower_; }
 
  private:
   CertifiedCurve upper_, lower_;
+  LinearBound linear_upper_, linear_lower_;
 };
 
 // One-off convenience: BoundPropagator(curves).propagate(...).
