@@ -1,7 +1,7 @@
 #include "experiments/table1.h"
 
 #include "parallel/parallel_for.h"
-#include "pullbounds/cell_envelope.h"
+#include "pullbounds/linear_bound.h"
 
 #include <cmath>
 #include <cstdio>
@@ -95,7 +95,8 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
     const FourierSeries& fit = upper ? job.curves->upper : job.curves->lower;
     c.samples = distance_to_converge(sampled, options);
     c.fourier = distance_to_converge([&fit](double r) { return fit.value(r); }, options);
-    const CertifiedCurve certified(*job.curves, upper ? CertifiedCurve::Side::Upper : CertifiedCurve::Side::Lower);
+    // What the propagation integrates by default (Rates::Certified).
+    const LinearBound certified(*job.curves, upper ? LinearBound::Side::Upper : LinearBound::Side::Lower);
     c.certified = distance_to_converge([&certified](double r) { return certified.value(r); }, options);
     auto relative = [&](const ConvergenceDistance& d) {
       if (c.samples.usable() && d.usable()) return std::abs(d.distance - c.samples.distance) / c.samples.distance;

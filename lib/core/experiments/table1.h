@@ -4,7 +4,7 @@
 // family, for every class and both bounds, once from the sampled curves
 // (linear interpolation of the table's rho samples), once from the
 // Fourier fits and once from the certified curves (min of fit and cell
-// envelope, pullbounds/cell_envelope.h); mean and sample
+// envelope, as the propagation integrates them: pullbounds/linear_bound.h); mean and sample
 // standard deviation per family, class and bound. Configurations whose class is empty (SPEC 3) are excluded from the
 // cell and counted (`excluded`); configurations whose bound never brings rho
 // down to 1 degree are counted as `not_converged` and excluded too.
