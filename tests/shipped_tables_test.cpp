@@ -1,13 +1,14 @@
 // The shipped tables keep their promise off every grid (the certified-tables acceptance
-// test): at held-out rho the fits, and the certified curves the propagation
-// integrates (min of fit and cell envelope, cell_envelope.h), are never on
-// the unsafe side of a direct solve (fast solver, same discretisation as the table, rebuilt from the
+// test): at held-out rho the fits, the certified curves (min of fit and cell
+// envelope, cell_envelope.h) and the piecewise-linear bound the propagation
+// integrates (linear_bound.h) are never on the unsafe side of a direct solve (fast solver, same discretisation as the table, rebuilt from the
 // config the table records). The rho are ours, not the sweep's: uniform
 // random, log-spaced toward 0 and pi from both sides, and clusters around the
 // steepest steps of each sampled curve.
 #include "config/config.h"
 #include "model/object_model.h"
 #include "pullbounds/cell_envelope.h"
+#include "pullbounds/linear_bound.h"
 #include "pullbounds/table.h"
 #include "solve/fast_solver.h"
 
@@ -69,6 +70,7 @@ void check_table(const std::string& name, int contacts_per_object, int uniform) 
         const auto set = models[o].support_set(k, cfg.classes[c]);
         solve::FastSolver fast(solve::FastOptions{1e-12});
         const CertifiedCurve cu(curves, CertifiedCurve::Side::Upper), cl(curves, CertifiedCurve::Side::Lower);
+        const LinearBound pu(curves, LinearBound::Side::Upper), pl(curves, LinearBound::Side::Lower);
         EXPECT_TRUE(cu.uses_cells() && cl.uses_cells()) << spec.name << " contact " << k;
         for (double r : held_out_rho(curves, entry.contacts[k].rho, rng, uniform)) {
           const solve::BoundResult b = fast.solve(set, r);
@@ -88,6 +90,11 @@ void check_table(const std::string& name, int contacts_per_object, int uniform) 
           EXPECT_LE(unsafe_certified, kUnsafeTolerance)
               << name << " " << spec.name << " contact " << k << " " << curves.class_key << " rho " << r
               << ": solve [" << b.omega_lo << ", " << b.omega_hi << "], certified [" << lo << ", " << hi << "]";
+          // What the propagation integrates (linear_bound.h) as well.
+          EXPECT_LE(std::max(b.omega_hi - pu.value(r), pl.value(r) - b.omega_lo), kUnsafeTolerance)
+              << name << " " << spec.name << " contact " << k << " " << curves.class_key << " rho " << r
+              << ": solve [" << b.omega_lo << ", " << b.omega_hi << "], linear [" << pl.value(r) << ", "
+              << pu.value(r) << "]";
           // Never looser than the fits (up to the tabulation's shift, ~1e-8).
           EXPECT_LE(hi, curves.upper.value(r) + 1e-6);
           EXPECT_GE(lo, curves.lower.value(r) - 1e-6);
