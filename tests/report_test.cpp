@@ -21,6 +21,7 @@ namespace {
 
 using pullbounds::experiments::ConvergenceStatus;
 using pullbounds::experiments::distance_to_converge;
+using pullbounds::experiments::distance_to_converge_flow;
 using pullbounds::experiments::linear_interpolant;
 
 const double kStart = M_PI / 2, kStop = M_PI / 180;
@@ -33,6 +34,20 @@ TEST(ConvergenceDistance, MatchesTheClosedFormForASineBound) {
     ASSERT_TRUE(d.usable()) << d.message;
     EXPECT_NEAR(d.distance, std::log(std::tan(kStart / 2) / std::tan(kStop / 2)) / k, 1e-9) << k;
   }
+}
+
+// Given the flow instead of the rate: the same closed form from the exact
+// flow tan(rho/2) = tan(rho0/2) exp(-k s), and a flow that never reaches
+// the stopping angle (it stalls at 0.5 rad) is reported as such.
+TEST(ConvergenceDistance, FlowGivesTheClosedFormToo) {
+  for (double k : {3.0, 11.0, 40.0}) {
+    const auto d = distance_to_converge_flow(
+        [k](double r, double s) { return 2.0 * std::atan(std::tan(0.5 * r) * std::exp(-k * s)); });
+    ASSERT_TRUE(d.usable()) << d.message;
+    EXPECT_NEAR(d.distance, std::log(std::tan(kStart / 2) / std::tan(kStop / 2)) / k, 1e-9) << k;
+  }
+  const auto stall = distance_to_converge_flow([](double r, double s) { return 0.5 + (r - 0.5) * std::exp(-s); });
+  EXPECT_FALSE(stall.usable());
 }
 
 // A piecewise-linear gamma (the sampled curves' interpolant) has the exact

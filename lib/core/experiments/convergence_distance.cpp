@@ -19,13 +19,20 @@ const char* to_string(ConvergenceStatus status) {
 
 ConvergenceDistance distance_to_converge(const std::function<double(double)>& gamma,
                                          const ConvergenceOptions& o) {
+  const double hint = 0.001;
+  return distance_to_converge_flow(
+      [&](double from, double length) {
+        double h = hint;
+        return integrate_autonomous(gamma, from, length, o.tolerance, h, 10000000);
+      },
+      o);
+}
+
+ConvergenceDistance distance_to_converge_flow(const std::function<double(double, double)>& advance,
+                                              const ConvergenceOptions& o) {
   if (!(o.start > o.stop)) throw std::invalid_argument("distance_to_converge: start must exceed stop");
   ConvergenceDistance out;
-  double s = 0.0, rho = o.start, chunk = 0.005, hint = 0.001;
-  auto advance = [&](double from, double length) {
-    double h = hint;
-    return integrate_autonomous(gamma, from, length, o.tolerance, h, 10000000);
-  };
+  double s = 0.0, rho = o.start, chunk = 0.005;
   while (s < o.max_distance) {
     const double next = advance(rho, chunk);
     if (next > o.stop) {

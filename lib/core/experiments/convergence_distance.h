@@ -40,6 +40,12 @@ struct ConvergenceDistance {
 ConvergenceDistance distance_to_converge(const std::function<double(double)>& gamma,
                                          const ConvergenceOptions& options = {});
 
+// The same with the flow given instead of the rate: advance(rho, length) is
+// rho after pulling `length` metres (e.g. LinearBound::advance, exact);
+// options.tolerance is then not used.
+ConvergenceDistance distance_to_converge_flow(const std::function<double(double, double)>& advance,
+                                              const ConvergenceOptions& options = {});
+
 // Piecewise-linear interpolation of samples (rho ascending, same length);
 // outside [rho.front(), rho.back()] the end value is held.
 std::function<double(double)> linear_interpolant(std::vector<double> rho, std::vector<double> values);

@@ -95,9 +95,10 @@ Table1 compute_table1(const std::vector<TableSource>& sources, const Convergence
     const FourierSeries& fit = upper ? job.curves->upper : job.curves->lower;
     c.samples = distance_to_converge(sampled, options);
     c.fourier = distance_to_converge([&fit](double r) { return fit.value(r); }, options);
-    // What the propagation integrates by default (Rates::Certified).
+    // What the propagation integrates by default (Rates::Certified), by its exact flow.
     const LinearBound certified(*job.curves, upper ? LinearBound::Side::Upper : LinearBound::Side::Lower);
-    c.certified = distance_to_converge([&certified](double r) { return certified.value(r); }, options);
+    c.certified = distance_to_converge_flow([&certified](double r, double s) { return certified.advance(r, s); },
+                                            options);
     auto relative = [&](const ConvergenceDistance& d) {
       if (c.samples.usable() && d.usable()) return std::abs(d.distance - c.samples.distance) / c.samples.distance;
       if (c.samples.usable() != d.usable()) return std::numeric_limits<double>::infinity();
