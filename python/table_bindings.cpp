@@ -181,7 +181,7 @@ void bind_table(py::module_& m) {
 upper(rho) / lower(rho): the conservative fits alpha_hat >= omega_hi and
 beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); certified_upper /
 certified_lower: the tighter min(fit, cell envelope) / max(...), also
-proven at every rho (propagate() integrates the fits); rho in rad (a float
+proven at every rho (propagate() integrates them by default); rho in rad (a float
 or an array of any shape), result in rad per metre of contact travel (CCW
 positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
       .def("upper", [](const Curves& c, py::handle rho) { return evaluate_fit(c, c.curves->upper, rho); },
