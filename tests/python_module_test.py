@@ -111,6 +111,17 @@ class Propagate(unittest.TestCase):
             np.testing.assert_allclose(got[:, j], sim[name], rtol=1e-12, atol=1e-12, err_msg=name)
         # The bounds contain each other's order and never cross.
         self.assertTrue(np.all(got[:, 3] <= got[:, 4]))
+        # Dormand-Prince on the fits agrees with the CLI's --rates fits as well.
+        out_fits = os.path.join(WORK, "sim_fits.csv")
+        rc, _, err = run("pullbounds-simulate", "--table", ACRYLIC, "--object", "acrylic", "--contact", "2",
+                         "--class", "fraction:0.25", "--path", csv, "--start", "0.3,0.2,0.1",
+                         "--start-bounds", "-0.2,0.4", "--tolerance", "1e-7", "--rates", "fits", "-o", out_fits)
+        self.assertEqual(rc, 0, err)
+        sim_fits = np.genfromtxt(out_fits, delimiter=",", names=True)
+        fits = pb.propagate(c, (0.3, 0.2), (-0.2, 0.4), path, rates="fits")
+        np.testing.assert_allclose(fits[:, 4], sim_fits["upper"], rtol=1e-12, atol=1e-12)
+        with self.assertRaises(ValueError):
+            pb.propagate(c, (0.3, 0.2), (-0.2, 0.4), path, rates="exact")
 
     def test_bad_paths_raise_value_error(self):
         c = pb.Table.open(ACRYLIC).curves("acrylic", 0, "exact")
