@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace pullbounds {
 namespace {
@@ -102,20 +103,28 @@ double CellEnvelope::value(double rho) const {
   return side_ == Side::Upper ? e + pad : e - pad;
 }
 
+CellEnvelopes proven_envelopes(const BoundCurves& curves, CellEnvelope::Side side) {
+  CellEnvelopes e;
+  if (curves.cell_rho.empty()) return e;  // schema 1.x: no cells
+  const bool upper = side == CellEnvelope::Side::Upper;
+  e.inner = CellEnvelope(curves.cell_rho, upper ? curves.cell_upper : curves.cell_lower, curves.cell_status, side);
+  if (curves.dominates == "outer") {
+    e.outer = CellEnvelope(curves.outer_cell_rho, upper ? curves.outer_cell_upper : curves.outer_cell_lower,
+                           curves.outer_cell_status, side);
+    // The cell bound must hold for the continuous object too: without the
+    // outer envelope the inner one alone does not, so neither is used.
+    if (e.outer.empty()) e.inner = CellEnvelope();
+  }
+  return e;
+}
+
 CertifiedCurve::CertifiedCurve(const BoundCurves& curves, Side side, int cells) : side_(side) {
   if (!curves.feasible)
     throw EmptyClassError("class '" + curves.class_key + "' is empty at this contact: no bounds");
-  const bool upper = side == Side::Upper;
-  fit_ = TabulatedCurve(upper ? curves.upper : curves.lower, side, cells);
-  if (curves.cell_rho.empty()) return;  // schema 1.x: no cells
-  inner_ = CellEnvelope(curves.cell_rho, upper ? curves.cell_upper : curves.cell_lower, curves.cell_status, side);
-  if (curves.dominates == "outer") {
-    outer_ = CellEnvelope(curves.outer_cell_rho, upper ? curves.outer_cell_upper : curves.outer_cell_lower,
-                          curves.outer_cell_status, side);
-    // The cell bound must hold for the continuous object too: without the
-    // outer envelope the inner one alone does not, so neither is used.
-    if (outer_.empty()) inner_ = CellEnvelope();
-  }
+  fit_ = TabulatedCurve(side == Side::Upper ? curves.upper : curves.lower, side, cells);
+  CellEnvelopes e = proven_envelopes(curves, side);
+  inner_ = std::move(e.inner);
+  outer_ = std::move(e.outer);
 }
 
 }  // namespace pullbounds

@@ -35,9 +35,9 @@ LinearBound::LinearBound(const BoundCurves& curves, Side side, int grid) : side_
   const bool upper = side == Side::Upper;
   const double sigma = upper ? 1.0 : -1.0;
   const FourierSeries& f = upper ? curves.upper : curves.lower;
-  // The envelopes CertifiedCurve would use (its rules: outer too for dominate: outer).
-  const CertifiedCurve cc(curves, upper ? CertifiedCurve::Side::Upper : CertifiedCurve::Side::Lower, 16);
-  const CellEnvelope &inner = cc.inner(), &outer = cc.outer();
+  const CellEnvelopes envelopes =
+      proven_envelopes(curves, upper ? CellEnvelope::Side::Upper : CellEnvelope::Side::Lower);
+  const CellEnvelope &inner = envelopes.inner, &outer = envelopes.outer;
   uses_cells_ = !inner.empty();
   // Nodes: the uniform grid and every cell node, merged.
   std::vector<double> all;

@@ -80,6 +80,16 @@ class CellEnvelope {
   double magnitude_ = 0;  // largest |k0| + |k1| + |ramps| of a cell: the round-off scale
 };
 
+// The envelopes a curve's fit was proven against: the inner cells', and the
+// outer cells' too for dominate: outer; both empty when the fit alone must
+// serve (no cells, an uncertified cell, or no outer envelope for an outer
+// table: the inner one alone does not bound the continuous object). Throws
+// std::invalid_argument for malformed cells.
+struct CellEnvelopes {
+  CellEnvelope inner, outer;
+};
+CellEnvelopes proven_envelopes(const BoundCurves& curves, CellEnvelope::Side side);
+
 class CertifiedCurve {
  public:
   using Side = TabulatedCurve::Side;
