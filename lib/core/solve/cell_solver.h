@@ -137,7 +137,7 @@ struct CellOptions {
   // Adaptive refinement: a constant cell whose excess over the larger point
   // value at its ends (upper; smaller for lower) exceeds
   // refine_tolerance + refine_relative |omega| is halved, at most
-  // max_refine_depth times (0: never). Near the COR the curvature lift grows
+  // max_refine_depth times (0: never; gross cells: max_gross_depth below). Near the COR the curvature lift grows
   // like r^3 / D^2 and a cell can carry 10+ rad/m of excess; each halving
   // cuts that part ~4x.
   double refine_tolerance = 1e-2;  // rad/m
