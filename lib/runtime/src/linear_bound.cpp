@@ -56,7 +56,10 @@ LinearBound::LinearBound(const BoundCurves& curves, Side side, int grid) : side_
   const size_t n = x_.size() - 1;
   // Per interval the lower (sigma-smaller) of two valid lines, as its end values.
   const double m2 = series_curvature_bound(f);
-  const double fit_pad = 1e-12 * (1.0 + coefficient_sum(f));
+  // Round-off, and the fit's kinks at 0 and +-pi should a merged node sit up
+  // to kMergeNodes beside them (slope jumps |kink_zero|, |kink_pi|).
+  const double fit_pad = 1e-12 * (1.0 + coefficient_sum(f)) +
+                         2.0 * kMergeNodes * (std::abs(f.kink_zero) + std::abs(f.kink_pi));
   const double straddle = 4.0 * kMergeNodes * std::max(inner.empty() ? 0.0 : inner.max_slope(),
                                                        outer.empty() ? 0.0 : outer.max_slope());
   std::vector<double> la(n), lb(n);
