@@ -8,22 +8,24 @@
 //
 //   u' = alpha_hat(u - phi + pi),   l' = beta_hat(l - phi + pi).
 //
-// Because alpha_hat >= alpha >= omega >= beta >= beta_hat at every rho (the
-// conservative fit), l(0) <= theta(0) <= u(0) implies l(s) <= theta(s) <= u(s)
-// for all s (comparison argument). This module integrates u and l accurately
-// with an embedded Dormand-Prince 5(4) Runge-Kutta method and step-size
-// control on the local error (absolute, radians). The right-hand sides are the
-// fits resampled as conservative cubic tables (tabulated_curve.h: shifted to
-// the safe side by their certified interpolation error), so the comparison
-// argument still holds and a step costs a few ns.
-// Not (yet) the tighter certified curves of cell_envelope.h (min of fit and
-// cell envelope): they are continuous but kinked at every cell node (~3500
-// per MIT curve), which defeats the step-size control's error estimate.
-// Measured on make bench's 160 acrylic paths: at tolerance 1e-7 the interval
-// missed the 1e-12 solution on 108 paths, by up to 1.5e-5 rad (0 of 160 with
-// the fits), at 7x the time. A piecewise-linear majorant integrated exactly
-// piece by piece (u' = p + q u has a closed form) would use them soundly. The first-order step of the
-// planner (pull_step.h) is for optimisation only. Angles are unwrapped: u, l
+// Because alpha_hat >= alpha >= omega >= beta >= beta_hat at every rho (any
+// bound the table proves), l(0) <= theta(0) <= u(0) implies l(s) <= theta(s)
+// <= u(s) for all s (comparison argument; the right-hand sides are
+// continuous). Two right-hand sides (PropagationOptions::rates):
+//   Certified (default): the piecewise-linear bound of linear_bound.h above
+//     the certified curves min(fit, cell envelope) (cell_envelope.h), whose
+//     flow is computed exactly piece by piece (u' = p + q u has a closed
+//     form): no step-size control, no error estimate to trust.
+//   Fits: the fits resampled as conservative cubic tables (tabulated_curve.h:
+//     shifted to the safe side by their certified interpolation error),
+//     integrated by an embedded Dormand-Prince 5(4) method with step-size
+//     control on the local error (absolute, radians), each step's estimate
+//     added to the safe side.
+// Why not Dormand-Prince on the certified curves: they are kinked at every
+// cell node (~3500 per MIT curve), which its error estimate does not see
+// (make bench's 160 acrylic paths: at tolerance 1e-7 the interval missed the
+// 1e-12 solution on 108 paths, by up to 1.5e-5 rad). The first-order step of
+// the planner (pull_step.h) is for optimisation only. Angles are unwrapped: u, l
 // and theta are continuous reals, never wrapped to (-pi, pi]; the series are
 // 2 pi-periodic so rho needs no wrapping either. Thread-safe (pure).
 
@@ -101,8 +103,7 @@ class BoundPropagator {
   const TabulatedCurve& upper() const { return upper_.fit(); }  // >= alpha_hat
   const TabulatedCurve& lower() const { return lower_.fit(); }  // <= beta_hat
   // The certified curves min(fit, cell envelope) resp. max (cell_envelope.h):
-  // bounds at every rho, never looser than the fits, for evaluation (Table I,
-  // Python); propagate() integrates the fits (see the header).
+  // bounds at every rho, never looser than the fits (evaluation: Python).
   const CertifiedCurve& certified_upper() const { return upper_; }
   const CertifiedCurve& certified_lower() const { return lower_; }
   // What Rates::Certified integrates.
