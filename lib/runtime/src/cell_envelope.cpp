@@ -1,6 +1,7 @@
 #include "pullbounds/cell_envelope.h"
 
 #include "pullbounds/angles.h"
+#include "pullbounds/node_grid.h"
 
 #include <cmath>
 #include <limits>
@@ -35,19 +36,21 @@ CellEnvelope::CellEnvelope(const std::vector<double>& rho, const std::vector<dou
   for (int32_t s : status)
     if (s != 0) return;  // an uncertified cell: no envelope (empty)
   const double sigma = side == Side::Upper ? 1.0 : -1.0;
-  auto at = [&](size_t c, double r) { return cert[2 * c] + cert[2 * c + 1] * std::sin(r); };
-  // V_j: the stricter (sigma-larger) of the two cells' certificates at node j;
-  // the end nodes are one node of the circle.
-  std::vector<double> V(n + 1);
-  for (size_t j = 1; j < n; ++j) V[j] = sigma * std::max(sigma * at(j - 1, rho[j]), sigma * at(j, rho[j]));
-  V[0] = V[n] = sigma * std::max(sigma * at(0, rho[0]), sigma * at(n - 1, rho[n]));
+  // Each cell's certificate at its two ends, and V_j: the stricter
+  // (sigma-larger) of the two cells' at node j (the end nodes are one node).
+  std::vector<double> ua(n), ub(n);
+  for (size_t c = 0; c < n; ++c) {
+    ua[c] = cert[2 * c] + cert[2 * c + 1] * std::sin(rho[c]);
+    ub[c] = cert[2 * c] + cert[2 * c + 1] * std::sin(rho[c + 1]);
+  }
+  const std::vector<double> V = detail::join_at_nodes(ua, ub, sigma);
   rho_ = rho;
   coef_.resize(4 * n);
   for (size_t c = 0; c < n; ++c) {
     const double w = rho[c + 1] - rho[c];
     // Ramps on the safe side (>= 0 after sigma): rounding in V - u cannot flip them.
-    const double a = sigma * std::max(0.0, sigma * (V[c] - at(c, rho[c])));
-    const double b = sigma * std::max(0.0, sigma * (V[c + 1] - at(c, rho[c + 1])));
+    const double a = sigma * std::max(0.0, sigma * (V[c] - ua[c]));
+    const double b = sigma * std::max(0.0, sigma * (V[c + 1] - ub[c]));
     coef_[4 * c] = cert[2 * c];
     coef_[4 * c + 1] = cert[2 * c + 1];
     coef_[4 * c + 2] = a;
@@ -55,24 +58,12 @@ CellEnvelope::CellEnvelope(const std::vector<double>& rho, const std::vector<dou
     slope_ = std::max(slope_, std::abs(cert[2 * c + 1]) + std::abs(b - a) / w);
     magnitude_ = std::max(magnitude_, std::abs(cert[2 * c]) + std::abs(cert[2 * c + 1]) + std::abs(a) + std::abs(b));
   }
-  // Buckets: uniform over the grid, each pointing at the cell holding its start.
-  const size_t nb = std::min<size_t>(4 * n, size_t{1} << 20);
-  bucket_.resize(nb);
-  bucket_scale_ = static_cast<double>(nb) / (rho.back() - rho.front());
-  size_t c = 0;
-  for (size_t k = 0; k < nb; ++k) {
-    const double start = rho.front() + static_cast<double>(k) / bucket_scale_;
-    while (c + 1 < n && rho[c + 1] <= start) ++c;
-    bucket_[k] = static_cast<uint32_t>(c);
-  }
+  buckets_ = detail::NodeBuckets(rho, size_t{1} << 20);
 }
 
 size_t CellEnvelope::cell_of(double r) const {
   const size_t n = rho_.size() - 1;
-  const double x = (r - rho_.front()) * bucket_scale_;
-  size_t k = x <= 0.0 ? 0 : static_cast<size_t>(x);
-  if (k >= bucket_.size()) k = bucket_.size() - 1;
-  size_t c = bucket_[k];
+  size_t c = buckets_.start(r);
   while (c + 1 < n && r > rho_[c + 1]) ++c;
   while (c > 0 && r < rho_[c]) --c;
   return c;

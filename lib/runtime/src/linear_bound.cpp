@@ -3,6 +3,7 @@
 #include "pullbounds/angles.h"
 #include "pullbounds/cell_domination.h"
 #include "pullbounds/cell_envelope.h"
+#include "pullbounds/node_grid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -62,24 +63,36 @@ LinearBound::LinearBound(const BoundCurves& curves, Side side, int grid) : side_
                          2.0 * kMergeNodes * (std::abs(f.kink_zero) + std::abs(f.kink_pi));
   const double straddle = 4.0 * kMergeNodes * std::max(inner.empty() ? 0.0 : inner.max_slope(),
                                                        outer.empty() ? 0.0 : outer.max_slope());
+  // The fit and the envelopes at every node, once (both continuous there).
+  std::vector<double> fv(n + 1), iv, ov;
+  for (size_t j = 0; j <= n; ++j) fv[j] = f.value(x_[j]);
+  auto node_values = [&](const CellEnvelope& e, std::vector<double>& out) {
+    if (e.empty()) return;
+    out.resize(n + 1);
+    for (size_t j = 0; j <= n; ++j) out[j] = e.value(x_[j]);
+  };
+  if (uses_cells_) {
+    node_values(inner, iv);
+    node_values(outer, ov);
+  }
   std::vector<double> la(n), lb(n);
   for (size_t c = 0; c < n; ++c) {
     const double a = x_[c], b = x_[c + 1], w = b - a, mid = 0.5 * (a + b);
     const double mf = m2 * w * w / 8.0 + fit_pad;
-    double fa = f.value(a) + sigma * mf, fb = f.value(b) + sigma * mf;
+    double fa = fv[c] + sigma * mf, fb = fv[c + 1] + sigma * mf;
     if (uses_cells_) {
-      auto lifted = [&](const CellEnvelope& e, double& ea, double& eb) {
-        ea = e.value(a);
-        eb = e.value(b);
+      auto lifted = [&](const CellEnvelope& e, const std::vector<double>& ev, double& ea, double& eb) {
+        ea = ev[c];
+        eb = ev[c + 1];
         const double me = e.curvature_at(mid) * w * w / 8.0 + 1e-12 * (1.0 + std::abs(ea) + std::abs(eb)) + straddle;
         ea += sigma * me;
         eb += sigma * me;
       };
       double ea, eb;
-      lifted(inner, ea, eb);
+      lifted(inner, iv, ea, eb);
       if (!outer.empty()) {
         double oa, ob;
-        lifted(outer, oa, ob);
+        lifted(outer, ov, oa, ob);
         ea = sigma * std::max(sigma * ea, sigma * oa);
         eb = sigma * std::max(sigma * eb, sigma * ob);
       }
@@ -91,9 +104,7 @@ LinearBound::LinearBound(const BoundCurves& curves, Side side, int grid) : side_
     la[c] = fa;
     lb[c] = fb;
   }
-  v_.assign(n + 1, 0.0);
-  for (size_t j = 1; j < n; ++j) v_[j] = sigma * std::max(sigma * lb[j - 1], sigma * la[j]);
-  v_[0] = v_[n] = sigma * std::max(sigma * la[0], sigma * lb[n - 1]);
+  v_ = detail::join_at_nodes(la, lb, sigma);
   for (double v : v_)
     if (!std::isfinite(v)) throw std::invalid_argument("LinearBound: non-finite bound (fit or cells)");
   // The distance to cross each whole piece, where P keeps one sign on it
@@ -104,24 +115,13 @@ LinearBound::LinearBound(const BoundCurves& curves, Side side, int grid) : side_
     if (v_[c] > 0.0 && v_[c + 1] > 0.0) cross_[c] = w / v_[c] * log1p_ratio((v_[c + 1] - v_[c]) / v_[c]);
     if (v_[c] < 0.0 && v_[c + 1] < 0.0) cross_[c] = -w / v_[c + 1] * log1p_ratio((v_[c] - v_[c + 1]) / v_[c + 1]);
   }
-  const size_t nb = std::min<size_t>(4 * n, size_t{1} << 22);
-  bucket_.resize(nb);
-  bucket_scale_ = static_cast<double>(nb) / (2.0 * kPi);
-  size_t c = 0;
-  for (size_t k = 0; k < nb; ++k) {
-    const double start = -kPi + static_cast<double>(k) / bucket_scale_;
-    while (c + 1 < n && x_[c + 1] <= start) ++c;
-    bucket_[k] = static_cast<uint32_t>(c);
-  }
+  buckets_ = detail::NodeBuckets(x_, size_t{1} << 22);
 }
 
 // forward: the piece [x_c, x_c+1) holding r; backward: (x_c, x_c+1].
 size_t LinearBound::piece_of(double r, bool forward) const {
   const size_t n = x_.size() - 1;
-  const double y = (r + kPi) * bucket_scale_;
-  size_t k = y <= 0.0 ? 0 : static_cast<size_t>(y);
-  if (k >= bucket_.size()) k = bucket_.size() - 1;
-  size_t c = bucket_[k];
+  size_t c = buckets_.start(r);
   while (c > 0 && r < x_[c]) --c;
   while (c + 1 < n && r >= x_[c + 1]) ++c;
   if (!forward && c > 0 && r == x_[c]) --c;

@@ -41,6 +41,7 @@
 
 #include "pullbounds/table.h"
 #include "pullbounds/tabulated_curve.h"
+#include "pullbounds/node_grid.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -75,8 +76,8 @@ class CellEnvelope {
   Side side_ = Side::Upper;
   std::vector<double> rho_;
   std::vector<double> coef_;    // 4 per cell: k0, k1, ramp at the left node, ramp at the right node
-  std::vector<uint32_t> bucket_;  // first cell that can hold a rho of each uniform bucket
-  double bucket_scale_ = 0, slope_ = 0;
+  detail::NodeBuckets buckets_;
+  double slope_ = 0;
   double magnitude_ = 0;  // largest |k0| + |k1| + |ramps| of a cell: the round-off scale
 };
 

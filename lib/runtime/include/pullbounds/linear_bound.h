@@ -34,6 +34,7 @@
 // shift of rho by the heading can lose.
 // Thread-safe after construction (pure).
 
+#include "pullbounds/node_grid.h"
 #include "pullbounds/table.h"
 
 #include <cstdint>
@@ -66,8 +67,7 @@ class LinearBound {
   bool uses_cells_ = false;
   std::vector<double> x_, v_;  // nodes (x_0 = -pi, x_n = pi) and P there
   std::vector<double> cross_;  // distance to cross piece c where P keeps its sign there, else -1
-  std::vector<uint32_t> bucket_;
-  double bucket_scale_ = 0;
+  detail::NodeBuckets buckets_;
 };
 
 }  // namespace pullbounds
