@@ -201,3 +201,56 @@ TEST(ThreeRowSimplex, DualPathAgreesWithThePrimalOnBoxedProblems) {
   EXPECT_GT(infeasible, 20);
   EXPECT_GT(dual_solves, optimal * 9 / 10);  // the fallback is the exception
 }
+
+// The dual ratio test selects over the candidates at or below a threshold
+// estimated from a sample of the columns, and over every candidate when that
+// set does not hold the turn. On problems the size of the solver's real ones
+// (grids of 200-2500 points, equal caps 1/(f n), moment-like costs with the
+// ties a symmetric grid makes, a root search's slowly moving costs, cold
+// and warm), both the partial and the complete selections must occur, and
+// every optimum must equal the primal path's.
+TEST(ThreeRowSimplex, PartialRatioTestsAgreeWithThePrimalOnLargeGrids) {
+  pullbounds::geometry::Random rng(23);
+  int ratio_tests = 0, full_ratio_tests = 0, optimal = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const int side = 14 + 3 * trial;  // 196 .. 5041 points
+    const int n = side * side;
+    std::vector<double> x, y, u, c(static_cast<size_t>(n));
+    for (int i = 0; i < side; ++i)
+      for (int k = 0; k < side; ++k) {
+        x.push_back(-1.0 + 2.0 * (i + 0.5) / side);
+        y.push_back(-1.0 + 2.0 * (k + 0.5) / side);
+      }
+    const double f = rng.uniform(0.1, 0.9);
+    u.assign(static_cast<size_t>(n), 1.0 / (f * n));
+    // A CoP the class can have: the f-share of the square nearest a side has
+    // its centroid 1 - f from the centre, so |b1|, |b2| <= (1 - f) / 2 holds.
+    const double reach = 0.5 * (1.0 - f);
+    const Eigen::Vector3d b(1.0, rng.uniform(-reach, reach), trial % 3 == 0 ? 0.0 : rng.uniform(-reach, reach));
+    const double range = trial % 4 == 1 ? rng.uniform(0.0, 0.05) : 0.0;
+    ThreeRowSimplex dual, primal;
+    primal.set_method(ThreeRowSimplex::Method::Primal);
+    const double cx = rng.uniform(-3, 3);
+    for (int step = 0; step < 10; ++step) {
+      // A centre of rotation approaching the object, as a root search's
+      // steps do: costs |p - centre| (equal on the grid's symmetric pairs).
+      const double cy = 4.0 / (1.0 + step) * (trial % 2 ? 1 : -1);
+      for (int j = 0; j < n; ++j) c[static_cast<size_t>(j)] = std::hypot(x[j] - cx, y[j] - cy);
+      const ThreeRowSimplex::Columns cols{x.data(), y.data(), u.data(), n, range, range};
+      const auto sd = dual.solve(cols, c.data(), b);
+      const auto sp = primal.solve(cols, c.data(), b);
+      ASSERT_EQ(sd, sp) << trial << " step " << step;
+      ASSERT_EQ(sd, ThreeRowSimplex::Status::Optimal) << trial << " step " << step;
+      ++optimal;
+      EXPECT_TRUE(dual.used_dual()) << trial << " step " << step;
+      EXPECT_NEAR(dual.objective(), primal.objective(), 1e-9 * (1.0 + std::abs(primal.objective())))
+          << trial << " step " << step;
+      ratio_tests += dual.ratio_tests();
+      full_ratio_tests += dual.full_ratio_tests();
+    }
+  }
+  EXPECT_EQ(optimal, 240);
+  EXPECT_GT(ratio_tests, 500);
+  EXPECT_GT(full_ratio_tests, 0);                   // the fallback ran, and agreed
+  EXPECT_LT(full_ratio_tests, ratio_tests / 4);     // the partial selection is the rule
+}

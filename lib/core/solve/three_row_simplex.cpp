@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace pullbounds::solve {
@@ -16,6 +17,25 @@ constexpr double kDegenerateStep = 1e-14;
 // Dual path: pivots before falling back to the primal simplex. Warm-started
 // solves need a handful; a cold start one per basic column plus the rows.
 constexpr int kDualIterationCap = 200;
+// The dual ratio test's histogram: bucket b > 0 holds the ratios in
+// [2^(b - 50), 2^(b - 49)), bucket 0 every ratio below 2^-49 (zeros too), the
+// top bucket every ratio from 2^13 up (+inf too): there the selection takes
+// every candidate.
+constexpr int kRatioBuckets = 64;
+constexpr int kRatioExponentFloor = 1023 - 50;
+// The histogram samples every kSampleStride-th column and asks for
+// kSampleSafety times the slope (a threshold too low costs a second gather).
+constexpr int kSampleStride = 8;
+constexpr double kSampleSafety = 2.0;
+// Relative margin of the gathering limit over the threshold (see gather_candidates).
+constexpr double kLimitMargin = 1e-12;
+
+inline int ratio_bucket(double ratio) {
+  uint64_t bits;
+  std::memcpy(&bits, &ratio, sizeof bits);
+  const int e = static_cast<int>((bits >> 52) & 0x7ff) - kRatioExponentFloor;  // |ratio|'s biased exponent
+  return std::clamp(e, 0, kRatioBuckets - 1);
+}
 
 // Dantzig pricing over the n real columns, vectorised: gain[j] = the
 // improvement rate of moving column j off its bound (d_j = c_j - pi . a_j,
@@ -50,14 +70,16 @@ double price_columns(const double* __restrict cost, const double* __restrict x, 
 
 // The dual ratio test's per-column arithmetic, vectorised (clones as above):
 // for row r of B^-1 (r0, r1, r2) and duals (p0, p1, p2), column j's pivot
-// alpha_j, its reduced cost, and whether moving it off its bound helps
-// (take_j); ratio_j = max(d_j, 0) / |alpha_j|, weight_j = |alpha_j| u_j. The
-// same operations per column as the scalar loop it replaced.
+// |alpha_j| and, for the columns whose move off their bound helps, the
+// numerator of their ratio max(d_j, 0) (+inf for the others: never a
+// candidate). No division here: the ratio test compares d_j <= t |alpha_j|
+// and divides only for the few candidates it keeps. The same operations per
+// column as the scalar loop it replaced.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void dual_candidates(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
                      const double* __restrict up, const int8_t* __restrict st, int n, double r0, double r1, double r2,
-                     double p0, double p1, double p2, double toward, double pivot_floor, double* __restrict ratio,
-                     double* __restrict weight, double* __restrict pivot, int8_t* __restrict take) {
+                     double p0, double p1, double p2, double toward, double pivot_floor, double* __restrict numerator,
+                     double* __restrict pivot) {
   for (int j = 0; j < n; ++j) {
     const double s = st[j];  // 0 lower, 1 upper, 2 basic
     const double u = up[j];
@@ -67,10 +89,8 @@ void dual_candidates(const double* __restrict cost, const double* __restrict x, 
     const double a = std::abs(alpha);
     const double d = std::max(s == 0.0 ? red : -red, 0.0);
     const bool ok = (s != 2.0) & (u > 0.0) & (alpha * side > 0.0) & (a > pivot_floor);
-    ratio[j] = d / (ok ? a : 1.0);  // a > 0 wherever it is used
-    weight[j] = a * u;
+    numerator[j] = ok ? d : kInf;
     pivot[j] = a;
-    take[j] = ok ? 1 : 0;
   }
 }
 }  // namespace
@@ -124,6 +144,25 @@ void ThreeRowSimplex::flip_bound(int j) {
     status_[j] = kLower;
     rhs_ += u * column(j);
   }
+}
+
+void ThreeRowSimplex::flip_passed(size_t count) {
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0;  // sum of the moves of the real columns, +-u_j a_j
+  int8_t* st = status_.data();
+  for (size_t i = 0; i < count; ++i) {
+    const int j = candidates_[i].column;
+    if (j >= n_) {
+      flip_bound(j);
+      continue;
+    }
+    const double u = cols_.upper[j];
+    const double m = st[j] == kLower ? u : -u;  // to the cap adds u_j a_j to the row sums
+    st[j] = st[j] == kLower ? kUpper : kLower;
+    s0 += m;
+    s1 += m * cols_.x[j];
+    s2 += m * cols_.y[j];
+  }
+  rhs_ -= Eigen::Vector3d(s0, s1, s2);
 }
 
 void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
@@ -305,28 +344,58 @@ void ThreeRowSimplex::finish(const double* cost) {
     if (v > 0) support_.push_back({j, v});
     objective_ += cost[j] * v;
   }
-  for (int j = 0; j < n_; ++j)
-    if (status_[j] == kUpper && cols_.upper[j] > 0) {
-      support_.push_back({j, cols_.upper[j]});
-      objective_ += cost[j] * cols_.upper[j];
-    }
+  const double* up = cols_.upper;
+  const int8_t* st = status_.data();
+  if (!used_dual_) {
+    // Primal path: few columns at a cap (none in the unbounded classes).
+    for (int j = 0; j < n_; ++j)
+      if (st[j] == kUpper && up[j] > 0) {
+        support_.push_back({j, up[j]});
+        objective_ += cost[j] * up[j];
+      }
+    return;
+  }
+  // Dual path (boxed): hundreds of capped columns, which ones is data
+  // dependent, so branch-free: every column is written, the count advances
+  // only for capped ones, and an uncapped column adds an exact 0.
+  size_t count = support_.size();
+  support_.resize(count + static_cast<size_t>(n_));
+  Entry* out = support_.data();
+  for (int j = 0; j < n_; ++j) {
+    const bool capped = (st[j] == kUpper) & (up[j] > 0);
+    out[count] = {j, up[j]};
+    count += capped ? 1 : 0;
+    objective_ += capped ? cost[j] * up[j] : 0.0;
+  }
+  support_.resize(count);
 }
 
 bool ThreeRowSimplex::boxed() const {
-  for (int j = 0; j < cols_.n; ++j)
-    if (cols_.upper[j] > 0.0 && !std::isfinite(cols_.upper[j])) return false;
+  // In blocks of 64: the unbounded classes answer at the first block, and
+  // the block loop vectorises for the boxed ones.
+  const double* up = cols_.upper;
+  for (int start = 0; start < cols_.n; start += 64) {
+    const int end = std::min(cols_.n, start + 64);
+    bool open = false;
+    for (int j = start; j < end; ++j) open |= (up[j] > 0.0) & (up[j] == kInf);
+    if (open) return false;
+  }
   return true;
 }
 
 // Selection instead of sorting: the breakpoints are partitioned around a
 // pivot ratio (expected O(k) in all, like quickselect); a block of smaller
 // ratios whose weights the slope covers is passed whole, otherwise the search
-// continues inside it. On return candidates_[0, turn) are the passed columns
-// and candidates_[chosen] enters; the result is the slope left after passing
-// candidates_[0, turn] (> 0 only when every candidate was passed: the row is
-// infeasible). Among the breakpoints tied with the turning one (within
-// kDegenerateStep), the largest pivot is chosen.
-double ThreeRowSimplex::pass_breakpoints(double slope, size_t count, size_t& turn, size_t& chosen) {
+// continues inside it. On success candidates_[0, turn) are the passed columns
+// and candidates_[chosen] enters; `residual` is the slope left after passing
+// candidates_[0, turn] (> 0 only when a complete set was passed whole: the
+// row is infeasible). Among the breakpoints tied with the turning one (within
+// kDegenerateStep), the largest pivot is chosen. A partial set (the
+// candidates with ratio <= threshold + kDegenerateStep) fails when the slope
+// outlasts it or the turn's ratio exceeds `threshold` (its tie window could
+// then reach a ratio left out).
+bool ThreeRowSimplex::pass_breakpoints(double slope, size_t count, bool complete, double threshold, size_t& turn,
+                                       size_t& chosen, double& residual) {
   auto& c = candidates_;
   auto at = [&c](size_t i) { return c.begin() + static_cast<long>(i); };
   size_t lo = 0, hi = count;
@@ -352,18 +421,90 @@ double ThreeRowSimplex::pass_breakpoints(double slope, size_t count, size_t& tur
   }
   std::sort(at(lo), at(hi), [](const Candidate& v, const Candidate& u) { return v.ratio < u.ratio; });
   for (size_t i = lo; i < hi; ++i) {
-    if (slope - c[i].weight > 0.0 && i + 1 < count) {
+    if (slope - c[i].weight > 0.0 && (i + 1 < count || !complete)) {
       slope -= c[i].weight;
       continue;
     }
+    if (!complete && !(c[i].ratio <= threshold)) return false;
     turn = i;
     chosen = i;
     for (size_t k = i + 1; k < hi && c[k].ratio <= c[i].ratio + kDegenerateStep; ++k)
       if (c[k].pivot > c[chosen].pivot) chosen = k;
-    return slope - c[i].weight;
+    residual = slope - c[i].weight;
+    return true;
   }
-  turn = chosen = hi - 1;  // not reached: the block always holds the turn
-  return slope;
+  return false;  // a partial set passed whole (a complete one always turns)
+}
+
+bool ThreeRowSimplex::crash_basis(const double* cost, const Eigen::Vector3d& b) {
+  // The weighted selection of the ratio test, on the costs: the turn is the
+  // column at which the cheapest caps first reach b0.
+  if (!(b[0] > 0.0)) return false;
+  const double* up = cols_.upper;
+  Candidate* slot = candidates_.data();
+  size_t count = 0;
+  for (int j = 0; j < n_; ++j) {
+    slot[count] = {cost[j], up[j], 1.0, j};
+    count += up[j] > 0.0 ? 1 : 0;
+  }
+  size_t turn = 0, chosen = 0;
+  double residual = 0.0;
+  if (count == 0 || !pass_breakpoints(b[0], count, true, kInf, turn, chosen, residual) || residual > 0.0)
+    return false;  // the caps cannot hold b0: the artificial basis, and the primal path decides
+  const int q = candidates_[turn].column;
+  status_[n_] = kLower;  // the row-0 artificial leaves (fixed at 0)
+  status_[q] = kBasic;
+  basis_[0] = q;
+  return true;
+}
+
+size_t ThreeRowSimplex::gather_candidates(double threshold, const Candidate* extra, size_t extras) {
+  // Indices first (branch-free: every column writes its slot, the count
+  // advances only for candidates with d_j <= limit |alpha_j|), then the few
+  // candidates themselves, their ratio divided out. The limit lies above the
+  // threshold by two tie windows and a relative margin far above the
+  // rounding of the comparison, so every ratio a turn at or below the
+  // threshold can see in its tie window is gathered.
+  const double limit = threshold * (1.0 + kLimitMargin) + 2.0 * kDegenerateStep;
+  const double* num = numerator_.data();
+  const double* piv = pivot_.data();
+  int* index = index_.data();
+  size_t picked = 0;
+  for (int j = 0; j < n_; ++j) {
+    index[picked] = j;
+    picked += (num[j] <= limit * piv[j]) & (num[j] < kInf) ? 1 : 0;  // +inf: not a candidate, whatever the limit
+  }
+  const double* up = cols_.upper;
+  Candidate* slot = candidates_.data();
+  for (size_t k = 0; k < picked; ++k) {
+    const int j = index[k];
+    slot[k] = {num[j] / piv[j], piv[j] * up[j], piv[j], j};
+  }
+  size_t count = picked;
+  for (size_t k = 0; k < extras; ++k)
+    if (extra[k].ratio <= limit) slot[count++] = extra[k];
+  return count;
+}
+
+double ThreeRowSimplex::turn_threshold(double slope, const Candidate* extra, size_t extras) const {
+  // A histogram of every kSampleStride-th column's weight (times the stride),
+  // plus the extras: an estimate of where the turn is, and only that. The
+  // ratio test checks that the slope does not outlast the candidates at or
+  // below the threshold, and takes every candidate when it does.
+  double h[kRatioBuckets] = {};
+  const double* num = numerator_.data();
+  const double* piv = pivot_.data();
+  const double* up = cols_.upper;
+  for (int j = 0; j < n_; j += kSampleStride)  // non-candidates (+inf, or NaN at a zero pivot): the top bucket
+    h[ratio_bucket(num[j] / piv[j])] += kSampleStride * piv[j] * up[j];
+  for (size_t k = 0; k < extras; ++k) h[ratio_bucket(extra[k].ratio)] += extra[k].weight;
+  const double need = slope * kSampleSafety;
+  double sum = 0.0;
+  for (int bucket = 0; bucket + 1 < kRatioBuckets; ++bucket) {
+    sum += h[bucket];
+    if (sum > need) return std::ldexp(1.0, bucket + kRatioExponentFloor - 1023 + 1);  // the bucket's upper end
+  }
+  return kInf;  // the turn is in the open top bucket (or the slope outlasts every candidate)
 }
 
 ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Eigen::Vector3d& b) {
@@ -371,7 +512,8 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   const bool warm = basis_valid_ && n_ == cols_.n && static_cast<int>(status_.size()) == total;
   n_ = cols_.n;
   if (!warm) {
-    // Cold: the artificial basis B = I. The artificials are fixed at 0 on this
+    // Cold: the artificial basis B = I, then the crash basis when the caps
+    // can hold b0 (see the header). The artificials are fixed at 0 on this
     // path, so they are primal infeasible until the dual pivots drive them out.
     status_.assign(static_cast<size_t>(total), kLower);
     for (int k = 0; k < 3; ++k) {
@@ -383,8 +525,10 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   warm_started_ = warm;
   artificial_fixed_ = true;
   candidates_.resize(static_cast<size_t>(total));
-  for (auto* v : {&ratio_, &weight_, &pivot_}) v->resize(static_cast<size_t>(n_));
-  take_.resize(static_cast<size_t>(n_));
+  if (!warm) crash_basis(cost, b);
+  numerator_.resize(static_cast<size_t>(n_));
+  pivot_.resize(static_cast<size_t>(n_));
+  index_.resize(static_cast<size_t>(n_));
   const double* x = cols_.x;
   const double* y = cols_.y;
   const double* up = cols_.upper;
@@ -460,14 +604,11 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     const double r0 = row[0], r1 = row[1], r2 = row[2];
     const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
     const double toward = delta < 0 ? -1.0 : 1.0;  // sign of alpha that helps a column at 0
-    Candidate* slot = candidates_.data();
-    size_t count = 0;
-    dual_candidates(cost, x, y, up, st, n_, r0, r1, r2, p0, p1, p2, toward, pivot_floor, ratio_.data(), weight_.data(),
-                    pivot_.data(), take_.data());
-    for (int j = 0; j < n_; ++j) {
-      slot[count] = {ratio_[j], weight_[j], pivot_[j], j};
-      count += static_cast<size_t>(take_[j]);
-    }
+    dual_candidates(cost, x, y, up, st, n_, r0, r1, r2, p0, p1, p2, toward, pivot_floor, numerator_.data(),
+                    pivot_.data());
+    // The slacks of ranged rows (the artificials are fixed at 0 here).
+    Candidate extra[kExtra];
+    size_t extras = 0;
     for (int j = n_; j < total; ++j) {
       const int8_t s = st[j];
       const double u = upper(j);
@@ -477,15 +618,28 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
       const double side = s == kLower ? toward : -toward;
       if (!(alpha * side > 0.0) || std::abs(alpha) <= pivot_floor) continue;
       const double d = std::max(s == kLower ? -pi.dot(col) : pi.dot(col), 0.0);
-      slot[count++] = {d / std::abs(alpha), std::abs(alpha) * u, std::abs(alpha), j};
+      extra[extras++] = {d / std::abs(alpha), std::abs(alpha) * u, std::abs(alpha), j};
     }
-    if (count == 0) return Status::IterationLimit;  // infeasible: the primal phase 1 decides
     // Bound-flipping ratio test: candidates [0, turn) are passed and flip to
-    // their other bound; `chosen` enters.
+    // their other bound; `chosen` enters. First over the candidates up to the
+    // histogram's bucket of the turn, over all of them if that fails.
+    const double slope = std::abs(delta);
+    const double threshold = turn_threshold(slope, extra, extras);
+    size_t count = gather_candidates(threshold, extra, extras);
+    const bool complete = threshold == kInf;
     size_t turn = 0, chosen = 0;
-    const double residual = pass_breakpoints(std::abs(delta), count, turn, chosen);
+    double residual = 0.0;
+    bool found = count > 0 && pass_breakpoints(slope, count, complete, threshold, turn, chosen, residual);
+    ++ratio_tests_;
+    if (complete) ++full_ratio_tests_;
+    if (!found && !complete) {
+      ++full_ratio_tests_;
+      count = gather_candidates(kInf, extra, extras);
+      found = count > 0 && pass_breakpoints(slope, count, true, kInf, turn, chosen, residual);
+    }
+    if (!found) return Status::IterationLimit;  // no candidate: infeasible, the primal phase 1 decides
     if (residual > kFeasibilityTolerance) return Status::IterationLimit;  // all passed: infeasible
-    for (size_t i = 0; i < turn; ++i) flip_bound(candidates_[i].column);
+    flip_passed(turn);
     const int q = candidates_[chosen].column;
     const int out = basis_[r];
     if (st[q] == kUpper) rhs_ += upper(q) * column(q);
@@ -503,6 +657,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
                                                const Eigen::Vector3d& b) {
   cols_ = columns;
   iterations_ = 0;
+  ratio_tests_ = full_ratio_tests_ = 0;
   warm_started_ = false;
   used_dual_ = false;
   if (!(columns.range_x >= 0.0) || !(columns.range_y >= 0.0) || !std::isfinite(columns.range_x) ||

@@ -53,7 +53,24 @@
 //   positive, and the one where it turns is the entering column.
 //
 // Each dual iteration costs one O(n) pass (reduced costs and pivot row
-// together) and an expected O(k) selection over the k candidates.
+// together, no division), one O(n) gather and a selection over a few
+// candidates: a 64-bucket histogram of every 8th column's weight by the
+// binary exponent of its ratio estimates the ratio t where the weights
+// exceed twice the slope; the gather keeps the candidates with ratio <= t
+// (plus a margin). Every candidate of a smaller ratio than the kept ones is
+// kept, so if the slope turns among them at a ratio <= t, that is the turn
+// of the whole candidate set, the same columns passed and the same tie
+// window; otherwise (the estimate was low) the selection runs over every
+// candidate. The estimate decides only the speed, never the result
+// (ThreeRowSimplex.PartialRatioTestsAgreeWithThePrimalOnLargeGrids).
+//
+// Cold start (no basis to reuse): a crash basis instead of the artificial
+// one. With pi = (t, 0, 0), t the cost at which the cheapest columns' caps
+// first reach b0 (a weighted selection), every column cheaper than t sits at
+// its cap and the column at t is basic with the rest of the mass: row 0 is
+// satisfied from the start and only the two moment rows are left to the
+// dual pivots (measured on make bench's ~600-point fraction solves: 9.4 dual
+// iterations per cold solve instead of 10.6; a warm solve needs 3.2).
 // The dual path reports Infeasible only after the primal phase 1 agrees, and
 // falls back to the primal simplex on its iteration cap or a singular basis,
 // so the result (an optimal vertex or Infeasible) means the same either way.
@@ -105,6 +122,11 @@ class ThreeRowSimplex {
   bool warm_started() const { return warm_started_; }
   // Whether the last solve finished on the dual path (for tests and benches).
   bool used_dual() const { return used_dual_; }
+  // The last solve's dual ratio tests, and how many of them had to select
+  // over every candidate (the partial set of the histogram's threshold did
+  // not hold the turn); for tests and benches.
+  int ratio_tests() const { return ratio_tests_; }
+  int full_ratio_tests() const { return full_ratio_tests_; }
 
  private:
   enum : int8_t { kLower = 0, kUpper = 1, kBasic = 2 };
@@ -121,12 +143,31 @@ class ThreeRowSimplex {
   void recompute_rhs(const Eigen::Vector3d& b);
   // A nonbasic column to its other bound (0 <-> upper_j), rhs_ kept consistent.
   void flip_bound(int j);
+  // Every candidates_[0, count) to its other bound (the passed breakpoints).
+  void flip_passed(size_t count);
   void finish(const double* cost);
   bool boxed() const;
   // The dual simplex; Optimal, or IterationLimit when the caller should fall
   // back to the primal path (also for a suspected infeasibility).
   Status solve_dual(const double* cost, const Eigen::Vector3d& b);
-  double pass_breakpoints(double slope, size_t count, size_t& turn, size_t& chosen);
+  // Bound-flipping ratio test over candidates_[0, count): false when the
+  // slope outlasts every candidate of a partial set (complete = false), or
+  // when the turn's tie window may reach past `threshold` (ratios above it
+  // were left out).
+  bool pass_breakpoints(double slope, size_t count, bool complete, double threshold, size_t& turn, size_t& chosen,
+                        double& residual);
+  // Candidates of one dual iteration with ratio <= threshold (plus margin)
+  // into candidates_; returns their count.
+  struct Candidate;
+  size_t gather_candidates(double threshold, const Candidate* extra, size_t extras);
+  // The estimated turn: the upper end of the ratio bucket where a sample of
+  // the candidates' weights (every 8th real column's from numerator_ and
+  // pivot_, plus `extra`) first exceeds twice the slope; +inf when that is
+  // the top bucket or never.
+  double turn_threshold(double slope, const Candidate* extra, size_t extras) const;
+  // The crash basis of a cold dual start (see above); false leaves the
+  // artificial basis.
+  bool crash_basis(const double* cost, const Eigen::Vector3d& b);
   // Phase 1 from an artificial basis, then phase 2.
   Status solve_primal_cold(const double* cost, const Eigen::Vector3d& b, bool keep_bounds);
 
@@ -145,8 +186,10 @@ class ThreeRowSimplex {
   bool warm_started_ = false;
   std::vector<int8_t> status_;
   std::vector<double> gain_;  // pricing scratch, one per real column
-  std::vector<double> ratio_, weight_, pivot_;  // dual ratio test scratch, one per real column
-  std::vector<int8_t> take_;
+  // Dual ratio test scratch, one per real column: the ratio's numerator
+  // max(d_j, 0) (+inf for a non-candidate) and pivot |alpha_j|.
+  std::vector<double> numerator_, pivot_;
+  std::vector<int> index_;
   int basis_[3] = {0, 0, 0};
   Eigen::Vector3d artificial_sign_ = Eigen::Vector3d::Ones();
   bool artificial_fixed_ = false;  // after phase 1: artificials bounded to [0, 0]
@@ -156,6 +199,7 @@ class ThreeRowSimplex {
   Eigen::Vector3d duals_ = Eigen::Vector3d::Zero();
   double objective_ = 0.0;
   int iterations_ = 0;
+  int ratio_tests_ = 0, full_ratio_tests_ = 0;
   std::vector<Entry> support_;
 };
 
