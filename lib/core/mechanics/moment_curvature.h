@@ -85,4 +85,15 @@ inline double box_to_axis_segment(const Box& b, double x0, double x1) {
   return std::hypot(dx, dy);
 }
 
+// The same distance rounded down (a lower bound however the sums round:
+// dx^2, dy^2, their sum and the sqrt each lose at most half an ulp, < 2.5
+// eps in all), by sqrt instead of hypot (the outer solver calls it per leaf
+// and evaluation); hypot only where the squares could overflow.
+inline double box_to_axis_segment_below(const Box& b, double x0, double x1) {
+  const double dy = b.ylo > 0.0 ? b.ylo : (b.yhi < 0.0 ? -b.yhi : 0.0);
+  const double dx = b.xhi < x0 ? x0 - b.xhi : (b.xlo > x1 ? b.xlo - x1 : 0.0);
+  const double d = dx < 1e150 && dy < 1e150 ? std::sqrt(dx * dx + dy * dy) : std::hypot(dx, dy);
+  return d * (1.0 - 4.0 * std::numeric_limits<double>::epsilon());
+}
+
 }  // namespace pullbounds::mechanics

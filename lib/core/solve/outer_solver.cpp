@@ -28,6 +28,12 @@ constexpr double kOuterRoundoff = 1e-12;
 // moment, ~1e-9 of the object's size): the certificate stays valid, it is
 // only that much above the relaxation's optimum (~1e-7 rad/m at the root).
 constexpr double kFillGap = 1e-9;
+// The knapsack's band (price()): every kPieceSample-th piece estimates the
+// slopes where the taken mass passes kBandLow and kBandHigh (the fill needs
+// mass 1); the pieces between are selected, the steeper taken whole.
+constexpr size_t kPieceSample = 16;
+constexpr double kBandLow = 0.8;
+constexpr double kBandHigh = 1.25;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
 constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
 constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
@@ -162,30 +168,57 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
   // Scaled leaf area -> cap: area * L^2 / (f area(R)).
   leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
   tau_ = options_.refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
+  // Every cell's polygon and omega-independent leaf geometry, once per call
+  // instead of once per evaluation.
+  cell_polys_.resize(n);
+  cell_geometry_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    cell_polys_[i].assign(hull_.begin() + static_cast<long>(set.hull_offsets[i]),
+                          hull_.begin() + static_cast<long>(set.hull_offsets[i + 1]));
+    cell_geometry_[i] = leaf_geometry(cell_polys_[i], hs, full_[i] != 0);
+  }
+}
+
+OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side,
+                                                     bool full) const {
+  // Linearisation point: the centre of the polygon's bounding box (body
+  // frame, relative to the contact, scaled); hd bounds |y - x| over the polygon.
+  LeafGeometry g;
+  const mechanics::Vec2 centre = geometry::bounding_box(poly).centre();
+  g.ux = centre.x();
+  g.uy = centre.y();
+  const double ux = g.ux, uy = g.uy;
+  double hd2 = 0.0;
+  for (const auto& v : poly) hd2 = std::max(hd2, (v.x() - ux) * (v.x() - ux) + (v.y() - uy) * (v.y() - uy));
+  g.hd = std::sqrt(hd2) * (1.0 + 1e-15);
+  g.cxa = ca_ * ux - sa_ * uy;
+  g.cya = sa_ * ux + ca_ * uy;
+  g.cxb = cb_ * ux - sb_ * uy;
+  g.cyb = sb_ * ux + cb_ * uy;
+  g.rc = norm_up(g.cxa, g.cya);
+  // A box holding the leaf at every rho of the cell (frame a): its centre's
+  // arc from frame a to frame b, widened by the circumradius.
+  g.box = mechanics::Box{g.cxa, g.cxa, g.cya, g.cya};
+  if (width_ > 0.0) g.box = arc_box_ends(g.cxa, g.cya, g.cxb, g.cyb, g.rc);
+  g.box.xlo -= g.hd;
+  g.box.xhi += g.hd;
+  g.box.ylo -= g.hd;
+  g.box.yhi += g.hd;
+  // Capped classes: a leaf carries at most its own share of the mass, so its
+  // error counts in proportion to its area (relative to a whole cell's).
+  g.area = set_->capped() ? (full ? side * side : polygon_area(poly)) : 0.0;
+  return g;
 }
 
 void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square,
-                         double side, bool full, int depth, double w, bool upper) {
-  // Linearisation point: the centre of the polygon's bounding box (body
-  // frame, relative to the contact, scaled); hd bounds |y - x| over the polygon.
-  const mechanics::Vec2 centre = geometry::bounding_box(poly).centre();
-  const double ux = centre.x(), uy = centre.y();
-  double hd2 = 0.0;
-  for (const auto& v : poly) hd2 = std::max(hd2, (v.x() - ux) * (v.x() - ux) + (v.y() - uy) * (v.y() - uy));
-  const double hd = std::sqrt(hd2) * (1.0 + 1e-15);
-  const double cxa = ca_ * ux - sa_ * uy, cya = sa_ * ux + ca_ * uy;
-  const double cxb = cb_ * ux - sb_ * uy, cyb = sb_ * ux + cb_ * uy;
-  const double rc = norm_up(cxa, cya);
+                         double side, bool full, int depth, double w, bool upper, const LeafGeometry* cached) {
+  // The omega-independent part: cached per cell at depth 0 (prepare()).
+  const LeafGeometry g = cached ? *cached : leaf_geometry(poly, side, full);
+  const double ux = g.ux, uy = g.uy, hd = g.hd;
+  const double cxa = g.cxa, cya = g.cya, cxb = g.cxb, cyb = g.cyb, rc = g.rc;
   const double r_max = rc + hd;
-  // A box holding the leaf at every rho of the cell (frame a): its centre's
-  // arc from frame a to frame b, widened by the circumradius.
-  mechanics::Box box{cxa, cxa, cya, cya};
-  if (width_ > 0.0) box = arc_box_ends(cxa, cya, cxb, cyb, rc);
-  box.xlo -= hd;
-  box.xhi += hd;
-  box.ylo -= hd;
-  box.yhi += hd;
-  const double d_min = w == 0.0 ? kInf : mechanics::box_to_axis_segment(box, -1.0 / w, -1.0 / w);
+  const mechanics::Box box = g.box;
+  const double d_min = w == 0.0 ? kInf : mechanics::box_to_axis_segment_below(box, -1.0 / w, -1.0 / w);
   const double e_first = mechanics::moment_hessian_bound(r_max, d_min) * hd * hd / 2.0 +
                          (width_ > 0.0 ? mechanics::moment_curvature_bound(r_max, d_min) * width_ * width_ / 8.0
                                        : 0.0) +
@@ -198,7 +231,7 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   // Capped classes: a leaf carries at most its own share of the mass, so its
   // error counts in proportion to its area (relative to a whole cell's).
   const double hs = set_->side / scale_;
-  const double weight = set_->capped() ? std::min(1.0, (full ? side * side : polygon_area(poly)) / (hs * hs)) : 1.0;
+  const double weight = set_->capped() ? std::min(1.0, g.area / (hs * hs)) : 1.0;
   if (depth < options_.max_refine_depth && error * weight > tau_ && !swept_out) {
     const double q = 0.25 * side;
     for (int k = 0; k < 4; ++k) {
@@ -211,7 +244,7 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
         piece = mechanics::square_clip(poly, child, 0.5 * side);
         if (piece.size() < 3) continue;  // the cell's hull misses this quarter: no mass there
       }
-      refine(cell, piece, child, 0.5 * side, full, depth + 1, w, upper);
+      refine(cell, piece, child, 0.5 * side, full, depth + 1, w, upper, nullptr);
     }
     return;
   }
@@ -224,7 +257,7 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   double cap = kInf;
   if (set_->capped()) {
     group = static_cast<int>(group_caps_.size());
-    cap = (full ? side * side : polygon_area(poly)) * leaf_cap_per_area_;
+    cap = g.area * leaf_cap_per_area_;
     group_caps_.push_back(cap);
   }
   // Sites (body offsets from the linearisation point) and their mass caps.
@@ -275,6 +308,7 @@ void OuterSolver::order_by_mass() {
   const size_t m = columns_.size();
   mass_order_.resize(m);
   for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
+  group_end_.clear();
   for (size_t k0 = 0; k0 < m;) {
     size_t k1 = k0;
     while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
@@ -284,6 +318,17 @@ void OuterSolver::order_by_mass() {
                 return ma != mb ? ma < mb : a < b;
               });
     k0 = k1;
+    group_end_.push_back(static_cast<int>(k1));
+  }
+  // The columns' positions and caps in that order, contiguous for price().
+  mo_x_.resize(m);
+  mo_y_.resize(m);
+  mo_cap_.resize(m);
+  for (size_t i = 0; i < m; ++i) {
+    const Column& c = columns_[static_cast<size_t>(mass_order_[i])];
+    mo_x_[i] = c.x;
+    mo_y_[i] = c.y;
+    mo_cap_[i] = c.cap;
   }
 }
 
@@ -305,12 +350,8 @@ void OuterSolver::build_columns(double w, bool upper) {
   group_caps_.clear();
   leaves_ = 0;
   const double hs = set_->side / scale_;
-  std::vector<mechanics::Vec2> poly;
-  for (size_t i = 0; i < set_->size(); ++i) {
-    poly.assign(hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
-                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1]));
-    refine(static_cast<int>(i), poly, square_[i], hs, full_[i] != 0, 0, w, upper);
-  }
+  for (size_t i = 0; i < set_->size(); ++i)
+    refine(static_cast<int>(i), cell_polys_[i], square_[i], hs, full_[i] != 0, 0, w, upper, &cell_geometry_[i]);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
   else order_by_mass();
 }
@@ -344,41 +385,52 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
     // <= 1 mixes its sites with the origin); the knapsack takes the
     // envelopes' pieces by decreasing slope until the mass is 1.
     pieces_.clear();
-    for (size_t k0 = 0; k0 < m;) {
-      size_t k1 = k0;
-      while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
+    const double* mv = mo_v_.data();
+    const double* mx = mo_x_.data();
+    const double* my = mo_y_.data();
+    const double* mcap = mo_cap_.data();
+    size_t k0 = 0;
+    for (const int group_end : group_end_) {
+      const size_t k1 = static_cast<size_t>(group_end);
       // Per distinct mass (in increasing order: mass_order_, fixed per build)
       // the best point, the lowest column among equal values: what sorting
       // by (mass, -value, column) and keeping the first of each mass gave.
-      hull_pts_.clear();
+      // (Raw arrays: this runs once per group and price call, and the
+      // vectors' push_back was not inlined; mo_* are the columns in
+      // mass_order_, mo_v_ the values v in that order.)
+      if (hull_pts_.size() < k1 - k0) hull_pts_.resize(k1 - k0);
+      if (chain_.size() < k1 - k0 + 1) chain_.resize(k1 - k0 + 1);
+      HullPoint* pts = hull_pts_.data();
+      size_t npts = 0;
       for (size_t i = k0; i < k1;) {
-        const size_t k = static_cast<size_t>(mass_order_[i]);
-        const double mass = columns_[k].cap;
-        HullPoint best{mass, mass * (v[k] - lx * columns_[k].x - ly * columns_[k].y), static_cast<int>(k)};
-        for (++i; i < k1 && columns_[static_cast<size_t>(mass_order_[i])].cap == mass; ++i) {
-          const size_t j = static_cast<size_t>(mass_order_[i]);
-          const double value = mass * (v[j] - lx * columns_[j].x - ly * columns_[j].y);
-          if (value > best.value || (value == best.value && static_cast<int>(j) < best.column))
-            best = {mass, value, static_cast<int>(j)};
+        const double mass = mcap[i];
+        HullPoint best{mass, mass * (mv[i] - lx * mx[i] - ly * my[i]), mass_order_[i]};
+        for (++i; i < k1 && mcap[i] == mass; ++i) {
+          const double value = mass * (mv[i] - lx * mx[i] - ly * my[i]);
+          if (value > best.value || (value == best.value && mass_order_[i] < best.column))
+            best = {mass, value, mass_order_[i]};
         }
-        hull_pts_.push_back(best);
+        pts[npts++] = best;
       }
-      chain_.assign(1, HullPoint{0.0, 0.0, -1});
-      for (const HullPoint& p : hull_pts_) {
-        if (p.mass == chain_.back().mass) continue;  // a zero mass: the origin is better
-        while (chain_.size() >= 2) {
-          const HullPoint& o = chain_[chain_.size() - 2];
-          const HullPoint& q = chain_.back();
+      HullPoint* chain = chain_.data();
+      size_t nchain = 1;
+      chain[0] = HullPoint{0.0, 0.0, -1};
+      for (size_t ip = 0; ip < npts; ++ip) {
+        const HullPoint& p = pts[ip];
+        if (p.mass == chain[nchain - 1].mass) continue;  // a zero mass: the origin is better
+        while (nchain >= 2) {
+          const HullPoint& o = chain[nchain - 2];
+          const HullPoint& q = chain[nchain - 1];
           // Drop q unless it lies strictly above the chord o -> p.
-          if ((q.mass - o.mass) * (p.value - o.value) - (q.value - o.value) * (p.mass - o.mass) >= 0.0) chain_.pop_back();
+          if ((q.mass - o.mass) * (p.value - o.value) - (q.value - o.value) * (p.mass - o.mass) >= 0.0) --nchain;
           else break;
         }
-        chain_.push_back(p);
+        chain[nchain++] = p;
       }
-      for (size_t i = 1; i < chain_.size(); ++i) {
-        const double length = chain_[i].mass - chain_[i - 1].mass;
-        pieces_.push_back({(chain_[i].value - chain_[i - 1].value) / length, length, columns_[k0].cell,
-                           static_cast<int>(i), chain_[i - 1].column, chain_[i].column});
+      for (size_t i = 1; i < nchain; ++i) {
+        const double length = chain[i].mass - chain[i - 1].mass;
+        pieces_.push_back({(chain[i].value - chain[i - 1].value) / length, length, columns_[k0].cell,
+                           static_cast<int>(i), chain[i - 1].column, chain[i].column});
       }
       k0 = k1;
     }
@@ -410,32 +462,75 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
       solution_y_ += t * (by - ay);
       solution_value_ += t * (bv - av);
     };
-    // Weighted quickselect instead of a full sort (the sort was most of the
-    // time): [0, lo) are taken whole, [hi, n) not at all; a range is split at
-    // its median until the piece where the mass reaches 1 is in a short range.
-    // Within a group slopes strictly decrease, so its pieces are taken in order.
-    size_t lo = 0, hi = pieces_.size();
-    while (hi - lo > 32) {
-      const size_t mid = lo + (hi - lo) / 2;
-      std::nth_element(pieces_.begin() + static_cast<long>(lo), pieces_.begin() + static_cast<long>(mid),
-                       pieces_.begin() + static_cast<long>(hi), by_slope);
-      double m_top = 0.0;
-      for (size_t i = lo; i < mid; ++i) m_top += pieces_[i].length;
-      if (mass + m_top >= 1.0) {
-        hi = mid;
-      } else {
-        for (size_t i = lo; i < mid; ++i) take_piece(pieces_[i], pieces_[i].length);
-        lo = mid;
+    // Weighted quickselect over [lo, hi) instead of a full sort (the sort was
+    // most of the time): [lo, a) are taken whole, [b, hi) not at all; a range
+    // is split at its median until the piece where the mass reaches 1 is in a
+    // short range. Within a group slopes strictly decrease, so its pieces are
+    // taken in order.
+    auto select_and_take = [&](std::vector<Piece>& list, size_t lo, size_t hi) {
+      const size_t end = hi;
+      while (hi - lo > 32) {
+        const size_t mid = lo + (hi - lo) / 2;
+        std::nth_element(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(mid),
+                         list.begin() + static_cast<long>(hi), by_slope);
+        double m_top = 0.0;
+        for (size_t i = lo; i < mid; ++i) m_top += list[i].length;
+        if (mass + m_top >= 1.0) {
+          hi = mid;
+        } else {
+          for (size_t i = lo; i < mid; ++i) take_piece(list[i], list[i].length);
+          lo = mid;
+        }
+      }
+      std::sort(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(hi), by_slope);
+      for (size_t i = lo; i < hi && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
+      if (mass < 1.0 && hi < end) {
+        // Round-off at the split: continue into the rest in order.
+        std::sort(list.begin() + static_cast<long>(hi), list.begin() + static_cast<long>(end), by_slope);
+        for (size_t i = hi; i < end && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
+      }
+    };
+    // Many pieces: first a band of slopes around the one where the mass
+    // reaches 1, estimated from every kPieceSample-th piece. Every piece
+    // steeper than the band is taken whole, in any order; the band is
+    // selected as above. Valid when the steeper pieces' mass stays below 1
+    // and the band's brings it to 1 (then the band holds the split, and every
+    // tie with it); otherwise the accumulators are reset and the whole list
+    // is selected. Either way the fill is the same up to summation order.
+    bool done = false;
+    if (pieces_.size() >= 8 * kPieceSample) {
+      sample_.clear();
+      for (size_t i = 0; i < pieces_.size(); i += kPieceSample) sample_.push_back({pieces_[i].slope, pieces_[i].length});
+      std::sort(sample_.begin(), sample_.end(), [](const SlopeLength& p, const SlopeLength& q) { return p.slope > q.slope; });
+      double cum = 0.0, top = kInf, bottom = -kInf;
+      for (const SlopeLength& p : sample_) {
+        cum += kPieceSample * p.length;
+        if (cum < kBandLow) top = p.slope;  // the band starts below this slope
+        if (cum >= kBandHigh) {
+          bottom = p.slope;
+          break;
+        }
+      }
+      band_.clear();
+      double band_mass = 0.0;
+      for (const Piece& p : pieces_) {
+        if (p.slope > top) {
+          take_piece(p, p.length);
+        } else if (p.slope >= bottom) {
+          band_.push_back(p);
+          band_mass += p.length;
+        }
+      }
+      if (mass < 1.0 && mass + band_mass >= 1.0) {
+        select_and_take(band_, 0, band_.size());
+        done = mass >= 1.0;
+      }
+      if (!done) {  // the estimate missed: start again over the whole list
+        mass = sum = 0.0;
+        solution_x_ = solution_y_ = solution_value_ = 0.0;
       }
     }
-    std::sort(pieces_.begin() + static_cast<long>(lo), pieces_.begin() + static_cast<long>(hi), by_slope);
-    for (size_t i = lo; i < hi && mass < 1.0; ++i) take_piece(pieces_[i], std::min(pieces_[i].length, 1.0 - mass));
-    if (mass < 1.0 && hi < pieces_.size()) {
-      // Round-off at the split: continue into the rest in order.
-      std::sort(pieces_.begin() + static_cast<long>(hi), pieces_.end(), by_slope);
-      for (size_t i = hi; i < pieces_.size() && mass < 1.0; ++i)
-        take_piece(pieces_[i], std::min(pieces_[i].length, 1.0 - mass));
-    }
+    if (!done) select_and_take(pieces_, 0, pieces_.size());
     if (mass < 1.0) return kInf;  // caps sum to 1 / f >= 1: unreachable
     k_value = sum;
   }
@@ -535,6 +630,8 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   mx_.clear();
   my_.clear();
   mcost_.clear();
+  mo_v_.resize(v.size());
+  for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];  // price()'s order
   auto add_fill = [&](double lx, double ly) {
     best = std::min(best, price(v, lx, ly));
     mx_.push_back(solution_x_);
@@ -543,7 +640,10 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   };
   // Seeds: the last multipliers, none, and steep ones in eight directions
   // (fills pushed to the region's extremes, so that the CoP is surrounded).
+  // A search needing only the sign stops at the first negative certificate
+  // (most often the last multipliers': neighbouring omegas share them).
   add_fill(end.lx, end.ly);
+  if (sign_only_ && best < 0.0) return best;
   add_fill(0.0, 0.0);
   for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * M_PI / 4), 1e3 * std::sin(k * M_PI / 4));
   if (sign_only_ && best < 0.0) return best;

@@ -153,6 +153,7 @@
 // sequence of calls (the CoP multipliers of the last call seed the next).
 
 #include "mechanics/outer_cells.h"
+#include "mechanics/moment_curvature.h"
 #include "solve/bound_result.h"
 #include "solve/three_row_simplex.h"
 
@@ -253,8 +254,17 @@ class OuterSolver {
   void build_columns(double w, bool upper);
   // Leaf polygon `poly` (body frame relative to the contact, scaled) inside the
   // square (centre, side) of its quadtree node; `full`: poly is that square.
+  // What a leaf's columns need that does not depend on omega (refine() in the
+  // .cpp): linearisation point, circumradius, frame-a and -b centres, the box
+  // holding the leaf over the rho cell, and its area (capped classes).
+  struct LeafGeometry {
+    double ux = 0, uy = 0, hd = 0, cxa = 0, cya = 0, cxb = 0, cyb = 0, rc = 0, area = 0;
+    mechanics::Box box{};
+  };
+  LeafGeometry leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side, bool full) const;
+  // `cached`: the leaf's geometry when known (the cells' own, from prepare()).
   void refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square, double side,
-              bool full, int depth, double w, bool upper);
+              bool full, int depth, double w, bool upper, const LeafGeometry* cached);
   // One end problem's LP (warm-started) and the last multipliers of its CoP rows.
   struct EndState {
     ThreeRowSimplex lp;
@@ -268,6 +278,7 @@ class OuterSolver {
   double capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
   // lambda . c + K(lambda) with chosen_ set to each cell's best column (and,
   // capped, solution_* to the fill's CoP and value).
+  // Capped classes read the values from mo_v_ (capped_certificate sets it from v).
   double price(const std::vector<double>& v, double lx, double ly);
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
@@ -293,11 +304,17 @@ class OuterSolver {
   double tau_ = 0.0;            // refinement threshold (scaled)
   std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
   std::vector<char> full_;
+  std::vector<std::vector<mechanics::Vec2>> cell_polys_;  // per cell: its hull (scaled, relative to the contact)
+  std::vector<LeafGeometry> cell_geometry_;             // per cell, for the current rho cell
   std::vector<double> group_caps_;
   double leaf_cap_per_area_ = 0.0;
   std::vector<Column> columns_;
   std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
   std::vector<int> chosen_, rmap_, mass_order_;
+  // Capped classes: each group's end in mass_order_, and the columns' x, y,
+  // cap and (per certificate) value in that order (price() reads them).
+  std::vector<int> group_end_;
+  std::vector<double> mo_x_, mo_y_, mo_cap_, mo_v_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   struct Site {
     double dx, dy, cap;
@@ -312,7 +329,11 @@ class OuterSolver {
   };
   std::vector<Site> sites_;
   std::vector<HullPoint> hull_pts_, chain_;
-  std::vector<Piece> pieces_;
+  struct SlopeLength {
+    double slope, length;
+  };
+  std::vector<Piece> pieces_, band_;
+  std::vector<SlopeLength> sample_;
   double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
   EndState upper_[2], lower_[2];  // ends a and b of each side
   int leaves_ = 0;
