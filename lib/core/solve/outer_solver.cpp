@@ -279,13 +279,15 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
     const mechanics::MomentGradient ga = mechanics::moment_gradient(cxa, cya, w);
     const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
     double worst = upper ? -kInf : kInf;
+    columns_.resize(begin + sites_.size());  // written in place (push_back was not inlined here)
+    Column* out = columns_.data() + begin;
     for (const Site& st : sites_) {
       const double oxa = ca_ * st.dx - sa_ * st.dy, oya = sa_ * st.dx + ca_ * st.dy;
       const double oxb = cb_ * st.dx - sb_ * st.dy, oyb = sb_ * st.dx + cb_ * st.dy;
       const double va = ga.g + ga.gx * oxa + ga.gy * oya + sign * e_first;
       const double vb = gb.g + gb.gx * oxb + gb.gy * oyb + sign * e_first;
       worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
-      columns_.push_back(Column{cxa + oxa, cya + oya, sign * va, sign * vb, st.cap, leaves_ - 1, group});
+      *out++ = Column{cxa + oxa, cya + oya, sign * va, sign * vb, st.cap, leaves_ - 1, group};
     }
     // Keep the tighter of the two valid forms (one form for both ends).
     if (upper ? worst > range.hi : worst < range.lo) {
@@ -295,9 +297,11 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   }
   if (!first) {
     const double v = upper ? range.hi : range.lo;
+    columns_.resize(begin + sites_.size());
+    Column* out = columns_.data() + begin;
     for (const Site& st : sites_) {
       const double x = cxa + ca_ * st.dx - sa_ * st.dy, y = cya + sa_ * st.dx + ca_ * st.dy;
-      columns_.push_back(Column{x, y, sign * v, sign * v, st.cap, leaves_ - 1, group});
+      *out++ = Column{x, y, sign * v, sign * v, st.cap, leaves_ - 1, group};
     }
   }
 }
@@ -334,14 +338,15 @@ void OuterSolver::order_by_mass() {
 
 void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
                              double cap) {
-  sites_.clear();
   const double h2 = 0.5 * side;
   if (pinned) {
-    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 : -h2, (k & 2) ? h2 : -h2, 0.25 * cap});
-    for (int k = 0; k < 4; ++k) sites_.push_back({(k & 1) ? h2 / 3 : -h2 / 3, (k & 2) ? h2 / 3 : -h2 / 3, 0.75 * cap});
-    sites_.push_back({0.0, 0.0, cap});
+    sites_.resize(9);
+    for (int k = 0; k < 4; ++k) sites_[k] = {(k & 1) ? h2 : -h2, (k & 2) ? h2 : -h2, 0.25 * cap};
+    for (int k = 0; k < 4; ++k) sites_[4 + k] = {(k & 1) ? h2 / 3 : -h2 / 3, (k & 2) ? h2 / 3 : -h2 / 3, 0.75 * cap};
+    sites_[8] = {0.0, 0.0, cap};
   } else {
-    for (const auto& v : poly) sites_.push_back({v.x() - ux, v.y() - uy, cap});
+    sites_.resize(poly.size());
+    for (size_t k = 0; k < poly.size(); ++k) sites_[k] = {poly[k].x() - ux, poly[k].y() - uy, cap};
   }
 }
 
