@@ -60,8 +60,9 @@
 //      a_k(lambda) = V_ek - lambda . y_k,
 //    a fractional knapsack (uncapped: K = max_k a_k; capped: per group the
 //    upper concave envelope of (0, 0) and (u_k, u_k a_k), whose pieces are
-//    taken by decreasing slope until the mass is 1), evaluated in O(n log n)
-//    with a round-off allowance. lambda comes from ThreeRowSimplex solves of
+//    taken by decreasing slope until the mass is 1), evaluated by a weighted
+//    selection (expected O(n): a band of slopes estimated from a sample, see
+//    price() in the .cpp) with a round-off allowance. lambda comes from ThreeRowSimplex solves of
 //    restricted LPs (their values are attained, i.e. lower bounds; the rounds
 //    stop when the two bounds meet):
 //    - uncapped classes: column generation, per group the best column under
@@ -252,8 +253,6 @@ class OuterSolver {
   void prepare(const mechanics::OuterSet& set, double rho_a, double rho_b);
   // Leaves and columns at scaled omega w, for the requested side.
   void build_columns(double w, bool upper);
-  // Leaf polygon `poly` (body frame relative to the contact, scaled) inside the
-  // square (centre, side) of its quadtree node; `full`: poly is that square.
   // What a leaf's columns need that does not depend on omega (refine() in the
   // .cpp): linearisation point, circumradius, frame-a and -b centres, the box
   // holding the leaf over the rho cell, and its area (capped classes).
@@ -262,6 +261,8 @@ class OuterSolver {
     mechanics::Box box{};
   };
   LeafGeometry leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side, bool full) const;
+  // Leaf polygon `poly` (body frame relative to the contact, scaled) inside the
+  // square (centre, side) of its quadtree node; `full`: poly is that square.
   // `cached`: the leaf's geometry when known (the cells' own, from prepare()).
   void refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square, double side,
               bool full, int depth, double w, bool upper, const LeafGeometry* cached);
