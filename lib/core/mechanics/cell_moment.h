@@ -74,6 +74,14 @@ inline double moment_hessian_bound(double r_max, double d_min) {
   return 2.0 / d_min + kTwoOverSqrt3 * r_max / (d_min * d_min);
 }
 
+// |(x, y)| rounded up: x^2, y^2 and their sum are within 1.5 eps (relative)
+// of the truth, the sqrt halves that and adds half an ulp, < 1.5 eps in all,
+// so the factor 1 + 4 eps covers it (no hypot: the outer solver's hot path;
+// its coordinates are scaled, O(1), far from overflow).
+inline double norm_up(double x, double y) {
+  return std::sqrt(x * x + y * y) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
+}
+
 struct MomentRange {
   double lo, hi;  // lo <= g(x; omega) <= hi for every x in the box (COR included)
 };
@@ -82,9 +90,8 @@ struct MomentRange {
 inline MomentRange box_moment_range(const Box& b, double omega) {
   const double cx[4] = {b.xlo, b.xhi, b.xhi, b.xlo}, cy[4] = {b.ylo, b.ylo, b.yhi, b.yhi};
   double r_max = 0.0;
-  // sqrt rounded up instead of hypot (the outer solver's hot path; coordinates are scaled, O(1)).
   const double up = 1.0 + 4.0 * std::numeric_limits<double>::epsilon();
-  for (int k = 0; k < 4; ++k) r_max = std::max(r_max, std::sqrt(cx[k] * cx[k] + cy[k] * cy[k]) * up);
+  for (int k = 0; k < 4; ++k) r_max = std::max(r_max, norm_up(cx[k], cy[k]));
   if (omega == 0.0) return {-b.xhi, -b.xlo};  // g = -x1 exactly
   const double xr = rotation_centre(omega);
   const double axr = std::abs(xr);
@@ -102,7 +109,7 @@ inline MomentRange box_moment_range(const Box& b, double omega) {
   const bool straddles_axis = b.ylo <= 0.0 && b.yhi >= 0.0;
   if (straddles_axis && b.xhi >= xr) e1_max = 1.0;
   if (straddles_axis && b.xlo <= xr) e1_min = -1.0;
-  const double d_min = box_to_axis_segment(b, xr, xr);
+  const double d_min = box_to_axis_segment_below(b, xr, xr);  // rounded down: both uses below are then safe
   // |x_r| e1 - sgn D cancels when |x_r| >> D (omega -> 0): a rounding
   // allowance of a few ulps of the terms keeps the bound on the safe side
   // (there the first-order bound is the tighter and is chosen anyway).

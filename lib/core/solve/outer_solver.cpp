@@ -51,9 +51,7 @@ double sine_integral(double e) {
   return 2.0 / (p * (p + 1.0));
 }
 
-// |(x, y)| rounded up (no hypot: scaled coordinates are O(1), and this is
-// the hot path of the column builds).
-double norm_up(double x, double y) { return std::sqrt(x * x + y * y) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon()); }
+using mechanics::norm_up;  // |(x, y)| rounded up (cell_moment.h)
 
 // The box of the counter-clockwise arc of radius r from (xa, ya) to (xb, yb)
 // (an angle below pi/2, so at most one half-axis is crossed): the ends, and
