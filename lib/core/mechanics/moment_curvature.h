@@ -78,21 +78,30 @@ inline Box arc_box(double r, double t0, double t1) {
   return b;
 }
 
-// Distance from a box to the segment [x0, x1] x {0} of the x-axis (x1 may be +inf, x0 -inf).
+// The gaps (>= 0, exact) between a box and the segment [x0, x1] x {0} of the
+// x-axis along each axis (x1 may be +inf, x0 -inf).
+struct AxisGap {
+  double dx, dy;
+};
+inline AxisGap box_axis_gap(const Box& b, double x0, double x1) {
+  return {b.xhi < x0 ? x0 - b.xhi : (b.xlo > x1 ? b.xlo - x1 : 0.0),
+          b.ylo > 0.0 ? b.ylo : (b.yhi < 0.0 ? -b.yhi : 0.0)};
+}
+
+// Distance from a box to that segment.
 inline double box_to_axis_segment(const Box& b, double x0, double x1) {
-  const double dy = b.ylo > 0.0 ? b.ylo : (b.yhi < 0.0 ? -b.yhi : 0.0);
-  const double dx = b.xhi < x0 ? x0 - b.xhi : (b.xlo > x1 ? b.xlo - x1 : 0.0);
-  return std::hypot(dx, dy);
+  const AxisGap g = box_axis_gap(b, x0, x1);
+  return std::hypot(g.dx, g.dy);
 }
 
 // The same distance rounded down (a lower bound however the sums round:
-// dx^2, dy^2, their sum and the sqrt each lose at most half an ulp, < 2.5
-// eps in all), by sqrt instead of hypot (the outer solver calls it per leaf
-// and evaluation); hypot only where the squares could overflow.
+// dx^2, dy^2 and their sum are within 1.5 eps of the truth, the sqrt halves
+// that and adds half an ulp, < 1.5 eps in all), by sqrt instead of hypot
+// (the outer solver calls it per leaf and evaluation); hypot only where the
+// squares could overflow.
 inline double box_to_axis_segment_below(const Box& b, double x0, double x1) {
-  const double dy = b.ylo > 0.0 ? b.ylo : (b.yhi < 0.0 ? -b.yhi : 0.0);
-  const double dx = b.xhi < x0 ? x0 - b.xhi : (b.xlo > x1 ? b.xlo - x1 : 0.0);
-  const double d = dx < 1e150 && dy < 1e150 ? std::sqrt(dx * dx + dy * dy) : std::hypot(dx, dy);
+  const AxisGap g = box_axis_gap(b, x0, x1);
+  const double d = g.dx < 1e150 && g.dy < 1e150 ? std::sqrt(g.dx * g.dx + g.dy * g.dy) : std::hypot(g.dx, g.dy);
   return d * (1.0 - 4.0 * std::numeric_limits<double>::epsilon());
 }
 

@@ -166,15 +166,7 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
   // Scaled leaf area -> cap: area * L^2 / (f area(R)).
   leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
   tau_ = options_.refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
-  // Every cell's polygon and omega-independent leaf geometry, once per call
-  // instead of once per evaluation.
-  cell_polys_.resize(n);
-  cell_geometry_.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    cell_polys_[i].assign(hull_.begin() + static_cast<long>(set.hull_offsets[i]),
-                          hull_.begin() + static_cast<long>(set.hull_offsets[i + 1]));
-    cell_geometry_[i] = leaf_geometry(cell_polys_[i], hs, full_[i] != 0);
-  }
+  cell_geometry_.clear();  // build_columns() fills it for this rho cell (sine cells never need it)
 }
 
 OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side,
@@ -202,8 +194,7 @@ OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics
   g.box.xhi += g.hd;
   g.box.ylo -= g.hd;
   g.box.yhi += g.hd;
-  // Capped classes: a leaf carries at most its own share of the mass, so its
-  // error counts in proportion to its area (relative to a whole cell's).
+  // The leaf's area (capped classes: its mass cap and its error weight).
   g.area = set_->capped() ? (full ? side * side : polygon_area(poly)) : 0.0;
   return g;
 }
@@ -353,7 +344,19 @@ void OuterSolver::build_columns(double w, bool upper) {
   group_caps_.clear();
   leaves_ = 0;
   const double hs = set_->side / scale_;
-  for (size_t i = 0; i < set_->size(); ++i)
+  const size_t n = set_->size();
+  if (cell_geometry_.size() != n) {
+    // Every cell's polygon and omega-independent leaf geometry, once per rho
+    // cell instead of once per evaluation.
+    cell_polys_.resize(n);
+    cell_geometry_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      cell_polys_[i].assign(hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+                            hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1]));
+      cell_geometry_[i] = leaf_geometry(cell_polys_[i], hs, full_[i] != 0);
+    }
+  }
+  for (size_t i = 0; i < n; ++i)
     refine(static_cast<int>(i), cell_polys_[i], square_[i], hs, full_[i] != 0, 0, w, upper, &cell_geometry_[i]);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
   else order_by_mass();
@@ -465,11 +468,11 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
       solution_y_ += t * (by - ay);
       solution_value_ += t * (bv - av);
     };
-    // Weighted quickselect over [lo, hi) instead of a full sort (the sort was
-    // most of the time): [lo, a) are taken whole, [b, hi) not at all; a range
-    // is split at its median until the piece where the mass reaches 1 is in a
-    // short range. Within a group slopes strictly decrease, so its pieces are
-    // taken in order.
+    // Weighted quickselect over list[lo, hi) instead of a full sort (the sort
+    // was most of the time): a range is split at its median; the steeper half
+    // is taken whole if the mass stays below 1, else the search goes into it,
+    // until the piece where the mass reaches 1 is in a short range. Within a
+    // group slopes strictly decrease, so its pieces are taken in order.
     auto select_and_take = [&](std::vector<Piece>& list, size_t lo, size_t hi) {
       const size_t end = hi;
       while (hi - lo > 32) {

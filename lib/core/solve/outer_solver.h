@@ -306,7 +306,7 @@ class OuterSolver {
   std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
   std::vector<char> full_;
   std::vector<std::vector<mechanics::Vec2>> cell_polys_;  // per cell: its hull (scaled, relative to the contact)
-  std::vector<LeafGeometry> cell_geometry_;             // per cell, for the current rho cell
+  std::vector<LeafGeometry> cell_geometry_;             // per cell, for the current rho cell (empty: not built yet)
   std::vector<double> group_caps_;
   double leaf_cap_per_area_ = 0.0;
   std::vector<Column> columns_;
