@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <array>
 #include <algorithm>
 #include <functional>
 
@@ -253,4 +254,93 @@ TEST(ThreeRowSimplex, PartialRatioTestsAgreeWithThePrimalOnLargeGrids) {
   EXPECT_GT(ratio_tests, 500);
   EXPECT_GT(full_ratio_tests, 0);                   // the fallback ran, and agreed
   EXPECT_LT(full_ratio_tests, ratio_tests / 4);     // the partial selection is the rule
+}
+
+// solution_dot and value read the same solution as support(): on both
+// paths (primal for uncapped problems, dual for boxed ones), for random
+// vectors v, sum over the support of p_j v_j equals solution_dot(v), every
+// support entry is value(column), every other column has value 0, and the
+// objective is solution_dot(cost).
+TEST(ThreeRowSimplex, SolutionDotAndValueReadTheSupport) {
+  pullbounds::geometry::Random rng(21);
+  int checked_dual = 0, checked_primal = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const int n = 5 + trial % 90;
+    const bool capped = trial % 2 == 0;
+    Problem p = random_problem(rng, n, capped, trial % 7 == 0);
+    ThreeRowSimplex lp;
+    for (int step = 0; step < 4; ++step) {
+      for (int j = 0; j < n; ++j) p.c[j] = std::cos(0.4 * step * (j + 2) + trial) + 0.3 * p.x[j];
+      if (lp.solve({p.x.data(), p.y.data(), p.u.data(), n}, p.c.data(), p.b) != ThreeRowSimplex::Status::Optimal)
+        continue;
+      std::vector<double> v(static_cast<size_t>(n));
+      for (double& e : v) e = rng.uniform(-2, 2);
+      double by_support = 0.0;
+      std::vector<char> in_support(static_cast<size_t>(n), 0);
+      for (const auto& e : lp.support()) {
+        by_support += e.value * v[static_cast<size_t>(e.column)];
+        EXPECT_EQ(lp.value(e.column), e.value);
+        in_support[static_cast<size_t>(e.column)] = 1;
+      }
+      for (int j = 0; j < n; ++j) {
+        if (!in_support[static_cast<size_t>(j)]) {
+          EXPECT_EQ(lp.value(j), 0.0) << trial << " " << j;
+        }
+      }
+      EXPECT_NEAR(lp.solution_dot(v.data()), by_support, 1e-12 * (1.0 + std::abs(by_support)));
+      EXPECT_EQ(lp.objective(), lp.solution_dot(p.c.data()));
+      (lp.used_dual() ? checked_dual : checked_primal) += 1;
+    }
+  }
+  EXPECT_GT(checked_dual, 100);
+  EXPECT_GT(checked_primal, 100);
+}
+
+// A seeded basis (seed_basis) is only a start: the optimal basis of a
+// subsample of the columns (what FastSolver's coarse start carries over),
+// a random one, a singular one (three copies of a column) and invalid ones
+// (repeated or out-of-range columns) all end at the optimum a cold solve
+// finds, on both paths.
+TEST(ThreeRowSimplex, ASeededBasisEndsAtTheColdOptimum) {
+  pullbounds::geometry::Random rng(23);
+  int seeded = 0;
+  for (int trial = 0; trial < 160; ++trial) {
+    const int n = 40 + trial % 200;
+    const bool capped = trial % 3 != 0;
+    Problem p = random_problem(rng, n, capped, false);
+    for (int j = 0; j < n; ++j) p.c[j] = std::sin(0.7 * j + trial) + 0.4 * p.y[j];
+    p.x[2] = p.x[1] = p.x[0];  // three copies of column 0: a singular basis
+    p.y[2] = p.y[1] = p.y[0];
+    const ThreeRowSimplex::Columns cols{p.x.data(), p.y.data(), p.u.data(), n};
+    ThreeRowSimplex cold;
+    const auto sc = cold.solve(cols, p.c.data(), p.b);
+    // The subsample: every 4th column, caps scaled to the same total.
+    const int stride = 4;
+    Problem q;
+    for (int j = 0; j < n; j += stride) {
+      q.x.push_back(p.x[j]);
+      q.y.push_back(p.y[j]);
+      q.c.push_back(p.c[j]);
+      q.u.push_back(capped ? p.u[j] * n / ((n + stride - 1) / stride) : kInf);
+    }
+    const int m = static_cast<int>(q.x.size());
+    ThreeRowSimplex coarse;
+    int coarse_basis[3] = {0, 1, 2};
+    const bool have = coarse.solve({q.x.data(), q.y.data(), q.u.data(), m}, q.c.data(), p.b) ==
+                          ThreeRowSimplex::Status::Optimal &&
+                      coarse.basis_columns(coarse_basis);
+    std::vector<std::array<int, 3>> seeds{{0, 1, 2}, {5, 5, 7}, {-1, 3, 4}, {0, 1, n}};
+    seeds.push_back({static_cast<int>(rng.uniform(3, n - 1)), 3 + trial % 5, n - 1});
+    if (have) seeds.push_back({coarse_basis[0] * stride, coarse_basis[1] * stride, coarse_basis[2] * stride});
+    for (const auto& s : seeds) {
+      ThreeRowSimplex lp;
+      lp.seed_basis(n, s.data());
+      const auto st = lp.solve(cols, p.c.data(), p.b);
+      ASSERT_EQ(st, sc) << trial << " seed " << s[0] << " " << s[1] << " " << s[2];
+      if (st != ThreeRowSimplex::Status::Optimal) continue;
+      EXPECT_NEAR(lp.objective(), cold.objective(), 1e-10) << trial << " seed " << s[0] << " " << s[1] << " " << s[2];
+      ++seeded;
+    }
+  }
+  EXPECT_GT(seeded, 600);
 }

@@ -1,8 +1,10 @@
-// SPEC 3-4 properties, checked on both solvers where cheap enough.
+// SPEC 3-4 properties, checked on both solvers where cheap enough; the fast
+// solver's starts (coarse level, rho extrapolation) and its root search.
 #include "geometry/shapes.h"
 #include "geometry/discretize.h"
 #include "solve/fast_solver.h"
 #include "solve/frame_problem.h"
+#include "solve/monotone_root.h"
 #include "solve/reference_solver.h"
 #include "support/bound_checks.h"
 #include "support/random_cases.h"
@@ -10,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 namespace pm = pullbounds::mechanics;
 namespace ps = pullbounds::solve;
@@ -239,4 +242,132 @@ TEST(SolverProperties, AReusedSolverForgetsThePreviousSetsCaps) {
     }
   }
   EXPECT_GT(compared, 100);
+}
+
+TEST(SolverProperties, CoarseStartAgreesWithTheSearchWithoutIt) {
+  // The coarse start (FastOptions::coarse_stride) only chooses where each
+  // search begins: on random polygons, contacts, CoPs and rho with 300-900
+  // points, every class, the bounds equal those of the solver without it to
+  // the tolerance, and the coarse level was really used.
+  ps::FastOptions plain{kFastTol};
+  plain.coarse_stride = 0;
+  int compared = 0, coarse_used = 0;
+  for (uint64_t seed = 0; seed < 24; ++seed) {
+    const pt::RandomCase c = pt::random_case(9100 + seed, 300 + 25 * static_cast<int>(seed));
+    for (const BoundClass& bc : {kExact, fraction(0.5), fraction(0.2)}) {
+      const pm::SupportSet s = pt::support_set(c, bc);
+      ps::FastSolver with(ps::FastOptions{kFastTol}), without(plain);
+      const auto a = with.solve(s, c.rho);
+      const auto b = without.solve(s, c.rho);
+      ASSERT_EQ(a.status, b.status) << seed << " " << bc.to_string();
+      EXPECT_EQ(b.coarse_evaluations, 0);
+      if (static_cast<int>(s.points.size()) >= ps::FastOptions{}.coarse_min_points && a.status == ps::BoundStatus::Ok)
+        coarse_used += a.coarse_evaluations > 0 ? 1 : 0;
+      if (a.status != ps::BoundStatus::Ok) continue;
+      EXPECT_NEAR(a.omega_lo, b.omega_lo, 2 * kFastTol) << seed << " " << bc.to_string();
+      EXPECT_NEAR(a.omega_hi, b.omega_hi, 2 * kFastTol) << seed << " " << bc.to_string();
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 50);
+  EXPECT_GT(coarse_used, 40);
+}
+
+TEST(SolverProperties, ASolverWalkingRhoAgreesWithFreshSolvers) {
+  // A reused solver starts each end at the root extrapolated from its last
+  // two solves; walking rho in steps (and once jumping back), it returns
+  // what a fresh solver returns at every rho, and the starts save LP
+  // evaluations overall.
+  int compared = 0;
+  long reused_evaluations = 0, fresh_evaluations = 0;
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    const pt::RandomCase c = pt::random_case(9300 + seed, 400);
+    for (const BoundClass& bc : {kExact, fraction(0.5)}) {
+      const pm::SupportSet s = pt::support_set(c, bc);
+      ps::FastSolver walker(ps::FastOptions{kFastTol});
+      for (int i = 0; i <= 60; ++i) {
+        const double rho = i == 45 ? -2.0 : -3.1 + 6.2 * i / 60.0;  // one jump back
+        const auto a = walker.solve(s, rho);
+        const auto b = fast(s, rho);
+        ASSERT_EQ(a.status, b.status) << seed << " " << rho;
+        if (a.status != ps::BoundStatus::Ok) continue;
+        EXPECT_NEAR(a.omega_lo, b.omega_lo, 2 * kFastTol) << seed << " " << rho << " " << bc.to_string();
+        EXPECT_NEAR(a.omega_hi, b.omega_hi, 2 * kFastTol) << seed << " " << rho << " " << bc.to_string();
+        reused_evaluations += a.evaluations + a.coarse_evaluations;
+        fresh_evaluations += b.evaluations + b.coarse_evaluations;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 600);
+  EXPECT_LT(reused_evaluations, fresh_evaluations);
+}
+
+// The root search itself (solve/monotone_root.h) on functions whose root is
+// known exactly.
+TEST(MonotoneRoot, ANewtonStepThatRoundsToZeroStillStraddles) {
+  // F(w) = r - w with r one ulp above the first iterate, and a reported
+  // derivative steeper than F's slope (an LP's envelope derivative is the
+  // current vertex's): the Newton step from the first iterate is below half
+  // the spacing of doubles there, so w + step == w. The search must straddle
+  // the root from w (2 evaluations); the rule it replaced bisected the
+  // bracket down to the tolerance (29-112 evaluations here).
+  const double w0 = 0.1, r = std::nextafter(w0, 1.0);
+  for (const double steep : {2.0, 4.0, 51.0})
+  for (const ps::RootEnd end : {ps::RootEnd::Lower, ps::RootEnd::Upper}) {
+    auto eval = [&](double w) { return ps::RootEval{true, false, r - w, -steep}; };
+    ps::RootSearch search;
+    search.tolerance = 1e-10;
+    int evaluations = 0;
+    const ps::RootOutcome o = ps::find_monotone_root(eval, end, 0.0, 1.0, true, true, w0, search, evaluations);
+    ASSERT_EQ(o.status, ps::BoundStatus::Ok);
+    EXPECT_LE(evaluations, 3) << steep;
+    // The outer side of a bracket of width <= tolerance around r.
+    if (end == ps::RootEnd::Lower) {
+      EXPECT_LE(o.root, r);
+      EXPECT_GE(o.root, r - search.tolerance);
+    } else {
+      EXPECT_GE(o.root, r);
+      EXPECT_LE(o.root, r + search.tolerance);
+    }
+  }
+}
+
+TEST(MonotoneRoot, ARootAtAJumpTakesFewEvaluations) {
+  // Non-increasing F with a downward jump at J (the COR leaving the region
+  // does this to m_max): the root is J itself. Told where F may jump, the
+  // search brackets J in a few evaluations; roots away from the jump are
+  // found as before; without the hint it bisects (the old behaviour).
+  const double J = 0.3141592653589793;
+  struct Case {
+    double root;
+    std::function<double(double)> f;
+  };
+  const std::vector<Case> cases{
+      {J, [&](double w) { return w < J ? 1.0 - w : -0.5 - w; }},   // root at the jump
+      {0.7, [&](double w) { return w < J ? 2.0 - w : 0.7 - w; }},  // root right of it
+      {0.2, [&](double w) { return w < J ? 0.2 - w : -1.0 - w; }}};  // root left of it
+  const double jumps[] = {J};
+  for (const Case& c : cases) {
+    auto eval = [&](double w) { return ps::RootEval{true, false, c.f(w), -1.0}; };
+    ps::RootSearch with;
+    with.tolerance = 1e-10;
+    with.jumps = jumps;
+    with.jump_count = 1;
+    ps::RootSearch without = with;
+    without.jump_count = 0;
+    int with_evals = 0, without_evals = 0;
+    const auto a = ps::find_monotone_root(eval, ps::RootEnd::Upper, 0.0, 1.0, true, false, NAN, with, with_evals);
+    const auto b = ps::find_monotone_root(eval, ps::RootEnd::Upper, 0.0, 1.0, true, false, NAN, without, without_evals);
+    ASSERT_EQ(a.status, ps::BoundStatus::Ok);
+    ASSERT_EQ(b.status, ps::BoundStatus::Ok);
+    EXPECT_GE(a.root, c.root);
+    EXPECT_LE(a.root, c.root + with.tolerance);
+    EXPECT_GE(b.root, c.root);
+    EXPECT_LE(b.root, c.root + with.tolerance);
+    EXPECT_LE(with_evals, 8) << c.root;
+    if (c.root == J) {
+      EXPECT_GT(without_evals, 20);  // bisection down to 1e-10
+    }
+  }
 }

@@ -19,6 +19,7 @@ struct BoundResult {
   double omega_lo = 0.0;  // rad/m
   double omega_hi = 0.0;  // rad/m
   int evaluations = 0;    // moment-function evaluations (LP solves or hull tests), both ends
+  int coarse_evaluations = 0;  // LP solves on the coarse start's subsample (fast solver), both ends
   std::string message;    // empty when Ok
   bool usable() const { return status == BoundStatus::Ok; }
 };

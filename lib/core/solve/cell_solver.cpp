@@ -277,9 +277,7 @@ class NodeProblem {
     const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
     if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
     if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
-    double d = 0.0;
-    for (const auto& e : lp.support()) d += e.value * dcost_[e.column];
-    return {true, false, sign * lp.objective(), sign * d};
+    return {true, false, sign * lp.objective(), sign * lp.solution_dot(dcost_.data())};
   }
 
  private:
@@ -651,9 +649,7 @@ class Certifier {
         const auto st = lp.solve(cols, cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
         if (st == ThreeRowSimplex::Status::Infeasible) return RootEval{false, true, 0, 0};
         if (st != ThreeRowSimplex::Status::Optimal) return RootEval{false, false, 0, 0};
-        double d = 0.0;
-        for (const auto& e : lp.support()) d += e.value * dcost[e.column];
-        return RootEval{true, false, sign * lp.objective() - dh, sign * d};
+        return RootEval{true, false, sign * lp.objective() - dh, sign * lp.solution_dot(dcost.data())};
       }
     };
     RootSearch search;

@@ -17,6 +17,12 @@ std::vector<std::string> FastOptions::validate() const {
   r.check(max_evaluations >= 1 && max_evaluations <= 100000, "max_evaluations", max_evaluations, "must be in 1..100000");
   r.check(max_bracket_expansions >= 0 && max_bracket_expansions <= 1000, "max_bracket_expansions",
           max_bracket_expansions, "must be in 0..1000");
+  r.check(coarse_stride == 0 || (coarse_stride >= 2 && coarse_stride <= 64), "coarse_stride", coarse_stride,
+          "must be 0 (off) or in 2..64");
+  r.check(coarse_min_points >= 16 && coarse_min_points <= 100000000, "coarse_min_points", coarse_min_points,
+          "must be in 16..1e8");
+  r.check(coarse_tolerance >= 1e-12 && coarse_tolerance <= 0.1, "coarse_tolerance", coarse_tolerance,
+          "must be in [1e-12, 0.1] (relative to the bisector bracket)");
   return r.take();
 }
 
@@ -39,8 +45,39 @@ void moment_pass(const double* x1, const double* x2, int n, double w, double sig
 }
 }  // namespace
 
-FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem& fp,
-                                      double w) {
+double FastSolver::End::predict(double rho) const {
+  if (seen == 0) return NAN;
+  if (seen == 1 || rho_seen[0] == rho_seen[1]) return root_seen[0];
+  return root_seen[0] + (root_seen[0] - root_seen[1]) * (rho - rho_seen[0]) / (rho_seen[0] - rho_seen[1]);
+}
+
+void FastSolver::End::record(double rho, double root) {
+  rho_seen[1] = rho_seen[0];
+  root_seen[1] = root_seen[0];
+  rho_seen[0] = rho;
+  root_seen[0] = root;
+  seen = std::min(seen + 1, 2);
+}
+
+void FastSolver::Level::resize(size_t columns) {
+  if (x.size() == columns) return;
+  // A new size: the warm starts mean nothing. (A different set of the same
+  // size keeps them: they are only starting points, every LP solve checks
+  // its basis and every root search its bracket, and the caps, columns and
+  // costs are rebuilt on every call.)
+  lower = End{};
+  upper = End{};
+  x.assign(columns, 0.0);
+  y.assign(columns, 0.0);
+  cap.assign(columns, 0.0);
+  cost.assign(columns, 0.0);
+  dcost.assign(columns, 0.0);
+}
+
+FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProblem& fp, double w, bool scan) {
+  End& end = which == Which::Lower ? level.lower : level.upper;
+  ThreeRowSimplex& lp = scan ? end.scan_lp : end.lp;
+  std::vector<double>&x_ = level.x, &y_ = level.y, &cap_ = level.cap, &cost_ = level.cost, &dcost_ = level.dcost;
   const int n = fp.size();
   const double sign = which == Which::Lower ? 1.0 : -1.0;  // minimise sign * g
   moment_pass(fp.x1.data(), fp.x2.data(), n, w, sign, cost_.data(), dcost_.data());
@@ -67,29 +104,31 @@ FastSolver::Eval FastSolver::evaluate(End& end, Which which, const FrameProblem&
       dcost_[n + k] = 0.0;
     }
   }
-  const ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + 2};
-  const auto status = end.lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+  ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + 2};
+  // Every cap is the class's mass cap U (or 0 for an absent COR column).
+  cols.caps = std::isfinite(fp.mass_cap) ? ThreeRowSimplex::Columns::Caps::Boxed : ThreeRowSimplex::Columns::Caps::Open;
+  const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
   if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
   if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
-  double d = 0.0;
-  const double pi1 = end.lp.duals()[1];
-  for (const auto& e : end.lp.support()) {
-    d += e.value * dcost_[e.column];
-    if (e.column >= n) d -= e.value * pi1 * dxr;  // moving COR column: -pi . dA/dw p
-  }
-  return {true, false, sign * end.lp.objective(), sign * d};
+  // Moving COR columns: -pi . dA/dw p (their row-1 entry x_r moves with w).
+  double d = lp.solution_dot(dcost_.data());
+  if (dxr != 0.0) d -= lp.duals()[1] * dxr * (lp.value(n) + lp.value(n + 1));
+  return {true, false, sign * lp.objective(), sign * d};
 }
 
-double FastSolver::find_root(End& end, Which which, const FrameProblem& fp, double a, double b,
-                             bool a_known, bool b_known, int& evaluations, BoundStatus& failure,
-                             std::string& message) {
+double FastSolver::find_root(Level& level, Which which, const FrameProblem& fp, double tolerance,
+                             const std::vector<double>& jumps, double a, double b, bool a_known, bool b_known,
+                             int& evaluations, BoundStatus& failure, std::string& message) {
+  End& end = which == Which::Lower ? level.lower : level.upper;
   RootSearch search;
-  search.tolerance = options_.tolerance * fp.scale;
+  search.jumps = jumps.data();
+  search.jump_count = static_cast<int>(jumps.size());
+  search.tolerance = tolerance * fp.scale;
   search.max_evaluations = options_.max_evaluations;
   search.max_bracket_expansions = options_.max_bracket_expansions;
-  const double guess = end.has_root ? end.last_root * fp.scale : NAN;
+  const double guess = end.guess * fp.scale;  // NaN: none
   auto eval = [&](double w) {
-    const Eval e = evaluate(end, which, fp, w);
+    const Eval e = evaluate(level, which, fp, w);
     return RootEval{e.ok, e.infeasible, e.value, e.derivative};
   };
   const RootOutcome r = find_monotone_root(eval, which == Which::Lower ? RootEnd::Lower : RootEnd::Upper, a, b,
@@ -99,25 +138,26 @@ double FastSolver::find_root(End& end, Which which, const FrameProblem& fp, doub
     message = r.message;
     return 0.0;
   }
-  end.last_root = r.midpoint / fp.scale;
-  end.has_root = true;
+  end.guess = r.midpoint / fp.scale;  // for a later search of this solve (COR pieces)
   return r.root;
 }
 
-double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int& evaluations,
-                             BoundStatus& failure, std::string& message) {
+double FastSolver::solve_end(Level& level, Which which, const FrameProblem& fp, double tolerance,
+                             int& evaluations, BoundStatus& failure, std::string& message) {
   const double wend = fp.bracket_end() * fp.scale;
   const double A = std::min(0.0, wend), B = std::max(0.0, wend);
-  // F(0) = -c_x exactly (all g_i = -x1_i): the zero end is known analytically.
-  double r = find_root(end, which, fp, A, B, A == 0.0, B == 0.0, evaluations, failure, message);
-  if (failure != BoundStatus::Ok) return 0.0;
-  // Outermost root over the monotone pieces between COR breakpoints
-  // (cor_breakpoints.h): scan the pieces beyond r from the far end inwards.
+  // Where F may jump (COR breakpoints, cor_breakpoints.h): no Newton step
+  // crosses one.
   std::vector<double> bps = cor_breakpoints(fp, A / fp.scale, B / fp.scale);
   for (double& bp : bps) bp *= fp.scale;
-  const double delta = kStraddleShare * options_.tolerance * fp.scale;
+  // F(0) = -c_x exactly (all g_i = -x1_i): the zero end is known analytically.
+  double r = find_root(level, which, fp, tolerance, bps, A, B, A == 0.0, B == 0.0, evaluations, failure, message);
+  if (failure != BoundStatus::Ok) return 0.0;
+  // Outermost root over the monotone pieces between the breakpoints: scan
+  // the pieces beyond r from the far end inwards.
+  const double delta = kStraddleShare * tolerance * fp.scale;
   auto value_at = [&](double w, double& v) {
-    const Eval e = evaluate(end, which, fp, w);
+    const Eval e = evaluate(level, which, fp, w, /*scan=*/true);
     ++evaluations;
     if (!e.ok) {
       failure = BoundStatus::Failed;
@@ -141,7 +181,8 @@ double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int&
         if (!value_at(right, vr)) return 0.0;
         if (vr >= 0) return bps[i + 1] + delta;  // F jumps down at the next breakpoint
       }
-      return find_root(end, which, fp, bps[i] + delta, right, true, true, evaluations, failure, message);
+      return find_root(level, which, fp, tolerance, bps, bps[i] + delta, right, true, true, evaluations, failure,
+                       message);
     }
   } else {
     for (size_t i = 0; i < bps.size(); ++i) {
@@ -156,34 +197,60 @@ double FastSolver::solve_end(End& end, Which which, const FrameProblem& fp, int&
         if (!value_at(left, vl)) return 0.0;
         if (vl <= 0) return bps[i - 1] - delta;
       }
-      return find_root(end, which, fp, left, bps[i] - delta, true, true, evaluations, failure, message);
+      return find_root(level, which, fp, tolerance, bps, left, bps[i] - delta, true, true, evaluations, failure,
+                       message);
     }
   }
   return r;
 }
 
+void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evaluations) {
+  const int n = fp.size(), stride = options_.coarse_stride;
+  FrameProblem coarse = fp;
+  coarse.x1.clear();
+  coarse.x2.clear();
+  coarse_index_.clear();
+  for (int j = 0; j < n; j += stride) {
+    coarse.x1.push_back(fp.x1[j]);
+    coarse.x2.push_back(fp.x2[j]);
+    coarse_index_.push_back(j);
+  }
+  const int nc = coarse.size();
+  // The same total capacity: nc caps of U n / nc hold what n caps of U held.
+  if (std::isfinite(fp.mass_cap)) coarse.mass_cap = fp.mass_cap * n / nc;
+  coarse_.resize(static_cast<size_t>(nc + 2));
+  std::fill(coarse_.cap.begin(), coarse_.cap.end(), coarse.mass_cap);
+  std::copy(coarse.x1.begin(), coarse.x1.end(), coarse_.x.begin());
+  std::copy(coarse.x2.begin(), coarse.x2.end(), coarse_.y.begin());
+  const double tolerance = options_.coarse_tolerance * std::abs(fp.bracket_end());
+  for (const Which which : {Which::Lower, Which::Upper}) {
+    End& fine_end = which == Which::Lower ? fine_.lower : fine_.upper;
+    End& coarse_end = which == Which::Lower ? coarse_.lower : coarse_.upper;
+    if (fine_end.seen > 0) continue;  // a previous solve's root is the better start
+    BoundStatus failure = BoundStatus::Ok;
+    std::string message;
+    coarse_end.guess = coarse_end.predict(rho);
+    const double root = solve_end(coarse_, which, coarse, tolerance, evaluations, failure, message);
+    int basis[3];
+    if (failure != BoundStatus::Ok || !coarse_end.lp.basis_columns(basis)) continue;  // the fine search starts cold
+    coarse_end.record(rho, root / fp.scale);
+    for (int& j : basis) j = j < nc ? coarse_index_[static_cast<size_t>(j)] : n + (j - nc);
+    fine_end.lp.seed_basis(n + 2, basis);
+    fine_end.guess = root / fp.scale;
+  }
+}
+
 BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
   const size_t n = set.points.size() + 2;
-  if (x_.size() != n) {
-    // A new size: the warm starts mean nothing. (A different set of the same
-    // size keeps them: they are only starting points, every LP solve checks
-    // its basis and every root search its bracket, and the caps, columns and
-    // costs below are rebuilt from `set` on every call.)
-    lower_ = End{};
-    upper_ = End{};
-    x_.assign(n, 0.0);
-    y_.assign(n, 0.0);
-    cost_.assign(n, 0.0);
-    dcost_.assign(n, 0.0);
-  }
-  cap_.assign(n, set.mass_cap);
+  fine_.resize(n);
+  std::fill(fine_.cap.begin(), fine_.cap.end(), set.mass_cap);
   const FrameProblem fp = make_frame_problem(set, rho);
-  std::copy(fp.x1.begin(), fp.x1.end(), x_.begin());
-  std::copy(fp.x2.begin(), fp.x2.end(), y_.begin());
+  std::copy(fp.x1.begin(), fp.x1.end(), fine_.x.begin());
+  std::copy(fp.x2.begin(), fp.x2.end(), fine_.y.begin());
   BoundResult result;
   if (fp.cop_x1 == 0.0) {
     // CoP on the pull line: Omega = {0} when the class is non-empty.
-    const Eval e = evaluate(lower_, Which::Lower, fp, 0.0);
+    const Eval e = evaluate(fine_, Which::Lower, fp, 0.0);
     result.evaluations = 1;
     if (!e.ok) {
       result.status = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
@@ -193,11 +260,18 @@ BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
     }
     return result;
   }
+  fine_.lower.guess = fine_.lower.predict(rho);
+  fine_.upper.guess = fine_.upper.predict(rho);
+  if (options_.coarse_stride > 0 && fp.size() >= options_.coarse_min_points)
+    seed_from_coarse(fp, rho, result.coarse_evaluations);
   BoundStatus failure = BoundStatus::Ok;
-  const double lo = solve_end(lower_, Which::Lower, fp, result.evaluations, failure, result.message);
+  const double lo =
+      solve_end(fine_, Which::Lower, fp, options_.tolerance, result.evaluations, failure, result.message);
+  if (failure == BoundStatus::Ok) fine_.lower.record(rho, lo / fp.scale);
   double hi = 0.0;
   if (failure == BoundStatus::Ok)
-    hi = solve_end(upper_, Which::Upper, fp, result.evaluations, failure, result.message);
+    hi = solve_end(fine_, Which::Upper, fp, options_.tolerance, result.evaluations, failure, result.message);
+  if (failure == BoundStatus::Ok) fine_.upper.record(rho, hi / fp.scale);
   if (failure != BoundStatus::Ok) {
     result.status = failure;
     if (failure == BoundStatus::InfeasibleClass)

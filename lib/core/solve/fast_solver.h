@@ -11,6 +11,24 @@
 // term of the two COR points). Each evaluation is one ThreeRowSimplex solve,
 // warm-started from the previous evaluation of the same end.
 //
+// Where each search starts (only speed depends on it; every bracket end is
+// established by an evaluation of this set, see Termination):
+// - a solver that has solved this end before starts at the root extrapolated
+//   linearly in rho from its last two solves (sweeps and online curves walk
+//   rho in small steps: the first iterate is then within O(drho^2) of the
+//   root, and its LP basis is the last root's);
+// - a fresh end of a set with at least coarse_min_points points first solves
+//   the same problem on every coarse_stride-th point (caps scaled so that the
+//   total capacity is the same) to coarse_tolerance, and starts the fine
+//   search at that root from that optimal basis (the coarse columns are fine
+//   columns, so the basis is a valid one; its duals are near the fine ones,
+//   which is what the dual simplex needs). Measured on make bench's ~600
+//   points: cold exact 57 -> 33 us, cold fraction 0.5 170 -> 90 us.
+// - Newton steps never cross a COR breakpoint (RootSearch::jumps), where m
+//   jumps: a root at a jump takes two evaluations, not a bisection.
+// The evaluations at COR breakpoints (the scan below) use an LP of their own,
+// so that each end's LP stays warm at its root.
+//
 // COR pieces: the COR-inside rule makes m_min and m_max monotone only between
 // the omegas where the COR crosses the region boundary (cor_breakpoints.h);
 // after the first root, the pieces beyond it are scanned from the far end
@@ -23,16 +41,18 @@
 // (infeasible) sides of their brackets, so [omega_lo, omega_hi] contains the
 // true interval and is wider by at most `tolerance` at each end.
 //
-// Not thread-safe: give each thread its own FastSolver. Results do not depend
-// on the warm-start history beyond the LP's choice among tied optimal bases
-// (sweeps and online bounds give every task, or fixed chunk of rho, its own
-// FastSolver, so they are bit-reproducible at any thread count).
+// Not thread-safe: give each thread its own FastSolver. Results depend on the
+// warm-start history only within the tolerance (where a search starts and
+// the LP's choice among tied optimal bases); sweeps and online bounds give
+// every task, or fixed chunk of rho, its own FastSolver, so they are
+// bit-reproducible at any thread count.
 
 #include "mechanics/support_set.h"
 #include "solve/bound_result.h"
 #include "solve/frame_problem.h"
 #include "solve/three_row_simplex.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -42,6 +62,12 @@ struct FastOptions {
   double tolerance = 1e-10;  // absolute, rad/m, on each end
   int max_evaluations = 200; // per end; exceeding it is a Failed result
   int max_bracket_expansions = 40;
+  // Coarse start (see above): every coarse_stride-th support point, at
+  // coarse_tolerance (relative to the bisector bracket), seeds each end's
+  // search when the set has at least coarse_min_points points; 0 = off.
+  int coarse_stride = 8;
+  int coarse_min_points = 256;
+  double coarse_tolerance = 1e-3;
   // Every broken rule as "FastOptions::field = value: rule" (empty: valid);
   // the FastSolver constructor throws std::invalid_argument with all of them.
   std::vector<std::string> validate() const;
@@ -55,28 +81,50 @@ class FastSolver {
  private:
   struct End {
     ThreeRowSimplex lp;
-    double last_root = 0.0;  // unscaled rad/m
-    bool has_root = false;
+    // The evaluations at COR breakpoints (solve_end's scan) have an LP of
+    // their own: they lie far from the root, and the root search's LP stays
+    // warm at the root for the next solve.
+    ThreeRowSimplex scan_lp;
+    // The first iterate of the next root search (unscaled rad/m; NaN: the
+    // bracket's midpoint), and this end's last two solves (rho, root).
+    double guess = NAN;
+    double rho_seen[2] = {0.0, 0.0}, root_seen[2] = {0.0, 0.0};
+    int seen = 0;
+    // The root at `rho` extrapolated linearly from the last two solves (the
+    // last root after one solve; NaN before any).
+    double predict(double rho) const;
+    void record(double rho, double root);
   };
   enum class Which { Lower, Upper };
+  // One discretisation the searches run on: the set's points (fine_) or
+  // every coarse_stride-th of them (coarse_), with the LP columns of both
+  // ends; columns n and n + 1 are the two COR points.
+  struct Level {
+    End lower, upper;
+    std::vector<double> x, y, cap, cost, dcost;
+    void resize(size_t columns);
+  };
   struct Eval {
     bool ok;
     bool infeasible;
     double value;       // scaled moment m(omega)
     double derivative;  // d m / d omega_scaled
   };
-  Eval evaluate(End& end, Which which, const FrameProblem& fp, double omega_scaled);
+  Eval evaluate(Level& level, Which which, const FrameProblem& fp, double omega_scaled, bool scan = false);
   // Root of F in [a, b] (scaled omega; F(a) >= 0 >= F(b) known where flagged);
   // returns the outer end of the final bracket or sets `failure`.
-  double find_root(End& end, Which which, const FrameProblem& fp, double a, double b, bool a_known,
-                   bool b_known, int& evaluations, BoundStatus& failure, std::string& message);
+  double find_root(Level& level, Which which, const FrameProblem& fp, double tolerance,
+                   const std::vector<double>& jumps, double a, double b, bool a_known, bool b_known,
+                   int& evaluations, BoundStatus& failure, std::string& message);
   // The outermost root over the COR pieces of the bisector bracket.
-  double solve_end(End& end, Which which, const FrameProblem& fp, int& evaluations,
+  double solve_end(Level& level, Which which, const FrameProblem& fp, double tolerance, int& evaluations,
                    BoundStatus& failure, std::string& message);
+  // The coarse level's roots and optimal bases as the fine ends' starts.
+  void seed_from_coarse(const FrameProblem& fp, double rho, int& evaluations);
 
   FastOptions options_;
-  End lower_, upper_;
-  std::vector<double> x_, y_, cap_, cost_, dcost_;
+  Level fine_, coarse_;
+  std::vector<int> coarse_index_;  // fine column of coarse column j
 };
 
 }  // namespace pullbounds::solve

@@ -46,7 +46,29 @@ struct RootSearch {
   // end has the "wrong" sign: false moves the bracket outwards; true returns
   // that end as the root (for a caller whose F is only meaningful inside [a, b]).
   bool clamp_to_bracket = false;
+  // Where F may jump (increasing, the caller's units; none by default). F is
+  // smooth only between them, so no step crosses one: a Newton or bisection
+  // step that would is cut to the jump's near side (kStraddleShare *
+  // tolerance before it), and from there it goes to the far side. A root at
+  // a jump then takes two evaluations instead of a bisection down to the
+  // tolerance.
+  const double* jumps = nullptr;
+  int jump_count = 0;
 };
+
+// The next iterate from w towards `next` under RootSearch::jumps (see there).
+inline double respect_jumps(double w, double next, double a, double b, double margin, const RootSearch& search) {
+  const double dir = next > w ? 1.0 : -1.0;
+  double nearest = NAN;  // the jump strictly between w and next closest to w
+  for (int k = 0; k < search.jump_count; ++k) {
+    const double j = search.jumps[k];
+    if (dir * (j - w) > 0.0 && dir * (next - j) > 0.0 && !(dir * (j - nearest) >= 0.0)) nearest = j;
+  }
+  if (!(nearest == nearest)) return next;
+  const double near_side = nearest - dir * margin, far_side = nearest + dir * margin;
+  const double cut = dir * (near_side - w) > 0.5 * margin ? near_side : far_side;
+  return cut > a && cut < b ? cut : next;
+}
 
 struct RootOutcome {
   BoundStatus status = BoundStatus::Ok;
@@ -141,12 +163,15 @@ RootOutcome find_monotone_root(Evaluate&& evaluate, RootEnd which, double a, dou
     }
     double next = e.derivative < 0 ? w - e.value / e.derivative : NAN;
     const double step = next - w;
-    if (!(next > a && next < b) || std::abs(step) > kNewtonContraction * std::abs(step_older)) {
-      next = 0.5 * (a + b);
-    } else if (std::abs(step) < 0.5 * tol) {
-      next = w + step + std::copysign(kStraddleShare * tol, step);
+    if (std::abs(step) < 0.5 * tol) {
+      // A converged Newton step: lengthened towards the root, whose side the
+      // sign of F gives (the step itself may round to 0 next to w).
+      next = w + step + (e.value > 0 ? kStraddleShare * tol : -kStraddleShare * tol);
       if (!(next > a && next < b)) next = 0.5 * (a + b);
+    } else if (!(next > a && next < b) || std::abs(step) > kNewtonContraction * std::abs(step_older)) {
+      next = 0.5 * (a + b);
     }
+    if (search.jump_count > 0 && next == next) next = respect_jumps(w, next, a, b, kStraddleShare * tol, search);
     step_older = step_old;
     step_old = next - w;
     w = next;

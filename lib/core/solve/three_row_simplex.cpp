@@ -30,11 +30,20 @@ constexpr double kSampleSafety = 2.0;
 // Relative margin of the gathering limit over the threshold (see gather_candidates).
 constexpr double kLimitMargin = 1e-12;
 
-inline int ratio_bucket(double ratio) {
+inline int biased_exponent(double v) {
   uint64_t bits;
-  std::memcpy(&bits, &ratio, sizeof bits);
-  const int e = static_cast<int>((bits >> 52) & 0x7ff) - kRatioExponentFloor;  // |ratio|'s biased exponent
-  return std::clamp(e, 0, kRatioBuckets - 1);
+  std::memcpy(&bits, &v, sizeof bits);
+  return static_cast<int>((bits >> 52) & 0x7ff);
+}
+inline int ratio_bucket(double ratio) {
+  return std::clamp(biased_exponent(ratio) - kRatioExponentFloor, 0, kRatioBuckets - 1);
+}
+// The bucket of num / piv without the division: the exponent difference is
+// floor(log2(num / piv)) or one more, so a ratio lands in its bucket or the
+// next one up (+inf numerators and zero pivots in the top bucket, zero
+// numerators in bucket 0).
+inline int ratio_bucket(double num, double piv) {
+  return std::clamp(biased_exponent(num) - biased_exponent(piv) + 1023 - kRatioExponentFloor, 0, kRatioBuckets - 1);
 }
 
 // Dantzig pricing over the n real columns, vectorised: gain[j] = the
@@ -68,30 +77,83 @@ double price_columns(const double* __restrict cost, const double* __restrict x, 
   return std::max(std::max(m0, m1), std::max(m2, m3));
 }
 
-// The dual ratio test's per-column arithmetic, vectorised (clones as above):
-// for row r of B^-1 (r0, r1, r2) and duals (p0, p1, p2), column j's pivot
-// |alpha_j| and, for the columns whose move off their bound helps, the
-// numerator of their ratio max(d_j, 0) (+inf for the others: never a
-// candidate). No division here: the ratio test compares d_j <= t |alpha_j|
-// and divides only for the few candidates it keeps. The same operations per
-// column as the scalar loop it replaced.
+// The dual ratio test's per-column arithmetic for row r of B^-1 (r0, r1, r2)
+// and duals (p0, p1, p2): column j's pivot |alpha_j| and, if its move off its
+// bound helps (the column is a candidate), the numerator of its ratio
+// max(d_j, 0); +inf for the others. No division: the ratio test compares
+// d_j <= t |alpha_j| and divides only for the few candidates it keeps.
+using simplex_detail::PivotRow;
+inline void ratio_parts(const PivotRow& row, double cost, double x, double y, double u, int8_t status,
+                        double& numerator, double& pivot) {
+  const double s = status;  // 0 lower, 1 upper, 2 basic
+  const double alpha = row.r0 + row.r1 * x + row.r2 * y;
+  const double red = cost - (row.p0 + row.p1 * x + row.p2 * y);
+  const double side = s == 0.0 ? row.toward : -row.toward;  // alpha * side > 0: the column helps
+  const double a = std::abs(alpha);
+  const double d = std::max(s == 0.0 ? red : -red, 0.0);
+  const bool ok = (s != 2.0) & (u > 0.0) & (alpha * side > 0.0) & (a > row.pivot_floor);
+  numerator = ok ? d : kInf;
+  pivot = a;
+}
+
+// ratio_parts for every real column, vectorised (clones as above; the same
+// operations per column at every width), and keep[j] = 1 for the candidates
+// with numerator <= limit pivot (0 for the others).
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void dual_candidates(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
-                     const double* __restrict up, const int8_t* __restrict st, int n, double r0, double r1, double r2,
-                     double p0, double p1, double p2, double toward, double pivot_floor, double* __restrict numerator,
-                     double* __restrict pivot) {
+                     const double* __restrict up, const int8_t* __restrict st, int n, PivotRow row, double limit,
+                     double* __restrict numerator, double* __restrict pivot, uint8_t* __restrict keep) {
   for (int j = 0; j < n; ++j) {
-    const double s = st[j];  // 0 lower, 1 upper, 2 basic
-    const double u = up[j];
-    const double alpha = r0 + r1 * x[j] + r2 * y[j];
-    const double red = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
-    const double side = s == 0.0 ? toward : -toward;  // alpha * side > 0: the column helps
-    const double a = std::abs(alpha);
-    const double d = std::max(s == 0.0 ? red : -red, 0.0);
-    const bool ok = (s != 2.0) & (u > 0.0) & (alpha * side > 0.0) & (a > pivot_floor);
-    numerator[j] = ok ? d : kInf;
-    pivot[j] = a;
+    double num, piv;
+    ratio_parts(row, cost[j], x[j], y[j], up[j], st[j], num, piv);
+    numerator[j] = num;
+    pivot[j] = piv;
+    keep[j] = (num <= limit * piv) & (num < kInf);  // +inf: not a candidate, whatever the limit
   }
+}
+
+// The dual start's pass (vectorised, clones as above): every nonbasic
+// column with u_j > 0 to the bound its reduced cost d_j = c_j - pi . a_j asks
+// for (d_j < -tol: the cap; d_j > tol: 0; in between the bound it had),
+// fixed columns to 0, basic ones kept; at_cap[j] = u_j for the columns at
+// their cap, 0 for the others. Per column, no reduction: the same result at
+// every vector width.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void assign_bounds(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
+                   const double* __restrict up, int8_t* __restrict st, int n, double p0, double p1, double p2,
+                   double tol, double* __restrict at_cap) {
+  for (int j = 0; j < n; ++j) {
+    // Codes 0 lower, 1 capped, 2 basic, combined as 0/1 integers (GCC
+    // vectorises this form, not the chain of selects it equals):
+    // basic ? 2 : open & (to_cap | (old & !to_zero)).
+    const int8_t old = st[j];
+    const double d = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
+    const double u = up[j];
+    const int8_t to_cap = d < -tol, to_zero = d > tol, open = u > 0.0, basic = old == 2;
+    const int8_t next = static_cast<int8_t>(basic * 2 + (1 - basic) * (open & (to_cap | (old & (1 - to_zero)))));
+    st[j] = next;
+    at_cap[j] = next == 1 ? u : 0.0;
+  }
+}
+
+// sum_j m_j (1, x_j, y_j) in four interleaved partial sums (lane j mod 4,
+// combined in a fixed order): independent add chains, and the same bits
+// whatever the compiler makes of the lanes.
+Eigen::Vector3d moved_mass(const double* __restrict m, const double* __restrict x, const double* __restrict y, int n) {
+  double a0[4] = {}, a1[4] = {}, a2[4] = {};
+  int j = 0;
+  for (; j + 4 <= n; j += 4)
+    for (int l = 0; l < 4; ++l) {
+      a0[l] += m[j + l];
+      a1[l] += m[j + l] * x[j + l];
+      a2[l] += m[j + l] * y[j + l];
+    }
+  for (; j < n; ++j) {
+    a0[0] += m[j];
+    a1[0] += m[j] * x[j];
+    a2[0] += m[j] * y[j];
+  }
+  return {(a0[0] + a0[1]) + (a0[2] + a0[3]), (a1[0] + a1[1]) + (a1[2] + a1[3]), (a2[0] + a2[1]) + (a2[2] + a2[3])};
 }
 }  // namespace
 
@@ -158,6 +220,7 @@ void ThreeRowSimplex::flip_passed(size_t count) {
     const double u = cols_.upper[j];
     const double m = st[j] == kLower ? u : -u;  // to the cap adds u_j a_j to the row sums
     st[j] = st[j] == kLower ? kUpper : kLower;
+    at_cap_[static_cast<size_t>(j)] = m > 0.0 ? u : 0.0;
     s0 += m;
     s1 += m * cols_.x[j];
     s2 += m * cols_.y[j];
@@ -335,42 +398,57 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
 }
 
 void ThreeRowSimplex::finish(const double* cost) {
+  support_built_ = false;
+  objective_ = solution_dot(cost);
+}
+
+double ThreeRowSimplex::solution_dot(const double* v) const {
+  double sum = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (basis_[k] < n_) sum += v[basis_[k]] * std::max(xb_[k], 0.0);
+  if (!used_dual_) {
+    // Primal path: few columns at a cap (none in the unbounded classes).
+    for (int j = 0; j < n_; ++j)
+      if (status_[j] == kUpper && cols_.upper[j] > 0) sum += v[j] * cols_.upper[j];
+    return sum;
+  }
+  // Dual path: hundreds of capped columns, p_j of every nonbasic one kept in
+  // at_cap_; four interleaved partial sums combined in a fixed order
+  // (independent add chains, no branches, the same bits whatever the
+  // compiler makes of the lanes).
+  const double* m = at_cap_.data();
+  double lane[4] = {};
+  int j = 0;
+  for (; j + 4 <= n_; j += 4)
+    for (int l = 0; l < 4; ++l) lane[l] += v[j + l] * m[j + l];
+  for (; j < n_; ++j) lane[0] += v[j] * m[j];
+  return sum + ((lane[0] + lane[1]) + (lane[2] + lane[3]));
+}
+
+double ThreeRowSimplex::value(int column) const {
+  if (column < 0 || column >= n_) return 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (basis_[k] == column) return std::max(xb_[k], 0.0);
+  return status_[column] == kUpper && cols_.upper[column] > 0 ? cols_.upper[column] : 0.0;
+}
+
+const std::vector<ThreeRowSimplex::Entry>& ThreeRowSimplex::support() const {
+  if (support_built_) return support_;
   support_.clear();
-  objective_ = 0.0;
   for (int k = 0; k < 3; ++k) {
     const int j = basis_[k];
     if (j >= n_) continue;
     const double v = std::max(xb_[k], 0.0);
     if (v > 0) support_.push_back({j, v});
-    objective_ += cost[j] * v;
   }
-  const double* up = cols_.upper;
-  const int8_t* st = status_.data();
-  if (!used_dual_) {
-    // Primal path: few columns at a cap (none in the unbounded classes).
-    for (int j = 0; j < n_; ++j)
-      if (st[j] == kUpper && up[j] > 0) {
-        support_.push_back({j, up[j]});
-        objective_ += cost[j] * up[j];
-      }
-    return;
-  }
-  // Dual path (boxed): hundreds of capped columns, which ones is data
-  // dependent, so branch-free: every column is written, the count advances
-  // only for capped ones, and an uncapped column adds an exact 0.
-  size_t count = support_.size();
-  support_.resize(count + static_cast<size_t>(n_));
-  Entry* out = support_.data();
-  for (int j = 0; j < n_; ++j) {
-    const bool capped = (st[j] == kUpper) & (up[j] > 0);
-    out[count] = {j, up[j]};
-    count += capped ? 1 : 0;
-    objective_ += capped ? cost[j] * up[j] : 0.0;
-  }
-  support_.resize(count);
+  for (int j = 0; j < n_; ++j)
+    if (status_[j] == kUpper && cols_.upper[j] > 0) support_.push_back({j, cols_.upper[j]});
+  support_built_ = true;
+  return support_;
 }
 
 bool ThreeRowSimplex::boxed() const {
+  if (cols_.caps != Columns::Caps::Check) return cols_.caps == Columns::Caps::Boxed;
   // In blocks of 64: the unbounded classes answer at the first block, and
   // the block loop vectorises for the boxed ones.
   const double* up = cols_.upper;
@@ -458,21 +536,38 @@ bool ThreeRowSimplex::crash_basis(const double* cost, const Eigen::Vector3d& b) 
   return true;
 }
 
-size_t ThreeRowSimplex::gather_candidates(double threshold, const Candidate* extra, size_t extras) {
-  // Indices first (branch-free: every column writes its slot, the count
-  // advances only for candidates with d_j <= limit |alpha_j|), then the few
-  // candidates themselves, their ratio divided out. The limit lies above the
-  // threshold by two tie windows and a relative margin far above the
-  // rounding of the comparison, so every ratio a turn at or below the
+double ThreeRowSimplex::gather_limit(double threshold) {
+  // Above the threshold by two tie windows and a relative margin far above
+  // the rounding of the comparison, so every ratio a turn at or below the
   // threshold can see in its tie window is gathered.
-  const double limit = threshold * (1.0 + kLimitMargin) + 2.0 * kDegenerateStep;
+  return threshold * (1.0 + kLimitMargin) + 2.0 * kDegenerateStep;
+}
+
+size_t ThreeRowSimplex::gather_candidates(double limit, bool all, const Candidate* extra, size_t extras) {
+  // The indices first, then the few candidates themselves, their ratio
+  // divided out. `all`: every candidate (numerator < +inf), branch-free
+  // (every column writes its slot, the count advances only for candidates);
+  // otherwise those dual_candidates flagged in keep_, eight flags to a word
+  // (most words hold none).
   const double* num = numerator_.data();
   const double* piv = pivot_.data();
   int* index = index_.data();
   size_t picked = 0;
-  for (int j = 0; j < n_; ++j) {
-    index[picked] = j;
-    picked += (num[j] <= limit * piv[j]) & (num[j] < kInf) ? 1 : 0;  // +inf: not a candidate, whatever the limit
+  if (all) {
+    for (int j = 0; j < n_; ++j) {
+      index[picked] = j;
+      picked += num[j] < kInf ? 1 : 0;
+    }
+  } else {
+    const uint8_t* keep = keep_.data();
+    for (int base = 0; base < n_; base += 8) {
+      uint64_t word;
+      std::memcpy(&word, keep + base, sizeof word);  // keep_ is padded to a multiple of 8 with zeros
+      while (word != 0) {
+        index[picked++] = base + __builtin_ctzll(word) / 8;
+        word &= word - 1;  // each flag is the low bit of its byte
+      }
+    }
   }
   const double* up = cols_.upper;
   Candidate* slot = candidates_.data();
@@ -482,25 +577,56 @@ size_t ThreeRowSimplex::gather_candidates(double threshold, const Candidate* ext
   }
   size_t count = picked;
   for (size_t k = 0; k < extras; ++k)
-    if (extra[k].ratio <= limit) slot[count++] = extra[k];
+    if (all || extra[k].ratio <= limit) slot[count++] = extra[k];
   return count;
 }
 
-double ThreeRowSimplex::turn_threshold(double slope, const Candidate* extra, size_t extras) const {
+double ThreeRowSimplex::turn_threshold(double slope, const simplex_detail::PivotRow& row, const double* cost, const Candidate* extra,
+                                       size_t extras) const {
   // A histogram of every kSampleStride-th column's weight (times the stride),
   // plus the extras: an estimate of where the turn is, and only that. The
   // ratio test checks that the slope does not outlast the candidates at or
   // below the threshold, and takes every candidate when it does.
-  double h[kRatioBuckets] = {};
-  const double* num = numerator_.data();
-  const double* piv = pivot_.data();
+  // A sample's bucket is its ratio's or the next one up (ratio_bucket(num,
+  // piv)): the cumulative weights can only come out lower, the threshold
+  // higher (more candidates gathered, never fewer). The buckets are first
+  // listed with their weights, so that only the range they span is cleared
+  // and scanned (a sample's ratios rarely spread over more than a few).
   const double* up = cols_.upper;
-  for (int j = 0; j < n_; j += kSampleStride)  // non-candidates (+inf, or NaN at a zero pivot): the top bucket
-    h[ratio_bucket(num[j] / piv[j])] += kSampleStride * piv[j] * up[j];
-  for (size_t k = 0; k < extras; ++k) h[ratio_bucket(extra[k].ratio)] += extra[k].weight;
+  const int8_t* st = status_.data();
+  int* bucket_of = sample_bucket_.data();
+  double* weight_of = sample_weight_.data();
+  // The top bucket (non-candidates, +inf; ratios from 2^13 up) is never
+  // scanned: it is left out (branch-free: the slot is written, the count
+  // does not advance).
+  constexpr int top = kRatioBuckets - 1;
+  int samples = 0, lo = top, hi = 0;
+  for (int j = 0; j < n_; j += kSampleStride) {
+    double num, piv;
+    ratio_parts(row, cost[j], cols_.x[j], cols_.y[j], up[j], st[j], num, piv);
+    const int b = ratio_bucket(num, piv);
+    bucket_of[samples] = b;
+    weight_of[samples] = kSampleStride * piv * up[j];
+    const bool scanned = b < top;
+    samples += scanned ? 1 : 0;
+    lo = scanned ? std::min(lo, b) : lo;
+    hi = scanned ? std::max(hi, b) : hi;
+  }
+  for (size_t k = 0; k < extras; ++k) {
+    const int b = ratio_bucket(extra[k].ratio);
+    if (b == top) continue;
+    bucket_of[samples] = b;
+    weight_of[samples++] = extra[k].weight;
+    lo = std::min(lo, b);
+    hi = std::max(hi, b);
+  }
+  if (samples == 0) return kInf;
+  double h[kRatioBuckets];
+  std::fill(h + lo, h + hi + 1, 0.0);
+  for (int k = 0; k < samples; ++k) h[bucket_of[k]] += weight_of[k];
   const double need = slope * kSampleSafety;
   double sum = 0.0;
-  for (int bucket = 0; bucket + 1 < kRatioBuckets; ++bucket) {
+  for (int bucket = lo; bucket <= hi; ++bucket) {
     sum += h[bucket];
     if (sum > need) return std::ldexp(1.0, bucket + kRatioExponentFloor - 1023 + 1);  // the bucket's upper end
   }
@@ -527,8 +653,12 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   candidates_.resize(static_cast<size_t>(total));
   if (!warm) crash_basis(cost, b);
   numerator_.resize(static_cast<size_t>(n_));
+  at_cap_.resize(static_cast<size_t>(n_));
   pivot_.resize(static_cast<size_t>(n_));
   index_.resize(static_cast<size_t>(n_));
+  keep_.assign(static_cast<size_t>(n_ + 8), 0);  // padded: gather_candidates reads whole words
+  sample_bucket_.resize(static_cast<size_t>(n_ / kSampleStride + 1 + kExtra));
+  sample_weight_.resize(sample_bucket_.size());
   const double* x = cols_.x;
   const double* y = cols_.y;
   const double* up = cols_.upper;
@@ -542,25 +672,9 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   Eigen::Vector3d pi = duals_of_basis();
   {
     // Every nonbasic column at the bound its reduced cost asks for (ties keep
-    // their bound): the basis is dual feasible by construction. Branch-free:
-    // which side of the band d_j falls on is data dependent.
-    const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;  // sum of u_j a_j over the columns at their cap
-    for (int j = 0; j < n_; ++j) {
-      const int8_t old = st[j];
-      const double d = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
-      const double u = up[j];
-      const int8_t lower = kLower, capped = kUpper, basic = kBasic;
-      int8_t next = d < -kOptimalityTolerance ? capped : (d > kOptimalityTolerance ? lower : old);
-      next = u > 0.0 ? next : lower;
-      next = old == basic ? basic : next;
-      st[j] = next;
-      const double at_cap = next == kUpper ? u : 0.0;
-      s0 += at_cap;
-      s1 += at_cap * x[j];
-      s2 += at_cap * y[j];
-    }
-    rhs_ = b + Eigen::Vector3d(-s0, cols_.range_x - s1, cols_.range_y - s2);
+    // their bound): the basis is dual feasible by construction.
+    assign_bounds(cost, x, y, up, st, n_, pi[0], pi[1], pi[2], kOptimalityTolerance, at_cap_.data());
+    rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y) - moved_mass(at_cap_.data(), x, y, n_);
     for (int j = n_; j < total; ++j) {
       if (st[j] == kBasic) continue;
       const Eigen::Vector3d a = column(j);
@@ -595,17 +709,12 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
       return Status::Optimal;
     }
     ++iterations_;
-    // One pass: reduced costs d_j from the current duals and the pivot row
-    // alpha_j; candidates are the columns whose move reduces |delta|.
-    // Branch-free append: every column is written, the count advances only
-    // for candidates (about half the columns qualify, unpredictably).
+    // Reduced costs d_j from the current duals and the pivot row alpha_j;
+    // candidates are the columns whose move reduces |delta|.
     const Eigen::RowVector3d row = binv_.row(r);
     const double pivot_floor = kPivotTolerance * std::max(1.0, row.cwiseAbs().maxCoeff());
-    const double r0 = row[0], r1 = row[1], r2 = row[2];
-    const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
-    const double toward = delta < 0 ? -1.0 : 1.0;  // sign of alpha that helps a column at 0
-    dual_candidates(cost, x, y, up, st, n_, r0, r1, r2, p0, p1, p2, toward, pivot_floor, numerator_.data(),
-                    pivot_.data());
+    const PivotRow pr{row[0], row[1], row[2], pi[0], pi[1], pi[2], delta < 0 ? -1.0 : 1.0, pivot_floor};
+    const double toward = pr.toward;
     // The slacks of ranged rows (the artificials are fixed at 0 here).
     Candidate extra[kExtra];
     size_t extras = 0;
@@ -624,8 +733,10 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     // their other bound; `chosen` enters. First over the candidates up to the
     // histogram's bucket of the turn, over all of them if that fails.
     const double slope = std::abs(delta);
-    const double threshold = turn_threshold(slope, extra, extras);
-    size_t count = gather_candidates(threshold, extra, extras);
+    const double threshold = turn_threshold(slope, pr, cost, extra, extras);
+    const double limit = gather_limit(threshold);
+    dual_candidates(cost, x, y, up, st, n_, pr, limit, numerator_.data(), pivot_.data(), keep_.data());
+    size_t count = gather_candidates(limit, threshold == kInf, extra, extras);
     const bool complete = threshold == kInf;
     size_t turn = 0, chosen = 0;
     double residual = 0.0;
@@ -634,7 +745,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     if (complete) ++full_ratio_tests_;
     if (!found && !complete) {
       ++full_ratio_tests_;
-      count = gather_candidates(kInf, extra, extras);
+      count = gather_candidates(kInf, true, extra, extras);
       found = count > 0 && pass_breakpoints(slope, count, true, kInf, turn, chosen, residual);
     }
     if (!found) return Status::IterationLimit;  // no candidate: infeasible, the primal phase 1 decides
@@ -647,15 +758,42 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     basis_[r] = q;
     st[out] = delta < 0 || !(upper(out) > 0.0) ? kLower : kUpper;
     if (st[out] == kUpper) rhs_ -= upper(out) * column(out);
+    if (q < n_) at_cap_[static_cast<size_t>(q)] = 0.0;
+    if (out < n_) at_cap_[static_cast<size_t>(out)] = st[out] == kUpper ? upper(out) : 0.0;
     if (!refactor()) return Status::IterationLimit;  // xb_ = B^-1 rhs_ as well
     pi = duals_of_basis();
   }
   return Status::IterationLimit;
 }
 
+bool ThreeRowSimplex::basis_columns(int out[3]) const {
+  if (!basis_valid_) return false;
+  for (int k = 0; k < 3; ++k) {
+    if (basis_[k] >= n_) return false;
+    out[k] = basis_[k];
+  }
+  return true;
+}
+
+void ThreeRowSimplex::seed_basis(int n, const int basis[3]) {
+  basis_valid_ = false;
+  for (int k = 0; k < 3; ++k)
+    if (basis[k] < 0 || basis[k] >= n || basis[k] == basis[(k + 1) % 3]) return;  // not a basis: a cold start
+  n_ = n;
+  status_.assign(static_cast<size_t>(n + kExtra), kLower);
+  for (int k = 0; k < 3; ++k) {
+    basis_[k] = basis[k];
+    status_[basis[k]] = kBasic;
+  }
+  artificial_fixed_ = true;
+  basis_valid_ = true;
+}
+
 ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const double* cost,
                                                const Eigen::Vector3d& b) {
   cols_ = columns;
+  support_.clear();
+  support_built_ = true;  // empty until an Optimal solve's finish()
   iterations_ = 0;
   ratio_tests_ = full_ratio_tests_ = 0;
   warm_started_ = false;

@@ -52,17 +52,23 @@
 //   their other bound) while the slope |delta| - sum |alpha_j| u_j stays
 //   positive, and the one where it turns is the entering column.
 //
-// Each dual iteration costs one O(n) pass (reduced costs and pivot row
-// together, no division), one O(n) gather and a selection over a few
-// candidates: a 64-bucket histogram of every 8th column's weight by the
-// binary exponent of its ratio estimates the ratio t where the weights
-// exceed twice the slope; the gather keeps the candidates with ratio <= t
-// (plus a margin). Every candidate of a smaller ratio than the kept ones is
-// kept, so if the slope turns among them at a ratio <= t, that is the turn
-// of the whole candidate set, the same columns passed and the same tie
-// window; otherwise (the estimate was low) the selection runs over every
-// candidate. The estimate decides only the speed, never the result
+// Each dual iteration costs one vectorised O(n) pass (reduced costs and
+// pivot row together, no division), a scan of one byte per column and a
+// selection over a few candidates: first a 64-bucket histogram of every 8th
+// column's weight by the binary exponents of its ratio's numerator and
+// pivot (a sample's bucket is its ratio's or the next one up) estimates the
+// ratio t where the weights exceed twice the slope; the pass then flags the
+// candidates with ratio <= t (plus a margin), and the scan gathers them,
+// eight flags to a word. Every candidate of a smaller ratio than the kept
+// ones is kept, so if the slope turns among them at a ratio <= t, that is
+// the turn of the whole candidate set, the same columns passed and the same
+// tie window; otherwise (the estimate was low) the selection runs over
+// every candidate. The estimate decides only the speed, never the result
 // (ThreeRowSimplex.PartialRatioTestsAgreeWithThePrimalOnLargeGrids).
+// A dual solve's setup (every nonbasic column to the bound its reduced cost
+// asks for) is one vectorised pass too, and p_j of every nonbasic column is
+// kept beside its status, so that the objective and solution_dot are
+// branch-free dot products; the support list is built only when asked for.
 //
 // Cold start (no basis to reuse): a crash basis instead of the artificial
 // one. With pi = (t, 0, 0), t the cost at which the cheapest columns' caps
@@ -82,6 +88,15 @@
 #include <vector>
 
 namespace pullbounds::solve {
+
+namespace simplex_detail {
+// One dual iteration's pivot row r of B^-1 (r0, r1, r2) and duals (p0, p1, p2).
+struct PivotRow {
+  double r0, r1, r2, p0, p1, p2;
+  double toward;       // sign of alpha that helps a column at 0
+  double pivot_floor;  // |alpha_j| at or below it: never a candidate
+};
+}  // namespace simplex_detail
 
 class ThreeRowSimplex {
  public:
@@ -103,6 +118,10 @@ class ThreeRowSimplex {
     int n;
     double range_x = 0.0;  // r1 >= 0: half-width of the x row
     double range_y = 0.0;  // r2 >= 0: half-width of the y row
+    // Whether every column with upper_j > 0 has a finite upper_j (the dual
+    // path's condition): Check scans the bounds on every solve; a caller that
+    // knows (every cap is the class's mass cap) says Boxed or Open.
+    enum class Caps : int8_t { Check, Boxed, Open } caps = Caps::Check;
   };
 
   // Solves with the given columns, costs (length n) and right-hand side.
@@ -116,9 +135,23 @@ class ThreeRowSimplex {
     int column;
     double value;
   };
-  const std::vector<Entry>& support() const { return support_; }
+  // Built on the first call after a solve (the dual path has hundreds of
+  // capped columns; callers that need only sums use solution_dot).
+  const std::vector<Entry>& support() const;
+  // sum_j p_j v_j over the real columns (v of length n), and one p_j.
+  double solution_dot(const double* v) const;
+  double value(int column) const;
   Eigen::Vector3d duals() const { return duals_; }
   int iterations() const { return iterations_; }
+  // The basis of the last Optimal solve as column indices (real columns are
+  // 0..n-1); false when there is none or it holds an artificial or slack.
+  bool basis_columns(int out[3]) const;
+  // Starts the next solve from `basis` (three real columns of the next
+  // problem, which has n real columns, every other column at 0) as if it were
+  // a previous solve's: a basis carried from another problem with the same
+  // rows, e.g. the optimal basis of a subsample of the columns. The solve
+  // checks it like any warm start (a singular or infeasible one falls back).
+  void seed_basis(int n, const int basis[3]);
   bool warm_started() const { return warm_started_; }
   // Whether the last solve finished on the dual path (for tests and benches).
   bool used_dual() const { return used_dual_; }
@@ -156,15 +189,19 @@ class ThreeRowSimplex {
   // were left out).
   bool pass_breakpoints(double slope, size_t count, bool complete, double threshold, size_t& turn, size_t& chosen,
                         double& residual);
-  // Candidates of one dual iteration with ratio <= threshold (plus margin)
-  // into candidates_; returns their count.
+  // The gathering limit of a threshold (a margin above it, see the .cpp).
+  static double gather_limit(double threshold);
+  // Candidates of one dual iteration into candidates_ (ratios divided out),
+  // returns their count: those flagged in keep_ (numerator <= limit pivot)
+  // and the extras with ratio <= limit, or, with `all`, every candidate.
   struct Candidate;
-  size_t gather_candidates(double threshold, const Candidate* extra, size_t extras);
+  size_t gather_candidates(double limit, bool all, const Candidate* extra, size_t extras);
   // The estimated turn: the upper end of the ratio bucket where a sample of
-  // the candidates' weights (every 8th real column's from numerator_ and
-  // pivot_, plus `extra`) first exceeds twice the slope; +inf when that is
-  // the top bucket or never.
-  double turn_threshold(double slope, const Candidate* extra, size_t extras) const;
+  // the candidates' weights (every 8th real column's, computed here for the
+  // pivot row, plus `extra`) first exceeds twice the slope; +inf when that
+  // is the top bucket or never.
+  double turn_threshold(double slope, const simplex_detail::PivotRow& row, const double* cost, const Candidate* extra,
+                        size_t extras) const;
   // The crash basis of a cold dual start (see above); false leaves the
   // artificial basis.
   bool crash_basis(const double* cost, const Eigen::Vector3d& b);
@@ -189,7 +226,13 @@ class ThreeRowSimplex {
   // Dual ratio test scratch, one per real column: the ratio's numerator
   // max(d_j, 0) (+inf for a non-candidate) and pivot |alpha_j|.
   std::vector<double> numerator_, pivot_;
+  // Dual path: p_j of every nonbasic real column (u_j at its cap, else 0; 0
+  // for the basic ones), kept with the statuses for solution_dot.
+  std::vector<double> at_cap_;
   std::vector<int> index_;
+  mutable std::vector<int> sample_bucket_;  // turn_threshold's scratch
+  mutable std::vector<double> sample_weight_;
+  std::vector<uint8_t> keep_;  // dual ratio test: 1 for the candidates under the gathering limit
   int basis_[3] = {0, 0, 0};
   Eigen::Vector3d artificial_sign_ = Eigen::Vector3d::Ones();
   bool artificial_fixed_ = false;  // after phase 1: artificials bounded to [0, 0]
@@ -200,7 +243,8 @@ class ThreeRowSimplex {
   double objective_ = 0.0;
   int iterations_ = 0;
   int ratio_tests_ = 0, full_ratio_tests_ = 0;
-  std::vector<Entry> support_;
+  mutable std::vector<Entry> support_;
+  mutable bool support_built_ = false;
 };
 
 const char* to_string(ThreeRowSimplex::Status status);
