@@ -3,7 +3,9 @@
 // speedup_n600, speedup_n2500, speedup_fraction_n600, fraction_over_exact
 // (fast fraction-0.5 time / fast exact time on the same ~600 points),
 // growth_4n, mit_sweep_seconds (point solves only, the protocol's 201 rho),
-// evals_per_bound, mit_certified_sweep_seconds (what the table sweep pays:
+// evals_per_bound (LP solves on all the points; a fresh solver's coarse
+// start, on every 8th point, is counted apart in
+// BoundResult::coarse_evaluations), mit_certified_sweep_seconds (what the table sweep pays:
 // points on the dense check grid plus every certified cell), fourier_eval_ns,
 // online_curve_ms_exact / _fraction (201 rho of ~600 points through
 // online::Object on all cores).

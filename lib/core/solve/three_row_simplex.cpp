@@ -656,7 +656,8 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   at_cap_.resize(static_cast<size_t>(n_));
   pivot_.resize(static_cast<size_t>(n_));
   index_.resize(static_cast<size_t>(n_));
-  keep_.assign(static_cast<size_t>(n_ + 8), 0);  // padded: gather_candidates reads whole words
+  keep_.resize(static_cast<size_t>(n_ + 8));  // padded: gather_candidates reads whole words
+  std::fill(keep_.data() + n_, keep_.data() + n_ + 8, uint8_t{0});  // dual_candidates writes [0, n)
   sample_bucket_.resize(static_cast<size_t>(n_ / kSampleStride + 1 + kExtra));
   sample_weight_.resize(sample_bucket_.size());
   const double* x = cols_.x;

@@ -85,11 +85,38 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace pullbounds::solve {
 
 namespace simplex_detail {
+// Scratch storage that grows without initialising its elements (a fresh
+// solver would otherwise zero tens of kilobytes it overwrites before reading
+// them): resize keeps the contents only when it does not grow. Trivial T only.
+template <class T>
+class Scratch {
+ public:
+  void resize(size_t n) {
+    if (n > capacity_) {
+      data_.reset(new T[n]);  // default-initialised: indeterminate until written
+      capacity_ = n;
+    }
+    size_ = n;
+  }
+  size_t size() const { return size_; }
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
+  T& operator[](size_t i) { return data_[i]; }
+  const T& operator[](size_t i) const { return data_[i]; }
+  T* begin() { return data_.get(); }
+  T* end() { return data_.get() + size_; }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  size_t size_ = 0, capacity_ = 0;
+};
+
 // One dual iteration's pivot row r of B^-1 (r0, r1, r2) and duals (p0, p1, p2).
 struct PivotRow {
   double r0, r1, r2, p0, p1, p2;
@@ -217,22 +244,22 @@ class ThreeRowSimplex {
     double pivot;   // |alpha_j|
     int column;
   };
-  std::vector<Candidate> candidates_;
+  simplex_detail::Scratch<Candidate> candidates_;
   int n_ = -1;
   bool basis_valid_ = false;
   bool warm_started_ = false;
   std::vector<int8_t> status_;
-  std::vector<double> gain_;  // pricing scratch, one per real column
+  simplex_detail::Scratch<double> gain_;  // pricing scratch, one per real column
   // Dual ratio test scratch, one per real column: the ratio's numerator
   // max(d_j, 0) (+inf for a non-candidate) and pivot |alpha_j|.
-  std::vector<double> numerator_, pivot_;
+  simplex_detail::Scratch<double> numerator_, pivot_;
   // Dual path: p_j of every nonbasic real column (u_j at its cap, else 0; 0
   // for the basic ones), kept with the statuses for solution_dot.
-  std::vector<double> at_cap_;
-  std::vector<int> index_;
-  mutable std::vector<int> sample_bucket_;  // turn_threshold's scratch
-  mutable std::vector<double> sample_weight_;
-  std::vector<uint8_t> keep_;  // dual ratio test: 1 for the candidates under the gathering limit
+  simplex_detail::Scratch<double> at_cap_;
+  simplex_detail::Scratch<int> index_;
+  mutable simplex_detail::Scratch<int> sample_bucket_;  // turn_threshold's scratch
+  mutable simplex_detail::Scratch<double> sample_weight_;
+  simplex_detail::Scratch<uint8_t> keep_;  // dual ratio test: 1 for the candidates under the gathering limit
   int basis_[3] = {0, 0, 0};
   Eigen::Vector3d artificial_sign_ = Eigen::Vector3d::Ones();
   bool artificial_fixed_ = false;  // after phase 1: artificials bounded to [0, 0]
