@@ -9,8 +9,12 @@
 // bracket has shrunk onto it, and the bracket is moved outwards by its width
 // if the sign is wrong, at most `max_bracket_expansions` times). Terminates
 // when b - a <= tolerance with both signs established; a Newton step shorter
-// than the tolerance is lengthened by kStraddleShare * tolerance so that the
-// root is straddled. Returns the *outer* side of the final bracket for the
+// than half the tolerance is lengthened by kStraddleShare * tolerance towards
+// the side the sign of F(w) gives (not the step's: it may round to 0 next to
+// w), so that the root is straddled; steps never cross RootSearch::jumps.
+// Every bracket end is an evaluation (or a caller's known sign), so where
+// the search starts and how it steps decide only its cost. Returns the
+// *outer* side of the final bracket for the
 // requested end (a for Lower, b for Upper): the returned value is on the
 // infeasible side of the true root, i.e. a valid bound.
 //
