@@ -75,7 +75,7 @@ void FastSolver::Level::resize(size_t columns) {
 }
 
 FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProblem& fp, double w, bool scan) {
-  End& end = which == Which::Lower ? level.lower : level.upper;
+  End& end = level.end(which);
   ThreeRowSimplex& lp = scan ? end.scan_lp : end.lp;
   std::vector<double>&x_ = level.x, &y_ = level.y, &cap_ = level.cap, &cost_ = level.cost, &dcost_ = level.dcost;
   const int n = fp.size();
@@ -119,7 +119,7 @@ FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProb
 double FastSolver::find_root(Level& level, Which which, const FrameProblem& fp, double tolerance,
                              const std::vector<double>& jumps, double a, double b, bool a_known, bool b_known,
                              int& evaluations, BoundStatus& failure, std::string& message) {
-  End& end = which == Which::Lower ? level.lower : level.upper;
+  End& end = level.end(which);
   RootSearch search;
   search.jumps = jumps.data();
   search.jump_count = static_cast<int>(jumps.size());
@@ -209,11 +209,9 @@ void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evalu
   FrameProblem coarse = fp;
   coarse.x1.clear();
   coarse.x2.clear();
-  coarse_index_.clear();
   for (int j = 0; j < n; j += stride) {
     coarse.x1.push_back(fp.x1[j]);
     coarse.x2.push_back(fp.x2[j]);
-    coarse_index_.push_back(j);
   }
   const int nc = coarse.size();
   // The same total capacity: nc caps of U n / nc hold what n caps of U held.
@@ -224,8 +222,8 @@ void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evalu
   std::copy(coarse.x2.begin(), coarse.x2.end(), coarse_.y.begin());
   const double tolerance = options_.coarse_tolerance * std::abs(fp.bracket_end());
   for (const Which which : {Which::Lower, Which::Upper}) {
-    End& fine_end = which == Which::Lower ? fine_.lower : fine_.upper;
-    End& coarse_end = which == Which::Lower ? coarse_.lower : coarse_.upper;
+    End& fine_end = fine_.end(which);
+    End& coarse_end = coarse_.end(which);
     if (fine_end.seen > 0) continue;  // a previous solve's root is the better start
     BoundStatus failure = BoundStatus::Ok;
     std::string message;
@@ -234,7 +232,7 @@ void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evalu
     int basis[3];
     if (failure != BoundStatus::Ok || !coarse_end.lp.basis_columns(basis)) continue;  // the fine search starts cold
     coarse_end.record(rho, root / fp.scale);
-    for (int& j : basis) j = j < nc ? coarse_index_[static_cast<size_t>(j)] : n + (j - nc);
+    for (int& j : basis) j = j < nc ? j * stride : n + (j - nc);  // coarse column j is fine column j * stride
     fine_end.lp.seed_basis(n + 2, basis);
     fine_end.guess = root / fp.scale;
   }
@@ -262,7 +260,10 @@ BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
   }
   fine_.lower.guess = fine_.lower.predict(rho);
   fine_.upper.guess = fine_.upper.predict(rho);
-  if (options_.coarse_stride > 0 && fp.size() >= options_.coarse_min_points)
+  // Only for an end that has no previous solve to start from (a walking
+  // solver skips the subsample's set-up after its first solve).
+  if (options_.coarse_stride > 0 && fp.size() >= options_.coarse_min_points &&
+      (fine_.lower.seen == 0 || fine_.upper.seen == 0))
     seed_from_coarse(fp, rho, result.coarse_evaluations);
   BoundStatus failure = BoundStatus::Ok;
   const double lo =

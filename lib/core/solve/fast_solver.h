@@ -103,6 +103,7 @@ class FastSolver {
     End lower, upper;
     std::vector<double> x, y, cap, cost, dcost;
     void resize(size_t columns);
+    End& end(Which which) { return which == Which::Lower ? lower : upper; }
   };
   struct Eval {
     bool ok;
@@ -124,7 +125,6 @@ class FastSolver {
 
   FastOptions options_;
   Level fine_, coarse_;
-  std::vector<int> coarse_index_;  // fine column of coarse column j
 };
 
 }  // namespace pullbounds::solve

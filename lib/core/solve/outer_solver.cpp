@@ -201,7 +201,7 @@ OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics
 
 void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square,
                          double side, bool full, int depth, double w, bool upper, const LeafGeometry* cached) {
-  // The omega-independent part: cached per cell at depth 0 (prepare()).
+  // The omega-independent part: cached per cell at depth 0 (build_columns()).
   const LeafGeometry g = cached ? *cached : leaf_geometry(poly, side, full);
   const double ux = g.ux, uy = g.uy, hd = g.hd;
   const double cxa = g.cxa, cya = g.cya, cxb = g.cxb, cyb = g.cyb, rc = g.rc;

@@ -263,7 +263,7 @@ class OuterSolver {
   LeafGeometry leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side, bool full) const;
   // Leaf polygon `poly` (body frame relative to the contact, scaled) inside the
   // square (centre, side) of its quadtree node; `full`: poly is that square.
-  // `cached`: the leaf's geometry when known (the cells' own, from prepare()).
+  // `cached`: the leaf's geometry when known (the cells' own, from build_columns()).
   void refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square, double side,
               bool full, int depth, double w, bool upper, const LeafGeometry* cached);
   // One end problem's LP (warm-started) and the last multipliers of its CoP rows.
