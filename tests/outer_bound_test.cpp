@@ -300,6 +300,55 @@ TEST(OuterSolver, CertificateBoundsAndMeetsTheExactLpOptimum) {
   EXPECT_GE(tight, cases * 9 / 10);
 }
 
+// A solver that walks omega and rho carries its Dantzig-Wolfe fills from one
+// evaluation to the next (re-valued, and spread over the new leaves where the
+// refinement changed). A carried fill must stay a feasible point: the value
+// its master attains can never exceed any certificate, in particular a fresh
+// solver's at the same omega (weak duality), and both converge to the same
+// optimum. The walk crosses the region with the COR (the leaves change), and
+// the carried fills must save pricing passes.
+TEST(OuterSolver, CarriedFillsStayFeasibleAndSaveWork) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cases = 0, carried_prices = 0, fresh_prices = 0;
+  for (uint64_t seed = 41; seed <= 43; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 30);
+    const Object o = scaled(c, 1.0);
+    for (const BoundClass& bc : {kHalf, BoundClass{ClassKind::Fraction, 0.25}}) {
+      const pm::OuterSet set = outer_set(o, bc);
+      const pm::SupportSet inner = inner_set(o, bc, 1);
+      ps::OuterSolver walker;
+      double rho = u(rng) * 2 * M_PI - M_PI;
+      for (int step = 0; step < 6; ++step, rho += 0.03) {
+        const ps::BoundResult b = ps::FastSolver().solve(inner, rho);
+        if (!b.usable()) continue;
+        const double span = b.omega_hi - b.omega_lo + 1.0;
+        for (int k = 0; k < 5; ++k) {
+          const double omega = b.omega_lo - 0.5 * span + 2.0 * span * k / 4;
+          for (bool upper : {true, false}) {
+            const auto warm = walker.certificate(set, rho, rho + 0.03, omega, upper);
+            ps::OuterSolver fresh_solver;
+            const auto fresh = fresh_solver.certificate(set, rho, rho + 0.03, omega, upper);
+            ASSERT_EQ(warm.ok, fresh.ok) << bc.to_string() << " seed " << seed << " omega " << omega;
+            if (!warm.ok) continue;
+            ++cases;
+            carried_prices += warm.prices;
+            fresh_prices += fresh.prices;
+            const double slack = 1e-10;  // metres (objects of ~0.1 m)
+            EXPECT_LE(warm.primal, fresh.value + slack) << bc.to_string() << " seed " << seed << " omega " << omega;
+            EXPECT_LE(fresh.primal, warm.value + slack) << bc.to_string() << " seed " << seed << " omega " << omega;
+            EXPECT_NEAR(warm.value, fresh.value, 1e-8) << bc.to_string() << " seed " << seed << " omega " << omega;
+          }
+        }
+      }
+    }
+  }
+  std::printf("carried fills: %d certificates, %d pricing passes (fresh solvers: %d)\n", cases, carried_prices,
+              fresh_prices);
+  EXPECT_GT(cases, 200);
+  EXPECT_LT(carried_prices, fresh_prices * 7 / 10);
+}
+
 TEST(OuterSolver, FastRootsAgreeWithTheReferencePath) {
   int compared = 0;
   for (uint64_t seed = 21; seed <= 21; ++seed) {

@@ -86,12 +86,19 @@ struct MomentRange {
   double lo, hi;  // lo <= g(x; omega) <= hi for every x in the box (COR included)
 };
 
-// The zeroth-order bounds above on the box B.
-inline MomentRange box_moment_range(const Box& b, double omega) {
+// The largest |corner| of a box, rounded up: the reach |x| <= r_max of its points.
+inline double box_reach(const Box& b) {
+  return std::max(std::max(norm_up(b.xlo, b.ylo), norm_up(b.xhi, b.ylo)),
+                  std::max(norm_up(b.xhi, b.yhi), norm_up(b.xlo, b.yhi)));
+}
+
+// The zeroth-order bounds above on the box B, given its reach r_max =
+// box_reach(B) and (omega != 0) its distance d_min =
+// box_to_axis_segment_below(B, x_r, x_r) to the COR x_r = rotation_centre(omega)
+// (callers that need them anyway pass them in: the outer solver's leaves).
+inline MomentRange box_moment_range(const Box& b, double omega, double r_max, double d_min) {
   const double cx[4] = {b.xlo, b.xhi, b.xhi, b.xlo}, cy[4] = {b.ylo, b.ylo, b.yhi, b.yhi};
-  double r_max = 0.0;
   const double up = 1.0 + 4.0 * std::numeric_limits<double>::epsilon();
-  for (int k = 0; k < 4; ++k) r_max = std::max(r_max, norm_up(cx[k], cy[k]));
   if (omega == 0.0) return {-b.xhi, -b.xlo};  // g = -x1 exactly
   const double xr = rotation_centre(omega);
   const double axr = std::abs(xr);
@@ -109,7 +116,7 @@ inline MomentRange box_moment_range(const Box& b, double omega) {
   const bool straddles_axis = b.ylo <= 0.0 && b.yhi >= 0.0;
   if (straddles_axis && b.xhi >= xr) e1_max = 1.0;
   if (straddles_axis && b.xlo <= xr) e1_min = -1.0;
-  const double d_min = box_to_axis_segment_below(b, xr, xr);  // rounded down: both uses below are then safe
+  // d_min is rounded down: both uses below are then safe.
   // |x_r| e1 - sgn D cancels when |x_r| >> D (omega -> 0): a rounding
   // allowance of a few ulps of the terms keeps the bound on the safe side
   // (there the first-order bound is the tighter and is chosen anyway).
@@ -117,6 +124,12 @@ inline MomentRange box_moment_range(const Box& b, double omega) {
   double hi = axr * e1_max + (omega > 0.0 ? -d_min : d_max) + slack;
   double lo = axr * e1_min + (omega > 0.0 ? -d_max : d_min) - slack;
   return {std::max(lo, -r_max), std::min(hi, r_max)};
+}
+
+// The zeroth-order bounds above on the box B.
+inline MomentRange box_moment_range(const Box& b, double omega) {
+  const double d_min = omega == 0.0 ? 0.0 : box_to_axis_segment_below(b, rotation_centre(omega), rotation_centre(omega));
+  return box_moment_range(b, omega, box_reach(b), d_min);
 }
 
 }  // namespace pullbounds::mechanics

@@ -34,6 +34,8 @@ constexpr double kFillGap = 1e-9;
 constexpr size_t kPieceSample = 16;
 constexpr double kBandLow = 0.8;
 constexpr double kBandHigh = 1.25;
+// Fills an end problem keeps for the next evaluation (capped_certificate).
+constexpr size_t kPoolFills = 16;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
 constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
 constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
@@ -166,7 +168,8 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
   // Scaled leaf area -> cap: area * L^2 / (f area(R)).
   leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
   tau_ = options_.refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
-  cell_geometry_.clear();  // build_columns() fills it for this rho cell (sine cells never need it)
+  nodes_.clear();  // build_columns() builds them for this rho cell (sine cells never need them)
+  node_sites_.clear();
 }
 
 OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side,
@@ -194,15 +197,28 @@ OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics
   g.box.xhi += g.hd;
   g.box.ylo -= g.hd;
   g.box.yhi += g.hd;
+  g.box_reach = mechanics::box_reach(g.box);
   // The leaf's area (capped classes: its mass cap and its error weight).
   g.area = set_->capped() ? (full ? side * side : polygon_area(poly)) : 0.0;
   return g;
 }
 
-void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square,
-                         double side, bool full, int depth, double w, bool upper, const LeafGeometry* cached) {
-  // The omega-independent part: cached per cell at depth 0 (build_columns()).
-  const LeafGeometry g = cached ? *cached : leaf_geometry(poly, side, full);
+void OuterSolver::add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full) {
+  Node node;
+  if (poly.size() >= 3) node.g = leaf_geometry(poly, side, full);
+  node.poly = std::move(poly);
+  node.square = square;
+  node.side = side;
+  node.full = full;
+  nodes_.push_back(std::move(node));
+}
+
+void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
+  // The omega-independent part, kept per rho cell (nodes_).
+  const Node& nd = nodes_[static_cast<size_t>(node)];
+  const LeafGeometry g = nd.g;
+  const double side = nd.side;
+  const bool full = nd.full;
   const double ux = g.ux, uy = g.uy, hd = g.hd;
   const double cxa = g.cxa, cya = g.cya, cxb = g.cxb, cyb = g.cyb, rc = g.rc;
   const double r_max = rc + hd;
@@ -212,29 +228,34 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
                          (width_ > 0.0 ? mechanics::moment_curvature_bound(r_max, d_min) * width_ * width_ / 8.0
                                        : 0.0) +
                          kOuterRoundoff;
-  const mechanics::MomentRange range = mechanics::box_moment_range(box, w);
-  const double error = std::min(std::isfinite(e_first) ? e_first : kInf, range.hi - range.lo);
-  // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
-  // nothing by splitting: both bounds are then set by the sweep.
-  const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
   // Capped classes: a leaf carries at most its own share of the mass, so its
   // error counts in proportion to its area (relative to a whole cell's).
   const double hs = set_->side / scale_;
   const double weight = set_->capped() ? std::min(1.0, g.area / (hs * hs)) : 1.0;
+  const mechanics::MomentRange range = mechanics::box_moment_range(box, w, g.box_reach, d_min);
+  const double error = std::min(std::isfinite(e_first) ? e_first : kInf, range.hi - range.lo);
+  // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
+  // nothing by splitting: both bounds are then set by the sweep.
+  const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
   if (depth < options_.max_refine_depth && error * weight > tau_ && !swept_out) {
-    const double q = 0.25 * side;
-    for (int k = 0; k < 4; ++k) {
-      const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));
-      std::vector<mechanics::Vec2> piece;
-      if (full) {
-        piece = {{child.x() - q, child.y() - q}, {child.x() + q, child.y() - q}, {child.x() + q, child.y() + q},
-                 {child.x() - q, child.y() + q}};
-      } else {
-        piece = mechanics::square_clip(poly, child, 0.5 * side);
-        if (piece.size() < 3) continue;  // the cell's hull misses this quarter: no mass there
+    if (nd.child < 0) {
+      const mechanics::Vec2 square = nd.square;
+      const std::vector<mechanics::Vec2> poly = nd.poly;  // nodes_ grows below
+      nodes_[static_cast<size_t>(node)].child = static_cast<int>(nodes_.size());
+      const double q = 0.25 * side;
+      for (int k = 0; k < 4; ++k) {
+        const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));
+        if (full)
+          add_node({{child.x() - q, child.y() - q}, {child.x() + q, child.y() - q}, {child.x() + q, child.y() + q},
+                    {child.x() - q, child.y() + q}},
+                   child, 0.5 * side, true);
+        else
+          add_node(mechanics::square_clip(poly, child, 0.5 * side), child, 0.5 * side, false);
       }
-      refine(cell, piece, child, 0.5 * side, full, depth + 1, w, upper, nullptr);
     }
+    const int first = nodes_[static_cast<size_t>(node)].child;
+    for (int k = 0; k < 4; ++k)
+      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, upper);
     return;
   }
   ++leaves_;
@@ -260,7 +281,19 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   // sum_k u_k / cap_k <= 1. A full cell is thus pinned to its centre, where
   // vertex columns would let it shift by s/2 (an O(h) error). Otherwise: the
   // polygon's vertices, each with the group's cap.
-  make_sites(poly, ux, uy, side, set_->capped() && full, cap);
+  if (nd.sites < 0) {  // the sites in both frames, once per rho cell
+    make_sites(nd.poly, ux, uy, side, set_->capped() && full, 1.0);
+    Node& leaf = nodes_[static_cast<size_t>(node)];
+    leaf.sites = static_cast<int>(node_sites_.size());
+    leaf.site_count = static_cast<int>(sites_.size());
+    for (const Site& st : sites_) {
+      const double oxa = ca_ * st.dx - sa_ * st.dy, oya = sa_ * st.dx + ca_ * st.dy;
+      const double oxb = cb_ * st.dx - sb_ * st.dy, oyb = sb_ * st.dx + cb_ * st.dy;
+      node_sites_.push_back({cxa + oxa, cya + oya, oxa, oya, oxb, oyb, st.cap});
+    }
+  }
+  const NodeSite* sites = node_sites_.data() + nd.sites;
+  const size_t count = static_cast<size_t>(nd.site_count);
   bool first = std::isfinite(e_first);
   const double sign = upper ? 1.0 : -1.0;
   const size_t begin = columns_.size();
@@ -268,15 +301,14 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
     const mechanics::MomentGradient ga = mechanics::moment_gradient(cxa, cya, w);
     const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
     double worst = upper ? -kInf : kInf;
-    columns_.resize(begin + sites_.size());  // written in place (push_back was not inlined here)
+    columns_.resize(begin + count);  // written in place (push_back was not inlined here)
     Column* out = columns_.data() + begin;
-    for (const Site& st : sites_) {
-      const double oxa = ca_ * st.dx - sa_ * st.dy, oya = sa_ * st.dx + ca_ * st.dy;
-      const double oxb = cb_ * st.dx - sb_ * st.dy, oyb = sb_ * st.dx + cb_ * st.dy;
-      const double va = ga.g + ga.gx * oxa + ga.gy * oya + sign * e_first;
-      const double vb = gb.g + gb.gx * oxb + gb.gy * oyb + sign * e_first;
+    for (size_t k = 0; k < count; ++k) {
+      const NodeSite& st = sites[k];
+      const double va = ga.g + ga.gx * st.oxa + ga.gy * st.oya + sign * e_first;
+      const double vb = gb.g + gb.gx * st.oxb + gb.gy * st.oyb + sign * e_first;
       worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
-      *out++ = Column{cxa + oxa, cya + oya, sign * va, sign * vb, st.cap, leaves_ - 1, group};
+      *out++ = Column{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group, cell};
     }
     // Keep the tighter of the two valid forms (one form for both ends).
     if (upper ? worst > range.hi : worst < range.lo) {
@@ -286,18 +318,17 @@ void OuterSolver::refine(int cell, const std::vector<mechanics::Vec2>& poly, con
   }
   if (!first) {
     const double v = upper ? range.hi : range.lo;
-    columns_.resize(begin + sites_.size());
+    columns_.resize(begin + count);
     Column* out = columns_.data() + begin;
-    for (const Site& st : sites_) {
-      const double x = cxa + ca_ * st.dx - sa_ * st.dy, y = cya + sa_ * st.dx + ca_ * st.dy;
-      *out++ = Column{x, y, sign * v, sign * v, st.cap, leaves_ - 1, group};
-    }
+    for (size_t k = 0; k < count; ++k)
+      *out++ = Column{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
   }
 }
 
 void OuterSolver::order_by_mass() {
   // Within each group (contiguous), column indices by increasing mass cap,
-  // then index: price() walks them instead of sorting on every call.
+  // then index: price() walks them instead of sorting on every call
+  // (uncapped classes: every cap is +inf, the order is the columns' own).
   const size_t m = columns_.size();
   mass_order_.resize(m);
   for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
@@ -305,11 +336,14 @@ void OuterSolver::order_by_mass() {
   for (size_t k0 = 0; k0 < m;) {
     size_t k1 = k0;
     while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
-    std::sort(mass_order_.begin() + static_cast<long>(k0), mass_order_.begin() + static_cast<long>(k1),
-              [this](int a, int b) {
-                const double ma = columns_[static_cast<size_t>(a)].cap, mb = columns_[static_cast<size_t>(b)].cap;
-                return ma != mb ? ma < mb : a < b;
-              });
+    // make_sites() emits the sites by increasing cap already (pinned squares:
+    // Q/4, 3Q/4, Q; polygons: one cap), so the sort is normally skipped.
+    auto by_mass = [this](int a, int b) {
+      const double ma = columns_[static_cast<size_t>(a)].cap, mb = columns_[static_cast<size_t>(b)].cap;
+      return ma != mb ? ma < mb : a < b;
+    };
+    const auto first = mass_order_.begin() + static_cast<long>(k0), last = mass_order_.begin() + static_cast<long>(k1);
+    if (!std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
     k0 = k1;
     group_end_.push_back(static_cast<int>(k1));
   }
@@ -345,44 +379,46 @@ void OuterSolver::build_columns(double w, bool upper) {
   leaves_ = 0;
   const double hs = set_->side / scale_;
   const size_t n = set_->size();
-  if (cell_geometry_.size() != n) {
-    // Every cell's polygon and omega-independent leaf geometry, once per rho
-    // cell instead of once per evaluation.
-    cell_polys_.resize(n);
-    cell_geometry_.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      cell_polys_[i].assign(hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
-                            hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1]));
-      cell_geometry_[i] = leaf_geometry(cell_polys_[i], hs, full_[i] != 0);
-    }
+  if (nodes_.empty()) {
+    // The cells themselves (their children follow on demand, see Node).
+    nodes_.reserve(4 * n);
+    for (size_t i = 0; i < n; ++i)
+      add_node({hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1])},
+               square_[i], hs, full_[i] != 0);
   }
-  for (size_t i = 0; i < n; ++i)
-    refine(static_cast<int>(i), cell_polys_[i], square_[i], hs, full_[i] != 0, 0, w, upper, &cell_geometry_[i]);
+  for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, upper);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
-  else order_by_mass();
+  order_by_mass();
 }
 
 double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
   // Uncapped: a_i = max over the cell's columns of v - lambda . y (a cell's
   // columns are contiguous), the chosen column per cell (column generation
   // reads it), K = max_i a_i. Capped: the knapsack below.
-  const size_t m = columns_.size();
+  ++prices_;
   const bool capped = set_->capped();
   double best_any = -kInf;
   chosen_.clear();
-  for (size_t k = 0; k < m && !capped;) {
-    const int cell = columns_[k].cell;
-    double a = -kInf;
-    size_t arg = k;
-    for (; k < m && columns_[k].cell == cell; ++k) {
-      const double ak = v[k] - lx * columns_[k].x - ly * columns_[k].y;
-      if (ak > a) {
-        a = ak;
-        arg = k;
+  if (!capped) {
+    // Groups end at group_end_, positions in mo_x_, mo_y_ (column order: order_by_mass()).
+    const double* mx = mo_x_.data();
+    const double* my = mo_y_.data();
+    size_t k = 0;
+    for (const int group_end : group_end_) {
+      const size_t k1 = static_cast<size_t>(group_end);
+      double a = -kInf;
+      size_t arg = k;
+      for (; k < k1; ++k) {
+        const double ak = v[k] - lx * mx[k] - ly * my[k];
+        if (ak > a) {
+          a = ak;
+          arg = k;
+        }
       }
+      chosen_.push_back(static_cast<int>(arg));
+      best_any = std::max(best_any, a);
     }
-    chosen_.push_back(static_cast<int>(arg));
-    best_any = std::max(best_any, a);
   }
   double k_value = best_any;
   if (capped) {
@@ -462,6 +498,10 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
       double ax, ay, av, bx, by, bv;
       moment_of(p.from, ax, ay, av);
       moment_of(p.to, bx, by, bv);
+      if (record_) {  // the piece moves weight t cap from its `from` column to its `to` column
+        if (p.from >= 0) record_->emplace_back(p.from, -t * columns_[static_cast<size_t>(p.from)].cap);
+        record_->emplace_back(p.to, t * columns_[static_cast<size_t>(p.to)].cap);
+      }
       sum += take * p.slope;
       mass += take;
       solution_x_ += t * (bx - ax);
@@ -534,6 +574,7 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
       if (!done) {  // the estimate missed: start again over the whole list
         mass = sum = 0.0;
         solution_x_ = solution_y_ = solution_value_ = 0.0;
+        if (record_) record_->clear();
       }
     }
     if (!done) select_and_take(pieces_, 0, pieces_.size());
@@ -638,45 +679,108 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   mcost_.clear();
   mo_v_.resize(v.size());
   for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];  // price()'s order
+  std::vector<Fill> fills;  // the master's columns, in the order of mx_, my_, mcost_
   auto add_fill = [&](double lx, double ly) {
+    fills.emplace_back();
+    record_ = &fills.back().weights;
     best = std::min(best, price(v, lx, ly));
+    record_ = nullptr;
+    fills.back().x = solution_x_;
+    fills.back().y = solution_y_;
     mx_.push_back(solution_x_);
     my_.push_back(solution_y_);
     mcost_.push_back(-solution_value_);
   };
-  // Seeds: the last multipliers, none, and steep ones in eight directions
-  // (fills pushed to the region's extremes, so that the CoP is surrounded).
-  // A search needing only the sign stops at the first negative certificate
-  // (most often the last multipliers': neighbouring omegas share them).
+  // Seeds: none and steep multipliers in eight directions (fills pushed to
+  // the region's extremes, so that the CoP is surrounded).
+  auto add_seeds = [&] {
+    add_fill(0.0, 0.0);
+    for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * M_PI / 4), 1e3 * std::sin(k * M_PI / 4));
+  };
+  // The last multipliers first: a search needing only the sign stops at the
+  // first negative certificate (most often this one: neighbouring omegas
+  // share them).
   add_fill(end.lx, end.ly);
   if (sign_only_ && best < 0.0) return best;
-  add_fill(0.0, 0.0);
-  for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * M_PI / 4), 1e3 * std::sin(k * M_PI / 4));
-  if (sign_only_ && best < 0.0) return best;
-  for (int round = 0; round < options_.max_rounds * 3; ++round) {
-    minf_.assign(mx_.size(), kInf);
-    ThreeRowSimplex master;
-    const auto s = master.solve({mx_.data(), my_.data(), minf_.data(), static_cast<int>(mx_.size())}, mcost_.data(), b);
-    if (s != ThreeRowSimplex::Status::Optimal) {
-      // No mix of the seeds has the CoP.
-      ThreeRowSimplex full;
-      const auto fs = solve_every_column(v, full);
-      if (fs == ThreeRowSimplex::Status::Infeasible) {
-        empty = true;
-        return kInf;
-      }
-      if (fs != ThreeRowSimplex::Status::Optimal || round > 0) break;
-      const Eigen::Vector3d pi = full.duals();
-      add_fill(-pi[1], -pi[2]);
-      continue;
+  // The previous evaluation's fills, valued at v: certify_columns() keeps the
+  // pool only while the columns' positions, caps and groups are unchanged, so
+  // they are feasible points here too, and a master over them starts at (a
+  // lower bound near) the optimum instead of at the seeds. Without a pool,
+  // the seeds.
+  const bool pooled = !end.pool.empty();
+  const size_t first_new = fills.size() + end.pool.size();  // fills found from here on are new
+  for (Fill& f : end.pool) {
+    double value = 0.0, x = 0.0, y = 0.0;
+    for (const auto& [k, w] : f.weights) {
+      const Column& c = columns_[static_cast<size_t>(k)];
+      value += w * v[static_cast<size_t>(k)];
+      x += w * c.x;
+      y += w * c.y;
     }
-    primal = std::max(primal, -master.objective());
-    const Eigen::Vector3d pi = master.duals();
-    end.lx = -pi[1];
-    end.ly = -pi[2];
-    add_fill(end.lx, end.ly);
-    if (best - primal <= kFillGap) break;
-    if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
+    f.x = x;
+    f.y = y;
+    mx_.push_back(x);
+    my_.push_back(y);
+    mcost_.push_back(-value);
+    fills.push_back(std::move(f));
+  }
+  end.pool.clear();
+  bool seeded = !pooled, fell_back = false;
+  std::vector<int> support;  // the last optimal master's fills
+  if (!pooled) add_seeds();
+  if (!(sign_only_ && best < 0.0)) {
+    for (int round = 0; round < options_.max_rounds * 3; ++round) {
+      minf_.assign(mx_.size(), kInf);
+      ThreeRowSimplex master;
+      const auto s = master.solve({mx_.data(), my_.data(), minf_.data(), static_cast<int>(mx_.size())}, mcost_.data(), b);
+      if (s != ThreeRowSimplex::Status::Optimal) {
+        if (!seeded) {  // the pool does not surround the CoP: the seeds
+          seeded = true;
+          add_seeds();
+          if (sign_only_ && best < 0.0) break;
+          continue;
+        }
+        // No mix of the seeds has the CoP.
+        ThreeRowSimplex full;
+        const auto fs = solve_every_column(v, full);
+        if (fs == ThreeRowSimplex::Status::Infeasible) {
+          empty = true;
+          return kInf;
+        }
+        if (fs != ThreeRowSimplex::Status::Optimal || fell_back) break;
+        fell_back = true;
+        const Eigen::Vector3d pi = full.duals();
+        add_fill(-pi[1], -pi[2]);
+        continue;
+      }
+      primal = std::max(primal, -master.objective());
+      support.clear();
+      for (const auto& e : master.support()) support.push_back(e.column);
+      const Eigen::Vector3d pi = master.duals();
+      end.lx = -pi[1];
+      end.ly = -pi[2];
+      add_fill(end.lx, end.ly);
+      if (best - primal <= kFillGap) break;
+      if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
+    }
+  }
+  // The next pool: the last master's support (a mix of it has the CoP, so
+  // the next master is feasible from the start) and the most recent fills.
+  std::vector<char> keep(fills.size(), 0);
+  size_t kept = 0;
+  for (const int j : support) {
+    if (!keep[static_cast<size_t>(j)]) ++kept;
+    keep[static_cast<size_t>(j)] = 1;
+  }
+  for (size_t j = fills.size(); j-- > 0 && kept < kPoolFills;)
+    if (!keep[j]) {
+      keep[j] = 1;
+      ++kept;
+    }
+  for (size_t j = 0; j < fills.size(); ++j) {
+    if (!keep[j]) continue;
+    if (j >= first_new) compact(fills[j]);
+    end.pool.push_back(std::move(fills[j]));
   }
   return best;
 }
@@ -757,15 +861,128 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
         va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_d_;
         vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_d_;
       }
-      columns_.push_back(Column{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group});
+      columns_.push_back(Column{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
     }
   }
   if (!capped) group_caps_.assign(set_->size(), kInf);
-  else order_by_mass();
+  order_by_mass();
+}
+
+void OuterSolver::compact(Fill& f) {
+  // One entry per column (price() records each piece's two ends; most
+  // cancel), in the order the columns were first met.
+  dense_.resize(columns_.size(), 0.0);
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [k, w] : f.weights) {
+    double& d = dense_[static_cast<size_t>(k)];
+    if (d == 0.0) out.emplace_back(k, 0.0);
+    d += w;
+  }
+  size_t n = 0;
+  for (auto& [k, w] : out) {
+    w = dense_[static_cast<size_t>(k)];
+    dense_[static_cast<size_t>(k)] = 0.0;
+    if (w != 0.0) out[n++] = {k, w};
+  }
+  out.resize(n);
+  f.weights.swap(out);
+}
+
+void OuterSolver::carry_pools(bool upper) {
+  // A fill is a point w of {w >= 0, sum w = 1, sum_{k in G} w_k / u_k <= 1}:
+  // only the columns' caps and groups decide whether it is one (the CoP and
+  // the value are recomputed from the weights by capped_certificate()). A
+  // cell whose columns have the same caps and group layout as before keeps
+  // its weights; in a cell refined otherwise the fill's mass q_i of the cell
+  // is spread over the new leaves in proportion to their caps (the caps sum
+  // to the cell's area / (f area(R)) >= q_i either way), each share on the
+  // leaf's column with the group's whole cap (a pinned square's centre, a
+  // polygon's first vertex). Any feasible points serve (they only start the
+  // master; its value is attained by them, the certificates come from price()).
+  std::vector<ColumnLayout>& known = pool_layout_[upper ? 1 : 0];
+  EndState* ends = upper ? upper_ : lower_;
+  auto same = [](const Column& p, const ColumnLayout& q) { return p.cap == q.cap && p.cell == q.group; };
+  if (std::equal(columns_.begin(), columns_.end(), known.begin(), known.end(), same)) return;
+  const size_t n = set_->size();
+  auto cell_begins = [n](const auto& cols, std::vector<int>& begin) {
+    begin.assign(n + 1, static_cast<int>(cols.size()));
+    for (size_t k = cols.size(); k-- > 0;) begin[static_cast<size_t>(cols[k].region_cell)] = static_cast<int>(k);
+    for (size_t i = n; i-- > 0;) begin[i] = std::min(begin[i], begin[i + 1]);
+  };
+  const bool carry = !known.empty() && (!ends[0].pool.empty() || !ends[1].pool.empty());
+  if (carry) {
+    cell_begins(known, old_begin_);
+    cell_begins(columns_, new_begin_);
+    // carry_map_[old column]: its new column, or -1 - cell when the cell changed.
+    carry_map_.assign(known.size(), 0);
+    for (size_t i = 0; i < n; ++i) {
+      const int ob = old_begin_[i], oe = old_begin_[i + 1], nb = new_begin_[i], ne = new_begin_[i + 1];
+      bool kept = oe - ob == ne - nb;
+      for (int j = 0; kept && j < oe - ob; ++j) {
+        const ColumnLayout& p = known[static_cast<size_t>(ob + j)];
+        const Column& q = columns_[static_cast<size_t>(nb + j)];
+        kept = p.cap == q.cap &&
+               p.group - known[static_cast<size_t>(ob)].group == q.cell - columns_[static_cast<size_t>(nb)].cell;
+      }
+      for (int j = ob; j < oe; ++j) carry_map_[static_cast<size_t>(j)] = kept ? nb + (j - ob) : -1 - static_cast<int>(i);
+    }
+    carry_mass_.assign(n, 0.0);
+    std::vector<int> touched;
+    for (EndState* e : {&ends[0], &ends[1]}) {
+      std::vector<Fill> carried;
+      for (Fill& f : e->pool) {
+        Fill g;
+        touched.clear();
+        for (const auto& [k, w] : f.weights) {
+          const int to = carry_map_[static_cast<size_t>(k)];
+          if (to >= 0) {
+            g.weights.emplace_back(to, w);
+          } else {
+            const size_t i = static_cast<size_t>(-1 - to);
+            if (carry_mass_[i] == 0.0) touched.push_back(static_cast<int>(i));
+            carry_mass_[i] += w;
+          }
+        }
+        bool ok = true;
+        for (const int ti : touched) {
+          const size_t i = static_cast<size_t>(ti);
+          const double q = carry_mass_[i];
+          carry_mass_[i] = 0.0;
+          const int nb = new_begin_[i], ne = new_begin_[i + 1];
+          double caps = 0.0;
+          for (int k = nb; k < ne; ++k)
+            if (k == nb || columns_[static_cast<size_t>(k)].cell != columns_[static_cast<size_t>(k - 1)].cell)
+              caps += group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)];
+          if (!(q > 0.0)) continue;  // entries that cancel
+          if (!(caps > 0.0)) {
+            ok = false;  // the cell has no leaves now: the mass has nowhere to go
+            continue;
+          }
+          int group = -1;  // the last group given its share
+          for (int k = nb; k < ne; ++k) {
+            const Column& c = columns_[static_cast<size_t>(k)];
+            const double cap = group_caps_[static_cast<size_t>(c.cell)];
+            if (c.cell != group && c.cap == cap) {  // its group's first column with the whole cap
+              g.weights.emplace_back(k, q * (cap / caps));
+              group = c.cell;
+            }
+          }
+        }
+        if (ok) carried.push_back(std::move(g));
+      }
+      e->pool.swap(carried);
+    }
+  } else {
+    ends[0].pool.clear();
+    ends[1].pool.clear();
+  }
+  known.resize(columns_.size());
+  for (size_t k = 0; k < columns_.size(); ++k) known[k] = {columns_[k].cap, columns_[k].cell, columns_[k].region_cell};
 }
 
 OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   Certificate c;
+  const int prices_before = prices_;
   const size_t m = columns_.size();
   va_.resize(m);
   vb_.resize(m);
@@ -775,12 +992,14 @@ OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   }
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
+  if (set_->capped()) carry_pools(upper);
   double value = end_certificate(va_, ends[0], c.empty, primal_a);
   if (width_ > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
     value = std::max(value, end_certificate(vb_, ends[1], c.empty, primal_b));
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
   c.primal = std::max(primal_a, primal_b);
+  c.prices = prices_ - prices_before;
   return c;
 }
 

@@ -73,6 +73,17 @@
 //      A master that cannot reach the CoP falls back to the LP with every
 //      column capped by its own u_k (a relaxation: its infeasibility
 //      proves the continuum class empty).
+//      Fill pools: whether w is a point of {w >= 0, sum w = 1, group rows}
+//      depends on the columns' caps and groups only, not on omega, rho or
+//      the positions, so each end problem keeps its last master's fills (as
+//      weights on columns) for the next evaluation, re-valued there (CoP
+//      and value recomputed from the weights) instead of starting from
+//      seeds; where a cell's leaves changed, a fill's mass in that cell is
+//      spread over the new leaves in proportion to their caps (their caps
+//      sum to the cell's area / (f area(R)) >= that mass). They only start
+//      the master: its value is one they attain, and every certificate
+//      still comes from a knapsack at some lambda. (Acrylic bench, fraction
+//      0.25: 128,700 -> 19,500 knapsacks for 201 rho cells.)
 //    The smallest certificate wins.
 //
 // 4. Refinement near the COR. Far from the COR, E = O(h^2) and the bound is
@@ -151,7 +162,7 @@
 // there "outer contains inner" is measured, not implied.
 //
 // Not thread-safe: one OuterSolver per thread. Deterministic for a given
-// sequence of calls (the CoP multipliers of the last call seed the next).
+// sequence of calls (the CoP multipliers and fills of the last call seed the next).
 
 #include "mechanics/outer_cells.h"
 #include "mechanics/moment_curvature.h"
@@ -202,6 +213,7 @@ class OuterSolver {
     bool empty = false;
     double value = 0.0;
     double primal = 0.0;  // best restricted LP value (a value the relaxation attains), metres
+    int prices = 0;       // pricing passes over the columns behind it (work; the fill pools save most)
   };
   Certificate certificate(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
 
@@ -249,6 +261,7 @@ class OuterSolver {
     double cap;  // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
     int leaf;
     int cell;  // column group (see refine in the .cpp): its members share group_caps_[cell]
+    int region_cell;  // the OuterSet cell whose leaf this is (columns are contiguous per cell)
   };
   void prepare(const mechanics::OuterSet& set, double rho_a, double rho_b);
   // Leaves and columns at scaled omega w, for the requested side.
@@ -259,17 +272,50 @@ class OuterSolver {
   struct LeafGeometry {
     double ux = 0, uy = 0, hd = 0, cxa = 0, cya = 0, cxb = 0, cyb = 0, rc = 0, area = 0;
     mechanics::Box box{};
+    double box_reach = 0;  // mechanics::box_reach(box)
   };
   LeafGeometry leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side, bool full) const;
-  // Leaf polygon `poly` (body frame relative to the contact, scaled) inside the
-  // square (centre, side) of its quadtree node; `full`: poly is that square.
-  // `cached`: the leaf's geometry when known (the cells' own, from build_columns()).
-  void refine(int cell, const std::vector<mechanics::Vec2>& poly, const mechanics::Vec2& square, double side,
-              bool full, int depth, double w, bool upper, const LeafGeometry* cached);
-  // One end problem's LP (warm-started) and the last multipliers of its CoP rows.
+  // A quadtree node of a cell for the current rho cell: its polygon (body
+  // frame relative to the contact, scaled) inside the square (centre, side);
+  // `full`: the polygon is that square. Nothing here depends on omega, so
+  // the nodes are built on first use and kept until prepare() (the
+  // evaluations of one rho cell refine the same cells to similar depths).
+  struct Node {
+    LeafGeometry g;
+    std::vector<mechanics::Vec2> poly;
+    mechanics::Vec2 square = mechanics::Vec2::Zero();
+    double side = 0.0;
+    bool full = false;
+    int child = -1;  // the first of its four children in nodes_ (-1: not built yet)
+    int sites = -1;  // its first site in node_sites_ when a leaf (-1: not built yet)
+    int site_count = 0;
+  };
+  std::vector<Node> nodes_;  // 0 .. n-1: the cells; then children, four at a time
+  // A leaf's site (3 of the .cpp's refine) in frame a: position x, y; offset
+  // from the linearisation point in frames a and b; mass cap.
+  struct NodeSite {
+    double x, y, oxa, oya, oxb, oyb, cap;
+  };
+  std::vector<NodeSite> node_sites_;
+  // Appends the node of `poly` (polygons with fewer than 3 vertices are kept
+  // as empty nodes: the cell's hull misses that quarter, no mass there).
+  void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full);
+  // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
+  void refine(int cell, int node, int depth, double w, bool upper);
+  // A knapsack fill (capped classes): an extreme point of {w >= 0, sum w = 1,
+  // group rows}. Those rows depend on the columns' positions, caps and groups
+  // only, not on their values, so a fill stays a feasible point of every
+  // evaluation that builds the same columns (see capped_certificate).
+  struct Fill {
+    std::vector<std::pair<int, double>> weights;  // (column, weight) entries; w_k sums column k's
+    double x = 0.0, y = 0.0;                      // its centre of pressure (scaled, frame a)
+  };
+  // One end problem's LP (warm-started), the last multipliers of its CoP
+  // rows and (capped classes) the last master's fills.
   struct EndState {
     ThreeRowSimplex lp;
     double lx = 0.0, ly = 0.0;
+    std::vector<Fill> pool;
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
   double end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
@@ -284,7 +330,7 @@ class OuterSolver {
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);
-  // mass_order_ for the columns just built (capped classes).
+  // mass_order_, group_end_ and mo_* for the columns just built.
   void order_by_mass();
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
@@ -305,14 +351,12 @@ class OuterSolver {
   double tau_ = 0.0;            // refinement threshold (scaled)
   std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
   std::vector<char> full_;
-  std::vector<std::vector<mechanics::Vec2>> cell_polys_;  // per cell: its hull (scaled, relative to the contact)
-  std::vector<LeafGeometry> cell_geometry_;             // per cell, for the current rho cell (empty: not built yet)
   std::vector<double> group_caps_;
   double leaf_cap_per_area_ = 0.0;
   std::vector<Column> columns_;
   std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
   std::vector<int> chosen_, rmap_, mass_order_;
-  // Capped classes: each group's end in mass_order_, and the columns' x, y,
+  // Each group's end in mass_order_, and the columns' x, y,
   // cap and (per certificate) value in that order (price() reads them).
   std::vector<int> group_end_;
   std::vector<double> mo_x_, mo_y_, mo_cap_, mo_v_;
@@ -329,6 +373,21 @@ class OuterSolver {
     int group, order, from, to;  // from/to: columns (-1: the origin)
   };
   std::vector<Site> sites_;
+  // Capped classes: the columns the pools of each side (0 lower, 1 upper)
+  // refer to; a build with other leaves carries the pools over
+  // (carry_pools()).
+  struct ColumnLayout {
+    double cap;
+    int group, region_cell;
+  };
+  std::vector<ColumnLayout> pool_layout_[2];
+  void carry_pools(bool upper);
+  void compact(Fill& f);  // one entry per column, by column
+  std::vector<double> dense_;  // compact()'s scratch, all zero between calls
+  std::vector<int> carry_map_, old_begin_, new_begin_;
+  std::vector<double> carry_mass_;
+  std::vector<std::pair<int, double>>* record_ = nullptr;  // price() writes the fill's weights here when set
+  int prices_ = 0;  // price() calls so far
   std::vector<HullPoint> hull_pts_, chain_;
   struct SlopeLength {
     double slope, length;
