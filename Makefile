@@ -32,7 +32,7 @@ test: build
 
 # Fast solver against the paper's Algorithm 1 on every MIT object and contact
 # at the full 4 mm protocol grid and 21 rho per contact (make test does it at
-# 10 mm and 2 rho): ~20-30 min. Then the outer bounds (SPEC 10) against the
+# 10 mm and one rho per contact): ~20-30 min. Then the outer bounds (SPEC 10) against the
 # inner ones of grids h, h/2, h/4 on every MIT object and contact at 4 mm.
 verify: build
 	PULLBOUNDS_VERIFY_GRID=0.004 PULLBOUNDS_VERIFY_RHO=21 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'

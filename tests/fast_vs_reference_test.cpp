@@ -1,10 +1,11 @@
 // The fast solver equals the paper's Algorithm 1 (reference) within the sum of
 // their tolerances: every MIT object, contact and class, and a few hundred
 // random polygons, contacts and n-pods. In `make test` the MIT objects are
-// discretised at 10 mm and each contact is checked at 2 rho (butter: 1), shifted from
+// discretised at 10 mm and each contact is checked at one rho, shifted from
 // contact to contact by the golden ratio so that together they cover the
-// circle (the reference is ~0.1 s per bound at 4 mm); `make verify` runs the
-// full check: 4 mm and 21 rho per contact (PULLBOUNDS_VERIFY_GRID,
+// circle (the reference is ~0.1 s per bound at 4 mm; its solves were a
+// fifth of make test's test time at 2 rho per contact); `make verify` runs
+// the full check: 4 mm and 21 rho per contact (PULLBOUNDS_VERIFY_GRID,
 // PULLBOUNDS_VERIFY_RHO).
 #include "config/config.h"
 #include "geometry/discretize.h"
@@ -54,10 +55,7 @@ TEST_P(MitObject, FastEqualsReferenceForEveryContactAndClass) {
   coarse.peshkin.grid_spacing = 1.25 * coarse.grid_spacing;
   const auto model = pullbounds::model::build_model(coarse);
   int compared = 0, infeasible = 0;
-  // butter has the largest support set and its reference solves were a
-  // quarter of make test's test time: one rho per contact there (the golden
-  // ratio shift still spreads its 10 contacts' rho over the circle).
-  const int n_rho = rho_per_contact(GetParam() == "butter" ? 1 : 2);
+  const int n_rho = rho_per_contact(1);
   for (size_t k = 0; k < coarse.contacts.size(); ++k)
     for (const auto& bc : cfg.classes) {
       const auto set = model.support_set(k, bc);
