@@ -303,9 +303,10 @@ class OuterSolver {
   // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
   void refine(int cell, int node, int depth, double w, bool upper);
   // A knapsack fill (capped classes): an extreme point of {w >= 0, sum w = 1,
-  // group rows}. Those rows depend on the columns' positions, caps and groups
-  // only, not on their values, so a fill stays a feasible point of every
-  // evaluation that builds the same columns (see capped_certificate).
+  // group rows}. Those rows depend on the columns' caps and groups only (the
+  // positions give the fill's CoP, the values its value: both recomputed),
+  // so a fill stays a feasible point of every evaluation that builds columns
+  // with the same caps and groups, and carry_pools() maps it onto others.
   struct Fill {
     std::vector<std::pair<int, double>> weights;  // (column, weight) entries; w_k sums column k's
     double x = 0.0, y = 0.0;                      // its centre of pressure (scaled, frame a)
@@ -330,6 +331,10 @@ class OuterSolver {
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);
+  // The pools of one side onto the columns just built (capped classes; see the .cpp).
+  void carry_pools(bool upper);
+  // One weight per column, in the order the columns were first met.
+  void compact(Fill& f);
   // mass_order_, group_end_ and mo_* for the columns just built.
   void order_by_mass();
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
@@ -381,8 +386,6 @@ class OuterSolver {
     int group, region_cell;
   };
   std::vector<ColumnLayout> pool_layout_[2];
-  void carry_pools(bool upper);
-  void compact(Fill& f);  // one entry per column, by column
   std::vector<double> dense_;  // compact()'s scratch, all zero between calls
   std::vector<int> carry_map_, old_begin_, new_begin_;
   std::vector<double> carry_mass_;
