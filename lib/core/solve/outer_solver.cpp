@@ -702,13 +702,16 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   // share them).
   add_fill(end.lx, end.ly);
   if (sign_only_ && best < 0.0) return best;
-  // The previous evaluation's fills, valued at v: certify_columns() keeps the
-  // pool only while the columns' positions, caps and groups are unchanged, so
-  // they are feasible points here too, and a master over them starts at (a
-  // lower bound near) the optimum instead of at the seeds. Without a pool,
-  // the seeds.
+  // The previous evaluation's fills, valued at v: certify_columns() has
+  // carried the pool onto these columns (carry_pools()), so they are
+  // feasible points here too, and a master over them starts at (a lower
+  // bound near) the optimum instead of at the seeds. Without a pool, or when
+  // the pool's CoPs do not surround the CoP, the seeds.
   const bool pooled = !end.pool.empty();
-  const size_t first_new = fills.size() + end.pool.size();  // fills found from here on are new
+  // The fills price() records from here on are compacted when kept (the
+  // first one, of the last multipliers, is kept as recorded: its entries
+  // may repeat a column, which every reader sums).
+  const size_t first_new = fills.size() + end.pool.size();
   for (Fill& f : end.pool) {
     double value = 0.0, x = 0.0, y = 0.0;
     for (const auto& [k, w] : f.weights) {
@@ -765,7 +768,9 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     }
   }
   // The next pool: the last master's support (a mix of it has the CoP, so
-  // the next master is feasible from the start) and the most recent fills.
+  // the next master is usually feasible from the start: a rotation to the
+  // next rho cell moves the CoP and the fills' CoPs together) and the most
+  // recent fills.
   std::vector<char> keep(fills.size(), 0);
   size_t kept = 0;
   for (const int j : support) {
