@@ -680,11 +680,23 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   mo_v_.resize(v.size());
   for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];  // price()'s order
   std::vector<Fill> fills;  // the master's columns, in the order of mx_, my_, mcost_
+  // A fill equal to a column the master has already adds nothing but a
+  // degenerate tie (many equal and clustered columns can make the master's
+  // simplex cycle): it is dropped.
+  auto known_column = [&](double x, double y, double cost) {
+    for (size_t j = 0; j < mx_.size(); ++j)
+      if (mx_[j] == x && my_[j] == y && mcost_[j] == cost) return true;
+    return false;
+  };
   auto add_fill = [&](double lx, double ly) {
     fills.emplace_back();
     record_ = &fills.back().weights;
     best = std::min(best, price(v, lx, ly));
     record_ = nullptr;
+    if (known_column(solution_x_, solution_y_, -solution_value_)) {
+      fills.pop_back();
+      return;
+    }
     fills.back().x = solution_x_;
     fills.back().y = solution_y_;
     mx_.push_back(solution_x_);
@@ -708,10 +720,6 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   // bound near) the optimum instead of at the seeds. Without a pool, or when
   // the pool's CoPs do not surround the CoP, the seeds.
   const bool pooled = !end.pool.empty();
-  // The fills price() records from here on are compacted when kept (the
-  // first one, of the last multipliers, is kept as recorded: its entries
-  // may repeat a column, which every reader sums).
-  const size_t first_new = fills.size() + end.pool.size();
   for (Fill& f : end.pool) {
     double value = 0.0, x = 0.0, y = 0.0;
     for (const auto& [k, w] : f.weights) {
@@ -720,6 +728,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
       x += w * c.x;
       y += w * c.y;
     }
+    if (known_column(x, y, -value)) continue;
     f.x = x;
     f.y = y;
     mx_.push_back(x);
@@ -728,7 +737,12 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     fills.push_back(std::move(f));
   }
   end.pool.clear();
-  bool seeded = !pooled, fell_back = false;
+  const size_t pool_end = fills.size();  // fills [1, pool_end) came from the pool
+  // The fills price() records from here on are compacted when kept (the
+  // first one, of the last multipliers, is kept as recorded: its entries
+  // may repeat a column, which every reader sums).
+  size_t first_new = pool_end;
+  bool seeded = !pooled, fell_back = false, pool_dropped = false;
   std::vector<int> support;  // the last optimal master's fills
   if (!pooled) add_seeds();
   if (!(sign_only_ && best < 0.0)) {
@@ -741,6 +755,19 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
           seeded = true;
           add_seeds();
           if (sign_only_ && best < 0.0) break;
+          continue;
+        }
+        if (s == ThreeRowSimplex::Status::IterationLimit && pooled && !pool_dropped) {
+          // The master did not converge (near-equal fills: ill-conditioned
+          // bases); start it again without the pool, as without one.
+          pool_dropped = true;
+          const auto from = static_cast<long>(1), to = static_cast<long>(pool_end);
+          fills.erase(fills.begin() + from, fills.begin() + to);
+          mx_.erase(mx_.begin() + from, mx_.begin() + to);
+          my_.erase(my_.begin() + from, my_.begin() + to);
+          mcost_.erase(mcost_.begin() + from, mcost_.begin() + to);
+          support.clear();
+          first_new = 1;
           continue;
         }
         // No mix of the seeds has the CoP.
