@@ -349,6 +349,43 @@ TEST(OuterSolver, CarriedFillsStayFeasibleAndSaveWork) {
   EXPECT_LT(carried_prices, fresh_prices * 7 / 10);
 }
 
+// A solver carrying its fills over pullbounds-outer's rows (every 10th rho
+// from -pi) must end where a fresh solver ends: MIT ellip1, contact 5,
+// fraction 0.5 at rho = 2.2 once left the lower end 0.32 rad/m loose, when a
+// master over near-equal carried fills hit ThreeRowSimplex's iteration limit
+// and the evaluation counted as unproven (the master now restarts without
+// the pool).
+TEST(OuterSolver, CarriedFillsEndWhereAFreshSolverEnds) {
+  const auto cfg = pullbounds::config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml");
+  auto spec = cfg;
+  spec.objects.erase(std::remove_if(spec.objects.begin(), spec.objects.end(),
+                                    [](const auto& o) { return o.name != "ellip1"; }),
+                     spec.objects.end());
+  ASSERT_EQ(spec.objects.size(), 1u);
+  const auto model = pullbounds::model::build_model(spec.objects[0]);
+  const BoundClass half{ClassKind::Fraction, 0.5};
+  const pm::SupportSet set = model.support_set(5, half);
+  const pm::OuterSet outer = pm::make_outer_set(model.spec.outline, model.spec.grid_spacing, set.contact, set.cop,
+                                                half, model.spec.peshkin);
+  ps::OuterOptions oo;
+  oo.tolerance = 1e-6;
+  ps::OuterSolver walker(oo);
+  int compared = 0;
+  for (int j = 0; j <= 170; j += 10) {  // 170: rho = 2.2
+    const double rho = std::remainder(-M_PI + 2 * M_PI * j / 200, 2 * M_PI);
+    const ps::BoundResult b = ps::FastSolver().solve(set, rho);
+    if (!b.usable()) continue;
+    const ps::OuterResult w = walker.solve(outer, rho, rho, b.omega_lo, b.omega_hi);
+    ps::OuterSolver fresh_solver(oo);
+    const ps::OuterResult f = fresh_solver.solve(outer, rho, rho, b.omega_lo, b.omega_hi);
+    ASSERT_TRUE(w.usable() && f.usable()) << "rho " << rho;
+    EXPECT_NEAR(w.outer_lo, f.outer_lo, 1e-4) << "rho " << rho;
+    EXPECT_NEAR(w.outer_hi, f.outer_hi, 1e-4) << "rho " << rho;
+    ++compared;
+  }
+  EXPECT_GE(compared, 15);
+}
+
 TEST(OuterSolver, FastRootsAgreeWithTheReferencePath) {
   int compared = 0;
   for (uint64_t seed = 21; seed <= 21; ++seed) {
