@@ -82,8 +82,11 @@
 //      spread over the new leaves in proportion to their caps (their caps
 //      sum to the cell's area / (f area(R)) >= that mass). They only start
 //      the master: its value is one they attain, and every certificate
-//      still comes from a knapsack at some lambda. (Acrylic bench, fraction
-//      0.25: 128,700 -> 19,500 knapsacks for 201 rho cells.)
+//      still comes from a knapsack at some lambda. A master that does not
+//      converge (many near-equal fills make its bases ill-conditioned) is
+//      restarted without the pool, and a fill equal to a master column is
+//      dropped. (Acrylic bench, fraction 0.25: 128,700 -> 19,500 knapsacks
+//      for 201 rho cells.)
 //    The smallest certificate wins.
 //
 // 4. Refinement near the COR. Far from the COR, E = O(h^2) and the bound is
