@@ -72,7 +72,7 @@ REPORTS := reports
 NPODS   := $(BUILD)/tables/npods.h5
 # The discretisation error (SPEC 10, pullbounds-outer): every OUTER_EVERY-th rho
 # of the configs' 201 (the outer bounds cost 30-1000x a point solve, the
-# fraction class most): at 10, MIT ~3 min and the n-pods ~40 s on 2 cores.
+# fraction class most): at 10, MIT ~1.5-3 min and the n-pods ~30-40 s on 2 cores.
 OUTER_EVERY ?= 10
 # `make report NPOD_COUNT=150`: the n-pod families with 150 pods each instead of
 # 30 (a low-noise comparison; the standard errors in table1.md say how much).
