@@ -690,9 +690,11 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   };
   auto add_fill = [&](double lx, double ly) {
     fills.emplace_back();
+    fills.back().weights.reserve(record_capacity_);  // fills of one set are of similar size
     record_ = &fills.back().weights;
     best = std::min(best, price(v, lx, ly));
     record_ = nullptr;
+    record_capacity_ = std::max(record_capacity_, fills.back().weights.size());
     if (known_column(solution_x_, solution_y_, -solution_value_)) {
       fills.pop_back();
       return;

@@ -394,6 +394,7 @@ class OuterSolver {
   std::vector<double> carry_mass_;
   std::vector<std::pair<int, double>>* record_ = nullptr;  // price() writes the fill's weights here when set
   int prices_ = 0;  // price() calls so far
+  size_t record_capacity_ = 0;  // the largest fill recorded so far (entries)
   std::vector<HullPoint> hull_pts_, chain_;
   struct SlopeLength {
     double slope, length;
