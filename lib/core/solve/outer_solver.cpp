@@ -333,9 +333,11 @@ void OuterSolver::order_by_mass() {
   mass_order_.resize(m);
   for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
   group_end_.clear();
+  const bool capped = set_->capped();
   for (size_t k0 = 0; k0 < m;) {
     size_t k1 = k0;
-    while (k1 < m && columns_[k1].cell == columns_[k0].cell) ++k1;
+    const int group = columns_[k0].cell;
+    while (k1 < m && columns_[k1].cell == group) ++k1;
     // make_sites() emits the sites by increasing cap already (pinned squares:
     // Q/4, 3Q/4, Q; polygons: one cap), so the sort is normally skipped.
     auto by_mass = [this](int a, int b) {
@@ -343,7 +345,7 @@ void OuterSolver::order_by_mass() {
       return ma != mb ? ma < mb : a < b;
     };
     const auto first = mass_order_.begin() + static_cast<long>(k0), last = mass_order_.begin() + static_cast<long>(k1);
-    if (!std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
+    if (capped && !std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
     k0 = k1;
     group_end_.push_back(static_cast<int>(k1));
   }
