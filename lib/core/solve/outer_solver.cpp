@@ -586,7 +586,8 @@ double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
   return lx * copx_ + ly * copy_ + k_value + 4.0 * kOuterRoundoff * (1.0 + std::abs(lx) + std::abs(ly));
 }
 
-ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double>& v, ThreeRowSimplex& lp) {
+ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double>& v, double& lx, double& ly,
+                                                        double& value) {
   // Every column, each capped by its own u_k alone (group rows dropped: a
   // relaxation): infeasible proves the continuum class empty; else its
   // duals are a lambda to start from.
@@ -601,8 +602,16 @@ ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double
     cap_[k] = columns_[k].cap;
     cost_[k] = -v[k];
   }
-  return lp.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(),
-                  Eigen::Vector3d(1.0, copx_, copy_));
+  ThreeRowSimplex lp;
+  const auto status = lp.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(),
+                               Eigen::Vector3d(1.0, copx_, copy_));
+  if (status == ThreeRowSimplex::Status::Optimal) {
+    const Eigen::Vector3d pi = lp.duals();
+    lx = -pi[1];
+    ly = -pi[2];
+    value = -lp.objective();
+  }
+  return status;
 }
 
 double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
@@ -652,17 +661,14 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       continue;
     }
     // One column per cell is too few (a CoP near the class's limit).
-    ThreeRowSimplex full;
-    const auto fs = solve_every_column(v, full);
+    double value = 0.0;
+    const auto fs = solve_every_column(v, end.lx, end.ly, value);
     if (fs == ThreeRowSimplex::Status::Infeasible) {
       empty = true;
       return kInf;
     }
     if (fs != ThreeRowSimplex::Status::Optimal) break;
-    if (!set_->capped()) primal = std::max(primal, -full.objective());
-    const Eigen::Vector3d pi = full.duals();
-    end.lx = -pi[1];
-    end.ly = -pi[2];
+    primal = std::max(primal, value);  // uncapped (capped classes returned above): the relaxation itself
   }
   return best;
 }
@@ -701,8 +707,6 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
       fills.pop_back();
       return;
     }
-    fills.back().x = solution_x_;
-    fills.back().y = solution_y_;
     mx_.push_back(solution_x_);
     my_.push_back(solution_y_);
     mcost_.push_back(-solution_value_);
@@ -733,8 +737,6 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
       y += w * c.y;
     }
     if (known_column(x, y, -value)) continue;
-    f.x = x;
-    f.y = y;
     mx_.push_back(x);
     my_.push_back(y);
     mcost_.push_back(-value);
@@ -774,17 +776,17 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
           first_new = 1;
           continue;
         }
-        // No mix of the seeds has the CoP.
-        ThreeRowSimplex full;
-        const auto fs = solve_every_column(v, full);
+        // No mix of the seeds has the CoP. (The every-column value relaxes
+        // the group rows: not attained, so not a primal value here.)
+        double lx = 0.0, ly = 0.0, value = 0.0;
+        const auto fs = solve_every_column(v, lx, ly, value);
         if (fs == ThreeRowSimplex::Status::Infeasible) {
           empty = true;
           return kInf;
         }
         if (fs != ThreeRowSimplex::Status::Optimal || fell_back) break;
         fell_back = true;
-        const Eigen::Vector3d pi = full.duals();
-        add_fill(-pi[1], -pi[2]);
+        add_fill(lx, ly);
         continue;
       }
       primal = std::max(primal, -master.objective());
@@ -951,6 +953,8 @@ void OuterSolver::carry_pools(bool upper) {
     cell_begins(columns_, new_begin_);
     // carry_map_[old column]: its new column, or -1 - cell when the cell changed.
     carry_map_.assign(known.size(), 0);
+    spread_.clear();
+    spread_begin_.assign(n + 1, 0);
     for (size_t i = 0; i < n; ++i) {
       const int ob = old_begin_[i], oe = old_begin_[i + 1], nb = new_begin_[i], ne = new_begin_[i + 1];
       bool kept = oe - ob == ne - nb;
@@ -961,7 +965,26 @@ void OuterSolver::carry_pools(bool upper) {
                p.group - known[static_cast<size_t>(ob)].group == q.cell - columns_[static_cast<size_t>(nb)].cell;
       }
       for (int j = ob; j < oe; ++j) carry_map_[static_cast<size_t>(j)] = kept ? nb + (j - ob) : -1 - static_cast<int>(i);
+      // A changed cell's shares, once for every fill: per new group, its
+      // first column with the group's whole cap and cap / (the cell's caps).
+      spread_begin_[i] = static_cast<int>(spread_.size());
+      if (kept || ob == oe) continue;
+      double caps = 0.0;
+      for (int k = nb; k < ne; ++k)
+        if (k == nb || columns_[static_cast<size_t>(k)].cell != columns_[static_cast<size_t>(k - 1)].cell)
+          caps += group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)];
+      if (!(caps > 0.0)) continue;  // no leaves now: a fill with mass here is dropped below
+      int group = -1;  // the last group given its share
+      for (int k = nb; k < ne; ++k) {
+        const Column& c = columns_[static_cast<size_t>(k)];
+        const double cap = group_caps_[static_cast<size_t>(c.cell)];
+        if (c.cell != group && c.cap == cap) {
+          spread_.push_back({k, cap / caps});
+          group = c.cell;
+        }
+      }
     }
+    spread_begin_[n] = static_cast<int>(spread_.size());
     carry_mass_.assign(n, 0.0);
     std::vector<int> touched;
     for (EndState* e : {&ends[0], &ends[1]}) {
@@ -984,25 +1007,10 @@ void OuterSolver::carry_pools(bool upper) {
           const size_t i = static_cast<size_t>(ti);
           const double q = carry_mass_[i];
           carry_mass_[i] = 0.0;
-          const int nb = new_begin_[i], ne = new_begin_[i + 1];
-          double caps = 0.0;
-          for (int k = nb; k < ne; ++k)
-            if (k == nb || columns_[static_cast<size_t>(k)].cell != columns_[static_cast<size_t>(k - 1)].cell)
-              caps += group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)];
           if (!(q > 0.0)) continue;  // entries that cancel
-          if (!(caps > 0.0)) {
-            ok = false;  // the cell has no leaves now: the mass has nowhere to go
-            continue;
-          }
-          int group = -1;  // the last group given its share
-          for (int k = nb; k < ne; ++k) {
-            const Column& c = columns_[static_cast<size_t>(k)];
-            const double cap = group_caps_[static_cast<size_t>(c.cell)];
-            if (c.cell != group && c.cap == cap) {  // its group's first column with the whole cap
-              g.weights.emplace_back(k, q * (cap / caps));
-              group = c.cell;
-            }
-          }
+          const int b = spread_begin_[i], e = spread_begin_[i + 1];
+          if (b == e) ok = false;  // the cell has no leaves now: the mass has nowhere to go
+          for (int k = b; k < e; ++k) g.weights.emplace_back(spread_[k].column, q * spread_[k].share);
         }
         if (ok) carried.push_back(std::move(g));
       }

@@ -312,7 +312,6 @@ class OuterSolver {
   // with the same caps and groups, and carry_pools() maps it onto others.
   struct Fill {
     std::vector<std::pair<int, double>> weights;  // (column, weight) entries; w_k sums column k's
-    double x = 0.0, y = 0.0;                      // its centre of pressure (scaled, frame a)
   };
   // One end problem's LP (warm-started), the last multipliers of its CoP
   // rows and (capped classes) the last master's fills.
@@ -323,8 +322,9 @@ class OuterSolver {
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
   double end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
-  // The LP over every column with its own cap u_k (a relaxation of the group rows).
-  ThreeRowSimplex::Status solve_every_column(const std::vector<double>& v, ThreeRowSimplex& lp);
+  // The LP over every column with its own cap u_k (a relaxation of the group
+  // rows). When Optimal: lx, ly its CoP multipliers (scaled), value its optimum.
+  ThreeRowSimplex::Status solve_every_column(const std::vector<double>& v, double& lx, double& ly, double& value);
   // The fraction class: Dantzig-Wolfe over the knapsack fills (see the .cpp).
   double capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
   // lambda . c + K(lambda) with chosen_ set to each cell's best column (and,
@@ -392,6 +392,12 @@ class OuterSolver {
   std::vector<double> dense_;  // compact()'s scratch, all zero between calls
   std::vector<int> carry_map_, old_begin_, new_begin_;
   std::vector<double> carry_mass_;
+  struct Share {
+    int column;
+    double share;  // of the cell's carried mass
+  };
+  std::vector<Share> spread_;       // carry_pools(): the changed cells' shares
+  std::vector<int> spread_begin_;   // cell i's shares: spread_[spread_begin_[i], spread_begin_[i + 1])
   std::vector<std::pair<int, double>>* record_ = nullptr;  // price() writes the fill's weights here when set
   int prices_ = 0;  // price() calls so far
   size_t record_capacity_ = 0;  // the largest fill recorded so far (entries)
