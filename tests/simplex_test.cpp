@@ -212,7 +212,7 @@ TEST(ThreeRowSimplex, DualPathAgreesWithThePrimalOnBoxedProblems) {
 // every optimum must equal the primal path's.
 TEST(ThreeRowSimplex, PartialRatioTestsAgreeWithThePrimalOnLargeGrids) {
   pullbounds::geometry::Random rng(23);
-  int ratio_tests = 0, full_ratio_tests = 0, optimal = 0;
+  int ratio_tests = 0, full_ratio_tests = 0, wide_ratio_tests = 0, optimal = 0;
   for (int trial = 0; trial < 24; ++trial) {
     const int side = 14 + 3 * trial;  // 196 .. 5041 points
     const int n = side * side;
@@ -248,10 +248,12 @@ TEST(ThreeRowSimplex, PartialRatioTestsAgreeWithThePrimalOnLargeGrids) {
           << trial << " step " << step;
       ratio_tests += dual.ratio_tests();
       full_ratio_tests += dual.full_ratio_tests();
+      wide_ratio_tests += dual.wide_ratio_tests();
     }
   }
   EXPECT_EQ(optimal, 240);
   EXPECT_GT(ratio_tests, 500);
+  EXPECT_GT(wide_ratio_tests, 0);                   // the wider partial set ran, and agreed
   EXPECT_GT(full_ratio_tests, 0);                   // the fallback ran, and agreed
   EXPECT_LT(full_ratio_tests, ratio_tests / 4);     // the partial selection is the rule
 }
@@ -259,8 +261,8 @@ TEST(ThreeRowSimplex, PartialRatioTestsAgreeWithThePrimalOnLargeGrids) {
 // solution_dot and value read the same solution as support(): on both
 // paths (primal for uncapped problems, dual for boxed ones), for random
 // vectors v, sum over the support of p_j v_j equals solution_dot(v), every
-// support entry is value(column), every other column has value 0, and the
-// objective is solution_dot(cost).
+// support entry is value(column), every other column has value 0, the
+// objective is solution_dot(cost) and second_dot() solution_dot(second).
 TEST(ThreeRowSimplex, SolutionDotAndValueReadTheSupport) {
   pullbounds::geometry::Random rng(21);
   int checked_dual = 0, checked_primal = 0;
@@ -271,8 +273,15 @@ TEST(ThreeRowSimplex, SolutionDotAndValueReadTheSupport) {
     ThreeRowSimplex lp;
     for (int step = 0; step < 4; ++step) {
       for (int j = 0; j < n; ++j) p.c[j] = std::cos(0.4 * step * (j + 2) + trial) + 0.3 * p.x[j];
-      if (lp.solve({p.x.data(), p.y.data(), p.u.data(), n}, p.c.data(), p.b) != ThreeRowSimplex::Status::Optimal)
+      std::vector<double> w(static_cast<size_t>(n));
+      for (double& e : w) e = rng.uniform(-2, 2);
+      // Every other solve asks for a second dot product, summed in the
+      // objective's pass; it must be solution_dot's, bit for bit.
+      const double* second = step % 2 == 0 ? w.data() : nullptr;
+      if (lp.solve({p.x.data(), p.y.data(), p.u.data(), n}, p.c.data(), p.b, second) !=
+          ThreeRowSimplex::Status::Optimal)
         continue;
+      EXPECT_EQ(lp.second_dot(), second ? lp.solution_dot(w.data()) : 0.0) << trial << " " << step;
       std::vector<double> v(static_cast<size_t>(n));
       for (double& e : v) e = rng.uniform(-2, 2);
       double by_support = 0.0;
@@ -294,6 +303,55 @@ TEST(ThreeRowSimplex, SolutionDotAndValueReadTheSupport) {
   }
   EXPECT_GT(checked_dual, 100);
   EXPECT_GT(checked_primal, 100);
+}
+
+// The dual path keeps each column's bound both as a status and as its p_j;
+// the primal path (a fallback on an infeasible problem, or an uncapped one)
+// and seed_basis set the statuses alone. One solver taking a sequence of
+// boxed problems, some infeasible (CoP outside the caps' reach), some
+// uncapped, some after a seeded basis, must end each where a fresh solver
+// ends: the same status and objective. (Which bound a column with a zero
+// reduced cost keeps is not checked here: either is optimal.)
+TEST(ThreeRowSimplex, WarmDualSolvesAfterPrimalSolvesAgreeWithFreshOnes) {
+  pullbounds::geometry::Random rng(31);
+  int after_primal = 0, dual = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 30 + 9 * trial;
+    Problem p = random_problem(rng, n, true, trial % 5 == 0);
+    std::vector<double> open(static_cast<size_t>(n), kInf);
+    ThreeRowSimplex lp;
+    bool last_primal = false;
+    for (int step = 0; step < 12; ++step) {
+      for (int j = 0; j < n; ++j) p.c[j] = std::cos(0.3 * step * (j + 1) + trial) + 0.2 * p.y[j];
+      Eigen::Vector3d b = p.b;
+      const bool infeasible = step % 4 == 1;
+      const bool uncapped = step % 4 == 3;
+      if (infeasible) b[1] = 3.0;  // beyond every point: no distribution has it
+      if (step % 6 == 5) {
+        const int seed[3] = {0, n / 2, n - 1};
+        lp.seed_basis(n, seed);
+      }
+      const ThreeRowSimplex::Columns cols{p.x.data(), p.y.data(), uncapped ? open.data() : p.u.data(), n};
+      ThreeRowSimplex fresh;
+      const auto sw = lp.solve(cols, p.c.data(), b);
+      const auto sf = fresh.solve(cols, p.c.data(), b);
+      ASSERT_EQ(sw, sf) << trial << " step " << step;
+      if (infeasible) {
+        EXPECT_EQ(sw, ThreeRowSimplex::Status::Infeasible) << trial << " step " << step;
+      }
+      if (sw == ThreeRowSimplex::Status::Optimal) {
+        EXPECT_NEAR(lp.objective(), fresh.objective(), 1e-9 * (1.0 + std::abs(fresh.objective())))
+            << trial << " step " << step;
+      }
+      if (lp.used_dual()) {
+        ++dual;
+        after_primal += last_primal ? 1 : 0;
+      }
+      last_primal = !lp.used_dual();
+    }
+  }
+  EXPECT_GT(dual, 150);
+  EXPECT_GT(after_primal, 50);  // dual solves right after a primal one
 }
 
 // A seeded basis (seed_basis) is only a start: the optimal basis of a

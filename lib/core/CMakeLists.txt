@@ -56,8 +56,13 @@ add_library(pullbounds_core STATIC
 # CGAL's -frounding-math (it reaches every core file through the link
 # interface) for these files, which never change the rounding mode: with it
 # GCC keeps the loops scalar; the results are the same (round to nearest).
+# -fno-semantic-interposition: the library is position-independent (the
+# Python module links it), and without it GCC may not inline or call
+# directly a function of the same file that another library could
+# interpose; nothing interposes ours (measured: a cold fraction pair on
+# make bench's ~600 points 5% faster).
 set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp solve/outer_solver.cpp solve/three_row_simplex.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math")
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math;-fno-semantic-interposition")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_core

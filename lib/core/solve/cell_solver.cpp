@@ -274,10 +274,10 @@ class NodeProblem {
       }
     }
     ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + kCorColumns, range, range};
-    const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+    const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), dcost_.data());
     if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
     if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
-    return {true, false, sign * lp.objective(), sign * lp.solution_dot(dcost_.data())};
+    return {true, false, sign * lp.objective(), sign * lp.second_dot()};
   }
 
  private:
@@ -646,10 +646,10 @@ class Certifier {
           dcost[i] = sign * dq;
         }
         const ThreeRowSimplex::Columns cols{x.data(), y.data(), cap.data(), n};
-        const auto st = lp.solve(cols, cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+        const auto st = lp.solve(cols, cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), dcost.data());
         if (st == ThreeRowSimplex::Status::Infeasible) return RootEval{false, true, 0, 0};
         if (st != ThreeRowSimplex::Status::Optimal) return RootEval{false, false, 0, 0};
-        return RootEval{true, false, sign * lp.objective() - dh, sign * lp.solution_dot(dcost.data())};
+        return RootEval{true, false, sign * lp.objective() - dh, sign * lp.second_dot()};
       }
     };
     RootSearch search;

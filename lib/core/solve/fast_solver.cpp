@@ -107,11 +107,11 @@ FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProb
   ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + 2};
   // Every cap is the class's mass cap U (or 0 for an absent COR column).
   cols.caps = std::isfinite(fp.mass_cap) ? ThreeRowSimplex::Columns::Caps::Boxed : ThreeRowSimplex::Columns::Caps::Open;
-  const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2));
+  const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), dcost_.data());
   if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
   if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
   // Moving COR columns: -pi . dA/dw p (their row-1 entry x_r moves with w).
-  double d = lp.solution_dot(dcost_.data());
+  double d = lp.second_dot();
   if (dxr != 0.0) d -= lp.duals()[1] * dxr * (lp.value(n) + lp.value(n + 1));
   return {true, false, sign * lp.objective(), sign * d};
 }

@@ -17,34 +17,62 @@ constexpr double kDegenerateStep = 1e-14;
 // Dual path: pivots before falling back to the primal simplex. Warm-started
 // solves need a handful; a cold start one per basic column plus the rows.
 constexpr int kDualIterationCap = 200;
-// The dual ratio test's histogram: bucket b > 0 holds the ratios in
-// [2^(b - 50), 2^(b - 49)), bucket 0 every ratio below 2^-49 (zeros too), the
-// top bucket every ratio from 2^13 up (+inf too): there the selection takes
-// every candidate.
-constexpr int kRatioBuckets = 64;
-constexpr int kRatioExponentFloor = 1023 - 50;
+// The dual ratio test's histogram, in quarter octaves: bucket b holds the
+// ratios r with floor(4 L(r)) = b - kBucketOffset, L the bit-pattern log2
+// below (bucket 0: every ratio below about 2^-50, zeros too; the top bucket:
+// from about 2^13.75 up, +inf too, where the selection takes every
+// candidate).
+constexpr int kRatioBuckets = 256;
+constexpr int kBucketOffset = 200;  // the bucket of ratio 1
 // The histogram samples every kSampleStride-th column and asks for
-// kSampleSafety times the slope (a threshold too low costs a second gather).
-constexpr int kSampleStride = 8;
-constexpr double kSampleSafety = 2.0;
+// kSampleSafety times the slope; a threshold too low costs a second gather
+// 16 times further out, then one of every candidate. Measured on make
+// bench's ~600-point fraction solves (stride 8, safety 2 and octave buckets
+// before): ~38 candidates gathered per ratio test instead of ~57 for a turn
+// at the ~10th, and a cold pair ~10% faster.
+constexpr int kSampleStride = 16;
+constexpr double kSampleSafety = 1.5;
 // Relative margin of the gathering limit over the threshold (see gather_candidates).
 constexpr double kLimitMargin = 1e-12;
 
-inline int biased_exponent(double v) {
-  uint64_t bits;
+// The bucket of num / piv without the division. For a positive normal
+// double v = 2^e (1 + f), L(v) = bits(v) / 2^52 - 1023 = e + f lies in
+// [log2 v - 0.0861, log2 v] (f <= log2(1 + f) <= f + 0.0861 on [0, 1]), so
+// q = floor(4 (L(num) - L(piv))), the bit-pattern difference shifted by 50,
+// has log2(num / piv) < (q + 1.35) / 4: every ratio in bucket b is below
+// bucket_top(b) = 2^((b - kBucketOffset + 2) / 4). (+inf numerators land in
+// the top bucket, zero numerators in bucket 0; pivots are normal, above the
+// pivot floor.)
+inline int64_t bits_of(double v) {
+  int64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
-  return static_cast<int>((bits >> 52) & 0x7ff);
+  return bits;
 }
-inline int ratio_bucket(double ratio) {
-  return std::clamp(biased_exponent(ratio) - kRatioExponentFloor, 0, kRatioBuckets - 1);
-}
-// The bucket of num / piv without the division: the exponent difference is
-// floor(log2(num / piv)) or one more, so a ratio lands in its bucket or the
-// next one up (+inf numerators and zero pivots in the top bucket, zero
-// numerators in bucket 0).
 inline int ratio_bucket(double num, double piv) {
-  return std::clamp(biased_exponent(num) - biased_exponent(piv) + 1023 - kRatioExponentFloor, 0, kRatioBuckets - 1);
+  const int64_t q = (bits_of(num) - bits_of(piv)) >> 50;
+  return static_cast<int>(std::clamp<int64_t>(q + kBucketOffset, 0, kRatioBuckets - 1));
 }
+inline int ratio_bucket(double ratio) { return ratio_bucket(ratio, 1.0); }
+inline double bucket_top(int b) {
+  static const double kQuarterPowers[4] = {1.0, 1.189207115002721, 1.4142135623730951, 1.681792830507429};  // 2^(k/4)
+  const int k = b - kBucketOffset + 2;
+  return std::ldexp(kQuarterPowers[k & 3], k >> 2);  // floor division by 4 for negative k too
+}
+
+// Four interleaved partial sums (lane j mod 4; the tail in lane 0),
+// combined in a fixed order: independent add chains, and the same bits at
+// every vector width. The lanes are a GCC vector of four doubles: partial
+// sums kept in an array live in memory, and each add then waits for a store
+// (measured: ~3x slower on 600 columns); lane-wise IEEE operations, no FMA
+// (this file is built with -ffp-contract=off). (Eight lanes: GCC 12 turns
+// the comparisons of a vector of eight doubles into scalar ones.)
+constexpr int kLanes = 4;
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+typedef long long LaneMask __attribute__((vector_size(kLanes * sizeof(long long))));
+// Loaded through a reference (a function returning a vector of doubles has
+// another ABI in the clones without AVX).
+inline void load_lanes(Lanes& v, const double* p) { std::memcpy(&v, p, sizeof v); }
+inline double combined(const Lanes& a) { return (a[0] + a[1]) + (a[2] + a[3]); }
 
 // Dantzig pricing over the n real columns, vectorised: gain[j] = the
 // improvement rate of moving column j off its bound (d_j = c_j - pi . a_j,
@@ -53,12 +81,20 @@ inline int ratio_bucket(double num, double piv) {
 // scalar loop (no FMA: -ffp-contract=off), so the entering column, the first
 // index attaining the maximum, is the one the scalar rule picks. One clone
 // per vector width (ifunc).
+//
+// Why the statuses are first widened into `gain` by a loop of their own: a
+// loop that mixes the one-byte statuses with doubles is vectorised 32 columns
+// at a time (the byte type sets the width), which spills the doubles' many
+// registers to the stack; measured on make bench's ~600-point exact solves,
+// the split makes a cold pair 16% faster. The same holds for every pass
+// below: each loop reads and writes one width.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 double price_columns(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
                      const double* __restrict up, const int8_t* __restrict st, int n, double p0, double p1, double p2,
                      bool phase_one, double* __restrict gain) {
+  for (int j = 0; j < n; ++j) gain[j] = st[j];
   for (int j = 0; j < n; ++j) {
-    const double s = st[j];  // 0 lower, 1 upper, 2 basic (ThreeRowSimplex's codes)
+    const double s = gain[j];  // 0 lower, 1 upper, 2 basic (ThreeRowSimplex's codes)
     const double c = phase_one ? 0.0 : cost[j];
     const double d = c - (p0 + p1 * x[j] + p2 * y[j]);
     const bool live = (s != 2.0) & (up[j] > 0.0);
@@ -82,78 +118,157 @@ double price_columns(const double* __restrict cost, const double* __restrict x, 
 // bound helps (the column is a candidate), the numerator of its ratio
 // max(d_j, 0); +inf for the others. No division: the ratio test compares
 // d_j <= t |alpha_j| and divides only for the few candidates it keeps.
+// `lower`: the column is at 0 (else at its cap); `nonbasic`: it may move.
 using simplex_detail::PivotRow;
-inline void ratio_parts(const PivotRow& row, double cost, double x, double y, double u, int8_t status,
-                        double& numerator, double& pivot) {
-  const double s = status;  // 0 lower, 1 upper, 2 basic
+inline void ratio_core(const PivotRow& row, double cost, double x, double y, double u, bool lower, bool nonbasic,
+                       double& numerator, double& pivot) {
   const double alpha = row.r0 + row.r1 * x + row.r2 * y;
   const double red = cost - (row.p0 + row.p1 * x + row.p2 * y);
-  const double side = s == 0.0 ? row.toward : -row.toward;  // alpha * side > 0: the column helps
+  const double side = lower ? row.toward : -row.toward;  // alpha * side > 0: the column helps
   const double a = std::abs(alpha);
-  const double d = std::max(s == 0.0 ? red : -red, 0.0);
-  const bool ok = (s != 2.0) & (u > 0.0) & (alpha * side > 0.0) & (a > row.pivot_floor);
+  const double d = std::max(lower ? red : -red, 0.0);
+  const bool ok = nonbasic & (u > 0.0) & (alpha * side > 0.0) & (a > row.pivot_floor);
   numerator = ok ? d : kInf;
   pivot = a;
 }
-
-// ratio_parts for every real column, vectorised (clones as above; the same
-// operations per column at every width), and keep[j] = 1 for the candidates
-// with numerator <= limit pivot (0 for the others).
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void dual_candidates(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
-                     const double* __restrict up, const int8_t* __restrict st, int n, PivotRow row, double limit,
-                     double* __restrict numerator, double* __restrict pivot, uint8_t* __restrict keep) {
-  for (int j = 0; j < n; ++j) {
-    double num, piv;
-    ratio_parts(row, cost[j], x[j], y[j], up[j], st[j], num, piv);
-    numerator[j] = num;
-    pivot[j] = piv;
-    keep[j] = (num <= limit * piv) & (num < kInf);  // +inf: not a candidate, whatever the limit
-  }
+// The same from a status code (0 lower, 1 upper, 2 basic).
+inline void ratio_parts(const PivotRow& row, double cost, double x, double y, double u, int8_t status,
+                        double& numerator, double& pivot) {
+  ratio_core(row, cost, x, y, u, status == 0, status != 2, numerator, pivot);
 }
 
-// The dual start's pass (vectorised, clones as above): every nonbasic
-// column with u_j > 0 to the bound its reduced cost d_j = c_j - pi . a_j asks
-// for (d_j < -tol: the cap; d_j > tol: 0; in between the bound it had),
-// fixed columns to 0, basic ones kept; at_cap[j] = u_j for the columns at
-// their cap, 0 for the others. Per column, no reduction: the same result at
-// every vector width.
+// ratio_core for every real column, vectorised (clones as above; the same
+// operations per column at every width). The bound comes from at_cap (p_j of
+// a nonbasic column: > 0 at its cap, 0 at 0; the dual path keeps it), not
+// from the status bytes (see price_columns: doubles only in this loop); the
+// basic columns, at_cap 0 like a column at 0, are the caller's to exclude.
 __attribute__((target_clones("avx512f", "avx2", "default")))
-void assign_bounds(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
-                   const double* __restrict up, int8_t* __restrict st, int n, double p0, double p1, double p2,
-                   double tol, double* __restrict at_cap) {
-  for (int j = 0; j < n; ++j) {
-    // Codes 0 lower, 1 capped, 2 basic, combined as 0/1 integers (GCC
-    // vectorises this form, not the chain of selects it equals):
-    // basic ? 2 : open & (to_cap | (old & !to_zero)).
-    const int8_t old = st[j];
+void dual_ratios(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
+                 const double* __restrict up, const double* __restrict at_cap, int n, PivotRow row,
+                 double* __restrict numerator, double* __restrict pivot) {
+  for (int j = 0; j < n; ++j) ratio_core(row, cost[j], x[j], y[j], up[j], !(at_cap[j] > 0.0), true, numerator[j], pivot[j]);
+}
+
+// keep[j] = 1 for the candidates with numerator <= limit pivot, 0 for the
+// others (+inf: not a candidate, whatever the limit); vectorised as above (a
+// loop of its own: the byte flags would set the width of dual_ratios' loop).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void flag_candidates(const double* __restrict numerator, const double* __restrict pivot, int n, double limit,
+                     uint8_t* __restrict keep) {
+  for (int j = 0; j < n; ++j) keep[j] = (numerator[j] <= limit * pivot[j]) & (numerator[j] < kInf);
+}
+
+// The dual start's pass (vectorised, clones as above): every column with
+// u_j > 0 to the bound its reduced cost d_j = c_j - pi . a_j asks for
+// (d_j < -tol: the cap; d_j > tol: 0; in between the bound it had), fixed
+// columns to 0, as p_j in at_cap (in: the bound it had, > 0 at the cap;
+// out: u_j at the cap, else 0); returns sum_j p_j (1, x_j, y_j), equal bit
+// for bit to moved_mass of the new at_cap. Doubles only (see price_columns);
+// the basic columns are the caller's to handle (a basic column's old p_j is
+// 0 and its d_j about 0, so it normally stays at 0).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+Eigen::Vector3d assign_bounds(const double* __restrict cost, const double* __restrict x, const double* __restrict y,
+                              const double* __restrict up, int n, double p0, double p1, double p2, double tol,
+                              double* __restrict at_cap) {
+  const Lanes zero = {};
+  Lanes s0 = zero, s1 = zero, s2 = zero;
+  int j = 0;
+  for (; j + kLanes <= n; j += kLanes) {
+    Lanes xj, yj, u, c, old;
+    load_lanes(xj, x + j);
+    load_lanes(yj, y + j);
+    load_lanes(u, up + j);
+    load_lanes(c, cost + j);
+    load_lanes(old, at_cap + j);
+    const Lanes d = c - (p0 + p1 * xj + p2 * yj);
+    const LaneMask capped = (u > 0.0) & ((d < -tol) | ((old > 0.0) & ~(d > tol)));
+    const Lanes m = capped ? u : zero;
+    std::memcpy(at_cap + j, &m, sizeof m);
+    s0 += m;
+    s1 += m * xj;
+    s2 += m * yj;
+  }
+  double t0 = s0[0], t1 = s1[0], t2 = s2[0];
+  for (; j < n; ++j) {
     const double d = cost[j] - (p0 + p1 * x[j] + p2 * y[j]);
     const double u = up[j];
-    const int8_t to_cap = d < -tol, to_zero = d > tol, open = u > 0.0, basic = old == 2;
-    const int8_t next = static_cast<int8_t>(basic * 2 + (1 - basic) * (open & (to_cap | (old & (1 - to_zero)))));
-    st[j] = next;
-    at_cap[j] = next == 1 ? u : 0.0;
+    const bool capped = (u > 0.0) & ((d < -tol) | ((at_cap[j] > 0.0) & !(d > tol)));
+    const double m = capped ? u : 0.0;
+    at_cap[j] = m;
+    t0 += m;
+    t1 += m * x[j];
+    t2 += m * y[j];
+  }
+  s0[0] = t0;
+  s1[0] = t1;
+  s2[0] = t2;
+  return {combined(s0), combined(s1), combined(s2)};
+}
+
+// The status bytes of the real columns from p_j (basic ones kept), after
+// assign_bounds; a loop of bytes and one double per column.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void statuses_from_bounds(const double* __restrict at_cap, int n, int8_t* __restrict st) {
+  for (int j = 0; j < n; ++j) {
+    const int8_t basic = st[j] == 2, capped = at_cap[j] > 0.0;
+    st[j] = static_cast<int8_t>(basic * 2 + (1 - basic) * capped);
   }
 }
 
-// sum_j m_j (1, x_j, y_j) in four interleaved partial sums (lane j mod 4,
-// combined in a fixed order): independent add chains, and the same bits
-// whatever the compiler makes of the lanes.
+// sum_j m_j (1, x_j, y_j) in the lanes above (clones as above).
+__attribute__((target_clones("avx512f", "avx2", "default")))
 Eigen::Vector3d moved_mass(const double* __restrict m, const double* __restrict x, const double* __restrict y, int n) {
-  double a0[4] = {}, a1[4] = {}, a2[4] = {};
+  const Lanes zero = {};
+  Lanes s0 = zero, s1 = zero, s2 = zero;
   int j = 0;
-  for (; j + 4 <= n; j += 4)
-    for (int l = 0; l < 4; ++l) {
-      a0[l] += m[j + l];
-      a1[l] += m[j + l] * x[j + l];
-      a2[l] += m[j + l] * y[j + l];
-    }
-  for (; j < n; ++j) {
-    a0[0] += m[j];
-    a1[0] += m[j] * x[j];
-    a2[0] += m[j] * y[j];
+  for (; j + kLanes <= n; j += kLanes) {
+    Lanes mj, xj, yj;
+    load_lanes(mj, m + j);
+    load_lanes(xj, x + j);
+    load_lanes(yj, y + j);
+    s0 += mj;
+    s1 += mj * xj;
+    s2 += mj * yj;
   }
-  return {(a0[0] + a0[1]) + (a0[2] + a0[3]), (a1[0] + a1[1]) + (a1[2] + a1[3]), (a2[0] + a2[1]) + (a2[2] + a2[3])};
+  for (; j < n; ++j) {
+    s0[0] += m[j];
+    s1[0] += m[j] * x[j];
+    s2[0] += m[j] * y[j];
+  }
+  return {combined(s0), combined(s1), combined(s2)};
+}
+
+// sum_j v_j m_j and sum_j w_j m_j in the lanes above, in one pass (clones
+// as above); w may be null (then 0).
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void lane_dots(const double* __restrict v, const double* __restrict w, const double* __restrict m, int n,
+               double& sv, double& sw) {
+  Lanes a = {}, b = {};
+  int j = 0;
+  if (w == nullptr) {
+    for (; j + kLanes <= n; j += kLanes) {
+      Lanes vj, mj;
+      load_lanes(vj, v + j);
+      load_lanes(mj, m + j);
+      a += vj * mj;
+    }
+    for (; j < n; ++j) a[0] += v[j] * m[j];
+  } else {
+    for (; j + kLanes <= n; j += kLanes) {
+      Lanes vj, wj, mj;
+      load_lanes(vj, v + j);
+      load_lanes(wj, w + j);
+      load_lanes(mj, m + j);
+      a += vj * mj;
+      b += wj * mj;
+    }
+    for (; j < n; ++j) {
+      a[0] += v[j] * m[j];
+      b[0] += w[j] * m[j];
+    }
+  }
+  sv = combined(a);
+  sw = combined(b);
 }
 }  // namespace
 
@@ -397,32 +512,43 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
   return Status::IterationLimit;
 }
 
-void ThreeRowSimplex::finish(const double* cost) {
+void ThreeRowSimplex::finish(const double* cost, const double* second) {
   support_built_ = false;
-  objective_ = solution_dot(cost);
+  second_dot_ = 0.0;
+  solution_dots(cost, second, objective_, second_dot_);
 }
 
 double ThreeRowSimplex::solution_dot(const double* v) const {
-  double sum = 0.0;
+  double sum = 0.0, unused = 0.0;
+  solution_dots(v, nullptr, sum, unused);
+  return sum;
+}
+
+void ThreeRowSimplex::solution_dots(const double* v, const double* w, double& sv, double& sw) const {
+  double bv = 0.0, bw = 0.0;  // the basic columns' terms
   for (int k = 0; k < 3; ++k)
-    if (basis_[k] < n_) sum += v[basis_[k]] * std::max(xb_[k], 0.0);
+    if (basis_[k] < n_) {
+      const double p = std::max(xb_[k], 0.0);
+      bv += v[basis_[k]] * p;
+      if (w != nullptr) bw += w[basis_[k]] * p;
+    }
   if (!used_dual_) {
     // Primal path: few columns at a cap (none in the unbounded classes).
     for (int j = 0; j < n_; ++j)
-      if (status_[j] == kUpper && cols_.upper[j] > 0) sum += v[j] * cols_.upper[j];
-    return sum;
+      if (status_[j] == kUpper && cols_.upper[j] > 0) {
+        bv += v[j] * cols_.upper[j];
+        if (w != nullptr) bw += w[j] * cols_.upper[j];
+      }
+    sv = bv;
+    sw = bw;
+    return;
   }
   // Dual path: hundreds of capped columns, p_j of every nonbasic one kept in
-  // at_cap_; four interleaved partial sums combined in a fixed order
-  // (independent add chains, no branches, the same bits whatever the
-  // compiler makes of the lanes).
-  const double* m = at_cap_.data();
-  double lane[4] = {};
-  int j = 0;
-  for (; j + 4 <= n_; j += 4)
-    for (int l = 0; l < 4; ++l) lane[l] += v[j + l] * m[j + l];
-  for (; j < n_; ++j) lane[0] += v[j] * m[j];
-  return sum + ((lane[0] + lane[1]) + (lane[2] + lane[3]));
+  // at_cap_: branch-free sums in lanes (lane_dots), both in one pass.
+  double lv = 0.0, lw = 0.0;
+  lane_dots(v, w, at_cap_.data(), n_, lv, lw);
+  sv = bv + lv;
+  sw = bw + lw;
 }
 
 double ThreeRowSimplex::value(int column) const {
@@ -547,7 +673,7 @@ size_t ThreeRowSimplex::gather_candidates(double limit, bool all, const Candidat
   // The indices first, then the few candidates themselves, their ratio
   // divided out. `all`: every candidate (numerator < +inf), branch-free
   // (every column writes its slot, the count advances only for candidates);
-  // otherwise those dual_candidates flagged in keep_, eight flags to a word
+  // otherwise those flag_candidates flagged in keep_, eight flags to a word
   // (most words hold none).
   const double* num = numerator_.data();
   const double* piv = pivot_.data();
@@ -586,17 +712,18 @@ double ThreeRowSimplex::turn_threshold(double slope, const simplex_detail::Pivot
   // A histogram of every kSampleStride-th column's weight (times the stride),
   // plus the extras: an estimate of where the turn is, and only that. The
   // ratio test checks that the slope does not outlast the candidates at or
-  // below the threshold, and takes every candidate when it does.
-  // A sample's bucket is its ratio's or the next one up (ratio_bucket(num,
-  // piv)): the cumulative weights can only come out lower, the threshold
-  // higher (more candidates gathered, never fewer). The buckets are first
+  // below the threshold, and widens the set when it does.
+  // Every ratio counted at or below a bucket is below that bucket's top
+  // (ratio_bucket(num, piv)), so the threshold is never below the sampled
+  // turn (the ratios' log2 are read to within 0.09 of an octave, the
+  // buckets are a quarter octave apart). The buckets are first
   // listed with their weights, so that only the range they span is cleared
   // and scanned (a sample's ratios rarely spread over more than a few).
   const double* up = cols_.upper;
   const int8_t* st = status_.data();
   int* bucket_of = sample_bucket_.data();
   double* weight_of = sample_weight_.data();
-  // The top bucket (non-candidates, +inf; ratios from 2^13 up) is never
+  // The top bucket (non-candidates, +inf; ratios from about 2^13.75 up) is never
   // scanned: it is left out (branch-free: the slot is written, the count
   // does not advance).
   constexpr int top = kRatioBuckets - 1;
@@ -628,7 +755,7 @@ double ThreeRowSimplex::turn_threshold(double slope, const simplex_detail::Pivot
   double sum = 0.0;
   for (int bucket = lo; bucket <= hi; ++bucket) {
     sum += h[bucket];
-    if (sum > need) return std::ldexp(1.0, bucket + kRatioExponentFloor - 1023 + 1);  // the bucket's upper end
+    if (sum > need) return bucket_top(bucket);
   }
   return kInf;  // the turn is in the open top bucket (or the slope outlasts every candidate)
 }
@@ -647,6 +774,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
       status_[n_ + k] = kBasic;
       artificial_sign_[k] = 1.0;
     }
+    at_cap_current_ = false;
   }
   warm_started_ = warm;
   artificial_fixed_ = true;
@@ -657,7 +785,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   pivot_.resize(static_cast<size_t>(n_));
   index_.resize(static_cast<size_t>(n_));
   keep_.resize(static_cast<size_t>(n_ + 8));  // padded: gather_candidates reads whole words
-  std::fill(keep_.data() + n_, keep_.data() + n_ + 8, uint8_t{0});  // dual_candidates writes [0, n)
+  std::fill(keep_.data() + n_, keep_.data() + n_ + 8, uint8_t{0});  // flag_candidates writes [0, n)
   sample_bucket_.resize(static_cast<size_t>(n_ / kSampleStride + 1 + kExtra));
   sample_weight_.resize(sample_bucket_.size());
   const double* x = cols_.x;
@@ -673,9 +801,24 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   Eigen::Vector3d pi = duals_of_basis();
   {
     // Every nonbasic column at the bound its reduced cost asks for (ties keep
-    // their bound): the basis is dual feasible by construction.
-    assign_bounds(cost, x, y, up, st, n_, pi[0], pi[1], pi[2], kOptimalityTolerance, at_cap_.data());
-    rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y) - moved_mass(at_cap_.data(), x, y, n_);
+    // their bound): the basis is dual feasible by construction. at_cap_
+    // holds each column's bound (p_j) unless the statuses were set
+    // elsewhere (a cold start, seed_basis, the primal path).
+    if (!warm || !at_cap_current_)
+      for (int j = 0; j < n_; ++j) at_cap_[static_cast<size_t>(j)] = st[j] == kUpper ? up[j] : 0.0;
+    for (int k = 0; k < 3; ++k)
+      if (basis_[k] < n_) at_cap_[static_cast<size_t>(basis_[k])] = 0.0;
+    Eigen::Vector3d moved = assign_bounds(cost, x, y, up, n_, pi[0], pi[1], pi[2], kOptimalityTolerance, at_cap_.data());
+    bool basic_moved = false;
+    for (int k = 0; k < 3; ++k)
+      if (basis_[k] < n_ && at_cap_[static_cast<size_t>(basis_[k])] != 0.0) {
+        at_cap_[static_cast<size_t>(basis_[k])] = 0.0;  // a basic column is no bound's
+        basic_moved = true;
+      }
+    if (basic_moved) moved = moved_mass(at_cap_.data(), x, y, n_);
+    statuses_from_bounds(at_cap_.data(), n_, st);
+    at_cap_current_ = true;
+    rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y) - moved;
     for (int j = n_; j < total; ++j) {
       if (st[j] == kBasic) continue;
       const Eigen::Vector3d a = column(j);
@@ -736,7 +879,10 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     const double slope = std::abs(delta);
     const double threshold = turn_threshold(slope, pr, cost, extra, extras);
     const double limit = gather_limit(threshold);
-    dual_candidates(cost, x, y, up, st, n_, pr, limit, numerator_.data(), pivot_.data(), keep_.data());
+    dual_ratios(cost, x, y, up, at_cap_.data(), n_, pr, numerator_.data(), pivot_.data());
+    for (int k = 0; k < 3; ++k)
+      if (basis_[k] < n_) numerator_[static_cast<size_t>(basis_[k])] = kInf;  // basic: never a candidate
+    flag_candidates(numerator_.data(), pivot_.data(), n_, limit, keep_.data());
     size_t count = gather_candidates(limit, threshold == kInf, extra, extras);
     const bool complete = threshold == kInf;
     size_t turn = 0, chosen = 0;
@@ -744,6 +890,16 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
     bool found = count > 0 && pass_breakpoints(slope, count, complete, threshold, turn, chosen, residual);
     ++ratio_tests_;
     if (complete) ++full_ratio_tests_;
+    if (!found && !complete) {
+      // The estimate was low: a second partial set, 16 times further out
+      // (the flags again, from the same ratios), before every candidate.
+      ++wide_ratio_tests_;
+      const double wider = threshold * 16.0;
+      const double wide_limit = gather_limit(wider);
+      flag_candidates(numerator_.data(), pivot_.data(), n_, wide_limit, keep_.data());
+      count = gather_candidates(wide_limit, false, extra, extras);
+      found = count > 0 && pass_breakpoints(slope, count, false, wider, turn, chosen, residual);
+    }
     if (!found && !complete) {
       ++full_ratio_tests_;
       count = gather_candidates(kInf, true, extra, extras);
@@ -782,6 +938,7 @@ void ThreeRowSimplex::seed_basis(int n, const int basis[3]) {
     if (basis[k] < 0 || basis[k] >= n || basis[k] == basis[(k + 1) % 3]) return;  // not a basis: a cold start
   n_ = n;
   status_.assign(static_cast<size_t>(n + kExtra), kLower);
+  at_cap_current_ = false;
   for (int k = 0; k < 3; ++k) {
     basis_[k] = basis[k];
     status_[basis[k]] = kBasic;
@@ -791,12 +948,13 @@ void ThreeRowSimplex::seed_basis(int n, const int basis[3]) {
 }
 
 ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const double* cost,
-                                               const Eigen::Vector3d& b) {
+                                               const Eigen::Vector3d& b, const double* second) {
+  second_ = second;
   cols_ = columns;
   support_.clear();
   support_built_ = true;  // empty until an Optimal solve's finish()
   iterations_ = 0;
-  ratio_tests_ = full_ratio_tests_ = 0;
+  ratio_tests_ = full_ratio_tests_ = wide_ratio_tests_ = 0;
   warm_started_ = false;
   used_dual_ = false;
   if (!(columns.range_x >= 0.0) || !(columns.range_y >= 0.0) || !std::isfinite(columns.range_x) ||
@@ -806,14 +964,16 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     if (solve_dual(cost, b) == Status::Optimal) {
       used_dual_ = true;
       basis_valid_ = true;
-      finish(cost);
+      finish(cost, second_);
       return Status::Optimal;
     }
     // Suspected infeasibility, a singular basis or the cap: the primal path
     // decides, cold, keeping the dual's bound pattern as its start.
     warm_started_ = false;
+    at_cap_current_ = false;
     return solve_primal_cold(cost, b, /*keep_bounds=*/true);
   }
+  at_cap_current_ = false;  // the primal path sets statuses alone
   if (basis_valid_ && n_ == columns.n) {
     // Reuse the basis if it is still primal feasible for the new columns and bounds.
     bool ok = true;
@@ -832,7 +992,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
   if (!warm_started_) return solve_primal_cold(cost, b, basis_valid_ && n_ == columns.n);
   const Status s2 = iterate(cost, /*phase_one=*/false);
   basis_valid_ = (s2 == Status::Optimal);
-  if (s2 == Status::Optimal) finish(cost);
+  if (s2 == Status::Optimal) finish(cost, second_);
   return s2;
 }
 
@@ -881,7 +1041,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_primal_cold(const double* cost, c
   }
   const Status s2 = iterate(cost, /*phase_one=*/false);
   basis_valid_ = (s2 == Status::Optimal);
-  if (s2 == Status::Optimal) finish(cost);
+  if (s2 == Status::Optimal) finish(cost, second_);
   return s2;
 }
 

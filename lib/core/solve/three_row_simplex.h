@@ -53,17 +53,21 @@
 //   positive, and the one where it turns is the entering column.
 //
 // Each dual iteration costs one vectorised O(n) pass (reduced costs and
-// pivot row together, no division), a scan of one byte per column and a
-// selection over a few candidates: first a 64-bucket histogram of every 8th
-// column's weight by the binary exponents of its ratio's numerator and
-// pivot (a sample's bucket is its ratio's or the next one up) estimates the
-// ratio t where the weights exceed twice the slope; the pass then flags the
-// candidates with ratio <= t (plus a margin), and the scan gathers them,
-// eight flags to a word. Every candidate of a smaller ratio than the kept
-// ones is kept, so if the slope turns among them at a ratio <= t, that is
-// the turn of the whole candidate set, the same columns passed and the same
-// tie window; otherwise (the estimate was low) the selection runs over
-// every candidate. The estimate decides only the speed, never the result
+// pivot row together, no division; then the flags, one byte per column, in a
+// loop of their own: see price_columns in the .cpp), a scan of the flags and a
+// selection over a few candidates: first a histogram in quarter octaves of
+// every 16th column's weight, by the difference of the bit patterns of its
+// ratio's numerator and pivot (a log2 to within 0.09, no division),
+// estimates a ratio t at or above the one where the weights exceed 1.5 times
+// the slope; the pass then flags the candidates with ratio <= t (plus a
+// margin), and the scan gathers them, eight flags to a word. Every candidate
+// of a smaller ratio than the kept ones is kept, so if the slope turns among
+// them at a ratio <= t, that is the turn of the whole candidate set, the
+// same columns passed and the same tie window; otherwise (the estimate was
+// low) the selection runs again over the candidates up to 16 t, then over
+// every candidate. The estimate decides only the speed and the order in
+// which the passed columns' moves are summed (rounding), never which
+// columns pass or enter, short of exact ties in ratio and pivot
 // (ThreeRowSimplex.PartialRatioTestsAgreeWithThePrimalOnLargeGrids).
 // A dual solve's setup (every nonbasic column to the bound its reduced cost
 // asks for) is one vectorised pass too, and p_j of every nonbasic column is
@@ -152,7 +156,11 @@ class ThreeRowSimplex {
   };
 
   // Solves with the given columns, costs (length n) and right-hand side.
-  Status solve(const Columns& columns, const double* cost, const Eigen::Vector3d& b);
+  // `second` (length n, optional): a vector whose dot product with the
+  // solution is wanted too (second_dot()); it is summed in the objective's
+  // pass, in the same order as solution_dot would.
+  Status solve(const Columns& columns, const double* cost, const Eigen::Vector3d& b,
+               const double* second = nullptr);
   void set_method(Method method) { method_ = method; }
 
   // After Status::Optimal: the objective and the primal solution, as the list
@@ -167,6 +175,8 @@ class ThreeRowSimplex {
   const std::vector<Entry>& support() const;
   // sum_j p_j v_j over the real columns (v of length n), and one p_j.
   double solution_dot(const double* v) const;
+  // After Status::Optimal: sum_j p_j second_j of solve's `second` (0 without).
+  double second_dot() const { return second_dot_; }
   double value(int column) const;
   Eigen::Vector3d duals() const { return duals_; }
   int iterations() const { return iterations_; }
@@ -187,6 +197,8 @@ class ThreeRowSimplex {
   // not hold the turn); for tests and benches.
   int ratio_tests() const { return ratio_tests_; }
   int full_ratio_tests() const { return full_ratio_tests_; }
+  // ... and how many had to try the second, wider partial set (16 t).
+  int wide_ratio_tests() const { return wide_ratio_tests_; }
 
  private:
   enum : int8_t { kLower = 0, kUpper = 1, kBasic = 2 };
@@ -205,7 +217,9 @@ class ThreeRowSimplex {
   void flip_bound(int j);
   // Every candidates_[0, count) to its other bound (the passed breakpoints).
   void flip_passed(size_t count);
-  void finish(const double* cost);
+  void finish(const double* cost, const double* second);
+  // sum_j p_j v_j and sum_j p_j w_j (w may be null) in one pass.
+  void solution_dots(const double* v, const double* w, double& sv, double& sw) const;
   bool boxed() const;
   // The dual simplex; Optimal, or IterationLimit when the caller should fall
   // back to the primal path (also for a suspected infeasibility).
@@ -223,10 +237,10 @@ class ThreeRowSimplex {
   // and the extras with ratio <= limit, or, with `all`, every candidate.
   struct Candidate;
   size_t gather_candidates(double limit, bool all, const Candidate* extra, size_t extras);
-  // The estimated turn: the upper end of the ratio bucket where a sample of
-  // the candidates' weights (every 8th real column's, computed here for the
-  // pivot row, plus `extra`) first exceeds twice the slope; +inf when that
-  // is the top bucket or never.
+  // The estimated turn: a bound above every ratio in the bucket where a
+  // sample of the candidates' weights (every 16th real column's, computed
+  // here for the pivot row, plus `extra`) first exceeds 1.5 times the slope;
+  // +inf when that is the top bucket or never.
   double turn_threshold(double slope, const simplex_detail::PivotRow& row, const double* cost, const Candidate* extra,
                         size_t extras) const;
   // The crash basis of a cold dual start (see above); false leaves the
@@ -256,6 +270,11 @@ class ThreeRowSimplex {
   // Dual path: p_j of every nonbasic real column (u_j at its cap, else 0; 0
   // for the basic ones), kept with the statuses for solution_dot.
   simplex_detail::Scratch<double> at_cap_;
+  // Whether at_cap_ matches status_ (set by the dual path; the primal path
+  // and seed_basis change status_ alone). The dual start reads a column's
+  // old bound from at_cap_, and only a column with a zero reduced cost keeps
+  // it: this decides among optimal vertices, never the optimum.
+  bool at_cap_current_ = false;
   simplex_detail::Scratch<int> index_;
   mutable simplex_detail::Scratch<int> sample_bucket_;  // turn_threshold's scratch
   mutable simplex_detail::Scratch<double> sample_weight_;
@@ -268,8 +287,10 @@ class ThreeRowSimplex {
   Eigen::Vector3d xb_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d duals_ = Eigen::Vector3d::Zero();
   double objective_ = 0.0;
+  const double* second_ = nullptr;  // solve's `second`, for finish
+  double second_dot_ = 0.0;
   int iterations_ = 0;
-  int ratio_tests_ = 0, full_ratio_tests_ = 0;
+  int ratio_tests_ = 0, full_ratio_tests_ = 0, wide_ratio_tests_ = 0;
   mutable std::vector<Entry> support_;
   mutable bool support_built_ = false;
 };
