@@ -1,7 +1,8 @@
 // pullbounds-bench: solver speed on this machine (make bench). Prints a table,
 // then, as its last line, one JSON object with the keys:
 // speedup_n600, speedup_n2500, speedup_fraction_n600, fraction_over_exact
-// (fast fraction-0.5 time / fast exact time on the same ~600 points),
+// (fast fraction-0.5 time / fast exact time on the same ~600 points; the
+// fast times of a ratio are measured interleaved, see time_fast),
 // growth_4n, mit_sweep_seconds (point solves only, the protocol's 201 rho),
 // evals_per_bound (LP solves on all the points; a fresh solver's coarse
 // start, on every 8th point, is counted apart in
@@ -59,19 +60,31 @@ mechanics::SupportSet rect1(double h, const mechanics::BoundClass& bc) {
   return mechanics::make_support_set(geometry::discretize_support(r, h), r, contact, cop, bc, {});
 }
 
-double time_fast(const mechanics::SupportSet& s, int repeats) {
-  std::vector<double> t;
+// Seconds per cold bound pair of each set: for every rho, `rounds` rounds
+// that each time `repeats` fresh solves of every set in turn; a set's time
+// at a rho is its fastest round, its time the median over kRho. Interleaved
+// so that the sets of a ratio see the same machine (this 2-core machine's
+// speed drifts by tens of percent over seconds).
+std::vector<double> time_fast(const std::vector<const mechanics::SupportSet*>& sets, int repeats, int rounds = 5) {
+  std::vector<std::vector<double>> per_rho(sets.size());
   for (double rho : kRho) {
-    solve::FastSolver f(solve::FastOptions{kTolerance});
-    f.solve(s, rho);  // warm-up allocation
-    const auto t0 = Clock::now();
-    for (int i = 0; i < repeats; ++i) {
-      solve::FastSolver g(solve::FastOptions{kTolerance});
-      g.solve(s, rho);
-    }
-    t.push_back(std::chrono::duration<double>(Clock::now() - t0).count() / repeats);
+    std::vector<double> best(sets.size(), 1e300);
+    for (int round = 0; round < rounds; ++round)
+      for (size_t k = 0; k < sets.size(); ++k) {
+        solve::FastSolver f(solve::FastOptions{kTolerance});
+        f.solve(*sets[k], rho);  // warm-up allocation
+        const auto t0 = Clock::now();
+        for (int i = 0; i < repeats; ++i) {
+          solve::FastSolver g(solve::FastOptions{kTolerance});
+          g.solve(*sets[k], rho);
+        }
+        best[k] = std::min(best[k], std::chrono::duration<double>(Clock::now() - t0).count() / repeats);
+      }
+    for (size_t k = 0; k < sets.size(); ++k) per_rho[k].push_back(best[k]);
   }
-  return median(t);
+  std::vector<double> t;
+  for (auto& v : per_rho) t.push_back(median(v));
+  return t;
 }
 
 double time_reference(const mechanics::SupportSet& s) {
@@ -120,12 +133,17 @@ int main(int argc, char** argv) {
   };
   std::vector<Row> rows{{"exact, rect1 ~600", &s600, 0, 0}, {"exact, rect1 ~2500", &s2500, 0, 0},
                         {"fraction 0.5, rect1 ~600", &f600, 0, 0}};
-  for (auto& r : rows) {
+  std::vector<const mechanics::SupportSet*> timed;
+  for (const auto& r : rows) timed.push_back(r.set);
+  const std::vector<double> fast = time_fast(timed, 20);
+  for (size_t k = 0; k < rows.size(); ++k) {
+    Row& r = rows[k];
     r.ref = time_reference(*r.set);
-    r.fast = time_fast(*r.set, 20);
+    r.fast = fast[k];
     std::printf("%-28s %8zu %14.3e %14.3e %9.1f\n", r.name, r.set->points.size(), r.ref, r.fast, r.ref / r.fast);
   }
-  const double fast_n = time_fast(s600, 50), fast_4n = time_fast(s2400, 20);
+  const std::vector<double> growth = time_fast({&s600, &s2400}, 20);
+  const double fast_n = growth[0], fast_4n = growth[1];
   std::printf("%-28s %8zu -> %zu: %.3e s -> %.3e s, growth %.2f\n", "fast growth at 4N", s600.points.size(),
               s2400.points.size(), fast_n, fast_4n, fast_4n / fast_n);
 
