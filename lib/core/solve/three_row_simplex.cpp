@@ -360,6 +360,7 @@ void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
 }
 
 void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
+  at_cap_current_ = false;  // the statuses are set here alone
   // keep_bounds: a failed warm start keeps every nonbasic column at the bound
   // it was at (hundreds sit at U in class K_f); only the three old basic
   // columns drop to 0, so phase 1 repairs a small residual in a few pivots
@@ -382,6 +383,7 @@ void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
 }
 
 ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_one) {
+  at_cap_current_ = false;  // primal pivots set the statuses alone
   gain_.resize(static_cast<size_t>(n_));  // pricing scratch
   const int cap = std::max(kMinIterationCap, kIterationsPerColumn * (n_ + kExtra));
   int degenerate_run = 0;
@@ -949,7 +951,6 @@ void ThreeRowSimplex::seed_basis(int n, const int basis[3]) {
 
 ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const double* cost,
                                                const Eigen::Vector3d& b, const double* second) {
-  second_ = second;
   cols_ = columns;
   support_.clear();
   support_built_ = true;  // empty until an Optimal solve's finish()
@@ -964,16 +965,14 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     if (solve_dual(cost, b) == Status::Optimal) {
       used_dual_ = true;
       basis_valid_ = true;
-      finish(cost, second_);
+      finish(cost, second);
       return Status::Optimal;
     }
     // Suspected infeasibility, a singular basis or the cap: the primal path
     // decides, cold, keeping the dual's bound pattern as its start.
     warm_started_ = false;
-    at_cap_current_ = false;
-    return solve_primal_cold(cost, b, /*keep_bounds=*/true);
+    return solve_primal_cold(cost, b, /*keep_bounds=*/true, second);
   }
-  at_cap_current_ = false;  // the primal path sets statuses alone
   if (basis_valid_ && n_ == columns.n) {
     // Reuse the basis if it is still primal feasible for the new columns and bounds.
     bool ok = true;
@@ -989,15 +988,15 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve(const Columns& columns, const dou
     }
     warm_started_ = ok;
   }
-  if (!warm_started_) return solve_primal_cold(cost, b, basis_valid_ && n_ == columns.n);
+  if (!warm_started_) return solve_primal_cold(cost, b, basis_valid_ && n_ == columns.n, second);
   const Status s2 = iterate(cost, /*phase_one=*/false);
   basis_valid_ = (s2 == Status::Optimal);
-  if (s2 == Status::Optimal) finish(cost, second_);
+  if (s2 == Status::Optimal) finish(cost, second);
   return s2;
 }
 
 ThreeRowSimplex::Status ThreeRowSimplex::solve_primal_cold(const double* cost, const Eigen::Vector3d& b,
-                                                           bool keep_bounds) {
+                                                           bool keep_bounds, const double* second) {
   n_ = cols_.n;
   cold_start(b, keep_bounds);
   const Status s1 = iterate(cost, /*phase_one=*/true);
@@ -1041,7 +1040,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_primal_cold(const double* cost, c
   }
   const Status s2 = iterate(cost, /*phase_one=*/false);
   basis_valid_ = (s2 == Status::Optimal);
-  if (s2 == Status::Optimal) finish(cost, second_);
+  if (s2 == Status::Optimal) finish(cost, second);
   return s2;
 }
 

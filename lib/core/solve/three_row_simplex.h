@@ -247,7 +247,7 @@ class ThreeRowSimplex {
   // artificial basis.
   bool crash_basis(const double* cost, const Eigen::Vector3d& b);
   // Phase 1 from an artificial basis, then phase 2.
-  Status solve_primal_cold(const double* cost, const Eigen::Vector3d& b, bool keep_bounds);
+  Status solve_primal_cold(const double* cost, const Eigen::Vector3d& b, bool keep_bounds, const double* second);
 
   Columns cols_{};
   Method method_ = Method::Automatic;
@@ -270,8 +270,8 @@ class ThreeRowSimplex {
   // Dual path: p_j of every nonbasic real column (u_j at its cap, else 0; 0
   // for the basic ones), kept with the statuses for solution_dot.
   simplex_detail::Scratch<double> at_cap_;
-  // Whether at_cap_ matches status_ (set by the dual path; the primal path
-  // and seed_basis change status_ alone). The dual start reads a column's
+  // Whether at_cap_ matches status_ (set by the dual path; the primal path,
+  // cold_start and iterate, and seed_basis change status_ alone). The dual start reads a column's
   // old bound from at_cap_, and only a column with a zero reduced cost keeps
   // it: this decides among optimal vertices, never the optimum.
   bool at_cap_current_ = false;
@@ -287,7 +287,6 @@ class ThreeRowSimplex {
   Eigen::Vector3d xb_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d duals_ = Eigen::Vector3d::Zero();
   double objective_ = 0.0;
-  const double* second_ = nullptr;  // solve's `second`, for finish
   double second_dot_ = 0.0;
   int iterations_ = 0;
   int ratio_tests_ = 0, full_ratio_tests_ = 0, wide_ratio_tests_ = 0;
