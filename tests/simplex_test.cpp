@@ -1,6 +1,7 @@
 // ThreeRowSimplex against exhaustive vertex enumeration on small problems.
 #include "geometry/random.h"
 #include "solve/three_row_simplex.h"
+#include "solve/weak_dual_bound.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -401,4 +402,122 @@ TEST(ThreeRowSimplex, ASeededBasisEndsAtTheColdOptimum) {
     }
   }
   EXPECT_GT(seeded, 600);
+}
+
+// Weak duality (solve/weak_dual_bound.h): for any duals the bound is at most
+// the optimum the vertex enumeration finds (capped, uncapped, degenerate
+// problems), and at the LP's optimal duals it is the optimum.
+TEST(WeakDualBound, NeverExceedsTheOptimumAndIsTightAtTheOptimalDuals) {
+  using pullbounds::solve::weak_dual_bound;
+  pullbounds::geometry::Random rng(31);
+  int checked = 0, tight = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 4 + trial % 5;
+    const Problem p = random_problem(rng, n, trial % 2 == 1, trial % 4 >= 2);
+    const auto optimum = brute_force(p);
+    if (!optimum) continue;
+    ThreeRowSimplex lp;
+    const ThreeRowSimplex::Columns cols{p.x.data(), p.y.data(), p.u.data(), n};
+    ASSERT_EQ(lp.solve(cols, p.c.data(), p.b), ThreeRowSimplex::Status::Optimal) << trial;
+    const Eigen::Vector3d star = lp.duals();
+    const auto at_star = weak_dual_bound(cols, p.c.data(), p.b, star);
+    EXPECT_NEAR(at_star.value, *optimum, 1e-9) << trial;
+    tight += std::abs(at_star.value - *optimum) <= 1e-9;
+    for (double noise : {1e-9, 1e-4, 1e-2, 0.3, 3.0}) {
+      for (int k = 0; k < 4; ++k) {
+        const Eigen::Vector3d pi =
+            star + noise * Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+        const auto bound = weak_dual_bound(cols, p.c.data(), p.b, pi);
+        EXPECT_LE(bound.value - bound.margin, *optimum + 1e-10) << trial << " noise " << noise;
+        EXPECT_TRUE(std::isfinite(bound.value));  // uncapped columns lower pi0 instead of giving -inf
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 4000);
+  EXPECT_GT(tight, 200);
+}
+
+// Ranged rows (the certified cells' relaxation): against the LP (primal path,
+// checked by the enumeration above without ranges, by the dual path's test
+// with them), random caps and ranges.
+TEST(WeakDualBound, CoversRangedRowsAndMixedCaps) {
+  using pullbounds::solve::weak_dual_bound;
+  pullbounds::geometry::Random rng(32);
+  int checked = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 5 + trial % 40;
+    Problem p = random_problem(rng, n, true, trial % 5 == 0);
+    for (int j = 0; j < n; ++j) p.u[j] = j % 7 == 2 ? kInf : (j % 11 == 4 ? 0.0 : rng.uniform(0.5, 1.5) / (0.5 * n));
+    const double range = trial % 3 == 0 ? 0.0 : rng.uniform(0.0, 0.2);
+    const ThreeRowSimplex::Columns cols{p.x.data(), p.y.data(), p.u.data(), n, range, range};
+    ThreeRowSimplex lp;
+    lp.set_method(ThreeRowSimplex::Method::Primal);
+    if (lp.solve(cols, p.c.data(), p.b) != ThreeRowSimplex::Status::Optimal) continue;
+    const auto at_star = weak_dual_bound(cols, p.c.data(), p.b, lp.duals());
+    EXPECT_NEAR(at_star.value, lp.objective(), 1e-9) << trial;
+    for (double noise : {1e-6, 1e-2, 1.0}) {
+      const Eigen::Vector3d pi =
+          lp.duals() + noise * Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      const auto bound = weak_dual_bound(cols, p.c.data(), p.b, pi);
+      EXPECT_LE(bound.value - bound.margin, lp.objective() + 1e-10) << trial << " noise " << noise;
+      // A wrong Boxed hint (an uncapped column is present) changes nothing.
+      ThreeRowSimplex::Columns hinted = cols;
+      hinted.caps = ThreeRowSimplex::Columns::Caps::Boxed;
+      const auto rehinted = weak_dual_bound(hinted, p.c.data(), p.b, pi);
+      EXPECT_EQ(rehinted.value, bound.value);
+      EXPECT_EQ(rehinted.margin, bound.margin);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 400);
+}
+
+// The rounding margin: the computed bound lies within `margin` of the exact
+// D(pi) (evaluated in binary128 from the same doubles), on badly scaled
+// problems where the sum cancels (costs ~1e3 against pi0 ~1e3, thousands of
+// columns), and every uncapped column's reduced cost under the returned pi0
+// is >= 0 exactly, so D(pi) is a valid bound and `value > margin` proves the
+// optimum positive.
+TEST(WeakDualBound, TheMarginCoversTheRounding) {
+  using pullbounds::solve::weak_dual_bound;
+  using Quad = __float128;
+  pullbounds::geometry::Random rng(33);
+  int cases = 0;
+  double worst_share = 0.0;  // largest |computed - exact| / margin
+  for (int trial = 0; trial < 120; ++trial) {
+    const int n = 10 + (trial * 37) % 3000;
+    const double scale = std::pow(10.0, rng.uniform(-3, 4));
+    std::vector<double> x(n), y(n), u(n), c(n);
+    const bool open = trial % 4 == 1, mixed = trial % 4 == 2;
+    const Eigen::Vector3d pi(scale * rng.uniform(0.9, 1.1), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    for (int j = 0; j < n; ++j) {
+      x[j] = rng.uniform(-1, 1);
+      y[j] = rng.uniform(-1, 1);
+      // Costs near pi . a_j: the reduced costs cancel to ~1e-3 of the terms.
+      c[j] = pi[0] + pi[1] * x[j] + pi[2] * y[j] + scale * 1e-3 * rng.uniform(-1, 1);
+      u[j] = open || (mixed && j % 5 == 0) ? kInf : (j % 13 == 0 ? 0.0 : rng.uniform(0.5, 1.5) / (0.4 * n));
+    }
+    const Eigen::Vector3d b(1.0, rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+    const double range = trial % 3 == 0 ? rng.uniform(0.0, 0.1) : 0.0;
+    const ThreeRowSimplex::Columns cols{x.data(), y.data(), u.data(), n, range, range};
+    const auto bound = weak_dual_bound(cols, c.data(), b, pi);
+    const Quad pi0 = bound.pi0, pi1 = pi[1], pi2 = pi[2];
+    Quad exact = pi0 * Quad(b[0]) + pi1 * Quad(b[1]) - (pi1 < 0 ? -pi1 : pi1) * Quad(range) + pi2 * Quad(b[2]) -
+                 (pi2 < 0 ? -pi2 : pi2) * Quad(range);
+    for (int j = 0; j < n; ++j) {
+      const Quad d = Quad(c[j]) - pi0 - pi1 * Quad(x[j]) - pi2 * Quad(y[j]);
+      if (u[j] == kInf)
+        EXPECT_GE(static_cast<double>(d), 0.0) << trial << " column " << j;
+      else if (u[j] > 0 && d < 0)
+        exact += Quad(u[j]) * d;
+    }
+    const double error = std::abs(static_cast<double>(Quad(bound.value) - exact));
+    EXPECT_LE(error, bound.margin) << trial;
+    EXPECT_LT(bound.margin, 1e-9 * (scale + 4.0)) << trial;  // and not vacuous (terms ~ scale + |pi1| + |pi2|)
+    if (bound.margin > 0) worst_share = std::max(worst_share, error / bound.margin);
+    ++cases;
+  }
+  EXPECT_EQ(cases, 120);
+  EXPECT_GT(worst_share, 0.0);  // the sums did round
 }

@@ -273,6 +273,46 @@ TEST(SolverProperties, CoarseStartAgreesWithTheSearchWithoutIt) {
   EXPECT_GT(coarse_used, 40);
 }
 
+TEST(SolverProperties, ScanCertificatesTakeTheDecisionsTheLpWouldTake) {
+  // A COR-piece scan settled by weak duality (FastOptions::scan_certificates)
+  // takes the decision its LP would take: on random polygons, contacts and
+  // CoPs with 300-900 points, every class, 12 rho each, the bounds are
+  // bit-identical with and without certificates, both for fresh solvers and
+  // for solvers walking rho; fresh solvers solve exactly one LP fewer per
+  // certified scan; and certificates do settle scans.
+  ps::FastOptions off{kFastTol};
+  off.scan_certificates = false;
+  long certified = 0, compared = 0;
+  for (uint64_t seed = 0; seed < 16; ++seed) {
+    const pt::RandomCase c = pt::random_case(9500 + seed, 300 + 40 * static_cast<int>(seed));
+    for (const BoundClass& bc : {kExact, fraction(0.5), fraction(0.2), kPeshkin}) {
+      const pm::SupportSet s = pt::support_set(c, bc);
+      ps::FastSolver walk_on(ps::FastOptions{kFastTol}), walk_off(off);
+      for (int i = 0; i < 12; ++i) {
+        const double rho = -3.0 + 6.0 * i / 11.0;
+        ps::FastSolver fresh_on(ps::FastOptions{kFastTol}), fresh_off(off);
+        const auto a = fresh_on.solve(s, rho), b = fresh_off.solve(s, rho);
+        const auto wa = walk_on.solve(s, rho), wb = walk_off.solve(s, rho);
+        ASSERT_EQ(a.status, b.status) << seed << " " << bc.to_string() << " " << rho;
+        ASSERT_EQ(wa.status, wb.status) << seed << " " << bc.to_string() << " " << rho;
+        EXPECT_EQ(b.certified_scans, 0);
+        certified += a.certified_scans + wa.certified_scans;
+        EXPECT_EQ(b.evaluations + b.coarse_evaluations - a.evaluations - a.coarse_evaluations, a.certified_scans)
+            << seed << " " << bc.to_string() << " " << rho;
+        if (a.status != ps::BoundStatus::Ok) continue;
+        EXPECT_EQ(a.omega_lo, b.omega_lo) << seed << " " << bc.to_string() << " " << rho;
+        EXPECT_EQ(a.omega_hi, b.omega_hi) << seed << " " << bc.to_string() << " " << rho;
+        if (wa.status != ps::BoundStatus::Ok) continue;
+        EXPECT_EQ(wa.omega_lo, wb.omega_lo) << seed << " " << bc.to_string() << " " << rho;
+        EXPECT_EQ(wa.omega_hi, wb.omega_hi) << seed << " " << bc.to_string() << " " << rho;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 500);
+  EXPECT_GT(certified, 50);
+}
+
 TEST(SolverProperties, ASolverWalkingRhoAgreesWithFreshSolvers) {
   // A reused solver starts each end at the root extrapolated from its last
   // two solves; walking rho in steps (and once jumping back), it returns

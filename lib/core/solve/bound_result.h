@@ -20,6 +20,9 @@ struct BoundResult {
   double omega_hi = 0.0;  // rad/m
   int evaluations = 0;    // moment-function evaluations (LP solves or hull tests), both ends
   int coarse_evaluations = 0;  // LP solves on the coarse start's subsample (fast solver), both ends
+  // COR-piece scans settled by a weak-duality bound instead of an LP solve
+  // (fast solver, both levels; not counted in the two above).
+  int certified_scans = 0;
   std::string message;    // empty when Ok
   bool usable() const { return status == BoundStatus::Ok; }
 };

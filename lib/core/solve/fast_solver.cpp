@@ -3,6 +3,7 @@
 #include "mechanics/moment.h"
 #include "solve/cor_breakpoints.h"
 #include "solve/monotone_root.h"
+#include "solve/weak_dual_bound.h"
 #include "pullbounds_internal/option_rules.h"
 
 #include <algorithm>
@@ -74,9 +75,7 @@ void FastSolver::Level::resize(size_t columns) {
   dcost.assign(columns, 0.0);
 }
 
-FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProblem& fp, double w, bool scan) {
-  End& end = level.end(which);
-  ThreeRowSimplex& lp = scan ? end.scan_lp : end.lp;
+double FastSolver::load_costs(Level& level, Which which, const FrameProblem& fp, double w) {
   std::vector<double>&x_ = level.x, &y_ = level.y, &cap_ = level.cap, &cost_ = level.cost, &dcost_ = level.dcost;
   const int n = fp.size();
   const double sign = which == Which::Lower ? 1.0 : -1.0;  // minimise sign * g
@@ -104,12 +103,57 @@ FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProb
       dcost_[n + k] = 0.0;
     }
   }
-  ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + 2};
+  return dxr;
+}
+
+ThreeRowSimplex::Columns FastSolver::Level::columns(const FrameProblem& fp) const {
+  ThreeRowSimplex::Columns cols{x.data(), y.data(), cap.data(), fp.size() + 2};
   // Every cap is the class's mass cap U (or 0 for an absent COR column).
   cols.caps = std::isfinite(fp.mass_cap) ? ThreeRowSimplex::Columns::Caps::Boxed : ThreeRowSimplex::Columns::Caps::Open;
-  const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), dcost_.data());
+  return cols;
+}
+
+FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProblem& fp, double w, bool scan) {
+  return solve_loaded(level, which, fp, load_costs(level, which, fp, w), scan);
+}
+
+bool FastSolver::scan_sign_proven(const Level& level, Which which, const FrameProblem& fp, double& value) const {
+  // Candidate duals, nearest first: this end's last scan at this level (the
+  // same breakpoint one rho step ago, for a walking solver), the coarse
+  // level's scan of this solve (nearly the same omega), this end's root LP.
+  const End& end = level.end(which);
+  const End* coarse = &level == &fine_ ? &coarse_.end(which) : nullptr;
+  Eigen::Vector3d candidates[3];
+  int count = 0;
+  if (end.has_scan_duals) candidates[count++] = end.scan_duals;
+  if (coarse && coarse->has_scan_duals) candidates[count++] = coarse->scan_duals;
+  if (int basis[3]; end.lp.basis_columns(basis)) candidates[count++] = end.lp.duals();
+  const double sign = which == Which::Lower ? 1.0 : -1.0;
+  const ThreeRowSimplex::Columns columns = level.columns(fp);
+  const Eigen::Vector3d b(1.0, fp.cop_x1, fp.cop_x2);
+  for (int k = 0; k < count; ++k) {
+    const WeakDualBound bound = weak_dual_bound(columns, level.cost.data(), b, candidates[k]);
+    if (bound.proves_positive()) {
+      value = sign * bound.value;  // F's sign: min sign g > 0
+      return true;
+    }
+  }
+  return false;
+}
+
+FastSolver::Eval FastSolver::solve_loaded(Level& level, Which which, const FrameProblem& fp, double dxr, bool scan) {
+  End& end = level.end(which);
+  ThreeRowSimplex& lp = scan ? end.scan_lp : end.lp;
+  const int n = fp.size();
+  const double sign = which == Which::Lower ? 1.0 : -1.0;
+  const auto status =
+      lp.solve(level.columns(fp), level.cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), level.dcost.data());
   if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
   if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
+  if (scan) {
+    end.scan_duals = lp.duals();
+    end.has_scan_duals = true;
+  }
   // Moving COR columns: -pi . dA/dw p (their row-1 entry x_r moves with w).
   double d = lp.second_dot();
   if (dxr != 0.0) d -= lp.duals()[1] * dxr * (lp.value(n) + lp.value(n + 1));
@@ -143,7 +187,7 @@ double FastSolver::find_root(Level& level, Which which, const FrameProblem& fp, 
 }
 
 double FastSolver::solve_end(Level& level, Which which, const FrameProblem& fp, double tolerance,
-                             int& evaluations, BoundStatus& failure, std::string& message) {
+                             int& evaluations, int& certified, BoundStatus& failure, std::string& message) {
   const double wend = fp.bracket_end() * fp.scale;
   const double A = std::min(0.0, wend), B = std::max(0.0, wend);
   // Where F may jump (COR breakpoints, cor_breakpoints.h): no Newton step
@@ -156,8 +200,16 @@ double FastSolver::solve_end(Level& level, Which which, const FrameProblem& fp, 
   // Outermost root over the monotone pieces between the breakpoints: scan
   // the pieces beyond r from the far end inwards.
   const double delta = kStraddleShare * tolerance * fp.scale;
+  // A scan needs only F's sign: a weak-duality certificate of the sign that
+  // moves the scan on (F < 0 for Upper, F > 0 for Lower) replaces its LP
+  // where one of scan_sign_proven's duals gives it (see the header).
   auto value_at = [&](double w, double& v) {
-    const Eval e = evaluate(level, which, fp, w, /*scan=*/true);
+    const double dxr = load_costs(level, which, fp, w);
+    if (options_.scan_certificates && scan_sign_proven(level, which, fp, v)) {
+      ++certified;
+      return true;
+    }
+    const Eval e = solve_loaded(level, which, fp, dxr, /*scan=*/true);
     ++evaluations;
     if (!e.ok) {
       failure = BoundStatus::Failed;
@@ -204,7 +256,7 @@ double FastSolver::solve_end(Level& level, Which which, const FrameProblem& fp, 
   return r;
 }
 
-void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evaluations) {
+void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evaluations, int& certified) {
   const int n = fp.size(), stride = options_.coarse_stride;
   FrameProblem coarse = fp;
   coarse.x1.clear();
@@ -228,7 +280,7 @@ void FastSolver::seed_from_coarse(const FrameProblem& fp, double rho, int& evalu
     BoundStatus failure = BoundStatus::Ok;
     std::string message;
     coarse_end.guess = coarse_end.predict(rho);
-    const double root = solve_end(coarse_, which, coarse, tolerance, evaluations, failure, message);
+    const double root = solve_end(coarse_, which, coarse, tolerance, evaluations, certified, failure, message);
     int basis[3];
     if (failure != BoundStatus::Ok || !coarse_end.lp.basis_columns(basis)) continue;  // the fine search starts cold
     coarse_end.record(rho, root / fp.scale);
@@ -264,14 +316,16 @@ BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
   // solver skips the subsample's set-up after its first solve).
   if (options_.coarse_stride > 0 && fp.size() >= options_.coarse_min_points &&
       (fine_.lower.seen == 0 || fine_.upper.seen == 0))
-    seed_from_coarse(fp, rho, result.coarse_evaluations);
+    seed_from_coarse(fp, rho, result.coarse_evaluations, result.certified_scans);
   BoundStatus failure = BoundStatus::Ok;
   const double lo =
-      solve_end(fine_, Which::Lower, fp, options_.tolerance, result.evaluations, failure, result.message);
+      solve_end(fine_, Which::Lower, fp, options_.tolerance, result.evaluations, result.certified_scans, failure,
+                result.message);
   if (failure == BoundStatus::Ok) fine_.lower.record(rho, lo / fp.scale);
   double hi = 0.0;
   if (failure == BoundStatus::Ok)
-    hi = solve_end(fine_, Which::Upper, fp, options_.tolerance, result.evaluations, failure, result.message);
+    hi = solve_end(fine_, Which::Upper, fp, options_.tolerance, result.evaluations, result.certified_scans, failure,
+                   result.message);
   if (failure == BoundStatus::Ok) fine_.upper.record(rho, hi / fp.scale);
   if (failure != BoundStatus::Ok) {
     result.status = failure;

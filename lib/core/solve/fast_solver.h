@@ -32,7 +32,15 @@
 // COR pieces: the COR-inside rule makes m_min and m_max monotone only between
 // the omegas where the COR crosses the region boundary (cor_breakpoints.h);
 // after the first root, the pieces beyond it are scanned from the far end
-// (one evaluation each) so that each end is the outermost root.
+// (one evaluation each) so that each end is the outermost root. A scan needs
+// only F's sign, and most scans find the sign that moves the scan on (no
+// root in that piece): weak duality (weak_dual_bound.h) with the duals of an
+// earlier scan of the end (one rho step ago, or the coarse level's at nearly
+// the same omega) or of its root LP proves that sign in one pass, and the LP
+// is solved only when it does not (measured on make bench's ~600 points:
+// every scan of the 8 rho certified, a cold fraction pair 12% cheaper on
+// average). The decision is the one the LP would take, so the bounds are
+// unchanged (SolverProperties.ScanCertificatesTakeTheDecisionsTheLpWouldTake).
 //
 // Termination: the bracket [a, b] (F(a) >= 0 >= F(b), both established by an
 // evaluation or analytically at omega = 0) is narrower than `tolerance`;
@@ -68,6 +76,10 @@ struct FastOptions {
   int coarse_stride = 8;
   int coarse_min_points = 256;
   double coarse_tolerance = 1e-3;
+  // Settle a COR-piece scan by weak duality when the duals of an earlier
+  // scan prove its sign (see weak_dual_bound.h); the result is the same
+  // either way, only the cost differs (false: every scan solves its LP).
+  bool scan_certificates = true;
   // Every broken rule as "FastOptions::field = value: rule" (empty: valid);
   // the FastSolver constructor throws std::invalid_argument with all of them.
   std::vector<std::string> validate() const;
@@ -90,6 +102,10 @@ class FastSolver {
     double guess = NAN;
     double rho_seen[2] = {0.0, 0.0}, root_seen[2] = {0.0, 0.0};
     int seen = 0;
+    // The duals of scan_lp's last optimal solve (a weak-duality certificate's
+    // candidate for the next scan of this end, at either level).
+    Eigen::Vector3d scan_duals = Eigen::Vector3d::Zero();
+    bool has_scan_duals = false;
     // The root at `rho` extrapolated linearly from the last two solves (the
     // last root after one solve; NaN before any).
     double predict(double rho) const;
@@ -103,7 +119,10 @@ class FastSolver {
     End lower, upper;
     std::vector<double> x, y, cap, cost, dcost;
     void resize(size_t columns);
+    // The LP columns of fp's points and the two COR columns (as loaded).
+    ThreeRowSimplex::Columns columns(const FrameProblem& fp) const;
     End& end(Which which) { return which == Which::Lower ? lower : upper; }
+    const End& end(Which which) const { return which == Which::Lower ? lower : upper; }
   };
   struct Eval {
     bool ok;
@@ -112,6 +131,15 @@ class FastSolver {
     double derivative;  // d m / d omega_scaled
   };
   Eval evaluate(Level& level, Which which, const FrameProblem& fp, double omega_scaled, bool scan = false);
+  // evaluate in two steps: the costs (and the COR columns) at omega_scaled
+  // into the level's arrays, returning d x_r / d omega_scaled (0 while the
+  // COR is outside); then the LP on them.
+  double load_costs(Level& level, Which which, const FrameProblem& fp, double omega_scaled);
+  Eval solve_loaded(Level& level, Which which, const FrameProblem& fp, double dxr, bool scan);
+  // Whether the duals of an earlier scan of this end (this level's, then the
+  // coarse level's) prove min sign g > 0 on the loaded costs; `value` is
+  // then a bound on F with that sign.
+  bool scan_sign_proven(const Level& level, Which which, const FrameProblem& fp, double& value) const;
   // Root of F in [a, b] (scaled omega; F(a) >= 0 >= F(b) known where flagged);
   // returns the outer end of the final bracket or sets `failure`.
   double find_root(Level& level, Which which, const FrameProblem& fp, double tolerance,
@@ -119,9 +147,9 @@ class FastSolver {
                    int& evaluations, BoundStatus& failure, std::string& message);
   // The outermost root over the COR pieces of the bisector bracket.
   double solve_end(Level& level, Which which, const FrameProblem& fp, double tolerance, int& evaluations,
-                   BoundStatus& failure, std::string& message);
+                   int& certified, BoundStatus& failure, std::string& message);
   // The coarse level's roots and optimal bases as the fine ends' starts.
-  void seed_from_coarse(const FrameProblem& fp, double rho, int& evaluations);
+  void seed_from_coarse(const FrameProblem& fp, double rho, int& evaluations, int& certified);
 
   FastOptions options_;
   Level fine_, coarse_;
