@@ -91,6 +91,11 @@ inline AxisGap box_axis_gap(const Box& b, double x0, double x1) {
 // Distance from a box to that segment.
 inline double box_to_axis_segment(const Box& b, double x0, double x1) {
   const AxisGap g = box_axis_gap(b, x0, x1);
+  // hypot(a, +-0) = |a| exactly (C11 F.10.4.3), and both gaps are >= 0: the
+  // common cases (the box straddles the axis, or overlaps the segment in x)
+  // without the call, with the same result.
+  if (g.dy == 0.0) return g.dx;
+  if (g.dx == 0.0) return g.dy;
   return std::hypot(g.dx, g.dy);
 }
 

@@ -167,6 +167,7 @@ class NodeProblem {
     radius_.assign(static_cast<size_t>(n), 0.0);
     floor_radius_.assign(static_cast<size_t>(n), 0.0);
     boxes_.assign(2 * static_cast<size_t>(n), mechanics::Box{0, 0, 0, 0});
+    zeroth_distance_.assign(2 * static_cast<size_t>(n), 0.0);
     dminus_ = dminus;
     dplus_ = dplus;
     for (int i = 0; i < n; ++i) {
@@ -177,6 +178,9 @@ class NodeProblem {
       const double t = std::atan2(y, x);
       if (dminus > 0) boxes_[2 * i] = mechanics::arc_box(r, t - dminus, t);
       if (dplus > 0) boxes_[2 * i + 1] = mechanics::arc_box(r, t, t + dplus);
+      // set_range's threshold per side (it depends on r and the cell width only).
+      if (dminus > 0) zeroth_distance_[2 * i] = mechanics::zeroth_order_distance(r, dminus);
+      if (dplus > 0) zeroth_distance_[2 * i + 1] = mechanics::zeroth_order_distance(r, dplus);
     }
     const size_t cols = static_cast<size_t>(n + kCorColumns);
     x_.assign(cols, 0.0);
@@ -215,7 +219,7 @@ class NodeProblem {
         if (has_neg) D = std::min(D, mechanics::box_to_axis_segment(box, neg0, neg1));
         // Cell-local choice (see the header): this cell uses |g| <= r when the
         // COR comes within the distance at which the lift would reach r.
-        if (D < mechanics::zeroth_order_distance(r, w))
+        if (D < zeroth_distance_[2 * i + side])  // mechanics::zeroth_order_distance(r, w)
           zeroth = true;
         else
           lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
@@ -285,6 +289,7 @@ class NodeProblem {
   const mechanics::SupportSet* set_ = nullptr;
   std::vector<double> lift_, radius_, floor_radius_;
   std::vector<mechanics::Box> boxes_;  // per point: arcs over the left and right cells
+  std::vector<double> zeroth_distance_;  // per point and side: mechanics::zeroth_order_distance(r, cell width)
   std::vector<char> zeroth_;
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
   std::vector<double> x_, y_, cap_, cost_, dcost_;
@@ -608,11 +613,17 @@ class Certifier {
     const double L = fp.scale, dh = d_ / L;
     const double S = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
     const int n = fp.size();
+    // The two conditions first: they fail on every cell away from the zeros
+    // of sin (S large), and the arcs below cost an atan2 and two sincos per point.
+    if (!(dh / (2.0 * S) > R_cor_ / L)) return false;  // the COR could enter the region
+    const double numax = 2.0 / dh;  // |nu| <= 2 / d (scaled)
+    std::vector<double> radius(static_cast<size_t>(n));
     double rmax = 0.0;
+    for (int i = 0; i < n; ++i) rmax = std::max(rmax, radius[i] = std::hypot(fp.x1[i], fp.x2[i]));
+    if (!(numax * S * rmax < kSineCellMaxSpeed)) return false;
     std::vector<double> A_hi(static_cast<size_t>(n)), A_lo(static_cast<size_t>(n)), B(static_cast<size_t>(n));
     for (int i = 0; i < n; ++i) {
-      const double x = fp.x1[i], y = fp.x2[i], rr = std::hypot(x, y);
-      rmax = std::max(rmax, rr);
+      const double x = fp.x1[i], y = fp.x2[i], rr = radius[i];
       const double t = std::atan2(y, x);
       const mechanics::Box box = mechanics::arc_box(rr, t, t + w);
       const double ymax = std::max(std::abs(box.ylo), std::abs(box.yhi));
@@ -621,9 +632,6 @@ class Certifier {
       A_lo[i] = ymin * ymin;
       B[i] = S * rr;
     }
-    const double numax = 2.0 / dh;  // |nu| <= 2 / d (scaled)
-    if (!(numax * S * rmax < kSineCellMaxSpeed)) return false;
-    if (!(dh / (2.0 * S) > R_cor_ / L)) return false;  // the COR could enter the region
 
     std::vector<double> x(fp.x1), y(fp.x2), cap(static_cast<size_t>(n), set_.mass_cap), cost(static_cast<size_t>(n)),
         dcost(static_cast<size_t>(n));
@@ -718,10 +726,10 @@ class Certifier {
     // value below is converted back to rad/m and metres).
     struct End {
       FrameProblem fp;
-      NodeProblem prob;
+      NodeProblem& prob;
       std::vector<Piece> pieces;
     };
-    End ends[2] = {{make_frame_problem(set_, ra), {}, {}}, {make_frame_problem(set_, rb), {}, {}}};
+    End ends[2] = {{make_frame_problem(set_, ra), end_problem_[0], {}}, {make_frame_problem(set_, rb), end_problem_[1], {}}};
     double slo, shi;
     sin_range(ra, rb, slo, shi);
     const double W_lo = std::min(0.0, -2.0 * shi / d_), W_hi = std::max(0.0, -2.0 * slo / d_);  // rad/m
@@ -873,7 +881,7 @@ class Certifier {
     double pt_hi = point_hi_[j] * L, pt_lo = point_lo_[j] * L;
     pt_hi = std::clamp(pt_hi, W_lo, W_hi);
     pt_lo = std::clamp(pt_lo, W_lo, W_hi);
-    NodeProblem prob;
+    NodeProblem& prob = node_problem_;
     prob.prepare(set_, fp, dminus, dplus, R_cor_);
     const std::vector<Piece> pieces = cor_pieces(fp, dminus, dplus, W_lo, W_hi);
     RootSearch search;
@@ -957,6 +965,9 @@ class Certifier {
   std::vector<BoundStatus> point_status_;
   double d_ = 0, R_cor_ = 0;
   ThreeRowSimplex lp_hi_, lp_lo_;
+  // Kept so that their arrays (a dozen per point) are allocated once per task,
+  // not per node and cell: prepare() rewrites every element it reads.
+  NodeProblem node_problem_, end_problem_[2];
 };
 
 }  // namespace
