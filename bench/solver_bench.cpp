@@ -31,6 +31,7 @@
 #include "solve/reference_solver.h"
 #include "sweep/sweep.h"
 
+#include <malloc.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -120,6 +121,16 @@ int main(int argc, char** argv) {
     } else
       mit = a;
   }
+  // The allocator keeps what is freed (no trimming of the heap top, no
+  // mmap for large blocks): a cold pair is timed with a fresh solver per
+  // solve, and otherwise each fresh solver may fault its pages in again
+  // after the last one's memory went back to the kernel, depending on the
+  // heap's state (measured at 2597 points: 81-88 us per exact pair with
+  // these settings, 220-230 us without, 85-220 us in one run). The figures
+  // are the solver's own cost; a program that makes a solver per call pays
+  // that allocation too (reuse one: sweeps and online::Object do).
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
   try {
   const mechanics::BoundClass exact{mechanics::ClassKind::Exact, 1.0}, half{mechanics::ClassKind::Fraction, 0.5};
   // h = 3.9 mm gives ~600 points, h = 1.85 mm ~2500.
