@@ -729,7 +729,8 @@ class Certifier {
       NodeProblem& prob;
       std::vector<Piece> pieces;
     };
-    End ends[2] = {{make_frame_problem(set_, ra), end_problem_[0], {}}, {make_frame_problem(set_, rb), end_problem_[1], {}}};
+    End ends[2] = {{make_frame_problem(set_, ra), end_problem_[0], {}},
+                   {make_frame_problem(set_, rb), end_problem_[1], {}}};
     double slo, shi;
     sin_range(ra, rb, slo, shi);
     const double W_lo = std::min(0.0, -2.0 * shi / d_), W_hi = std::max(0.0, -2.0 * slo / d_);  // rad/m

@@ -137,8 +137,8 @@ class FastSolver {
   double load_costs(Level& level, Which which, const FrameProblem& fp, double omega_scaled);
   Eval solve_loaded(Level& level, Which which, const FrameProblem& fp, double dxr, bool scan);
   // Whether the duals of an earlier scan of this end (this level's, then the
-  // coarse level's) prove min sign g > 0 on the loaded costs; `value` is
-  // then a bound on F with that sign.
+  // coarse level's) or of its root LP prove min sign g > 0 on the loaded
+  // costs; `value` is then a bound on F with that sign.
   bool scan_sign_proven(const Level& level, Which which, const FrameProblem& fp, double& value) const;
   // Root of F in [a, b] (scaled omega; F(a) >= 0 >= F(b) known where flagged);
   // returns the outer end of the final bracket or sets `failure`.

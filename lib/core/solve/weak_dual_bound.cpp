@@ -28,7 +28,8 @@ WeakDualBound weak_dual_bound(const ThreeRowSimplex::Columns& columns, const dou
     }
     if (d_min < 0.0 || s_max > 0.0) pi0 = pi0 + d_min - 16.0 * u * (s_max + std::abs(pi0) + std::abs(d_min));
   }
-  double value = pi0 * b[0] + (pi1 * b[1] - std::abs(pi1) * columns.range_x) + (pi2 * b[2] - std::abs(pi2) * columns.range_y);
+  double value =
+      pi0 * b[0] + (pi1 * b[1] - std::abs(pi1) * columns.range_x) + (pi2 * b[2] - std::abs(pi2) * columns.range_y);
   double total = std::abs(pi0 * b[0]) + std::abs(pi1) * (std::abs(b[1]) + columns.range_x) +
                  std::abs(pi2) * (std::abs(b[2]) + columns.range_y);
   int terms = 3;
