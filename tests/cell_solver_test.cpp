@@ -373,3 +373,39 @@ TEST(CellSolver, RefinementMakesCoarseGridsVanishAtTheEquilibria) {
   }
   EXPECT_EQ(tally.violations, 0);
 }
+
+// The node searches' Newton steps use the envelope-theorem derivative of the
+// lifted relaxation, COR columns included (their costs +-R and positions R u_k
+// move with omega). Against central differences on random polygons, both
+// classes, both sides, where the COR columns carry mass: a wrong derivative
+// only slows the search (every bracket end is an evaluation), which is why
+// it went unnoticed; leaving the COR columns' terms out made Newton's steps
+// ~2.4 times too long there.
+TEST(CellSolver, NodeRelaxationDerivativeMatchesDifferences) {
+  int with_cor_mass = 0, agree = 0, compared = 0;
+  for (uint64_t seed = 0; seed < 12; ++seed) {
+    const pt::RandomCase c = pt::random_case(7700 + seed, 200);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5}}) {
+      const pm::SupportSet s = pt::support_set(c, bc);
+      for (int k = 0; k < 12; ++k) {
+        const bool upper = k % 2 == 0;
+        const double w = (k % 4 < 2 ? 1.0 : -1.0) * (0.8 + 0.25 * k);  // scaled omega: the COR at 1/|w|
+        const double lo = std::min(0.0, 2.0 * w), hi = std::max(0.0, 2.0 * w);
+        const auto at = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper, w, true);
+        ASSERT_TRUE(at.ok) << seed << " " << k;
+        if (!(at.cor_mass > 1e-3)) continue;
+        ++with_cor_mass;
+        const double h = 1e-6 * std::abs(w);
+        const auto plus = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper, w + h, true);
+        const auto minus = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper, w - h, true);
+        ASSERT_TRUE(plus.ok && minus.ok);
+        const double difference = (plus.value - minus.value) / (2.0 * h);
+        ++compared;
+        // A basis change inside [w - h, w + h] (a kink) may spoil a few.
+        if (std::abs(difference - at.derivative) <= 1e-4 * (std::abs(difference) + 1e-3)) ++agree;
+      }
+    }
+  }
+  EXPECT_GT(with_cor_mass, 40);
+  EXPECT_GE(agree, compared * 9 / 10) << agree << " of " << compared;
+}

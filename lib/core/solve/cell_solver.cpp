@@ -249,9 +249,18 @@ class NodeProblem {
     lifted_moment_pass(x1, x2, lift, floor_radius, n, w, sign, up, roundoff, cost, dcost);
     double range = 0.0;
     for (int k = 0; k < kCorColumns; ++k) cap_[n + k] = 0.0;
+    // The COR columns sit at R u_k (fixed directions u_k, R = |x_r| = 1/|w|)
+    // with costs sign (+-R + roundoff): by the envelope theorem they add
+    // sum_k p_k (dc_k/dw - pi . da_k/dw), da_k/dw = (0, x_k, y_k) R'/R. Left
+    // out, Newton's steps were ~2.4 times too long wherever the optimum
+    // holds COR mass, and those searches fell back to bisection (~30
+    // evaluations instead of ~4).
+    double dR_over_R = 0.0;
     if (cor && w != 0.0) {
       const double xr = mechanics::rotation_centre(w);
       const double R = std::abs(xr);
+      const double dR = -std::copysign(1.0, w) / (w * w);  // dR/dw
+      dR_over_R = dR / R;
       const double theta0 = xr > 0 ? 0.0 : M_PI;
       std::vector<Vec2> where;
       if (std::isfinite(set_->mass_cap)) {
@@ -272,7 +281,7 @@ class NodeProblem {
           y_[n + k] = p.y();
           cap_[n + k] = set_->mass_cap;
           cost_[n + k] = sign * (s * R + (side == Side::Upper ? kCellRoundoff : -kCellRoundoff));
-          dcost_[n + k] = 0.0;  // the moving column's term is left out: only Newton's speed depends on it
+          dcost_[n + k] = sign * s * dR;
           ++k;
         }
       }
@@ -281,7 +290,13 @@ class NodeProblem {
     const auto status = lp.solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), dcost_.data());
     if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
     if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
-    return {true, false, sign * lp.objective(), sign * lp.second_dot()};
+    double d = lp.second_dot();
+    if (dR_over_R != 0.0) {
+      const Eigen::Vector3d pi = lp.duals();
+      for (int k = 0; k < kCorColumns; ++k)
+        if (cap_[n + k] > 0.0) d -= lp.value(n + k) * dR_over_R * (pi[1] * x_[n + k] + pi[2] * y_[n + k]);
+    }
+    return {true, false, sign * lp.objective(), sign * d};
   }
 
  private:
@@ -972,6 +987,20 @@ class Certifier {
 };
 
 }  // namespace
+
+NodeRelaxationValue node_relaxation(const mechanics::SupportSet& set, double rho, double dminus, double dplus,
+                                    double range_lo, double range_hi, bool upper, double w, bool cor) {
+  const FrameProblem fp = make_frame_problem(set, rho);
+  NodeProblem prob;
+  prob.prepare(set, fp, dminus, dplus, region_reach(set.cor_region, set.contact));
+  prob.set_range(range_lo, range_hi);
+  ThreeRowSimplex lp;
+  const RootEval e = prob.evaluate(lp, upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, w, cor);
+  NodeRelaxationValue out{e.ok, e.value, e.derivative, 0.0};
+  if (e.ok)
+    for (int k = 0; k < kCorColumns; ++k) out.cor_mass += lp.value(fp.size() + k);
+  return out;
+}
 
 std::vector<double> refine_for_sine_cells(const mechanics::SupportSet& set, const std::vector<double>& rho) {
   if (rho.size() < 2) return rho;

@@ -186,6 +186,19 @@ struct NodeValues {
 inline constexpr int kMaxSineRefinements = 30;
 std::vector<double> refine_for_sine_cells(const mechanics::SupportSet& set, const std::vector<double>& rho);
 
+// For tests: one evaluation of the lifted node relaxation (Mbar_j above, the
+// function the node searches find roots of) at node `rho` with cell widths
+// dminus, dplus, lifts valid on the scaled omega range [range_lo, range_hi],
+// at scaled omega w, the COR columns included when `cor`: its value and
+// envelope-theorem derivative as the root search sees them (F for Upper is
+// Mbar, for Lower the min form), and the mass on the COR columns.
+struct NodeRelaxationValue {
+  bool ok = false;
+  double value = 0.0, derivative = 0.0, cor_mass = 0.0;
+};
+NodeRelaxationValue node_relaxation(const mechanics::SupportSet& set, double rho, double dminus, double dplus,
+                                    double range_lo, double range_hi, bool upper, double w, bool cor);
+
 // rho: strictly increasing, spacing < pi/2 (throws std::invalid_argument otherwise).
 // Without `nodes` the point solves are made here (FastSolver, same tolerance).
 CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vector<double>& rho,
