@@ -118,16 +118,19 @@ FastSolver::Eval FastSolver::evaluate(Level& level, Which which, const FrameProb
 }
 
 bool FastSolver::scan_sign_proven(const Level& level, Which which, const FrameProblem& fp, double& value) const {
-  // Candidate duals, nearest first: this end's last scan at this level (the
-  // same breakpoint one rho step ago, for a walking solver), the coarse
-  // level's scan of this solve (nearly the same omega), this end's root LP.
+  // Candidate duals, nearest first, of each LP whose last solve ended at an
+  // optimal basis: this end's scan LP at this level (the same breakpoint one
+  // rho step ago, for a walking solver), the coarse level's scan LP (nearly
+  // the same omega in this solve), this end's root LP.
   const End& end = level.end(which);
-  const End* coarse = &level == &fine_ ? &coarse_.end(which) : nullptr;
   Eigen::Vector3d candidates[3];
   int count = 0;
-  if (end.has_scan_duals) candidates[count++] = end.scan_duals;
-  if (coarse && coarse->has_scan_duals) candidates[count++] = coarse->scan_duals;
-  if (int basis[3]; end.lp.basis_columns(basis)) candidates[count++] = end.lp.duals();
+  auto add = [&](const ThreeRowSimplex& lp) {
+    if (int basis[3]; lp.basis_columns(basis)) candidates[count++] = lp.duals();
+  };
+  add(end.scan_lp);
+  if (&level == &fine_) add(coarse_.end(which).scan_lp);
+  add(end.lp);
   const double sign = which == Which::Lower ? 1.0 : -1.0;
   const ThreeRowSimplex::Columns columns = level.columns(fp);
   const Eigen::Vector3d b(1.0, fp.cop_x1, fp.cop_x2);
@@ -150,10 +153,6 @@ FastSolver::Eval FastSolver::solve_loaded(Level& level, Which which, const Frame
       lp.solve(level.columns(fp), level.cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), level.dcost.data());
   if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
   if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
-  if (scan) {
-    end.scan_duals = lp.duals();
-    end.has_scan_duals = true;
-  }
   // Moving COR columns: -pi . dA/dw p (their row-1 entry x_r moves with w).
   double d = lp.second_dot();
   if (dxr != 0.0) d -= lp.duals()[1] * dxr * (lp.value(n) + lp.value(n + 1));

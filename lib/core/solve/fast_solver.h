@@ -102,10 +102,6 @@ class FastSolver {
     double guess = NAN;
     double rho_seen[2] = {0.0, 0.0}, root_seen[2] = {0.0, 0.0};
     int seen = 0;
-    // The duals of scan_lp's last optimal solve (a weak-duality certificate's
-    // candidate for the next scan of this end, at either level).
-    Eigen::Vector3d scan_duals = Eigen::Vector3d::Zero();
-    bool has_scan_duals = false;
     // The root at `rho` extrapolated linearly from the last two solves (the
     // last root after one solve; NaN before any).
     double predict(double rho) const;
