@@ -1,6 +1,9 @@
 // pullbounds-bench: solver speed on this machine (make bench). Prints a table,
 // then, as its last line, one JSON object with the keys:
-// speedup_n600, speedup_n2500, speedup_fraction_n600, fraction_over_exact
+// speedup_n600, speedup_n2500, speedup_fraction_n600 (the paper's Algorithm 1
+// as published, without the covering proof of omega_cover.h, against the fast
+// solver with it: what a proven bound costs here against what the paper's
+// unproven one costs), fraction_over_exact
 // (fast fraction-0.5 time / fast exact time on the same ~600 points; the
 // fast times of a ratio are measured interleaved, see time_fast),
 // growth_4n, mit_sweep_seconds (point solves only, the protocol's 201 rho),
@@ -92,7 +95,9 @@ double time_reference(const mechanics::SupportSet& s) {
   std::vector<double> t;
   for (double rho : kRho) {
     const auto t0 = Clock::now();
-    solve::solve_reference(s, rho, solve::ReferenceOptions{kTolerance});
+    solve::ReferenceOptions options{kTolerance};
+    options.cover = false;  // the paper's Algorithm 1 as published: the baseline
+    solve::solve_reference(s, rho, options);
     t.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
   }
   return median(t);

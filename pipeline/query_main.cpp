@@ -26,7 +26,9 @@ const char* kUsage =
     "  C: exact|fraction:F|peshkin. Options: [--solver fast|reference] [--tolerance TOL]\n"
     "  [--support-csv OUT.csv] [--csv OUT.csv] [--outer [--outer-tolerance T]].\n"
     "  Prints one JSON line per rho: {omega_lo, omega_hi (rad per metre of contact travel), status,\n"
-    "  n_points, cop, contact (body frame, m), seconds, ...}; with --csv, writes rho,status,omega_lo,\n"
+    "  proven (false: an end is the bisector bracket's, the covering proof hit its work limit),\n"
+    "  cover_lps, cover_moves, n_points, cop, contact (body frame, m), seconds, ...}; with --csv,\n"
+    "  writes rho,status,omega_lo,\n"
     "  omega_hi (rad, -, rad/m, rad/m) there instead. --config mode: K is the 0-based contact of\n"
     "  the config's object. --polygon mode (no YAML): the outline's vertices in metres, body frame,\n"
     "  polygons separated by ';', the contact a point on or inside it, H the SPEC 3 grid spacing\n"
@@ -228,7 +230,7 @@ int main(int argc, char** argv) {
          << "\",\"omega_lo\":" << (ok ? num(r.omega_lo) : "null") << ",\"omega_hi\":" << (ok ? num(r.omega_hi) : "null")
          << ",\"units\":\"rad/m\"" << ",\"n_points\":" << set.points.size() << ",\"cop\":[" << num(set.cop.x())
          << "," << num(set.cop.y()) << "],\"contact\":[" << num(set.contact.x()) << "," << num(set.contact.y())
-         << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations
+         << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations << ",\"proven\":" << (r.proven ? "true" : "false") << ",\"cover_lps\":" << r.cover_lps << ",\"cover_certified\":" << r.cover_certified << ",\"cover_moves\":" << r.cover_moves
          << ",\"seconds\":" << num(seconds[j]);
       if (!r.message.empty()) js << ",\"message\":" << cli::json_string(r.message);
       if (outer) {

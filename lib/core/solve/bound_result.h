@@ -23,6 +23,16 @@ struct BoundResult {
   // COR-piece scans settled by a weak-duality bound instead of an LP solve
   // (fast solver, both levels; not counted in the two above).
   int certified_scans = 0;
+  // The covering proof beyond each end (omega_cover.h): its LP solves and the
+  // intervals it settled by duals at hand, both ends; how many times it found
+  // a feasible omega beyond the root search's end and moved the end out.
+  int cover_lps = 0;
+  int cover_certified = 0;
+  int cover_moves = 0;
+  // False when an end could not be proven within the covering's work limit
+  // and is the bisector bracket's end instead (valid, but loose); true also
+  // when the covering is switched off (FastOptions::cover, ReferenceOptions::cover).
+  bool proven = true;
   std::string message;    // empty when Ok
   bool usable() const { return status == BoundStatus::Ok; }
 };

@@ -6,6 +6,7 @@
 #include "solve/fast_solver.h"
 #include "solve/frame_problem.h"
 #include "solve/monotone_root.h"
+#include "solve/omega_cover.h"
 #include "solve/three_row_simplex.h"
 
 #include <algorithm>
@@ -34,6 +35,12 @@ constexpr double kSineRefineShare = 0.9;
 constexpr double kGuessShare = 1e-6;
 // Number of COR columns reserved: two moments (+-|x_r|) at up to three positions.
 constexpr int kCorColumns = 6;
+// The interval relaxation's COR columns (NodeProblem::relaxation): those of
+// both ends of the omega interval.
+constexpr int kCoverColumns = 2 * kCorColumns;
+// A piece counts as touching an omega interval within this share of |omega|
+// (the pieces' ends are rounded; the covering includes the COR columns then).
+constexpr double kPieceMargin = 1e-12;
 
 using geometry::Vec2;
 
@@ -182,7 +189,7 @@ class NodeProblem {
       if (dminus > 0) zeroth_distance_[2 * i] = mechanics::zeroth_order_distance(r, dminus);
       if (dplus > 0) zeroth_distance_[2 * i + 1] = mechanics::zeroth_order_distance(r, dplus);
     }
-    const size_t cols = static_cast<size_t>(n + kCorColumns);
+    const size_t cols = static_cast<size_t>(n + kCoverColumns);
     x_.assign(cols, 0.0);
     y_.assign(cols, 0.0);
     cap_.assign(cols, set.mass_cap);
@@ -299,6 +306,65 @@ class NodeProblem {
     return {true, false, sign * lp.objective(), sign * d};
   }
 
+  // The interval relaxation on the scaled omega interval [a, b] (one side of
+  // 0) in the min form of omega_cover.h: its exact optimum is <= sign G-form
+  // of evaluate() at every omega of [a, b] (sign = +1 lower, -1 upper), for
+  // the lift range set by set_range. Why: each lifted cost is non-increasing
+  // in omega (g_i + lift, max(r_i, g_i + lift), min(-r_i, g_i - lift): the
+  // lifts are constants), so the costs at the inner end (b for lower, a for
+  // upper) bound them on the interval; the COR columns sit at R u_k with
+  // moments +-R + roundoff, R = 1/|omega|: uncapped, both position and
+  // moment are linear in R, so the columns at R(a) and R(b) span every R
+  // between (twelve columns); capped, the two at the node's axis point of
+  // the inner end with moments -R_max and +R_min, both CoP rows widened by
+  // what the COR mass (<= min(1, 2U)) can move radially, |R(a) - R(b)|.
+  // False when an end is 0 with the COR columns in (R unbounded).
+  bool relaxation(Side side, double a, double b, bool cor, CoverProblem::Relaxation& out) {
+    const FrameProblem& fp = *fp_;
+    const int n = fp.size();
+    const bool upper = side == Side::Upper;
+    const double sign = upper ? -1.0 : 1.0;
+    const double inner = upper ? a : b;
+    lifted_moment_pass(fp.x1.data(), fp.x2.data(), lift_.data(), floor_radius_.data(), n, inner, sign,
+                       upper ? 1.0 : -1.0, upper ? kCellRoundoff : -kCellRoundoff, cost_.data(), dcost_.data());
+    for (int k = 0; k < kCoverColumns; ++k) cap_[n + k] = 0.0;
+    double range = 0.0;  // as in evaluate(): the CoP rows are ranged only with the COR columns in
+    if (cor) {
+      if (a == 0.0 || b == 0.0) return false;
+      const double Ra = 1.0 / std::abs(a), Rb = 1.0 / std::abs(b);
+      const double theta0 = inner < 0 ? 0.0 : M_PI;  // x_r = -1/omega > 0 for omega < 0
+      int k = n;
+      auto column = [&](const Vec2& p, double c) {
+        x_[k] = p.x();
+        y_[k] = p.y();
+        cap_[k] = set_->mass_cap;
+        cost_[k] = c;
+        ++k;
+      };
+      const double rnd = upper ? kCellRoundoff : -kCellRoundoff;
+      if (std::isfinite(set_->mass_cap)) {
+        const double R = 1.0 / std::abs(inner), Rmax = std::max(Ra, Rb), Rmin = std::min(Ra, Rb);
+        const Vec2 at(theta0 == 0.0 ? R : -R, 0.0);
+        column(at, -Rmax - kCellRoundoff);
+        column(at, Rmin - kCellRoundoff);
+        range = cop_range_ + std::min(1.0, 2.0 * set_->mass_cap) * std::abs(Ra - Rb) * (1.0 + 1e-15);
+      } else {
+        const double half = 0.5 * (dminus_ + dplus_);
+        const double mid = theta0 + 0.5 * (dminus_ - dplus_);
+        const Vec2 dirs[3] = {Vec2(std::cos(theta0 - dplus_), std::sin(theta0 - dplus_)),
+                              Vec2(std::cos(theta0 + dminus_), std::sin(theta0 + dminus_)),
+                              Vec2(std::cos(mid), std::sin(mid)) / std::cos(half)};
+        for (double R : {Ra, Rb})
+          for (const Vec2& u : dirs)
+            for (double s : {-1.0, 1.0}) column(R * u, sign * (s * R + rnd));
+      }
+    }
+    out.columns = ThreeRowSimplex::Columns{x_.data(), y_.data(), cap_.data(), n + kCoverColumns, range, range};
+    out.cost = cost_.data();
+    out.rhs = Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2);
+    return true;
+  }
+
  private:
   const FrameProblem* fp_ = nullptr;
   const mechanics::SupportSet* set_ = nullptr;
@@ -308,6 +374,36 @@ class NodeProblem {
   std::vector<char> zeroth_;
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
   std::vector<double> x_, y_, cap_, cost_, dcost_;
+};
+
+// The covering's view of one side of a node problem (omega_cover.h): the
+// relaxation and evaluations of NodeProblem on its pieces. The COR columns
+// are in wherever a piece that has them touches the interval.
+class NodeCover final : public CoverProblem {
+ public:
+  NodeCover(NodeProblem& prob, NodeProblem::Side side, const std::vector<Piece>& pieces, ThreeRowSimplex& lp)
+      : prob_(prob), side_(side), pieces_(pieces), lp_(lp) {}
+  bool relaxation(RootEnd, double a, double b, Relaxation& out) override {
+    return prob_.relaxation(side_, a, b, cor_may_be_inside(a, b), out);
+  }
+  RootEval evaluate(RootEnd, double w) override { return prob_.evaluate(lp_, side_, w, cor_may_be_inside(w, w)); }
+  bool cor_may_be_inside(double a, double b) const override {
+    const double m = kPieceMargin * std::max(std::abs(a), std::abs(b));
+    for (const Piece& p : pieces_)
+      if (p.cor && p.lo <= b + m && p.hi >= a - m) return true;
+    return false;
+  }
+  std::vector<double> jumps() const {
+    std::vector<double> out;
+    for (size_t k = 1; k < pieces_.size(); ++k) out.push_back(pieces_[k].lo);
+    return out;
+  }
+
+ private:
+  NodeProblem& prob_;
+  NodeProblem::Side side_;
+  const std::vector<Piece>& pieces_;
+  ThreeRowSimplex& lp_;
 };
 
 // The tightest line y = q0 + q1 sin(rho) (smallest value at the cell's
@@ -469,10 +565,13 @@ class Certifier {
   // solved again (node_cache_).
   CellCertificate run_adaptive() {
     std::vector<int> depth(rho_.size() - 1, 0);
-    long evaluations = 0;
+    long evaluations = 0, covers = 0, cover_lps = 0, unproven = 0;
     for (;;) {
       CellCertificate out = run();
       evaluations += out.evaluations;
+      covers += out.covers;
+      cover_lps += out.cover_lps;
+      unproven += out.unproven_covers;
       out.evaluations = 0;
       std::vector<char> split(out.cells.size(), 0);
       bool any = false;
@@ -495,6 +594,9 @@ class Certifier {
         }
         out.rho = rho_;
         out.evaluations += evaluations;
+        out.covers = covers;
+        out.cover_lps = cover_lps;
+        out.unproven_covers = unproven;
         return out;
       }
       std::vector<double> rho;
@@ -920,8 +1022,27 @@ class Certifier {
           res.message = "cell node at rho = " + std::to_string(rj) + ": " + r.message;
           return res;
         }
+        // Outermost, proven (omega_cover.h): the pieces are monotone only
+        // where the COR columns carry no mass, so the range beyond the root
+        // is covered; a covering that does not close gives the range's end.
+        double root = r.root;
+        if (options_.cover) {
+          const NodeProblem::Side ps = upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower;
+          NodeCover problem(prob, ps, pieces, upper ? lp_hi_ : lp_lo_);
+          CoverOptions co;
+          co.tolerance = options_.tolerance;
+          co.max_lps = options_.cover_max_lps;
+          co.max_root_evaluations = options_.max_evaluations;
+          const CoverResult c = cover_beyond(problem, prover_, upper ? RootEnd::Upper : RootEnd::Lower, root,
+                                             upper ? to : from, problem.jumps(), search.tolerance, co);
+          evals += c.lps;
+          root = c.end;
+          ++out.covers;
+          out.cover_lps += c.lps;
+          if (!c.proven) ++out.unproven_covers;
+        }
         const double before = to - from;
-        (upper ? U : Lo) = r.root;
+        (upper ? U : Lo) = root;
         const double after = upper ? U - pt_hi : pt_lo - Lo;
         if (!(after < kLiftPassShrink * before)) break;  // the range no longer shrinks much
       }
@@ -981,6 +1102,7 @@ class Certifier {
   std::vector<BoundStatus> point_status_;
   double d_ = 0, R_cor_ = 0;
   ThreeRowSimplex lp_hi_, lp_lo_;
+  CoverProver prover_;  // the node coverings' relaxation LP (warm between nodes)
   // Kept so that their arrays (a dozen per point) are allocated once per task,
   // not per node and cell: prepare() rewrites every element it reads.
   NodeProblem node_problem_, end_problem_[2];

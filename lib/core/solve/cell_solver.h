@@ -163,12 +163,20 @@ struct CellOptions {
   // value at the cell's ends): spike_levels + 1 more levels between the
   // point values (see the header); 0: none.
   int spike_levels = 16;
+  // Prove every node root outermost by the omega covering (omega_cover.h):
+  // the node relaxation is monotone on a piece only where its COR columns
+  // carry no mass. false: the monotone scan alone (for tests of that gap).
+  bool cover = true;
+  int cover_max_lps = 5000;  // per node root; beyond it the root is its search range's end
 };
 
 struct CellCertificate {
   std::vector<double> rho;        // the cell grid: the input grid plus the nodes refinement added
   std::vector<CellResult> cells;  // size rho.size() - 1; cell c is [rho[c], rho[c+1]]
   long evaluations = 0;           // LP solves
+  long covers = 0;                // node roots covered (omega_cover.h)
+  long cover_lps = 0;             // LP solves of the coverings (counted in evaluations too)
+  long unproven_covers = 0;       // coverings that hit their work limit (their root is the range's end)
   std::string message;            // first failure, empty when every cell is Ok or infeasible
 };
 

@@ -22,14 +22,24 @@ std::vector<std::string> FastOptions::validate() const {
           "must be 0 (off) or in 2..64");
   r.check(coarse_min_points >= 16 && coarse_min_points <= 100000000, "coarse_min_points", coarse_min_points,
           "must be in 16..1e8");
+  r.check(cover_max_lps >= 1 && cover_max_lps <= 100000000, "cover_max_lps", cover_max_lps, "must be in 1..1e8");
   r.check(coarse_tolerance >= 1e-12 && coarse_tolerance <= 0.1, "coarse_tolerance", coarse_tolerance,
           "must be in [1e-12, 0.1] (relative to the bisector bracket)");
   return r.take();
 }
 
-FastSolver::FastSolver(const FastOptions& options) : options_(options) {
+namespace {
+CoverOptions cover_options(const FastOptions& options) {
   if (const auto broken = options.validate(); !broken.empty()) throw std::invalid_argument(options::joined(broken));
+  CoverOptions c;
+  c.tolerance = options.tolerance;
+  c.max_lps = options.cover_max_lps;
+  c.max_root_evaluations = options.max_evaluations;
+  return c;
 }
+}  // namespace
+
+FastSolver::FastSolver(const FastOptions& options) : options_(options), cover_(cover_options(options)) {}
 namespace {
 // The moment pass over the support points (the hot loop, ~40% of a solve):
 // one clone per vector width, picked at load time (ifunc). Bit-identical in
@@ -317,15 +327,36 @@ BoundResult FastSolver::solve(const mechanics::SupportSet& set, double rho) {
       (fine_.lower.seen == 0 || fine_.upper.seen == 0))
     seed_from_coarse(fp, rho, result.coarse_evaluations, result.certified_scans);
   BoundStatus failure = BoundStatus::Ok;
-  const double lo =
-      solve_end(fine_, Which::Lower, fp, options_.tolerance, result.evaluations, result.certified_scans, failure,
-                result.message);
-  if (failure == BoundStatus::Ok) fine_.lower.record(rho, lo / fp.scale);
+  // Each end: the monotone search, then the covering proof beyond it (which
+  // may move it outwards); the proven end is what the next solve extrapolates from.
+  auto proven_end = [&](Which which) {
+    double w = solve_end(fine_, which, fp, options_.tolerance, result.evaluations, result.certified_scans, failure,
+                         result.message);
+    if (failure != BoundStatus::Ok) return 0.0;
+    End& end = fine_.end(which);
+    if (options_.cover) {
+      int basis[3];
+      const Eigen::Vector3d duals = end.lp.duals();
+      const bool have = end.lp.basis_columns(basis);
+      const CoverResult c = cover_.cover(fp, which == Which::Lower ? RootEnd::Lower : RootEnd::Upper, w / fp.scale,
+                                         have ? &duals : nullptr, &end.lp);
+      result.cover_lps += c.lps;
+      result.cover_certified += c.certified;
+      result.cover_moves += c.moves;
+      if (!c.ok) {
+        failure = BoundStatus::Failed;
+        result.message = c.message;
+        return 0.0;
+      }
+      result.proven = result.proven && c.proven;
+      w = c.end * fp.scale;
+    }
+    end.record(rho, w / fp.scale);
+    return w;
+  };
+  const double lo = proven_end(Which::Lower);
   double hi = 0.0;
-  if (failure == BoundStatus::Ok)
-    hi = solve_end(fine_, Which::Upper, fp, options_.tolerance, result.evaluations, result.certified_scans, failure,
-                   result.message);
-  if (failure == BoundStatus::Ok) fine_.upper.record(rho, hi / fp.scale);
+  if (failure == BoundStatus::Ok) hi = proven_end(Which::Upper);
   if (failure != BoundStatus::Ok) {
     result.status = failure;
     if (failure == BoundStatus::InfeasibleClass)

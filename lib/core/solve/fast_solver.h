@@ -42,6 +42,13 @@
 // average). The decision is the one the LP would take, so the bounds are
 // unchanged (SolverProperties.ScanCertificatesTakeTheDecisionsTheLpWouldTake).
 //
+// Outermost, proven: the scan above finds the outermost root only where m is
+// monotone on each piece, which the COR columns break wherever the COR is
+// inside (their position and moments move with omega). So each end is then
+// handed to the covering of omega_cover.h, which proves that no omega between
+// it and the bracket end is feasible, moving the end outwards where it finds
+// one that is (FastOptions::cover).
+//
 // Termination: the bracket [a, b] (F(a) >= 0 >= F(b), both established by an
 // evaluation or analytically at omega = 0) is narrower than `tolerance`;
 // Newton steps shorter than the tolerance are lengthened by a quarter
@@ -58,6 +65,7 @@
 #include "mechanics/support_set.h"
 #include "solve/bound_result.h"
 #include "solve/frame_problem.h"
+#include "solve/omega_cover.h"
 #include "solve/three_row_simplex.h"
 
 #include <cmath>
@@ -80,6 +88,11 @@ struct FastOptions {
   // scan prove its sign (see weak_dual_bound.h); the result is the same
   // either way, only the cost differs (false: every scan solves its LP).
   bool scan_certificates = true;
+  // Prove each end outermost by the omega covering (omega_cover.h): false
+  // gives the monotone searches' ends alone, which can miss feasible pieces
+  // where the COR carries mass (for tests and benches of that gap).
+  bool cover = true;
+  int cover_max_lps = 20000;  // per end; beyond it the end is the bracket end (BoundResult::proven = false)
   // Every broken rule as "FastOptions::field = value: rule" (empty: valid);
   // the FastSolver constructor throws std::invalid_argument with all of them.
   std::vector<std::string> validate() const;
@@ -149,6 +162,7 @@ class FastSolver {
 
   FastOptions options_;
   Level fine_, coarse_;
+  OmegaCover cover_;
 };
 
 }  // namespace pullbounds::solve

@@ -1,6 +1,8 @@
 // One of the CGAL translation units: convex hull in 3-D and the exact LP solver.
 #include "solve/reference_solver.h"
 
+#include "solve/omega_cover.h"
+
 #include "solve/exact_lp.h"
 
 #include "mechanics/moment.h"
@@ -272,6 +274,26 @@ BoundResult solve_reference(const mechanics::SupportSet& set, double rho,
       lo = bisect_side(bps[i] - delta, left, -1);
     }
     break;
+  }
+  if (options.cover) {
+    CoverOptions co;
+    co.tolerance = options.tolerance;
+    co.max_lps = options.cover_max_lps;
+    OmegaCover cover(co);
+    for (const RootEnd which : {RootEnd::Lower, RootEnd::Upper}) {
+      double& end = which == RootEnd::Lower ? lo : hi;
+      const CoverResult c = cover.cover(fp, which, end);
+      result.cover_lps += c.lps;
+      result.cover_certified += c.certified;
+      result.cover_moves += c.moves;
+      if (!c.ok) {
+        result.status = BoundStatus::Failed;
+        result.message = c.message;
+        return result;
+      }
+      result.proven = result.proven && c.proven;
+      end = c.end;
+    }
   }
   result.omega_lo = lo;
   result.omega_hi = hi;

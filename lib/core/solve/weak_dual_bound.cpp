@@ -6,6 +6,94 @@
 
 namespace pullbounds::solve {
 
+namespace {
+
+constexpr double kInfCap = std::numeric_limits<double>::infinity();
+constexpr int kLanes = 8;  // independent accumulators: the loops vectorise (any order is covered, see the header)
+
+// Pass 1 over the uncapped columns (u_j = +inf): the smallest reduced cost
+// (<= 0) and the largest operand sum; also counts the capped columns
+// (0 < u_j < inf). Branch-free, one clone per vector width.
+struct UncappedScan {
+  double d_min = 0.0, s_max = 0.0;
+  long capped = 0;
+};
+__attribute__((target_clones("avx512f", "avx2", "default")))
+UncappedScan scan_uncapped(const double* cost, const double* x, const double* y, const double* up, int n, double pi0,
+                           double pi1, double pi2) {
+  double dmin[kLanes] = {}, smax[kLanes] = {};
+  long capped[kLanes] = {};
+  int j = 0;
+  for (; j + kLanes <= n; j += kLanes)
+    for (int l = 0; l < kLanes; ++l) {
+      const int k = j + l;
+      const bool open = up[k] == kInfCap;
+      const double d = cost[k] - pi0 - pi1 * x[k] - pi2 * y[k];
+      const double s = std::abs(cost[k]) + std::abs(pi0) + std::abs(pi1 * x[k]) + std::abs(pi2 * y[k]);
+      const double dd = open ? d : 0.0, ss = open ? s : 0.0;
+      dmin[l] = dd < dmin[l] ? dd : dmin[l];
+      smax[l] = ss > smax[l] ? ss : smax[l];
+      capped[l] += (up[k] > 0.0 && up[k] < kInfCap) ? 1 : 0;
+    }
+  UncappedScan out;
+  for (; j < n; ++j) {
+    const bool open = up[j] == kInfCap;
+    const double d = cost[j] - pi0 - pi1 * x[j] - pi2 * y[j];
+    const double s = std::abs(cost[j]) + std::abs(pi0) + std::abs(pi1 * x[j]) + std::abs(pi2 * y[j]);
+    if (open) {
+      out.d_min = std::min(out.d_min, d);
+      out.s_max = std::max(out.s_max, s);
+    }
+    out.capped += (up[j] > 0.0 && up[j] < kInfCap) ? 1 : 0;
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    out.d_min = std::min(out.d_min, dmin[l]);
+    out.s_max = std::max(out.s_max, smax[l]);
+    out.capped += capped[l];
+  }
+  return out;
+}
+
+// Pass 2 over the capped columns: sum u_j min(0, d_j) and sum u_j (|c_j| +
+// |pi0| + |pi1 x_j| + |pi2 y_j|); a column fixed at 0, an uncapped one or a
+// NaN cap counts with weight 0. Also counts the uncapped columns.
+struct CappedSum {
+  double value = 0.0, total = 0.0;
+  long uncapped = 0;
+};
+__attribute__((target_clones("avx512f", "avx2", "default")))
+CappedSum sum_capped(const double* cost, const double* x, const double* y, const double* up, int n, double pi0,
+                     double pi1, double pi2) {
+  double v[kLanes] = {}, t[kLanes] = {};
+  long open[kLanes] = {};
+  int j = 0;
+  for (; j + kLanes <= n; j += kLanes)
+    for (int l = 0; l < kLanes; ++l) {
+      const int k = j + l;
+      const double cap = up[k] > 0.0 && up[k] < kInfCap ? up[k] : 0.0;
+      const double d = cost[k] - pi0 - pi1 * x[k] - pi2 * y[k];
+      v[l] += cap * (d < 0.0 ? d : 0.0);
+      t[l] += cap * (std::abs(cost[k]) + std::abs(pi0) + std::abs(pi1 * x[k]) + std::abs(pi2 * y[k]));
+      open[l] += up[k] == kInfCap ? 1 : 0;
+    }
+  CappedSum out;
+  for (; j < n; ++j) {
+    const double cap = up[j] > 0.0 && up[j] < kInfCap ? up[j] : 0.0;
+    const double d = cost[j] - pi0 - pi1 * x[j] - pi2 * y[j];
+    out.value += cap * std::min(0.0, d);
+    out.total += cap * (std::abs(cost[j]) + std::abs(pi0) + std::abs(pi1 * x[j]) + std::abs(pi2 * y[j]));
+    out.uncapped += up[j] == kInfCap ? 1 : 0;
+  }
+  for (int l = 0; l < kLanes; ++l) {
+    out.value += v[l];
+    out.total += t[l];
+    out.uncapped += open[l];
+  }
+  return out;
+}
+
+}  // namespace
+
 WeakDualBound weak_dual_bound(const ThreeRowSimplex::Columns& columns, const double* cost, const Eigen::Vector3d& b,
                               const Eigen::Vector3d& pi) {
   using Caps = ThreeRowSimplex::Columns::Caps;
@@ -16,50 +104,33 @@ WeakDualBound weak_dual_bound(const ThreeRowSimplex::Columns& columns, const dou
   const double* up = columns.upper;
   double pi0 = pi[0];
   const double pi1 = pi[1], pi2 = pi[2];
-  // Uncapped columns: lower pi0 until every one of them has d_j >= 0 exactly
-  // (see the header; the allowance covers the rounding of d_j and of pi0).
+  // Pass 1 unless every column is known capped: lower pi0 until every
+  // uncapped column has d_j >= 0 exactly (see the header; the allowance
+  // covers the rounding of d_j and of pi0).
+  bool need_capped = true;
   if (columns.caps != Caps::Boxed) {
-    double d_min = 0.0, s_max = 0.0;
-    for (int j = 0; j < n; ++j) {
-      if (!(up[j] > 0.0) || std::isfinite(up[j])) continue;
-      const double d = cost[j] - pi0 - pi1 * x[j] - pi2 * y[j];
-      d_min = std::min(d_min, d);
-      s_max = std::max(s_max, std::abs(cost[j]) + std::abs(pi0) + std::abs(pi1 * x[j]) + std::abs(pi2 * y[j]));
-    }
-    if (d_min < 0.0 || s_max > 0.0) pi0 = pi0 + d_min - 16.0 * u * (s_max + std::abs(pi0) + std::abs(d_min));
+    const UncappedScan scan = scan_uncapped(cost, x, y, up, n, pi0, pi1, pi2);
+    if (scan.d_min < 0.0 || scan.s_max > 0.0)
+      pi0 = pi0 + scan.d_min - 16.0 * u * (scan.s_max + std::abs(pi0) + std::abs(scan.d_min));
+    need_capped = scan.capped > 0;
   }
   double value =
       pi0 * b[0] + (pi1 * b[1] - std::abs(pi1) * columns.range_x) + (pi2 * b[2] - std::abs(pi2) * columns.range_y);
   double total = std::abs(pi0 * b[0]) + std::abs(pi1) * (std::abs(b[1]) + columns.range_x) +
                  std::abs(pi2) * (std::abs(b[2]) + columns.range_y);
-  int terms = 3;
-  {
-    // Four partial sums (independent add chains; the error bound holds for
-    // any order of summation).
-    double v[4] = {0.0, 0.0, 0.0, 0.0}, t[4] = {0.0, 0.0, 0.0, 0.0};
-    int uncapped = 0;
-    auto term = [&](int j, int lane) {
-      uncapped += up[j] == std::numeric_limits<double>::infinity();
-      // Branch-free: a column fixed at 0, an uncapped one (settled above) or
-      // a NaN cap counts with weight 0.
-      const double cap = up[j] > 0.0 && up[j] < std::numeric_limits<double>::infinity() ? up[j] : 0.0;
-      const double d = cost[j] - pi0 - pi1 * x[j] - pi2 * y[j];
-      v[lane] += cap * std::min(0.0, d);
-      t[lane] += cap * (std::abs(cost[j]) + std::abs(pi0) + std::abs(pi1 * x[j]) + std::abs(pi2 * y[j]));
-    };
-    int j = 0;
-    for (; j + 4 <= n; j += 4)
-      for (int lane = 0; lane < 4; ++lane) term(j + lane, lane);
-    for (; j < n; ++j) term(j, 0);
-    if (uncapped > 0 && columns.caps == Caps::Boxed) {
+  // Every column counts as a term of the margin, whether or not pass 2 runs
+  // (a column with weight 0 adds 0 exactly).
+  const int terms = 3 + n;
+  if (need_capped) {
+    const CappedSum sum = sum_capped(cost, x, y, up, n, pi0, pi1, pi2);
+    if (sum.uncapped > 0 && columns.caps == Caps::Boxed) {
       // The hint was wrong: the first pass is needed after all.
       ThreeRowSimplex::Columns checked = columns;
       checked.caps = Caps::Check;
       return weak_dual_bound(checked, cost, b, pi);
     }
-    value += (v[0] + v[1]) + (v[2] + v[3]);
-    total += (t[0] + t[1]) + (t[2] + t[3]);
-    terms += n;
+    value += sum.value;
+    total += sum.total;
   }
   return {value, 2.0 * (terms + 8) * u * total, pi0};
 }
