@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(pullbounds_test_support STATIC support/random_cases.cpp support/bound_checks.cpp)
+add_library(pullbounds_test_support STATIC support/random_cases.cpp support/bound_checks.cpp support/cor_oracle.cpp)
 target_include_directories(pullbounds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_test_support PUBLIC pullbounds::core GTest::gtest)
 
@@ -48,6 +48,7 @@ pullbounds_add_test(atomic_output_test)
 pullbounds_add_test(fuzz_test)
 pullbounds_add_test(solver_properties_test)
 pullbounds_add_test(cell_solver_test)
+pullbounds_add_test(omega_cover_test)
 pullbounds_add_test(cell_domination_test)
 pullbounds_add_test(outer_bound_test)
 pullbounds_add_test(dual_qp_test)

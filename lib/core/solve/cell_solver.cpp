@@ -8,6 +8,7 @@
 #include "solve/monotone_root.h"
 #include "solve/omega_cover.h"
 #include "solve/three_row_simplex.h"
+#include "solve/weak_dual_bound.h"
 
 #include <algorithm>
 #include <array>
@@ -900,9 +901,11 @@ class Certifier {
       level.erase(std::unique(level.begin(), level.end()), level.end());
       if (!(level.back() < ymax)) continue;
       // Level k carries the lifts of its own omega interval [y_k, y_k+1]
-      // (y_n = ymax), inside one COR piece at each end: there the relaxation
-      // is non-increasing (lifts constant, as for the node problems), so
-      // C_t(y_k) < 0 proves m_max < 0 on [y_k, y_k+1] at rho_t. A level holds
+      // (y_n = ymax), inside one COR piece at each end: on a COR-free piece
+      // the relaxation is non-increasing (lifts constant, as for the node
+      // problems), so C_t(y_k) < 0 proves m_max < 0 on [y_k, y_k+1] at
+      // rho_t; on a piece with the COR columns the end value is the interval
+      // relaxation's bound over [y_k, y_k+1] instead (omega_cover.h). A level holds
       // at t only if every level above it does too (affine_majorant's chain),
       // and above ymax the node relaxations hold: so omega_hi(rho_t) <= y_k.
       // Narrow intervals keep the lifts small where the COR passes a support
@@ -931,8 +934,18 @@ class Certifier {
         for (int e = 0; e < 2 && ok && one_piece; ++e) {
           const double L = ends[e].fp.scale;
           ends[e].prob.set_range(from * L, to * L);
-          const RootEval ev = ends[e].prob.evaluate(upper ? lp_hi_ : lp_lo_, ps, sigma * y0 * L, cor[e]);
           ++out.evaluations;
+          if (cor[e] && options_.cover) {
+            // With the COR columns in, the end problem need not be monotone on
+            // [from, to] (omega_cover.h): the value that bounds it there is
+            // the interval relaxation's, from weak duality (min form V <=
+            // sigma-oriented -value on the whole interval).
+            double v = 0.0;
+            ok = relaxed_bound(ends[e].prob, ps, from * L, to * L, v);
+            value[e] = -v * L;
+            continue;
+          }
+          const RootEval ev = ends[e].prob.evaluate(upper ? lp_hi_ : lp_lo_, ps, sigma * y0 * L, cor[e]);
           ok = ev.ok;
           value[e] = sigma * ev.value * L;  // scaled moments are metres / L
         }
@@ -959,6 +972,18 @@ class Certifier {
     // Kind: sine when a side still has the sine form (constant = 0), else affine.
     const bool sine_left = (r.upper.constant == 0.0 && r.upper.sine != 0.0) || (r.lower.constant == 0.0 && r.lower.sine != 0.0);
     r.kind = sine_left ? CellKind::Sine : CellKind::Affine;
+  }
+
+  // A proven lower bound v of the min-form interval relaxation of `prob` on
+  // the scaled [a, b] (NodeProblem::relaxation, COR columns in): weak
+  // duality with the duals of its LP. False when the LP fails.
+  bool relaxed_bound(NodeProblem& prob, NodeProblem::Side side, double a, double b, double& v) {
+    CoverProblem::Relaxation r;
+    if (!prob.relaxation(side, a, b, true, r)) return false;
+    if (affine_lp_.solve(r.columns, r.cost, r.rhs) != ThreeRowSimplex::Status::Optimal) return false;
+    const WeakDualBound bound = weak_dual_bound(r.columns, r.cost, r.rhs, affine_lp_.duals());
+    v = bound.value - bound.margin;
+    return true;
   }
 
   // Node j's two relaxed roots. The lifts need only hold on the omega range
@@ -1103,6 +1128,7 @@ class Certifier {
   double d_ = 0, R_cor_ = 0;
   ThreeRowSimplex lp_hi_, lp_lo_;
   CoverProver prover_;  // the node coverings' relaxation LP (warm between nodes)
+  ThreeRowSimplex affine_lp_;  // the affine levels' interval relaxations
   // Kept so that their arrays (a dozen per point) are allocated once per task,
   // not per node and cell: prepare() rewrites every element it reads.
   NodeProblem node_problem_, end_problem_[2];

@@ -47,11 +47,16 @@
 //   between the point values at the node's grid points (the relaxed root
 //   lies beyond them) and the outer bound found so far; each pass's root
 //   narrows that range for the next (see solve_node in the .cpp).
-//   Root search valid for the relaxation: Mbar_j is non-increasing on each
-//   piece between those breakpoints (lifts are constants in omega; the COR
-//   columns behave as in the point problem, SPEC 4), so the pieces are
+//   Root search valid for the relaxation: the lifted real columns are
+//   non-increasing in omega (lifts are constants), but the COR columns move
+//   with omega (positions R u_k, moments +-R, R = 1/|omega|), so Mbar_j is
+//   monotone on a piece only where they carry no mass. The pieces are
 //   scanned from the far end and the outermost sign change is bracketed to
-//   the tolerance; the returned value is the bracket's outer side.
+//   the tolerance (the bracket's outer side); then the omega range beyond it
+//   is covered by interval relaxations proven infeasible by weak duality
+//   (omega_cover.h; NodeProblem::relaxation in the .cpp), which moves the
+//   root outwards wherever a feasible omega lies beyond it
+//   (CellOptions::cover).
 //
 // Affine cells (both coefficients free), a tightening of constant cells. The
 //   constant bound max(root_j, root_j+1) is a staircase: where the curve has
@@ -63,12 +68,14 @@
 //     m_max(omega; rho) <= C_t(omega) = (1 - t) Mbar_a(omega) + t Mbar_b(omega)
 //   for omega in W (max of a sum <= sum of the maxima, the class being the
 //   same at both ends; COR columns carry constant moments, the same in both).
-//   On one COR piece both Mbar are non-increasing in omega, so C_t is too.
+//   On one COR-free piece both Mbar are non-increasing in omega, so C_t is too.
 //   Levels y_1 < ... < y_n below y_max (the constant bound): level k carries
 //   the lifts of its own omega interval W_k = [y_k, y_k+1] (y_n+1 = y_max),
 //   which must lie in one COR piece at each end (else the level holds
 //   nowhere); then C_t(y_k) < 0 proves m_max(omega; rho_t) < 0 on all of
-//   W_k. A level holds at t only where every level above it holds as well
+//   W_k, where an end's value is Mbar at y_k on a COR-free piece and, on a
+//   piece with the COR columns (not monotone there), the interval
+//   relaxation's weak-duality bound over all of W_k (omega_cover.h). A level holds at t only where every level above it holds as well
 //   (a chain: W_k, W_k+1, ..., up to y_max, and beyond y_max the node
 //   relaxations), and then omega_hi(rho_t) <= y_k. C_t(y_k) < 0 is linear in
 //   t, so each level's set is an interval of t and the chain intersects

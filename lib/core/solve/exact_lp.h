@@ -4,7 +4,8 @@
 // reference_solver.cpp so that CGAL's LP templates are instantiated in one
 // translation unit (each costs ~30 s of build).
 //
-//   minimise cost . x  s.t.  row_i . x (=, <=, >=) b_i,  x >= 0.
+//   minimise cost . x  s.t.  row_i . x (=, <=, >=) b_i,  0 <= x <= upper
+//   (upper empty: no upper bounds; an entry +inf: none on that column).
 // Thread-safe: no shared state.
 
 #include <optional>
@@ -25,6 +26,7 @@ struct ExactLp {
   };
   int columns = 0;
   std::vector<double> cost;  // size columns
+  std::vector<double> upper;  // empty, or size columns
   std::vector<Row> rows;
 };
 

@@ -8,7 +8,8 @@
 // b_known say so (an end not known is confirmed by one evaluation when the
 // bracket has shrunk onto it, and the bracket is moved outwards by its width
 // if the sign is wrong, at most `max_bracket_expansions` times). Terminates
-// when b - a <= tolerance with both signs established; a Newton step shorter
+// when b - a <= tolerance with both signs established (the tolerance raised
+// to kToleranceUlps ulps of the bracket where it is below that); a Newton step shorter
 // than half the tolerance is lengthened by kStraddleShare * tolerance towards
 // the side the sign of F(w) gives (not the step's: it may round to 0 next to
 // w), so that the root is straddled; steps never cross RootSearch::jumps.
@@ -22,7 +23,9 @@
 
 #include "solve/bound_result.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace pullbounds::solve {
@@ -32,6 +35,17 @@ namespace pullbounds::solve {
 inline constexpr double kNewtonContraction = 0.5;
 // Straddle: a converged Newton step is lengthened by this share of the tolerance.
 inline constexpr double kStraddleShare = 0.25;
+// The tolerance is never below this many units in the last place of the
+// bracket's larger end: a bracket narrower than a few ulps cannot shrink
+// (measured: a 1 mm object with the CoP 6 um from the contact has omega_hi
+// ~1.2e6 rad/m, where a 1e-10 rad/m tolerance is below one ulp).
+inline constexpr double kToleranceUlps = 16.0;
+
+// The tolerance a search on [a, b] can meet (see kToleranceUlps).
+inline double attainable_tolerance(double tolerance, double a, double b) {
+  return std::max(tolerance, kToleranceUlps * std::numeric_limits<double>::epsilon() *
+                                 std::max(std::abs(a), std::abs(b)));
+}
 
 enum class RootEnd { Lower, Upper };
 
@@ -86,7 +100,7 @@ template <class Evaluate>
 RootOutcome find_monotone_root(Evaluate&& evaluate, RootEnd which, double a, double b, bool a_known,
                                bool b_known, double guess, const RootSearch& search, int& evaluations) {
   RootOutcome out;
-  const double tol = search.tolerance;
+  const double tol = attainable_tolerance(search.tolerance, a, b);
   const double wend = b - a;
   double w = 0.5 * (a + b);
   if (guess > a && guess < b) w = guess;

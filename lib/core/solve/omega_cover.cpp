@@ -258,8 +258,10 @@ bool CoverProver::prove(CoverProblem& problem, RootEnd which, double a, double b
 }
 
 CoverResult cover_beyond(CoverProblem& problem, CoverProver& prover, RootEnd which, double root, double end,
-                         const std::vector<double>& jumps, double tol, const CoverOptions& options) {
+                         const std::vector<double>& jumps, double tolerance, const CoverOptions& options) {
   CoverResult out;
+  // Steps below a few ulps of the range would not move the frontier.
+  const double tol = attainable_tolerance(tolerance, root, end);
   const bool lower = which == RootEnd::Lower;
   const double E = end;
   const double dir = lower ? -1.0 : 1.0;

@@ -311,6 +311,8 @@ std::optional<double> solve_exact_lp(const ExactLp& in) {
                       : (in.rows[i].relation == ExactLp::Relation::LessEqual ? CGAL::SMALLER : CGAL::LARGER));
   }
   for (int j = 0; j < in.columns; ++j) lp.set_c(j, in.cost[static_cast<size_t>(j)]);
+  for (size_t j = 0; j < in.upper.size(); ++j)
+    if (std::isfinite(in.upper[j])) lp.set_u(static_cast<int>(j), true, in.upper[j]);
   CGAL::Quadratic_program_options options;
   options.set_pricing_strategy(kPricing);
   const Solution s = CGAL::solve_linear_program(lp, CGAL::Gmpzf(), options);

@@ -1,0 +1,297 @@
+// The covering proof beyond each end (omega_cover.h): break-it tests against
+// a slow independent method (support/cor_oracle.h: CGAL's exact LP with the
+// COR columns, moments written from the definitions). Where it is hardest:
+// the CoP from h/1000 to h from the contact, on a support point, on the
+// outline, press-pull weights 0.9 to 0.9999, rho next to 0 and pi, tiny
+// (~1 mm) and large (~1 m) objects, every class. A reported end is unsafe
+// when the oracle finds an omega beyond it with the feasible sign
+// (m_min <= 0 beyond omega_lo, m_max >= 0 beyond omega_hi).
+#include "geometry/cop_rules.h"
+#include "geometry/discretize.h"
+#include "geometry/shapes.h"
+#include "solve/fast_solver.h"
+#include "solve/frame_problem.h"
+#include "solve/omega_cover.h"
+#include "solve/reference_solver.h"
+#include "support/cor_oracle.h"
+#include "support/random_cases.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace pm = pullbounds::mechanics;
+namespace ps = pullbounds::solve;
+namespace pt = pullbounds::testing;
+namespace geometry = pullbounds::geometry;
+using pm::BoundClass;
+using pm::ClassKind;
+
+namespace {
+
+constexpr double kTol = 1e-10;
+// Distance beyond an end at which the oracle is consulted: the end's own
+// tolerance and a relative allowance for the rounding of the frame.
+double beyond(double omega) { return 4 * kTol + 1e-9 * std::abs(omega); }
+
+// The public example of docs/theory.md §4.3: MIT rect1 (90 mm square), 4 mm
+// grid, press-pull CoP at `weight` toward the contact (-0.009, -0.045).
+pm::SupportSet square_near_contact(double weight, const BoundClass& bc = {ClassKind::Exact, 1.0}) {
+  const geometry::Region r{geometry::rectangle(0.09, 0.09)};
+  const geometry::Vec2 contact(-0.009, -0.045);
+  const geometry::Vec2 cop = geometry::press_pull_cop(geometry::area_centroid(r), contact, weight);
+  return pm::make_support_set(geometry::discretize_support(r, 0.004), r, contact, cop, bc, {});
+}
+
+struct Verdict {
+  long probes = 0, unsafe = 0;
+  double worst = 0.0;  // rad/m beyond the reported end
+  std::string first;
+};
+
+// Probes the oracle beyond both ends: points just beyond (the steepest spot
+// of a step sits there) and random points out to the bracket end.
+void probe(const pm::SupportSet& set, double rho, double lo, double hi, std::mt19937_64& rng, int random_probes,
+           Verdict& v, const std::string& what, int grid_probes = 0) {
+  const pt::CorOracle oracle(set, rho);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int side = 0; side < 2; ++side) {
+    const bool upper = side == 1;
+    const double end = upper ? hi : lo;
+    const double edge = upper ? oracle.bracket_hi() : oracle.bracket_lo();
+    const double start = end + (upper ? 1.0 : -1.0) * beyond(end);
+    if (upper ? start >= edge : start <= edge) continue;  // nothing left beyond the end
+    std::vector<double> omegas{start, end + (upper ? 1.0 : -1.0) * (1e-6 + 1e-6 * std::abs(end)), edge};
+    for (int k = 0; k < random_probes; ++k) omegas.push_back(start + u(rng) * (edge - start));
+    for (int k = 1; k < grid_probes; ++k) omegas.push_back(start + (edge - start) * k / grid_probes);
+    for (double w : omegas) {
+      if (upper ? !(w > start - 1e-300 && w <= edge) : !(w < start + 1e-300 && w >= edge)) continue;
+      const std::optional<double> m = oracle.extreme(w, upper);
+      ASSERT_TRUE(m.has_value()) << what << ": oracle found the class empty";
+      ++v.probes;
+      const bool feasible_sign = upper ? *m >= 0.0 : *m <= 0.0;
+      if (feasible_sign) {
+        ++v.unsafe;
+        const double by = std::abs(w - end);
+        if (by > v.worst) v.worst = by;
+        if (v.first.empty()) {
+          char buf[256];
+          std::snprintf(buf, sizeof buf, " rho %.17g: %s %.12g, oracle %s(%.12g) = %.3g", rho,
+                        upper ? "omega_hi" : "omega_lo", end, upper ? "m_max" : "m_min", w, *m);
+          v.first = what + buf;
+        }
+      }
+    }
+  }
+}
+
+geometry::Vec2 toward(const geometry::Vec2& from, const geometry::Vec2& to, double distance) {
+  return from + distance * (to - from) / (to - from).norm();
+}
+
+pm::SupportSet scaled(const pm::SupportSet& s0, double k) {
+  pm::SupportSet s = s0;
+  for (auto& p : s.points) p *= k;
+  for (auto& poly : s.cor_region)
+    for (auto& q : poly.vertices) q *= k;
+  s.contact *= k;
+  s.cop *= k;
+  return s;
+}
+
+}  // namespace
+
+TEST(OmegaCover, PublicExampleEndsAreTheOraclesAndTheMonotoneSearchMissesIt) {
+  const pm::SupportSet set = square_near_contact(0.99);
+  const double rho = 0.14;
+  const pt::CorOracle oracle(set, rho);
+  // The far piece of docs/theory.md §4.3 exists in the oracle: m_min < 0 at -400.
+  ASSERT_LT(*oracle.extreme(-400.0, false), 0.0);
+  ASSERT_GT(*oracle.extreme(-430.0, false), 0.0);
+  ps::FastOptions off{kTol};
+  off.cover = false;
+  const ps::BoundResult monotone = ps::FastSolver(off).solve(set, rho);
+  ps::ReferenceOptions paper;
+  paper.cover = false;
+  const ps::BoundResult algorithm1 = ps::solve_reference(set, rho, paper);
+  // The gap itself (so this test can fail): both monotone searches stop early.
+  EXPECT_GT(monotone.omega_lo, -300.0);
+  EXPECT_GT(algorithm1.omega_lo, -300.0);
+  const ps::BoundResult fast = ps::FastSolver(ps::FastOptions{kTol}).solve(set, rho);
+  const ps::BoundResult ref = ps::solve_reference(set, rho);
+  for (const ps::BoundResult& r : {fast, ref}) {
+    ASSERT_EQ(r.status, ps::BoundStatus::Ok);
+    EXPECT_TRUE(r.proven);
+    EXPECT_LE(r.omega_lo, -429.8);
+    EXPECT_GE(r.omega_lo, -429.9);  // tight: the oracle's sign change is at -429.835
+    EXPECT_GE(r.cover_moves, 1);
+  }
+  // Tight to the tolerance: the oracle has m_min <= 0 just inside the end.
+  EXPECT_LE(*oracle.extreme(fast.omega_lo + 1e-6, false), 0.0);
+  std::mt19937_64 rng(1);
+  Verdict v;
+  probe(set, rho, fast.omega_lo, fast.omega_hi, rng, 12, v, "fast", 64);
+  probe(set, rho, ref.omega_lo, ref.omega_hi, rng, 12, v, "reference", 16);
+  EXPECT_EQ(v.unsafe, 0) << v.first;
+  Verdict before;
+  probe(set, rho, monotone.omega_lo, monotone.omega_hi, rng, 12, before, "monotone", 64);
+  EXPECT_GT(before.unsafe, 0);  // the oracle sees the gap the covering closes
+}
+
+TEST(OmegaCover, NoUnsafeEndNearTheContactOverRandomPolygons) {
+  // The CoP at h/1000 .. h from the contact, toward the centroid; every
+  // class; rho random, next to 0 and pi, and 0.14; three object scales.
+  std::mt19937_64 rng(20261224);
+  Verdict after, before;
+  long solves = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    pt::RandomCase c = pt::random_case(seed, 60);
+    const geometry::Vec2 centroid = geometry::area_centroid(c.outline);
+    for (double share : {1e-3, 1e-2, 0.1, 1.0}) {
+      c.cop = toward(c.contact, centroid, share * c.grid_spacing);
+      if (!geometry::contains(c.outline, c.cop)) continue;
+      for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5},
+                                   BoundClass{ClassKind::Peshkin, 1.0}}) {
+        const double k = std::array<double, 3>{1.0, 1e-3 / 0.05, 1.0 / 0.05}[(seed + static_cast<int>(bc.kind)) % 3];
+        const pm::SupportSet set = scaled(pt::support_set(c, bc), k);
+        std::uniform_real_distribution<double> u(-M_PI, M_PI);
+        for (double rho : {u(rng), 1e-8, M_PI - 1e-8, 0.14}) {
+          const ps::BoundResult fast = ps::FastSolver(ps::FastOptions{kTol}).solve(set, rho);
+          if (fast.status == ps::BoundStatus::InfeasibleClass) continue;
+          ASSERT_EQ(fast.status, ps::BoundStatus::Ok) << fast.message << " seed " << seed << " d/h " << share << " "
+                                                      << bc.to_string() << " scale " << k << " rho " << rho;
+          ++solves;
+          const std::string what = "seed " + std::to_string(seed) + " d/h " + std::to_string(share) + " " +
+                                   bc.to_string() + " scale " + std::to_string(k);
+          probe(set, rho, fast.omega_lo, fast.omega_hi, rng, 3, after, what);
+          ps::FastOptions off{kTol};
+          off.cover = false;
+          const ps::BoundResult monotone = ps::FastSolver(off).solve(set, rho);
+          probe(set, rho, monotone.omega_lo, monotone.omega_hi, rng, 3, before, what);
+        }
+      }
+    }
+  }
+  std::printf("near-contact random polygons: %ld solves, %ld oracle probes, unsafe %ld (without the covering: %ld, "
+              "worst %.3g rad/m)\n",
+              solves, after.probes, after.unsafe, before.unsafe, before.worst);
+  EXPECT_GT(solves, 100);
+  EXPECT_EQ(after.unsafe, 0) << after.first;
+}
+
+TEST(OmegaCover, NoUnsafeEndAtPressPullWeightsUpTo09999) {
+  std::mt19937_64 rng(7);
+  Verdict after;
+  for (double weight : {0.9, 0.99, 0.999, 0.9999})
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.25}}) {
+      const pm::SupportSet set = square_near_contact(weight, bc);
+      for (double rho : {0.14, 1.2, 2.5, -0.7}) {
+        const ps::BoundResult r = ps::FastSolver(ps::FastOptions{kTol}).solve(set, rho);
+        if (r.status == ps::BoundStatus::InfeasibleClass) continue;
+        ASSERT_EQ(r.status, ps::BoundStatus::Ok) << r.message;
+        probe(set, rho, r.omega_lo, r.omega_hi, rng, 2, after,
+              "weight " + std::to_string(weight) + " " + bc.to_string());
+      }
+    }
+  EXPECT_EQ(after.unsafe, 0) << after.first;
+}
+
+TEST(OmegaCover, CopOnASupportPointOnTheOutlineAndOnThePullLine) {
+  std::mt19937_64 rng(11);
+  Verdict after;
+  for (uint64_t seed = 5; seed <= 7; ++seed) {
+    pt::RandomCase c = pt::random_case(seed, 60);
+    // The support point nearest the contact (not the contact itself), and a
+    // point of the outline one grid step along it from its first vertex.
+    geometry::Vec2 nearest = c.support[0];
+    for (const auto& p : c.support)
+      if ((p - c.contact).norm() > 1e-9 && (p - c.contact).norm() < (nearest - c.contact).norm()) nearest = p;
+    const geometry::Vec2 on_outline = geometry::point_at_arc_length(c.outline[0], c.grid_spacing);
+    for (const geometry::Vec2& cop : {nearest, on_outline}) {
+      if ((cop - c.contact).norm() < 1e-9) continue;
+      c.cop = cop;
+      for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Peshkin, 1.0}}) {
+        const pm::SupportSet set = pt::support_set(c, bc);
+        for (double rho : {0.0, 0.3, -2.0, M_PI}) {
+          const ps::BoundResult r = ps::FastSolver(ps::FastOptions{kTol}).solve(set, rho);
+          ASSERT_NE(r.status, ps::BoundStatus::Failed) << r.message;
+          if (r.status != ps::BoundStatus::Ok) continue;
+          if (rho == 0.0) {
+            EXPECT_EQ(r.omega_lo, 0.0);  // CoP on the pull line: Omega = {0}
+            EXPECT_EQ(r.omega_hi, 0.0);
+            continue;
+          }
+          probe(set, rho, r.omega_lo, r.omega_hi, rng, 2, after, "seed " + std::to_string(seed));
+        }
+      }
+    }
+  }
+  EXPECT_EQ(after.unsafe, 0) << after.first;
+}
+
+TEST(OmegaCover, ABoundDoesNotDependOnTheOtherRhoOfTheCall) {
+  // Ascending, descending and one fresh solver per rho: the covering proves
+  // each end outermost, so the answers agree to the tolerance (steps over
+  // unprovable stretches included), where warm starts used to land in
+  // different pieces (thousands of rad/m apart on this configuration).
+  const pm::SupportSet set = square_near_contact(0.99);
+  std::vector<double> rho;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (int k = 0; k < 120; ++k) rho.push_back(u(rng));
+  std::sort(rho.begin(), rho.end());
+  ps::FastSolver up(ps::FastOptions{kTol}), down(ps::FastOptions{kTol});
+  std::vector<ps::BoundResult> asc, desc(rho.size());
+  for (double r : rho) asc.push_back(up.solve(set, r));
+  for (size_t k = rho.size(); k-- > 0;) desc[k] = down.solve(set, rho[k]);
+  double worst = 0.0;
+  for (size_t k = 0; k < rho.size(); ++k) {
+    const ps::BoundResult single = ps::FastSolver(ps::FastOptions{kTol}).solve(set, rho[k]);
+    for (const ps::BoundResult* r : {&asc[k], &desc[k]}) {
+      ASSERT_EQ(r->status, ps::BoundStatus::Ok);
+      const double slack = 4 * kTol + 1e-9 * std::abs(single.omega_lo) + 1e-9 * std::abs(single.omega_hi);
+      const double d = std::max(std::abs(r->omega_lo - single.omega_lo), std::abs(r->omega_hi - single.omega_hi));
+      worst = std::max(worst, d);
+      EXPECT_LE(d, slack) << "rho " << rho[k];
+    }
+  }
+  std::printf("array vs single, ascending vs descending: worst %.3g rad/m over %zu rho\n", worst, rho.size());
+}
+
+TEST(OmegaCover, IntervalProofsNeverCoverAFeasibleOmega) {
+  // prove_interval is the certificate itself: on random intervals of the
+  // public example's bracket, whenever it claims an interval, the oracle
+  // must find the infeasible sign at random omegas inside it.
+  const pm::SupportSet set = square_near_contact(0.99);
+  const double rho = 0.14;
+  const ps::FrameProblem fp = ps::make_frame_problem(set, rho);
+  const pt::CorOracle oracle(set, rho);
+  ps::OmegaCover cover;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double A = oracle.bracket_lo();
+  int proven = 0, checked = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double a = A * u(rng), width = std::abs(A) * std::pow(10.0, -6.0 * u(rng));
+    const double lo = std::max(A, a - width), hi = std::min(-1e-9, a);
+    if (!(lo < hi)) continue;
+    for (const pullbounds::solve::RootEnd which : {ps::RootEnd::Lower, ps::RootEnd::Upper}) {
+      if (!cover.prove_interval(fp, which, lo * fp.scale, hi * fp.scale)) continue;
+      ++proven;
+      for (double t : {0.0, u(rng), 1.0}) {
+        const double w = lo + t * (hi - lo);
+        const double m = *oracle.extreme(w, which == ps::RootEnd::Upper);
+        ++checked;
+        if (which == ps::RootEnd::Lower)
+          EXPECT_GT(m, 0.0) << "[" << lo << ", " << hi << "] at " << w;
+        else
+          EXPECT_LT(m, 0.0) << "[" << lo << ", " << hi << "] at " << w;
+      }
+    }
+  }
+  EXPECT_GT(proven, 10);
+  std::printf("interval proofs: %d proven, %d oracle checks\n", proven, checked);
+}
