@@ -9,6 +9,8 @@
 #include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
 #include "geometry/shapes.h"
+#include "solve/cell_solver.h"
+#include "online/online_object.h"
 #include "solve/fast_solver.h"
 #include "solve/frame_problem.h"
 #include "solve/omega_cover.h"
@@ -294,4 +296,93 @@ TEST(OmegaCover, IntervalProofsNeverCoverAFeasibleOmega) {
   }
   EXPECT_GT(proven, 10);
   std::printf("interval proofs: %d proven, %d oracle checks\n", proven, checked);
+}
+
+TEST(OmegaCover, CertifiedCellsHoldNearTheContact) {
+  // Cells of the public example's configuration and of a random near-contact
+  // polygon, at dense random rho: every proven point solve (itself checked
+  // against the oracle above) lies inside its cell, and the oracle finds the
+  // infeasible sign beyond the cell's interval at random rho of the cell.
+  struct Config {
+    std::string name;
+    pm::SupportSet set;
+    bool known_gap;  // the monotone scan's cells are known to miss the far piece here
+  };
+  pt::RandomCase c = pt::random_case(3, 60);
+  c.cop = toward(c.contact, geometry::area_centroid(c.outline), 0.01 * c.grid_spacing);
+  const std::vector<Config> configs{{"rect1 w 0.99", square_near_contact(0.99), true},
+                                    {"random d = h/100", pt::support_set(c, BoundClass{ClassKind::Exact, 1.0}), false}};
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (const Config& cfg : configs) {
+    // A table's spacing (2 pi / 800) over the stretch where the monotone
+    // searches miss the far piece (rho in [0.137, 0.144] for rect1).
+    std::vector<double> grid;
+    for (int i = 0; i <= 24; ++i) grid.push_back(0.06 + 2.0 * M_PI / 800 * i);
+    for (bool cover : {false, true}) {
+      ps::CellOptions options;
+      options.cover = cover;
+      const ps::CellCertificate cert = ps::certify_cells(cfg.set, grid, options);
+      ps::FastSolver fast(ps::FastOptions{kTol});
+      long points = 0, outside = 0;
+      double worst = 0.0;
+      Verdict oracle;
+      for (size_t k = 0; k < cert.cells.size(); ++k) {
+        const ps::CellResult& cell = cert.cells[k];
+        ASSERT_EQ(cell.status, ps::BoundStatus::Ok) << cfg.name << " cell " << k << ": " << cert.message;
+        const double a = cert.rho[k], b = cert.rho[k + 1];
+        for (int s = 0; s < 12; ++s) {
+          const double rho = s == 0 ? a : s == 1 ? b : a + u(rng) * (b - a);
+          const ps::BoundResult r = fast.solve(cfg.set, rho);
+          ASSERT_EQ(r.status, ps::BoundStatus::Ok);
+          const double up = cell.upper.at(rho), lo = cell.lower.at(rho);
+          const double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
+          ++points;
+          if (excess > 4 * kTol + 1e-9 * std::max(std::abs(up), std::abs(lo))) {
+            ++outside;
+            worst = std::max(worst, excess);
+          }
+          if (cover && s == 2) probe(cfg.set, rho, lo, up, rng, 2, oracle, cfg.name + " cell " + std::to_string(k));
+        }
+      }
+      std::printf("%s cells (%s covering): %zu cells, %ld dense point solves, %ld outside (worst %.3g rad/m), "
+                  "%ld covers, %ld cover LPs, %ld unproven\n",
+                  cfg.name.c_str(), cover ? "with" : "without", cert.cells.size(), points, outside, worst, cert.covers,
+                  cert.cover_lps, cert.unproven_covers);
+      if (cover) {
+        EXPECT_EQ(outside, 0) << cfg.name;
+        EXPECT_EQ(oracle.unsafe, 0) << oracle.first;
+      } else if (cfg.known_gap) {
+        EXPECT_GT(outside, 0) << cfg.name << ": the gap this test is built to see";
+      }
+    }
+  }
+}
+TEST(OmegaCover, CopOnTheOutlineNeverFailsThroughTheOnlineApi) {
+  // Found by a review: with the CoP on the outline, a COR column nearly
+  // collinear with the CoP's edge made pivots singular and Object::bounds
+  // threw "failed (numerical)". Valid input gives bounds (a bracket's outer
+  // side where an evaluation inside an established bracket cannot be made).
+  struct Config {
+    geometry::Region region;
+    geometry::Vec2 contact, cop;
+  };
+  const std::vector<Config> configs{
+      {{geometry::rectangle(0.09, 0.09)}, {-0.045, -0.027166930677336762}, {0.040744215107907586, 0.045}},
+      {{geometry::rectangle(0.075, 0.05)}, {0.031722801011342706, -0.025}, {0.027193286113141445, 0.025}},
+      {{geometry::rectangle(0.075, 0.05)}, {-0.0375, -0.004324426197725686}, {0.009249174736739883, 0.025}}};
+  std::vector<double> rho;
+  for (int j = 0; j <= 800; ++j) rho.push_back(-M_PI + j * ((M_PI - -M_PI) / 800));  // numpy's linspace
+  for (const Config& c : configs) {
+    pullbounds::online::ObjectOptions options;
+    options.cop = pullbounds::online::CopChoice::at(c.cop);
+    const pullbounds::online::Object object({c.region[0].vertices}, options);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Peshkin, 1.0}}) {
+      const pullbounds::online::CurveBounds b = object.bounds(c.contact, rho, bc, {});
+      for (size_t j = 0; j < rho.size(); ++j) {
+        ASSERT_EQ(b.status[j], ps::BoundStatus::Ok) << bc.to_string() << " rho " << rho[j];
+        ASSERT_LE(b.omega_lo[j], b.omega_hi[j]);
+      }
+    }
+  }
 }

@@ -141,12 +141,14 @@ CurveBounds Object::bounds(const Vec2& contact, const std::vector<double>& rho,
   out.status.assign(n, solve::BoundStatus::Ok);
   const long chunks = static_cast<long>((n + kRhoChunk - 1) / kRhoChunk);
   std::vector<long> evaluations(static_cast<size_t>(chunks), 0);
+  std::vector<std::string> messages(n);
   parallel::for_each_index(chunks, options.threads, [&](long c) {
     solve::FastSolver fast(solve::FastOptions{options.tolerance});
     const size_t j0 = static_cast<size_t>(c) * kRhoChunk, j1 = std::min(n, j0 + kRhoChunk);
     for (size_t j = j0; j < j1; ++j) {
       const solve::BoundResult b = fast.solve(set, rho[j]);
       out.status[j] = b.status;
+      messages[j] = b.message;
       evaluations[static_cast<size_t>(c)] += b.evaluations;
       if (b.status == solve::BoundStatus::Ok) {
         out.omega_lo[j] = b.omega_lo;
@@ -157,8 +159,8 @@ CurveBounds Object::bounds(const Vec2& contact, const std::vector<double>& rho,
   for (long e : evaluations) out.evaluations += e;
   for (size_t j = 0; j < n; ++j)
     if (out.status[j] == solve::BoundStatus::Failed)
-      throw std::runtime_error("bound at rho = " + num(rho[j]) + " failed (numerical); the solver tolerance " +
-                               num(options.tolerance) + " may be too tight");
+      throw std::runtime_error("bound at rho = " + num(rho[j]) + " failed (numerical: " + messages[j] +
+                               "); the solver tolerance " + num(options.tolerance) + " may be too tight");
   if (!options.certify || !std::all_of(out.status.begin(), out.status.end(), [](solve::BoundStatus s) {
         return s == solve::BoundStatus::Ok;
       }))

@@ -159,8 +159,16 @@ FastSolver::Eval FastSolver::solve_loaded(Level& level, Which which, const Frame
   ThreeRowSimplex& lp = scan ? end.scan_lp : end.lp;
   const int n = fp.size();
   const double sign = which == Which::Lower ? 1.0 : -1.0;
-  const auto status =
+  auto status =
       lp.solve(level.columns(fp), level.cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), level.dcost.data());
+  if (status == ThreeRowSimplex::Status::IterationLimit) {
+    // A warm basis can lead the pivots into a nearly singular corner (a COR
+    // column nearly collinear with the edge that holds the CoP): start again
+    // from nothing, once.
+    lp = ThreeRowSimplex{};
+    status =
+        lp.solve(level.columns(fp), level.cost.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), level.dcost.data());
+  }
   if (status == ThreeRowSimplex::Status::Infeasible) return {false, true, 0, 0};
   if (status != ThreeRowSimplex::Status::Optimal) return {false, false, 0, 0};
   // Moving COR columns: -pi . dA/dw p (their row-1 entry x_r moves with w).

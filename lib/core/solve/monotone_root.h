@@ -41,6 +41,16 @@ inline constexpr double kStraddleShare = 0.25;
 // ~1.2e6 rad/m, where a 1e-10 rad/m tolerance is below one ulp).
 inline constexpr double kToleranceUlps = 16.0;
 
+// An evaluation that fails numerically (not an empty class) is retried at up
+// to this many points moved towards the bracket's middle, by 1e-6, 1e-4,
+// 1e-2 of the distance: a basis that is singular at one omega (a COR column
+// nearly collinear with the edge that holds the CoP) is not at the next. The
+// bracket is then moved to where the evaluation was made, so every bracket
+// end is still an evaluation. Where the retries fail too and both signs are
+// established, the bracket's outer side is returned (valid, looser than the
+// tolerance by at most the bracket's width); otherwise the search fails.
+inline constexpr int kEvaluationRetries = 3;
+
 // The tolerance a search on [a, b] can meet (see kToleranceUlps).
 inline double attainable_tolerance(double tolerance, double a, double b) {
   return std::max(tolerance, kToleranceUlps * std::numeric_limits<double>::epsilon() *
@@ -113,9 +123,24 @@ RootOutcome find_monotone_root(Evaluate&& evaluate, RootEnd which, double a, dou
       out.message = "root finding did not converge within max_evaluations";
       return out;
     }
-    const RootEval e = evaluate(w);
+    RootEval e = evaluate(w);
     ++local_evals;
     ++evaluations;
+    for (int retry = 1; !e.ok && !e.infeasible && retry <= kEvaluationRetries; ++retry) {
+      const double moved = w + (0.5 * (a + b) - w) * std::pow(1e-2, kEvaluationRetries - retry);
+      if (!(moved > a && moved < b) || moved == w) break;
+      w = moved;
+      e = evaluate(w);
+      ++local_evals;
+      ++evaluations;
+    }
+    if (!e.ok && !e.infeasible && a_known && b_known) {
+      // Both signs are established: the root lies in [a, b], and its outer
+      // side is a valid bound, looser than the tolerance by at most b - a.
+      out.midpoint = 0.5 * (a + b);
+      out.root = which == RootEnd::Lower ? a : b;
+      return out;
+    }
     if (!e.ok) {
       out.status = e.infeasible ? BoundStatus::InfeasibleClass : BoundStatus::Failed;
       out.message = e.infeasible ? "no distribution of the class has this CoP" : "LP iteration limit reached";

@@ -13,6 +13,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // Iteration cap: generous multiple of the column count (simplex rarely needs more than ~3 per row).
 constexpr int kIterationsPerColumn = 20;
 constexpr int kMinIterationCap = 1000;
+// Singular pivots undone for one basis before the solve gives up (iterate()).
+constexpr int kMaxExcludedPivots = 64;
 constexpr double kDegenerateStep = 1e-14;
 // Dual path: pivots before falling back to the primal simplex. Warm-started
 // solves need a handful; a cold start one per basic column plus the rows.
@@ -387,6 +389,9 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
   gain_.resize(static_cast<size_t>(n_));  // pricing scratch
   const int cap = std::max(kMinIterationCap, kIterationsPerColumn * (n_ + kExtra));
   int degenerate_run = 0;
+  // Entering columns whose pivot made the basis singular, for the current
+  // basis only (see the pivot below); empty on every path that never meets one.
+  std::vector<int> excluded;
   for (int it = 0; it < cap; ++it) {
     // Duals pi = B^-T c_B.
     Eigen::Vector3d cb;
@@ -405,7 +410,12 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     const double* up = cols_.upper;
     const int8_t* st = status_.data();
     static_assert(kLower == 0 && kUpper == 1 && kBasic == 2, "price_columns' status codes");
-    const double top = price_columns(cost, x, y, up, st, n_, p0, p1, p2, phase_one, gain_.data());
+    double top = price_columns(cost, x, y, up, st, n_, p0, p1, p2, phase_one, gain_.data());
+    if (!excluded.empty()) {
+      for (int j : excluded)
+        if (j < n_) gain_[static_cast<size_t>(j)] = 0.0;
+      top = *std::max_element(gain_.begin(), gain_.end());
+    }
     if (bland) {
       // Bland: the first column that improves (basic and fixed columns have gain 0).
       const auto first = std::find_if(gain_.begin(), gain_.end(), [](double g) { return g > kOptimalityTolerance; });
@@ -421,6 +431,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     for (int j = n_; j < n_ + kExtra && !(bland && enter >= 0); ++j) {
       const int8_t s = st[j];
       if (s == kBasic || !(upper(j) > 0.0)) continue;
+      if (!excluded.empty() && std::find(excluded.begin(), excluded.end(), j) != excluded.end()) continue;
       const double d = cost_of(j, cost, phase_one) - pi.dot(column(j));
       const double gain = (s == kLower) ? -d : d;
       if (gain > kOptimalityTolerance && (bland ? enter < 0 : gain > best)) {
@@ -428,7 +439,7 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
         enter = j;
       }
     }
-    if (enter < 0) return Status::Optimal;
+    if (enter < 0) return excluded.empty() ? Status::Optimal : Status::IterationLimit;
     ++iterations_;
 
     // Ratio test along x_B(t) = x_B - sigma t w.
@@ -504,12 +515,79 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
       continue;
     }
     const int out = basis_[leave];
+    const int8_t enter_status = status_[enter];
+    const Eigen::Vector3d rhs_before = rhs_;
     if (status_[enter] == kUpper) rhs_ += upper(enter) * a_enter;
     status_[enter] = kBasic;
     basis_[leave] = enter;
     status_[out] = leave_to_upper ? kUpper : kLower;
     if (leave_to_upper) rhs_ -= upper(out) * column(out);
-    if (!refactor()) return Status::IterationLimit;  // cannot happen with the pivot tolerance
+    if (refactor()) {
+      excluded.clear();
+      continue;
+    }
+    // The pivot passed the pivot tolerance but the new basis is singular (its
+    // determinant is the old one times the pivot: three nearly collinear
+    // points, e.g. on the edge that holds a CoP on the outline, where the
+    // degenerate third basic column is the one the ratio test removes).
+    // Undo it; try the other rows as the leaving one, largest pivot first,
+    // where the step keeps every basic variable within the feasibility
+    // tolerance of its bounds (a Harris-style choice, made only here); else
+    // price again without this column, for this basis. A basis whose only
+    // improving columns are such pivots ends the solve as the iteration
+    // limit would.
+    basis_[leave] = out;
+    status_[out] = kBasic;
+    status_[enter] = enter_status;
+    rhs_ = rhs_before;
+    if (!refactor()) return Status::IterationLimit;
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, [&](int p, int q) { return std::abs(w[p]) > std::abs(w[q]); });
+    bool pivoted = false;
+    for (int k : order) {
+      if (k == leave || pivoted) continue;
+      const double delta = sigma * w[k];
+      if (std::abs(delta) <= kPivotTolerance * wscale) continue;
+      const int col = basis_[k];
+      double ratio;
+      bool to_upper = false;
+      if (delta > 0) {
+        ratio = std::max(xb_[k], 0.0) / delta;
+      } else {
+        const double u = upper(col);
+        if (!std::isfinite(u)) continue;
+        ratio = std::max(u - xb_[k], 0.0) / -delta;
+        to_upper = true;
+      }
+      if (!(ratio <= upper(enter))) continue;  // the entering column's own bound comes first
+      const Eigen::Vector3d next = xb_ - sigma * ratio * w;
+      bool fits = true;
+      for (int r = 0; r < 3 && fits; ++r)
+        fits = r == k || (next[r] >= -kFeasibilityTolerance && next[r] <= upper(basis_[r]) + kFeasibilityTolerance);
+      if (!fits) continue;
+      const int leaving = basis_[k];
+      if (status_[enter] == kUpper) rhs_ += upper(enter) * a_enter;
+      status_[enter] = kBasic;
+      basis_[k] = enter;
+      status_[leaving] = to_upper ? kUpper : kLower;
+      if (to_upper) rhs_ -= upper(leaving) * column(leaving);
+      if (refactor()) {
+        pivoted = true;
+        break;
+      }
+      basis_[k] = leaving;
+      status_[leaving] = kBasic;
+      status_[enter] = enter_status;
+      rhs_ = rhs_before;
+      if (!refactor()) return Status::IterationLimit;
+    }
+    if (pivoted) {
+      excluded.clear();
+      continue;
+    }
+    excluded.push_back(enter);
+    --it;  // a priced-and-undone step is not an iteration (the cap still bounds: each basis excludes each column once)
+    if (excluded.size() > static_cast<size_t>(kMaxExcludedPivots)) return Status::IterationLimit;
   }
   return Status::IterationLimit;
 }
