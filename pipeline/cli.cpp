@@ -189,4 +189,11 @@ int run(const char* program, const std::string& usage, int argc, char** argv,
   }
 }
 
+void print_advisories(const char* program, const std::vector<std::string>& lines) {
+  for (size_t i = 0; i < lines.size() && i < kMaxAdvisoryLines; ++i)
+    std::fprintf(stderr, "%s: warning: %s\n", program, lines[i].c_str());
+  if (lines.size() > kMaxAdvisoryLines)
+    std::fprintf(stderr, "%s: warning: ... and %zu more like it\n", program, lines.size() - kMaxAdvisoryLines);
+}
+
 }  // namespace pullbounds::cli

@@ -62,6 +62,11 @@ std::string range_text(double lo, double hi, const std::string& unit);
 std::string json_number(double value, int significant = 17);
 std::string json_string(const std::string& text);
 
+// Advice lines (config::advisories and the like) on stderr as
+// "PROGRAM: warning: LINE", at most kMaxAdvisoryLines of them and a count of the rest.
+inline constexpr size_t kMaxAdvisoryLines = 10;
+void print_advisories(const char* program, const std::vector<std::string>& lines);
+
 // Runs body(); prints "PROGRAM: error: MESSAGE" and returns 2 for usage
 // errors, 1 for any other exception; `usage` is printed for --help and usage errors.
 int run(const char* program, const std::string& usage, int argc, char** argv,

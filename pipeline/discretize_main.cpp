@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     io::refuse_output_equal_to_input(out, args.positionals());
     io::AtomicOutput::check_target(out);
     const config::Config cfg = config::load_config(args.positionals()[0]);
+    cli::print_advisories("pullbounds-discretize", config::advisories(cfg, args.positionals()[0]));
     const auto models = model::build_models(cfg);
     table::write_discretization(cfg, models, out);
     size_t points = 0, contacts = 0;

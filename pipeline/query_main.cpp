@@ -5,6 +5,7 @@
 #include "mechanics/bound_class.h"
 #include "model/object_model.h"
 #include "online/online_object.h"
+#include "mechanics/near_contact.h"
 #include "mechanics/outer_cells.h"
 #include "solve/outer_solver.h"
 #include "solve/solve_bound.h"
@@ -117,6 +118,7 @@ int main(int argc, char** argv) {
     std::string name;
     long k = 0;
     mechanics::SupportSet set;
+    double grid_spacing = 0.0;  // h of the set, metres (for the near-contact advice)
     std::optional<mechanics::OuterSet> outer_set;
     const bool outer = args.has("--outer");
     if (!outer && args.get("--outer-tolerance")) throw cli::UsageError("--outer-tolerance goes with --outer");
@@ -128,6 +130,7 @@ int main(int argc, char** argv) {
       const auto xy = cli::parse_numbers(args.require("--contact"), 2, "--contact x,y", -100.0, 100.0, "m");
       const online::Object object(polygons_of(*args.get("--polygon")), oo);
       set = object.support_set({xy[0], xy[1]}, bc);
+      grid_spacing = oo.grid_spacing;
       if (outer)
         outer_set = mechanics::make_outer_set(object.outline(), oo.grid_spacing, set.contact, set.cop, bc, oo.peshkin);
       name = "polygon";
@@ -143,9 +146,13 @@ int main(int argc, char** argv) {
       k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
       const model::ObjectModel m = model::build_model(*spec);
       set = m.support_set(static_cast<size_t>(k), bc);
+      grid_spacing = spec->grid_spacing;
       if (outer)
         outer_set = mechanics::make_outer_set(spec->outline, spec->grid_spacing, set.contact, set.cop, bc, spec->peshkin);
     }
+    if (const std::string advice = mechanics::near_contact_advice((set.cop - set.contact).norm(), grid_spacing);
+        !advice.empty())
+      cli::print_advisories("pullbounds-query", {advice});
     const std::vector<double> rhos = rho_values(args);
     if (auto s = args.get("--solver")) {
       try {

@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     }
     const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
+    cli::print_advisories("pullbounds-sweep", config::advisories(cfg, args.positionals()[0]));
     const auto models = model::build_models(cfg);
     cli::ProgressLine progress("pullbounds-sweep " + cfg.name);
     const sweep::SweepResult r =

@@ -77,6 +77,15 @@ py::object shaped(const std::vector<double>& v, bool scalar, const std::vector<p
 
 }  // namespace
 
+namespace {
+// The near-contact advice as a Python UserWarning (an exception when the
+// warning filter turns warnings into errors).
+void warn_near_contact(const online::Object& o, const Vec2& contact) {
+  const std::string advice = o.advice(contact);
+  if (!advice.empty() && PyErr_WarnEx(PyExc_UserWarning, advice.c_str(), 1) < 0) throw py::error_already_set();
+}
+}  // namespace
+
 void bind_object(py::module_& m) {
   py::class_<online::Object>(m, "Object", R"(A new object, for bounds without a config or a table.
 
@@ -113,6 +122,10 @@ one raises ValueError naming it.)")
              const Vec2 c = o.cop(contact_of(contact));
              return py::make_tuple(c.x(), c.y());
            }, py::arg("contact"), "the CoP for a contact, body frame, m")
+      .def("advice", [](const online::Object& o, py::handle contact) { return o.advice(contact_of(contact)); },
+           py::arg("contact"),
+           "advice for a contact, '' when none: the CoP closer to the contact than the grid spacing gives correct "
+           "but huge bounds (bounds() and curves() also issue it as a UserWarning)")
       .def_property_readonly("centroid", [](const online::Object& o) { return py::make_tuple(o.centroid().x(), o.centroid().y()); })
       .def(
           "bounds",
@@ -123,6 +136,7 @@ one raises ValueError naming it.)")
             const std::vector<double> values = rho_values(rho, scalar, shape);
             const Vec2 c = contact_of(contact);
             const mechanics::BoundClass bc = class_of(cls);
+            warn_near_contact(o, c);
             online::CurveOptions co;
             co.threads = threads;
             co.tolerance = tolerance;
@@ -146,6 +160,7 @@ not depend on the thread count.)")
           [](const online::Object& o, py::handle contact, const std::string& cls, size_t samples, int threads) {
             const Vec2 c = contact_of(contact);
             const mechanics::BoundClass bc = class_of(cls);
+            warn_near_contact(o, c);
             online::FitRequest r;
             r.samples = samples;
             r.threads = threads;

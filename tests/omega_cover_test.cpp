@@ -15,7 +15,11 @@
 #include "solve/frame_problem.h"
 #include "solve/omega_cover.h"
 #include "solve/reference_solver.h"
+#include "pullbounds/propagation.h"
+#include "pullbounds/table.h"
 #include "support/cor_oracle.h"
+#include "support/fresh_dir.h"
+#include "support/run_command.h"
 #include "support/random_cases.h"
 
 #include <gtest/gtest.h>
@@ -23,6 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 
 namespace pm = pullbounds::mechanics;
@@ -385,4 +390,52 @@ TEST(OmegaCover, CopOnTheOutlineNeverFailsThroughTheOnlineApi) {
       }
     }
   }
+}
+
+TEST(OmegaCover, PublicExampleThroughEveryEntryPoint) {
+  namespace pt2 = pullbounds::test;
+  const std::string bin = PULLBOUNDS_BIN_DIR;
+  // The query CLI: the bound, and the near-contact advice on stderr.
+  const pt2::RunResult q = pt2::run_command(
+      bin + "/pullbounds-query --polygon '-0.045,-0.045 0.045,-0.045 0.045,0.045 -0.045,0.045' --contact "
+            "-0.009,-0.045 --rho 0.14 --class exact --grid-spacing 0.004 --cop press_pull:0.99");
+  ASSERT_EQ(q.code, 0) << q.out;
+  EXPECT_NE(q.out.find("warning: the CoP is"), std::string::npos) << q.out;
+  const size_t at = q.out.find("\"omega_lo\":");
+  ASSERT_NE(at, std::string::npos) << q.out;
+  EXPECT_LE(std::stod(q.out.substr(at + 11)), -429.8) << q.out;
+  // The online API.
+  pullbounds::online::ObjectOptions options;
+  options.cop = pullbounds::online::CopChoice::press_pull(0.99);
+  const pullbounds::online::Object object({geometry::rectangle(0.09, 0.09).vertices}, options);
+  EXPECT_FALSE(object.advice({-0.009, -0.045}).empty());
+  const pullbounds::online::Object centred({geometry::rectangle(0.09, 0.09).vertices});
+  EXPECT_TRUE(centred.advice({-0.009, -0.045}).empty());  // the centroid is 45 mm away
+  const pullbounds::online::CurveBounds online = object.bounds({-0.009, -0.045}, {0.14}, {ClassKind::Exact, 1.0});
+  EXPECT_LE(online.omega_lo[0], -429.8);
+  // A table built by the stage binaries: its fit and certified curve lie
+  // below the oracle's feasible omegas over [0.137, 0.144], where the
+  // monotone searches' table was unsafe by up to 136 rad/m.
+  const std::filesystem::path dir = pt2::fresh_dir("near_contact");
+  const std::string config = std::string(PULLBOUNDS_SOURCE_DIR) + "/tests/data/near_contact.yaml";
+  const std::string table = (dir / "near_contact.h5").string();
+  const pt2::RunResult built = pt2::run_command("(" + bin + "/pullbounds-sweep " + config + " -o " +
+                                                (dir / "s.h5").string() + " && " + bin + "/pullbounds-fit " + config +
+                                                " " + (dir / "s.h5").string() + " -o " + table + " && " + bin +
+                                                "/pullbounds-verify " + table + ")");
+  ASSERT_EQ(built.code, 0) << built.out;
+  EXPECT_NE(built.out.find("pullbounds-sweep: warning: "), std::string::npos) << built.out;
+  const pullbounds::Table t = pullbounds::Table::open(table);
+  const pullbounds::BoundCurves& curves = t.curves("rect1", 0, "exact");
+  const pullbounds::BoundPropagator propagator(curves);
+  const pm::SupportSet set = square_near_contact(0.99);
+  std::mt19937_64 rng(23);
+  Verdict v;
+  for (int k = 0; k <= 14; ++k) {
+    const double rho = 0.137 + 0.0005 * k;
+    const double certified = propagator.certified_lower().value(rho);
+    if (std::abs(rho - 0.14) < 1e-12) EXPECT_LE(certified, -429.8);
+    probe(set, rho, certified, propagator.certified_upper().value(rho), rng, 2, v, "table");
+  }
+  EXPECT_EQ(v.unsafe, 0) << v.first;
 }

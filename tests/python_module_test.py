@@ -13,6 +13,7 @@ import shutil
 import subprocess
 import sys
 import unittest
+import warnings
 
 import numpy as np
 
@@ -250,6 +251,32 @@ objects:
         self.assertIn("lies outside the object", str(e.exception))
         with self.assertRaises(ValueError):
             obj.bounds((0.045, 0.0), 0.1, "fraction:2")
+
+    def test_cop_near_the_contact_warns_and_is_proven_outermost(self):
+        # docs/theory.md 4.3's public example: the monotone searches stopped at
+        # -291.9 rad/m; the true omega_lo is -429.835 (an exact LP says so).
+        square = np.array([[-0.045, -0.045], [0.045, -0.045], [0.045, 0.045], [-0.045, 0.045]])
+        obj = pb.Object(square, grid_spacing=0.004, cop=("press_pull", 0.99))
+        self.assertIn("closer than the grid spacing", obj.advice((-0.009, -0.045)))
+        self.assertEqual(pb.Object(square).advice((-0.009, -0.045)), "")
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            lo, hi = obj.bounds((-0.009, -0.045), 0.14)
+        self.assertTrue(any("closer than the grid spacing" in str(w.message) for w in caught))
+        self.assertLessEqual(lo, -429.8)
+        self.assertGreaterEqual(lo, -429.9)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            with self.assertRaises(UserWarning):
+                obj.bounds((-0.009, -0.045), 0.14)
+
+    def test_cop_on_the_outline_gives_bounds(self):
+        # A review found 'failed (numerical)' here (singular pivots next to a
+        # COR breakpoint): valid input gives bounds.
+        square = np.array([[-0.045, -0.045], [0.045, -0.045], [0.045, 0.045], [-0.045, 0.045]])
+        obj = pb.Object(square, grid_spacing=0.004, cop=(0.040744215107907586, 0.045))
+        lo, hi = obj.bounds((-0.045, -0.027166930677336762), np.linspace(-np.pi, np.pi, 801), "exact")
+        self.assertTrue(np.all(np.isfinite(lo)) and np.all(lo <= hi))
 
     def test_in_memory_curves_propagate(self):
         obj = pb.Object(TRIANGLE, grid_spacing=0.01)

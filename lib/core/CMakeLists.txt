@@ -27,6 +27,7 @@ add_library(pullbounds_core STATIC
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
   mechanics/outer_cells.cpp
+  mechanics/near_contact.cpp
   model/object_model.cpp
   online/online_object.cpp
   simulate/true_motion.cpp

@@ -8,6 +8,7 @@
 #include "geometry/polygon_validity.h"
 #include "geometry/random.h"
 #include "geometry/shapes.h"
+#include "mechanics/near_contact.h"
 #include "solve/fast_solver.h"
 
 #include <algorithm>
@@ -312,6 +313,18 @@ const ObjectSpec* Config::find_object(const std::string& name) const {
   for (const auto& o : objects)
     if (o.name == name) return &o;
   return nullptr;
+}
+
+std::vector<std::string> advisories(const Config& config, const std::string& path) {
+  std::vector<std::string> out;
+  for (const ObjectSpec& o : config.objects)
+    for (size_t k = 0; k < o.contacts.size() && k < o.cops.size(); ++k) {
+      const std::string advice = mechanics::near_contact_advice((o.cops[k] - o.contacts[k]).norm(), o.grid_spacing);
+      if (!advice.empty())
+        out.push_back(path + ":" + std::to_string(o.config_line) + ": objects '" + o.name + "' contact " +
+                      std::to_string(k) + ": " + advice);
+    }
+  return out;
 }
 
 Config load_config(const std::string& path) {

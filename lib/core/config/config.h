@@ -70,4 +70,9 @@ Config load_config(const std::string& path);
 // `path` is used for messages and to resolve relative CSV paths.
 Config parse_config(const std::string& text, const std::string& path);
 
+// Advice on a valid config, one line each as "PATH:LINE: objects 'NAME'
+// contact K: ...": every contact whose CoP is closer to it than the object's
+// grid spacing (mechanics/near_contact.h). Stages print them as warnings.
+std::vector<std::string> advisories(const Config& config, const std::string& path);
+
 }  // namespace pullbounds::config

@@ -1,5 +1,7 @@
 #include "online/online_object.h"
 
+#include "mechanics/near_contact.h"
+
 #include "config/config.h"
 #include "fit/fourier_fit.h"
 #include "geometry/cop_rules.h"
@@ -93,6 +95,10 @@ Object::Object(const std::vector<std::vector<Vec2>>& outline, const ObjectOption
     fail("cop press_pull weight = " + num(c.weight), geometry::kPressPullWeightRule);
   if (c.rule == CopChoice::Rule::Point && !geometry::in_convex_polygon(hull_, c.point, limits::kGeometrySlack))
     fail("cop (" + num(c.point.x()) + ", " + num(c.point.y()) + ")", "lies outside the support's convex hull");
+}
+
+std::string Object::advice(const Vec2& contact) const {
+  return mechanics::near_contact_advice((cop(contact) - contact).norm(), options_.grid_spacing);
 }
 
 Vec2 Object::cop(const Vec2& contact) const {

@@ -97,6 +97,10 @@ class Object {
 
   // The CoP for a contact (checks the contact and CoP rules; throws std::invalid_argument).
   Vec2 cop(const Vec2& contact) const;
+  // Advice for a contact (mechanics/near_contact.h), empty when there is
+  // none: the CoP closer to the contact than the grid spacing gives correct
+  // but huge bounds. Checks as cop() does.
+  std::string advice(const Vec2& contact) const;
   // What the solvers take for (contact, class); checks as cop() does and the
   // fraction rule (f N >= 1).
   mechanics::SupportSet support_set(const Vec2& contact, const mechanics::BoundClass& bound_class) const;
