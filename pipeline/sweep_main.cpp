@@ -47,18 +47,29 @@ int main(int argc, char** argv) {
                          [&](size_t d, size_t t) { progress.update(d, t); });
     table::write_sweep(cfg, r, out);
     size_t ran = 0, infeasible = 0;
-    long evals = 0, ends = 0;
+    long evals = 0, ends = 0, cover = 0, unproven = 0, cell_cover = 0, cell_unproven = 0;
     for (const auto& t : r.tasks) {
       if (!t.done) continue;
       ++ran;
       if (!t.status.empty() && t.status[0] == 1) ++infeasible;
       evals += t.evaluations;
+      cover += t.cover_lps;
+      unproven += t.unproven;
+      cell_cover += t.cell_cover_lps;
+      cell_unproven += t.cell_unproven;
       for (int32_t s : t.status) ends += s == 0 ? 2 : 0;
     }
     progress.finish(std::to_string(ran) + " tasks (" + std::to_string(infeasible) + " infeasible classes) x " +
                     std::to_string(r.rho_dense.size()) + " rho, " +
                     std::to_string(ends ? static_cast<double>(evals) / ends : 0.0).substr(0, 4) +
-                    " LP evaluations per bound end, shard " + shard.to_string() + " -> " + out);
+                    " LP evaluations and " + std::to_string(ends ? static_cast<double>(cover) / ends : 0.0).substr(0, 4) +
+                    " covering LPs per bound end (cells: " + std::to_string(cell_cover) + " covering LPs), " +
+                    std::to_string(unproven + cell_unproven) + " unproven, shard " + shard.to_string() + " -> " + out);
+    if (unproven + cell_unproven > 0)
+      cli::print_advisories("pullbounds-sweep",
+                            {std::to_string(unproven) + " point solves and " + std::to_string(cell_unproven) +
+                             " cell node roots hit the covering's work limit: their ends are the bisector "
+                             "bracket's (valid, loose)"});
     return 0;
   });
 }

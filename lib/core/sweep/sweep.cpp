@@ -83,6 +83,8 @@ void certify_task(const mechanics::SupportSet& set, const std::vector<double>& r
     r.cell_lower[2 * c + 1] = cell.lower.sine;
   }
   r.cell_evaluations = cert.evaluations;
+  r.cell_cover_lps = cert.cover_lps;
+  r.cell_unproven = cert.unproven_covers;
 }
 
 void outer_task(const mechanics::OuterSet& set, const std::vector<double>& samples, const std::vector<double>& rho_dense,
@@ -150,6 +152,8 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
       const solve::BoundResult b = solver.solve(set, result.rho_dense[j]);
       r.status[j] = static_cast<int32_t>(b.status);
       r.evaluations += b.evaluations;
+      r.cover_lps += b.cover_lps;
+      r.unproven += b.proven ? 0 : 1;
       if (b.status == solve::BoundStatus::Ok) {
         r.omega_lo[j] = b.omega_lo;
         r.omega_hi[j] = b.omega_hi;

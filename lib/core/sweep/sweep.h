@@ -36,6 +36,11 @@ struct TaskResult {
   std::vector<double> omega_lo, omega_hi;  // on the dense grid, rad/m (0 where not ok)
   std::vector<int32_t> status;       // solve::BoundStatus per dense rho
   long evaluations = 0;
+  // The covering proofs (solve/omega_cover.h) of the point solves and of the
+  // cells' node roots: LP solves, and solves / node roots whose covering hit
+  // its work limit (their ends are the bracket's: valid, loose).
+  long cover_lps = 0, unproven = 0;
+  long cell_cover_lps = 0, cell_unproven = 0;
   // Certified cells (SPEC 9) on the task's cell grid: the dense grid refined
   // next to rho = 0 and +-pi (solve::refine_for_sine_cells). On cell c,
   // omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho) and
