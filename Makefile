@@ -32,7 +32,7 @@ test: build
 
 # Fast solver against the paper's Algorithm 1 on every MIT object and contact
 # at the full 4 mm protocol grid and 21 rho per contact (make test does it at
-# 10 mm and one rho per contact): ~20-30 min. Then the outer bounds (SPEC 10) against the
+# 10 mm and one rho per contact): ~20-30 min. Then the outer bounds (docs/theory.md §10) against the
 # inner ones of grids h, h/2, h/4 on every MIT object and contact at 4 mm.
 verify: build
 	PULLBOUNDS_VERIFY_GRID=0.004 PULLBOUNDS_VERIFY_RHO=21 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
@@ -65,12 +65,12 @@ nightly: build
 	  if [ $$rc -eq 3 ]; then echo "nightly: MIT bounds CHANGED beyond $(NIGHTLY_TOL) rad/m"; \
 	  elif [ $$rc -ne 0 ]; then echo "nightly: CRASHED (pullbounds-diff exit $$rc)"; fi; exit $$rc
 
-# The paper's Table I (SPEC 8): MIT from the shipped table, the n-pods from
+# The paper's Table I (docs/theory.md §8): MIT from the shipped table, the n-pods from
 # a table built here (build/tables/npods.h5, not shipped). `make tables`
 # refreshes tables/mit.h5; the report reads it as it is.
 REPORTS := reports
 NPODS   := $(BUILD)/tables/npods.h5
-# The discretisation error (SPEC 10, pullbounds-outer): every OUTER_EVERY-th rho
+# The discretisation error (docs/theory.md §10, pullbounds-outer): every OUTER_EVERY-th rho
 # of the configs' 201 (the outer bounds cost 30-1000x a point solve, the
 # fraction class most): at 10, MIT ~1.5-3 min and the n-pods ~30-40 s on 2 cores.
 OUTER_EVERY ?= 10
@@ -109,7 +109,7 @@ plots: report
 	$(PYTHON) tools/plot_report.py --table tables/mit.h5 --object $(PLOT_OBJECT) --contact $(PLOT_CONTACT) \
 	  --table1 $(REPORTS)/table1.csv --out-dir $(REPORTS)
 
-# The tabletop pulling experiment in simulation (SPEC 7): 80 seeded
+# The tabletop pulling experiment in simulation (docs/theory.md §7): 80 seeded
 # start/goal pairs, plans over all 8 contacts, executed with random
 # distributions of the fraction-0.25 class; reports/pulling.json + figure.
 # The shipped table's fits dominate the outer cells of the continuous plate

@@ -13,8 +13,8 @@
 // points on the dense check grid plus every certified cell), fourier_eval_ns,
 // online_curve_ms_exact / _fraction (201 rho of ~600 points through
 // online::Object on all cores).
-// outer_over_inner_sweep: the outer cells of the continuous object (SPEC
-// 10, solve::outer_cells as the sweep makes them for fit.dominate = outer: one
+// outer_over_inner_sweep: the outer cells of the continuous object (docs/theory.md
+// §10, solve::outer_cells as the sweep makes them for fit.dominate = outer: one
 // cell per step of the 201-rho grid, split next to the zeros of sin, root
 // tolerance sweep::kTableOuterTolerance) against the inner sweep of the
 // same curves (point solves plus certified cells on that grid), acrylic plate

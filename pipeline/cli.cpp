@@ -168,18 +168,28 @@ int run(const char* program, const std::string& usage, int argc, char** argv,
   // exit that it could not close a damaged file, which here would be a
   // second line after the one-line error.)
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  // Standard output is an output like any other: a failed write there (a full
+  // device, a closed descriptor) is an error, reported once, exit 1.
+  auto stdout_ok = [&]() {
+    std::cout.flush();
+    const bool ok = std::cout.good() && std::fflush(stdout) == 0 && !std::ferror(stdout);
+    if (!ok) std::cerr << program << ": error: cannot write to standard output (closed or full)\n";
+    return ok;
+  };
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       std::cout << usage << "\n  --version prints the version and the git commit it was built from.\n";
-      return 0;
+      return stdout_ok() ? 0 : 1;
     }
     if (std::strcmp(argv[i], "--version") == 0) {
       std::cout << program << " " << pullbounds::version_string() << " (commit " << pullbounds::git_commit() << ")\n";
-      return 0;
+      return stdout_ok() ? 0 : 1;
     }
   }
   try {
-    return body();
+    const int code = body();
+    if (!stdout_ok()) return 1;
+    return code;
   } catch (const UsageError& e) {
     std::cerr << program << ": error: " << e.what() << "\n" << usage << "\n";
     return 2;

@@ -1,5 +1,5 @@
 // pullbounds-experiment: the tabletop pulling experiment in simulation
-// (SPEC 7; the work is experiments::run_pulling_experiment).
+// (docs/theory.md §7; the work is experiments::run_pulling_experiment).
 #include "cli.h"
 #include "experiments/pulling_experiment.h"
 #include "io/atomic_output.h"

@@ -35,6 +35,13 @@ int main(int argc, char** argv) {
         throw std::runtime_error(args.positionals()[i] + ": config_sha256 differs from " + cfg.path +
                                  " (a shard of another config?)");
     }
+    // One build: shards of different commits may differ by more than the
+    // tolerances, and the merged file would claim one commit for all.
+    for (size_t i = 1; i < shards.size(); ++i)
+      if (shards[i].git_commit != shards[0].git_commit)
+        throw std::runtime_error(args.positionals()[i + 1] + ": written by commit " + shards[i].git_commit + ", " +
+                                 args.positionals()[1] + " by " + shards[0].git_commit +
+                                 ": merge shards of one build");
     std::vector<sweep::Shard> ids;
     for (const auto& sh : shards) ids.push_back(sh.shard);
     sweep::check_shard_set(ids, {args.positionals().begin() + 1, args.positionals().end()});

@@ -1,5 +1,5 @@
-// pullbounds-outer: the discretisation error of a config's inner bounds (SPEC
-// 10): inner and outer (continuous object) intervals at a subsample of the
+// pullbounds-outer: the discretisation error of a config's inner bounds (docs/theory.md
+// §10): inner and outer (continuous object) intervals at a subsample of the
 // rho grid, as CSV, and a markdown summary per family and class.
 #include "cli.h"
 #include "config/config.h"
@@ -16,8 +16,8 @@ const char* kUsage =
     "usage: pullbounds-outer CONFIG.yaml -o OUT.csv [--summary OUT.md] [--every K] [--threads N]\n"
     "                        [--outer-tolerance T] [--label NAME]\n"
     "  For every object x contact x class of the config and every K-th rho of its grid (default 10):\n"
-    "  the inner interval (the config's discrete support, SPEC 3-4) and the outer interval of the\n"
-    "  continuous object (SPEC 10), one CSV row each: object,family,contact,class,rho,status,omega_lo,\n"
+    "  the inner interval (the config's discrete support, docs/theory.md §3-§4) and the outer interval of the\n"
+    "  continuous object (docs/theory.md §10), one CSV row each: object,family,contact,class,rho,status,omega_lo,\n"
     "  omega_hi,outer_status,outer_lo,outer_hi,outer_evaluations,outer_seconds (rad, rad/m, s).\n"
     "  --summary: per family and class the median and 95th percentile of outer width - inner width\n"
     "  (rad/m and relative), markdown. Families: objects named NAME_NN form NAME, others LABEL\n"
@@ -52,15 +52,7 @@ int main(int argc, char** argv) {
     const auto summaries = experiments::summarize(rows);
     size_t failed = 0;
     for (const auto& r : rows) failed += r.outer_status == "failed" ? 1 : 0;
-    auto write = [](const std::string& path, const std::string& text) {
-      io::AtomicOutput file(path, io::AtomicOutput::Kind::Stream);
-      {
-        std::ofstream f(file.temporary_path());
-        f << text;
-        if (!f) throw std::runtime_error("cannot write " + path);
-      }
-      file.commit();
-    };
+    auto write = [](const std::string& path, const std::string& text) { io::write_text_atomically(path, text); };
     write(out, experiments::discretization_csv(rows));
     const std::string md = experiments::discretization_markdown(summaries, "Discretisation error: " + cfg.name) +
                            experiments::table1_markdown(experiments::table1_from_rows(rows));

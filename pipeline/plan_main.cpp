@@ -20,7 +20,7 @@ const char* kUsage =
     "  Poses are object poses: body-frame origin (m) and body rotation psi (rad). The workspace\n"
     "  is the rectangle [0, W] x [0, H] (m). Plans every contact (or only K), keeps the lowest-cost\n"
     "  plan whose contact path stays inside the workspace, and prints one JSON line: status,\n"
-    "  contact, cost (with the guaranteed bounds), planning_ms, the guaranteed final theta interval (rad, SPEC 2 theta of the\n"
+    "  contact, cost (with the guaranteed bounds), planning_ms, the guaranteed final theta interval (rad, docs/theory.md §2 theta of the\n"
     "  chosen contact) and the final body-rotation interval psi (rad). PLAN.csv has one row per\n"
     "  step: i,d,phi,x,y,u_pred,l_pred,lower,upper (m, rad; u_pred/l_pred are the optimiser's\n"
     "  first-order bounds, lower/upper the guaranteed ones, both theta, at the end of step i; row 0\n"
@@ -127,9 +127,8 @@ int main(int argc, char** argv) {
     if (out) io::refuse_output_equal_to_input(*out, {args.require("--table")});
     if (out && plan.best()) {
       const ContactPlan& b = *plan.best();
-      io::AtomicOutput file(*out, io::AtomicOutput::Kind::Stream);
       {
-        std::ofstream f(file.temporary_path());
+        std::ostringstream f;
         f << "i,d,phi,x,y,u_pred,l_pred,lower,upper\n";
         char line[320];
         for (size_t i = 0; i < b.ddp.X.size(); ++i) {
@@ -140,9 +139,8 @@ int main(int argc, char** argv) {
                         X[1], X[2], X[3], G.lower, G.upper);
           f << line;
         }
-        if (!f) throw std::runtime_error(file.temporary_path() + ": write failed");
+        io::write_text_atomically(*out, f.str());
       }
-      file.commit();
     }
     return plan.status == PlanStatus::Planned ? 0 : 3;
   });

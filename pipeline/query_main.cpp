@@ -32,12 +32,12 @@ const char* kUsage =
     "  writes rho,status,omega_lo,\n"
     "  omega_hi (rad, -, rad/m, rad/m) there instead. --config mode: K is the 0-based contact of\n"
     "  the config's object. --polygon mode (no YAML): the outline's vertices in metres, body frame,\n"
-    "  polygons separated by ';', the contact a point on or inside it, H the SPEC 3 grid spacing\n"
+    "  polygons separated by ';', the contact a point on or inside it, H the docs/theory.md §3 grid spacing\n"
     "  (default 0.004 m, in [1e-5, 10]), the CoP the area centroid (default), a point, or\n"
     "  press-pull with weight W in [0, 1). Ranges: |R| <= 100 rad (the bounds are 2 pi periodic),\n"
     "  at most 100000 rho, N in 2..100000, TOL in [1e-14, 1e-2] rad/m.\n"
     "  --outer: also outer_lo, outer_hi (rad/m): bounds for the continuous object (the region itself,\n"
-    "  not its grid points; SPEC 10) from outside, within T (default 1e-6, in [1e-12, 1e-2]) rad/m of\n"
+    "  not its grid points; docs/theory.md §10) from outside, within T (default 1e-6, in [1e-12, 1e-2]) rad/m of\n"
     "  the relaxation's roots; outer_status, outer_evaluations, outer_leaves, outer_seconds. With\n"
     "  --csv the columns outer_status,outer_lo,outer_hi follow.\n"
     "  Exit 0: answered (also status infeasible_class); 1: bad input or failure; 2: usage.";
@@ -190,24 +190,21 @@ int main(int argc, char** argv) {
       outer_seconds[j] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     if (auto csv = args.get("--support-csv")) {
-      io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
       {
-        std::ofstream f(out.temporary_path());
+        std::ostringstream f;
         f << "x,y\n";
         char buf[80];
         for (const auto& p : set.points) {
           std::snprintf(buf, sizeof buf, "%.17g,%.17g\n", p.x(), p.y());
           f << buf;
         }
-        if (!f) throw std::runtime_error("cannot write " + *csv);
+        io::write_text_atomically(*csv, f.str());
       }
-      out.commit();
     }
     bool failed = false;
     if (csv) {
-      io::AtomicOutput out(*csv, io::AtomicOutput::Kind::Stream);
       {
-        std::ofstream f(out.temporary_path());
+        std::ostringstream f;
         f << "rho,status,omega_lo,omega_hi" << (outer ? ",outer_status,outer_lo,outer_hi" : "") << "\n";
         for (size_t j = 0; j < rhos.size(); ++j) {
           const bool ok = results[j].status == solve::BoundStatus::Ok;
@@ -220,9 +217,8 @@ int main(int argc, char** argv) {
           }
           f << "\n";
         }
-        if (!f) throw std::runtime_error("cannot write " + *csv);
+        io::write_text_atomically(*csv, f.str());
       }
-      out.commit();
     }
     for (size_t j = 0; j < rhos.size(); ++j) {
       const solve::BoundResult& r = results[j];

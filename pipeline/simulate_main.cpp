@@ -20,7 +20,7 @@ const char* kUsage =
     "                           [--start-bounds LOWER,UPPER] [--tolerance TOL] [--rates certified|fits]\n"
     "                           [-o OUT.csv]\n"
     "  PATH.csv: one segment per line 'd,phi' (length m, world heading rad). --start: contact\n"
-    "  position (m) and theta, the world angle of contact -> CoP (rad, SPEC 2); the bounds start\n"
+    "  position (m) and theta, the world angle of contact -> CoP (rad, docs/theory.md §2); the bounds start\n"
     "  at [theta, theta] unless --start-bounds. Writes CSV 's,x,y,theta_true,lower,upper' (m, m, m,\n"
     "  rad, rad, rad; one row per segment end, the start first) to OUT.csv or stdout, and one\n"
     "  summary line to stderr. Limits: segments <= 100 m, path <= 10000 m, |phi| <= 1000 rad,\n"
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     const BoundCurves& curves = table.curves(object.name, static_cast<size_t>(k), args.require("--class"));
     if (!curves.feasible)
       throw EmptyClassError(table.path() + ": class '" + curves.class_key + "' is empty at contact " +
-                               std::to_string(k) + " of '" + object.name + "' (SPEC 3): nothing to simulate");
+                               std::to_string(k) + " of '" + object.name + "' (docs/theory.md §3): nothing to simulate");
     const std::vector<Segment> path = read_path_csv(args.require("--path"));
     const auto start = cli::parse_numbers(args.require("--start"), 3, "--start x,y,theta", -1e4, 1e4, "m, m, rad");
     if (!(std::abs(start[2]) <= 1000.0)) throw cli::UsageError("--start theta must be in [-1000, 1000] rad");

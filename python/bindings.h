@@ -32,6 +32,17 @@ struct Curves {
 template <class F>
 py::object map_rho(py::handle rho, const char* what, F&& f);
 
+// A numeric array-like (a number, nested lists or tuples of numbers, a
+// numeric ndarray) as doubles, every value finite. Refuses strings, bytes and
+// booleans anywhere with TypeError naming `what` (numpy alone would parse
+// '0.5' and take True as 1), a non-finite value with ValueError: the same
+// finite-number rule as the CLI.
+Array numeric_array(py::handle value, const char* what);
+// A non-negative integer index (Python int or numpy integer; not a bool).
+size_t index_of(py::handle value, const char* what);
+// A path with no NUL byte (a C string would end there).
+std::string path_of_text(const std::string& path, const char* what);
+
 // An (n, 2) array-like of points; throws ValueError naming `what`.
 std::vector<std::array<double, 2>> points_of(py::handle value, const char* what);
 // Exactly `n` numbers (a tuple, list or array); throws ValueError naming `what`.
@@ -43,13 +54,7 @@ void bind_object(py::module_& m);
 // ---- template implementation ----
 template <class F>
 py::object map_rho(py::handle rho, const char* what, F&& f) {
-  if (PyFloat_Check(rho.ptr())) return py::float_(f(PyFloat_AS_DOUBLE(rho.ptr())));
-  if (PyLong_Check(rho.ptr())) return py::float_(f(py::cast<double>(rho)));
-  Array a = Array::ensure(rho);
-  if (!a) {
-    PyErr_Clear();
-    throw py::type_error(std::string(what) + ": expected a number or an array of numbers (rad)");
-  }
+  Array a = numeric_array(rho, what);
   if (a.ndim() == 0) return py::float_(f(*a.data()));
   Array out(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()));
   const double* in = a.data();

@@ -13,7 +13,7 @@ PYBIND11_MODULE(pullbounds, m) {
   m.doc() = R"(pullbounds: guaranteed bounds on how fast a pulled object rotates.
 
 Units everywhere: metres, radians; omega in radians per metre of contact
-travel, counter-clockwise positive (SPEC 2). See README.md, "Python".)";
+travel, counter-clockwise positive (docs/theory.md §2). See README.md, "Python".)";
   m.attr("__version__") = pullbounds::version_string();
   m.attr("git_commit") = pullbounds::git_commit();
   py::register_exception<pullbounds::TableError>(m, "TableError", PyExc_RuntimeError);

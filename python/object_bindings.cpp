@@ -44,7 +44,7 @@ online::CopChoice cop_of(py::handle cop) {
   if (py::isinstance<py::sequence>(cop) && py::len(cop) == 2 && py::isinstance<py::str>(cop[py::int_(0)])) {
     if (py::cast<std::string>(cop[py::int_(0)]) != "press_pull")
       throw py::value_error("cop: expected 'centroid', an (x, y) point or ('press_pull', w)");
-    return online::CopChoice::press_pull(py::cast<double>(cop[py::int_(1)]));
+    return online::CopChoice::press_pull(numbers_of(py::make_tuple(cop[py::int_(1)]), 1, "cop press_pull weight")[0]);
   }
   const auto p = numbers_of(cop, 2, "cop (x, y)");
   return online::CopChoice::at(Vec2(p[0], p[1]));
@@ -58,11 +58,7 @@ Vec2 contact_of(py::handle c) {
 mechanics::BoundClass class_of(const std::string& cls) { return mechanics::parse_bound_class(cls); }
 
 std::vector<double> rho_values(py::handle rho, bool& scalar, std::vector<py::ssize_t>& shape) {
-  Array a = Array::ensure(rho);
-  if (!a) {
-    PyErr_Clear();
-    throw py::type_error("rho: expected a number or an array of numbers (rad)");
-  }
+  Array a = numeric_array(rho, "rho");
   scalar = a.ndim() == 0;
   shape.assign(a.shape(), a.shape() + a.ndim());
   return std::vector<double>(a.data(), a.data() + a.size());
@@ -92,7 +88,7 @@ void bind_object(py::module_& m) {
 Object(outline, grid_spacing=0.004, cop="centroid", peshkin_grid_spacing=0.005)
 outline: an (n, 2) array of vertices (body frame, m; either orientation) or a
 list of them (a support of several disjoint parts, e.g. the feet of a chair);
-grid_spacing: the SPEC 3 grid h (m); cop: "centroid" (the area centroid),
+grid_spacing: the docs/theory.md §3 grid h (m); cop: "centroid" (the area centroid),
 an (x, y) point (body frame, m), or ("press_pull", w) for
 CoP = (1 - w) centroid + w contact. Rules as for config objects; a broken
 one raises ValueError naming it.)")
@@ -117,7 +113,7 @@ one raises ValueError naming it.)")
             }
             return a;
           },
-          "(n, 2) support points (SPEC 3 discretisation: grid inside, outline points), body frame, m")
+          "(n, 2) support points (docs/theory.md §3 discretisation: grid inside, outline points), body frame, m")
       .def("cop", [](const online::Object& o, py::handle contact) {
              const Vec2 c = o.cop(contact_of(contact));
              return py::make_tuple(c.x(), c.y());

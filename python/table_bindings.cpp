@@ -19,33 +19,69 @@ const BoundPropagator& Curves::get_propagator() const {
   return *propagator;
 }
 
-std::vector<std::array<double, 2>> points_of(py::handle value, const char* what) {
-  Array a = Array::ensure(value);
+namespace {
+// Strings, bytes or booleans anywhere in nested lists or tuples.
+bool holds_non_number(py::handle v, int depth = 0) {
+  if (PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()) || PyBool_Check(v.ptr())) return true;
+  if (depth < 4 && (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr())))
+    for (py::handle e : v)
+      if (holds_non_number(e, depth + 1)) return true;
+  return false;
+}
+}  // namespace
+
+Array numeric_array(py::handle value, const char* what) {
+  if (holds_non_number(value))
+    throw py::type_error(std::string(what) + ": expected numbers, got a string, bytes or a bool");
+  py::array raw = py::array::ensure(value);
+  if (!raw) {
+    PyErr_Clear();
+    throw py::type_error(std::string(what) + ": expected a number or an array of numbers");
+  }
+  const char kind = raw.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw py::type_error(std::string(what) + ": expected numbers, got an array of dtype " +
+                         std::string(py::str(raw.dtype())));
+  Array a = Array::ensure(raw);
   if (!a) {
     PyErr_Clear();
-    throw py::value_error(std::string(what) + ": expected an (n, 2) array of numbers");
+    throw py::type_error(std::string(what) + ": expected a number or an array of numbers");
   }
+  const double* d = a.data();
+  for (py::ssize_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(d[i])) throw py::value_error(std::string(what) + ": every number must be finite");
+  return a;
+}
+
+size_t index_of(py::handle value, const char* what) {
+  if (PyBool_Check(value.ptr()) || PyFloat_Check(value.ptr()) || !PyIndex_Check(value.ptr()))
+    throw py::type_error(std::string(what) + ": expected an integer index");
+  const long long i = py::cast<long long>(py::reinterpret_steal<py::object>(PyNumber_Index(value.ptr())));
+  if (i < 0) throw py::value_error(std::string(what) + ": must be >= 0");
+  return static_cast<size_t>(i);
+}
+
+std::string path_of_text(const std::string& path, const char* what) {
+  if (path.find('\0') != std::string::npos) throw py::value_error(std::string(what) + ": contains a NUL byte");
+  return path;
+}
+
+std::vector<std::array<double, 2>> points_of(py::handle value, const char* what) {
+  Array a = numeric_array(value, what);
   if (a.ndim() != 2 || a.shape(1) != 2)
     throw py::value_error(std::string(what) + ": expected shape (n, 2), got " + std::string(py::str(py::tuple(py::cast(
                               std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))))));
   std::vector<std::array<double, 2>> out(static_cast<size_t>(a.shape(0)));
-  for (size_t i = 0; i < out.size(); ++i) {
+  for (size_t i = 0; i < out.size(); ++i)
     out[i] = {a.at(static_cast<py::ssize_t>(i), 0), a.at(static_cast<py::ssize_t>(i), 1)};
-    if (!std::isfinite(out[i][0]) || !std::isfinite(out[i][1]))
-      throw py::value_error(std::string(what) + ": row " + std::to_string(i) + " is not finite");
-  }
   return out;
 }
 
 std::vector<double> numbers_of(py::handle value, size_t n, const char* what) {
-  Array a = Array::ensure(value);
-  if (!a) PyErr_Clear();
-  if (!a || a.ndim() != 1 || static_cast<size_t>(a.size()) != n)
+  Array a = numeric_array(value, what);
+  if (a.ndim() != 1 || static_cast<size_t>(a.size()) != n)
     throw py::value_error(std::string(what) + ": expected " + std::to_string(n) + " numbers");
-  std::vector<double> out(a.data(), a.data() + n);
-  for (double v : out)
-    if (!std::isfinite(v)) throw py::value_error(std::string(what) + ": numbers must be finite");
-  return out;
+  return std::vector<double>(a.data(), a.data() + n);
 }
 
 namespace {
@@ -179,7 +215,7 @@ void bind_table(py::module_& m) {
   py::class_<Curves>(m, "Curves", R"(Bounds of one class at one contact: samples, fits, certified cells.
 
 upper(rho) / lower(rho): the conservative fits alpha_hat >= omega_hi and
-beta_hat <= omega_lo, proven at every rho (SPEC 6, 9); certified_upper /
+beta_hat <= omega_lo, proven at every rho (docs/theory.md §6, §9); certified_upper /
 certified_lower: the tighter min(fit, cell envelope) / max(...), also
 proven at every rho (propagate() integrates them by default); rho in rad (a float
 or an array of any shape), result in rad per metre of contact travel (CCW
@@ -212,7 +248,7 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
                              "certified cell edges, rad")
       .def_property_readonly("dominates", [](const Curves& c) { return c.curves->dominates; },
                              "what the fits are proven to dominate: 'inner_cells' or 'outer' (also the "
-                             "continuous object's outer cells, SPEC 10)")
+                             "continuous object's outer cells, docs/theory.md §10)")
       .def_property_readonly("outer_cell_rho", [](const Curves& c) { return vector_array(c.curves->outer_cell_rho); },
                              "outer cell edges, rad (empty unless dominates == 'outer')")
       .def_property_readonly("n_points", [](const Curves& c) { return c.curves->n_points; })
@@ -227,7 +263,8 @@ Table.open(path) checks everything it loads (schema, shapes, digests, and
 that every fit dominates its certified cells) and raises TableError naming
 the file and dataset otherwise.)")
       .def_static(
-          "open", [](const std::string& path) { return std::make_shared<Table>(Table::open(path)); },
+          "open",
+          [](const std::string& path) { return std::make_shared<Table>(Table::open(path_of_text(path, "path"))); },
           py::arg("path"))
       .def("objects", [](const Table& t) {
         std::vector<std::string> names;
@@ -241,7 +278,9 @@ the file and dataset otherwise.)")
       }, py::arg("object"), "contact points of an object, body frame, m")
       .def(
           "curves",
-          [](const std::shared_ptr<Table>& t, const std::string& object, size_t contact, const std::string& class_key) {
+          [](const std::shared_ptr<Table>& t, const std::string& object, py::handle contact_index,
+             const std::string& class_key) {
+            const size_t contact = index_of(contact_index, "contact");
             Curves c;
             const BoundCurves& b = t->curves(object, contact, class_key);
             c.curves = std::shared_ptr<const BoundCurves>(t, &b);
@@ -282,7 +321,7 @@ the file and dataset otherwise.)")
       },
       py::arg("curves"), py::arg("contact_xy"), py::arg("bounds"), py::arg("path"), py::arg("tolerance") = 1e-7,
       py::arg("rates") = "certified",
-      R"(Guaranteed orientation bounds along a pull (SPEC 5).
+      R"(Guaranteed orientation bounds along a pull (docs/theory.md §5).
 
 curves: a Curves; contact_xy: the contact's start (x, y), world, m;
 bounds: (lower, upper) of theta at the start, rad (theta: world angle of
@@ -317,7 +356,7 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
         py::arg("steps") = 100, py::arg("d_max") = 0.01, py::arg("contacts") = py::none(),
         py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(), py::arg("delta") = py::none(),
         py::arg("lambda_") = py::none(), py::arg("threads") = 0,
-        R"(A convergent pull from start to goal (SPEC 7), as pullbounds-plan.
+        R"(A convergent pull from start to goal (docs/theory.md §7), as pullbounds-plan.
 
 start, goal: object poses (x, y, psi): body origin in the world (m) and body
 rotation (rad); workspace: (width, height) of [0, W] x [0, H] (m) or None.

@@ -93,4 +93,10 @@ if(PULLBOUNDS_BUILD_PYTHON)
                    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_module_test)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg")
+  # Tampered, re-signed tables: every loader refuses every one (tables/SCHEMA.md).
+  add_test(NAME table_corpus
+           COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/table_corpus_test.py
+                   ${PROJECT_SOURCE_DIR}/tables/acrylic.h5 ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/python ${PROJECT_BINARY_DIR}/table_corpus)
+  set_tests_properties(table_corpus PROPERTIES TIMEOUT 300)
 endif()

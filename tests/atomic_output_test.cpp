@@ -117,3 +117,50 @@ TEST(AtomicOutput, RefusesAnOutputThatIsAnInput) {
   EXPECT_THROW(pullbounds::io::refuse_output_equal_to_input((d / "soft.h5").string(), {in}), std::invalid_argument);
   EXPECT_NO_THROW(pullbounds::io::refuse_output_equal_to_input((d / "new.h5").string(), {in}));
 }
+
+TEST(AtomicOutput, TemporariesAreExclusiveUnpredictableAndNeverFollowed) {
+  const fs::path d = fresh_dir("exclusive");
+  const std::string target = (d / "out.csv").string();
+  AtomicOutput a(target, AtomicOutput::Kind::Stream), b(target, AtomicOutput::Kind::Stream);
+  // Created at once, as regular files, under different names.
+  EXPECT_NE(a.temporary_path(), b.temporary_path());
+  struct stat st {};
+  ASSERT_EQ(::lstat(a.temporary_path().c_str(), &st), 0);
+  EXPECT_TRUE(S_ISREG(st.st_mode));
+  // Replaced by a link to a victim: the writer refuses the link, and commit
+  // refuses a temporary that is not the file it created.
+  const fs::path victim = d / "victim";
+  std::ofstream(victim) << "precious";
+  fs::remove(a.temporary_path());
+  fs::create_symlink(victim, a.temporary_path());
+  EXPECT_THROW(pullbounds::io::write_text(a.temporary_path(), "evil", /*follow_links=*/false), std::runtime_error);
+  EXPECT_THROW(a.commit(), std::runtime_error);
+  EXPECT_EQ(read(victim), "precious");
+  EXPECT_FALSE(fs::exists(target));
+  // Replaced by another regular file (renamed over it, so a different inode
+  // for certain): refused too.
+  std::ofstream(d / "planted") << "planted";
+  fs::rename(d / "planted", b.temporary_path());
+  EXPECT_THROW(b.commit(), std::runtime_error);
+  EXPECT_FALSE(fs::exists(target));
+}
+
+TEST(AtomicOutput, LongTargetNamesWork) {
+  const fs::path d = fresh_dir("long");
+  const std::string name(250, 'n');  // within NAME_MAX (255); the temporary's name is cut to fit
+  pullbounds::io::write_text_atomically((d / name).string(), "ok\n");
+  EXPECT_EQ(read(d / name), "ok\n");
+  EXPECT_EQ(temporaries_in(d), 0u);
+}
+
+TEST(AtomicOutput, AFullDeviceIsAnErrorAndTheOldOutputStays) {
+  const fs::path d = fresh_dir("full");
+  // Written through: /dev/full fails at the write, with ENOSPC named.
+  try {
+    pullbounds::io::write_text_atomically("/dev/full", "x");
+    FAIL() << "a write to /dev/full succeeded";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("No space left"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(fs::is_character_file("/dev/full"));
+}

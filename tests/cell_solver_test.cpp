@@ -1,4 +1,4 @@
-// Certified cells (SPEC 9): every point solve inside a cell lies within the
+// Certified cells (docs/theory.md §9): every point solve inside a cell lies within the
 // cell's interval, wherever we try hardest to break it (dense random rho,
 // rho next to 0 and pi, around COR events, tiny and huge objects), and the
 // second-order excess falls ~4x per halving of the cell width.
@@ -308,7 +308,7 @@ TEST(CellSolver, CellsNextToTheEquilibriaVanishThere) {
 
 TEST(CellSolver, ExcessFallsFourfoldPerHalvingWhereTheCurveIsSmooth) {
   // The excess of a constant cell over the point values at its ends is
-  // O(delta^2) (SPEC 9); measured on cells around rho = 1.1 of a random
+  // O(delta^2) (docs/theory.md §9); measured on cells around rho = 1.1 of a random
   // convex plate, where no COR event is near.
   const pt::RandomCase c = pt::random_case(7, 150);
   const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Fraction, 0.5});

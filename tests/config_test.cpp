@@ -1,10 +1,14 @@
 #include "config/config.h"
+#include "mechanics/bound_class.h"
+#include "mechanics/support_set.h"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
+#include <unistd.h>
 
 namespace pc = pullbounds::config;
 
@@ -100,7 +104,7 @@ TEST(Config, RejectsFractionOutsideUnitInterval) {
 
 TEST(Config, RejectsFractionWithTooFewPoints) {
   const std::string e = error_of(good_with("\"fraction:0.5\"", "\"fraction:0.0001\""));
-  EXPECT_NE(e.find("classes[1] = fraction:0.0001: f * N < 1"), std::string::npos) << e;
+  EXPECT_NE(e.find("classes[1] = fraction:0.0001: fraction 1e-04 x 117 support points < 1"), std::string::npos) << e;
 }
 
 TEST(Config, RejectsCopOutsideHull) {
@@ -179,4 +183,66 @@ TEST(Config, NpodFamilyExpandsDeterministically) {
   EXPECT_EQ(a.objects[2].name, "pod_02");
   EXPECT_EQ(a.objects[1].contacts[0], b.objects[1].contacts[0]);
   EXPECT_NE(a.objects[0].outline[0].vertices[0], a.objects[1].outline[0].vertices[0]);
+}
+
+TEST(Config, StrictnessDuplicateKeysSecondDocumentsAndNames) {
+  // yaml-cpp keeps a duplicate key and lookups find the first: the second
+  // was silently ignored. Refused, with the line of the second.
+  const std::string dup = error_of(good_with("rho: {count: 5}", "rho: {count: 5}\nrho: {count: 9}"));
+  EXPECT_EQ(dup.rfind("mem.yaml:3: rho", 0), 0u) << dup;
+  EXPECT_NE(dup.find("key given twice"), std::string::npos) << dup;
+  const std::string nested = error_of(good_with("{rule: centroid}", "{rule: centroid, rule: point}"));
+  EXPECT_NE(nested.find("defaults.cop.rule"), std::string::npos) << nested;
+  // A second YAML document would be ignored: refused.
+  const std::string two = error_of(std::string(kGood) + "---\nname: other\n");
+  EXPECT_NE(two.find("one YAML document"), std::string::npos) << two;
+  // Empty names and names with a NUL.
+  EXPECT_NE(error_of(good_with("- name: sq", "- name: ''")).find("non-empty word"), std::string::npos);
+  EXPECT_NE(error_of(good_with("name: t", "name: ''")).find("non-empty word"), std::string::npos);
+  const std::string nul = error_of(good_with("- name: sq", "- name: \"s\\0q\""));
+  EXPECT_NE(nul.find("non-empty word"), std::string::npos) << nul;
+}
+
+TEST(Config, ReadingIsBounded) {
+  // A device (/dev/zero) or a huge file is refused after at most
+  // kMaxConfigBytes, not read into memory to the end.
+  try {
+    pc::load_config("/dev/zero");
+    FAIL() << "/dev/zero was taken as a config";
+  } catch (const pc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than 16 MiB"), std::string::npos) << e.what();
+  }
+  const auto path = std::filesystem::temp_directory_path() / ("pullbounds_nul_" + std::to_string(::getpid()));
+  std::ofstream(path) << std::string(kGood) << std::string(1, '\0');
+  try {
+    pc::load_config(path.string());
+    FAIL() << "a config with a NUL byte was taken";
+  } catch (const pc::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("NUL"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(Config, OneClassRuleForEveryEntryPoint) {
+  // f N >= 1 and f in (0, 1], the same sentence from the config, from
+  // make_support_set (the CLI, the online API, Python, simulate) and from
+  // class_rule_violation itself.
+  namespace pm = pullbounds::mechanics;
+  EXPECT_TRUE(pm::class_rule_violation({pm::ClassKind::Fraction, 0.5}, 10).empty());
+  EXPECT_TRUE(pm::class_rule_violation({pm::ClassKind::Fraction, 0.1}, 10).empty());  // f N = 1 exactly
+  EXPECT_FALSE(pm::class_rule_violation({pm::ClassKind::Fraction, 0.09}, 10).empty());
+  EXPECT_FALSE(pm::class_rule_violation({pm::ClassKind::Fraction, 1e-20}, 600).empty());
+  EXPECT_FALSE(pm::class_rule_violation({pm::ClassKind::Fraction, 0.0}, 600).empty());
+  EXPECT_TRUE(pm::class_rule_violation({pm::ClassKind::Exact, 1.0}, 1).empty());
+  const std::vector<pullbounds::geometry::Vec2> support{{0, 0}, {1, 0}, {0, 1}};
+  const pullbounds::geometry::Region region{pullbounds::geometry::Polygon{{{0, 0}, {1, 0}, {0, 1}}}};
+  try {
+    pm::make_support_set(support, region, {0, 0}, {0.3, 0.3}, {pm::ClassKind::Fraction, 0.2}, {});
+    FAIL() << "f N = 0.6 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "class fraction:0.2: " + pm::class_rule_violation({pm::ClassKind::Fraction, 0.2}, 3));
+  }
+  const std::string cfg = error_of(good_with("\"fraction:0.5\"", "\"fraction:0.001\""));
+  EXPECT_NE(cfg.find("no distribution of the class exists (f N >= 1 is needed) for object 'sq'"), std::string::npos)
+      << cfg;
 }

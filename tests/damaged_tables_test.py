@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Damaged tables are refused by every loader (SPEC 11): pullbounds-verify,
+"""Damaged tables are refused by every loader (docs/theory.md §11): pullbounds-verify,
 the C++ runtime (pullbounds-simulate --table) and tools/read_table.py; none is
 loaded with different numbers.
 
@@ -132,6 +132,76 @@ for trial in range(12):
         data[i] ^= 1 << rng.randrange(8)
     open(path, "wb").write(data)
     refused_everywhere(f"bitflip_{trial}", path, expect_refusal=False)
+
+# Sweep and shard files carry the same digest and the commit that wrote them:
+# fit and merge refuse an edited one, merge refuses shards of two builds.
+smoke = os.path.join(src, "configs", "smoke.yaml")
+shards = [os.path.join(work, f"shard{k}.h5") for k in range(2)]
+for k, path in enumerate(shards):
+    subprocess.run([os.path.join(bin_dir, "pullbounds-sweep"), smoke, "-o", path, "--shard", f"{k}/2"],
+                   capture_output=True, check=True)
+
+
+def stage(*args):
+    out = os.path.join(work, "stage_out.h5")
+    if os.path.exists(out):
+        os.remove(out)
+    r = subprocess.run([os.path.join(bin_dir, args[0])] + list(args[1:]) + ["-o", out], capture_output=True, text=True)
+    return r, os.path.exists(out)
+
+
+def edited_shard(name, edit, resign=False):
+    path = os.path.join(work, name + ".h5")
+    shutil.copyfile(shards[0], path)
+    with h5py.File(path, "r+") as f:
+        edit(f)
+        if resign:
+            f.attrs["content_sha256"] = np.bytes_(read_table.content_digest(f).encode())
+    return path
+
+
+def bump_sample(f):
+    task = sorted(f["tasks"].keys())[0]
+    f[f"tasks/{task}/omega_hi"][3] += 1.0
+
+
+def other_commit(f):
+    f.attrs["git_commit"] = np.bytes_(b"0123456789abcdef0123456789abcdef01234567")
+
+
+r, written = stage("pullbounds-merge", smoke, *shards)
+check("merge of two good shards", r.returncode == 0 and written, r.stderr)
+edited = edited_shard("shard_edited", bump_sample)
+for tool, args in (("pullbounds-fit", [smoke, edited]), ("pullbounds-merge", [smoke, edited, shards[1]])):
+    r, written = stage(tool, *args)
+    check(f"{tool} refuses an edited shard", r.returncode == 1 and "digest mismatch" in r.stderr and not written
+          and r.stderr.count("\n") == 1, r.stderr)
+foreign = edited_shard("shard_other_commit", other_commit, resign=True)
+r, written = stage("pullbounds-merge", smoke, foreign, shards[1])
+check("merge refuses shards of two builds", r.returncode == 1 and "one build" in r.stderr and not written, r.stderr)
+
+# Recomputation catches what a re-signed edit hides from the digest: a table of
+# the smoke config, a sample moved inwards by 1e-3 rad/m and re-signed.
+merged = os.path.join(work, "smoke.sweep.h5")
+smoke_table = os.path.join(work, "smoke.h5")
+subprocess.run([os.path.join(bin_dir, "pullbounds-merge"), smoke, *shards, "-o", merged], capture_output=True, check=True)
+subprocess.run([os.path.join(bin_dir, "pullbounds-fit"), smoke, merged, "-o", smoke_table], capture_output=True,
+               check=True)
+verify = os.path.join(bin_dir, "pullbounds-verify")
+r = subprocess.run([verify, smoke_table, "--recompute", "all"], capture_output=True, text=True)
+check("verify --recompute all accepts a fresh table", r.returncode == 0 and "consistent" in r.stdout, r.stdout + r.stderr)
+edited_table = os.path.join(work, "smoke_edited.h5")
+shutil.copyfile(smoke_table, edited_table)
+with h5py.File(edited_table, "r+") as f:
+    g = f["objects/square/contact_000/exact"]
+    g["omega_hi"][5] -= 1e-3
+    f.attrs["content_sha256"] = np.bytes_(read_table.content_digest(f).encode())
+plain = subprocess.run([verify, edited_table], capture_output=True, text=True)
+deep = subprocess.run([verify, edited_table, "--recompute", "all"], capture_output=True, text=True)
+check("a re-signed sample edit passes the digest (what the digest cannot see)",
+      plain.returncode == 0 or "sample" in plain.stderr, plain.stdout + plain.stderr)
+check("verify --recompute all refuses the re-signed sample edit",
+      deep.returncode == 1 and "recomputation disagrees" in deep.stderr and ": ok" not in deep.stdout, deep.stderr)
 
 print(f"{passed} passed, {failed} failed")
 sys.exit(0 if failed == 0 else 1)

@@ -1,4 +1,4 @@
-// The planner's promise (SPEC 5): along any path, the true orientation under
+// The planner's promise (docs/theory.md §5): along any path, the true orientation under
 // any pressure distribution of a class stays inside the bounds integrated
 // from that class's table fits. Checked on the shipped acrylic and MIT
 // tables with random paths, start intervals and distributions of the class;
@@ -221,7 +221,7 @@ TEST(Distributions, SpecParsing) {
 }
 
 // omega of a known distribution against an independent bisection on the
-// moment written out from SPEC 3, for rho on both sides.
+// moment written out from docs/theory.md §3, for rho on both sides.
 TEST(TrueMotion, OmegaIsTheRootOfTheMoment) {
   std::vector<geometry::Vec2> pts{{0.03, 0.01}, {-0.02, 0.04}, {0.01, -0.03}, {0.05, 0.05}};
   simulate::PressureDistribution p{{0.4, 0.3, 0.2, 0.1}};

@@ -17,6 +17,14 @@ sed 's/check_factor: 4/check_factor: 1e9/' $C > cf.yaml; sed 's/max_order: 12/ma
 sed 's/tolerance: 1.0e-10/tolerance: -1/' $C > tol.yaml; head -c 100 $C > cut.yaml; printf '\x00\x01\x02' > bin.yaml
 head -c 5000 $T > trunc.h5; cp $T flip.h5; printf '\xff' | dd of=flip.h5 bs=1 seek=700000 conv=notrunc 2>/dev/null
 mkfifo fifo.h5 2>/dev/null
+# Config strictness: a duplicate key, a second document, an empty object name.
+sed 's/^rho: {count: 17}/rho: {count: 17}\nrho: {count: 9}/' $C > dup.yaml
+{ cat $C; printf -- '---\nname: other\n'; } > twodoc.yaml
+sed 's/{name: square,/{name: "",/' $C > noname.yaml
+# A sweep to fit, for the full-disk cases (a file-size limit makes writes fail
+# with EFBIG, as ENOSPC would; SIGXFSZ ignored so that the write returns).
+$B/pullbounds-sweep $C -o sm.sweep.h5 > /dev/null 2>&1
+FULL="trap '' XFSZ; ulimit -f 16;"
 SIM="$B/pullbounds-simulate --table $T --object acrylic --class fraction:0.25 --start 0,0,0"
 PLAN="$B/pullbounds-plan --table $T --start 0.3,0.3,0 --goal 0.5,0.3,0.5"
 Q="$B/pullbounds-query --config $C --object square --class exact"
@@ -107,6 +115,24 @@ cases=(
 "$B/pullbounds-outer $C -o $C"
 "$B/pullbounds-outer nosuch.yaml -o o.csv"
 "$Q --contact 0 --rho 0.5 --outer --outer-tolerance 1e300"
+"$Q --contact 0 --rho 0.5 --class fraction:1e-20"
+"$Q --contact 0 --rho 0.5 --class fraction:1e-17"
+"$Q --contact 0 --rho 0.5 --csv /dev/full"
+"$Q --contact 0 --rho 0.5 > /dev/full"
+"$Q --contact 0 --rho 0.5 >&-"
+"$B/pullbounds-verify $T > /dev/full"
+"$B/pullbounds-verify $T >&-"
+"$B/pullbounds-query --version > /dev/full"
+"$SIM --contact 0 --path ok.csv -o /dev/full"
+"$B/pullbounds-outer $C -o /dev/full --every 16"
+"$FULL $B/pullbounds-fit $C sm.sweep.h5 -o o.h5"
+"$FULL $B/pullbounds-sweep $C -o o.h5"
+"$FULL $B/pullbounds-discretize $C -o o.h5"
+"$FULL $B/pullbounds-merge $C sm.sweep.h5 -o o.h5"
+"$B/pullbounds-sweep dup.yaml -o o.h5"
+"$B/pullbounds-sweep twodoc.yaml -o o.h5"
+"$B/pullbounds-sweep noname.yaml -o o.h5"
+"$B/pullbounds-sweep /dev/zero -o o.h5"
 "$B/pullbounds-bench --bogus"
 "$B/pullbounds-runtime-bench --bogus"
 )

@@ -33,7 +33,7 @@ TEST(Moment, DerivativeMatchesCentralDifferences) {
     const double h = 1e-6;
     const double fd = (pm::moment(x1, x2, w + h).g - pm::moment(x1, x2, w - h).g) / (2 * h);
     EXPECT_NEAR(pm::moment(x1, x2, w).dg, fd, 1e-6 * (1 + std::abs(fd)));
-    EXPECT_LE(pm::moment(x1, x2, w).dg, 0.0);  // non-increasing (SPEC 4)
+    EXPECT_LE(pm::moment(x1, x2, w).dg, 0.0);  // non-increasing (docs/theory.md §4)
   }
 }
 

@@ -434,7 +434,9 @@ TEST(OmegaCover, PublicExampleThroughEveryEntryPoint) {
   for (int k = 0; k <= 14; ++k) {
     const double rho = 0.137 + 0.0005 * k;
     const double certified = propagator.certified_lower().value(rho);
-    if (std::abs(rho - 0.14) < 1e-12) EXPECT_LE(certified, -429.8);
+    if (std::abs(rho - 0.14) < 1e-12) {
+      EXPECT_LE(certified, -429.8);
+    }
     probe(set, rho, certified, propagator.certified_upper().value(rho), rng, 2, v, "table");
   }
   EXPECT_EQ(v.unsafe, 0) << v.first;

@@ -113,7 +113,7 @@ TEST(OnlineObject, CopRulesAndSupportFollowTheirDefinitions) {
   const Vec2 contact(0.058, -0.02);
   const Vec2 expected = (2.0 / 3.0) * Vec2(0.008, -0.02) + (1.0 / 3.0) * contact;
   EXPECT_NEAR((object.cop(contact) - expected).norm(), 0.0, 1e-15);
-  // SPEC 3 counts: grid points k h strictly inside (k = -10..14 in x, -12..2
+  // docs/theory.md §3 counts: grid points k h strictly inside (k = -10..14 in x, -12..2
   // in y) plus every edge split into ceil(length / h) parts.
   size_t outline_points = 0;
   for (size_t i = 0; i < 4; ++i)
@@ -156,7 +156,7 @@ TEST(OnlineObject, EveryRuleHasAClearError) {
   EXPECT_NE(message_of([&] { box.bounds({0.05, 0.0}, {}, exact); }).find("rho: give at least one"),
             std::string::npos);
   EXPECT_NE(message_of([&] { box.bounds({0.05, 0.0}, {0.1}, pm::parse_bound_class("fraction:0.0001")); })
-                .find("f x (support points"),
+                .find("f N >= 1"),
             std::string::npos);
   po::CurveOptions cert;
   cert.certify = true;

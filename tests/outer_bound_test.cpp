@@ -1,4 +1,4 @@
-// Outer bounds for the continuous object (SPEC 10): the moment bounds of every
+// Outer bounds for the continuous object (docs/theory.md §10): the moment bounds of every
 // leaf hold at random points of the leaf and random rho of the cell (next to
 // the COR too, tiny and huge objects); the dual certificate is never below
 // the exact LP optimum (CGAL) and meets it; fast and reference roots agree;
@@ -61,7 +61,7 @@ pm::OuterSet outer_set(const Object& o, const BoundClass& bc) {
   return pm::make_outer_set(o.outline, o.h, o.contact, o.cop, bc, disc_for(o.h));
 }
 
-// The inner (discrete) problem of SPEC 3 on grid h / refine.
+// The inner (discrete) problem of docs/theory.md §3 on grid h / refine.
 pm::SupportSet inner_set(const Object& o, const BoundClass& bc, int refine) {
   const double h = o.h / refine;
   return pm::make_support_set(pg::discretize_support(o.outline, h), o.outline, o.contact, o.cop, bc, disc_for(h));
@@ -727,7 +727,7 @@ TEST(OuterSolver, EmptyContinuumClassIsReported) {
   const pm::OuterSet set = outer_set(o, kHalf);
   const ps::OuterResult r = ps::OuterSolver().solve(set, 0.4, 0.4, 0.0, 0.0);
   EXPECT_EQ(r.status, ps::BoundStatus::InfeasibleClass) << r.message;
-  // The MIT protocol's press-pull CoP at tri1's contact 2 (SPEC 3: no
+  // The MIT protocol's press-pull CoP at tri1's contact 2 (docs/theory.md §3: no
   // fraction-0.5 distribution): the relaxed LP is feasible there, the
   // certificates exclude every omega.
   const auto cfg = pullbounds::config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml");

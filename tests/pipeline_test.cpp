@@ -335,7 +335,7 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
   }
 }
 
-// fit.dominate = outer (SPEC 10): the sweep adds outer cells of the
+// fit.dominate = outer (docs/theory.md §10): the sweep adds outer cells of the
 // continuous object, the fits dominate them and the inner cells, the table
 // says so (schema 2.2) and every loader re-proves both; a lifted outer cell or
 // a missing `dominates` attribute is refused by the C++ and Python readers.
@@ -364,7 +364,7 @@ objects:
     EXPECT_EQ(r.outer_lower, one.tasks[t].outer_lower);
     EXPECT_GT(r.outer_rho.size(), cfg.rho.size());  // split next to the zeros
     if (sweep::enumerate_tasks(cfg)[t].bound_class != 0) continue;
-    // Exact class: the discrete interval lies inside the continuous one (SPEC 10).
+    // Exact class: the discrete interval lies inside the continuous one (docs/theory.md §10).
     for (size_t j = 0; j < two.rho_dense.size(); ++j) {
       const double x = two.rho_dense[j];
       for (size_t c = 0; c + 1 < r.outer_rho.size(); ++c) {

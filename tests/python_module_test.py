@@ -278,6 +278,40 @@ objects:
         lo, hi = obj.bounds((-0.045, -0.027166930677336762), np.linspace(-np.pi, np.pi, 801), "exact")
         self.assertTrue(np.all(np.isfinite(lo)) and np.all(lo <= hi))
 
+    def test_no_silent_conversions(self):
+        # numpy alone would parse '0.5' and take True as 1; the CLI refuses
+        # non-finite numbers, and a C string would end at a NUL.
+        obj = pb.Object(TRIANGLE)
+        for bad in ("0.5", b"0.5", True, ["0.5"], [0.1, True]):
+            with self.assertRaises(TypeError, msg=repr(bad)):
+                obj.bounds((0.045, 0.0), bad)
+        for bad in (float("inf"), float("nan"), [0.1, float("inf")]):
+            with self.assertRaises(ValueError, msg=repr(bad)):
+                obj.bounds((0.045, 0.0), bad)
+        with self.assertRaises(TypeError):
+            obj.bounds(("0.045", 0.0), 0.1)
+        with self.assertRaises(TypeError):
+            pb.Object(TRIANGLE, cop=("press_pull", "0.5"))
+        t = pb.Table.open(ACRYLIC)
+        c = t.curves("acrylic", 0, "fraction:0.25")
+        with self.assertRaises(TypeError):
+            c.upper("0.5")
+        with self.assertRaises(ValueError):
+            c.upper(float("inf"))
+        with self.assertRaises(TypeError):
+            t.curves("acrylic", True, "fraction:0.25")
+        with self.assertRaises(TypeError):
+            t.curves("acrylic", 1.0, "fraction:0.25")
+        self.assertEqual(t.curves("acrylic", np.int64(1), "fraction:0.25").contact, t.curves("acrylic", 1, "fraction:0.25").contact)
+        with self.assertRaises(ValueError):
+            pb.Table.open(ACRYLIC + "\0.txt")
+
+    def test_class_rule_is_the_cli_rule(self):
+        obj = pb.Object(TRIANGLE)
+        with self.assertRaises(ValueError) as e:
+            obj.bounds((0.045, 0.0), 0.1, "fraction:1e-20")
+        self.assertIn("f N >= 1", str(e.exception))
+
     def test_in_memory_curves_propagate(self):
         obj = pb.Object(TRIANGLE, grid_spacing=0.01)
         c = obj.curves((0.045, 0.0), "fraction:0.5", samples=41)

@@ -1,4 +1,4 @@
-// SPEC 3-4 properties, checked on both solvers where cheap enough; the fast
+// docs/theory.md §3-§4 properties, checked on both solvers where cheap enough; the fast
 // solver's starts (coarse level, rho extrapolation) and its root search.
 #include "geometry/shapes.h"
 #include "geometry/discretize.h"
@@ -191,7 +191,7 @@ TEST(SolverProperties, ReferenceRespectsTheSameOrder) {
 }
 
 TEST(SolverProperties, TriangleCornerHasNoHalfFractionDistribution) {
-  // SPEC 3: press-pull CoP at a triangle's corner contact: class K_0.5 is empty.
+  // docs/theory.md §3: press-pull CoP at a triangle's corner contact: class K_0.5 is empty.
   const pg::Region tri{{{{0.045, 0.045}, {-0.0809, 0.045}, {0.045, -0.08087}}}};
   const auto support = pg::discretize_support(tri, 0.004);
   const pg::Vec2 corner(-0.0809, 0.045);

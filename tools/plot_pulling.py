@@ -5,7 +5,7 @@
 
 Reads DIR/pulling.json (figure_trial: contact, start and goal object poses)
 and DIR/pulling_trial.csv (s,x,y,lower,upper,theta_true,u_pred,l_pred: contact
-position in m, orientations theta in rad, SPEC 2) written by
+position in m, orientations theta in rad, docs/theory.md §2) written by
 pullbounds-experiment, and the object's outline from the table. Draws the
 planned contact path, the outline at the two extreme orientations the
 guaranteed bounds allow (blue: lower, red: upper) along the way, the

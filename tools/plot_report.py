@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Figures of the Table I report (SPEC 8), from the bound tables (h5py).
+"""Figures of the Table I report (docs/theory.md §8), from the bound tables (h5py).
 
     plot_report.py --table tables/mit.h5 --object rect1 --contact 3 \
                    --table1 reports/table1.csv --out-dir reports
@@ -41,7 +41,7 @@ def phase_plot(plt, table, obj, k, path):
     for key in table.classes:
         c = table.curves(obj, k, key)
         if not c.feasible:
-            ax.plot([], [], " ", label=f"{label(key)}: empty class (SPEC 3)")
+            ax.plot([], [], " ", label=f"{label(key)}: empty class (docs/theory.md §3)")
             continue
         col = colour(key)
         deg = np.degrees(c.rho)

@@ -25,6 +25,17 @@ import h5py
 import numpy as np
 
 SCHEMA_MAJOR = 2
+# The schema's units and conventions strings (lib/runtime/include/pullbounds/
+# table_schema.h, kUnits and kConventions): a table must carry exactly these.
+UNITS = "length m; angle rad; omega rad per metre of contact travel, counter-clockwise positive"
+CONVENTIONS = ("body frame: object coordinates. contact frame at rho: contact at origin, pull along +y, "
+               "CoP at d (sin rho, -cos rho); rho = 0 stable, rho = pi unstable. world: theta = angle of "
+               "contact->CoP, phi = pull heading, rho = wrap(theta - phi + pi), theta' = omega(rho). "
+               "alpha = omega_hi (upper), beta = omega_lo (lower).")
+# Samples against their own cells and fits (the C++ reader's kSampleSlack and
+# kRhoSlack): samples are root brackets' outer sides, cells and fits bound the truth.
+SAMPLE_SLACK = 1e-8
+RHO_SLACK = 1e-12
 # Round-off allowed below a cell when proving domination, relative to 1 + max |sample|
 # (the same as the C++ reader's kDominationSlack).
 DOMINATION_SLACK = 1e-11
@@ -102,6 +113,12 @@ def content_digest(f):
                 walk(obj, p, False)
                 continue
             kind = obj.dtype.kind
+            # Stored at the schema's widths, as the C++ reader requires: a wider
+            # integer would hash (and read) differently in the two readers.
+            if kind == "f" and obj.dtype.itemsize != 8:
+                raise TableError(f"{f.filename}:{p}: stored as {8 * obj.dtype.itemsize}-bit floats: the schema stores 64-bit floats")
+            if kind in "iu" and (kind != "i" or obj.dtype.itemsize != 4):
+                raise TableError(f"{f.filename}:{p}: stored as {8 * obj.dtype.itemsize}-bit integers: the schema stores 32-bit integers")
             if kind == "f":
                 data = np.asarray(obj[()], dtype="<f8")
                 h.update(f"D {p} f8 {','.join(str(d) for d in obj.shape)}\n".encode())
@@ -138,8 +155,44 @@ def _finite(group, name):
 
 
 def _series(group):
-    return Fourier(_finite(group, "a"), _finite(group, "b"), float(_attr(group, "kink_zero")),
-                   float(_attr(group, "kink_pi")))
+    _only_children(group, {"a", "b"})
+    a, b = _finite(group, "a"), _finite(group, "b")
+    where = f"{group.file.filename}:{group.name}"
+    if a.ndim != 1 or b.shape != a.shape or len(a) == 0:
+        raise TableError(f"{where}: coefficient vectors a and b must be non-empty and of one length")
+    if int(_attr(group, "order")) != len(a) - 1:
+        raise TableError(f"{where}/@order: does not match the coefficient count")
+    return Fourier(a, b, float(_attr(group, "kink_zero")), float(_attr(group, "kink_pi")))
+
+
+def _check_plain_links(f):
+    """No soft, external or duplicate links (the C++ h5::check_plain_links)."""
+    seen = set()
+
+    def walk(group):
+        for name in group.keys():
+            link = group.get(name, getlink=True)
+            if not isinstance(link, h5py.HardLink):
+                kind = "soft" if isinstance(link, h5py.SoftLink) else "external" if isinstance(
+                    link, h5py.ExternalLink) else "user-defined"
+                raise TableError(f"{f.filename}:{group.name.rstrip('/')}/{name}: a {kind} link "
+                                 "(a table holds plain hard links only)")
+            obj = group[name]
+            addr = h5py.h5o.get_info(obj.id).addr
+            if addr in seen:
+                raise TableError(f"{f.filename}:{group.name.rstrip('/')}/{name}: a second name for an object "
+                                 "reached before (duplicate hard link)")
+            seen.add(addr)
+            if isinstance(obj, h5py.Group):
+                walk(obj)
+
+    walk(f)
+
+
+def _only_children(group, allowed):
+    for name in group.keys():
+        if name not in allowed:
+            raise TableError(f"{group.file.filename}:{group.name}/{name}: unexpected entry (not in the schema)")
 
 
 def _value_slope(f, rho, right):
@@ -263,9 +316,28 @@ class Curves:
         self.omega_lo = group["omega_lo"][:]
         self.omega_hi = group["omega_hi"][:]
         self.status = group["status"][:]
-        self.feasible = bool(group.attrs["feasible"])
-        self.upper = self.lower = None
         where = f"{group.file.filename}:{group.name}"
+        feasible = int(_attr(group, "feasible"))
+        if feasible not in (0, 1):
+            raise TableError(f"{where}/@feasible: is {feasible}: must be 0 or 1")
+        self.feasible = feasible == 1
+        if self.omega_lo.shape != rho.shape or self.omega_hi.shape != rho.shape or self.status.shape != rho.shape:
+            raise TableError(f"{where}: samples do not match rho in length")
+        if not (np.all(np.isfinite(self.omega_lo)) and np.all(np.isfinite(self.omega_hi))):
+            raise TableError(f"{where}: samples not finite")
+        allowed = {"omega_lo", "omega_hi", "status", "rho_cells", "cell_upper", "cell_lower", "cell_status", "cell_kind"}
+        if self.feasible:
+            allowed |= {"upper", "lower"}
+        if schema_minor >= 2 and _text(group.attrs.get("dominates", b"")) == "outer":
+            allowed |= {"outer_rho_cells", "outer_upper", "outer_lower", "outer_status", "outer_kind"}
+        _only_children(group, allowed)
+        expected = 0 if self.feasible else 1
+        if np.any(self.status != expected):
+            j = int(np.flatnonzero(self.status != expected)[0])
+            raise TableError(f"{where}/status: status[{j}] = {int(self.status[j])}: " +
+                             ("a feasible class has every sample solved (status 0)" if self.feasible
+                              else "an empty class (feasible = 0) has status 1 everywhere"))
+        self.upper = self.lower = None
         self.cell_rho, self.cell_upper, self.cell_lower, self.cell_status = _cells(
             group, where, "rho_cells", "cell_upper", "cell_lower", "cell_status")
         # Schema 2.2: what the fits dominate (required, never defaulted); older
@@ -297,6 +369,32 @@ class Curves:
             probe = np.array([-3.0, -2.0, -1.0, -0.5, 0.5, 1.0, 2.0, 3.0])
             if np.any(self.upper(probe) < self.lower(probe) - DOMINATION_SLACK * scale):
                 raise TableError(f"{where}/upper: the upper fit falls below the lower fit")
+            self._check_samples(where)
+
+    def _check_samples(self, where):
+        """The C++ check_group_invariants: cells certified and spanning the samples,
+        samples inside their cells, fits on the safe side of their own samples."""
+        if np.any(self.cell_status != 0):
+            raise TableError(f"{where}/cell_status: a cell that is not certified in a feasible class")
+        if abs(self.cell_rho[0] - self.rho[0]) > RHO_SLACK or abs(self.cell_rho[-1] - self.rho[-1]) > RHO_SLACK:
+            raise TableError(f"{where}/rho_cells: the cells do not span the samples' rho range")
+        n = len(self.cell_rho) - 1
+        i = np.clip(np.searchsorted(self.cell_rho, self.rho, side="left") - 1, 0, n - 1)
+        s = np.sin(self.rho)
+        up = self.cell_upper[i, 0] + self.cell_upper[i, 1] * s
+        lo = self.cell_lower[i, 0] + self.cell_lower[i, 1] * s
+
+        def slack(v):
+            return SAMPLE_SLACK * (1.0 + np.abs(v))
+
+        if np.any(self.omega_hi < self.omega_lo - slack(self.omega_lo)):
+            raise TableError(f"{where}/omega_hi: a sample with omega_hi below omega_lo")
+        if np.any(self.omega_hi > up + slack(up)) or np.any(self.omega_lo < lo - slack(lo)):
+            j = int(np.flatnonzero((self.omega_hi > up + slack(up)) | (self.omega_lo < lo - slack(lo)))[0])
+            raise TableError(f"{where}/omega_hi: sample {j} (rho = {self.rho[j]!r}) lies outside its certified cell")
+        if np.any(self.upper(self.rho) < self.omega_hi - slack(self.omega_hi)) or np.any(
+                self.lower(self.rho) > self.omega_lo + slack(self.omega_lo)):
+            raise TableError(f"{where}/upper: a fit is on the unsafe side of its own samples")
 
 
 class Table:
@@ -329,20 +427,61 @@ class Table:
             if stored != actual:
                 raise TableError(f"{path}: content digest mismatch (stored {stored[:12]}..., computed {actual[:12]}...): "
                                  "the file was changed after pullbounds-fit wrote it")
+            _check_plain_links(f)
+            _only_children(f, {"config_text", "objects"})
+            if _text(_attr(f, "units")) != UNITS:
+                raise TableError(f"{path}:/@units: is not this schema's units string")
+            if _text(_attr(f, "conventions")) != CONVENTIONS:
+                raise TableError(f"{path}:/@conventions: is not this schema's conventions string")
             self.classes = _text(f.attrs["classes"]).split(",")
+            if len(set(self.classes)) != len(self.classes) or "" in self.classes:
+                raise TableError(f"{path}:/@classes: a class listed twice (or an empty key)")
             self.config_text = _text(f["config_text"][()])
+            if hashlib.sha256(self.config_text.encode("utf-8")).hexdigest() != _text(_attr(f, "config_sha256")):
+                raise TableError(f"{path}:/@config_sha256: does not match the embedded config_text "
+                                 "(one of them was edited)")
             self.objects = {}
             for name, og in f["objects"].items():
+                where = f"{path}:{og.name}"
+                verts = _finite(og, "outline_vertices")
+                offsets = og["outline_offsets"][:]
+                if (verts.ndim != 2 or verts.shape[1] != 2 or offsets.ndim != 1 or len(offsets) < 2
+                        or offsets[0] != 0 or offsets[-1] != len(verts) or np.any(np.diff(offsets) < 3)):
+                    raise TableError(f"{where}/outline_offsets: must start at 0, end at the vertex count and give "
+                                     "polygons of at least 3 vertices")
+                support = _finite(og, "support")
+                if support.ndim != 2 or support.shape[1] != 2 or len(support) == 0:
+                    raise TableError(f"{where}/support: expected (N, 2) support points, N >= 1")
+                obj_contacts, obj_cops = _finite(og, "contacts"), _finite(og, "cops")
+                if obj_contacts.ndim != 2 or obj_contacts.shape[1] != 2 or obj_cops.shape != obj_contacts.shape \
+                        or len(obj_contacts) == 0:
+                    raise TableError(f"{where}/contacts: expected (K, 2) contacts and cops, K >= 1")
+                K = len(obj_contacts)
+                _only_children(og, {"contacts", "cops", "outline_offsets", "outline_vertices", "support"}
+                               | {f"contact_{k:03d}" for k in range(K)})
                 contacts = []
-                k = 0
-                while f"contact_{k:03d}" in og:
+                for k in range(K):
+                    if f"contact_{k:03d}" not in og:
+                        raise TableError(f"{where}/contact_{k:03d}: missing (the object has {K} contacts)")
                     cg = og[f"contact_{k:03d}"]
-                    rho = cg["rho"][:]
+                    cwhere = f"{path}:{cg.name}"
+                    contact, cop = _finite(cg, "contact"), _finite(cg, "cop")
+                    if contact.shape != (2,) or not np.array_equal(contact, obj_contacts[k]):
+                        raise TableError(f"{cwhere}/contact: differs from the object's contacts[{k}]")
+                    if cop.shape != (2,) or not np.array_equal(cop, obj_cops[k]):
+                        raise TableError(f"{cwhere}/cop: differs from the object's cops[{k}]")
+                    rho = _finite(cg, "rho")
+                    if rho.ndim != 1 or len(rho) < 2 or np.any(np.diff(rho) <= 0) or \
+                            rho[0] < -np.pi - RHO_SLACK or rho[-1] > np.pi + RHO_SLACK:
+                        raise TableError(f"{cwhere}/rho: must increase strictly within [-pi, pi]")
+                    _only_children(cg, {"contact", "cop", "rho"} | set(self.classes))
+                    for key in self.classes:
+                        if key not in cg:
+                            raise TableError(f"{cwhere}/{key}: missing class group")
                     contacts.append({
-                        "contact": cg["contact"][:], "cop": cg["cop"][:], "rho": rho,
+                        "contact": contact, "cop": cop, "rho": rho,
                         "classes": {key: Curves(cg[key], rho, minor) for key in self.classes},
                     })
-                    k += 1
                 self.objects[name] = {
                     "support": og["support"][:],
                     "outline_vertices": og["outline_vertices"][:],

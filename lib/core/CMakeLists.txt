@@ -48,6 +48,7 @@ add_library(pullbounds_core STATIC
   table/discretization_file.cpp
   table/geometry_writer.cpp
   table/table_writer.cpp
+  table/table_recompute.cpp
 )
 # The moment loops of the two solvers vectorise only without errno from sqrt
 # and without trapping on the lanes they discard; neither changes a result

@@ -1,5 +1,5 @@
 #pragma once
-// Reusable property checks on a bound result (SPEC sections 3-4).
+// Reusable property checks on a bound result (docs/theory.md §3-§4).
 
 #include "mechanics/support_set.h"
 #include "solve/bound_result.h"

@@ -20,7 +20,7 @@ CorOracle::CorOracle(const mechanics::SupportSet& set, double rho) : set_(set) {
     x1_.push_back(q.x());
     x2_.push_back(q.y());
   }
-  // The CoP at angle -pi/2 + rho from the contact (SPEC §2), snapped to the
+  // The CoP at angle -pi/2 + rho from the contact (docs/theory.md §2), snapped to the
   // pull line where sin(rho) is a rounding of 0, as the problem is posed.
   const double d = (set.cop - set.contact).norm();
   const double s = std::sin(rho);
@@ -44,7 +44,8 @@ std::optional<double> CorOracle::extreme(double omega, bool maximise) const {
   }
   if (omega != 0.0) {
     const double xr = -1.0 / omega;
-    if (geometry::contains(set_.cor_region, frame_.to_body(geometry::Vec2(xr, 0.0)))) {
+    const geometry::Vec2 cor = frame_.to_body(geometry::Vec2(xr, 0.0));
+    if (closed_ ? geometry::on_or_inside(set_.cor_region, cor, 1e-12) : geometry::contains(set_.cor_region, cor)) {
       for (double s : {-1.0, 1.0}) {
         x.push_back(xr);
         y.push_back(0.0);

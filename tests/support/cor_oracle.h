@@ -22,6 +22,9 @@ class CorOracle {
   // class is empty. Units: metres (moment per unit normal force). The CoP
   // rows hold to 1e-13 of the object's reach (see the .cpp).
   std::optional<double> extreme(double omega, bool maximise) const;
+  // The COR on the region's boundary counts as inside (the closed region, as
+  // in the solvers' model) by default; false: the open interior only.
+  void set_closed(bool closed) { closed_ = closed; }
   // The bisector bracket [min(0, w), max(0, w)], w = -2 c_x / |c|^2 (rad/m).
   double bracket_lo() const { return std::min(0.0, wend_); }
   double bracket_hi() const { return std::max(0.0, wend_); }
@@ -32,6 +35,7 @@ class CorOracle {
   mechanics::ContactFrame frame_;
   std::vector<double> x1_, x2_;
   double cx_ = 0.0, cy_ = 0.0, wend_ = 0.0;
+  bool closed_ = true;
 };
 
 }  // namespace pullbounds::testing

@@ -328,18 +328,32 @@ std::vector<std::string> advisories(const Config& config, const std::string& pat
 }
 
 Config load_config(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(path + ":0: (file) = " + path + ": cannot open config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_config(ss.str(), path);
+  // Bounded: a config is text of a few kilobytes; a device or a huge file
+  // is refused before it is held in memory.
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxConfigBytes)
+      throw ConfigError(path + ":0: (file) = " + path + ": larger than " + std::to_string(kMaxConfigBytes >> 20) +
+                        " MiB: not a config");
+  }
+  if (text.find('\0') != std::string::npos)
+    throw ConfigError(path + ":0: (file) = " + path + ": holds a NUL byte: not a text config");
+  return parse_config(text, path);
 }
 
 Config parse_config(const std::string& text, const std::string& path) {
   Ctx c{YamlReader(path), fs::path(path).parent_path()};
   Node root;
   try {
-    root = YAML::Load(text);
+    const std::vector<Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1)
+      throw ConfigError(path + ":" + std::to_string(YamlReader::line(docs[1])) +
+                        ": (yaml) = second document: a config is one YAML document (a second one would be ignored)");
+    if (!docs.empty()) root = docs[0];
   } catch (const YAML::Exception& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": (yaml) = ?: " + e.msg);
   }
@@ -348,7 +362,7 @@ Config parse_config(const std::string& text, const std::string& path) {
   cfg.text = text;
   c.r.check_keys(root, "", {"name", "description", "rho", "classes", "solver", "fit", "defaults", "objects"});
   cfg.name = root["name"] ? c.r.string(root["name"], "name") : fs::path(path).stem().string();
-  if (cfg.name.empty() || cfg.name.find_first_of("/\\ ") != std::string::npos)
+  if (cfg.name.empty() || cfg.name.find_first_of(std::string("/\\ \0", 4)) != std::string::npos)
     c.r.fail(root["name"], "name", "must be a non-empty word (it names the table file)");
 
   cfg.rho = read_rho(c, root["rho"]);
@@ -426,7 +440,8 @@ Config parse_config(const std::string& text, const std::string& path) {
     const std::string op = idx("objects", i);
     c.r.check_keys(o, op, {"name", "outline", "grid_spacing", "cop", "contacts", "peshkin", "count", "mass"});
     const std::string name = c.r.string(o["name"], op + ".name");
-    if (name.find_first_of("/\\ ") != std::string::npos) c.r.fail(o["name"], op + ".name", "must be one word");
+    if (name.empty() || name.find_first_of(std::string("/\\ \0", 4)) != std::string::npos)
+      c.r.fail(o["name"], op + ".name", "must be one non-empty word (no spaces, slashes or NUL)");
     if (o["mass"]) c.r.positive(o["mass"], op + ".mass");
     const long count = o["count"] ? c.r.integer(o["count"], op + ".count", 1, kMaxCount) : 1;
     if (!o["outline"]) c.r.fail(o["outline"], op + ".outline", "required: the object's outline");
@@ -488,9 +503,8 @@ Config parse_config(const std::string& text, const std::string& path) {
       if (n < 3) c.r.fail(grid, gp, "gives only " + std::to_string(n) + " support points; use a smaller spacing");
       for (size_t ci = 0; ci < cfg.classes.size(); ++ci) {
         const auto& bc = cfg.classes[ci];
-        if (bc.kind == mechanics::ClassKind::Fraction && bc.fraction * static_cast<double>(n) < 1.0)
-          c.r.fail(classes[ci], idx("classes", ci),
-                   "f * N < 1 for object '" + spec.name + "' (N = " + std::to_string(n) + " support points)");
+        if (const std::string broken = mechanics::class_rule_violation(bc, n); !broken.empty())
+          c.r.fail(classes[ci], idx("classes", ci), broken + " for object '" + spec.name + "'");
       }
       cfg.objects.push_back(std::move(spec));
     }

@@ -66,6 +66,8 @@ struct Config {
   const ObjectSpec* find_object(const std::string& name) const;
 };
 
+// At most this many bytes are read from a config file.
+inline constexpr size_t kMaxConfigBytes = size_t{16} << 20;
 Config load_config(const std::string& path);
 // `path` is used for messages and to resolve relative CSV paths.
 Config parse_config(const std::string& text, const std::string& path);

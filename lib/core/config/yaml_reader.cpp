@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <set>
 #include <sstream>
 
 namespace pullbounds::config {
@@ -24,9 +26,31 @@ int YamlReader::line(const YAML::Node& node) {
   return l >= 0 ? l + 1 : 0;
 }
 
+namespace {
+constexpr size_t kShownChars = 120;  // of a scalar in a message
+}  // namespace
+
 std::string YamlReader::show(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "(missing)";
-  if (node.IsScalar()) return node.Scalar();
+  if (node.IsScalar()) {
+    // Control characters (a NUL would end the message as a C string) as
+    // \xNN, and long values cut: the message stays one readable line.
+    std::string out;
+    for (unsigned char ch : node.Scalar()) {
+      if (out.size() >= kShownChars) {
+        out += "...";
+        break;
+      }
+      if (ch < 0x20 || ch == 0x7f) {
+        char buf[8];
+        std::snprintf(buf, sizeof buf, "\\x%02x", ch);
+        out += buf;
+      } else {
+        out += static_cast<char>(ch);
+      }
+    }
+    return out;
+  }
   if (node.IsSequence()) return "[...]";
   return "{...}";
 }
@@ -49,8 +73,18 @@ void YamlReader::require_sequence(const YAML::Node& node, const std::string& key
 void YamlReader::check_keys(const YAML::Node& map, const std::string& key_path,
                             std::initializer_list<const char*> allowed) const {
   require_map(map, key_path);
+  std::set<std::string> seen;
   for (const auto& kv : map) {
     const std::string key = kv.first.Scalar();
+    if (!seen.insert(key).second) {
+      // yaml-cpp keeps both entries and lookups find the first: the second
+      // would be silently ignored.
+      const std::string path = key_path.empty() ? key : key_path + "." + key;
+      std::ostringstream os;
+      os << file_ << ":" << line(kv.first) << ": " << path << " = " << show(kv.second)
+         << ": key given twice in one map";
+      throw ConfigError(os.str());
+    }
     if (std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) continue;
     std::string best;
     size_t best_d = 1000;

@@ -1,5 +1,5 @@
 #pragma once
-// Distance to convergence (SPEC 5, the paper's Table I): pull in a straight
+// Distance to convergence (docs/theory.md §5, the paper's Table I): pull in a straight
 // line starting at deviation rho = 90 degrees and integrate rho' = gamma(rho)
 // (gamma an upper or lower bound curve, rad per metre) until rho <= 1 degree;
 // the distance pulled is the figure, in metres.

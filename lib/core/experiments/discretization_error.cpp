@@ -239,7 +239,7 @@ std::string discretization_markdown(const std::vector<DiscretizationSummary>& su
   std::ostringstream f;
   char buf[256];
   f << "### " << title << "\n\n"
-    << "e = outer width - inner width (rad/m; outer: the continuous object, SPEC 10), relative to the inner width.\n"
+    << "e = outer width - inner width (rad/m; outer: the continuous object, docs/theory.md §10), relative to the inner width.\n"
     << "n: configurations x rho with both bounds; e < 0: the discrete interval is wider than the continuum's\n"
     << "outer one (possible only for the fraction class, whose discrete model is not a subset).\n\n"
     << "| family | class | n | median e | p95 e | median e/width | p95 e/width | e < 0 |\n"

@@ -1,7 +1,7 @@
 #pragma once
-// The discretisation error of the inner bounds (SPEC 10): for every object,
+// The discretisation error of the inner bounds (docs/theory.md §10): for every object,
 // contact and class of a config, at a subsample of its rho grid, the inner
-// (discrete, SPEC 3-4) interval and the outer interval of the continuous
+// (discrete, docs/theory.md §3-§4) interval and the outer interval of the continuous
 // object (solve/outer_solver.h), and per family and class the distribution
 // of the difference.
 //
@@ -56,7 +56,7 @@ std::vector<DiscretizationRow> discretization_error(const config::Config& config
 
 std::vector<DiscretizationSummary> summarize(const std::vector<DiscretizationRow>& rows);
 
-// Table I (SPEC 5: distance to converge from rho = 90 to 1 degree) from the
+// Table I (docs/theory.md §5: distance to converge from rho = 90 to 1 degree) from the
 // rows themselves: per configuration the rows at 0 <= rho <= pi/2 joined
 // linearly (experiments/convergence_distance.h), once with the inner bounds
 // and once with the outer ones, so that the two columns differ only by the

@@ -1,5 +1,5 @@
 #pragma once
-// The paper's tabletop pulling experiment in simulation (SPEC 7):
+// The paper's tabletop pulling experiment in simulation (docs/theory.md §7):
 // random start/goal object poses in the workspace (seeded), a plan over every
 // contact (pullbounds::PullPlanner), each plan executed in the true-motion
 // simulator with a random distribution of the class, and the outcome

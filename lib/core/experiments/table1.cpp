@@ -159,10 +159,10 @@ std::string table1_markdown(const Table1& t) {
   md << "# Table I: distance to convergence\n\n"
      << "Distance pulled (metres) in a straight line for the deviation rho to fall from 90 degrees to 1 degree,\n"
      << "integrating rho' = gamma(rho) with gamma the upper (alpha) or lower (beta) bound of each class\n"
-     << "(SPEC 5). Mean +- sample standard deviation over the configurations (object, contact) of a family;\n"
+     << "(docs/theory.md §5). Mean +- sample standard deviation over the configurations (object, contact) of a family;\n"
      << "(n) configurations in the cell, with se = std / sqrt(n), the standard error of the mean (a family\n"
      << "of n random objects is one draw: two draws differ by about sqrt(2) se); configurations whose class\n"
-     << "is empty (SPEC 3) are left out and counted.\n\n"
+     << "is empty (docs/theory.md §3) are left out and counted.\n\n"
      << "## From the sampled bound curves (linear interpolation)\n\n";
   header();
   for (const auto& family : t.families)

@@ -5,7 +5,7 @@
 // (linear interpolation of the table's rho samples), once from the
 // Fourier fits and once from the certified curves (min of fit and cell
 // envelope, as the propagation integrates them: pullbounds/linear_bound.h); mean and sample
-// standard deviation per family, class and bound. Configurations whose class is empty (SPEC 3) are excluded from the
+// standard deviation per family, class and bound. Configurations whose class is empty (docs/theory.md §3) are excluded from the
 // cell and counted (`excluded`); configurations whose bound never brings rho
 // down to 1 degree are counted as `not_converged` and excluded too.
 

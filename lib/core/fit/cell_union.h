@@ -1,8 +1,8 @@
 #pragma once
 // The union of two sets of certified cells (pullbounds/cell_domination.h) as
 // one set on the safe side of both: what a conservative fit must dominate
-// when it has to hold for the discrete support points (the inner cells, SPEC
-// 9) and for the continuous object (the outer cells, SPEC 10) at once
+// when it has to hold for the discrete support points (the inner cells, docs/theory.md
+// §9) and for the continuous object (the outer cells, docs/theory.md §10) at once
 // (fit.dominate = outer).
 //
 // The grids may differ; both must span the same [rho_0, rho_end]. On each

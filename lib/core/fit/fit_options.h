@@ -1,5 +1,5 @@
 #pragma once
-// Options of the Fourier fits (SPEC 6), validated like every Options struct:
+// Options of the Fourier fits (docs/theory.md §6), validated like every Options struct:
 // validate() lists every broken rule as "FitOptions::field = value: rule".
 // Configs fill them from their `fit:` key (configs/README.md).
 
@@ -12,7 +12,7 @@ enum class FitMethod { LeastSquares, Conservative };
 const char* to_string(FitMethod method);              // "least_squares", "conservative"
 FitMethod parse_fit_method(const std::string& text);  // throws std::invalid_argument
 
-// What a conservative fit is proven to dominate (configs/README.md, SPEC 9-10):
+// What a conservative fit is proven to dominate (configs/README.md, docs/theory.md §9-§10):
 // the inner (discrete support) certified cells, or those and the outer cells
 // of the continuous object as well (the sweep then computes the outer cells).
 enum class Dominate { InnerCells, Outer };

@@ -1,5 +1,5 @@
 #pragma once
-// Fourier fits of a bound curve (SPEC section 6).
+// Fourier fits of a bound curve (docs/theory.md §6).
 //
 // least_squares: the paper's plain least-squares fit of order K.
 // conservative (default): the series plus the two kink terms of

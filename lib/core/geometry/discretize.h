@@ -1,5 +1,5 @@
 #pragma once
-// Discretisation of a support region (SPEC section 3): grid points at integer
+// Discretisation of a support region (docs/theory.md §3): grid points at integer
 // multiples of h in the body frame strictly inside the region, plus every
 // outline edge split into ceil(length / h) equal parts with its start vertex
 // included. Order: outline points polygon by polygon, then grid points in

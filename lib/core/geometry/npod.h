@@ -1,5 +1,5 @@
 #pragma once
-// Random n-pods (SPEC section 8): n elliptical feet, foot i inside the angular
+// Random n-pods (docs/theory.md §8): n elliptical feet, foot i inside the angular
 // sector [2 pi i / n, 2 pi (i+1) / n] of a disc of radius r centred at the
 // origin, centre uniform over the sector, random orientation and aspect ratio,
 // area (area_fraction +- area_jitter) / n of the disc's area.

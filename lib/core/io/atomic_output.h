@@ -6,10 +6,15 @@
 // temporary beside the target (same file system), flushed to disk (fsync),
 // then renamed over it, and the directory is synced. The temporary is named
 //
-//   DIR/.NAME.pullbounds-tmp.PID
+//   DIR/.NAME.pullbounds-tmp.PID.RANDOM   (NAME cut to 200 bytes, RANDOM 16 hex digits)
 //
-// so a later run recognises it: the constructor removes such leftovers of the
-// same target whose process no longer exists (a kill -9 cannot clean up).
+// and created by the constructor exclusively (O_CREAT | O_EXCL | O_NOFOLLOW):
+// nobody can plant a link there in advance, writers open it without
+// following links (write_text, h5::write_image), and commit() refuses a
+// temporary that is no longer the file created (a different inode, or not a
+// regular file). A later run recognises leftovers: the constructor removes
+// those of the same target whose process no longer exists (a kill -9 cannot
+// clean up).
 // SIGINT and SIGTERM remove the live temporaries, then end the process with
 // the signal as usual; a destructor without commit() removes its temporary.
 //
@@ -48,10 +53,18 @@ class AtomicOutput {
   std::string temp_;
   bool through_ = false;
   bool committed_ = false;
+  // The temporary as created (commit() checks it is still that file).
+  unsigned long device_ = 0, inode_ = 0;
 };
 
+// Writes `text` to `path` with every write and the close checked (a full
+// device is an error naming the file); follows a symbolic link at `path` only
+// when `follow_links` (a target written through), else refuses it.
+void write_text(const std::string& path, const std::string& text, bool follow_links);
+
 // Writes `text` to `path` through an AtomicOutput of Kind::Stream (the
-// directory is created); throws std::runtime_error naming the file on failure.
+// directory is created): write_text into the temporary, then commit; throws
+// std::runtime_error naming the file on failure, the old output intact.
 void write_text_atomically(const std::string& path, const std::string& text);
 
 // Throws std::invalid_argument "OUTPUT: is also an input (INPUT); write

@@ -30,6 +30,16 @@ std::string BoundClass::key() const {
   return "?";
 }
 
+std::string class_rule_violation(const BoundClass& bound_class, size_t points) {
+  if (bound_class.kind != ClassKind::Fraction) return {};
+  const double f = bound_class.fraction, n = static_cast<double>(points);
+  if (!(f > 0.0 && f <= 1.0)) return "fraction " + format_number(f) + " must lie in (0, 1]";
+  if (!(f * n >= 1.0))
+    return "fraction " + format_number(f) + " x " + std::to_string(points) +
+           " support points < 1: no distribution of the class exists (f N >= 1 is needed)";
+  return {};
+}
+
 BoundClass parse_bound_class(const std::string& text) {
   if (text == "exact") return {ClassKind::Exact, 1.0};
   if (text == "peshkin") return {ClassKind::Peshkin, 1.0};

@@ -1,6 +1,6 @@
 #pragma once
 // Bounds on the friction moment g(x; omega) over a small region of the plane
-// instead of at a point (SPEC section 10: the continuous object). Contact
+// instead of at a point (docs/theory.md §10: the continuous object). Contact
 // frame, fixed omega; any consistent length unit (every bound is homogeneous:
 // g and the remainders of degree 1, the gradient of degree 0). Pure
 // functions: thread-safe.
@@ -33,7 +33,7 @@
 // angles under which B is seen from P form an interval of width < pi not
 // containing 0 (resp. pi), cos is extreme at its ends, and the ends are seen
 // through corners of B: the corner values are exact. At the COR itself the
-// moment is set-valued in [-|x_r|, |x_r|] (SPEC 3), inside these bounds. The
+// moment is set-valued in [-|x_r|, |x_r|] (docs/theory.md §3), inside these bounds. The
 // excess of the bound over the true extreme is at most D_max - D_min <=
 // diam(B) (plus a rounding allowance of a few ulps of |x_r| + D_max + r_max,
 // which matters only when |x_r| >> D), whatever |x_r| is: this is the fallback for the tiny cells next to

@@ -1,5 +1,5 @@
 #pragma once
-// The friction moment about the contact (SPEC sections 2-4), contact frame,
+// The friction moment about the contact (docs/theory.md §2-§4), contact frame,
 // mu = 1, unit pressure. The body twist at the contact is (0, 1, omega); a
 // body point x moves with v(x) = (-omega x2, 1 + omega x1) and
 //
@@ -9,7 +9,7 @@
 // with |v|^2 = 1 + 2 omega x1 + omega^2 |x|^2. At the rotation centre
 // (x_r, 0), x_r = -1/omega, |v| = 0 and the moment is set-valued in
 // [-|x_r|, |x_r|]; there we return value 0 and derivative 0 and the solvers
-// add the two explicit COR points instead (SPEC section 3).
+// add the two explicit COR points instead (docs/theory.md §3).
 // Pure functions: thread-safe.
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-// How fast a support point's moment can bend as rho varies (SPEC section 9),
+// How fast a support point's moment can bend as rho varies (docs/theory.md §9),
 // and the small planar geometry the certified cells need. Pure functions:
 // thread-safe.
 //
@@ -27,7 +27,7 @@
 // COR (omega = 0, D = inf: g = -x1 and (*) gives r, exact). (*) is
 // homogeneous of degree 1 in lengths, so it holds in scaled units too.
 // Linear interpolation of a C2 function on a cell of width w errs by at most
-// M2 w^2 / 8, which is the lift E_i of SPEC 9. Where D can reach 0 the
+// M2 w^2 / 8, which is the lift E_i of docs/theory.md §9. Where D can reach 0 the
 // bound fails and the cell uses |g| <= r instead (|x . e| <= |x|).
 
 #include <cmath>

@@ -1,9 +1,9 @@
 #pragma once
 // The partition of a support region into grid cells that the outer bounds of
-// the continuous object are built on (SPEC section 10), body frame, metres.
+// the continuous object are built on (docs/theory.md §10), body frame, metres.
 //
 // Cells are the closed squares of side h centred at integer multiples of h
-// (the grid of SPEC 3) whose intersection with the region has positive area.
+// (the grid of docs/theory.md §3) whose intersection with the region has positive area.
 // They cover the region: a point of R (the closure of its interior) lies in
 // one of the at most four closed squares around it, and one of those meets R
 // in positive area. So any pressure measure mu on R splits into cell masses
@@ -15,14 +15,14 @@
 // - fraction f: pressure density at most 1 / (f area(R)) (at least a share f
 //   of R in contact), so p_i <= cap_i = area(C_i & R) / (f area(R)).
 // - peshkin: every measure on the disc centred at the CoP through the
-//   outline point farthest from it (SPEC 3); its cells are those of the
+//   outline point farthest from it (docs/theory.md §3); its cells are those of the
 //   regular polygon that circumscribes that disc (vertex radius R / cos(pi/n)),
 //   which contains the true disc, on the Peshkin grid spacing. No cap.
 // A cell's mass has its centre of mass in conv(C_i & R): the solvers place
 // their columns at the vertices of that convex polygon (the square itself for
 // interior cells), not at the square's corners, which can overhang the
 // outline by up to h/2 and would cost O(h) instead of O(h^2).
-// Note the discrete fraction class of SPEC 3 (atoms at the N support points,
+// Note the discrete fraction class of docs/theory.md §3 (atoms at the N support points,
 // each <= 1 / (f N)) is a different model of the same constraint, not a
 // subset of the continuum class: see outer_solver.h.
 

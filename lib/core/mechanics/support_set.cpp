@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <stdexcept>
 
 namespace pullbounds::mechanics {
 
@@ -27,6 +28,8 @@ double peshkin_radius(const Region& outline, const Vec2& cop) {
 SupportSet make_support_set(const std::vector<Vec2>& support, const Region& outline,
                             const Vec2& contact, const Vec2& cop, const BoundClass& bound_class,
                             const PeshkinDisc& disc) {
+  if (const std::string broken = class_rule_violation(bound_class, support.size()); !broken.empty())
+    throw std::invalid_argument("class " + bound_class.to_string() + ": " + broken);
   SupportSet set;
   set.contact = contact;
   set.cop = cop;

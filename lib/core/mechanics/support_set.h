@@ -1,7 +1,7 @@
 #pragma once
 // What one bound computation needs about an (object, contact, class) triple,
 // in the body frame, independent of rho: the support points, the region the
-// rotation centre is tested against (SPEC 3, COR-inside rule), contact, CoP
+// rotation centre is tested against (docs/theory.md §3, COR-inside rule), contact, CoP
 // and the per-point mass cap U of class K_f.
 
 #include "geometry/polygon.h"
@@ -25,7 +25,7 @@ struct SupportSet {
   BoundClass bound_class;
 };
 
-// The contact frame at deviation rho (SPEC 2): contact at the origin, pull
+// The contact frame at deviation rho (docs/theory.md §2): contact at the origin, pull
 // along +y, CoP at d (sin rho, -cos rho). Maps body points to frame points.
 struct ContactFrame {
   Vec2 origin;       // the contact, body frame
@@ -44,7 +44,7 @@ struct ContactFrame {
 // Requires cop != contact (asserted; configs reject it).
 ContactFrame contact_frame(const Vec2& contact, const Vec2& cop, double rho);
 
-// Peshkin disc parameters (SPEC 3 and 8).
+// Peshkin disc parameters (docs/theory.md §3 and 8).
 struct PeshkinDisc {
   int vertices = 100;          // the disc outline is this regular polygon
   double grid_spacing = 0.005; // metres
@@ -54,7 +54,9 @@ struct PeshkinDisc {
 // discretised points, `outline` its region. Fraction f: U = 1 / (f N) with
 // N = support.size(). Peshkin: the disc centred at the CoP through the
 // outline point farthest from it, discretised (grid + outline), plus the
-// object's own points, with the COR region = disc and object.
+// object's own points, with the COR region = disc and object. Throws
+// std::invalid_argument "class C: RULE" where the class rule fails
+// (class_rule_violation, bound_class.h).
 SupportSet make_support_set(const std::vector<Vec2>& support, const Region& outline,
                             const Vec2& contact, const Vec2& cop, const BoundClass& bound_class,
                             const PeshkinDisc& disc);

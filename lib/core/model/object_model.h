@@ -11,7 +11,7 @@ namespace pullbounds::model {
 
 struct ObjectModel {
   config::ObjectSpec spec;  // its own copy: a model outlives the Config it came from
-  std::vector<geometry::Vec2> support;  // body frame, SPEC 3 discretisation
+  std::vector<geometry::Vec2> support;  // body frame, docs/theory.md §3 discretisation
 
   mechanics::SupportSet support_set(size_t contact, const mechanics::BoundClass& bound_class) const;
 };

@@ -115,11 +115,8 @@ Vec2 Object::cop(const Vec2& contact) const {
 
 mechanics::SupportSet Object::support_set(const Vec2& contact, const mechanics::BoundClass& bound_class) const {
   const Vec2 c = cop(contact);
-  if (bound_class.kind == mechanics::ClassKind::Fraction &&
-      !(bound_class.fraction > 0.0 && bound_class.fraction <= 1.0 &&
-        bound_class.fraction * static_cast<double>(support_.size()) >= 1.0))
-    fail("class " + bound_class.to_string(), "needs 0 < f <= 1 and f x (support points = " +
-                                                 std::to_string(support_.size()) + ") >= 1");
+  if (const std::string broken = mechanics::class_rule_violation(bound_class, support_.size()); !broken.empty())
+    fail("class " + bound_class.to_string(), broken);
   if (bound_class.kind == mechanics::ClassKind::Peshkin) {
     const double r = mechanics::peshkin_radius(outline_, c);
     const double disc_points = M_PI * r * r / (options_.peshkin.grid_spacing * options_.peshkin.grid_spacing);

@@ -7,11 +7,11 @@
 //   auto cls = mechanics::parse_bound_class("fraction:0.5");
 //   online::CurveBounds b = box.bounds({0.04, 0.0}, online::uniform_rho(201), cls);
 //
-// Conventions (SPEC 2): body frame, metres; rho in radians (the angle of the
+// Conventions (docs/theory.md §2): body frame, metres; rho in radians (the angle of the
 // pull relative to the contact -> CoP direction); omega in radians per metre
 // of contact travel, counter-clockwise positive.
 //
-// The object follows the same rules as a config object (SPEC 3, configs/
+// The object follows the same rules as a config object (docs/theory.md §3, configs/
 // README.md): polygons simple, non-degenerate, within 100 m of the origin,
 // grid spacing in [1e-5, 10] m, at most 200000 support points; the contact on
 // or inside the outline; the CoP inside the support's convex hull and not at
@@ -41,7 +41,7 @@ inline constexpr size_t kRhoChunk = 8;
 // At most this many rho per call (the result holds a few doubles per rho).
 inline constexpr size_t kMaxRho = 10000000;
 
-// Where the centre of pressure is, for every contact (SPEC 7 "press-pull").
+// Where the centre of pressure is, for every contact (docs/theory.md §7 "press-pull").
 struct CopChoice {
   enum class Rule { Centroid, Point, PressPull };
   Rule rule = Rule::Centroid;
@@ -53,15 +53,15 @@ struct CopChoice {
 };
 
 struct ObjectOptions {
-  double grid_spacing = 0.004;  // h, m (SPEC 3 discretisation)
+  double grid_spacing = 0.004;  // h, m (docs/theory.md §3 discretisation)
   CopChoice cop;
-  mechanics::PeshkinDisc peshkin;  // the Peshkin class's disc (SPEC 3, 8)
+  mechanics::PeshkinDisc peshkin;  // the Peshkin class's disc (docs/theory.md §3, §8)
 };
 
 struct CurveOptions {
   int threads = 0;            // 0: all cores
   double tolerance = 1e-10;   // rad/m, per bound end (the returned interval is wider by at most this)
-  // Also certify every interval between consecutive rho (SPEC 9): needs rho
+  // Also certify every interval between consecutive rho (docs/theory.md §9): needs rho
   // strictly increasing with steps < pi/2. Costs ~10-50x the point solves.
   bool certify = false;
 };
@@ -120,7 +120,7 @@ class Object {
 // In-memory table entry: what Table::open would give for this (contact,
 // class) after `pullbounds-fit`: samples at uniform_rho(samples), certified
 // cells on the fit's check grid (samples refined check_factor times), and the
-// conservative fits proven to dominate them (SPEC 6, 9). What the runtime's
+// conservative fits proven to dominate them (docs/theory.md §6, §9). What the runtime's
 // BoundPropagator and PullPlanner take, so a table file is optional.
 struct FitRequest {
   size_t samples = 201;  // rho samples on [-pi, pi], odd >= 5

@@ -1,6 +1,6 @@
 #pragma once
 // One pressure distribution p over an object's support points x_1..x_N
-// (body frame), the unknown that the bounds range over (SPEC 3):
+// (body frame), the unknown that the bounds range over (docs/theory.md §3):
 //
 //   p >= 0, sum p = 1, sum p_i x_i = c (the CoP), and for class K_f also
 //   p_i <= U = 1 / (f N).
@@ -56,7 +56,7 @@ struct PressureDistribution {
 };
 
 // Throws pullbounds::EmptyClassError (pullbounds/table.h) when the class
-// admits no distribution with this CoP (the class is empty, SPEC 3).
+// admits no distribution with this CoP (the class is empty, docs/theory.md §3).
 PressureDistribution make_distribution(const std::vector<Vec2>& support, const ClassConstraints& constraints,
                                        const DistributionSpec& spec);
 

@@ -25,7 +25,7 @@ TrueMotion::TrueMotion(const std::vector<Vec2>& support, const PressureDistribut
 
 double TrueMotion::omega(double rho) const {
   const double sr = std::sin(rho);
-  if (std::abs(sr) <= kPullLineSine) return 0.0;  // CoP on the pull line (SPEC 4: {0})
+  if (std::abs(sr) <= kPullLineSine) return 0.0;  // CoP on the pull line (docs/theory.md §4: {0})
   // Frame rotation: the CoP (body angle cop_angle_) goes to angle -pi/2 + rho.
   const double turn = -0.5 * M_PI + rho - cop_angle_;
   const double ct = std::cos(turn), st = std::sin(turn);

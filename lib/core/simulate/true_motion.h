@@ -1,17 +1,17 @@
 #pragma once
 // The true quasi-static motion of an object under ONE known pressure
-// distribution p (SPEC 3-5): at deviation rho the angular velocity is the
+// distribution p (docs/theory.md §3-§5): at deviation rho the angular velocity is the
 // root of the total friction moment about the contact,
 //
 //   M_p(omega) = sum_i p_i g(x_i; omega) = 0     (x_i in the contact frame),
 //
-// which is unique because M_p is non-increasing in omega (SPEC 4), and lies
+// which is unique because M_p is non-increasing in omega (docs/theory.md §4), and lies
 // in the perpendicular-bisector bracket between 0 and -2 c_x / |c|^2. It is
 // found by safeguarded Newton (dM/domega = sum p_i dg_i) to 1e-13 rad/m.
 // A support point sitting exactly on the rotation centre contributes a
 // set-valued moment; the sign change of M_p is found all the same.
 //
-// Along a path the orientation theta (SPEC 2: world angle of contact -> CoP)
+// Along a path the orientation theta (docs/theory.md §2: world angle of contact -> CoP)
 // obeys theta' = omega(theta - phi + pi), integrated per segment with the
 // Dormand-Prince 5(4) integrator of the runtime (local error `tolerance`).
 // Thread-safe after construction (const).

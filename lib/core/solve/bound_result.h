@@ -1,6 +1,6 @@
 #pragma once
 // Result of one bound computation: Omega = [omega_lo, omega_hi] in radians per
-// metre of contact travel (SPEC 2), counter-clockwise positive.
+// metre of contact travel (docs/theory.md §2), counter-clockwise positive.
 
 #include <string>
 
@@ -8,7 +8,7 @@ namespace pullbounds::solve {
 
 enum class BoundStatus {
   Ok,               // omega_lo <= omega_hi are valid
-  InfeasibleClass,  // no distribution of the class has the requested CoP (SPEC 3)
+  InfeasibleClass,  // no distribution of the class has the requested CoP (docs/theory.md §3)
   Failed,           // numerical failure (message says why); never silent
 };
 

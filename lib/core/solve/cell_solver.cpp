@@ -25,7 +25,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCellRoundoff = 1e-12;
 // A cell whose closure comes this close (in |sin rho|) to a zero of sin is a sine cell.
 constexpr double kSineCellThreshold = 1e-9;
-// Sine cells need (2/d) S r_max below this (monotone relaxed moments, SPEC 9 note in the header).
+// Sine cells need (2/d) S r_max below this (monotone relaxed moments, docs/theory.md §9 note in the header).
 constexpr double kSineCellMaxSpeed = 0.5;
 // Lift passes per node end, and the shrink of the omega range that earns another pass.
 constexpr int kLiftPasses = 4;

@@ -1,12 +1,12 @@
 #pragma once
-// Certified cells (SPEC section 9): for every interval J = [rho_c, rho_c+1] of
+// Certified cells (docs/theory.md §9): for every interval J = [rho_c, rho_c+1] of
 // a rho grid, bounds that hold at EVERY rho in J, not only at the grid:
 //
 //   omega_hi(rho) <= upper.at(rho),  omega_lo(rho) >= lower.at(rho)   for all rho in J,
 //
 // where at(rho) = constant + sine * sin(rho). Three kinds of cell:
 //
-// Constant cells (sine = 0), by the second-order relaxation of SPEC 9.
+// Constant cells (sine = 0), by the second-order relaxation of docs/theory.md §9.
 //   In the body frame the class K does not depend on rho; only the moments
 //   g_i(omega; rho) do. For a grid node j let N_j = [rho_j-1, rho_j+1] and
 //   lift each point's moment at rho_j:
@@ -31,7 +31,7 @@
 //   if not, each node's G_i >= g_i(node) + E_ic either way, and the
 //   interpolation argument holds. The choice is per cell, so it follows the
 //   cell width when cells are refined.
-//   The bracket is the union of the bisector brackets over N_j (SPEC 4:
+//   The bracket is the union of the bisector brackets over N_j (docs/theory.md §4:
 //   omega_hi(rho) lies in its own bracket), so every root the relaxation must
 //   cover lies in it, and the cell bound is also clamped to the cell's bracket.
 //   COR-inside over a cell: the COR point of the frame at rho sits, in the

@@ -1,5 +1,5 @@
 #pragma once
-// Where the COR-inside rule (SPEC 3) switches on or off along omega.
+// Where the COR-inside rule (docs/theory.md §3) switches on or off along omega.
 //
 // The rotation centre (x_r, 0), x_r = -1/omega, runs along the contact
 // frame's x-axis as omega varies. While it is inside the COR region two extra

@@ -1,5 +1,5 @@
 #pragma once
-// The fast bound solver (SPEC section 4). Each end of Omega is the unique root
+// The fast bound solver (docs/theory.md §4). Each end of Omega is the unique root
 // of a non-increasing function of omega:
 //
 //   m_min(omega) = min_{p in K} sum_i p_i g_i(omega)   -> root omega_lo

@@ -49,7 +49,13 @@ double FrameProblem::bracket_end() const {
 bool FrameProblem::cor_inside(double omega) const {
   if (omega == 0.0) return false;
   const geometry::Vec2 cor_body = frame.to_body(geometry::Vec2(mechanics::rotation_centre(omega), 0.0));
-  return geometry::contains(set->cor_region, cor_body);
+  // The closed region: a COR on the outline is a point of the support, and
+  // a mass there has the set-valued moment (docs/theory.md §3). "On" within
+  // the rounding of the COR's body coordinates (kCorBoundaryShare of the
+  // object's reach): enough for a COR that travels along an edge, and small
+  // enough that the point model agrees with the cells' exact arc test to the
+  // root tolerance.
+  return geometry::on_or_inside(set->cor_region, cor_body, kCorBoundaryShare * scale);
 }
 
 }  // namespace pullbounds::solve

@@ -11,6 +11,9 @@
 
 namespace pullbounds::solve {
 
+// The COR within this share of the object's reach of the outline counts as on it.
+inline constexpr double kCorBoundaryShare = 1e-12;
+
 struct FrameProblem {
   std::vector<double> x1, x2;  // scaled contact-frame support points
   double cop_x1 = 0, cop_x2 = 0;  // scaled contact-frame CoP
@@ -20,10 +23,17 @@ struct FrameProblem {
   mechanics::ContactFrame frame;
 
   int size() const { return static_cast<int>(x1.size()); }
-  // The bisector bracket of SPEC 4 in unscaled omega: [min(0,w), max(0,w)],
+  // The bisector bracket of docs/theory.md §4 in unscaled omega: [min(0,w), max(0,w)],
   // w = -2 c_x / |c|^2.
   double bracket_end() const;
-  // Whether the rotation centre for (unscaled) omega lies inside the COR region.
+  // Whether the rotation centre for (unscaled) omega lies in the closed COR
+  // region: inside, or on its boundary (within kCorBoundaryShare * scale).
+  // Where the contact frame's x-axis runs along an outline edge (a contact on
+  // that edge, rho where the pull is perpendicular to it) the COR travels on
+  // the boundary for a whole range of omega: with the open interior the COR
+  // columns were dropped there and omega_hi of the MIT square at a corner
+  // contact, rho = -pi/4, came out 23.23 rad/m where the closed region's is
+  // 24.45 (the continuous object's outer bound: 24.47).
   bool cor_inside(double omega) const;
 };
 

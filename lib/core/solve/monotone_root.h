@@ -1,5 +1,5 @@
 #pragma once
-// Root of a non-increasing function F of one variable (SPEC section 4), by
+// Root of a non-increasing function F of one variable (docs/theory.md §4), by
 // safeguarded Newton inside a bracket. Shared by the point solver
 // (fast_solver.h) and the certified-cell solver (cell_solver.h): both feed it
 // an LP value and its envelope-theorem derivative.

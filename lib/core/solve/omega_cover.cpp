@@ -17,9 +17,12 @@ constexpr double kUnit = std::numeric_limits<double>::epsilon() / 2;  // u = 2^-
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Four COR columns: moment -R_max and +R_min at each end of the COR segment.
 constexpr int kCoverCorColumns = 4;
-// Below this computed speed (scaled) the rounding bound is not used: the
-// moment is bounded by |g| <= r alone.
-constexpr double kCoverSpeedFloor = 1e-6;
+// Below this computed speed moment() returns 0 by convention (a point at the
+// COR), so only |g| <= r bounds the true moment; at or above it the rounding
+// bound of the header holds for any computed speed (it has s in the
+// denominator). A larger floor would throw away a support point's moment
+// wherever the COR passes near it, a zeroth-order slack no interval closes.
+constexpr double kCoverSpeedFloor = mechanics::kCorSpeedEpsilon;
 // The edge test's margins (scaled frame, coordinates O(1)): an edge within
 // kAxisMargin of the x-axis counts as touching it; a crossing abscissa is
 // widened by kCrossingMargin times the coordinates' size and the edge's run
@@ -47,7 +50,7 @@ void enclosure_pass(const double* x1, const double* x2, int n, double w, double 
     const double r = std::sqrt(x1[j] * x1[j] + x2[j] * x2[j]) * (1.0 + 4.0 * kUnit);
     const double v1 = -w * x2[j], v2 = 1.0 + w * x1[j];
     const double s = std::sqrt(v1 * v1 + v2 * v2);
-    const bool slow = !(s > kCoverSpeedFloor);  // near the COR: |g| <= r alone
+    const bool slow = !(s >= kCoverSpeedFloor);  // moment() returned 0: |g| <= r alone
     const double sd = slow ? 1.0 : s;
     const double delta = 32.0 * kUnit * r * (1.0 + (1.0 + std::abs(w) * r) / sd);
     const double oriented = sign * g - delta;  // sign g less its rounding bound
@@ -168,7 +171,7 @@ class PointProblem final : public CoverProblem {
         // Capped: four columns of cap U would let 2U sit on each sign, a slack
         // that does not vanish with |I|. Instead the two columns stay at one end
         // with moments -R_max and +R_min, and the CoP's x-row is ranged by what
-        // the mass q- + q+ <= min(1, 2U) can shift over the segment (SPEC §9's
+        // the mass q- + q+ <= min(1, 2U) can shift over the segment (docs/theory.md §9's
         // ranged rows, over omega instead of rho).
         const double Rmax = std::max(std::abs(ends[0]), std::abs(ends[1])) * (1.0 + 4.0 * kUnit);
         const double Rmin = std::min(std::abs(ends[0]), std::abs(ends[1])) * (1.0 - 4.0 * kUnit);
@@ -194,7 +197,7 @@ class PointProblem final : public CoverProblem {
   }
 
   RootEval evaluate(RootEnd which, double w) override {
-    // The point problem at w as the solvers pose it (SPEC §3): F = m_min for
+    // The point problem at w as the solvers pose it (docs/theory.md §3): F = m_min for
     // the lower end, m_max for the upper, the two COR columns while the COR
     // is inside (FrameProblem::cor_inside), with the envelope derivative.
     const FrameProblem& fp = *fp_;

@@ -31,7 +31,7 @@
 // not vanish with |I|; so the two columns stay at one end with moments
 // -R_max and +R_min (R = |x_r| over I) and the CoP's x-row is ranged by
 // min(1, 2U) |x_r(a) - x_r(b)|, what the COR mass can shift over the
-// segment (SPEC §9's ranged rows, over omega instead of rho). If the LP's
+// segment (docs/theory.md §9's ranged rows, over omega instead of rho). If the LP's
 // minimum is > 0, no omega in I is feasible. The upper end mirrors it with
 // the negated costs at a (so one code path serves both). Where the COR stays
 // outside on all of I the relaxation is the point LP at the interval's
@@ -165,7 +165,7 @@ class OmegaCover {
   OmegaCover& operator=(OmegaCover&&) noexcept;
   // fp: the problem; which: the end; root (rad/m): a bound found by a root
   // search (on the infeasible side of a sign change), covered up to the
-  // bisector bracket's end (SPEC §4.2: nothing beyond it is feasible).
+  // bisector bracket's end (docs/theory.md §4.2: nothing beyond it is feasible).
   // `duals` (optional): the root LP's duals, tried first on the first
   // interval. `point_lp` (optional): an LP of the point problem's layout
   // (fp's points, then the two COR columns) to solve the evaluations and

@@ -2,7 +2,7 @@
 // The outer envelope of a bound curve over a rho grid: per cell J_c =
 // [rho_c, rho_c+1] the interval [lower_c, upper_c] that contains the
 // continuous object's feasible set at every rho of J_c (OuterSolver over the
-// cell, SPEC 9 + 10). What a table stores beside the inner samples and cells.
+// cell, docs/theory.md §9 + 10). What a table stores beside the inner samples and cells.
 // Searches start at the inner values of the cell's two nodes (when Ok).
 // Deterministic; one OuterSolver per call, so thread-safe per call.
 

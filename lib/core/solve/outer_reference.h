@@ -1,6 +1,6 @@
 #pragma once
 // The independent, slower path for the outer bounds of the continuous object
-// (SPEC 10; fast path: outer_solver.h). The relaxation is the same (its
+// (docs/theory.md §10; fast path: outer_solver.h). The relaxation is the same (its
 // columns come from OuterSolver::relaxation, whose moment bounds are checked
 // against g itself by the tests); what is independent is everything the fast
 // path adds on top: the LP is solved exactly by CGAL in its plain primal form

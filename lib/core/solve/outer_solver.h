@@ -1,6 +1,6 @@
 #pragma once
-// Outer bounds for the continuous object (SPEC section 10), valid for every
-// rho of an interval J = [rho_a, rho_b] (SPEC 9; a point when rho_a = rho_b):
+// Outer bounds for the continuous object (docs/theory.md §10), valid for every
+// rho of an interval J = [rho_a, rho_b] (docs/theory.md §9; a point when rho_a = rho_b):
 //
 //   outer_lo <= omega_lo^cont(rho) <= omega_hi^cont(rho) <= outer_hi   for all rho in J,
 //
@@ -45,7 +45,7 @@
 //    (the leaf; the cell for uncapped classes) shares them:
 //      Mbar_e(omega) = max { sum_k w_k V_ek : w >= 0, sum w = 1,
 //                            sum w_k y_k = c, sum_{k in G} w_k / u_k <= 1 }.
-//    Over the rho cell (SPEC 9), for rho = (1 - t) rho_a + t rho_b and a
+//    Over the rho cell (docs/theory.md §9), for rho = (1 - t) rho_a + t rho_b and a
 //    first-order leaf, g(x; rho) <= (1 - t) g(x; rho_a) + t g(x; rho_b) + E_rho,
 //    E_rho = M2 (rho_b - rho_a)^2 / 8 (moment_curvature.h, at the leaf's
 //    largest radius and smallest distance to the COR over J), added to E; a
@@ -112,14 +112,14 @@
 //      m_mu(nu s; rho) / s = H_mu(nu; rho) = int q(x; nu, rho) dmu - d,
 //      q = (g(x; nu s) - g(x; 0)) / s = u x2^2 I,  u = -nu >= 0,
 //      I = int_0^1 |v(x; t nu s)|^-3 dt,
-//    (SPEC 4: dg/domega = -x2^2 / |v|^3, |v|^2 = 1 + 2 omega x1 + omega^2 |x|^2;
+//    (docs/theory.md §4: dg/domega = -x2^2 / |v|^3, |v|^2 = 1 + 2 omega x1 + omega^2 |x|^2;
 //    int g(x; 0) dmu = g(c; 0) = -d s exactly, g(.; 0) being linear and the
 //    CoP fixed), x2 the point's second contact-frame coordinate at rho, r
 //    its distance to the contact, S = max |s| on J, d = |c - contact|. q is
 //    non-increasing in nu for either sign of s (g is non-increasing in
 //    omega), so the feasible nu lie between the ends nu_lo <= nu_hi of
 //    {max H >= 0} and {min H <= 0}, inside the bisector bracket [-2/d, 0]
-//    (SPEC 4), and omega_hi <= nu_hi s, omega_lo >= nu_lo s for s > 0 (the
+//    (docs/theory.md §4), and omega_hi <= nu_hi s, omega_lo >= nu_lo s for s > 0 (the
 //    two swap for s < 0): bounds that vanish at the zero, as the truth does.
 //    A certificate at one nu again proves a whole side (1 above).
 //    With a = omega x1 over the leaf and the cell (omega = nu s over s's

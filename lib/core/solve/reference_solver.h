@@ -1,5 +1,5 @@
 #pragma once
-// The paper's Algorithm 1 (Huang et al. 2017; SPEC section 4), kept simple and
+// The paper's Algorithm 1 (Huang et al. 2017; docs/theory.md §4), kept simple and
 // obviously correct as the yardstick for every faster method:
 //   1. find a feasible distribution p0 of the class (exact LP, CGAL);
 //   2. find its rotation centre omega0: the root of sum p0_i g_i(omega);

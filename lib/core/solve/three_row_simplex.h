@@ -7,7 +7,7 @@
 //              0 <= p_j <= upper_j   (upper_j may be +inf; 0 fixes p_j at 0)
 //
 // r1 = r2 = 0 (the default) are the equality rows of the point problems; the
-// ranged form is the certified-cell relaxation of SPEC 9 (a COR mass that
+// ranged form is the certified-cell relaxation of docs/theory.md §9 (a COR mass that
 // moves within a cell shifts the CoP by at most r). A ranged row k carries a
 // slack s_k in [0, 2 r_k] with column e_k: row_k . p + s_k = b_k + r_k.
 //

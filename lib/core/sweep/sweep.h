@@ -41,7 +41,7 @@ struct TaskResult {
   // its work limit (their ends are the bracket's: valid, loose).
   long cover_lps = 0, unproven = 0;
   long cell_cover_lps = 0, cell_unproven = 0;
-  // Certified cells (SPEC 9) on the task's cell grid: the dense grid refined
+  // Certified cells (docs/theory.md §9) on the task's cell grid: the dense grid refined
   // next to rho = 0 and +-pi (solve::refine_for_sine_cells). On cell c,
   // omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho) and
   // omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho) (rad/m).
@@ -50,7 +50,7 @@ struct TaskResult {
   std::vector<int32_t> cell_kind;              // solve::CellKind per cell
   std::vector<int32_t> cell_status;            // solve::BoundStatus per cell
   long cell_evaluations = 0;
-  // Outer cells of the continuous object (SPEC 10; solve/outer_envelope.h:
+  // Outer cells of the continuous object (docs/theory.md §10; solve/outer_envelope.h:
   // outer_cells) on the sample grid refined next to the zeros of sin, when
   // the config's fit.dominate is outer (else empty): omega_hi^cont <=
   // outer_upper[2c] + outer_upper[2c+1] sin(rho) on [outer_rho[c], outer_rho[c+1]],
@@ -65,6 +65,7 @@ struct SweepResult {
   std::vector<double> rho_dense;     // radians
   int check_factor = 1;
   Shard shard;
+  std::string git_commit;            // read from a sweep file: the build that wrote it
   std::vector<TaskResult> tasks;     // size objects x contacts x classes
 };
 

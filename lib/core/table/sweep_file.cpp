@@ -3,6 +3,7 @@
 #include "io/atomic_output.h"
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/h5io.h"
+#include "pullbounds_internal/table_digest.h"
 #include "table/geometry_writer.h"
 
 #include <cstdio>
@@ -90,6 +91,9 @@ void write_sweep(const config::Config& config, const SweepResult& result, const 
       write_outer_cells(gn, r);
       if (!r.outer_rho.empty()) h5::write_attr(gn, schema::kAttrOuterEvaluations, int64_t{r.outer_evaluations});
     }
+    // The same content digest as a table's (docs/theory.md §11): read_sweep
+    // refuses a file whose numbers were edited or damaged.
+    h5::write_attr(root, schema::kAttrDigest, h5::content_digest(root));
     file.close();
   }
   out.commit();
@@ -101,7 +105,14 @@ SweepResult read_sweep(const std::string& path, std::string* config_sha256_out) 
   if (h5::read_attr_string(root, schema::kAttrFormat) != schema::kFormatSweep)
     throw std::runtime_error(path + ": not a sweep file (format attribute is not '" +
                              std::string(schema::kFormatSweep) + "')");
+  // Integrity first: the digest over every dataset and numeric attribute.
+  if (!h5::has_attr(root, schema::kAttrDigest))
+    throw std::runtime_error(path + ": no content digest (" + std::string(schema::kAttrDigest) +
+                             "): written by an older pullbounds-sweep or altered; rerun the sweep");
+  if (h5::read_attr_string(root, schema::kAttrDigest) != h5::content_digest(root))
+    throw std::runtime_error(path + ": content digest mismatch: the sweep file was altered or damaged; rerun the sweep");
   SweepResult r;
+  r.git_commit = h5::read_attr_string(root, schema::kAttrGitCommit);
   r.shard = parse_shard(h5::read_attr_string(root, schema::kAttrShard));
   r.check_factor = static_cast<int>(h5::read_attr_int(root, schema::kAttrCheckFactor));
   r.rho_dense = h5::read_doubles(root, schema::kRhoDense);

@@ -79,6 +79,12 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
                  std::all_of(r.cell_status.begin(), r.cell_status.end(), ok);
     if (std::all_of(r.status.begin(), r.status.end(), ok) && !f.feasible)
       f.message = "a certified cell failed although every point solve succeeded";
+    // A class is empty at every rho or at none (its CoP feasibility lives in
+    // the body frame): anything but all solved or all empty is a failure, and
+    // a table must not mark a failed class empty.
+    const auto empty = [](int32_t s) { return s == static_cast<int32_t>(solve::BoundStatus::InfeasibleClass); };
+    if (!f.feasible && f.message.empty() && !std::all_of(r.status.begin(), r.status.end(), empty))
+      f.message = "point solves failed (numerically) at some rho: the class is not empty, and it has no proven bounds";
     for (size_t j = 0; j < r.omega_lo.size(); j += static_cast<size_t>(factor)) {
       f.lo.push_back(r.omega_lo[j]);
       f.hi.push_back(r.omega_hi[j]);
@@ -179,11 +185,12 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
         }
       }
     }
+    // The content digest over everything written (docs/theory.md §11): every
+    // loader recomputes and compares it. Computed on the file in memory,
+    // before close() writes its image.
+    h5::write_attr(root, schema::kAttrDigest, h5::content_digest(root));
     file.close();
   }
-  // The content digest over everything just written (SPEC 11): every loader
-  // recomputes and compares it.
-  h5::write_content_digest(out.temporary_path());
   out.commit();
   return summary;
 }

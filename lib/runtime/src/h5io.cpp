@@ -1,10 +1,15 @@
 #include "pullbounds_internal/h5io.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace pullbounds::h5 {
 namespace {
@@ -84,6 +89,13 @@ std::vector<T> read_array(const Node& parent, const std::string& name, hid_t mem
   if (H5Tget_class(type.id()) != expected_class)
     fail(parent.where(name), expected_class == H5T_FLOAT ? "expected a floating-point dataset"
                                                          : "expected an integer dataset");
+  // Stored at the schema's width, so that every loader reads (and hashes)
+  // the stored values: a wider integer would be clipped here and wrapped by
+  // another reader, a narrower float rounded.
+  if (H5Tget_size(type.id()) != sizeof(T))
+    fail(parent.where(name), std::string("stored as ") + std::to_string(8 * H5Tget_size(type.id())) + "-bit " +
+                                 (expected_class == H5T_FLOAT ? "floats" : "integers") + ": the schema stores " +
+                                 (expected_class == H5T_FLOAT ? "64-bit floats" : "32-bit integers"));
   Handle space(H5Dget_space(ds.id()), Handle::Kind::Dataspace);
   const int rank = H5Sget_simple_extent_ndims(space.id());
   if (rank < 0 || rank > 8) fail(parent.where(name), "unreadable dataspace (rank must be 0..8)");
@@ -133,6 +145,7 @@ std::string read_string_from(hid_t obj, bool is_attr, const std::string& where) 
   if (H5Tis_variable_str(type.id()) > 0) {
     Handle mem(H5Tcopy(H5T_C_S1), Handle::Kind::Datatype);
     H5Tset_size(mem.id(), H5T_VARIABLE);
+    H5Tset_cset(mem.id(), H5Tget_cset(type.id()));  // ASCII or UTF-8: the bytes as stored
     char* buf = nullptr;
     const herr_t rc = is_attr ? H5Aread(obj, mem.id(), &buf)
                               : H5Dread(obj, mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &buf);
@@ -144,6 +157,7 @@ std::string read_string_from(hid_t obj, bool is_attr, const std::string& where) 
   const size_t size = H5Tget_size(type.id());
   std::string s(size, '\0');
   Handle mem = string_type(size);
+  H5Tset_cset(mem.id(), H5Tget_cset(type.id()));  // HDF5 converts between no two character sets
   const herr_t rc = is_attr ? H5Aread(obj, mem.id(), s.data())
                             : H5Dread(obj, mem.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
   if (rc < 0) fail(where, "cannot read string");
@@ -214,12 +228,21 @@ File File::create(const std::string& path) {
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::Plist);
   H5Pset_link_creation_order(fcpl.id(), 0);
   H5Pset_obj_track_times(fcpl.id(), false);  // the root group too: identical content, identical bytes
-  // The 1.8 object format: compact groups and headers (readable by any HDF5 >= 1.8).
+  // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
+  // version-0 superblock has no checksum, which the file image below needs
+  // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
+  // checksum, and the file would not open again).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::Kind::Plist);
-  H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+  H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18);
+  // Built in memory (the core driver, no backing store): HDF5 never writes
+  // to the file system, so a full disk cannot leave the library in a failed
+  // flush (which it did not survive: a crash on the next close), and close()
+  // writes the finished image with checked system calls.
+  H5Pset_fapl_core(fapl.id(), kImageIncrement, false);
   f.handle_ = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()),
                      Handle::Kind::File);
   if (!f.handle_.valid()) fail(path, "cannot create HDF5 file");
+  f.in_memory_ = true;
   return f;
 }
 
@@ -285,8 +308,75 @@ std::vector<std::string> attribute_names(const Node& node) {
 }
 
 void File::close() {
-  if (handle_.valid() && H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) fail(path_, "cannot flush");
+  if (!handle_.valid()) return;
+  if (H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) fail(path_, "cannot flush");
+  if (!in_memory_) {
+    handle_ = Handle();
+    return;
+  }
+  const ssize_t size = H5Fget_file_image(handle_.id(), nullptr, 0);
+  if (size < 0) fail(path_, "cannot take the file image");
+  std::vector<char> image(static_cast<size_t>(size));
+  if (H5Fget_file_image(handle_.id(), image.data(), image.size()) != size) fail(path_, "cannot take the file image");
   handle_ = Handle();
+  write_image(path_, image);
+}
+
+void write_image(const std::string& path, const std::vector<char>& image) {
+  // O_NOFOLLOW: a symbolic link planted at the path is refused, not followed.
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) fail(path, std::string("cannot open for writing: ") + std::strerror(errno));
+  size_t done = 0;
+  while (done < image.size()) {
+    const ssize_t n = ::write(fd, image.data() + done, image.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int e = n < 0 ? errno : EIO;
+      ::close(fd);
+      fail(path, std::string("cannot write: ") + std::strerror(e));
+    }
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
+    const int e = errno;
+    ::close(fd);
+    fail(path, std::string("cannot write (fsync): ") + std::strerror(e));
+  }
+  if (::close(fd) != 0) fail(path, std::string("cannot write (close): ") + std::strerror(errno));
+}
+
+namespace {
+struct LinkCheck {
+  std::vector<haddr_t> seen;
+  std::string problem;
+};
+herr_t visit_link(hid_t group, const char* name, const H5L_info_t* info, void* data) {
+  auto* check = static_cast<LinkCheck*>(data);
+  if (info->type != H5L_TYPE_HARD) {
+    check->problem = std::string(name) + ": a " + (info->type == H5L_TYPE_SOFT ? "soft" : info->type == H5L_TYPE_EXTERNAL ? "external" : "user-defined") +
+                     " link (a table holds plain hard links only)";
+    return 1;
+  }
+  H5O_info_t oi;
+  if (H5Oget_info_by_name2(group, name, &oi, H5O_INFO_BASIC, H5P_DEFAULT) < 0) {
+    check->problem = std::string(name) + ": cannot inspect the object";
+    return 1;
+  }
+  if (std::find(check->seen.begin(), check->seen.end(), oi.addr) != check->seen.end()) {
+    check->problem = std::string(name) + ": a second name for an object reached before (duplicate hard link)";
+    return 1;
+  }
+  check->seen.push_back(oi.addr);
+  return 0;
+}
+}  // namespace
+
+void check_plain_links(const Node& root) {
+  LinkCheck check;
+  if (H5Lvisit(root.id, H5_INDEX_NAME, H5_ITER_INC, visit_link, &check) < 0 && check.problem.empty())
+    fail(root.file, "cannot walk the file's links");
+  if (!check.problem.empty()) fail(root.file + ":/" + check.problem.substr(0, check.problem.find(':')),
+                                   check.problem.substr(check.problem.find(':') + 2));
 }
 
 Handle create_group(const Node& parent, const std::string& name) {

@@ -3,6 +3,7 @@
 #include "pullbounds/cell_domination.h"
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/h5io.h"
+#include "pullbounds_internal/sha256.h"
 #include "pullbounds_internal/table_digest.h"
 
 #include <algorithm>
@@ -19,6 +20,60 @@ namespace {
 // (the writer's fit::kSafetySlack is 1e-12; the reader allows a little more for
 // the evaluation order of a different build).
 constexpr double kDominationSlack = 1e-11;
+// Samples against their own cells and fits: the samples are the outer sides
+// of root brackets (a tolerance of ~1e-10 rad/m, moved outwards by the
+// covering's steps), the cells and fits bound the truth: they may disagree by
+// that much, never more than this (absolute plus relative to |omega|).
+constexpr double kSampleSlack = 1e-8;
+// rho and cell grids lie in [-pi, pi] up to this rounding.
+constexpr double kRhoSlack = 1e-12;
+
+double sample_slack(double omega) { return kSampleSlack * (1.0 + std::abs(omega)); }
+
+// The cheap invariants of one class group that the schema implies (docs/theory.md §11):
+// statuses consistent with feasibility, cells spanning the samples, samples
+// inside their cells, fits on the safe side of their own samples.
+void check_group_invariants(const h5::Node& kn, const ContactEntry& c, const BoundCurves& b) {
+  for (size_t j = 0; j < b.status.size(); ++j) {
+    const int32_t s = b.status[j];
+    if (b.feasible ? s != 0 : s != 1)
+      fail(kn.where(schema::kStatus), "status[" + std::to_string(j) + "] = " + std::to_string(s) +
+                                          (b.feasible ? ": a feasible class has every sample solved (status 0)"
+                                                      : ": an empty class (feasible = 0) has status 1 everywhere"));
+  }
+  if (!b.feasible) return;
+  for (size_t k = 0; k < b.cell_status.size(); ++k)
+    if (b.cell_status[k] != 0)
+      fail(kn.where(schema::kCellStatus), "cell " + std::to_string(k) + " has status " +
+                                              std::to_string(b.cell_status[k]) + " in a feasible class");
+  if (!(std::abs(b.cell_rho.front() - c.rho.front()) <= kRhoSlack && std::abs(b.cell_rho.back() - c.rho.back()) <= kRhoSlack))
+    fail(kn.where(schema::kRhoCells), "the cells do not span the samples' rho range");
+  size_t cell = 0;
+  for (size_t j = 0; j < c.rho.size(); ++j) {
+    const double r = c.rho[j];
+    while (cell + 2 < b.cell_rho.size() && b.cell_rho[cell + 1] < r) ++cell;
+    const double s = std::sin(r);
+    const double up = b.cell_upper[2 * cell] + b.cell_upper[2 * cell + 1] * s;
+    const double lo = b.cell_lower[2 * cell] + b.cell_lower[2 * cell + 1] * s;
+    const double hi = b.omega_hi[j], low = b.omega_lo[j];
+    if (hi < low - sample_slack(low))
+      fail(kn.where(schema::kOmegaHi), "sample " + std::to_string(j) + ": omega_hi below omega_lo");
+    if (hi > up + sample_slack(up) || low < lo - sample_slack(lo))
+      fail(kn.where(schema::kOmegaHi), "sample " + std::to_string(j) + " (rho = " + std::to_string(r) +
+                                           ") lies outside its certified cell");
+    if (b.upper.value(r) < hi - sample_slack(hi) || b.lower.value(r) > low + sample_slack(low))
+      fail(kn.where(schema::kUpper), "a fit is on the unsafe side of its own sample " + std::to_string(j) +
+                                         " (rho = " + std::to_string(r) + ")");
+  }
+}
+
+// Every child of `node` is one of `allowed` (extra groups or datasets would
+// be read by no one, or by a reader that trusts them).
+void check_children(const h5::Node& node, const std::vector<std::string>& allowed) {
+  for (const std::string& name : h5::children(node))
+    if (std::find(allowed.begin(), allowed.end(), name) == allowed.end())
+      fail(node.where(name), "unexpected entry (not in the schema)");
+}
 
 std::vector<double> finite_doubles(const h5::Node& n, const std::string& name, size_t rows, size_t cols) {
   std::vector<hsize_t> dims;
@@ -46,6 +101,7 @@ std::vector<Point2> points(const std::vector<double>& flat) {
 FourierSeries read_series(const h5::Node& n, const std::string& name, std::string& method, double& err) {
   h5::Handle g = h5::open_group(n, name);
   const h5::Node gn{g.id(), n.file, n.path + "/" + name};
+  check_children(gn, {schema::kCoeffA, schema::kCoeffB});
   FourierSeries s;
   s.a = finite_doubles(gn, schema::kCoeffA, 0, 0);
   s.b = finite_doubles(gn, schema::kCoeffB, s.a.size(), 0);
@@ -82,7 +138,7 @@ void read_cells(const h5::Node& kn, const CellNames& names, std::vector<double>&
   if (status.size() != n) fail(kn.where(names.status), std::string("does not match ") + names.rho);
 }
 
-// The semantics that are cheap to prove (SPEC 11): fits on the safe side of
+// The semantics that are cheap to prove (docs/theory.md §11): fits on the safe side of
 // every certified cell over the whole interval, upper >= lower at the samples.
 void verify_curves(const h5::Node& kn, const BoundCurves& b) {
   double scale = 1.0;
@@ -136,7 +192,7 @@ Table Table::open(const std::string& path) {
     if (t.schema_major_ != schema::kMajor)
       fail(path, "schema_major = " + std::to_string(t.schema_major_) + ": this reader supports schema " +
                      std::to_string(schema::kMajor) + ".x (rebuild the table or update pullbounds)");
-    // Integrity first (SPEC 11): nothing is read as numbers before the digest matches.
+    // Integrity first (docs/theory.md §11): nothing is read as numbers before the digest matches.
     if (!h5::has_attr(root, schema::kAttrDigest))
       fail(path + ":/@" + schema::kAttrDigest, "required attribute is missing (not a schema-2 table, or damaged)");
     const std::string stored = h5::read_attr_string(root, schema::kAttrDigest);
@@ -144,15 +200,27 @@ Table Table::open(const std::string& path) {
     if (stored != actual)
       fail(path, "content digest mismatch (stored " + stored.substr(0, 12) + "..., computed " + actual.substr(0, 12) +
                      "...): the file was changed after pullbounds-fit wrote it");
+    // No soft, external or duplicate links: one name per object, inside this file.
+    h5::check_plain_links(root);
+    if (h5::read_attr_string(root, schema::kAttrUnits) != schema::kUnits)
+      fail(path + ":/@" + schema::kAttrUnits, "is not this schema's units string");
+    if (h5::read_attr_string(root, schema::kAttrConventions) != schema::kConventions)
+      fail(path + ":/@" + schema::kAttrConventions, "is not this schema's conventions string");
     t.generator_ = h5::read_attr_string(root, schema::kAttrGenerator);
     t.git_commit_ = h5::read_attr_string(root, schema::kAttrGitCommit);
     t.config_name_ = h5::read_attr_string(root, schema::kAttrConfigName);
     t.config_sha256_ = h5::read_attr_string(root, schema::kAttrConfigSha256);
     t.config_text_ = h5::read_string_dataset(root, schema::kConfigText);
+    if (io::sha256_hex(t.config_text_) != t.config_sha256_)
+      fail(path + ":/@" + schema::kAttrConfigSha256, "does not match the embedded config_text (one of them was edited)");
     std::stringstream ks(h5::read_attr_string(root, schema::kAttrClasses));
     for (std::string k; std::getline(ks, k, ',');) t.class_keys_.push_back(k);
     if (t.class_keys_.empty()) fail(path + ":/@classes", "no classes listed");
+    for (size_t i = 0; i < t.class_keys_.size(); ++i)
+      for (size_t j = 0; j < i; ++j)
+        if (t.class_keys_[i] == t.class_keys_[j]) fail(path + ":/@classes", "class '" + t.class_keys_[i] + "' listed twice");
 
+    check_children(root, {schema::kConfigText, schema::kObjects});
     h5::Handle objects = h5::open_group(root, schema::kObjects);
     const h5::Node on{objects.id(), path, std::string("/") + schema::kObjects};
     for (const std::string& name : h5::children(on)) {
@@ -163,13 +231,25 @@ Table Table::open(const std::string& path) {
       obj.grid_spacing = h5::read_attr_double(obn, schema::kAttrGridSpacing);
       const auto verts = points(finite_doubles(obn, schema::kOutlineVertices, 0, 2));
       const auto offsets = h5::read_ints(obn, schema::kOutlineOffsets);
+      if (offsets.size() < 2 || offsets.front() != 0 || static_cast<size_t>(offsets.back()) != verts.size())
+        fail(obn.where(schema::kOutlineOffsets), "must start at 0 and end at the vertex count");
       for (size_t p = 0; p + 1 < offsets.size(); ++p) {
+        if (offsets[p + 1] - offsets[p] < 3) fail(obn.where(schema::kOutlineOffsets), "a polygon with fewer than 3 vertices");
         if (offsets[p] < 0 || offsets[p + 1] < offsets[p] || static_cast<size_t>(offsets[p + 1]) > verts.size())
           fail(obn.where(schema::kOutlineOffsets), "offsets out of range");
         obj.outline.emplace_back(verts.begin() + offsets[p], verts.begin() + offsets[p + 1]);
       }
       obj.support = points(finite_doubles(obn, schema::kSupport, 0, 2));
+      if (obj.support.empty()) fail(obn.where(schema::kSupport), "no support points");
       const auto contacts = points(finite_doubles(obn, schema::kContacts, 0, 2));
+      const auto cops = points(finite_doubles(obn, schema::kCops, contacts.size(), 2));
+      if (contacts.empty()) fail(obn.where(schema::kContacts), "no contacts");
+      {
+        std::vector<std::string> allowed{schema::kContacts, schema::kCops, schema::kOutlineOffsets,
+                                         schema::kOutlineVertices, schema::kSupport};
+        for (size_t k = 0; k < contacts.size(); ++k) allowed.push_back(schema::contact_group(k));
+        check_children(obn, allowed);
+      }
       for (size_t k = 0; k < contacts.size(); ++k) {
         const std::string cname = schema::contact_group(k);
         h5::Handle cg = h5::open_group(obn, cname);
@@ -179,7 +259,24 @@ Table Table::open(const std::string& path) {
         const auto cop = finite_doubles(cn, schema::kCop, 2, 0);
         c.contact = {cp[0], cp[1]};
         c.cop = {cop[0], cop[1]};
+        // The group's own records must be the object's, in order (a group
+        // moved, swapped or edited would give one contact another's bounds).
+        if (cp[0] != contacts[k].x || cp[1] != contacts[k].y)
+          fail(cn.where(schema::kContact), "differs from the object's contacts[" + std::to_string(k) + "]");
+        if (cop[0] != cops[k].x || cop[1] != cops[k].y)
+          fail(cn.where(schema::kCop), "differs from the object's cops[" + std::to_string(k) + "]");
         c.rho = finite_doubles(cn, schema::kRho, 0, 0);
+        if (c.rho.size() < 2) fail(cn.where(schema::kRho), "needs at least two samples");
+        for (size_t i = 0; i < c.rho.size(); ++i) {
+          if (!(c.rho[i] >= -M_PI - kRhoSlack && c.rho[i] <= M_PI + kRhoSlack))
+            fail(cn.where(schema::kRho), "element " + std::to_string(i) + " lies outside [-pi, pi]");
+          if (i > 0 && !(c.rho[i] > c.rho[i - 1])) fail(cn.where(schema::kRho), "must increase strictly");
+        }
+        {
+          std::vector<std::string> allowed{schema::kContact, schema::kCop, schema::kRho};
+          allowed.insert(allowed.end(), t.class_keys_.begin(), t.class_keys_.end());
+          check_children(cn, allowed);
+        }
         for (const std::string& key : t.class_keys_) {
           h5::Handle kg = h5::open_group(cn, key);
           const h5::Node kn{kg.id(), path, cn.path + "/" + key};
@@ -187,7 +284,12 @@ Table Table::open(const std::string& path) {
           b.class_key = key;
           b.omega_lo = finite_doubles(kn, schema::kOmegaLo, c.rho.size(), 0);
           b.omega_hi = finite_doubles(kn, schema::kOmegaHi, c.rho.size(), 0);
-          b.feasible = h5::read_attr_int(kn, schema::kAttrFeasible) != 0;
+          const int64_t feasible = h5::read_attr_int(kn, schema::kAttrFeasible);
+          if (feasible != 0 && feasible != 1)
+            fail(kn.where(std::string("@") + schema::kAttrFeasible), "is " + std::to_string(feasible) + ": must be 0 or 1");
+          b.feasible = feasible == 1;
+          b.status = h5::read_ints(kn, schema::kStatus);
+          if (b.status.size() != c.rho.size()) fail(kn.where(schema::kStatus), "does not match rho in length");
           b.n_points = static_cast<int>(h5::read_attr_int(kn, schema::kAttrNPoints));
           read_cells(kn, {schema::kRhoCells, schema::kCellUpper, schema::kCellLower, schema::kCellStatus}, b.cell_rho,
                      b.cell_upper, b.cell_lower, b.cell_status);
@@ -203,11 +305,22 @@ Table Table::open(const std::string& path) {
           if (b.dominates == schema::kDominatesOuter)
             read_cells(kn, {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower, schema::kOuterStatus},
                        b.outer_cell_rho, b.outer_cell_upper, b.outer_cell_lower, b.outer_cell_status);
+          {
+            std::vector<std::string> allowed{schema::kOmegaLo,   schema::kOmegaHi,    schema::kStatus,
+                                             schema::kRhoCells,  schema::kCellUpper,  schema::kCellLower,
+                                             schema::kCellStatus, schema::kCellKind};
+            if (b.feasible) allowed.insert(allowed.end(), {schema::kUpper, schema::kLower});
+            if (b.dominates == schema::kDominatesOuter)
+              allowed.insert(allowed.end(), {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower,
+                                             schema::kOuterStatus, schema::kOuterKind});
+            check_children(kn, allowed);
+          }
           if (b.feasible) {
             b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
             b.lower = read_series(kn, schema::kLower, b.fit_method, b.max_error_check_lower);
             verify_curves(kn, b);
           }
+          check_group_invariants(kn, c, b);
           c.classes.push_back(std::move(b));
         }
         obj.contacts.push_back(std::move(c));

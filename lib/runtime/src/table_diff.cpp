@@ -40,6 +40,41 @@ struct Differ {
       value(where + buf, a[i], b[i]);
     }
   }
+  // Certified cells as the runtime uses them: the bound of each cell,
+  // c0 + c1 sin(rho), compared as a function. The cell grids may differ
+  // (refinement): on the merged grid every piece lies in one cell of each
+  // table, and both bounds are compared at the piece's ends and middle. A
+  // cell certified in one table only is a structural difference.
+  void cells(const std::string& where, const std::vector<double>& ra, const std::vector<double>& ca,
+             const std::vector<int32_t>& sa, const std::vector<double>& rb, const std::vector<double>& cb,
+             const std::vector<int32_t>& sb) {
+    if (ra.size() < 2 || rb.size() < 2) {
+      if (ra.size() != rb.size()) structural(where + ": certified cells in one table only");
+      return;
+    }
+    if (ra.front() != rb.front() || ra.back() != rb.back()) return structural(where + ": cell grids span different rho");
+    std::vector<double> merged(ra);
+    merged.insert(merged.end(), rb.begin(), rb.end());
+    std::sort(merged.begin(), merged.end());
+    merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+    size_t ia = 0, ib = 0;
+    for (size_t m = 0; m + 1 < merged.size(); ++m) {
+      const double lo = merged[m], hi = merged[m + 1];
+      while (ia + 2 < ra.size() && ra[ia + 1] <= lo) ++ia;
+      while (ib + 2 < rb.size() && rb[ib + 1] <= lo) ++ib;
+      if ((sa[ia] == 0) != (sb[ib] == 0)) {
+        structural(where + ": cell at rho " + std::to_string(lo) + " certified in one table only");
+        continue;
+      }
+      if (sa[ia] != 0) continue;
+      for (double r : {lo, 0.5 * (lo + hi), hi}) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "(rho = %.6f)", r);
+        const double s = std::sin(r);
+        value(where + buf, ca[2 * ia] + ca[2 * ia + 1] * s, cb[2 * ib] + cb[2 * ib + 1] * s);
+      }
+    }
+  }
 };
 
 }  // namespace
@@ -91,6 +126,10 @@ TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, si
           d.series(where + "/outer_upper", ka.outer_cell_upper, kb->outer_cell_upper, nullptr);
           d.series(where + "/outer_lower", ka.outer_cell_lower, kb->outer_cell_lower, nullptr);
         }
+        d.cells(where + "/cell_upper", ka.cell_rho, ka.cell_upper, ka.cell_status, kb->cell_rho, kb->cell_upper,
+                kb->cell_status);
+        d.cells(where + "/cell_lower", ka.cell_rho, ka.cell_lower, ka.cell_status, kb->cell_rho, kb->cell_lower,
+                kb->cell_status);
         d.series(where + "/omega_lo", ka.omega_lo, kb->omega_lo, &ca.rho);
         d.series(where + "/omega_hi", ka.omega_hi, kb->omega_hi, &ca.rho);
         if (ka.feasible) {

@@ -1,5 +1,5 @@
 #pragma once
-// Does a fitted bound curve dominate the certified cells (SPEC 6, 9)?
+// Does a fitted bound curve dominate the certified cells (docs/theory.md §6, §9)?
 // Proven on whole intervals, not sampled:
 //
 // The cells of a table are intervals J_c = [rho_c, rho_c+1] with certificates

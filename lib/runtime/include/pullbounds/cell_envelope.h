@@ -1,5 +1,5 @@
 #pragma once
-// The certified bound a table gives at every rho (SPEC 5, 9): the tighter of
+// The certified bound a table gives at every rho (docs/theory.md §5, §9): the tighter of
 // the conservative fit and a continuous envelope of the certified cells.
 //
 // Cells (table.h, BoundCurves): on cell c = [r_c, r_c+1] the table proves

@@ -1,5 +1,5 @@
 #pragma once
-// Truncated Fourier series of a 2*pi-periodic bound curve (SPEC section 6),
+// Truncated Fourier series of a 2*pi-periodic bound curve (docs/theory.md §6),
 // plus two kink terms:
 //
 //   f(rho) = a[0] + sum_{k=1..K} ( a[k] cos(k rho) + b[k] sin(k rho) )

@@ -1,6 +1,6 @@
 #pragma once
 // A continuous piecewise-linear bound on a table's rates, and the EXACT flow
-// of the bound ODE it defines (SPEC 5), for propagating certified curves.
+// of the bound ODE it defines (docs/theory.md §5), for propagating certified curves.
 //
 // Why: the certified curves (cell_envelope.h) are kinked at every cell node,
 // and a Runge-Kutta method's error estimate does not see kinks. A function

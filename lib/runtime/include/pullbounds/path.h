@@ -1,5 +1,5 @@
 #pragma once
-// A pulling path: the contact moves along straight segments (SPEC 5, 7).
+// A pulling path: the contact moves along straight segments (docs/theory.md §5, §7).
 // Each segment has a length d >= 0 (metres) and a world heading phi (radians,
 // counter-clockwise from the world x axis). Headings are not wrapped.
 

@@ -1,11 +1,11 @@
 #pragma once
-// Convergent pulling plans (SPEC 7): choose a contact of the object
+// Convergent pulling plans (docs/theory.md §7): choose a contact of the object
 // and a pull that brings the object from a start pose to a goal pose with
 // both orientation bounds collapsing onto the goal orientation.
 //
 // Poses here are OBJECT poses: the body frame's origin (x, y) in the world (m)
 // and the body rotation psi (rad). For contact k with body position c_k and
-// CoP b_k, the contact is at (x, y) + R(psi) c_k and theta (SPEC 2) is
+// CoP b_k, the contact is at (x, y) + R(psi) c_k and theta (docs/theory.md §2) is
 // psi + angle(b_k - c_k).
 //
 // Per contact: target theta on the branch nearest the start theta; initial
@@ -61,7 +61,7 @@ struct PlannerOptions {
 
 struct ContactPlan {
   int contact = 0;
-  double theta_start = 0, theta_target = 0;  // rad, SPEC 2 theta of this contact
+  double theta_start = 0, theta_target = 0;  // rad, docs/theory.md §2 theta of this contact
   double radius = 0;                         // turning radius of the kept initial guess, m
   std::string dubins_word;
   DdpResult ddp;                             // controls, first-order states, cost, status
@@ -98,7 +98,7 @@ class PullPlanner {
   size_t contacts() const { return object_->contacts.size(); }
   bool feasible(size_t contact) const { return propagators_[contact].has_value(); }
 
-  // SPEC 2 theta of contact k at an object pose, and the contact position.
+  // docs/theory.md §2 theta of contact k at an object pose, and the contact position.
   double theta_of(size_t contact, double psi) const;
   ContactPoint contact_position(size_t contact, const ObjectPose& pose) const;
   // Object pose from the contact's position and theta.

@@ -1,7 +1,7 @@
 #pragma once
-// Guaranteed orientation bounds along a pulling path (SPEC section 5).
+// Guaranteed orientation bounds along a pulling path (docs/theory.md §5).
 //
-// theta (SPEC 2) is the world angle of the vector contact -> CoP. Pulling the
+// theta (docs/theory.md §2) is the world angle of the vector contact -> CoP. Pulling the
 // contact along heading phi, the true orientation obeys
 // theta' = omega(theta - phi + pi) per metre for some omega inside the class's
 // bounds, and the bounds evolve as
@@ -54,7 +54,7 @@ struct OrientationInterval {
 // exact solution of the bound ODEs as far as the estimates do (they bound the
 // 4th-order solution's error; the 5th-order one is kept). Widening costs
 // about tolerance x (steps) rad over a path: ~2e-5 rad over 100 cm at 1e-7.
-// What is integrated (SPEC 5 holds for both):
+// What is integrated (docs/theory.md §5 holds for both):
 //   Fits: the conservative fits, Dormand-Prince with the error control above.
 //   Certified: the continuous piecewise-linear bound of linear_bound.h below
 //     min(fit, cell envelope) up to w^2 terms, integrated EXACTLY piece by

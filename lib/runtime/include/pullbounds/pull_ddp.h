@@ -1,6 +1,6 @@
 #pragma once
 // Control-limited DDP (Tassa, Mansard & Todorov, ICRA 2014) for the pulling
-// problem of SPEC 7: state X = (x, y, u, l, h), control U = (d, phi) with
+// problem of docs/theory.md §7: state X = (x, y, u, l, h), control U = (d, phi) with
 // 0 <= d <= d_max and phi free, first-order dynamics pull_step() on the
 // fits' conservative tables, running cost 0 and final cost
 //

@@ -1,5 +1,5 @@
 #pragma once
-// The planner's first-order pulling step (SPEC section 7) and its Jacobians.
+// The planner's first-order pulling step (docs/theory.md §7) and its Jacobians.
 // State X = (x, y, u, l, h): contact position (m), upper and lower orientation
 // bounds (rad, unwrapped), distance pulled (m). Control U = (d, phi): segment
 // length (m) and world heading (rad).

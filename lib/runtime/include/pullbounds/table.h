@@ -29,7 +29,7 @@ class TableError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The one exception for "the bound class is empty here" (SPEC 3: no
+// The one exception for "the bound class is empty here" (docs/theory.md §3: no
 // distribution of the class has this CoP, BoundCurves::feasible == false),
 // thrown wherever bounds, a propagation, a plan or a pressure distribution of
 // such a class is asked for. An invalid_argument: that (contact, class)
@@ -45,6 +45,7 @@ struct BoundCurves {
   bool feasible = false;             // false: the class is empty here (no fits)
   std::vector<double> omega_lo;      // beta samples at ContactEntry::rho, rad/m
   std::vector<double> omega_hi;      // alpha samples
+  std::vector<int32_t> status;       // per sample: 0 solved, 1 empty class (every sample of an empty class)
   FourierSeries upper;               // alpha_hat
   FourierSeries lower;               // beta_hat
   std::string fit_method;            // "conservative" or "least_squares"
@@ -59,7 +60,7 @@ struct BoundCurves {
   std::vector<double> cell_rho, cell_upper, cell_lower;
   std::vector<int32_t> cell_status;
   // What the fits are proven to dominate (schema 2.2; "inner_cells" for older
-  // tables): "outer" adds the outer cells of the continuous object (SPEC 10),
+  // tables): "outer" adds the outer cells of the continuous object (docs/theory.md §10),
   // same form, own grid; open() has proven the fits on the safe side of those
   // too, so the fits bound every motion of the real (continuous) object's
   // class as well as the discrete one's.

@@ -24,7 +24,10 @@ struct TableDiffReport {
   double max_delta = 0;
 };
 
-// Compares samples and fit coefficients (the fits at their own tolerance).
+// Compares every number the runtime uses: the samples, the fits (as
+// functions on the sample grid), the certified cells (their bounds as
+// functions of rho, at the ends and middle of every piece of the two tables'
+// merged cell grid) and the outer cells.
 TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, size_t max_listed = 50);
 
 }  // namespace pullbounds

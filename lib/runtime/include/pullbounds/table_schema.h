@@ -17,7 +17,7 @@ namespace pullbounds::schema {
 // reader would take a 2.0 table's fits as guaranteed without the cells.
 // 2.1: cell_kind 2 (affine cells; still k0 + k1 sin rho), fit attribute
 // equilibrium_weight. A 2.0 reader reads 2.1 tables correctly.
-// 2.2: outer cells of the continuous object (SPEC 10) and the class attribute
+// 2.2: outer cells of the continuous object (docs/theory.md §10) and the class attribute
 // `dominates`; a 2.1 reader ignores both and still reads correct fits (a fit
 // that dominates the outer cells dominates the inner ones too).
 inline constexpr int kMajor = 2;

@@ -62,7 +62,11 @@ class QuietErrors {
 
 class File {
  public:
-  static File create(const std::string& path);  // truncates
+  // A new file, built in memory; close() writes it to `path` (truncating,
+  // refusing a symbolic link there) with every system call checked: a full
+  // disk is one error naming the file, never a crash inside the library.
+  // Without close() nothing is written.
+  static File create(const std::string& path);
   static File open_read(const std::string& path);
   static File open_write(const std::string& path);  // read-write, existing file
   Node root() const { return Node{handle_.id(), path_, ""}; }
@@ -73,13 +77,24 @@ class File {
   QuietErrors quiet_;  // first member: released after the handle is closed
   Handle handle_;
   std::string path_;
+  bool in_memory_ = false;  // create(): the image is written by close()
 };
+
+// Writes a finished file image to `path` (O_NOFOLLOW, every write, fsync and
+// close checked); throws H5Error naming the file.
+void write_image(const std::string& path, const std::vector<char>& image);
+// The core driver's growth step for files built in memory (bytes).
+inline constexpr size_t kImageIncrement = size_t{1} << 20;
 
 // Groups: `create_group` returns an owning handle; keep it alive while writing below it.
 Handle create_group(const Node& parent, const std::string& name);
 Handle open_group(const Node& parent, const std::string& name);
 bool exists(const Node& parent, const std::string& name);
 std::vector<std::string> children(const Node& parent);  // sorted by name
+// Throws H5Error naming the first link below `root` that is not a plain hard
+// link (soft, external, user-defined) or the second path to an object already
+// reached (a duplicate hard link: two names for one group or dataset).
+void check_plain_links(const Node& root);
 
 // Datasets of doubles or 32-bit ints, row-major, 1-D or 2-D (dims as given);
 // compressed with deflate + shuffle when large enough to gain from it.

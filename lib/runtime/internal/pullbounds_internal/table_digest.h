@@ -1,5 +1,5 @@
 #pragma once
-// The content digest of a table (SPEC 11, tables/SCHEMA.md): SHA-256 over a
+// The content digest of a table (docs/theory.md §11, tables/SCHEMA.md): SHA-256 over a
 // canonical serialisation of every attribute and dataset in the file, so that
 // any change to any number (or string) after pullbounds-fit wrote it is seen.
 //

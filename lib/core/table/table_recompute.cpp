@@ -1,0 +1,220 @@
+#include "table/table_recompute.h"
+
+#include "mechanics/bound_class.h"
+#include "mechanics/support_set.h"
+#include "parallel/parallel_for.h"
+#include "pullbounds/table_schema.h"
+#include "pullbounds_internal/h5io.h"
+#include "solve/fast_solver.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+
+namespace pullbounds::table {
+namespace {
+
+constexpr size_t kMaxProblems = 5;
+constexpr long kChunk = 64;  // items per solver (fixed: results do not depend on the thread count)
+
+struct Group {
+  const ObjectEntry* object;
+  size_t contact;
+  const BoundCurves* curves;
+  mechanics::SupportSet set;
+};
+
+struct Item {
+  size_t group;
+  long index;  // sample index, or cell index
+};
+
+double slack(double tolerance, double omega) { return 4.0 * tolerance + 1e-9 * std::abs(omega); }
+
+std::vector<Item> choose(std::vector<Item> all, long count, std::mt19937_64& rng) {
+  if (count < 0 || static_cast<size_t>(count) >= all.size()) return all;
+  std::shuffle(all.begin(), all.end(), rng);
+  all.resize(static_cast<size_t>(count));
+  std::sort(all.begin(), all.end(), [](const Item& a, const Item& b) {
+    return a.group != b.group ? a.group < b.group : a.index < b.index;
+  });
+  return all;
+}
+
+struct Partial {
+  long solves = 0, mismatches = 0;
+  double worst_sample = 0.0, worst_cell = 0.0;
+  std::vector<std::string> problems;
+  void problem(const std::string& p) {
+    ++mismatches;
+    if (problems.size() < kMaxProblems) problems.push_back(p);
+  }
+};
+
+std::string where(const Group& g) {
+  return g.object->name + "/" + schema::contact_group(g.contact) + "/" + g.curves->class_key;
+}
+
+}  // namespace
+
+double table_solver_tolerance(const Table& table) {
+  try {
+    const YAML::Node root = YAML::Load(table.config_text());
+    if (root["solver"] && root["solver"]["tolerance"]) {
+      const double t = root["solver"]["tolerance"].as<double>();
+      if (t >= 1e-14 && t <= 1.0) return t;
+    }
+  } catch (const YAML::Exception&) {
+  }
+  return 1e-10;
+}
+
+RecomputeReport recompute_table(const Table& table, const std::string& path, const RecomputeOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RecomputeReport report;
+  // The support sets, from the geometry the table embeds.
+  const h5::File file = h5::File::open_read(path);
+  h5::Handle objects = h5::open_group(file.root(), schema::kObjects);
+  const h5::Node on{objects.id(), path, std::string("/") + schema::kObjects};
+  std::vector<Group> groups;
+  for (const ObjectEntry& o : table.objects()) {
+    h5::Handle og = h5::open_group(on, o.name);
+    const h5::Node obn{og.id(), path, on.path + "/" + o.name};
+    mechanics::PeshkinDisc disc;
+    disc.vertices = static_cast<int>(h5::read_attr_int(obn, schema::kAttrPeshkinDiscVertices));
+    disc.grid_spacing = h5::read_attr_double(obn, schema::kAttrPeshkinGridSpacing);
+    geometry::Region region;
+    for (const auto& poly : o.outline) {
+      geometry::Polygon p;
+      for (const Point2& v : poly) p.vertices.emplace_back(v.x, v.y);
+      region.push_back(p);
+    }
+    std::vector<geometry::Vec2> support;
+    for (const Point2& s : o.support) support.emplace_back(s.x, s.y);
+    for (size_t k = 0; k < o.contacts.size(); ++k) {
+      const ContactEntry& c = o.contacts[k];
+      for (const BoundCurves& curves : c.classes) {
+        Group g{&o, k, &curves, {}};
+        g.set = mechanics::make_support_set(support, region, {c.contact.x, c.contact.y}, {c.cop.x, c.cop.y},
+                                            mechanics::parse_bound_class(curves.class_key), disc);
+        groups.push_back(std::move(g));
+      }
+    }
+  }
+  std::mt19937_64 rng(options.seed);
+  std::vector<Item> samples, cells;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const BoundCurves& k = *groups[g].curves;
+    if (!k.feasible) {
+      samples.push_back({g, -1});  // an empty class: one solve must agree
+      continue;
+    }
+    for (size_t j = 0; j < k.omega_lo.size(); ++j) samples.push_back({g, static_cast<long>(j)});
+    for (size_t c = 0; c + 1 < k.cell_rho.size(); ++c)
+      if (k.cell_status[c] == 0) cells.push_back({g, static_cast<long>(c)});
+  }
+  samples = choose(std::move(samples), options.samples, rng);
+  cells = choose(std::move(cells), options.cells, rng);
+  const double tol = options.tolerance;
+
+  // Samples.
+  const long sample_chunks = (static_cast<long>(samples.size()) + kChunk - 1) / kChunk;
+  std::vector<Partial> sp(static_cast<size_t>(sample_chunks));
+  parallel::for_each_index(sample_chunks, options.threads, [&](long chunk) {
+    solve::FastSolver fast(solve::FastOptions{tol});
+    Partial& out = sp[static_cast<size_t>(chunk)];
+    for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(samples.size())); ++i) {
+      const Item& it = samples[static_cast<size_t>(i)];
+      const Group& g = groups[it.group];
+      const BoundCurves& k = *g.curves;
+      const ContactEntry& c = g.object->contacts[g.contact];
+      ++out.solves;
+      if (it.index < 0) {
+        const solve::BoundResult b = fast.solve(g.set, 0.3);
+        if (b.status != solve::BoundStatus::InfeasibleClass)
+          out.problem(where(g) + ": marked empty (feasible = 0), but the class has distributions");
+        continue;
+      }
+      const size_t j = static_cast<size_t>(it.index);
+      const double rho = c.rho[j];
+      const solve::BoundResult b = fast.solve(g.set, rho);
+      const bool stored_ok = k.status[j] == 0;
+      if ((b.status == solve::BoundStatus::Ok) != stored_ok) {
+        out.problem(where(g) + "/status[" + std::to_string(j) + "]: stored " + std::to_string(k.status[j]) +
+                    ", recomputed " + solve::to_string(b.status));
+        continue;
+      }
+      if (!stored_ok) continue;
+      const double d = std::max(std::abs(b.omega_lo - k.omega_lo[j]), std::abs(b.omega_hi - k.omega_hi[j]));
+      out.worst_sample = std::max(out.worst_sample, d);
+      if (d > slack(tol, std::max(std::abs(b.omega_lo), std::abs(b.omega_hi)))) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "[%zu] (rho = %.6f): stored [%.12g, %.12g], recomputed [%.12g, %.12g] rad/m",
+                      j, rho, k.omega_lo[j], k.omega_hi[j], b.omega_lo, b.omega_hi);
+        out.problem(where(g) + "/samples" + buf);
+      }
+    }
+  });
+
+  // Cells: the point solves at the ends and inside lie within each cell.
+  const long cell_chunks = (static_cast<long>(cells.size()) + kChunk - 1) / kChunk;
+  std::vector<Partial> cp(static_cast<size_t>(cell_chunks));
+  parallel::for_each_index(cell_chunks, options.threads, [&](long chunk) {
+    solve::FastSolver fast(solve::FastOptions{tol});
+    std::mt19937_64 local(options.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(chunk + 1)));
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Partial& out = cp[static_cast<size_t>(chunk)];
+    for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(cells.size())); ++i) {
+      const Item& it = cells[static_cast<size_t>(i)];
+      const Group& g = groups[it.group];
+      const BoundCurves& k = *g.curves;
+      const size_t c = static_cast<size_t>(it.index);
+      const double a = k.cell_rho[c], b = k.cell_rho[c + 1];
+      std::vector<double> probes{a, b};
+      for (int p = 0; p < options.probes_per_cell; ++p) probes.push_back(a + u(local) * (b - a));
+      for (double rho : probes) {
+        const solve::BoundResult r = fast.solve(g.set, rho);
+        ++out.solves;
+        if (r.status != solve::BoundStatus::Ok) {
+          out.problem(where(g) + "/cells[" + std::to_string(c) + "]: certified, but the point solve at rho " +
+                      std::to_string(rho) + " says " + solve::to_string(r.status));
+          continue;
+        }
+        const double s = std::sin(rho);
+        const double up = k.cell_upper[2 * c] + k.cell_upper[2 * c + 1] * s;
+        const double lo = k.cell_lower[2 * c] + k.cell_lower[2 * c + 1] * s;
+        const double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
+        out.worst_cell = std::max(out.worst_cell, excess);
+        if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
+          char buf[220];
+          std::snprintf(buf, sizeof buf,
+                        "[%zu] [%.6f, %.6f]: at rho %.6f the recomputed [%.12g, %.12g] leaves the cell [%.12g, "
+                        "%.12g] rad/m",
+                        c, a, b, rho, r.omega_lo, r.omega_hi, lo, up);
+          out.problem(where(g) + "/cells" + buf);
+        }
+      }
+    }
+  });
+
+  for (const auto* parts : {&sp, &cp})
+    for (const Partial& p : *parts) {
+      report.point_solves += p.solves;
+      report.mismatches += p.mismatches;
+      report.worst_sample_delta = std::max(report.worst_sample_delta, p.worst_sample);
+      report.worst_cell_excess = std::max(report.worst_cell_excess, p.worst_cell);
+      for (const auto& pr : p.problems)
+        if (report.problems.size() < kMaxProblems) report.problems.push_back(pr);
+    }
+  for (const Item& it : samples) (it.index < 0 ? report.empty_classes : report.samples) += 1;
+  report.cells = static_cast<long>(cells.size());
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+}  // namespace pullbounds::table
