@@ -1,4 +1,4 @@
-# The paper's hardware object (SPEC section 7): acrylic rectangle 75 mm x 50 mm
+# The paper's hardware object (docs/theory.md §7): acrylic rectangle 75 mm x 50 mm
 # with 8 holes at the corners and edge midpoints, 6 mm in from the edges
 # (positions not published). Uniform plate: CoP at the centroid. Bounds for
 # contact fraction f = 0.25 (the hardware runs) plus exact for comparison.

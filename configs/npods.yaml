@@ -1,7 +1,7 @@
-# Random n-pods (SPEC section 8): 30 bipods, 30 tripods, 30 quadrapods, seeded.
+# Random n-pods (docs/theory.md §8): 30 bipods, 30 tripods, 30 quadrapods, seeded.
 # Foot i is a random ellipse inside sector i of a disc of radius 0.125 m; every
 # foot's area is (0.01 +- 0.0025) of the disc's whatever n is (the authors'
-# Table I generator, SPEC 8): area_fraction and area_jitter are totals over the
+# Table I generator, docs/theory.md §8): area_fraction and area_jitter are totals over the
 # n feet, so 0.01 n and 0.0025 n. CoP: area centroid of the feet
 # (uniform pressure). Contact: the centre of one randomly chosen foot.
 name: npods
