@@ -164,3 +164,15 @@ TEST(AtomicOutput, AFullDeviceIsAnErrorAndTheOldOutputStays) {
   }
   EXPECT_TRUE(fs::is_character_file("/dev/full"));
 }
+
+TEST(AtomicOutput, ADanglingLinkIsRefused) {
+  // The README's rule: a link to an existing file is followed; a dangling one
+  // is refused (it would let whoever planted it choose where the file goes),
+  // and nothing is created.
+  const fs::path d = fresh_dir("dangling");
+  fs::create_symlink(d / "sub" / "real.csv", d / "link.csv");
+  EXPECT_THROW(pullbounds::io::write_text_atomically((d / "link.csv").string(), "x\n"), std::invalid_argument);
+  EXPECT_TRUE(fs::is_symlink(d / "link.csv"));
+  EXPECT_FALSE(fs::exists(d / "sub"));
+  EXPECT_EQ(temporaries_in(d), 0u);
+}

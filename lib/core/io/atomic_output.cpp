@@ -136,7 +136,12 @@ AtomicOutput::AtomicOutput(std::string target, Kind kind) : target_(std::move(ta
   }
   std::error_code ec;
   fs::path path(target_);
-  // A symbolic link to a regular file (or a dangling one): the file it names is the output.
+  // A symbolic link to a regular file: the file it names is the output. A
+  // dangling one is refused: following it would let whoever planted it
+  // choose where this process creates a file.
+  if (fs::is_symlink(fs::symlink_status(path, ec)) && !fs::exists(fs::status(path, ec)))
+    throw std::invalid_argument(target_ + ": a symbolic link to a file that does not exist (" +
+                                fs::read_symlink(path, ec).string() + "): refused; remove the link or create the file");
   if (fs::is_symlink(fs::symlink_status(path, ec))) {
     const fs::path resolved = fs::weakly_canonical(path, ec);
     if (ec) throw std::runtime_error(target_ + ": cannot resolve the symbolic link: " + ec.message());
