@@ -39,6 +39,8 @@ constexpr int kCorColumns = 6;
 // The interval relaxation's COR columns (NodeProblem::relaxation): those of
 // both ends of the omega interval.
 constexpr int kCoverColumns = 2 * kCorColumns;
+// Angles (rad) within this of an arc's ends count as on the arc (CorArc).
+constexpr double kArcAngleSlack = 1e-12;
 // A piece counts as touching an omega interval within this share of |omega|
 // (the pieces' ends are rounded; the covering includes the COR columns then).
 constexpr double kPieceMargin = 1e-12;
@@ -55,11 +57,15 @@ double wrap(double a) {
 
 // The COR arc of node j at radius R on side theta0 (0: x_r > 0, pi: x_r < 0):
 // frame-j angles theta0 + [-dplus, dminus] (see the header).
+// Closed, with the rounding of an angle allowed: where the COR travels on an
+// outline edge through the contact (the frame's x-axis along the edge), the
+// circle meets that edge at angle 0 up to rounding, and a cell next to that
+// node must see it (the point model's region is closed too, FrameProblem).
 struct CorArc {
   double theta0, dminus, dplus;
   bool contains_angle(double phi) const {
     const double t = wrap(phi - theta0);
-    return t >= -dplus && t <= dminus;
+    return t >= -dplus - kArcAngleSlack && t <= dminus + kArcAngleSlack;
   }
 };
 
@@ -79,8 +85,10 @@ FramePolygons region_in_frame(const geometry::Region& region, const mechanics::C
 // Whether the arc of radius R meets the region (frame-j polygons; `frame` maps back to body).
 bool arc_meets_region(const FramePolygons& polys, const geometry::Region& region,
                       const mechanics::ContactFrame& frame, const CorArc& arc, double R) {
+  // The closed region (FrameProblem::cor_inside): an arc end on the outline meets it.
   for (double t : {arc.theta0 - arc.dplus, arc.theta0 + arc.dminus})
-    if (geometry::contains(region, frame.to_body(Vec2(R * std::cos(t), R * std::sin(t))))) return true;
+    if (geometry::on_or_inside(region, frame.to_body(Vec2(R * std::cos(t), R * std::sin(t))), kCorBoundaryShare * R))
+      return true;
   for (const auto& v : polys) {
     for (size_t i = 0, n = v.size(); i < n; ++i) {
       const Vec2 p = v[i], q = v[(i + 1) % n];

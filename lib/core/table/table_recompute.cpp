@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 #include <random>
 
 namespace pullbounds::table {
@@ -126,11 +127,20 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
   const long sample_chunks = (static_cast<long>(samples.size()) + kChunk - 1) / kChunk;
   std::vector<Partial> sp(static_cast<size_t>(sample_chunks));
   parallel::for_each_index(sample_chunks, options.threads, [&](long chunk) {
-    solve::FastSolver fast(solve::FastOptions{tol});
+    // One solver per group, walking rho in order as the sweep's per task (a
+    // warm start from another support set may land on a looser, still valid,
+    // end: not what the table's sweep computed).
+    std::optional<solve::FastSolver> solver;
+    size_t solver_group = static_cast<size_t>(-1);
     Partial& out = sp[static_cast<size_t>(chunk)];
     for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(samples.size())); ++i) {
       const Item& it = samples[static_cast<size_t>(i)];
       const Group& g = groups[it.group];
+      if (it.group != solver_group) {
+        solver.emplace(solve::FastOptions{tol});
+        solver_group = it.group;
+      }
+      solve::FastSolver& fast = *solver;
       const BoundCurves& k = *g.curves;
       const ContactEntry& c = g.object->contacts[g.contact];
       ++out.solves;
@@ -165,13 +175,19 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
   const long cell_chunks = (static_cast<long>(cells.size()) + kChunk - 1) / kChunk;
   std::vector<Partial> cp(static_cast<size_t>(cell_chunks));
   parallel::for_each_index(cell_chunks, options.threads, [&](long chunk) {
-    solve::FastSolver fast(solve::FastOptions{tol});
+    std::optional<solve::FastSolver> solver;
+    size_t solver_group = static_cast<size_t>(-1);
     std::mt19937_64 local(options.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(chunk + 1)));
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Partial& out = cp[static_cast<size_t>(chunk)];
     for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(cells.size())); ++i) {
       const Item& it = cells[static_cast<size_t>(i)];
       const Group& g = groups[it.group];
+      if (it.group != solver_group) {
+        solver.emplace(solve::FastOptions{tol});
+        solver_group = it.group;
+      }
+      solve::FastSolver& fast = *solver;
       const BoundCurves& k = *g.curves;
       const size_t c = static_cast<size_t>(it.index);
       const double a = k.cell_rho[c], b = k.cell_rho[c + 1];
