@@ -6,6 +6,8 @@
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/h5io.h"
 #include "solve/fast_solver.h"
+#include "solve/frame_problem.h"
+#include "solve/omega_cover.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -37,6 +39,12 @@ struct Item {
 
 double slack(double tolerance, double omega) { return 4.0 * tolerance + 1e-9 * std::abs(omega); }
 
+solve::CoverOptions cover_options(double tolerance) {
+  solve::CoverOptions o;
+  o.tolerance = tolerance;
+  return o;
+}
+
 std::vector<Item> choose(std::vector<Item> all, long count, std::mt19937_64& rng) {
   if (count < 0 || static_cast<size_t>(count) >= all.size()) return all;
   std::shuffle(all.begin(), all.end(), rng);
@@ -56,6 +64,16 @@ struct Partial {
     if (problems.size() < kMaxProblems) problems.push_back(p);
   }
 };
+
+// The end a covering proves from `from` (rad/m) outwards at rho: `from` itself
+// (up to its steps next to a root) when nothing beyond is feasible, further
+// out when something is.
+double proven_beyond(solve::OmegaCover& cover, const mechanics::SupportSet& set, double rho, solve::RootEnd which,
+                     double from, double tolerance) {
+  (void)tolerance;
+  const solve::FrameProblem fp = solve::make_frame_problem(set, rho);
+  return cover.cover(fp, which, from).end;
+}
 
 std::string where(const Group& g) {
   return g.object->name + "/" + schema::contact_group(g.contact) + "/" + g.curves->class_key;
@@ -132,6 +150,7 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
     // end: not what the table's sweep computed).
     std::optional<solve::FastSolver> solver;
     size_t solver_group = static_cast<size_t>(-1);
+    solve::OmegaCover fp_cover(cover_options(tol));
     Partial& out = sp[static_cast<size_t>(chunk)];
     for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(samples.size())); ++i) {
       const Item& it = samples[static_cast<size_t>(i)];
@@ -160,9 +179,20 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
         continue;
       }
       if (!stored_ok) continue;
-      const double d = std::max(std::abs(b.omega_lo - k.omega_lo[j]), std::abs(b.omega_hi - k.omega_hi[j]));
+      const double sl = slack(tol, std::max(std::abs(b.omega_lo), std::abs(b.omega_hi)));
+      // Stored further out than recomputed: an outward edit (or a looser
+      // sweep), refused. Stored further in: either an inward edit or a
+      // recomputation that landed on a looser valid end; a covering from the
+      // stored value decides (it moves only past a feasible omega).
+      double lo_in = b.omega_lo - k.omega_lo[j];   // > 0: the stored lower end is further out
+      double hi_in = k.omega_hi[j] - b.omega_hi;   // > 0: the stored upper end is further out
+      if (lo_in < -sl)
+        lo_in = k.omega_lo[j] - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, k.omega_lo[j], tol);
+      if (hi_in < -sl)
+        hi_in = proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, k.omega_hi[j], tol) - k.omega_hi[j];
+      const double d = std::max(std::abs(lo_in), std::abs(hi_in));
       out.worst_sample = std::max(out.worst_sample, d);
-      if (d > slack(tol, std::max(std::abs(b.omega_lo), std::abs(b.omega_hi)))) {
+      if (d > sl) {
         char buf[200];
         std::snprintf(buf, sizeof buf, "[%zu] (rho = %.6f): stored [%.12g, %.12g], recomputed [%.12g, %.12g] rad/m",
                       j, rho, k.omega_lo[j], k.omega_hi[j], b.omega_lo, b.omega_hi);
@@ -177,6 +207,7 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
   parallel::for_each_index(cell_chunks, options.threads, [&](long chunk) {
     std::optional<solve::FastSolver> solver;
     size_t solver_group = static_cast<size_t>(-1);
+    solve::OmegaCover fp_cover(cover_options(tol));
     std::mt19937_64 local(options.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(chunk + 1)));
     std::uniform_real_distribution<double> u(0.0, 1.0);
     Partial& out = cp[static_cast<size_t>(chunk)];
@@ -204,7 +235,15 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
         const double s = std::sin(rho);
         const double up = k.cell_upper[2 * c] + k.cell_upper[2 * c + 1] * s;
         const double lo = k.cell_lower[2 * c] + k.cell_lower[2 * c + 1] * s;
-        const double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
+        double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
+        if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
+          // The point solve may be looser than the truth (a valid end further
+          // out): the cell is checked by proof instead, a covering from the
+          // cell's own bound (omega_cover.h), which moves only where a
+          // feasible omega lies beyond it.
+          excess = std::max(proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, up, tol) - up,
+                            lo - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, lo, tol));
+        }
         out.worst_cell = std::max(out.worst_cell, excess);
         if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
           char buf[220];

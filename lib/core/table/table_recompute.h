@@ -8,14 +8,20 @@
 //
 // - Samples: the point solve (FastSolver, covering proof on) at the sample's
 //   rho, compared with the stored omega_lo and omega_hi to the sweep's
-//   tolerance: |delta| <= 4 tol + 1e-9 |omega| (the ends are the outer sides
-//   of brackets of width tol, moved outwards by at most a few quarter
-//   tolerances by the covering's steps), and the status must agree.
+//   tolerance, slack 4 tol + 1e-9 |omega| (the ends are the outer sides of
+//   brackets of width tol, moved outwards by at most a few quarter tolerances
+//   by the covering's steps), and the status must agree. A stored end further
+//   out than recomputed is refused (an outward edit); one further in is
+//   checked by proof: the covering from the stored value (omega_cover.h) must
+//   not move past the slack (a recomputation can land on a looser valid end:
+//   that alone is no evidence against the table).
 // - Cells: a recomputed cell would depend on its neighbours (the node
 //   relaxations' widths, the refinement), so cells are checked for what they
 //   claim: the point solves at both ends and at random rho inside lie within
-//   the cell's interval (to the same slack). An edit that tightens a cell past
-//   the truth is refused; one that only loosens it is safe and passes.
+//   the cell's interval (to the same slack), or, where a point solve does
+//   not, the covering from the cell's bound at that rho does not move. An
+//   edit that tightens a cell past the truth is refused; one that only
+//   loosens it is safe and passes.
 // - Empty classes (feasible = 0): one solve must find the class empty.
 // Deterministic for a seed; parallel over items, each with its own solver.
 
