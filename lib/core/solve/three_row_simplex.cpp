@@ -51,7 +51,10 @@ inline int64_t bits_of(double v) {
   return bits;
 }
 inline int ratio_bucket(double num, double piv) {
-  const int64_t q = (bits_of(num) - bits_of(piv)) >> 50;
+  // Unsigned: a numerator of -0.0 has the pattern of INT64_MIN, and the signed
+  // difference would overflow (undefined); the wrapped difference, read back
+  // as signed, is the value this has always used (it lands in a clamped bucket).
+  const int64_t q = static_cast<int64_t>(static_cast<uint64_t>(bits_of(num)) - static_cast<uint64_t>(bits_of(piv))) >> 50;
   return static_cast<int>(std::clamp<int64_t>(q + kBucketOffset, 0, kRatioBuckets - 1));
 }
 inline int ratio_bucket(double ratio) { return ratio_bucket(ratio, 1.0); }
