@@ -66,7 +66,7 @@ add_library(pullbounds_core STATIC
 # interpose; nothing interposes ours (measured: a cold fraction pair on
 # make bench's ~600 points 5% faster).
 set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp solve/outer_solver.cpp solve/three_row_simplex.cpp
-  solve/weak_dual_bound.cpp solve/omega_cover.cpp PROPERTIES
+  solve/weak_dual_bound.cpp solve/omega_cover.cpp solve/frame_problem.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math;-fno-semantic-interposition")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

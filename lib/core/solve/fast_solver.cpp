@@ -91,29 +91,7 @@ double FastSolver::load_costs(Level& level, Which which, const FrameProblem& fp,
   const double sign = which == Which::Lower ? 1.0 : -1.0;  // minimise sign * g
   moment_pass(fp.x1.data(), fp.x2.data(), n, w, sign, cost_.data(), dcost_.data());
   // The two COR columns (moments -|x_r| and +|x_r|) exist only while the COR is inside.
-  double dxr = 0.0;
-  if (fp.cor_inside(w / fp.scale)) {
-    const double xr = mechanics::rotation_centre(w);
-    dxr = 1.0 / (w * w);
-    const double dabs = -std::copysign(1.0, w) / (w * w);  // d|x_r|/dw
-    for (int k = 0; k < 2; ++k) {
-      const double s = k == 0 ? -1.0 : 1.0;
-      x_[n + k] = xr;
-      y_[n + k] = 0.0;
-      cap_[n + k] = fp.mass_cap;
-      cost_[n + k] = sign * s * std::abs(xr);
-      dcost_[n + k] = sign * s * dabs;
-    }
-  } else {
-    for (int k = 0; k < 2; ++k) {
-      x_[n + k] = 0.0;
-      y_[n + k] = 0.0;
-      cap_[n + k] = 0.0;
-      cost_[n + k] = 0.0;
-      dcost_[n + k] = 0.0;
-    }
-  }
-  return dxr;
+  return load_cor_columns(fp, w, sign, x_.data(), y_.data(), cap_.data(), cost_.data(), dcost_.data());
 }
 
 ThreeRowSimplex::Columns FastSolver::Level::columns(const FrameProblem& fp) const {

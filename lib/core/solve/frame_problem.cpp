@@ -58,4 +58,24 @@ bool FrameProblem::cor_inside(double omega) const {
   return geometry::on_or_inside(set->cor_region, cor_body, kCorBoundaryShare * scale);
 }
 
+double load_cor_columns(const FrameProblem& fp, double w, double sign, double* x, double* y, double* cap,
+                        double* cost, double* dcost) {
+  const int n = fp.size();
+  if (!fp.cor_inside(w / fp.scale)) {
+    for (int k = n; k < n + 2; ++k) x[k] = y[k] = cap[k] = cost[k] = dcost[k] = 0.0;
+    return 0.0;
+  }
+  const double xr = mechanics::rotation_centre(w);
+  const double dabs = -std::copysign(1.0, w) / (w * w);  // d|x_r|/dw
+  for (int k = 0; k < 2; ++k) {
+    const double s = k == 0 ? -1.0 : 1.0;
+    x[n + k] = xr;
+    y[n + k] = 0.0;
+    cap[n + k] = fp.mass_cap;
+    cost[n + k] = sign * s * std::abs(xr);
+    dcost[n + k] = sign * s * dabs;
+  }
+  return 1.0 / (w * w);
+}
+
 }  // namespace pullbounds::solve

@@ -39,4 +39,14 @@ struct FrameProblem {
 
 FrameProblem make_frame_problem(const mechanics::SupportSet& set, double rho);
 
+// The point LP's two COR columns (docs/theory.md §3) at columns n = fp.size()
+// and n + 1 of the arrays, for scaled omega w, in min form with `sign` (+1:
+// m_min, -1: m_max): position (x_r, 0), costs sign (-+|x_r|), cap U and the
+// cost derivatives; all zero (cap 0) while the COR is outside. Returns
+// d x_r / d w (0 while outside), for the envelope derivative's term of the
+// moving columns. Shared by FastSolver and the covering's evaluations, so that
+// both pose the same problem.
+double load_cor_columns(const FrameProblem& fp, double w, double sign, double* x, double* y, double* cap,
+                        double* cost, double* dcost);
+
 }  // namespace pullbounds::solve

@@ -208,24 +208,7 @@ class PointProblem final : public CoverProblem {
       cost_[i] = sign * m.g;
       dcost_[i] = sign * m.dg;
     }
-    for (int k = 0; k < kCoverCorColumns; ++k) {
-      cap_[n + k] = 0.0;
-      dcost_[n + k] = 0.0;
-    }
-    double dxr = 0.0;
-    if (w != 0.0 && fp.cor_inside(w / fp.scale)) {
-      const double xr = mechanics::rotation_centre(w);
-      dxr = 1.0 / (w * w);
-      const double dabs = -std::copysign(1.0, w) / (w * w);
-      for (int k = 0; k < 2; ++k) {
-        const double s = k == 0 ? -1.0 : 1.0;
-        x_[n + k] = xr;
-        y_[n + k] = 0.0;
-        cap_[n + k] = fp.mass_cap;
-        cost_[n + k] = sign * s * std::abs(xr);
-        dcost_[n + k] = sign * s * dabs;
-      }
-    }
+    const double dxr = load_cor_columns(fp, w, sign, x_.data(), y_.data(), cap_.data(), cost_.data(), dcost_.data());
     ThreeRowSimplex::Columns cols{x_.data(), y_.data(), cap_.data(), n + 2};
     cols.caps = std::isfinite(fp.mass_cap) ? ThreeRowSimplex::Columns::Caps::Boxed : ThreeRowSimplex::Columns::Caps::Open;
     const auto status = eval_lp_->solve(cols, cost_.data(), Eigen::Vector3d(1.0, fp.cop_x1, fp.cop_x2), dcost_.data());

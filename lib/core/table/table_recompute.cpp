@@ -69,8 +69,7 @@ struct Partial {
 // (up to its steps next to a root) when nothing beyond is feasible, further
 // out when something is.
 double proven_beyond(solve::OmegaCover& cover, const mechanics::SupportSet& set, double rho, solve::RootEnd which,
-                     double from, double tolerance) {
-  (void)tolerance;
+                     double from) {
   const solve::FrameProblem fp = solve::make_frame_problem(set, rho);
   return cover.cover(fp, which, from).end;
 }
@@ -187,9 +186,9 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
       double lo_in = b.omega_lo - k.omega_lo[j];   // > 0: the stored lower end is further out
       double hi_in = k.omega_hi[j] - b.omega_hi;   // > 0: the stored upper end is further out
       if (lo_in < -sl)
-        lo_in = k.omega_lo[j] - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, k.omega_lo[j], tol);
+        lo_in = k.omega_lo[j] - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, k.omega_lo[j]);
       if (hi_in < -sl)
-        hi_in = proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, k.omega_hi[j], tol) - k.omega_hi[j];
+        hi_in = proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, k.omega_hi[j]) - k.omega_hi[j];
       const double d = std::max(std::abs(lo_in), std::abs(hi_in));
       out.worst_sample = std::max(out.worst_sample, d);
       if (d > sl) {
@@ -241,8 +240,8 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
           // out): the cell is checked by proof instead, a covering from the
           // cell's own bound (omega_cover.h), which moves only where a
           // feasible omega lies beyond it.
-          excess = std::max(proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, up, tol) - up,
-                            lo - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, lo, tol));
+          excess = std::max(proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, up) - up,
+                            lo - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, lo));
         }
         out.worst_cell = std::max(out.worst_cell, excess);
         if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
