@@ -88,15 +88,34 @@ set_tests_properties(hostile_cli PROPERTIES TIMEOUT 600)
 # The Python module against the stage binaries and tools/read_table.py, and
 # the README's Python examples as written.
 if(PULLBOUNDS_BUILD_PYTHON)
+  # In an AddressSanitizer build (make sanitize) the module links libasan, which
+  # must be the first library of the process: the interpreter does not link it,
+  # so it is preloaded. The interpreter's own allocations are not instrumented
+  # and look like leaks at exit, so leak checking is left to the C++ tests.
+  set(pullbounds_python_sanitizer_env)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    # libstdc++ too: ASan resolves its __cxa_throw interceptor when it starts,
+    # and the interpreter would load libstdc++ only later, with the module.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE pullbounds_asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE pullbounds_cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(pullbounds_python_sanitizer_env
+        "LD_PRELOAD=${pullbounds_asan_runtime}:${pullbounds_cxx_runtime}"
+        "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1")
+  endif()
   add_test(NAME python_module
            COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_module_test.py
                    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_module_test)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300
-                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg")
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;${pullbounds_python_sanitizer_env}")
   # Tampered, re-signed tables: every loader refuses every one (tables/SCHEMA.md).
   add_test(NAME table_corpus
            COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/table_corpus_test.py
                    ${PROJECT_SOURCE_DIR}/tables/acrylic.h5 ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}
                    ${PROJECT_BINARY_DIR}/python ${PROJECT_BINARY_DIR}/table_corpus)
   set_tests_properties(table_corpus PROPERTIES TIMEOUT 300)
+  if(pullbounds_python_sanitizer_env)
+    set_tests_properties(table_corpus PROPERTIES ENVIRONMENT "${pullbounds_python_sanitizer_env}")
+  endif()
 endif()

@@ -172,7 +172,12 @@ std::vector<DiscretizationTable1> table1_from_rows(const std::vector<Discretizat
     }
     for (int c = 0; c < 4; ++c) {
       const ConvergenceDistance d = distance_to_converge(linear_interpolant(rho, curves[c]));
-      if (d.usable()) (c < 2 ? inner : outer)[c % 2][fk].push_back(d.distance);
+      if (!d.usable()) continue;
+      // curves 0, 1 are the inner upper, lower; 2, 3 the outer upper, lower.
+      // (A conditional between the two arrays, indexed, is miscompiled by
+      // GCC 12 with -fsanitize=undefined: both outer curves land in outer[1].)
+      std::vector<double>& distances = c < 2 ? inner[c][fk] : outer[c - 2][fk];
+      distances.push_back(d.distance);
     }
   }
   for (auto& t : out) {
