@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.20)
 # The one place the version number lives; version.h and the package config read it.
-project(pullbounds VERSION 0.1.0 LANGUAGES C CXX)
+project(pullbounds VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

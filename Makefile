@@ -13,7 +13,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit $(BIN)/pullbounds-verif
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build test verify tables bench nightly report plots experiment sanitize cluster-test clean
+.PHONY: all deps configure build test verify tables bench nightly report plots experiment sanitize cluster-test docs clean
 
 all: build
 
@@ -91,6 +91,7 @@ report: build
 	@$(MAKE) --no-print-directory $(NPODS)
 	$(BIN)/pullbounds-report MIT=tables/mit.h5 $(NPODS) --families MIT,bipod,tripod,quadrapod --out-dir $(REPORTS)
 	@cat $(REPORTS)/table1.md
+	$(PYTHON) tools/tightness.py -o $(REPORTS)/tightness.md tables/acrylic.h5 tables/mit.h5
 	$(BIN)/pullbounds-outer configs/mit.yaml -o $(REPORTS)/discretization_mit.csv \
 	  --summary $(REPORTS)/discretization_mit.md --every $(OUTER_EVERY) > /dev/null
 	$(BIN)/pullbounds-outer configs/npods.yaml -o $(REPORTS)/discretization_npods.csv \
@@ -142,7 +143,7 @@ bench: build
 	set -o pipefail; $(BIN)/pullbounds-bench $(BENCH_FLAGS) | tee $(BUILD)/bench_solver.log
 	set -o pipefail; $(BIN)/pullbounds-runtime-bench | tee $(BUILD)/bench_runtime.log
 	set -o pipefail; PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_bench.py tables/acrylic.h5 | tee $(BUILD)/bench_python.log
-	@$(PYTHON) bench/merge_json.py $(BUILD)/bench_solver.log $(BUILD)/bench_runtime.log $(BUILD)/bench_python.log
+	@$(PYTHON) bench/merge_json.py --out-dir $(REPORTS) $(BUILD)/bench_solver.log $(BUILD)/bench_runtime.log $(BUILD)/bench_python.log
 
 # tools/slurm_sweep.sh + slurm_merge.sh under a private single-node Slurm on
 # this machine (installs slurm-wlm and munge if missing; root), diffed against
@@ -168,7 +169,22 @@ sanitize: deps
 	cd $(SAN_BUILD) && ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt:print_suppressions=0 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PULLBOUNDS_VERIFY_RHO=1 \
-	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E 'cmake_export_consumer'
+	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E '^(cmake_export_consumer|examples)$$'
+
+# The API reference (Doxygen, public headers; warnings are errors), the Python
+# reference (pydoc; a missing docstring is an error) and the man pages
+# (help2man, built with the binaries once help2man is installed), under
+# build/docs and build/man; docs/cli.md checked against every --help.
+VERSION := $(shell grep -m1 -o 'pullbounds VERSION [0-9.]*' CMakeLists.txt | cut -d' ' -f3)
+docs: deps
+	@tools/install_deps.sh --docs
+	@$(MAKE) --no-print-directory build
+	rm -rf $(BUILD)/docs && mkdir -p $(BUILD)/docs
+	PULLBOUNDS_VERSION=$(VERSION) PULLBOUNDS_DOCS_OUT=$(BUILD)/docs doxygen docs/Doxyfile
+	PYTHONPATH=$(BUILD)/python $(PYTHON) tools/python_docs.py --html $(BUILD)/docs/python
+	$(PYTHON) tools/cli_reference.py $(BIN) docs/cli.md --check
+	@test -f $(BUILD)/man/pullbounds-query.1 || { echo "docs: no man pages in $(BUILD)/man (is help2man installed?)"; exit 1; }
+	@echo "docs: $(BUILD)/docs/html/index.html, $(BUILD)/docs/python/pullbounds.html, $$(ls $(BUILD)/man | wc -l) man pages in $(BUILD)/man"
 
 clean:
 	rm -rf $(BUILD) $(SAN_BUILD)

@@ -1,5 +1,6 @@
-# The MIT pushing-dataset objects (shared/data/mit_objects.md) under the
-# paper's protocol (docs/theory.md §8): 4 mm grid plus outline, 10 contacts evenly
+# The objects of the MIT pushing dataset (Yu et al., IROS 2016; shapes and masses
+# as that dataset gives them) under the paper's protocol (docs/theory.md §8):
+# 4 mm grid plus outline, 10 contacts evenly
 # spaced by arc length, press-pull CoP with w = 1/3, 201 rho samples on
 # [-pi, pi], classes exact, fraction 0.5 and Peshkin (100-gon disc, 5 mm grid).
 # Ellipses are 100-gons: area error 0.066% (< 0.1%).

@@ -1,6 +1,6 @@
 // pullbounds-report: the paper's Table I (distance to convergence) from bound
 // tables: reports/table1.md, table1.csv and the per-configuration
-// convergence.csv (a stable interface: columns as README documents).
+// convergence.csv (a stable interface: columns as docs/experiments.md documents).
 #include "cli.h"
 #include "experiments/table1.h"
 #include "io/atomic_output.h"

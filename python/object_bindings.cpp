@@ -122,7 +122,8 @@ one raises ValueError naming it.)")
            py::arg("contact"),
            "advice for a contact, '' when none: the CoP closer to the contact than the grid spacing gives correct "
            "but huge bounds (bounds() and curves() also issue it as a UserWarning)")
-      .def_property_readonly("centroid", [](const online::Object& o) { return py::make_tuple(o.centroid().x(), o.centroid().y()); })
+      .def_property_readonly("centroid", [](const online::Object& o) { return py::make_tuple(o.centroid().x(), o.centroid().y()); },
+                             "the support region's area centroid, body frame, m")
       .def(
           "bounds",
           [](const online::Object& o, py::handle contact, py::handle rho, const std::string& cls, int threads,

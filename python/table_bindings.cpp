@@ -239,7 +239,8 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
                              "alpha at the samples, rad/m")
       .def_property_readonly("feasible", [](const Curves& c) { return c.curves->feasible; },
                              "False: the class is empty at this contact (no fits)")
-      .def_property_readonly("class_key", [](const Curves& c) { return c.curves->class_key; })
+      .def_property_readonly("class_key", [](const Curves& c) { return c.curves->class_key; },
+                             "the class as tables key it: 'exact', 'fraction_F' or 'peshkin'")
       .def_property_readonly("contact", [](const Curves& c) { return py::make_tuple(c.contact.x, c.contact.y); },
                              "contact point, body frame, m")
       .def_property_readonly("cop", [](const Curves& c) { return py::make_tuple(c.cop.x, c.cop.y); },
@@ -251,7 +252,8 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
                              "continuous object's outer cells, docs/theory.md §10)")
       .def_property_readonly("outer_cell_rho", [](const Curves& c) { return vector_array(c.curves->outer_cell_rho); },
                              "outer cell edges, rad (empty unless dominates == 'outer')")
-      .def_property_readonly("n_points", [](const Curves& c) { return c.curves->n_points; })
+      .def_property_readonly("n_points", [](const Curves& c) { return c.curves->n_points; },
+                             "number of support points the bounds were computed for")
       .def("__repr__", [](const Curves& c) {
         return "<pullbounds.Curves " + c.curves->class_key + (c.curves->feasible ? "" : " (empty class)") + " at (" +
                std::to_string(c.contact.x) + ", " + std::to_string(c.contact.y) + ") m>";
@@ -292,11 +294,12 @@ the file and dataset otherwise.)")
           },
           py::arg("object"), py::arg("contact"), py::arg("class_key"),
           "class_key as in the table ('fraction_0.5') or as the CLI spells it ('fraction:0.5')")
-      .def_property_readonly("class_keys", &Table::class_keys)
-      .def_property_readonly("path", &Table::path)
-      .def_property_readonly("schema", [](const Table& t) { return py::make_tuple(t.schema_major(), t.schema_minor()); })
-      .def_property_readonly("git_commit", &Table::git_commit)
-      .def_property_readonly("config_name", &Table::config_name)
+      .def_property_readonly("class_keys", &Table::class_keys, "the table's classes, as tables key them")
+      .def_property_readonly("path", &Table::path, "the file the table was loaded from")
+      .def_property_readonly("schema", [](const Table& t) { return py::make_tuple(t.schema_major(), t.schema_minor()); },
+                             "(major, minor) schema version of the file (tables/SCHEMA.md)")
+      .def_property_readonly("git_commit", &Table::git_commit, "the commit of the binaries that wrote the table")
+      .def_property_readonly("config_name", &Table::config_name, "name of the config the table was built from")
       .def("__repr__", [](const Table& t) { return "<pullbounds.Table '" + t.path() + "'>"; });
 
   m.def(
@@ -334,7 +337,7 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
 
   py::class_<PlanResult>(m, "PlanResult", "Result of pullbounds.plan")
       .def_readonly("status", &PlanResult::status, "'planned', 'no_plan_inside_workspace' or 'no_feasible_contact'")
-      .def_readonly("message", &PlanResult::message)
+      .def_readonly("message", &PlanResult::message, "why there is no plan, '' when planned")
       .def_readonly("contact", &PlanResult::contact, "index of the chosen contact (None without a plan)")
       .def_readonly("controls", &PlanResult::controls, "(N, 2): d (m), phi (rad, world heading) per step")
       .def_readonly("predicted", &PlanResult::predicted,
@@ -342,11 +345,11 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
       .def_readonly("cost", &PlanResult::cost, "final cost with the guaranteed bounds (how plans are ranked)")
       .def_readonly("predicted_cost", &PlanResult::predicted_cost, "the optimiser's first-order cost")
       .def_readonly("theta_target", &PlanResult::theta_target, "goal theta of the chosen contact, rad")
-      .def_readonly("dubins_word", &PlanResult::dubins_word)
-      .def_readonly("ddp_status", &PlanResult::ddp_status)
-      .def_readonly("planning_ms", &PlanResult::planning_ms)
-      .def_readonly("contacts_planned", &PlanResult::contacts_planned)
-      .def("usable", [](const PlanResult& r) { return r.status == "planned"; })
+      .def_readonly("dubins_word", &PlanResult::dubins_word, "the Dubins path type of the chosen start, e.g. 'LSR'")
+      .def_readonly("ddp_status", &PlanResult::ddp_status, "how the DDP solve of the chosen plan ended, e.g. 'converged'")
+      .def_readonly("planning_ms", &PlanResult::planning_ms, "wall time of the whole plan, ms")
+      .def_readonly("contacts_planned", &PlanResult::contacts_planned, "how many contacts were planned")
+      .def("usable", [](const PlanResult& r) { return r.status == "planned"; }, "True when status is 'planned'")
       .def("__repr__", [](const PlanResult& r) {
         return "<pullbounds.PlanResult " + r.status + (r.contact ? " contact " + std::to_string(*r.contact) : "") + ">";
       });

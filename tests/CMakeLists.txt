@@ -119,3 +119,22 @@ if(PULLBOUNDS_BUILD_PYTHON)
     set_tests_properties(table_corpus PROPERTIES ENVIRONMENT "${pullbounds_python_sanitizer_env}")
   endif()
 endif()
+
+# The documentation is checked like the code: docs/cli.md is every binary's
+# --help; no commit hashes, timing diaries, references outside the repository
+# or broken links in the sources and docs, and a README of at most 200 lines.
+add_test(NAME cli_reference
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/cli_reference.py ${PROJECT_BINARY_DIR}/bin
+                 ${PROJECT_SOURCE_DIR}/docs/cli.md --check)
+add_test(NAME hygiene COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/check_hygiene.py ${PROJECT_SOURCE_DIR})
+if(PULLBOUNDS_BUILD_PYTHON)
+  # Every public name of the Python module has a docstring (make docs renders them).
+  add_test(NAME python_docstrings COMMAND ${PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/python_docs.py)
+  set_tests_properties(python_docstrings PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;${pullbounds_python_sanitizer_env}")
+  # The README's quick start and examples/ as written, against the installed package.
+  add_test(NAME examples
+           COMMAND ${PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples_test.py ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/examples_test)
+  set_tests_properties(examples PROPERTIES TIMEOUT 600 ENVIRONMENT "${pullbounds_python_sanitizer_env}")
+endif()

@@ -21,7 +21,7 @@ TEST(Polygon, TriangleCentroidIsVertexMean) {
   const pg::Polygon t{{{0.045, 0.045}, {-0.0809, 0.045}, {0.045, -0.08087}}};
   const pg::Vec2 mean = (t.vertices[0] + t.vertices[1] + t.vertices[2]) / 3.0;
   EXPECT_NEAR((pg::area_centroid(t) - mean).norm(), 0.0, 1e-15);
-  // shared/data/mit_objects.md: tri1 centroid about (0.00303, 0.00304).
+  // The MIT dataset gives tri1's centroid as about (0.00303, 0.00304).
   EXPECT_NEAR(mean.x(), 0.00303, 1e-5);
 }
 

@@ -336,8 +336,11 @@ objects:
 
 class Readme(unittest.TestCase):
     def test_python_examples_run_as_written(self):
-        with open(os.path.join(SOURCE, "README.md")) as f:
-            blocks = re.findall(r"```python\n(.*?)```", f.read(), re.S)
+        # The Python blocks of README.md and docs/python.md, as written.
+        blocks = []
+        for doc in ("README.md", "docs/python.md"):
+            with open(os.path.join(SOURCE, doc)) as f:
+                blocks += re.findall(r"```python\n(.*?)```", f.read(), re.S)
         self.assertGreater(len(blocks), 0)
         cwd = os.getcwd()
         os.makedirs(WORK, exist_ok=True)

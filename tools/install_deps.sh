@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages pullbounds needs, only those missing.
 # Idempotent: a second run installs nothing. Uses sudo when not root.
-# usage: install_deps.sh [--slurm]
+# usage: install_deps.sh [--slurm | --docs]
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -10,7 +10,13 @@ packages=(
   python3 python3-dev python3-numpy python3-h5py python3-matplotlib
 )
 # --slurm: also Slurm and MUNGE, for `make cluster-test` only.
-if [[ ${1:-} == --slurm ]]; then packages+=(slurm-wlm munge); fi
+# --docs: also Doxygen and help2man, for `make docs` only.
+case ${1:-} in
+  "") ;;
+  --slurm) packages+=(slurm-wlm munge) ;;
+  --docs) packages+=(doxygen help2man) ;;
+  *) echo "install_deps.sh: unknown option '$1' (--slurm or --docs)" >&2; exit 2 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)

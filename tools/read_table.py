@@ -289,7 +289,7 @@ def _envelope(cell_rho, cert, upper, rho):
 class Curves:
     def certified_upper(self, rho):
         """min(upper fit, cell envelope) at rho (rad -> rad/m): an upper bound proven
-        at every rho, never above the fit (README, cell_envelope.h)."""
+        at every rho, never above the fit (docs/runtime.md, cell_envelope.h)."""
         return self._certified(rho, True)
 
     def certified_lower(self, rho):

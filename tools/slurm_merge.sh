@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The merge + fit job after tools/slurm_sweep.sh (README, "Running on a cluster"):
+# The merge + fit job after tools/slurm_sweep.sh (docs/cluster.md):
 #
 #   sbatch --dependency=afterok:$jid tools/slurm_merge.sh CONFIG.yaml N TABLE.h5
 #

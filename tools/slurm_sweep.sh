@@ -1,6 +1,5 @@
 #!/usr/bin/env bash
-# One shard of a big sweep as a Slurm array task (README, "Running on a
-# cluster"). From the repository root, after `make build`, on a file system
+# One shard of a big sweep as a Slurm array task (docs/cluster.md). From the repository root, after `make build`, on a file system
 # the compute nodes share:
 #
 #   jid=$(sbatch --parsable --array=0-15 tools/slurm_sweep.sh configs/mit.yaml 16)

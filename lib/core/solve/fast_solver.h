@@ -22,8 +22,8 @@
 //   total capacity is the same) to coarse_tolerance, and starts the fine
 //   search at that root from that optimal basis (the coarse columns are fine
 //   columns, so the basis is a valid one; its duals are near the fine ones,
-//   which is what the dual simplex needs). Measured on make bench's ~600
-//   points: cold exact 57 -> 33 us, cold fraction 0.5 170 -> 90 us.
+//   which is what the dual simplex needs). On make bench's ~600 points this
+//   about halves a cold solve of either class.
 // - Newton steps never cross a COR breakpoint (RootSearch::jumps), where m
 //   jumps: a root at a jump takes two evaluations, not a bisection.
 // The evaluations at COR breakpoints (the scan below) use an LP of their own,

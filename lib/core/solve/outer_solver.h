@@ -413,8 +413,8 @@ class OuterSolver {
   // Searches only need the certificate's sign: the rounds of 3 stop once the
   // certificate is negative (a proof) or the restricted value is >= 0 (no
   // certificate can be negative), and end b is skipped when end a is unproven.
-  // Used for the fraction class (Dantzig-Wolfe rounds are most of its cost;
-  // measured on acrylic, 400 cells: 214 s -> 147 s); for the others the
+  // Used for the fraction class (Dantzig-Wolfe rounds are most of its cost,
+  // and stopping them early saves about a third of its sweep); for the others the
   // cruder values cost the regula falsi more evaluations than they save.
   bool sign_only_ = false;
   double sine_s_ = 0.0, sine_d_ = 0.0;  // S and d (scaled) of the current sine cell

@@ -28,10 +28,10 @@ constexpr int kRatioBuckets = 256;
 constexpr int kBucketOffset = 200;  // the bucket of ratio 1
 // The histogram samples every kSampleStride-th column and asks for
 // kSampleSafety times the slope; a threshold too low costs a second gather
-// 16 times further out, then one of every candidate. Measured on make
-// bench's ~600-point fraction solves (stride 8, safety 2 and octave buckets
-// before): ~38 candidates gathered per ratio test instead of ~57 for a turn
-// at the ~10th, and a cold pair ~10% faster.
+// 16 times further out, then one of every candidate. On make bench's
+// ~600-point fraction solves these constants gather ~38 candidates per ratio
+// test for a turn at the ~10th; a denser sample or a larger safety gathers
+// more than it saves.
 constexpr int kSampleStride = 16;
 constexpr double kSampleSafety = 1.5;
 // Relative margin of the gathering limit over the threshold (see gather_candidates).

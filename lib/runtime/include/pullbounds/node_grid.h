@@ -1,9 +1,10 @@
 #pragma once
-// What the cell envelope and the linear bound (pullbounds/cell_envelope.h,
-// linear_bound.h) share about their node grids over [-pi, pi]: an O(1)
-// bucket index from rho to the interval holding it, and the continuous join
-// of per-interval end values at the nodes. Header-only; namespace detail: not
-// part of the API.
+/// \file
+/// What the cell envelope and the linear bound (pullbounds/cell_envelope.h,
+/// linear_bound.h) share about their node grids over [-pi, pi]: an O(1)
+/// bucket index from rho to the interval holding it, and the continuous join
+/// of per-interval end values at the nodes. Header-only; namespace detail: not
+/// part of the API.
 
 #include <algorithm>
 #include <cstddef>
@@ -12,8 +13,8 @@
 
 namespace pullbounds::detail {
 
-// Uniform buckets over [x.front(), x.back()], each holding the interval that
-// contains the bucket's start; a lookup then scans a step or two from there.
+/// Uniform buckets over [x.front(), x.back()], each holding the interval that
+/// contains the bucket's start; a lookup then scans a step or two from there.
 class NodeBuckets {
  public:
   NodeBuckets() = default;
@@ -30,8 +31,8 @@ class NodeBuckets {
       bucket_[k] = static_cast<uint32_t>(c);
     }
   }
-  // The interval of the bucket holding r (r clamped into the grid's buckets):
-  // the callers' scans start here.
+  /// The interval of the bucket holding r (r clamped into the grid's buckets):
+  /// the callers' scans start here.
   size_t start(double r) const {
     const double y = (r - x0_) * scale_;
     size_t k = y <= 0.0 ? 0 : static_cast<size_t>(y);
@@ -44,11 +45,11 @@ class NodeBuckets {
   double x0_ = 0, scale_ = 0;
 };
 
-// Node values of a continuous join: V_j = the sigma-larger of interval j-1's
-// value at its right end and interval j's at its left end (sigma = +1 for an
-// upper bound, -1 for a lower one); the end nodes are one node of the circle
-// (V_0 = V_n = the sigma-larger of interval 0's left and interval n-1's right
-// end value). left_end[c] / right_end[c]: interval c's values at its ends.
+/// Node values of a continuous join: V_j = the sigma-larger of interval j-1's
+/// value at its right end and interval j's at its left end (sigma = +1 for an
+/// upper bound, -1 for a lower one); the end nodes are one node of the circle
+/// (V_0 = V_n = the sigma-larger of interval 0's left and interval n-1's right
+/// end value). left_end[c] / right_end[c]: interval c's values at its ends.
 inline std::vector<double> join_at_nodes(const std::vector<double>& left_end, const std::vector<double>& right_end,
                                          double sigma) {
   const size_t n = left_end.size();

@@ -1,24 +1,25 @@
 #pragma once
-// Convergent pulling plans (docs/theory.md §7): choose a contact of the object
-// and a pull that brings the object from a start pose to a goal pose with
-// both orientation bounds collapsing onto the goal orientation.
-//
-// Poses here are OBJECT poses: the body frame's origin (x, y) in the world (m)
-// and the body rotation psi (rad). For contact k with body position c_k and
-// CoP b_k, the contact is at (x, y) + R(psi) c_k and theta (docs/theory.md §2) is
-// psi + angle(b_k - c_k).
-//
-// Per contact: target theta on the branch nearest the start theta; initial
-// guess from the shortest Dubins path between the stable pull headings
-// (phi = theta + pi) at start and goal, resampled to N chords, for each of a
-// few turning radii; control-limited DDP (pull_ddp.h) from each. Every
-// plan's guaranteed bounds come from the accurate propagation
-// (propagation.h), not from the optimiser's first-order rollout, and plans
-// are ranked by their guaranteed cost: the final cost with those bounds in
-// place of the first-order ones (the two differ where |alpha'| d is large,
-// e.g. near the unstable pose). Per contact the best plan inside the
-// workspace is kept (else the best one, flagged); over contacts, the best
-// plan inside the workspace; none inside is a status, not an error.
+/// \file
+/// Convergent pulling plans (docs/theory.md §7): choose a contact of the object
+/// and a pull that brings the object from a start pose to a goal pose with
+/// both orientation bounds collapsing onto the goal orientation.
+///
+/// Poses here are OBJECT poses: the body frame's origin (x, y) in the world (m)
+/// and the body rotation psi (rad). For contact k with body position c_k and
+/// CoP b_k, the contact is at (x, y) + R(psi) c_k and theta (docs/theory.md §2) is
+/// psi + angle(b_k - c_k).
+///
+/// Per contact: target theta on the branch nearest the start theta; initial
+/// guess from the shortest Dubins path between the stable pull headings
+/// (phi = theta + pi) at start and goal, resampled to N chords, for each of a
+/// few turning radii; control-limited DDP (pull_ddp.h) from each. Every
+/// plan's guaranteed bounds come from the accurate propagation
+/// (propagation.h), not from the optimiser's first-order rollout, and plans
+/// are ranked by their guaranteed cost: the final cost with those bounds in
+/// place of the first-order ones (the two differ where |alpha'| d is large,
+/// e.g. near the unstable pose). Per contact the best plan inside the
+/// workspace is kept (else the best one, flagged); over contacts, the best
+/// plan inside the workspace; none inside is a status, not an error.
 
 #include "pullbounds/dubins.h"
 #include "pullbounds/propagation.h"
@@ -35,41 +36,41 @@ PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
 struct ObjectPose {
-  double x = 0, y = 0;  // body-frame origin, world, m
-  double psi = 0;       // body rotation, rad
+  double x = 0, y = 0;  ///< body-frame origin, world, m
+  double psi = 0;       ///< body rotation, rad
 };
 
-// The robot's workspace: the rectangle [0, width] x [0, height] (m).
+/// The robot's workspace: the rectangle [0, width] x [0, height] (m).
 struct Workspace {
   double width = 0, height = 0;
   bool contains(double x, double y) const { return x >= 0.0 && y >= 0.0 && x <= width && y <= height; }
 };
 
 struct PlannerOptions {
-  int steps = 100;                               // N
-  int threads = 0;                               // contacts planned in parallel; 0 = all cores
-  std::vector<size_t> contacts;                  // plan() considers only these (empty: all)
-  std::vector<double> turning_radii{0.05, 0.1, 0.2};  // m, Dubins initial guesses
+  int steps = 100;                               ///< N
+  int threads = 0;                               ///< contacts planned in parallel; 0 = all cores
+  std::vector<size_t> contacts;                  ///< plan() considers only these (empty: all)
+  std::vector<double> turning_radii{0.05, 0.1, 0.2};  ///< m, Dubins initial guesses
   static constexpr size_t kMaxTurningRadii = 16;
   PullCost cost;
   DdpOptions ddp;
   PropagationOptions propagation;
-  // Every broken rule as "PlannerOptions::field = value: rule" (empty: valid);
-  // plan() and plan_contact() throw std::invalid_argument with all of them.
+  /// Every broken rule as "PlannerOptions::field = value: rule" (empty: valid);
+  /// plan() and plan_contact() throw std::invalid_argument with all of them.
   std::vector<std::string> validate() const;
 };
 
 struct ContactPlan {
   int contact = 0;
-  double theta_start = 0, theta_target = 0;  // rad, docs/theory.md §2 theta of this contact
-  double radius = 0;                         // turning radius of the kept initial guess, m
+  double theta_start = 0, theta_target = 0;  ///< rad, docs/theory.md §2 theta of this contact
+  double radius = 0;                         ///< turning radius of the kept initial guess, m
   std::string dubins_word;
-  DdpResult ddp;                             // controls, first-order states, cost, status
-  double guaranteed_cost = 0;                // final cost with the propagated bounds (how plans are ranked)
-  std::vector<Segment> segments;             // the controls as a path
-  BoundsAlongPath guarantee;                 // accurate propagation of the bounds
+  DdpResult ddp;                             ///< controls, first-order states, cost, status
+  double guaranteed_cost = 0;                ///< final cost with the propagated bounds (how plans are ranked)
+  std::vector<Segment> segments;             ///< the controls as a path
+  BoundsAlongPath guarantee;                 ///< accurate propagation of the bounds
   bool inside_workspace = true;
-  double milliseconds = 0;                   // planning time for this contact (all radii)
+  double milliseconds = 0;                   ///< planning time for this contact (all radii)
 };
 
 enum class PlanStatus { Planned, NoPlanInsideWorkspace, NoFeasibleContact };
@@ -78,34 +79,34 @@ const char* to_string(PlanStatus status);
 struct Plan {
   PlanStatus status = PlanStatus::NoFeasibleContact;
   std::string message;
-  int chosen = -1;                   // index into candidates, -1 if none
-  std::vector<ContactPlan> candidates;  // one per contact whose class is not empty
-  double milliseconds = 0;           // all contacts
+  int chosen = -1;                   ///< index into candidates, -1 if none
+  std::vector<ContactPlan> candidates;  ///< one per contact whose class is not empty
+  double milliseconds = 0;           ///< all contacts
   const ContactPlan* best() const { return chosen >= 0 ? &candidates[static_cast<size_t>(chosen)] : nullptr; }
   bool usable() const { return status == PlanStatus::Planned && best() != nullptr; }
 };
 
 class PullPlanner {
  public:
-  // Throws TableError for an unknown object or class. The planner keeps its
-  // own copy of the object's entry: it does not refer to the table afterwards
-  // (PullPlanner(Table::open(path), ...) is fine).
+  /// Throws TableError for an unknown object or class. The planner keeps its
+  /// own copy of the object's entry: it does not refer to the table afterwards
+  /// (PullPlanner(Table::open(path), ...) is fine).
   PullPlanner(const Table& table, const std::string& object, const std::string& class_key);
-  // From an entry built in memory (e.g. pullbounds::online::table_entry), no table file.
+  /// From an entry built in memory (e.g. pullbounds::online::table_entry), no table file.
   PullPlanner(ObjectEntry object, const std::string& class_key);
 
   const ObjectEntry& object() const { return *object_; }
   size_t contacts() const { return object_->contacts.size(); }
   bool feasible(size_t contact) const { return propagators_[contact].has_value(); }
 
-  // docs/theory.md §2 theta of contact k at an object pose, and the contact position.
+  /// docs/theory.md §2 theta of contact k at an object pose, and the contact position.
   double theta_of(size_t contact, double psi) const;
   ContactPoint contact_position(size_t contact, const ObjectPose& pose) const;
-  // Object pose from the contact's position and theta.
+  /// Object pose from the contact's position and theta.
   ObjectPose object_pose(size_t contact, const ContactPoint& c, double theta) const;
 
-  // Thread-safe (const); plan() runs plan_contact for the contacts on
-  // options.threads threads, with a result independent of that number.
+  /// Thread-safe (const); plan() runs plan_contact for the contacts on
+  /// options.threads threads, with a result independent of that number.
   ContactPlan plan_contact(size_t contact, const ObjectPose& start, const ObjectPose& goal,
                            const std::optional<Workspace>& workspace, const PlannerOptions& options = {}) const;
   Plan plan(const ObjectPose& start, const ObjectPose& goal, const std::optional<Workspace>& workspace,
@@ -113,11 +114,11 @@ class PullPlanner {
 
  private:
   std::shared_ptr<const ObjectEntry> object_;
-  std::vector<std::optional<BoundPropagator>> propagators_;  // empty where the class is empty
-  std::vector<double> cop_angle_;                            // body angle of contact -> CoP
+  std::vector<std::optional<BoundPropagator>> propagators_;  ///< empty where the class is empty
+  std::vector<double> cop_angle_;                            ///< body angle of contact -> CoP
 };
 
-// theta + 2 pi n nearest to reference.
+/// theta + 2 pi n nearest to reference.
 double nearest_branch(double theta, double reference);
 
 }  // namespace pullbounds

@@ -1,17 +1,18 @@
 #pragma once
-// Reading a pullbounds bound table (tables/SCHEMA.md). Units: metres,
-// radians, omega in radians per metre of contact travel (CCW positive).
-//
-//   pullbounds::Table t = pullbounds::Table::open("tables/acrylic.h5");
-//   const pullbounds::BoundCurves& c = t.curves("acrylic", 0, "fraction_0.25");
-//   double alpha = c.upper.value(rho), beta = c.lower.value(rho);
-//
-// open() validates everything it loads and throws TableError naming the file
-// and dataset: unknown schema major, missing datasets or attributes (no
-// defaults), wrong shapes, NaN/inf, and the semantics: every fit must be
-// proven on the safe side of every certified cell (check_domination), and the
-// upper fit must not fall below the lower one at the samples.
-// A loaded Table is immutable and thread-safe to read.
+/// \file
+/// Reading a pullbounds bound table (tables/SCHEMA.md). Units: metres,
+/// radians, omega in radians per metre of contact travel (CCW positive).
+///
+///   pullbounds::Table t = pullbounds::Table::open("tables/acrylic.h5");
+///   const pullbounds::BoundCurves& c = t.curves("acrylic", 0, "fraction_0.25");
+///   double alpha = c.upper.value(rho), beta = c.lower.value(rho);
+///
+/// open() validates everything it loads and throws TableError naming the file
+/// and dataset: unknown schema major, missing datasets or attributes (no
+/// defaults), wrong shapes, NaN/inf, and the semantics: every fit must be
+/// proven on the safe side of every certified cell (check_domination), and the
+/// upper fit must not fall below the lower one at the samples.
+/// A loaded Table is immutable and thread-safe to read.
 
 #include "pullbounds/fourier.h"
 
@@ -29,58 +30,58 @@ class TableError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The one exception for "the bound class is empty here" (docs/theory.md §3: no
-// distribution of the class has this CoP, BoundCurves::feasible == false),
-// thrown wherever bounds, a propagation, a plan or a pressure distribution of
-// such a class is asked for. An invalid_argument: that (contact, class)
-// cannot be served, whatever else is tried.
+/// The one exception for "the bound class is empty here" (docs/theory.md §3: no
+/// distribution of the class has this CoP, BoundCurves::feasible == false),
+/// thrown wherever bounds, a propagation, a plan or a pressure distribution of
+/// such a class is asked for. An invalid_argument: that (contact, class)
+/// cannot be served, whatever else is tried.
 class EmptyClassError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
 
-// One class at one contact: samples and fits of alpha (upper) and beta (lower).
+/// One class at one contact: samples and fits of alpha (upper) and beta (lower).
 struct BoundCurves {
-  std::string class_key;             // "exact", "fraction_0.5", "peshkin"
-  bool feasible = false;             // false: the class is empty here (no fits)
-  std::vector<double> omega_lo;      // beta samples at ContactEntry::rho, rad/m
-  std::vector<double> omega_hi;      // alpha samples
-  std::vector<int32_t> status;       // per sample: 0 solved, 1 empty class (every sample of an empty class)
-  FourierSeries upper;               // alpha_hat
-  FourierSeries lower;               // beta_hat
-  std::string fit_method;            // "conservative" or "least_squares"
-  double max_error_check_upper = 0;  // rad/m, against direct solves on the check grid
+  std::string class_key;             ///< "exact", "fraction_0.5", "peshkin"
+  bool feasible = false;             ///< false: the class is empty here (no fits)
+  std::vector<double> omega_lo;      ///< beta samples at ContactEntry::rho, rad/m
+  std::vector<double> omega_hi;      ///< alpha samples
+  std::vector<int32_t> status;       ///< per sample: 0 solved, 1 empty class (every sample of an empty class)
+  FourierSeries upper;               ///< alpha_hat
+  FourierSeries lower;               ///< beta_hat
+  std::string fit_method;            ///< "conservative" or "least_squares"
+  double max_error_check_upper = 0;  ///< rad/m, against direct solves on the check grid
   double max_error_check_lower = 0;
   int n_points = 0;
-  // Certified cells (schema 2.0, pullbounds/cell_domination.h): on
-  // [cell_rho[c], cell_rho[c+1]], omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho)
-  // and omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho); cell_status 0 = certified.
-  // open() has proven upper >= every upper cell and lower <= every lower cell on the
-  // whole interval, so upper.value(rho) >= omega_hi(rho) at EVERY rho.
+  /// Certified cells (schema 2.0, pullbounds/cell_domination.h): on
+  /// [cell_rho[c], cell_rho[c+1]], omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho)
+  /// and omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho); cell_status 0 = certified.
+  /// open() has proven upper >= every upper cell and lower <= every lower cell on the
+  /// whole interval, so upper.value(rho) >= omega_hi(rho) at EVERY rho.
   std::vector<double> cell_rho, cell_upper, cell_lower;
   std::vector<int32_t> cell_status;
-  // What the fits are proven to dominate (schema 2.2; "inner_cells" for older
-  // tables): "outer" adds the outer cells of the continuous object (docs/theory.md §10),
-  // same form, own grid; open() has proven the fits on the safe side of those
-  // too, so the fits bound every motion of the real (continuous) object's
-  // class as well as the discrete one's.
+  /// What the fits are proven to dominate (schema 2.2; "inner_cells" for older
+  /// tables): "outer" adds the outer cells of the continuous object (docs/theory.md §10),
+  /// same form, own grid; open() has proven the fits on the safe side of those
+  /// too, so the fits bound every motion of the real (continuous) object's
+  /// class as well as the discrete one's.
   std::string dominates = "inner_cells";
   std::vector<double> outer_cell_rho, outer_cell_upper, outer_cell_lower;
   std::vector<int32_t> outer_cell_status;
 };
 
 struct ContactEntry {
-  Point2 contact;                    // body frame, m
-  Point2 cop;                        // body frame, m
-  std::vector<double> rho;           // sample grid, rad
-  std::vector<BoundCurves> classes;  // in the table's class order
+  Point2 contact;                    ///< body frame, m
+  Point2 cop;                        ///< body frame, m
+  std::vector<double> rho;           ///< sample grid, rad
+  std::vector<BoundCurves> classes;  ///< in the table's class order
 };
 
 struct ObjectEntry {
   std::string name;
-  std::vector<std::vector<Point2>> outline;  // polygons, body frame, CCW
-  std::vector<Point2> support;               // body-frame support points
-  double grid_spacing = 0;                   // m
+  std::vector<std::vector<Point2>> outline;  ///< polygons, body frame, CCW
+  std::vector<Point2> support;               ///< body-frame support points
+  double grid_spacing = 0;                   ///< m
   std::vector<ContactEntry> contacts;
 };
 
@@ -99,7 +100,7 @@ class Table {
   const std::vector<std::string>& class_keys() const { return class_keys_; }
   const std::vector<ObjectEntry>& objects() const { return objects_; }
 
-  // Lookups throw TableError with the valid choices listed.
+  /// Lookups throw TableError with the valid choices listed.
   const ObjectEntry& object(const std::string& name) const;
   const BoundCurves& curves(const std::string& object, size_t contact, const std::string& class_key) const;
 
@@ -110,7 +111,7 @@ class Table {
   std::vector<ObjectEntry> objects_;
 };
 
-// "fraction:0.25" -> "fraction_0.25"; other spellings unchanged.
+/// "fraction:0.25" -> "fraction_0.25"; other spellings unchanged.
 std::string class_key_of(const std::string& class_spelling);
 
 }  // namespace pullbounds

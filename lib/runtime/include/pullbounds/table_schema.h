@@ -1,8 +1,9 @@
 #pragma once
-// Names and version of the HDF5 table layout, shared by the writer (core) and
-// the reader (runtime) so that both speak one schema. tables/SCHEMA.md is the
-// prose version of this header; change both together and bump the version:
-// minor for additions a reader may ignore, major for anything else.
+/// \file
+/// Names and version of the HDF5 table layout, shared by the writer (core) and
+/// the reader (runtime) so that both speak one schema. tables/SCHEMA.md is the
+/// prose version of this header; change both together and bump the version:
+/// minor for additions a reader may ignore, major for anything else.
 
 #include "pullbounds/visibility.h"
 
@@ -13,13 +14,8 @@
 PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds::schema {
 
-// 2.0: certified cells, integrity digest, fletcher32 on every dataset; a 1.x
-// reader would take a 2.0 table's fits as guaranteed without the cells.
-// 2.1: cell_kind 2 (affine cells; still k0 + k1 sin rho), fit attribute
-// equilibrium_weight. A 2.0 reader reads 2.1 tables correctly.
-// 2.2: outer cells of the continuous object (docs/theory.md §10) and the class attribute
-// `dominates`; a 2.1 reader ignores both and still reads correct fits (a fit
-// that dominates the outer cells dominates the inner ones too).
+/// The schema version written (CHANGELOG.md, "Table schema", lists what each
+/// version added and what an older reader makes of it).
 inline constexpr int kMajor = 2;
 inline constexpr int kMinor = 2;
 
@@ -27,7 +23,7 @@ inline constexpr const char* kFormatTable = "pullbounds-table";
 inline constexpr const char* kFormatDiscretization = "pullbounds-discretization";
 inline constexpr const char* kFormatSweep = "pullbounds-sweep";
 
-// Root attributes.
+/// Root attributes.
 inline constexpr const char* kAttrFormat = "format";
 inline constexpr const char* kAttrSchemaMajor = "schema_major";
 inline constexpr const char* kAttrSchemaMinor = "schema_minor";
@@ -48,7 +44,7 @@ inline constexpr const char* kConventions =
     "contact->CoP, phi = pull heading, rho = wrap(theta - phi + pi), theta' = omega(rho). "
     "alpha = omega_hi (upper), beta = omega_lo (lower).";
 
-// Datasets and groups.
+/// Datasets and groups.
 inline constexpr const char* kConfigText = "config_text";
 inline constexpr const char* kObjects = "objects";
 inline constexpr const char* kOutlineVertices = "outline_vertices";  // (V, 2)
@@ -67,14 +63,14 @@ inline constexpr const char* kUpper = "upper";                       // fit grou
 inline constexpr const char* kLower = "lower";                       // fit group of beta
 inline constexpr const char* kCoeffA = "a";                          // (K + 1,)
 inline constexpr const char* kCoeffB = "b";                          // (K + 1,)
-// Certified cells (schema 2.0), per class group; cell c is [rho_cells[c], rho_cells[c+1]].
+/// Certified cells (schema 2.0), per class group; cell c is [rho_cells[c], rho_cells[c+1]].
 inline constexpr const char* kRhoCells = "rho_cells";      // (C + 1,): the dense grid, refined at 0 and +-pi
 inline constexpr const char* kCellUpper = "cell_upper";    // (C, 2): omega_hi <= [c,0] + [c,1] sin(rho)
 inline constexpr const char* kCellLower = "cell_lower";    // (C, 2): omega_lo >= [c,0] + [c,1] sin(rho)
 inline constexpr const char* kCellKind = "cell_kind";      // (C,) int32: 0 constant, 1 sine, 2 affine
 inline constexpr const char* kCellStatus = "cell_status";  // (C,) int32: as status
-// Outer cells (schema 2.2), per class group, present when dominates = "outer":
-// the continuous object's omega range, same (k0, k1) form on their own grid.
+/// Outer cells (schema 2.2), per class group, present when dominates = "outer":
+/// the continuous object's omega range, same (k0, k1) form on their own grid.
 inline constexpr const char* kOuterRhoCells = "outer_rho_cells";  // (C' + 1,)
 inline constexpr const char* kOuterUpper = "outer_upper";          // (C', 2)
 inline constexpr const char* kOuterLower = "outer_lower";          // (C', 2)
@@ -83,21 +79,21 @@ inline constexpr const char* kOuterStatus = "outer_status";        // (C',) int3
 inline constexpr const char* kAttrDominates = "dominates";         // class attr: "inner_cells" or "outer" (2.2)
 inline constexpr const char* kDominatesInner = "inner_cells";
 inline constexpr const char* kDominatesOuter = "outer";
-// Integrity (schema 2.0): SHA-256 over every dataset and numeric attribute, root attribute.
+/// Integrity (schema 2.0): SHA-256 over every dataset and numeric attribute, root attribute.
 inline constexpr const char* kAttrDigest = "content_sha256";
 
-// Object attributes.
+/// Object attributes.
 inline constexpr const char* kAttrGridSpacing = "grid_spacing";
 inline constexpr const char* kAttrOutlineType = "outline_type";
 inline constexpr const char* kAttrCopRule = "cop_rule";
 inline constexpr const char* kAttrPressPullWeight = "press_pull_weight";
 inline constexpr const char* kAttrPeshkinDiscVertices = "peshkin_disc_vertices";
 inline constexpr const char* kAttrPeshkinGridSpacing = "peshkin_grid_spacing";
-// Class-group attributes.
+/// Class-group attributes.
 inline constexpr const char* kAttrFeasible = "feasible";   // 1 if every rho solved, 0 if class empty
 inline constexpr const char* kAttrNPoints = "n_points";
 inline constexpr const char* kAttrMassCap = "mass_cap";
-// Fit-group attributes.
+/// Fit-group attributes.
 inline constexpr const char* kAttrOrder = "order";
 inline constexpr const char* kAttrFitMethod = "method";
 inline constexpr const char* kAttrErrorSamples = "max_error_samples";  // rad/m
@@ -112,7 +108,7 @@ inline constexpr const char* kAttrFitTolerance = "tolerance";                // 
 inline constexpr const char* kAttrValueAtZero = "value_at_zero";             // rad/m, f(0) (0 for conservative fits)
 inline constexpr const char* kAttrEquilibriumWeight = "equilibrium_weight";  // fit.equilibrium_weight (2.1)
 
-// Sweep files (format pullbounds-sweep).
+/// Sweep files (format pullbounds-sweep).
 inline constexpr const char* kAttrCheckFactor = "check_factor";
 inline constexpr const char* kAttrTaskCount = "task_count";
 inline constexpr const char* kRhoDense = "rho_dense";  // (D,)
@@ -122,7 +118,7 @@ inline constexpr const char* kAttrEvaluations = "evaluations";            // LP 
 inline constexpr const char* kAttrCellEvaluations = "cell_evaluations";  // LP solves of the cells
 inline constexpr const char* kAttrOuterEvaluations = "outer_evaluations";  // certificates of the outer cells
 
-// The group name of contact k: kContactPrefix and three digits (contact_007).
+/// The group name of contact k: kContactPrefix and three digits (contact_007).
 inline std::string contact_group(size_t k) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%s%03zu", kContactPrefix, k);

@@ -1,18 +1,19 @@
 #pragma once
-// A fitted bound curve resampled for speed: piecewise cubic Hermite on a
-// uniform grid of n cells over [-pi, pi) (nodes at rho = -pi + j h,
-// h = 2 pi / n, n a power of two so that rho = 0 and rho = +-pi are nodes and
-// the kinks of the series fall on nodes, with one-sided slopes there).
-//
-// Conservative by construction: on each cell the Hermite error is at most
-// h^4 / 384 max |f''''| (the cubic Hermite remainder), and for the series
-//   max |f''''| <= M4 = sum_k k^4 (|a_k| + |b_k|) + (|kink_zero| + |kink_pi|) / 16,
-// so the table is shifted by E = h^4 M4 / 384 plus a rounding allowance to
-// the safe side: upward for an upper bound (value >= alpha_hat >= alpha),
-// downward for a lower bound. E is reported (margin()); at n = 4096 it is
-// around 1e-8 rad/m for the shipped tables. Evaluation is O(1) (a few ns);
-// the derivative is that of the interpolant (consistent with its values).
-// Thread-safe after construction.
+/// \file
+/// A fitted bound curve resampled for speed: piecewise cubic Hermite on a
+/// uniform grid of n cells over [-pi, pi) (nodes at rho = -pi + j h,
+/// h = 2 pi / n, n a power of two so that rho = 0 and rho = +-pi are nodes and
+/// the kinks of the series fall on nodes, with one-sided slopes there).
+///
+/// Conservative by construction: on each cell the Hermite error is at most
+/// h^4 / 384 max |f''''| (the cubic Hermite remainder), and for the series
+///   max |f''''| <= M4 = sum_k k^4 (|a_k| + |b_k|) + (|kink_zero| + |kink_pi|) / 16,
+/// so the table is shifted by E = h^4 M4 / 384 plus a rounding allowance to
+/// the safe side: upward for an upper bound (value >= alpha_hat >= alpha),
+/// downward for a lower bound. E is reported (margin()); at n = 4096 it is
+/// around 1e-8 rad/m for the shipped tables. Evaluation is O(1) (a few ns);
+/// the derivative is that of the interpolant (consistent with its values).
+/// Thread-safe after construction.
 
 #include "pullbounds/angles.h"
 #include "pullbounds/fourier.h"
@@ -34,7 +35,7 @@ class TabulatedCurve {
     double d;
     return evaluate(rho, d);
   }
-  // Value, and the derivative in *derivative.
+  /// Value, and the derivative in *derivative.
   double evaluate(double rho, double& derivative) const {
     double x = (rho + kPi) * inv_h_;
     // x mod n without a libm call: floor(x / n) from truncation.
@@ -57,7 +58,7 @@ class TabulatedCurve {
  private:
   int n_ = 0;
   double inv_h_ = 0, inv_n_ = 0, margin_ = 0;
-  std::vector<double> coeff_;  // 4 per cell: value, h f', and the two cubic terms, in t in [0, 1)
+  std::vector<double> coeff_;  ///< 4 per cell: value, h f', and the two cubic terms, in t in [0, 1)
 };
 
 }  // namespace pullbounds

@@ -1,0 +1,47 @@
+"""From an outline to a planned pull, plotted.
+
+Run from the repository root:
+  PYTHONPATH=build/python /usr/bin/python3 examples/python/outline_to_plan.py [pull.png]
+"""
+import sys
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import pullbounds as pb  # noqa: E402
+
+figure = sys.argv[1] if len(sys.argv) > 1 else "pull.png"
+
+# 1. An object: an L-shaped bracket, body frame, metres (either orientation).
+outline = np.array([[0, 0], [0.08, 0], [0.08, 0.03], [0.03, 0.03], [0.03, 0.07], [0, 0.07]])
+bracket = pb.Object(outline, grid_spacing=0.004, cop=("press_pull", 1 / 3))
+contact = (0.08, 0.015)  # where the finger holds it, body frame, m
+
+# 2. Its bounds at every pull direction, online (milliseconds).
+rho = np.linspace(-np.pi, np.pi, 201)
+lo, hi = bracket.bounds(contact, rho, "fraction:0.5")  # rad/m
+print("bracket: omega_lo(0.5) %.4f, omega_hi(0.5) %.4f rad/m" % tuple(bracket.bounds(contact, 0.5, "fraction:0.5")))
+
+# 3. The plan and its guarantee, from the shipped acrylic table.
+table = pb.Table.open("tables/acrylic.h5")
+plan = pb.plan(table, "acrylic", start=(0.3, 0.3, 0.0), goal=(0.55, 0.4, 1.2), workspace=(0.91, 0.61))
+print(plan.status, "contact", plan.contact, "cost", round(plan.cost, 3))
+s, x, y, lower, upper = plan.predicted.T
+print("final theta in [%.4f, %.4f] rad" % (lower[-1], upper[-1]))
+
+fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+a.plot(rho, hi, label="omega_hi")
+a.plot(rho, lo, label="omega_lo")
+a.set_xlabel("rho (rad)")
+a.set_ylabel("omega (rad/m)")
+a.legend()
+a.set_title("bracket, fraction 0.5")
+b.plot(x, y, "k-")
+b.set_aspect("equal")
+b.set_xlabel("x (m)")
+b.set_ylabel("y (m)")
+b.set_title("contact path of the planned pull")
+fig.savefig(figure, dpi=80)
+print("wrote", figure)
