@@ -45,3 +45,8 @@ if(PULLBOUNDS_BUILD_PIPELINE)
     add_subdirectory(bench)
   endif()
 endif()
+
+# The shipped tables and configs, for pullbounds.shipped_table() and for
+# users of an installed prefix: PREFIX/share/pullbounds/{tables,configs}.
+install(FILES tables/acrylic.h5 tables/mit.h5 tables/SCHEMA.md DESTINATION ${CMAKE_INSTALL_DATADIR}/pullbounds/tables)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/pullbounds/configs)

@@ -1,5 +1,5 @@
 # One thin main per stage binary; the work lives in pullbounds::core.
-add_library(pullbounds_cli STATIC cli.cpp)
+add_library(pullbounds_cli STATIC cli.cpp plan_csv.cpp)
 target_include_directories(pullbounds_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_cli PRIVATE pullbounds::runtime pullbounds_runtime_internal)  # --version; HDF5 error printing
 

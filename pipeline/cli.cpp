@@ -160,6 +160,42 @@ std::string json_string(const std::string& text) {
   return out + "\"";
 }
 
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char ch : text) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        fields.back() += ch;
+      }
+    } else if (ch == '"' && fields.back().empty()) {
+      quoted = true;
+    } else if (ch == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += ch;
+    }
+  }
+  if (quoted) throw std::invalid_argument("unterminated quoted field");
+  return fields;
+}
+
 int run(const char* program, const std::string& usage, int argc, char** argv,
         const std::function<int()>& body) {
   // A stage binary owns its process: HDF5 prints nothing, ever, so every
@@ -181,7 +217,7 @@ int run(const char* program, const std::string& usage, int argc, char** argv,
       std::cout << usage << "\n  --version prints the version and the git commit it was built from.\n";
       return stdout_ok() ? 0 : 1;
     }
-    if (std::strcmp(argv[i], "--version") == 0) {
+    if (std::strcmp(argv[i], "--version") == 0 || std::strcmp(argv[i], "-V") == 0) {
       std::cout << program << " " << pullbounds::version_string() << " (commit " << pullbounds::git_commit() << ")\n";
       return stdout_ok() ? 0 : 1;
     }
@@ -191,7 +227,8 @@ int run(const char* program, const std::string& usage, int argc, char** argv,
     if (!stdout_ok()) return 1;
     return code;
   } catch (const UsageError& e) {
-    std::cerr << program << ": error: " << e.what() << "\n" << usage << "\n";
+    // One line, then where the whole usage is: the error is what the user needs to see.
+    std::cerr << program << ": error: " << e.what() << "\n" << program << ": see " << program << " --help\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << program << ": error: " << e.what() << "\n";

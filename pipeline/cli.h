@@ -62,6 +62,12 @@ std::string range_text(double lo, double hi, const std::string& unit);
 std::string json_number(double value, int significant = 17);
 std::string json_string(const std::string& text);
 
+// CSV fields (RFC 4180, one line): csv_field quotes a field holding a comma,
+// a quote or a line break (quotes doubled); split_csv_line undoes it and
+// throws std::invalid_argument on an unterminated quote.
+std::string csv_field(const std::string& text);
+std::vector<std::string> split_csv_line(const std::string& line);
+
 // Advice lines (config::advisories and the like) on stderr as
 // "PROGRAM: warning: LINE", at most kMaxAdvisoryLines of them and a count of the rest.
 inline constexpr size_t kMaxAdvisoryLines = 10;

@@ -14,7 +14,7 @@
 namespace {
 const char* kUsage =
     "usage: pullbounds-plan --table T.h5 --start x,y,psi --goal x,y,psi [--workspace W,H]\n"
-    "                       [--class fraction:0.25] [--object NAME] [--contact K] [--steps N]\n"
+    "                       [--class C] [--object NAME] [--contact K] [--steps N]\n"
     "                       [--d-max M] [--weights KX,KY,KU,KL] [--delta DX,DY,DU,DL]\n"
     "                       [--lambda L] [--radii R1,R2,...] [-o PLAN.csv]\n"
     "  Poses are object poses: body-frame origin (m) and body rotation psi (rad). The workspace\n"
@@ -22,9 +22,11 @@ const char* kUsage =
     "  plan whose contact path stays inside the workspace, and prints one JSON line: status,\n"
     "  contact, cost (with the guaranteed bounds), planning_ms, the guaranteed final theta interval (rad, docs/theory.md §2 theta of the\n"
     "  chosen contact) and the final body-rotation interval psi (rad). PLAN.csv has one row per\n"
-    "  step: i,d,phi,x,y,u_pred,l_pred,lower,upper (m, rad; u_pred/l_pred are the optimiser's\n"
-    "  first-order bounds, lower/upper the guaranteed ones, both theta, at the end of step i; row 0\n"
-    "  is the start). Defaults: N = 100, d_max = 0.01 m, weights 5000,5000,1000,1000,\n"
+    "  step: i,d,phi,x,y,u_pred,l_pred,lower,upper,object,contact,class (m, rad; u_pred/l_pred are\n"
+    "  the optimiser's first-order bounds, lower/upper the guaranteed ones, both theta, at the end\n"
+    "  of step i; row 0 is the start; the last three name what was planned, for\n"
+    "  pullbounds-simulate --plan). Defaults: C the table's first class, N = 100, d_max = 0.01 m,\n"
+    "  weights 5000,5000,1000,1000,\n"
     "  delta 0.01,0.01,0.02,0.02 (m, m, rad, rad), lambda 40, Dubins radii 0.05,0.1,0.2 m.\n"
     "  Limits: x, y in [-1e4, 1e4] m (a start or goal outside the workspace: no plan), psi in\n"
     "  [-1000, 1000] rad, W, H in (0, 1e4] m; the planner's own rules (PlannerOptions::validate,\n"
@@ -48,7 +50,8 @@ int main(int argc, char** argv) {
     if (auto o = args.get("--object")) object = *o;
     else if (table.objects().size() == 1) object = table.objects().front().name;
     else throw cli::UsageError("--object: the table has several objects; name one");
-    const std::string cls = args.get("--class").value_or("fraction:0.25");
+    // The default class is the table's first: every table has it.
+    const std::string cls = args.get("--class").value_or(table.class_keys().at(0));
     const PullPlanner planner(table, object, cls);
     const auto s = cli::parse_numbers(args.require("--start"), 3, "--start x,y,psi", -1e4, 1e4, "m, m, rad");
     const auto g = cli::parse_numbers(args.require("--goal"), 3, "--goal x,y,psi", -1e4, 1e4, "m, m, rad");
@@ -104,7 +107,7 @@ int main(int argc, char** argv) {
     const Plan plan = planner.plan(start, goal, ws, opt);
     std::ostringstream js;
     js << "{\"status\":\"" << to_string(plan.status) << "\",\"object\":" << cli::json_string(object) << ",\"class\":\""
-       << class_key_of(cls) << "\",\"planning_ms\":" << num(plan.milliseconds) << ",\"contacts_planned\":"
+       << class_key_of(cls) << "\",\"class_key\":\"" << class_key_of(cls) << "\",\"planning_ms\":" << num(plan.milliseconds) << ",\"contacts_planned\":"
        << plan.candidates.size();
     if (const ContactPlan* b = plan.best()) {
       const auto fin = b->guarantee.final_bounds();
@@ -129,15 +132,18 @@ int main(int argc, char** argv) {
       const ContactPlan& b = *plan.best();
       {
         std::ostringstream f;
-        f << "i,d,phi,x,y,u_pred,l_pred,lower,upper\n";
+        // The last three columns name what was planned, so that
+        // pullbounds-simulate --plan can replay the file alone.
+        f << "i,d,phi,x,y,u_pred,l_pred,lower,upper,object,contact,class\n";
+        const std::string what = "," + cli::csv_field(object) + "," + std::to_string(b.contact) + "," + class_key_of(cls);
         char line[320];
         for (size_t i = 0; i < b.ddp.X.size(); ++i) {
           const double d = i ? b.ddp.U[i - 1][0] : 0.0, phi = i ? b.ddp.U[i - 1][1] : b.ddp.U[0][1];
           const auto& X = b.ddp.X[i];
           const auto& G = b.guarantee.nodes[i].bounds;
-          std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", i, d, phi, X[0],
+          std::snprintf(line, sizeof line, "%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", i, d, phi, X[0],
                         X[1], X[2], X[3], G.lower, G.upper);
-          f << line;
+          f << line << what << "\n";
         }
         io::write_text_atomically(*out, f.str());
       }

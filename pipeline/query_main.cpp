@@ -25,7 +25,7 @@ const char* kUsage =
     "                        [--grid-spacing H] [--cop centroid|x,y|press_pull:W] [options]\n"
     "  RHO: --rho R | --rho R1,R2,... | --rho-count N (N values evenly on [-pi, pi]).\n"
     "  C: exact|fraction:F|peshkin. Options: [--solver fast|reference] [--tolerance TOL]\n"
-    "  [--support-csv OUT.csv] [--csv OUT.csv] [--outer [--outer-tolerance T]].\n"
+    "  [--support-csv OUT.csv] [--csv OUT.csv | -o OUT.csv] [--outer [--outer-tolerance T]].\n"
     "  Prints one JSON line per rho: {omega_lo, omega_hi (rad per metre of contact travel), status,\n"
     "  proven (false: an end is the bisector bracket's, the covering proof hit its work limit),\n"
     "  cover_lps, cover_moves, n_points, cop, contact (body frame, m), seconds, ...}; with --csv,\n"
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   return cli::run("pullbounds-query", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
                    {"--config", "--object", "--contact", "--rho", "--rho-count", "--class", "--solver", "--tolerance",
-                    "--support-csv", "--csv", "--polygon", "--grid-spacing", "--cop", "--outer-tolerance"},
+                    "--support-csv", "--csv", "-o", "--polygon", "--grid-spacing", "--cop", "--outer-tolerance"},
                    {"--outer"});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
     const bool polygon_mode = args.get("--polygon").has_value();
@@ -142,7 +142,12 @@ int main(int argc, char** argv) {
       default_tolerance = cfg->solver.tolerance;
       name = args.require("--object");
       const config::ObjectSpec* spec = cfg->find_object(name);
-      if (!spec) throw cli::UsageError("--object '" + name + "': no such object in " + cfg->path);
+      if (!spec) {
+        std::string names;
+        for (size_t i = 0; i < cfg->objects.size() && i < 20; ++i) names += (i ? ", " : "") + cfg->objects[i].name;
+        if (cfg->objects.size() > 20) names += ", ... (" + std::to_string(cfg->objects.size()) + " in all)";
+        throw cli::UsageError("--object '" + name + "': no such object in " + cfg->path + " (has: " + names + ")");
+      }
       k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
       const model::ObjectModel m = model::build_model(*spec);
       set = m.support_set(static_cast<size_t>(k), bc);
@@ -162,7 +167,9 @@ int main(int argc, char** argv) {
       }
     }
     const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad/m", default_tolerance);
-    const auto csv = args.get("--csv");
+    // -o is --csv, as every stage's output flag.
+    if (args.get("--csv") && args.get("-o")) throw cli::UsageError("-o and --csv are the same output: give one");
+    const auto csv = args.get("--csv") ? args.get("--csv") : args.get("-o");
     if (csv) io::refuse_output_equal_to_input(*csv, inputs);
     if (auto sc = args.get("--support-csv")) io::refuse_output_equal_to_input(*sc, inputs);
     if (csv && args.get("--support-csv") && *csv == *args.get("--support-csv"))
@@ -228,7 +235,7 @@ int main(int argc, char** argv) {
       const bool ok = r.status == solve::BoundStatus::Ok;
       std::ostringstream js;
       js << "{\"object\":" << cli::json_string(name) << ",\"contact_index\":" << (k >= 0 ? std::to_string(k) : "null")
-         << ",\"class\":\"" << bc.to_string() << "\",\"rho\":" << num(rhos[j]) << ",\"solver\":\""
+         << ",\"class\":\"" << bc.to_string() << "\",\"class_key\":\"" << bc.key() << "\",\"rho\":" << num(rhos[j]) << ",\"solver\":\""
          << solve::to_string(method) << "\",\"status\":\"" << solve::to_string(r.status)
          << "\",\"omega_lo\":" << (ok ? num(r.omega_lo) : "null") << ",\"omega_hi\":" << (ok ? num(r.omega_hi) : "null")
          << ",\"units\":\"rad/m\"" << ",\"n_points\":" << set.points.size() << ",\"cop\":[" << num(set.cop.x())

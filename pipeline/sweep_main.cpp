@@ -13,18 +13,19 @@
 
 namespace {
 const char* kUsage =
-    "usage: pullbounds-sweep CONFIG.yaml -o SWEEP.h5 [--shard k/n] [--threads T]\n"
+    "usage: pullbounds-sweep CONFIG.yaml -o SWEEP.h5 [--shard k/n] [--threads T] [--quiet]\n"
     "  Solves every (object, contact, class) over the dense rho grid (fit.check_factor x\n"
     "  the config's samples). --shard k/n runs tasks t with t % n == k (merge with\n"
     "  pullbounds-merge). Results are bit-identical at any thread count. T in 1..1024\n"
-    "  (default: all cores); 1 <= n <= 100000.\n"
+    "  (default: all cores); 1 <= n <= 100000. Progress: a line on a terminal, else a line per 10%\n"
+    "  (or 30 s) once the run has taken 30 s; --quiet: the summary line only.\n"
     "  Exit 0: written; 1: bad input or failure (nothing written); 2: usage.";
 }
 
 int main(int argc, char** argv) {
   using namespace pullbounds;
   return cli::run("pullbounds-sweep", kUsage, argc, argv, [&] {
-    cli::Args args(argc, argv, {"-o", "--output", "--shard", "--threads"}, {});
+    cli::Args args(argc, argv, {"-o", "--output", "--shard", "--threads"}, {"--quiet"});
     if (args.positionals().size() != 1) throw cli::UsageError("expected exactly one CONFIG");
     const std::string out = args.output();
     io::refuse_output_equal_to_input(out, args.positionals());
@@ -41,7 +42,7 @@ int main(int argc, char** argv) {
     const config::Config cfg = config::load_config(args.positionals()[0]);
     cli::print_advisories("pullbounds-sweep", config::advisories(cfg, args.positionals()[0]));
     const auto models = model::build_models(cfg);
-    cli::ProgressLine progress("pullbounds-sweep " + cfg.name);
+    cli::ProgressLine progress("pullbounds-sweep " + cfg.name, args.has("--quiet"));
     const sweep::SweepResult r =
         sweep::run_sweep(cfg, models, shard, threads,
                          [&](size_t d, size_t t) { progress.update(d, t); });

@@ -2,13 +2,16 @@
 // Shared pieces of the Python module `pullbounds` (pybind11). Conventions as
 // in the C++ API: metres, radians, omega in rad per metre of contact travel.
 
+#include "pullbounds/planner.h"
 #include "pullbounds/propagation.h"
 #include "pullbounds/table.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +50,23 @@ std::string path_of_text(const std::string& path, const char* what);
 std::vector<std::array<double, 2>> points_of(py::handle value, const char* what);
 // Exactly `n` numbers (a tuple, list or array); throws ValueError naming `what`.
 std::vector<double> numbers_of(py::handle value, size_t n, const char* what);
+
+// What pullbounds.plan returns: the chosen contact's plan and guarantee.
+struct PlanResult {
+  std::string status, message, dubins_word, ddp_status;
+  std::optional<int> contact;
+  Array controls, predicted;
+  double cost = std::nan(""), predicted_cost = std::nan(""), planning_ms = 0, theta_target = std::nan("");
+  int contacts_planned = 0;
+};
+// Plans with `planner` from start to goal (object poses) in the workspace
+// ((W, H) or None), the GIL released while it runs.
+PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goal, py::object workspace,
+                    const PlannerOptions& options);
+// The planner options from Python's keyword arguments (validated by the planner).
+PlannerOptions planner_options(int steps, double d_max, std::optional<std::vector<double>> turning_radii,
+                               std::optional<py::object> weights, std::optional<py::object> delta,
+                               std::optional<double> lambda, int threads);
 
 void bind_table(py::module_& m);
 void bind_object(py::module_& m);

@@ -2,6 +2,7 @@
 #include "bindings.h"
 
 #include "online/online_object.h"
+#include "online/save_table.h"
 
 #include <pybind11/stl.h>
 
@@ -176,7 +177,79 @@ not depend on the thread count.)")
           py::arg("threads") = 0,
           R"(Samples, certified cells and conservative fits in memory, as a table
 holds them (a Curves, for propagate): what pullbounds-sweep + pullbounds-fit
-would write for this contact and class. Certifying costs seconds, not ms.)");
+would write for this contact and class. Certifying costs seconds, not ms.)")
+      .def(
+          "save_table",
+          [](const online::Object& o, const std::string& path, py::handle contacts, const std::vector<std::string>& classes,
+             size_t samples, const std::string& name, int check_factor, double fit_tolerance, int max_order,
+             int threads) {
+            const std::string file = path_of_text(path, "path");
+            std::vector<Vec2> points;
+            for (const auto& p : points_of(contacts, "contacts")) points.emplace_back(p[0], p[1]);
+            std::vector<mechanics::BoundClass> cls;
+            for (const auto& c : classes) cls.push_back(class_of(c));
+            for (const auto& c : points) warn_near_contact(o, c);
+            online::SaveTableRequest r;
+            r.name = name;
+            r.samples = samples;
+            r.check_factor = check_factor;
+            r.fit_tolerance = fit_tolerance;
+            r.max_order = max_order;
+            r.threads = threads;
+            table::TableSummary t;
+            {
+              py::gil_scoped_release release;
+              t = online::save_table(o, file, points, cls, r);
+            }
+            py::dict d;
+            d["path"] = file;
+            d["curves"] = t.curves;
+            d["infeasible_curves"] = t.infeasible_curves;
+            d["over_tolerance"] = t.over_tolerance;
+            d["max_order_used"] = t.max_order_used;
+            return d;
+          },
+          py::arg("path"), py::arg("contacts"), py::arg("classes") = std::vector<std::string>{"exact"}, py::kw_only(),
+          py::arg("samples") = 201, py::arg("name") = "object", py::arg("check_factor") = 4,
+          py::arg("fit_tolerance") = 0.02, py::arg("max_order") = 30, py::arg("threads") = 0,
+          R"(Writes a certified table of this object (tables/SCHEMA.md) to path, as
+pullbounds-sweep + pullbounds-fit would for a config holding it: contacts
+are body-frame points (m), classes as the CLI spells them ("exact",
+"fraction:0.5", "peshkin"), samples rho on [-pi, pi] (odd), name the object's
+name in the table (one word). The table embeds that config, so
+pullbounds-verify (also --recompute) and every loader accept it like any
+other. One outline polygon only. Takes seconds to minutes (every cell is
+certified); returns a dict: path, curves, infeasible_curves (empty classes),
+over_tolerance (fits looser than fit_tolerance, still proven safe),
+max_order_used.)");
+
+  m.def(
+      "_plan_object",
+      [](const online::Object& o, py::handle start, py::handle goal, py::object workspace, py::handle contacts,
+         const std::string& class_key, size_t samples, int steps, double d_max,
+         std::optional<std::vector<double>> turning_radii, std::optional<py::object> weights,
+         std::optional<py::object> delta, std::optional<double> lambda, int threads) {
+        std::vector<Vec2> points;
+        for (const auto& p : points_of(contacts, "contacts")) points.emplace_back(p[0], p[1]);
+        const mechanics::BoundClass bc = class_of(class_key);
+        for (const auto& c : points) warn_near_contact(o, c);
+        const PlannerOptions opts = planner_options(steps, d_max, turning_radii, weights, delta, lambda, threads);
+        online::FitRequest r;
+        r.samples = samples;
+        r.threads = threads;
+        ObjectEntry entry;
+        {
+          py::gil_scoped_release release;
+          entry = online::table_entry(o, "object", points, {bc}, r);
+        }
+        const PullPlanner planner(std::move(entry), bc.key());
+        return run_plan(planner, start, goal, workspace, opts);
+      },
+      py::arg("object"), py::arg("start"), py::arg("goal"), py::arg("workspace") = py::none(), py::kw_only(),
+      py::arg("contacts"), py::arg("class_key") = "exact", py::arg("samples") = 201, py::arg("steps") = 100,
+      py::arg("d_max") = 0.01, py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(),
+      py::arg("delta") = py::none(), py::arg("lambda_") = py::none(), py::arg("threads") = 0,
+      "plan() for an Object: bounds certified in memory at the given contact points (see pullbounds.plan)");
 }
 
 }  // namespace pullbounds::python

@@ -137,33 +137,15 @@ py::object evaluate_certified(const Curves& c, bool upper, py::handle rho) {
   return map_rho(rho, "rho", [&curve](double x) { return curve.value(x); });
 }
 
-struct PlanResult {
-  std::string status, message, dubins_word, ddp_status;
-  std::optional<int> contact;
-  Array controls, predicted;
-  double cost = std::nan(""), predicted_cost = std::nan(""), planning_ms = 0, theta_target = std::nan("");
-  int contacts_planned = 0;
-};
+}  // namespace
 
-PlanResult plan(const Table& table, const std::string& object, py::handle start, py::handle goal,
-                py::object workspace, const std::string& class_key, int steps, double d_max,
-                std::optional<std::vector<size_t>> contacts, std::optional<std::vector<double>> turning_radii,
-                std::optional<py::object> weights, std::optional<py::object> delta, std::optional<double> lambda,
-                int threads) {
-  const auto s = numbers_of(start, 3, "start (x, y, psi)");
-  const auto g = numbers_of(goal, 3, "goal (x, y, psi)");
-  std::optional<Workspace> ws;
-  if (!workspace.is_none()) {
-    const auto wh = numbers_of(workspace, 2, "workspace (width, height)");
-    if (!(wh[0] > 0 && wh[1] > 0 && wh[0] <= 1e4 && wh[1] <= 1e4))
-      throw py::value_error("workspace: width and height must be in (0, 1e4] m");
-    ws = Workspace{wh[0], wh[1]};
-  }
+PlannerOptions planner_options(int steps, double d_max, std::optional<std::vector<double>> turning_radii,
+                               std::optional<py::object> weights, std::optional<py::object> delta,
+                               std::optional<double> lambda, int threads) {
   PlannerOptions o;
   o.steps = steps;
   o.ddp.d_max = d_max;
   o.threads = threads;
-  if (contacts) o.contacts = *contacts;
   if (turning_radii) o.turning_radii = *turning_radii;
   if (weights) {
     const auto k = numbers_of(*weights, 4, "weights (kx, ky, ku, kl)");
@@ -174,10 +156,39 @@ PlanResult plan(const Table& table, const std::string& object, py::handle start,
     o.cost.delta = Eigen::Vector4d(d[0], d[1], d[2], d[3]);
   }
   if (lambda) o.cost.lambda = *lambda;
-  const PullPlanner planner(table, object, class_key);
+  return o;
+}
+
+namespace {
+
+PlanResult plan(const Table& table, const std::string& object, py::handle start, py::handle goal,
+                py::object workspace, std::optional<std::string> class_key, int steps, double d_max,
+                std::optional<std::vector<size_t>> contacts, std::optional<std::vector<double>> turning_radii,
+                std::optional<py::object> weights, std::optional<py::object> delta, std::optional<double> lambda,
+                int threads) {
+  PlannerOptions o = planner_options(steps, d_max, turning_radii, weights, delta, lambda, threads);
+  if (contacts) o.contacts = *contacts;
+  // The default class is the table's first: every table has it.
+  const PullPlanner planner(table, object, class_key ? *class_key : table.class_keys().at(0));
   for (size_t k : o.contacts)
     if (k >= planner.contacts() || !planner.feasible(k))
       throw py::value_error("contacts: " + std::to_string(k) + " is not a contact whose class is non-empty");
+  return run_plan(planner, start, goal, workspace, o);
+}
+
+}  // namespace
+
+PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goal, py::object workspace,
+                    const PlannerOptions& o) {
+  const auto s = numbers_of(start, 3, "start (x, y, psi)");
+  const auto g = numbers_of(goal, 3, "goal (x, y, psi)");
+  std::optional<Workspace> ws;
+  if (!workspace.is_none()) {
+    const auto wh = numbers_of(workspace, 2, "workspace (width, height)");
+    if (!(wh[0] > 0 && wh[1] > 0 && wh[0] <= 1e4 && wh[1] <= 1e4))
+      throw py::value_error("workspace: width and height must be in (0, 1e4] m");
+    ws = Workspace{wh[0], wh[1]};
+  }
   Plan p;
   {
     py::gil_scoped_release release;
@@ -209,7 +220,6 @@ PlanResult plan(const Table& table, const std::string& object, py::handle start,
   return r;
 }
 
-}  // namespace
 
 void bind_table(py::module_& m) {
   py::class_<Curves>(m, "Curves", R"(Bounds of one class at one contact: samples, fits, certified cells.
@@ -355,7 +365,7 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
       });
 
   m.def("plan", &plan, py::arg("table"), py::arg("object"), py::arg("start"), py::arg("goal"),
-        py::arg("workspace") = py::none(), py::kw_only(), py::arg("class_key") = "fraction:0.25",
+        py::arg("workspace") = py::none(), py::kw_only(), py::arg("class_key") = py::none(),
         py::arg("steps") = 100, py::arg("d_max") = 0.01, py::arg("contacts") = py::none(),
         py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(), py::arg("delta") = py::none(),
         py::arg("lambda_") = py::none(), py::arg("threads") = 0,
@@ -363,8 +373,8 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
 
 start, goal: object poses (x, y, psi): body origin in the world (m) and body
 rotation (rad); workspace: (width, height) of [0, W] x [0, H] (m) or None.
-Options: class_key, steps N, d_max (m per step), contacts (indices to
-consider), turning_radii (m), weights (kx, ky, ku, kl), delta (m, m, rad,
+Options: class_key (default: the table's first class), steps N, d_max (m
+per step), contacts (indices to consider), turning_radii (m), weights (kx, ky, ku, kl), delta (m, m, rad,
 rad), lambda_ (1/m^2), threads (0: all cores). Invalid options raise
 ValueError listing every broken rule.)");
 }

@@ -138,3 +138,11 @@ if(PULLBOUNDS_BUILD_PYTHON)
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/examples_test)
   set_tests_properties(examples PROPERTIES TIMEOUT 600 ENVIRONMENT "${pullbounds_python_sanitizer_env}")
 endif()
+if(PULLBOUNDS_BUILD_PYTHON)
+  # A first day with the package: pip install into a venv, shipped tables, a
+  # new object's certified table, both plan routes, replay and plot.
+  add_test(NAME python_package
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.py ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_package_test)
+  set_tests_properties(python_package PROPERTIES TIMEOUT 900)
+endif()

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <random>
 #include <cstdio>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -253,7 +254,8 @@ TEST(PlanCli, PrintsTheContractJsonAndWritesThePlan) {
   std::ifstream f(out);
   std::string header;
   std::getline(f, header);
-  EXPECT_EQ(header, "i,d,phi,x,y,u_pred,l_pred,lower,upper");
+  // The original nine columns, then (appended) what was planned, for pullbounds-simulate --plan.
+  EXPECT_EQ(header, "i,d,phi,x,y,u_pred,l_pred,lower,upper,object,contact,class");
   int rows = 0;
   for (std::string l; std::getline(f, l);) ++rows;
   EXPECT_EQ(rows, 101);  // the start and N = 100 steps
@@ -374,4 +376,52 @@ TEST(JsonOutput, StringsAreEscapedAndNumbersRoundTrip) {
     EXPECT_EQ(std::strtod(json_number(x).c_str(), nullptr), x) << json_number(x);
   }
   EXPECT_EQ(json_number(0.1, 10), "0.1");
+}
+
+// pullbounds-fit keeps an existing table whose every number and embedded
+// config equal the new one's (only its modification time moves, so make sees
+// it current and a git checkout stays clean), and replaces one that differs.
+TEST(FitCli, AnUnchangedTableIsKeptAndAChangedOneReplaced) {
+  const auto d = temp_dir() / "fit_keep";
+  std::filesystem::create_directories(d);
+  const std::string body =
+      "rho: {count: 9}\n"
+      "classes: [exact]\n"
+      "fit: {method: conservative, tolerance: 0.5, max_order: 4, check_factor: 2}\n"
+      "objects:\n"
+      "  - name: box\n"
+      "    grid_spacing: 0.01\n"
+      "    cop: {rule: centroid}\n"
+      "    contacts: {rule: points, points: [[0.04, 0.0]]}\n"
+      "    outline: {type: rectangle, width: 0.08, height: 0.06}\n";
+  const auto write = [](const std::filesystem::path& p, const std::string& text) {
+    std::ofstream(p) << text;
+  };
+  const auto bytes = [](const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  const std::string cfg = (d / "tiny.yaml").string(), sweep = (d / "tiny.sweep.h5").string(),
+                    table = (d / "tiny.h5").string();
+  write(cfg, "name: tiny\n" + body);
+  ASSERT_EQ(run(bin("pullbounds-sweep") + " " + cfg + " -o " + sweep + " --threads 1").code, 0);
+  ASSERT_EQ(run(bin("pullbounds-fit") + " " + cfg + " " + sweep + " -o " + table).code, 0);
+  const std::string first = bytes(table);
+  const auto past = std::filesystem::last_write_time(table) - std::chrono::hours(1);
+  std::filesystem::last_write_time(table, past);
+
+  const RunResult again = run(bin("pullbounds-fit") + " " + cfg + " " + sweep + " -o " + table);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("(unchanged:"), std::string::npos) << again.out;
+  EXPECT_EQ(bytes(table), first);  // the very file, not a rewrite (a rewrite's git_commit could differ)
+  EXPECT_GT(std::filesystem::last_write_time(table), past);
+
+  // The same numbers under another config text: the table embeds its config, so it is replaced.
+  write(cfg, "name: tiny\n# a comment changes the embedded config, not the numbers\n" + body);
+  ASSERT_EQ(run(bin("pullbounds-sweep") + " " + cfg + " -o " + sweep + " --threads 1").code, 0);
+  const RunResult changed = run(bin("pullbounds-fit") + " " + cfg + " " + sweep + " -o " + table);
+  ASSERT_EQ(changed.code, 0) << changed.out;
+  EXPECT_EQ(changed.out.find("(unchanged:"), std::string::npos) << changed.out;
+  EXPECT_NE(bytes(table), first);  // same binaries, same numbers: only the embedded config differs
+  std::filesystem::remove_all(d);
 }

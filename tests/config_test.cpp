@@ -246,3 +246,25 @@ TEST(Config, OneClassRuleForEveryEntryPoint) {
   EXPECT_NE(cfg.find("no distribution of the class exists (f N >= 1 is needed) for object 'sq'"), std::string::npos)
       << cfg;
 }
+
+// First-day forms: `cop: centroid` as the CLI and Python spell it, and hints
+// that name the expected form where a config gives a bare list or looks like
+// millimetres.
+TEST(Config, FirstDayFormsAndHints) {
+  const auto a = pc::parse_config(good_with("cop: {rule: centroid}", "cop: centroid"), "mem.yaml");
+  const auto b = pc::parse_config(kGood, "mem.yaml");
+  ASSERT_EQ(a.objects.size(), 1u);
+  EXPECT_EQ(a.objects[0].cop_rule, b.objects[0].cop_rule);
+  EXPECT_EQ(a.objects[0].cops, b.objects[0].cops);
+  EXPECT_NE(error_of(good_with("cop: {rule: centroid}", "cop: middle")).find("{rule: point, point: [x, y]}"),
+            std::string::npos);
+  const std::string contacts = error_of(good_with("contacts: {rule: arc_length, count: 4}", "contacts: [[0.045, 0]]"));
+  EXPECT_NE(contacts.find("mem.yaml:"), std::string::npos) << contacts;
+  EXPECT_NE(contacts.find("{rule: points, points: [[x, y], ...]}"), std::string::npos) << contacts;
+  const std::string outline = error_of(good_with("outline: {type: rectangle, width: 0.09, height: 0.09}",
+                                                 "outline: [[0, 0], [0.09, 0], [0.09, 0.09]]"));
+  EXPECT_NE(outline.find("{type: polygon, vertices: [[x, y], ...]}"), std::string::npos) << outline;
+  // A 90 mm square written in millimetres is 90 m across.
+  const std::string mm = error_of(good_with("width: 0.09, height: 0.09", "width: 90, height: 90"));
+  EXPECT_NE(mm.find("millimetres"), std::string::npos) << mm;
+}

@@ -37,7 +37,7 @@ def numbers(path):
     t = read_table.Table(path)
     out = []
     rho = np.linspace(-np.pi, np.pi, 97)
-    for o in t.objects.values():
+    for o in t.entries.values():
         for c in o["contacts"]:
             for k in c["classes"].values():
                 out += [k.omega_lo, k.omega_hi, k.cell_upper.ravel(), k.cell_lower.ravel()]
@@ -48,7 +48,7 @@ def numbers(path):
 
 reference = numbers(good)
 t = read_table.Table(good)
-obj = next(iter(t.objects))
+obj = t.objects()[0]
 base = f"objects/{obj}/contact_000/{t.classes[0]}"
 
 

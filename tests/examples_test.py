@@ -16,6 +16,7 @@ usage: examples_test.py BUILD_DIR SOURCE_DIR WORK_DIR
   its '# ' trailing comments are what each print shows;
 - examples/python/*.py run and say what they promise.
 """
+import glob
 import os
 import re
 import shutil
@@ -95,9 +96,9 @@ def main():
     run(["cmake", "-S", f"{source}/examples", "-B", f"{work}/examples-build", f"-DCMAKE_PREFIX_PATH={prefix}"], work,
         what="configure examples/", fatal=True)
     run(["cmake", "--build", f"{work}/examples-build"], work, what="build examples/", fatal=True)
-    site = [d for d in os.listdir(f"{prefix}/lib") if d.startswith("python3")]
-    env = dict(os.environ, PYTHONPATH=f"{prefix}/lib/{site[0]}/site-packages" if site else "", MPLBACKEND="Agg")
-    check(bool(site), "cmake --install put no Python module under lib/python3*")
+    site = glob.glob(f"{prefix}/lib/python3*/*-packages")
+    env = dict(os.environ, PYTHONPATH=site[0] if site else "", MPLBACKEND="Agg")
+    check(bool(site), "cmake --install put no Python package under lib/python3*/*-packages")
 
     shell_commands = 0
     for lang, body in blocks:

@@ -23,7 +23,7 @@ BIN = os.path.join(BUILD, "bin")
 ACRYLIC = os.path.join(SOURCE, "tables", "acrylic.h5")
 
 import pullbounds as pb  # noqa: E402
-import read_table  # noqa: E402  (installed beside the module by the build)
+from pullbounds import read_table  # noqa: E402  (the package carries tools/read_table.py)
 
 
 def run(*args):

@@ -79,7 +79,7 @@ def resign(f):
 
 
 t0 = read_table.Table(good)
-obj = next(iter(t0.objects))
+obj = t0.objects()[0]
 keys = t0.classes
 cls = keys[0]
 O = f"objects/{obj}"

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libhdf5-dev hdf5-tools libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev pybind11-dev
   python3 python3-dev python3-numpy python3-h5py python3-matplotlib
+  python3-pip python3-venv python3-setuptools python3-wheel
 )
 # --slurm: also Slurm and MUNGE, for `make cluster-test` only.
 # --docs: also Doxygen and help2man, for `make docs` only.

@@ -56,7 +56,7 @@ def main():
         sys.exit(f"plot_pulling: {args.dir}/pulling.json: no figure_trial (the chosen trial found no plan)")
     data = np.genfromtxt(os.path.join(args.dir, "pulling_trial.csv"), delimiter=",", names=True)
     table = Table(args.table)
-    obj = table.objects[summary["object"]]
+    obj = table.entries[summary["object"]]
     verts = obj["outline_vertices"][obj["outline_offsets"][0]:obj["outline_offsets"][1]]
     k = meta["contact"]
     contact = obj["contacts"][k]["contact"]

@@ -65,7 +65,7 @@ def phase_plot(plt, table, obj, k, path):
 
 
 def object_plot(plt, table, obj, k, path):
-    o = table.objects[obj]
+    o = table.entries[obj]
     c = o["contacts"][k]
     verts, offs = o["outline_vertices"], o["outline_offsets"]
     fig, ax = plt.subplots(figsize=(6, 6))
@@ -134,9 +134,9 @@ def main():
     import matplotlib.pyplot as plt
 
     table = Table(args.table)
-    if args.object not in table.objects:
-        sys.exit(f"plot_report: {args.table}: no object '{args.object}' (has: {', '.join(table.objects)})")
-    n = len(table.objects[args.object]["contacts"])
+    if args.object not in table.entries:
+        sys.exit(f"plot_report: {args.table}: no object '{args.object}' (has: {', '.join(table.entries)})")
+    n = len(table.entries[args.object]["contacts"])
     if not 0 <= args.contact < n:
         sys.exit(f"plot_report: --contact {args.contact}: object '{args.object}' has contacts 0..{n - 1}")
     os.makedirs(args.out_dir, exist_ok=True)

@@ -9,16 +9,21 @@ raises TableError naming the file and what failed.
 Needs Debian's python3-h5py and python3-numpy (run with /usr/bin/python3).
 Units: rho in radians, omega in radians per metre of contact travel.
 
-    from read_table import Table
+    from read_table import Table          # or: from pullbounds.read_table import Table
     t = Table("tables/acrylic.h5")
+    t.objects(), t.contacts("acrylic"), t.class_keys   # as pullbounds.Table
     c = t.curves("acrylic", 0, "fraction_0.25")
     alpha = c.upper(rho)          # numpy arrays in, numpy arrays out
     beta = c.lower(rho)
+
+The package `pullbounds` carries this file as `pullbounds.read_table`; here
+it runs with nothing built. t.entries holds the parsed objects (dicts).
 
 Command line: read_table.py TABLE                 (summary)
               read_table.py TABLE --eval OBJECT CONTACT CLASS RHO [RHO ...]
 """
 import hashlib
+import os
 import sys
 
 import h5py
@@ -400,6 +405,10 @@ class Curves:
 class Table:
     def __init__(self, path):
         self.path = path
+        if not os.path.exists(path):
+            raise TableError(f"{path}: no such file")
+        if os.path.isdir(path):
+            raise TableError(f"{path}: is a folder, not a file")
         try:
             f = h5py.File(path, "r")
         except OSError as e:
@@ -440,7 +449,7 @@ class Table:
             if hashlib.sha256(self.config_text.encode("utf-8")).hexdigest() != _text(_attr(f, "config_sha256")):
                 raise TableError(f"{path}:/@config_sha256: does not match the embedded config_text "
                                  "(one of them was edited)")
-            self.objects = {}
+            self.entries = {}
             for name, og in f["objects"].items():
                 where = f"{path}:{og.name}"
                 verts = _finite(og, "outline_vertices")
@@ -482,19 +491,40 @@ class Table:
                         "contact": contact, "cop": cop, "rho": rho,
                         "classes": {key: Curves(cg[key], rho, minor) for key in self.classes},
                     })
-                self.objects[name] = {
+                self.entries[name] = {
                     "support": og["support"][:],
                     "outline_vertices": og["outline_vertices"][:],
                     "outline_offsets": og["outline_offsets"][:],
                     "contacts": contacts,
                 }
 
+    # The same calls as the extension's pullbounds.Table: objects(),
+    # contacts(object), class_keys, curves(object, contact, class_key).
+    def objects(self):
+        """The objects' names, in the table's order."""
+        return list(self.entries)
+
+    def contacts(self, obj):
+        """The contacts of an object: (x, y) body frame, m."""
+        if obj not in self.entries:
+            raise TableError(f"{self.path}: no object '{obj}' (has: {', '.join(self.entries)})")
+        return [(float(c["contact"][0]), float(c["contact"][1])) for c in self.entries[obj]["contacts"]]
+
+    @property
+    def class_keys(self):
+        """The classes as tables key them ('exact', 'fraction_F', 'peshkin'), in the table's order."""
+        return list(self.classes)
+
     def curves(self, obj, contact, class_key):
+        """The Curves of one (object, contact index, class); class_key as tables or the CLI spell it."""
         class_key = class_key.replace(":", "_")
+        if obj not in self.entries:
+            raise TableError(f"{self.path}: no object '{obj}' (has: {', '.join(self.entries)})")
         try:
-            return self.objects[obj]["contacts"][contact]["classes"][class_key]
-        except (KeyError, IndexError) as e:
-            raise TableError(f"{self.path}: no curves for {obj}/{contact}/{class_key}") from e
+            return self.entries[obj]["contacts"][contact]["classes"][class_key]
+        except (KeyError, IndexError, TypeError) as e:
+            raise TableError(f"{self.path}: no curves for {obj}/{contact}/{class_key} (contacts 0.."
+                             f"{len(self.entries[obj]['contacts']) - 1}, classes {', '.join(self.classes)})") from e
 
 
 def main(argv):
@@ -509,7 +539,7 @@ def main(argv):
         for r, up, lo in zip(rho, c.upper(rho), c.lower(rho)):
             print(f"{r!r},{up!r},{lo!r}")
         return 0
-    for name, o in t.objects.items():
+    for name, o in t.entries.items():
         print(f"{name}: {len(o['support'])} support points, {len(o['contacts'])} contacts")
     return 0
 

@@ -24,7 +24,7 @@ NEAR = 0.2  # rad
 
 def gaps(table):
     out = {}
-    for name, obj in table.objects.items():
+    for name, obj in table.entries.items():
         for contact in obj["contacts"]:
             for key, c in contact["classes"].items():
                 if c.upper is None:

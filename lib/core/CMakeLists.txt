@@ -30,6 +30,7 @@ add_library(pullbounds_core STATIC
   mechanics/near_contact.cpp
   model/object_model.cpp
   online/online_object.cpp
+  online/save_table.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp
   solve/cell_solver.cpp

@@ -81,8 +81,25 @@ install(EXPORT pullboundsTargets NAMESPACE pullbounds::
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/pullboundsConfig.cmake.in
   ${PROJECT_BINARY_DIR}/pullboundsConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pullbounds)
+# While the major version is 0, a minor release may change the API: a
+# project asking for 0.2 gets 0.2.x only.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(pullbounds_compatibility SameMinorVersion)
+else()
+  set(pullbounds_compatibility SameMajorVersion)
+endif()
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/pullboundsConfigVersion.cmake
-  COMPATIBILITY SameMajorVersion)
+  COMPATIBILITY ${pullbounds_compatibility})
+# pkg-config (pkg-config --cflags --libs pullbounds) for builds without CMake;
+# relocatable: the prefix is found from the .pc file's own place
+# (PREFIX/LIBDIR/pkgconfig), whatever --prefix cmake --install is given.
+set(pullbounds_pc_prefix "\${pcfiledir}/..")
+string(REPLACE "/" ";" pullbounds_libdir_parts "${CMAKE_INSTALL_LIBDIR}")
+foreach(part ${pullbounds_libdir_parts})
+  string(APPEND pullbounds_pc_prefix "/..")
+endforeach()
+configure_file(${PROJECT_SOURCE_DIR}/cmake/pullbounds.pc.in ${PROJECT_BINARY_DIR}/pullbounds.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/pullbounds.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(FILES ${PROJECT_BINARY_DIR}/pullboundsConfig.cmake
               ${PROJECT_BINARY_DIR}/pullboundsConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pullbounds)

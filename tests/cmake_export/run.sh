@@ -12,15 +12,15 @@ cmake --build "$work/consumer" > "$work/build.log" || { cat "$work/build.log"; e
 "$work/consumer/consumer" "$table"
 # The installed stage binaries and Python module run from the prefix alone
 # (their RPATHs point into it, not into the build tree).
-site=$(cd "$work/prefix" && ls -d lib/python3*/site-packages)
-for f in "$work/prefix/bin/pullbounds-query" "$work/prefix/$site"/pullbounds*.so; do
+site=$(cd "$work/prefix" && ls -d lib/python3*/*-packages)
+for f in "$work/prefix/bin/pullbounds-query" "$work/prefix/$site"/pullbounds/_core*.so; do
   deps=$(ldd "$f")  # (not piped into grep -q: an early exit would SIGPIPE ldd under pipefail)
   [[ $deps == *"libpullbounds_runtime.so."*" => $work/prefix/"* ]] \
     || { echo "$f does not load the runtime from the prefix:"; echo "$deps" | grep pullbounds; exit 1; }
 done
 "$work/prefix/bin/pullbounds-query" --version
 PYTHONPATH="$work/prefix/$site" /usr/bin/python3 -c \
-  "import pullbounds, read_table; t = pullbounds.Table.open('$table'); print('python', pullbounds.__version__, t.objects())"
+  "import pullbounds; from pullbounds import read_table; t = pullbounds.Table.open('$table'); print('python', pullbounds.__version__, t.objects(), read_table.Table(pullbounds.shipped_table('acrylic')).objects())"
 # A sealed runtime: the installed library exports the public API only (no
 # HDF5 codec, digest or option-rule internals; weak std:: instantiations over
 # public types are vague linkage, not API), and no internal header is installed.
@@ -36,3 +36,23 @@ for h in box_qp.h detail option_rules.h h5io.h dormand_prince.h; do
   if find "$work/prefix/include" -name "$h" | grep -q .; then echo "internal header $h is installed"; exit 1; fi
 done
 echo "runtime exports $(grep -c ' T pullbounds::' <<<"$syms") public functions, no internals"
+# pkg-config: the same consumer built without CMake, from the relocated .pc.
+pc_dir=$(dirname "$(find "$work/prefix" -name pullbounds.pc | head -1)")
+[[ -f $pc_dir/pullbounds.pc ]] || { echo "no pullbounds.pc installed"; exit 1; }
+flags=$(PKG_CONFIG_PATH="$pc_dir" pkg-config --cflags --libs pullbounds)
+[[ $(PKG_CONFIG_PATH="$pc_dir" pkg-config --modversion pullbounds) == "$("$work/prefix/bin/pullbounds-query" --version | cut -d' ' -f2)" ]] \
+  || { echo "pullbounds.pc's version differs from the binaries'"; exit 1; }
+# shellcheck disable=SC2086  # the flags are words
+g++ -std=c++17 "$source/tests/cmake_export/consumer.cpp" -o "$work/consumer_pc" $flags -Wl,-rpath,"$(dirname "$lib")" \
+  || { echo "pkg-config flags do not build the consumer: $flags"; exit 1; }
+"$work/consumer_pc" "$table" > /dev/null
+# While the major version is 0 a minor release may break the API: a project
+# asking for the previous minor version is refused.
+minor=$(PKG_CONFIG_PATH="$pc_dir" pkg-config --modversion pullbounds | cut -d. -f2)
+mkdir -p "$work/old"
+printf 'cmake_minimum_required(VERSION 3.20)\nproject(old LANGUAGES CXX)\nfind_package(pullbounds 0.%s REQUIRED)\n' \
+  "$((minor - 1))" > "$work/old/CMakeLists.txt"
+if cmake -S "$work/old" -B "$work/old/build" -DCMAKE_PREFIX_PATH="$work/prefix" > "$work/old.log" 2>&1; then
+  echo "find_package(pullbounds 0.$((minor - 1))) accepted version 0.$minor"; exit 1
+fi
+echo "pkg-config builds the consumer; find_package of 0.$((minor - 1)) refuses 0.$minor"

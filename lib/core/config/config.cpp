@@ -95,6 +95,9 @@ struct OutlineResult {
 };
 
 OutlineResult read_outline(const Ctx& c, const Node& node, const std::string& path, long count) {
+  if (node.IsDefined() && !node.IsMap())
+    c.r.fail(node, path, "expected a mapping: {type: polygon, vertices: [[x, y], ...]} (metres), or type csv, "
+                         "rectangle, ellipse, regular_polygon, npod (configs/README.md)");
   c.r.require_map(node, path);
   OutlineResult out;
   out.type = c.r.string(node["type"], path + ".type");
@@ -184,7 +187,9 @@ std::vector<Vec2> read_contacts(const Ctx& c, const Node& node, const std::strin
                                 const Region& outline, const std::vector<Vec2>* feet,
                                 uint64_t instance_seed) {
   if (!node.IsDefined()) c.r.fail(node, path, "required: contacts (rule: points, arc_length or foot)");
-  c.r.require_map(node, path);
+  if (!node.IsMap())
+    c.r.fail(node, path, "expected a mapping: {rule: points, points: [[x, y], ...]}, {rule: arc_length, count: N} "
+                         "or {rule: foot, foot: K|random|all}");
   const std::string rule = c.r.string(node["rule"], path + ".rule");
   std::vector<Vec2> out;
   if (rule == "points") {
@@ -223,10 +228,12 @@ std::vector<Vec2> read_contacts(const Ctx& c, const Node& node, const std::strin
 void read_cop(const Ctx& c, const Node& node, const std::string& path, ObjectSpec& obj) {
   const Vec2 centroid = geometry::area_centroid(obj.outline);
   Vec2 point = centroid;
-  if (!node.IsDefined()) {
-    obj.cop_rule = CopRule::Centroid;
+  if (!node.IsDefined() || (node.IsScalar() && node.Scalar() == "centroid")) {
+    obj.cop_rule = CopRule::Centroid;  // `cop: centroid`, as the CLI and Python spell it
   } else {
-    c.r.require_map(node, path);
+    if (!node.IsMap())
+      c.r.fail(node, path, "expected centroid or a mapping: {rule: centroid}, {rule: point, point: [x, y]} or "
+                           "{rule: press_pull, weight: w}");
     const std::string rule = c.r.string(node["rule"], path + ".rule");
     if (rule == "centroid") {
       c.r.check_keys(node, path, {"rule"});
@@ -461,10 +468,18 @@ Config parse_config(const std::string& text, const std::string& path) {
             c.r.fail(o["outline"], op + ".outline",
                      "a vertex lies beyond 100 m of the body origin: coordinates must be in [-100, 100] m");
       const double estimate = geometry::area(region) / (h * h);
+      const geometry::Bounds box = geometry::bounding_box(region);
+      // An object metres across on a millimetre grid is most often an outline
+      // written in millimetres: say so, since lengths are metres everywhere.
+      const std::string units_hint = std::max(box.hi.x() - box.lo.x(), box.hi.y() - box.lo.y()) > 2.0
+                                         ? " (the outline is " + std::to_string(std::lround(std::max(box.hi.x() - box.lo.x(), box.hi.y() - box.lo.y()))) +
+                                               " m across: lengths are in metres; an outline in millimetres needs dividing by 1000)"
+                                         : "";
       if (!(estimate <= kMaxSupportPoints))
         c.r.fail(grid, gp,
                  "would give about " + std::to_string(static_cast<long long>(std::min(estimate, 1e18))) +
-                     " support points (outline area / spacing^2); the limit is 200000: use a larger spacing");
+                     " support points (outline area / spacing^2); the limit is 200000: use a larger spacing" +
+                     units_hint);
     }
     const mechanics::PeshkinDisc disc = read_peshkin(c, peshkin, pp);
 

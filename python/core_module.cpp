@@ -1,4 +1,4 @@
-// The Python module `pullbounds`: the runtime (tables, bound
+// The extension `pullbounds._core` of the Python package `pullbounds` (python/pullbounds/): the runtime (tables, bound
 // propagation, planning) and online bounds for new objects. C++ exceptions
 // reach Python with the same message: TableError -> pullbounds.TableError (a
 // RuntimeError), EmptyClassError -> pullbounds.EmptyClassError (a
@@ -8,7 +8,7 @@
 
 #include "pullbounds/build_info.h"
 
-PYBIND11_MODULE(pullbounds, m) {
+PYBIND11_MODULE(_core, m) {
   namespace py = pybind11;
   m.doc() = R"(pullbounds: guaranteed bounds on how fast a pulled object rotates.
 
