@@ -21,7 +21,7 @@
 namespace {
 const char* kUsage =
     "usage: pullbounds-query --config FILE --object NAME --contact K  RHO  --class C [options]\n"
-    "       pullbounds-query --polygon \"x1,y1 x2,y2 ...[; x1,y1 ...]\" --contact x,y  RHO  --class C\n"
+    "       pullbounds-query --polygon \"x1,y1 x2,y2 ...[; x1,y1 ...]\" --contact-point x,y  RHO  --class C\n"
     "                        [--grid-spacing H] [--cop centroid|x,y|press_pull:W] [options]\n"
     "  RHO: --rho R | --rho R1,R2,... | --rho-count N (N values evenly on [-pi, pi]).\n"
     "  C: exact|fraction:F|peshkin. Options: [--solver fast|reference] [--tolerance TOL]\n"
@@ -32,7 +32,8 @@ const char* kUsage =
     "  writes rho,status,omega_lo,\n"
     "  omega_hi (rad, -, rad/m, rad/m) there instead. --config mode: K is the 0-based contact of\n"
     "  the config's object. --polygon mode (no YAML): the outline's vertices in metres, body frame,\n"
-    "  polygons separated by ';', the contact a point on or inside it, H the docs/theory.md §3 grid spacing\n"
+    "  polygons separated by ';', the contact a point on or inside it (--contact-point, or --contact\n"
+    "  x,y), H the docs/theory.md §3 grid spacing\n"
     "  (default 0.004 m, in [1e-5, 10]), the CoP the area centroid (default), a point, or\n"
     "  press-pull with weight W in [0, 1). Ranges: |R| <= 100 rad (the bounds are 2 pi periodic),\n"
     "  at most 100000 rho, N in 2..100000, TOL in [1e-14, 1e-2] rad/m.\n"
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
   using namespace pullbounds;
   return cli::run("pullbounds-query", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
-                   {"--config", "--object", "--contact", "--rho", "--rho-count", "--class", "--solver", "--tolerance",
+                   {"--config", "--object", "--contact", "--contact-point", "--rho", "--rho-count", "--class", "--solver", "--tolerance",
                     "--support-csv", "--csv", "-o", "--polygon", "--grid-spacing", "--cop", "--outer-tolerance"},
                    {"--outer"});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
@@ -127,7 +128,11 @@ int main(int argc, char** argv) {
       online::ObjectOptions oo;
       oo.grid_spacing = args.number("--grid-spacing", 1e-5, 10.0, "m", 0.004);
       if (auto c = args.get("--cop")) oo.cop = cop_of(*c);
-      const auto xy = cli::parse_numbers(args.require("--contact"), 2, "--contact x,y", -100.0, 100.0, "m");
+      // A point: --contact-point x,y (the distinct flag), or --contact x,y as before.
+      if (args.get("--contact") && args.get("--contact-point"))
+        throw cli::UsageError("--contact and --contact-point name the same contact: give one");
+      const std::string point = args.get("--contact-point") ? *args.get("--contact-point") : args.require("--contact");
+      const auto xy = cli::parse_numbers(point, 2, "--contact-point x,y", -100.0, 100.0, "m");
       const online::Object object(polygons_of(*args.get("--polygon")), oo);
       set = object.support_set({xy[0], xy[1]}, bc);
       grid_spacing = oo.grid_spacing;
@@ -140,6 +145,8 @@ int main(int argc, char** argv) {
       cfg = config::load_config(inputs.back());
       method = cfg->solver.method;
       default_tolerance = cfg->solver.tolerance;
+      if (args.get("--contact-point"))
+        throw cli::UsageError("--contact-point goes with --polygon; a config's contacts are chosen by index, --contact K");
       name = args.require("--object");
       const config::ObjectSpec* spec = cfg->find_object(name);
       if (!spec) {

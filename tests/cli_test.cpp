@@ -425,3 +425,18 @@ TEST(FitCli, AnUnchangedTableIsKeptAndAChangedOneReplaced) {
   EXPECT_NE(bytes(table), first);  // same binaries, same numbers: only the embedded config differs
   std::filesystem::remove_all(d);
 }
+
+// A contact by point has its own flag in polygon mode (--contact x,y stays
+// accepted there); by index, --contact K, in config mode; mixing is refused.
+TEST(QueryCli, ContactPointAndContactIndexAreDistinctFlags) {
+  const std::string poly = bin("pullbounds-query") + " --polygon \"0,0 0.08,0 0.08,0.05 0,0.05\" --rho 0.5 --class exact";
+  const RunResult a = run(poly + " --contact-point 0.08,0.025");
+  const RunResult b = run(poly + " --contact 0.08,0.025");
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_EQ(b.code, 0) << b.out;
+  const auto strip_time = [](const std::string& s) { return s.substr(0, s.find("\"seconds\"")); };
+  EXPECT_EQ(strip_time(a.out), strip_time(b.out));
+  EXPECT_EQ(run(poly + " --contact-point 0.08,0.025 --contact 0.08,0.025").code, 2);
+  EXPECT_EQ(run(bin("pullbounds-query") + " --config " + src("configs/smoke.yaml") +
+                " --object square --contact-point 0,0 --rho 0.5 --class exact").code, 2);
+}
