@@ -404,7 +404,10 @@ TEST(FitCli, AnUnchangedTableIsKeptAndAChangedOneReplaced) {
   const std::string cfg = (d / "tiny.yaml").string(), sweep = (d / "tiny.sweep.h5").string(),
                     table = (d / "tiny.h5").string();
   write(cfg, "name: tiny\n" + body);
-  ASSERT_EQ(run(bin("pullbounds-sweep") + " " + cfg + " -o " + sweep + " --threads 1").code, 0);
+  const RunResult verbose = run(bin("pullbounds-sweep") + " " + cfg + " -o " + sweep + " --threads 1 --verbose");
+  ASSERT_EQ(verbose.code, 0) << verbose.out;
+  EXPECT_NE(verbose.out.find("pullbounds-sweep: box contact 0 exact: "), std::string::npos) << verbose.out;
+  EXPECT_EQ(run(bin("pullbounds-sweep") + " " + cfg + " -o " + sweep + " --quiet --verbose").code, 2);
   ASSERT_EQ(run(bin("pullbounds-fit") + " " + cfg + " " + sweep + " -o " + table).code, 0);
   const std::string first = bytes(table);
   const auto past = std::filesystem::last_write_time(table) - std::chrono::hours(1);
