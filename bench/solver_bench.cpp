@@ -27,10 +27,10 @@
 #include "geometry/shapes.h"
 #include "model/object_model.h"
 #include "online/online_object.h"
-#include "mechanics/outer_cells.h"
-#include "solve/cell_solver.h"
+#include "outer/outer_cells.h"
+#include "cells/cell_solver.h"
 #include "solve/fast_solver.h"
-#include "solve/outer_envelope.h"
+#include "outer/outer_envelope.h"
 #include "solve/reference_solver.h"
 #include "sweep/sweep.h"
 

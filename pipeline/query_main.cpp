@@ -6,8 +6,8 @@
 #include "model/object_model.h"
 #include "online/online_object.h"
 #include "mechanics/near_contact.h"
-#include "mechanics/outer_cells.h"
-#include "solve/outer_solver.h"
+#include "outer/outer_cells.h"
+#include "outer/outer_solver.h"
 #include "solve/solve_bound.h"
 
 #include <chrono>

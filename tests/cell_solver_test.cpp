@@ -3,7 +3,7 @@
 // rho next to 0 and pi, around COR events, tiny and huge objects), and the
 // second-order excess falls ~4x per halving of the cell width.
 #include "geometry/discretize.h"
-#include "solve/cell_solver.h"
+#include "cells/cell_solver.h"
 #include "solve/fast_solver.h"
 #include "support/random_cases.h"
 

@@ -9,7 +9,7 @@
 #include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
 #include "geometry/shapes.h"
-#include "solve/cell_solver.h"
+#include "cells/cell_solver.h"
 #include "online/online_object.h"
 #include "solve/fast_solver.h"
 #include "solve/frame_problem.h"

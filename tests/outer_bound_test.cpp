@@ -6,14 +6,14 @@
 // (random polygons and the MIT objects); the gap shrinks as h halves.
 #include "config/config.h"
 #include "geometry/discretize.h"
-#include "mechanics/cell_moment.h"
+#include "outer/cell_moment.h"
 #include "mechanics/moment.h"
-#include "mechanics/outer_cells.h"
+#include "outer/outer_cells.h"
 #include "model/object_model.h"
 #include "solve/fast_solver.h"
-#include "solve/outer_envelope.h"
-#include "solve/outer_reference.h"
-#include "solve/outer_solver.h"
+#include "outer/outer_envelope.h"
+#include "outer/outer_reference.h"
+#include "outer/outer_solver.h"
 #include "support/random_cases.h"
 
 #include <gtest/gtest.h>
@@ -622,7 +622,7 @@ TEST(OuterEnvelope, DenseInnerSolvesStayInsideTheirCells) {
                std::invalid_argument);
 }
 
-// Outer cells as tables store them (solve/outer_envelope.h): inner solves of
+// Outer cells as tables store them (outer/outer_envelope.h): inner solves of
 // grids h and h/2 at random rho of every cell, and at rho log-uniform down to
 // 1e-7 next to the zeros of sin (the sine cells), lie inside; the cells
 // touching rho = 0 and +-pi vanish there (k0 = 0). The fraction class has no

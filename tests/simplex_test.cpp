@@ -1,7 +1,7 @@
 // ThreeRowSimplex against exhaustive vertex enumeration on small problems.
 #include "geometry/random.h"
-#include "solve/three_row_simplex.h"
-#include "solve/weak_dual_bound.h"
+#include "lp/three_row_simplex.h"
+#include "lp/weak_dual_bound.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -404,7 +404,7 @@ TEST(ThreeRowSimplex, ASeededBasisEndsAtTheColdOptimum) {
   EXPECT_GT(seeded, 600);
 }
 
-// Weak duality (solve/weak_dual_bound.h): for any duals the bound is at most
+// Weak duality (lp/weak_dual_bound.h): for any duals the bound is at most
 // the optimum the vertex enumeration finds (capped, uncapped, degenerate
 // problems), and at the LP's optimal duals it is the optimum.
 TEST(WeakDualBound, NeverExceedsTheOptimumAndIsTightAtTheOptimalDuals) {

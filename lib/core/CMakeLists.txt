@@ -1,6 +1,6 @@
 # pullbounds::core — configs, geometry, mechanics, solvers, sweep, fit and
 # table writers. CGAL is confined to geometry/polygon_validity.cpp and
-# solve/reference_solver.cpp (which also holds solve_exact_lp, exact_lp.h).
+# solve/reference_solver.cpp (which also holds solve_exact_lp, lp/exact_lp.h).
 add_library(pullbounds_core STATIC
   # The slowest translation units first (CGAL's exact LP ~30 s, then Eigen's
   # dense solvers): with make -j2 they overlap the many small ones instead of
@@ -17,7 +17,7 @@ add_library(pullbounds_core STATIC
   experiments/table1.cpp
   experiments/discretization_error.cpp
   fit/fit_options.cpp
-  fit/cell_union.cpp
+  cells/cell_union.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp
@@ -26,24 +26,25 @@ add_library(pullbounds_core STATIC
   io/atomic_output.cpp
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
-  mechanics/outer_cells.cpp
+  outer/outer_cells.cpp
   mechanics/near_contact.cpp
   model/object_model.cpp
   online/online_object.cpp
   online/save_table.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp
-  solve/cell_solver.cpp
-  solve/outer_solver.cpp
-  solve/outer_reference.cpp
-  solve/outer_envelope.cpp
+  cells/cell_solver.cpp
+  outer/outer_solver.cpp
+  outer/outer_reference.cpp
+  outer/outer_envelope.cpp
   solve/cor_breakpoints.cpp
   solve/fast_solver.cpp
   solve/omega_cover.cpp
   solve/frame_problem.cpp
   solve/solve_bound.cpp
-  solve/three_row_simplex.cpp
-  solve/weak_dual_bound.cpp
+  lp/three_row_simplex.cpp
+  lp/three_row_kernels.cpp
+  lp/weak_dual_bound.cpp
   sweep/sweep.cpp
   table/sweep_file.cpp
   table/discretization_file.cpp
@@ -66,8 +67,8 @@ add_library(pullbounds_core STATIC
 # directly a function of the same file that another library could
 # interpose; nothing interposes ours (measured: a cold fraction pair on
 # make bench's ~600 points 5% faster).
-set_source_files_properties(solve/fast_solver.cpp solve/cell_solver.cpp solve/outer_solver.cpp solve/three_row_simplex.cpp
-  solve/weak_dual_bound.cpp solve/omega_cover.cpp solve/frame_problem.cpp PROPERTIES
+set_source_files_properties(solve/fast_solver.cpp cells/cell_solver.cpp outer/outer_solver.cpp lp/three_row_simplex.cpp
+  lp/three_row_kernels.cpp lp/weak_dual_bound.cpp solve/omega_cover.cpp solve/frame_problem.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math;-fno-semantic-interposition")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

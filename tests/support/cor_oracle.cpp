@@ -1,7 +1,7 @@
 #include "support/cor_oracle.h"
 
 #include "geometry/polygon.h"
-#include "solve/exact_lp.h"
+#include "lp/exact_lp.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,5 @@
 #include "config/config.h"
+#include "pullbounds/angles.h"
 
 #include "config/yaml_reader.h"
 #include "geometry/cop_rules.h"
@@ -287,13 +288,13 @@ std::vector<double> read_rho(const Ctx& c, const Node& node) {
   if (node["count"] && node["values"]) c.r.fail(node, "rho", "give count or values, not both");
   if (node["count"]) {
     const long n = c.r.integer(node["count"], "rho.count", 2, 1000000);
-    for (long i = 0; i < n; ++i) rho.push_back(-M_PI + 2.0 * M_PI * static_cast<double>(i) / (n - 1));
-    rho.back() = M_PI;
+    for (long i = 0; i < n; ++i) rho.push_back(-kPi + 2.0 * kPi * static_cast<double>(i) / (n - 1));
+    rho.back() = kPi;
   } else if (node["values"]) {
     c.r.require_sequence(node["values"], "rho.values");
     for (size_t i = 0; i < node["values"].size(); ++i) {
       const double v = c.r.number(node["values"][i], idx("rho.values", i));
-      if (v < -M_PI || v > M_PI) c.r.fail(node["values"][i], idx("rho.values", i), "must lie in [-pi, pi]");
+      if (v < -kPi || v > kPi) c.r.fail(node["values"][i], idx("rho.values", i), "must lie in [-pi, pi]");
       if (!rho.empty() && v <= rho.back())
         c.r.fail(node["values"][i], idx("rho.values", i), "values must increase strictly");
       rho.push_back(v);
@@ -498,7 +499,7 @@ Config parse_config(const std::string& text, const std::string& path) {
       read_cop(c, cop, cp, spec);
       for (const Vec2& q : spec.cops) {
         const double r = mechanics::peshkin_radius(spec.outline, q);
-        const double disc_points = M_PI * r * r / (disc.grid_spacing * disc.grid_spacing);
+        const double disc_points = kPi * r * r / (disc.grid_spacing * disc.grid_spacing);
         if (!(disc_points <= kMaxSupportPoints))
           c.r.fail(peshkin.IsDefined() ? peshkin : o, pp.empty() ? op : pp,
                    "the Peshkin disc would get about " +

@@ -1,13 +1,14 @@
 #include "experiments/discretization_error.h"
+#include "pullbounds/angles.h"
 
 #include "experiments/convergence_distance.h"
 
 #include "experiments/table1.h"
 #include "mechanics/bound_class.h"
-#include "mechanics/outer_cells.h"
+#include "outer/outer_cells.h"
 #include "model/object_model.h"
 #include "parallel/parallel_for.h"
-#include "solve/outer_solver.h"
+#include "outer/outer_solver.h"
 #include "solve/solve_bound.h"
 
 #include <algorithm>
@@ -82,7 +83,7 @@ std::vector<DiscretizationRow> discretization_error(const config::Config& config
       row.omega_lo = b.omega_lo;
       row.omega_hi = b.omega_hi;
       const auto t0 = std::chrono::steady_clock::now();
-      const double rho = std::remainder(row.rho, 2.0 * M_PI);
+      const double rho = std::remainder(row.rho, 2.0 * kPi);
       const solve::OuterResult r =
           solver.solve(outer, rho, rho, b.usable() ? b.omega_lo : 0.0, b.usable() ? b.omega_hi : 0.0);
       row.outer_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -144,7 +145,7 @@ std::vector<DiscretizationTable1> table1_from_rows(const std::vector<Discretizat
       order.push_back(k);
       configs[k];  // seen, possibly without a row in range
     }
-    if (r.rho >= 0.0 && r.rho <= 0.5 * M_PI + 1e-12) configs[k].push_back(&r);
+    if (r.rho >= 0.0 && r.rho <= 0.5 * kPi + 1e-12) configs[k].push_back(&r);
   }
   std::vector<DiscretizationTable1> out;
   std::map<std::pair<std::string, std::string>, size_t> index;
@@ -159,7 +160,7 @@ std::vector<DiscretizationTable1> table1_from_rows(const std::vector<Discretizat
     }
     auto& v = configs[k];
     std::sort(v.begin(), v.end(), [](const DiscretizationRow* a, const DiscretizationRow* b) { return a->rho < b->rho; });
-    if (v.size() < 2 || v.front()->rho > 0.0 || v.back()->rho < 0.5 * M_PI - 1e-9) continue;
+    if (v.size() < 2 || v.front()->rho > 0.0 || v.back()->rho < 0.5 * kPi - 1e-9) continue;
     if (!std::all_of(v.begin(), v.end(), [](const DiscretizationRow* r) { return r->usable(); })) continue;
     ++out[index[fk]].configurations;
     std::vector<double> rho, curves[4];  // inner hi, inner lo, outer hi, outer lo

@@ -2,7 +2,7 @@
 // The discretisation error of the inner bounds (docs/theory.md §10): for every object,
 // contact and class of a config, at a subsample of its rho grid, the inner
 // (discrete, docs/theory.md §3-§4) interval and the outer interval of the continuous
-// object (solve/outer_solver.h), and per family and class the distribution
+// object (outer/outer_solver.h), and per family and class the distribution
 // of the difference.
 //
 // Per configuration the error is reported as the width difference

@@ -1,4 +1,5 @@
 #include "experiments/pulling_experiment.h"
+#include "pullbounds/angles.h"
 
 #include "geometry/random.h"
 #include "simulate/pressure_distribution.h"
@@ -50,7 +51,7 @@ std::string num(double v) {
   return b;
 }
 
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
 }  // namespace
 
@@ -72,10 +73,10 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
     TrialRecord rec;
     rec.trial = t;
     rec.start = {rng.uniform(o.margin, ws.width - o.margin), rng.uniform(o.margin, ws.height - o.margin),
-                 rng.uniform(-M_PI, M_PI)};
+                 rng.uniform(-kPi, kPi)};
     do {
-      const double r = rng.uniform(o.min_distance, o.max_distance), a = rng.uniform(-M_PI, M_PI);
-      rec.goal = {rec.start.x + r * std::cos(a), rec.start.y + r * std::sin(a), rng.uniform(-M_PI, M_PI)};
+      const double r = rng.uniform(o.min_distance, o.max_distance), a = rng.uniform(-kPi, kPi);
+      rec.goal = {rec.start.x + r * std::cos(a), rec.start.y + r * std::sin(a), rng.uniform(-kPi, kPi)};
     } while (!(rec.goal.x >= o.margin && rec.goal.x <= ws.width - o.margin && rec.goal.y >= o.margin &&
                rec.goal.y <= ws.height - o.margin));
     const uint64_t distribution_seed = rng.next_bits() >> 1;
@@ -110,8 +111,8 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
       rec.length_m = end.s;
       rec.final_pose = planner.object_pose(k, {end.x, end.y}, end.theta);
       rec.position_error_mm = 1000.0 * std::hypot(rec.final_pose.x - rec.goal.x, rec.final_pose.y - rec.goal.y);
-      rec.orientation_error_deg = std::abs(wrap(rec.final_pose.psi - rec.goal.psi)) * 180.0 / M_PI;
-      rec.final_width_deg = b->guarantee.final_bounds().width() * 180.0 / M_PI;
+      rec.orientation_error_deg = std::abs(wrap(rec.final_pose.psi - rec.goal.psi)) * 180.0 / kPi;
+      rec.final_width_deg = b->guarantee.final_bounds().width() * 180.0 / kPi;
     }
     res.trials.push_back(rec);
     if (progress) progress(t + 1, o.trials);

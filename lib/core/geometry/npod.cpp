@@ -1,4 +1,5 @@
 #include "geometry/npod.h"
+#include "pullbounds/angles.h"
 
 #include "geometry/random.h"
 #include "geometry/shapes.h"
@@ -15,7 +16,7 @@ bool in_sector(const Polygon& foot, double lo, double hi, double r) {
   for (const Vec2& v : foot.vertices) {
     if (v.norm() > r) return false;
     double angle = std::atan2(v.y(), v.x());
-    if (angle < lo) angle += 2.0 * M_PI;
+    if (angle < lo) angle += 2.0 * kPi;
     if (angle < lo || angle > hi) return false;
   }
   return true;
@@ -26,8 +27,8 @@ bool in_sector(const Polygon& foot, double lo, double hi, double r) {
 Npod generate_npod(const NpodOptions& o, uint64_t seed) {
   Random rng(seed);
   Npod pod;
-  const double sector = 2.0 * M_PI / o.feet;
-  const double disc_area = M_PI * o.radius * o.radius;
+  const double sector = 2.0 * kPi / o.feet;
+  const double disc_area = kPi * o.radius * o.radius;
   for (int i = 0; i < o.feet; ++i) {
     const double lo = sector * i, hi = sector * (i + 1);
     // Area fixed per foot (one draw), then shape and position by rejection.
@@ -39,8 +40,8 @@ Npod generate_npod(const NpodOptions& o, uint64_t seed) {
       const double rc = o.radius * std::sqrt(rng.uniform());
       const double tc = rng.uniform(lo, hi);
       const double aspect = rng.uniform(1.0, o.max_aspect);
-      const double angle = rng.uniform(0.0, M_PI);
-      const double b = std::sqrt(foot_area / (M_PI * aspect));
+      const double angle = rng.uniform(0.0, kPi);
+      const double b = std::sqrt(foot_area / (kPi * aspect));
       const double a = aspect * b;
       const Vec2 centre(rc * std::cos(tc), rc * std::sin(tc));
       Polygon foot = ellipse(a, b, o.foot_vertices, centre, angle);

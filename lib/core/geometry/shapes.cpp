@@ -1,4 +1,5 @@
 #include "geometry/shapes.h"
+#include "pullbounds/angles.h"
 
 #include <cmath>
 
@@ -15,7 +16,7 @@ Polygon ellipse(double a, double b, int vertices, const Vec2& centre, double ang
   p.vertices.reserve(static_cast<size_t>(vertices));
   const double ca = std::cos(angle), sa = std::sin(angle);
   for (int k = 0; k < vertices; ++k) {
-    const double t = 2.0 * M_PI * k / vertices;
+    const double t = 2.0 * kPi * k / vertices;
     const double x = a * std::cos(t), y = b * std::sin(t);
     p.vertices.push_back(centre + Vec2(ca * x - sa * y, sa * x + ca * y));
   }

@@ -31,6 +31,7 @@
 // bound fails and the cell uses |g| <= r instead (|x . e| <= |x|).
 
 #include <cmath>
+#include "pullbounds/angles.h"
 #include <limits>
 
 namespace pullbounds::mechanics {
@@ -70,7 +71,7 @@ inline Box arc_box(double r, double t0, double t1) {
     b.yhi = std::max(b.yhi, y);
   };
   add(r * std::cos(t1), r * std::sin(t1));
-  const double quarter = 0.5 * M_PI;
+  const double quarter = 0.5 * kPi;
   for (double k = std::ceil(t0 / quarter); k * quarter <= t1; k += 1.0) {
     const int q = static_cast<int>(std::fmod(std::fmod(k, 4.0) + 4.0, 4.0));
     add(q == 0 ? r : (q == 2 ? -r : 0.0), q == 1 ? r : (q == 3 ? -r : 0.0));

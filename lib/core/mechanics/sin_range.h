@@ -5,6 +5,7 @@
 // and outer cells, their union). Pure, header-only.
 
 #include <algorithm>
+#include "pullbounds/angles.h"
 #include <cmath>
 
 namespace pullbounds::mechanics {
@@ -12,8 +13,8 @@ namespace pullbounds::mechanics {
 inline void sin_range(double a, double b, double& lo, double& hi) {
   lo = std::min(std::sin(a), std::sin(b));
   hi = std::max(std::sin(a), std::sin(b));
-  for (double k = std::ceil((a - 0.5 * M_PI) / (2 * M_PI)); 0.5 * M_PI + 2 * M_PI * k <= b; k += 1) hi = 1.0;
-  for (double k = std::ceil((a + 0.5 * M_PI) / (2 * M_PI)); -0.5 * M_PI + 2 * M_PI * k <= b; k += 1) lo = -1.0;
+  for (double k = std::ceil((a - 0.5 * kPi) / (2 * kPi)); 0.5 * kPi + 2 * kPi * k <= b; k += 1) hi = 1.0;
+  for (double k = std::ceil((a + 0.5 * kPi) / (2 * kPi)); -0.5 * kPi + 2 * kPi * k <= b; k += 1) lo = -1.0;
 }
 
 // True when sin is monotone on [a, b] (b - a < pi) up to its ends: no
@@ -25,8 +26,8 @@ inline void sin_range(double a, double b, double& lo, double& hi) {
 // (cos(a) cos(b) > 0) every cell starting at the double pi/2 was refused.
 inline bool sin_monotone(double a, double b) {
   const double e = 1e-15 * (1.0 + std::abs(a) + std::abs(b));
-  const double k = std::ceil((a + e - 0.5 * M_PI) / M_PI);
-  return !(0.5 * M_PI + M_PI * k < b - e);
+  const double k = std::ceil((a + e - 0.5 * kPi) / kPi);
+  return !(0.5 * kPi + kPi * k < b - e);
 }
 
 }  // namespace pullbounds::mechanics

@@ -1,4 +1,5 @@
 #include "mechanics/support_set.h"
+#include "pullbounds/angles.h"
 
 #include "geometry/discretize.h"
 #include "geometry/shapes.h"
@@ -14,7 +15,7 @@ ContactFrame contact_frame(const Vec2& contact, const Vec2& cop, double rho) {
   const Vec2 r = cop - contact;
   assert(r.norm() > 0 && "CoP must differ from the contact");
   // Rotate so that r points at angle rho - pi/2.
-  const double angle = (rho - M_PI / 2) - std::atan2(r.y(), r.x());
+  const double angle = (rho - kPi / 2) - std::atan2(r.y(), r.x());
   return ContactFrame{contact, std::cos(angle), std::sin(angle)};
 }
 

@@ -1,4 +1,5 @@
 #include "online/online_object.h"
+#include "pullbounds/angles.h"
 
 #include "mechanics/near_contact.h"
 
@@ -40,7 +41,7 @@ void check_rho(const std::vector<double>& rho, bool certify) {
   for (size_t j = 0; j < rho.size(); ++j) {
     if (!(std::abs(rho[j]) <= 100.0))
       fail("rho[" + std::to_string(j) + "] = " + num(rho[j]), "must be finite and within 100 rad");
-    if (certify && j > 0 && !(rho[j] > rho[j - 1] && rho[j] - rho[j - 1] < M_PI / 2))
+    if (certify && j > 0 && !(rho[j] > rho[j - 1] && rho[j] - rho[j - 1] < kPi / 2))
       fail("rho[" + std::to_string(j) + "]", "certify needs rho strictly increasing in steps < pi/2");
   }
   if (certify && rho.size() < 2) fail("rho", "certify needs at least two values (cells lie between them)");
@@ -57,8 +58,8 @@ bool CurveBounds::feasible() const {
 std::vector<double> uniform_rho(size_t n) {
   if (n < 2 || n > kMaxRho) throw std::invalid_argument("uniform_rho: n = " + std::to_string(n) + ": must be in 2..1e7");
   std::vector<double> rho(n);
-  for (size_t i = 0; i < n; ++i) rho[i] = -M_PI + 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(n - 1);
-  rho.back() = M_PI;
+  for (size_t i = 0; i < n; ++i) rho[i] = -kPi + 2.0 * kPi * static_cast<double>(i) / static_cast<double>(n - 1);
+  rho.back() = kPi;
   return rho;
 }
 
@@ -119,7 +120,7 @@ mechanics::SupportSet Object::support_set(const Vec2& contact, const mechanics::
     fail("class " + bound_class.to_string(), broken);
   if (bound_class.kind == mechanics::ClassKind::Peshkin) {
     const double r = mechanics::peshkin_radius(outline_, c);
-    const double disc_points = M_PI * r * r / (options_.peshkin.grid_spacing * options_.peshkin.grid_spacing);
+    const double disc_points = kPi * r * r / (options_.peshkin.grid_spacing * options_.peshkin.grid_spacing);
     if (!(disc_points <= limits::kMaxSupportPoints))
       fail("class peshkin", "the disc would get about " + num(disc_points) +
                                 " points; the limit is 200000: use a larger peshkin grid_spacing");

@@ -2,7 +2,7 @@
 
 #include "geometry/random.h"
 #include "mechanics/bound_class.h"
-#include "solve/three_row_simplex.h"
+#include "lp/three_row_simplex.h"
 #include "pullbounds/table.h"
 
 #include <Eigen/Dense>

@@ -27,7 +27,7 @@ double TrueMotion::omega(double rho) const {
   const double sr = std::sin(rho);
   if (std::abs(sr) <= kPullLineSine) return 0.0;  // CoP on the pull line (docs/theory.md §4: {0})
   // Frame rotation: the CoP (body angle cop_angle_) goes to angle -pi/2 + rho.
-  const double turn = -0.5 * M_PI + rho - cop_angle_;
+  const double turn = -0.5 * kPi + rho - cop_angle_;
   const double ct = std::cos(turn), st = std::sin(turn);
   const double cx = cop_distance_ * sr;
   auto total = [&](double w, double& dm) {
@@ -72,7 +72,7 @@ std::vector<TrueMotion::Node> TrueMotion::simulate(const ContactPoint& start, do
   out.push_back(n);
   double hint = 0.002;
   for (const Segment& seg : path) {
-    const double shift = M_PI - seg.heading;
+    const double shift = kPi - seg.heading;
     n.theta = integrate_autonomous([&](double th) { return omega(th + shift); }, n.theta, seg.length, tolerance,
                                    hint, 1000000);
     n.s += seg.length;

@@ -3,7 +3,7 @@
 #include "mechanics/moment.h"
 #include "solve/cor_breakpoints.h"
 #include "solve/monotone_root.h"
-#include "solve/weak_dual_bound.h"
+#include "lp/weak_dual_bound.h"
 #include "pullbounds_internal/option_rules.h"
 
 #include <algorithm>

@@ -66,7 +66,7 @@
 #include "solve/bound_result.h"
 #include "solve/frame_problem.h"
 #include "solve/omega_cover.h"
-#include "solve/three_row_simplex.h"
+#include "lp/three_row_simplex.h"
 
 #include <cmath>
 #include <string>

@@ -81,7 +81,7 @@
 
 #include "solve/frame_problem.h"
 #include "solve/monotone_root.h"
-#include "solve/three_row_simplex.h"
+#include "lp/three_row_simplex.h"
 
 #include <Eigen/Core>
 

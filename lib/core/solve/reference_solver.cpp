@@ -3,7 +3,7 @@
 
 #include "solve/omega_cover.h"
 
-#include "solve/exact_lp.h"
+#include "lp/exact_lp.h"
 
 #include "mechanics/moment.h"
 #include "solve/cor_breakpoints.h"

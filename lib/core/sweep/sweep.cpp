@@ -1,8 +1,8 @@
 #include "sweep/sweep.h"
 
 #include "parallel/parallel_for.h"
-#include "solve/cell_solver.h"
-#include "solve/outer_envelope.h"
+#include "cells/cell_solver.h"
+#include "outer/outer_envelope.h"
 #include "solve/fast_solver.h"
 #include "solve/solve_bound.h"
 

@@ -3,7 +3,7 @@
 // rho grid (the config's samples with check_factor - 1 points inserted in
 // each interval, so the samples are every check_factor-th dense point).
 //
-// Each task also certifies every interval of the dense grid (solve/cell_solver.h)
+// Each task also certifies every interval of the dense grid (cells/cell_solver.h)
 // from its point solves.
 //
 // Tasks are numbered object-major, then contact, then class; task t belongs
@@ -12,7 +12,7 @@
 // result is bit-identical at any thread count and any sharding.
 
 #include "config/config.h"
-#include "mechanics/outer_cells.h"
+#include "outer/outer_cells.h"
 #include "model/object_model.h"
 
 #include <cstdint>
@@ -50,7 +50,7 @@ struct TaskResult {
   std::vector<int32_t> cell_kind;              // solve::CellKind per cell
   std::vector<int32_t> cell_status;            // solve::BoundStatus per cell
   long cell_evaluations = 0;
-  // Outer cells of the continuous object (docs/theory.md §10; solve/outer_envelope.h:
+  // Outer cells of the continuous object (docs/theory.md §10; outer/outer_envelope.h:
   // outer_cells) on the sample grid refined next to the zeros of sin, when
   // the config's fit.dominate is outer (else empty): omega_hi^cont <=
   // outer_upper[2c] + outer_upper[2c+1] sin(rho) on [outer_rho[c], outer_rho[c+1]],

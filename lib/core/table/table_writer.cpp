@@ -1,6 +1,6 @@
 #include "table/table_writer.h"
 
-#include "fit/cell_union.h"
+#include "cells/cell_union.h"
 #include "fit/fourier_fit.h"
 #include "io/atomic_output.h"
 #include "parallel/parallel_for.h"
@@ -91,7 +91,7 @@ TableSummary write_table(const config::Config& config, const std::vector<model::
       f.status.push_back(r.status[j]);
     }
     if (!f.feasible) return report();
-    // fit.dominate = outer: the union of the inner and the outer cells (fit/cell_union.h).
+    // fit.dominate = outer: the union of the inner and the outer cells (cells/cell_union.h).
     fit::CellUnion both;
     const bool outer = config.fit.dominate == fit::Dominate::Outer;
     if (outer) {

@@ -1,4 +1,5 @@
 #include "pullbounds/dubins.h"
+#include "pullbounds/angles.h"
 
 #include <cmath>
 #include <limits>
@@ -8,8 +9,8 @@ namespace pullbounds {
 namespace {
 
 double mod2pi(double a) {
-  const double t = std::fmod(a, 2.0 * M_PI);
-  return t < 0.0 ? t + 2.0 * M_PI : t;
+  const double t = std::fmod(a, 2.0 * kPi);
+  return t < 0.0 ? t + 2.0 * kPi : t;
 }
 
 // Segment kinds of each word: +1 left, -1 right, 0 straight.
@@ -104,7 +105,7 @@ std::vector<DubinsPath> dubins_candidates(const Pose2& start, const Pose2& goal,
   {  // RLR
     const double tmp = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0;
     if (std::abs(tmp) <= 1.0) {
-      const double p = mod2pi(2.0 * M_PI - std::acos(tmp));
+      const double p = mod2pi(2.0 * kPi - std::acos(tmp));
       const double t = mod2pi(a - std::atan2(ca - cb, d - sa + sb) + p / 2.0);
       add(DubinsPath::Word::RLR, t, p, mod2pi(a - b - t + p));
     }
@@ -112,7 +113,7 @@ std::vector<DubinsPath> dubins_candidates(const Pose2& start, const Pose2& goal,
   {  // LRL
     const double tmp = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0;
     if (std::abs(tmp) <= 1.0) {
-      const double p = mod2pi(2.0 * M_PI - std::acos(tmp));
+      const double p = mod2pi(2.0 * kPi - std::acos(tmp));
       const double t = mod2pi(-a - std::atan2(ca - cb, d + sa - sb) + p / 2.0);
       add(DubinsPath::Word::LRL, t, p, mod2pi(b - a - t + p));
     }

@@ -1,4 +1,5 @@
 #include "pullbounds/planner.h"
+#include "pullbounds/angles.h"
 
 #include "pullbounds_internal/option_rules.h"
 
@@ -52,7 +53,7 @@ std::vector<std::string> PlannerOptions::validate() const {
 }
 
 double nearest_branch(double theta, double reference) {
-  return theta + 2.0 * M_PI * std::round((reference - theta) / (2.0 * M_PI));
+  return theta + 2.0 * kPi * std::round((reference - theta) / (2.0 * kPi));
 }
 
 PullPlanner::PullPlanner(const Table& table, const std::string& object, const std::string& class_key)
@@ -135,8 +136,8 @@ ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const O
   bool have = false;
   for (double r : o.turning_radii) {
     // Stable pulling: rho = 0, i.e. phi = theta + pi.
-    const DubinsPath init = shortest_dubins({c0.x, c0.y, best.theta_start + M_PI},
-                                            {c1.x, c1.y, best.theta_target + M_PI}, r);
+    const DubinsPath init = shortest_dubins({c0.x, c0.y, best.theta_start + kPi},
+                                            {c1.x, c1.y, best.theta_target + kPi}, r);
     ContactPlan cand;
     cand.ddp = solve_pull_ddp(prop.upper(), prop.lower(), x0, target, resample(init, o.steps, o.ddp.d_max), o.cost,
                               o.ddp);

@@ -1,4 +1,5 @@
 #include "pullbounds/propagation.h"
+#include "pullbounds/angles.h"
 
 #include "pullbounds_internal/dormand_prince.h"
 #include "pullbounds_internal/option_rules.h"
@@ -57,7 +58,7 @@ BoundsAlongPath BoundPropagator::propagate(const ContactPoint& start, const Orie
     if (!(seg.length >= 0.0) || !std::isfinite(seg.length) || !std::isfinite(seg.heading))
       throw std::invalid_argument("segment lengths must be finite and >= 0, headings finite");
     // rho = theta - phi + pi; the curves are periodic, so no wrapping.
-    const double shift = M_PI - seg.heading;
+    const double shift = kPi - seg.heading;
     if (options.rates == Rates::Certified) {
       // Exact flows of the piecewise-linear bounds (linear_bound.h), each
       // moved to its safe side; u and l are independent scalar ODEs.

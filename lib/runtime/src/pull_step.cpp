@@ -1,4 +1,5 @@
 #include "pullbounds/pull_step.h"
+#include "pullbounds/angles.h"
 
 #include <cmath>
 
@@ -31,16 +32,16 @@ PullState step(const ValueSlope& a, const ValueSlope& b, const PullState& X, con
 }  // namespace
 
 PullState pull_step(const BoundCurves& curves, const PullState& X, const PullControl& U, PullStepJacobians* jac) {
-  const auto a = curves.upper.evaluate(X[2] - U[1] + M_PI);
-  const auto b = curves.lower.evaluate(X[3] - U[1] + M_PI);
+  const auto a = curves.upper.evaluate(X[2] - U[1] + kPi);
+  const auto b = curves.lower.evaluate(X[3] - U[1] + kPi);
   return step({a.value, a.derivative}, {b.value, b.derivative}, X, U, jac);
 }
 
 PullState pull_step(const TabulatedCurve& upper, const TabulatedCurve& lower, const PullState& X,
                     const PullControl& U, PullStepJacobians* jac) {
   ValueSlope a, b;
-  a.value = upper.evaluate(X[2] - U[1] + M_PI, a.derivative);
-  b.value = lower.evaluate(X[3] - U[1] + M_PI, b.derivative);
+  a.value = upper.evaluate(X[2] - U[1] + kPi, a.derivative);
+  b.value = lower.evaluate(X[3] - U[1] + kPi, b.derivative);
   return step(a, b, X, U, jac);
 }
 

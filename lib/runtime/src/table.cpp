@@ -1,4 +1,5 @@
 #include "pullbounds/table.h"
+#include "pullbounds/angles.h"
 
 #include "pullbounds/cell_domination.h"
 #include "pullbounds/table_schema.h"
@@ -268,7 +269,7 @@ Table Table::open(const std::string& path) {
         c.rho = finite_doubles(cn, schema::kRho, 0, 0);
         if (c.rho.size() < 2) fail(cn.where(schema::kRho), "needs at least two samples");
         for (size_t i = 0; i < c.rho.size(); ++i) {
-          if (!(c.rho[i] >= -M_PI - kRhoSlack && c.rho[i] <= M_PI + kRhoSlack))
+          if (!(c.rho[i] >= -kPi - kRhoSlack && c.rho[i] <= kPi + kRhoSlack))
             fail(cn.where(schema::kRho), "element " + std::to_string(i) + " lies outside [-pi, pi]");
           if (i > 0 && !(c.rho[i] > c.rho[i - 1])) fail(cn.where(schema::kRho), "must increase strictly");
         }

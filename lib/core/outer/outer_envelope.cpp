@@ -1,6 +1,7 @@
-#include "solve/outer_envelope.h"
+#include "outer/outer_envelope.h"
+#include "pullbounds/angles.h"
 
-#include "solve/cell_solver.h"
+#include "cells/cell_solver.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +16,7 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
   if (n < 2 || inner_lo.size() != n || inner_hi.size() != n || inner_status.size() != n)
     throw std::invalid_argument("outer_envelope: need >= 2 nodes and one inner value per node");
   for (size_t j = 0; j + 1 < n; ++j)
-    if (!(rho[j + 1] > rho[j]) || !(rho[j + 1] - rho[j] < 0.5 * M_PI))
+    if (!(rho[j + 1] > rho[j]) || !(rho[j + 1] - rho[j] < 0.5 * kPi))
       throw std::invalid_argument("outer_envelope: rho must increase in steps < pi/2");
   OuterEnvelope e;
   e.lower.assign(n - 1, 0.0);
@@ -139,7 +140,7 @@ OuterCells outer_cells(const mechanics::OuterSet& set, const std::vector<double>
   if (n < 2 || start_lo.size() != n - 1 || start_hi.size() != n - 1)
     throw std::invalid_argument("outer_cells: need >= 2 nodes and one start per cell");
   for (size_t j = 0; j + 1 < n; ++j)
-    if (!(rho[j + 1] > rho[j]) || !(rho[j + 1] - rho[j] < 0.5 * M_PI))
+    if (!(rho[j + 1] > rho[j]) || !(rho[j + 1] - rho[j] < 0.5 * kPi))
       throw std::invalid_argument("outer_cells: rho must increase in steps < pi/2");
   OuterCells out;
   OuterCellBuilder b{set, OuterSolver(options), out};

@@ -1,7 +1,8 @@
-#include "solve/outer_solver.h"
+#include "outer/outer_solver.h"
+#include "pullbounds/angles.h"
 
 #include "geometry/polygon.h"
-#include "mechanics/cell_moment.h"
+#include "outer/cell_moment.h"
 #include "mechanics/moment_curvature.h"
 #include "mechanics/sin_range.h"
 #include "pullbounds_internal/option_rules.h"
@@ -125,7 +126,7 @@ OuterSolver::OuterSolver(const OuterOptions& options) : options_(options) {
 }
 
 void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double rho_b) {
-  if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * M_PI))
+  if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * kPi))
     throw std::invalid_argument("OuterSolver: need rho_a <= rho_b < rho_a + pi/2");
   if (set.size() == 0) throw std::invalid_argument("OuterSolver: the outer set has no cells");
   // The multipliers carry over between calls on the same set (neighbouring
@@ -715,7 +716,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   // the region's extremes, so that the CoP is surrounded).
   auto add_seeds = [&] {
     add_fill(0.0, 0.0);
-    for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * M_PI / 4), 1e3 * std::sin(k * M_PI / 4));
+    for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * kPi / 4), 1e3 * std::sin(k * kPi / 4));
   };
   // The last multipliers first: a search needing only the sign stops at the
   // first negative certificate (most often this one: neighbouring omegas
@@ -1199,7 +1200,7 @@ double OuterSolver::search_sine(bool upper, double numax, int& evaluations, Boun
 
 OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b,
                                                 double max_speed) {
-  if (!(rho_b > rho_a) || !(rho_b - rho_a < 0.5 * M_PI))
+  if (!(rho_b > rho_a) || !(rho_b - rho_a < 0.5 * kPi))
     throw std::invalid_argument("OuterSolver::solve_sine: need rho_a < rho_b < rho_a + pi/2");
   SineResult r;
   const double s_a = std::sin(rho_a), s_b = std::sin(rho_b);

@@ -1,6 +1,6 @@
-#include "solve/outer_reference.h"
+#include "outer/outer_reference.h"
 
-#include "solve/exact_lp.h"
+#include "lp/exact_lp.h"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "fit/cell_union.h"
+#include "cells/cell_union.h"
 
 #include "mechanics/sin_range.h"
 

@@ -1,4 +1,5 @@
-#include "mechanics/outer_cells.h"
+#include "outer/outer_cells.h"
+#include "pullbounds/angles.h"
 
 #include "geometry/shapes.h"
 
@@ -57,7 +58,7 @@ OuterSet make_outer_set(const Region& outline, double h, const Vec2& contact, co
   Region region = outline;
   if (bound_class.kind == ClassKind::Peshkin) {
     h = disc.grid_spacing;
-    const double r = peshkin_radius(outline, cop) / std::cos(M_PI / disc.vertices);
+    const double r = peshkin_radius(outline, cop) / std::cos(kPi / disc.vertices);
     region = Region{geometry::regular_polygon(disc.vertices, r, cop)};
   }
   set.side = h;

@@ -13,7 +13,7 @@
 // (expanding outwards from the start by 4x steps) instead of Illinois steps.
 // The LP goes through solve_exact_lp (exact_lp.h). Thread-safe: no shared state.
 
-#include "solve/outer_solver.h"
+#include "outer/outer_solver.h"
 
 #include <optional>
 

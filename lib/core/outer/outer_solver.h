@@ -5,7 +5,7 @@
 //   outer_lo <= omega_lo^cont(rho) <= omega_hi^cont(rho) <= outer_hi   for all rho in J,
 //
 // where omega^cont are the ends of the feasible set of the continuous class
-// on the region itself (mechanics/outer_cells.h), not of its grid points.
+// on the region itself (outer/outer_cells.h), not of its grid points.
 //
 // 1. One certified point is enough. For every x the moment g(x; omega) is a
 //    non-increasing (at the COR set-valued, monotone) function of omega, so
@@ -16,7 +16,7 @@
 //    need not be monotone in omega, and no bracket has to be trusted: a bound
 //    rests only on the certificate at the omega it returns.
 //
-// 2. The relaxation at one omega. Cell i (mechanics/outer_cells.h: conv(C_i &
+// 2. The relaxation at one omega. Cell i (outer/outer_cells.h: conv(C_i &
 //    R), a convex polygon in its square) is split into leaves (recursively
 //    quartered near the COR, see 4; a quarter of a polygon is the polygon
 //    clipped to the quarter square). A leaf L, polygon P_L, linearisation
@@ -167,10 +167,10 @@
 // Not thread-safe: one OuterSolver per thread. Deterministic for a given
 // sequence of calls (the CoP multipliers and fills of the last call seed the next).
 
-#include "mechanics/outer_cells.h"
+#include "outer/outer_cells.h"
 #include "mechanics/moment_curvature.h"
 #include "solve/bound_result.h"
-#include "solve/three_row_simplex.h"
+#include "lp/three_row_simplex.h"
 
 #include <limits>
 #include <string>

@@ -6,9 +6,9 @@
 // Searches start at the inner values of the cell's two nodes (when Ok).
 // Deterministic; one OuterSolver per call, so thread-safe per call.
 
-#include "mechanics/outer_cells.h"
+#include "outer/outer_cells.h"
 #include "solve/bound_result.h"
-#include "solve/outer_solver.h"
+#include "outer/outer_solver.h"
 
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-#include "solve/weak_dual_bound.h"
+#include "lp/weak_dual_bound.h"
 
 #include <algorithm>
 #include <cmath>

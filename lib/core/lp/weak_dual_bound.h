@@ -28,7 +28,7 @@
 // the pass with Check if one turns up); every other hint is ignored.
 // Pure function: thread-safe.
 
-#include "solve/three_row_simplex.h"
+#include "lp/three_row_simplex.h"
 
 #include <Eigen/Core>
 

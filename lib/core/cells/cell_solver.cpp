@@ -1,4 +1,5 @@
-#include "solve/cell_solver.h"
+#include "cells/cell_solver.h"
+#include "pullbounds/angles.h"
 
 #include "mechanics/moment.h"
 #include "mechanics/moment_curvature.h"
@@ -7,8 +8,8 @@
 #include "solve/frame_problem.h"
 #include "solve/monotone_root.h"
 #include "solve/omega_cover.h"
-#include "solve/three_row_simplex.h"
-#include "solve/weak_dual_bound.h"
+#include "lp/three_row_simplex.h"
+#include "lp/weak_dual_bound.h"
 
 #include <algorithm>
 #include <array>
@@ -51,7 +52,7 @@ using mechanics::sin_range;
 
 // Angle difference wrapped to (-pi, pi].
 double wrap(double a) {
-  a = std::remainder(a, 2 * M_PI);
+  a = std::remainder(a, 2 * kPi);
   return a;
 }
 
@@ -277,7 +278,7 @@ class NodeProblem {
       const double R = std::abs(xr);
       const double dR = -std::copysign(1.0, w) / (w * w);  // dR/dw
       dR_over_R = dR / R;
-      const double theta0 = xr > 0 ? 0.0 : M_PI;
+      const double theta0 = xr > 0 ? 0.0 : kPi;
       std::vector<Vec2> where;
       if (std::isfinite(set_->mass_cap)) {
         where.push_back(Vec2(xr, 0.0));
@@ -341,7 +342,7 @@ class NodeProblem {
     if (cor) {
       if (a == 0.0 || b == 0.0) return false;
       const double Ra = 1.0 / std::abs(a), Rb = 1.0 / std::abs(b);
-      const double theta0 = inner < 0 ? 0.0 : M_PI;  // x_r = -1/omega > 0 for omega < 0
+      const double theta0 = inner < 0 ? 0.0 : kPi;  // x_r = -1/omega > 0 for omega < 0
       int k = n;
       auto column = [&](const Vec2& p, double c) {
         x_[k] = p.x();
@@ -1092,7 +1093,7 @@ class Certifier {
     const FramePolygons polys = region_in_frame(set_.cor_region, fp.frame);
     std::vector<double> bps;
     for (int side = 0; side < 2; ++side) {
-      const CorArc arc{side == 0 ? 0.0 : M_PI, dminus, dplus};
+      const CorArc arc{side == 0 ? 0.0 : kPi, dminus, dplus};
       for (double R : arc_event_radii(polys, arc)) {
         if (!(R > 0)) continue;
         const double xr = (side == 0 ? R : -R) / L;  // scaled x_r
@@ -1111,7 +1112,7 @@ class Certifier {
       bool cor = false;
       if (mid != 0.0) {
         const double xr = mechanics::rotation_centre(mid) * L;  // unscaled
-        const CorArc arc{xr > 0 ? 0.0 : M_PI, dminus, dplus};
+        const CorArc arc{xr > 0 ? 0.0 : kPi, dminus, dplus};
         cor = arc_meets_region(polys, set_.cor_region, fp.frame, arc, std::abs(xr));
       }
       pieces.push_back({ends[k], ends[k + 1], cor});
@@ -1194,7 +1195,7 @@ CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vecto
                               const CellOptions& options, const NodeValues* nodes) {
   if (rho.size() < 2) throw std::invalid_argument("certify_cells: need at least two rho nodes");
   for (size_t c = 0; c + 1 < rho.size(); ++c)
-    if (!(rho[c + 1] > rho[c]) || !(rho[c + 1] - rho[c] < 0.5 * M_PI))
+    if (!(rho[c + 1] > rho[c]) || !(rho[c + 1] - rho[c] < 0.5 * kPi))
       throw std::invalid_argument("certify_cells: rho must increase with spacing below pi/2");
   if (nodes && (nodes->omega_lo.size() != rho.size() || nodes->omega_hi.size() != rho.size() ||
                 nodes->status.size() != rho.size()))
