@@ -168,7 +168,7 @@ sanitize: deps
 	@cmake --build $(SAN_BUILD) -j$(JOBS)
 	cd $(SAN_BUILD) && ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan_suppressions.txt:print_suppressions=0 \
-	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PULLBOUNDS_VERIFY_RHO=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 PULLBOUNDS_VERIFY_RHO=1 PULLBOUNDS_HOSTILE_TIMEOUT=180 \
 	  ctest --output-on-failure -j$(JOBS) --timeout 1800 -E '^(cmake_export_consumer|examples|python_package)$$'
 
 # The API reference (Doxygen, public headers; warnings are errors), the Python

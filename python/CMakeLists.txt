@@ -14,6 +14,12 @@ if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(pybind11 2.6 CONFIG REQUIRED)
 set(pullbounds_package_dir ${PROJECT_BINARY_DIR}/python/pullbounds)
+# A build tree from before the package (0.2.0) holds a top-level module and
+# read_table.py there; they would shadow the package's and the source's.
+file(GLOB pullbounds_stale_python ${PROJECT_BINARY_DIR}/python/pullbounds.*.so ${PROJECT_BINARY_DIR}/python/read_table.py)
+if(pullbounds_stale_python)
+  file(REMOVE ${pullbounds_stale_python})
+endif()
 pybind11_add_module(pullbounds_python MODULE NO_EXTRAS core_module.cpp table_bindings.cpp object_bindings.cpp)
 target_link_libraries(pullbounds_python PRIVATE pullbounds::core pullbounds::runtime)
 # $ORIGIN first: a wheel carries libpullbounds_runtime beside the extension;

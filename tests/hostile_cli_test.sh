@@ -138,7 +138,9 @@ cases=(
 )
 pass=0; fail=0
 for c in "${cases[@]}"; do
-  timeout 20 bash -c "$c" > out.txt 2> err.txt; rc=$?
+  # A hang is a failure; PULLBOUNDS_HOSTILE_TIMEOUT (s) gives slow builds
+  # (make sanitize) the time their honest cases take.
+  timeout "${PULLBOUNDS_HOSTILE_TIMEOUT:-20}" bash -c "$c" > out.txt 2> err.txt; rc=$?
   lines=$(wc -l < err.txt); first=$(head -1 err.txt)
   left=$(ls -A | grep -E 'pullbounds-tmp|^o\.h5$|^o\.csv$|^d$' | tr '\n' ' ')
   ok=1

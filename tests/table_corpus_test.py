@@ -19,8 +19,8 @@ import h5py
 import numpy as np
 
 good, bin_dir, src, pydir, work = sys.argv[1:6]
-sys.path.insert(0, os.path.join(src, "tools"))
 sys.path.insert(0, pydir)
+sys.path.insert(0, os.path.join(src, "tools"))  # first: read_table is the source's, whatever the build holds
 import read_table  # noqa: E402
 import pullbounds as pb  # noqa: E402
 

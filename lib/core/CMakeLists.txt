@@ -34,7 +34,13 @@ add_library(pullbounds_core STATIC
   simulate/true_motion.cpp
   solve/bound_result.cpp
   cells/cell_solver.cpp
+  cells/cor_arc.cpp
+  cells/node_problem.cpp
+  cells/node_root.cpp
   outer/outer_solver.cpp
+  outer/outer_leaves.cpp
+  outer/outer_pricer.cpp
+  outer/outer_master.cpp
   outer/outer_reference.cpp
   outer/outer_envelope.cpp
   solve/cor_breakpoints.cpp
@@ -44,6 +50,7 @@ add_library(pullbounds_core STATIC
   solve/solve_bound.cpp
   lp/three_row_simplex.cpp
   lp/three_row_kernels.cpp
+  lp/three_row_ratio_test.cpp
   lp/weak_dual_bound.cpp
   sweep/sweep.cpp
   table/sweep_file.cpp
@@ -67,8 +74,10 @@ add_library(pullbounds_core STATIC
 # directly a function of the same file that another library could
 # interpose; nothing interposes ours (measured: a cold fraction pair on
 # make bench's ~600 points 5% faster).
-set_source_files_properties(solve/fast_solver.cpp cells/cell_solver.cpp outer/outer_solver.cpp lp/three_row_simplex.cpp
-  lp/three_row_kernels.cpp lp/weak_dual_bound.cpp solve/omega_cover.cpp solve/frame_problem.cpp PROPERTIES
+set_source_files_properties(solve/fast_solver.cpp cells/cell_solver.cpp cells/cor_arc.cpp cells/node_problem.cpp
+  cells/node_root.cpp outer/outer_solver.cpp outer/outer_leaves.cpp outer/outer_pricer.cpp outer/outer_master.cpp
+  lp/three_row_simplex.cpp
+  lp/three_row_kernels.cpp lp/three_row_ratio_test.cpp lp/weak_dual_bound.cpp solve/omega_cover.cpp solve/frame_problem.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math;-fno-semantic-interposition")
 add_library(pullbounds::core ALIAS pullbounds_core)
 target_include_directories(pullbounds_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

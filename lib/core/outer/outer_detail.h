@@ -1,0 +1,111 @@
+#pragma once
+// Constants and small helpers shared by the outer solver's files
+// (outer_solver, outer_leaves, outer_pricer, outer_master); internal to
+// lib/core/outer.
+
+#include "outer/outer_solver.h"
+#include "geometry/polygon.h"
+#include "outer/cell_moment.h"
+#include "mechanics/moment_curvature.h"
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace pullbounds::solve::outer_detail {
+
+// Area of a leaf polygon, rounded up (a cap may only grow).
+inline double polygon_area(const std::vector<mechanics::Vec2>& ring) {
+  return std::abs(geometry::signed_area(geometry::Polygon{ring})) * (1.0 + 1e-12);
+}
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr double kHalfSqrt2 = 0.70710678118654757;  // rounded up
+// Round-off allowance (scaled units, moments are O(1)): added to every
+// first-order remainder and, times (1 + |lambda|_1), to every certificate.
+inline constexpr double kOuterRoundoff = 1e-12;
+// Dantzig-Wolfe stops when certificate - master value <= this (scaled
+// moment, ~1e-9 of the object's size): the certificate stays valid, it is
+// only that much above the relaxation's optimum (~1e-7 rad/m at the root).
+inline constexpr double kFillGap = 1e-9;
+// The knapsack's band (price()): every kPieceSample-th piece estimates the
+// slopes where the taken mass passes kBandLow and kBandHigh (the fill needs
+// mass 1); the pieces between are selected, the steeper taken whole.
+inline constexpr size_t kPieceSample = 16;
+inline constexpr double kBandLow = 0.8;
+inline constexpr double kBandHigh = 1.25;
+// Fills an end problem keeps for the next evaluation (capped_certificate).
+inline constexpr size_t kPoolFills = 16;
+// Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
+inline constexpr double kFarSpatial = (2.0 + mechanics::kTwoOverSqrt3) / 4.0;
+inline constexpr double kFarRho = (1.0 + 3.0 + mechanics::kTwoOverSqrt3) / 8.0;
+// Sine cells (6 in the header): an evaluation is valid when every leaf has
+// 1 + 2 a_min >= this (the bound of I stays finite and the COR stays off the
+// leaf along the whole path 0 -> omega); |nu| S r_max <= 0.45 guarantees it.
+inline constexpr double kSineMinQ = 0.1;
+inline constexpr double kSineSafeSpeed = 0.45;
+// int_0^1 (1 + t e)^(-3/2) dt = 2 / (p (p + 1)), p = sqrt(1 + e), e > -1: the
+// bound of I in 6 of the header (upper with e = 2 a_min, as |v|^2 >= 1 + 2 t
+// omega x1; lower with e = 2 a_max + b_max, as |v|^2 <= 1 + t (2 omega x1 +
+// omega^2 r^2) for t in [0, 1]).
+inline double sine_integral(double e) {
+  const double p = std::sqrt(1.0 + e);
+  return 2.0 / (p * (p + 1.0));
+}
+
+using mechanics::norm_up;  // |(x, y)| rounded up (cell_moment.h)
+
+// The box of the counter-clockwise arc of radius r from (xa, ya) to (xb, yb)
+// (an angle below pi/2, so at most one half-axis is crossed): the ends, and
+// +-r where a half-axis is crossed (y turns positive at x > 0: the +x
+// half-axis, x turns negative at y > 0: +y, and so on). The same box as
+// mechanics::arc_box without its trigonometry.
+inline mechanics::Box arc_box_ends(double xa, double ya, double xb, double yb, double r) {
+  mechanics::Box b{std::min(xa, xb), std::max(xa, xb), std::min(ya, yb), std::max(ya, yb)};
+  if (ya < 0.0 && yb >= 0.0) b.xhi = r;
+  if (xa > 0.0 && xb <= 0.0) b.yhi = r;
+  if (ya > 0.0 && yb <= 0.0) b.xlo = -r;
+  if (xa < 0.0 && xb >= 0.0) b.ylo = -r;
+  return b;
+}
+
+// What the searches interpolate: the relaxation's optimum lies between the
+// attained value (primal) and the certificate (value); with the rounds cut
+// short (sign_only_) the midpoint is the better estimate, taken only where it
+// keeps the sign (negative exactly when the certificate is: the proof).
+inline double search_value(const OuterSolver::Certificate& c) {
+  if (!std::isfinite(c.primal)) return c.value;
+  const double mid = 0.5 * (c.primal + c.value);
+  if (c.value < 0.0) return mid;  // primal <= value < 0
+  return c.primal >= 0.0 ? mid : c.value;
+}
+
+// Illinois regula falsi between u (unproven) and p (proven) until they are
+// within tol or `budget` more evaluations are spent; returns the proven side.
+template <class F>
+inline double illinois(F& f, double u, double fu, double p, double fp, double tol, int budget) {
+  int side = 0;
+  for (int used = 0; std::abs(p - u) > tol && used < budget; ++used) {
+    double m = 0.5 * (u + p);
+    if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
+      const double t = fu / (fu - fp);
+      const double lo = 0.02, hi = 0.98;  // keep away from the ends: guaranteed shrinkage
+      m = u + std::clamp(t, lo, hi) * (p - u);
+    }
+    const double fm = f(m);
+    if (fm < 0.0) {
+      p = m;
+      fp = fm;
+      if (side == 1) fu *= 0.5;
+      side = 1;
+    } else {
+      u = m;
+      fu = std::isfinite(fm) ? fm : std::numeric_limits<double>::quiet_NaN();
+      if (side == -1) fp *= 0.5;
+      side = -1;
+    }
+  }
+  return p;
+}
+
+}  // namespace pullbounds::solve::outer_detail

@@ -1,0 +1,315 @@
+#include "outer/outer_solver.h"
+#include "outer/outer_detail.h"
+#include "pullbounds/angles.h"
+
+#include "geometry/polygon.h"
+#include "outer/cell_moment.h"
+#include "mechanics/moment_curvature.h"
+#include "mechanics/sin_range.h"
+#include "pullbounds_internal/option_rules.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+// OuterSolver, the relaxation: the region's cells refined into leaves near the COR, and their LP
+// columns (outer/outer_solver.h has the mathematics).
+namespace pullbounds::solve {
+using namespace outer_detail;
+
+OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side,
+                                                     bool full) const {
+  // Linearisation point: the centre of the polygon's bounding box (body
+  // frame, relative to the contact, scaled); hd bounds |y - x| over the polygon.
+  LeafGeometry g;
+  const mechanics::Vec2 centre = geometry::bounding_box(poly).centre();
+  g.ux = centre.x();
+  g.uy = centre.y();
+  const double ux = g.ux, uy = g.uy;
+  double hd2 = 0.0;
+  for (const auto& v : poly) hd2 = std::max(hd2, (v.x() - ux) * (v.x() - ux) + (v.y() - uy) * (v.y() - uy));
+  g.hd = std::sqrt(hd2) * (1.0 + 1e-15);
+  g.cxa = ca_ * ux - sa_ * uy;
+  g.cya = sa_ * ux + ca_ * uy;
+  g.cxb = cb_ * ux - sb_ * uy;
+  g.cyb = sb_ * ux + cb_ * uy;
+  g.rc = norm_up(g.cxa, g.cya);
+  // A box holding the leaf at every rho of the cell (frame a): its centre's
+  // arc from frame a to frame b, widened by the circumradius.
+  g.box = mechanics::Box{g.cxa, g.cxa, g.cya, g.cya};
+  if (width_ > 0.0) g.box = arc_box_ends(g.cxa, g.cya, g.cxb, g.cyb, g.rc);
+  g.box.xlo -= g.hd;
+  g.box.xhi += g.hd;
+  g.box.ylo -= g.hd;
+  g.box.yhi += g.hd;
+  g.box_reach = mechanics::box_reach(g.box);
+  // The leaf's area (capped classes: its mass cap and its error weight).
+  g.area = set_->capped() ? (full ? side * side : polygon_area(poly)) : 0.0;
+  return g;
+}
+
+void OuterSolver::add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full) {
+  Node node;
+  if (poly.size() >= 3) node.g = leaf_geometry(poly, side, full);
+  node.poly = std::move(poly);
+  node.square = square;
+  node.side = side;
+  node.full = full;
+  nodes_.push_back(std::move(node));
+}
+
+void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
+  // The omega-independent part, kept per rho cell (nodes_).
+  const Node& nd = nodes_[static_cast<size_t>(node)];
+  const LeafGeometry g = nd.g;
+  const double side = nd.side;
+  const bool full = nd.full;
+  const double ux = g.ux, uy = g.uy, hd = g.hd;
+  const double cxa = g.cxa, cya = g.cya, cxb = g.cxb, cyb = g.cyb, rc = g.rc;
+  const double r_max = rc + hd;
+  const mechanics::Box box = g.box;
+  const double d_min = w == 0.0 ? kInf : mechanics::box_to_axis_segment_below(box, -1.0 / w, -1.0 / w);
+  const double e_first = mechanics::moment_hessian_bound(r_max, d_min) * hd * hd / 2.0 +
+                         (width_ > 0.0 ? mechanics::moment_curvature_bound(r_max, d_min) * width_ * width_ / 8.0
+                                       : 0.0) +
+                         kOuterRoundoff;
+  // Capped classes: a leaf carries at most its own share of the mass, so its
+  // error counts in proportion to its area (relative to a whole cell's).
+  const double hs = set_->side / scale_;
+  const double weight = set_->capped() ? std::min(1.0, g.area / (hs * hs)) : 1.0;
+  const mechanics::MomentRange range = mechanics::box_moment_range(box, w, g.box_reach, d_min);
+  const double error = std::min(std::isfinite(e_first) ? e_first : kInf, range.hi - range.lo);
+  // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
+  // nothing by splitting: both bounds are then set by the sweep.
+  const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
+  if (depth < options_.max_refine_depth && error * weight > tau_ && !swept_out) {
+    if (nd.child < 0) {
+      const mechanics::Vec2 square = nd.square;
+      const std::vector<mechanics::Vec2> poly = nd.poly;  // nodes_ grows below
+      nodes_[static_cast<size_t>(node)].child = static_cast<int>(nodes_.size());
+      const double q = 0.25 * side;
+      for (int k = 0; k < 4; ++k) {
+        const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));
+        if (full)
+          add_node({{child.x() - q, child.y() - q}, {child.x() + q, child.y() - q}, {child.x() + q, child.y() + q},
+                    {child.x() - q, child.y() + q}},
+                   child, 0.5 * side, true);
+        else
+          add_node(mechanics::square_clip(poly, child, 0.5 * side), child, 0.5 * side, false);
+      }
+    }
+    const int first = nodes_[static_cast<size_t>(node)].child;
+    for (int k = 0; k < 4; ++k)
+      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, upper);
+    return;
+  }
+  ++leaves_;
+  // Column group: the cell (uncapped classes: groups only pick one column
+  // each for the restricted LP) or, for the fraction class, the leaf itself
+  // with its own cap Q = area(leaf polygon) / (f area(R)) (the density bound
+  // holds on every subset; the polygon contains the leaf's part of R).
+  int group = cell;
+  double cap = kInf;
+  if (set_->capped()) {
+    group = static_cast<int>(group_caps_.size());
+    cap = g.area * leaf_cap_per_area_;
+    group_caps_.push_back(cap);
+  }
+  // Sites (body offsets from the linearisation point) and their mass caps.
+  // Capped class, whole square (side s, so density <= Q / s^2 on it): a mass
+  // q has its centre within (s/2) phi(q) / q of the centre per body axis,
+  // phi(q) = q (1 - q/Q) (the farthest slab; a part of the square can only
+  // do less), and phi <= min(q, Q/4, Q - q) (tangents at 0, Q/2, Q): the
+  // (mass, first moment) pairs lie in the hull of the origin, the corners
+  // at mass Q/4 (offsets s/2), the corners at 3Q/4 (offsets s/6) and the
+  // centre at Q. A mass u_k on site k uses u_k / cap_k of the group:
+  // sum_k u_k / cap_k <= 1. A full cell is thus pinned to its centre, where
+  // vertex columns would let it shift by s/2 (an O(h) error). Otherwise: the
+  // polygon's vertices, each with the group's cap.
+  if (nd.sites < 0) {  // the sites in both frames, once per rho cell
+    make_sites(nd.poly, ux, uy, side, set_->capped() && full, 1.0);
+    Node& leaf = nodes_[static_cast<size_t>(node)];
+    leaf.sites = static_cast<int>(node_sites_.size());
+    leaf.site_count = static_cast<int>(sites_.size());
+    for (const Site& st : sites_) {
+      const double oxa = ca_ * st.dx - sa_ * st.dy, oya = sa_ * st.dx + ca_ * st.dy;
+      const double oxb = cb_ * st.dx - sb_ * st.dy, oyb = sb_ * st.dx + cb_ * st.dy;
+      node_sites_.push_back({cxa + oxa, cya + oya, oxa, oya, oxb, oyb, st.cap});
+    }
+  }
+  const NodeSite* sites = node_sites_.data() + nd.sites;
+  const size_t count = static_cast<size_t>(nd.site_count);
+  bool first = std::isfinite(e_first);
+  const double sign = upper ? 1.0 : -1.0;
+  const size_t begin = columns_.size();
+  if (first) {
+    const mechanics::MomentGradient ga = mechanics::moment_gradient(cxa, cya, w);
+    const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
+    double worst = upper ? -kInf : kInf;
+    columns_.resize(begin + count);  // written in place (push_back was not inlined here)
+    Column* out = columns_.data() + begin;
+    for (size_t k = 0; k < count; ++k) {
+      const NodeSite& st = sites[k];
+      const double va = ga.g + ga.gx * st.oxa + ga.gy * st.oya + sign * e_first;
+      const double vb = gb.g + gb.gx * st.oxb + gb.gy * st.oyb + sign * e_first;
+      worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
+      *out++ = Column{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group, cell};
+    }
+    // Keep the tighter of the two valid forms (one form for both ends).
+    if (upper ? worst > range.hi : worst < range.lo) {
+      first = false;
+      columns_.resize(begin);
+    }
+  }
+  if (!first) {
+    const double v = upper ? range.hi : range.lo;
+    columns_.resize(begin + count);
+    Column* out = columns_.data() + begin;
+    for (size_t k = 0; k < count; ++k)
+      *out++ = Column{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
+  }
+}
+
+void OuterSolver::order_by_mass() {
+  // Within each group (contiguous), column indices by increasing mass cap,
+  // then index: price() walks them instead of sorting on every call
+  // (uncapped classes: every cap is +inf, the order is the columns' own).
+  const size_t m = columns_.size();
+  mass_order_.resize(m);
+  for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
+  group_end_.clear();
+  const bool capped = set_->capped();
+  for (size_t k0 = 0; k0 < m;) {
+    size_t k1 = k0;
+    const int group = columns_[k0].cell;
+    while (k1 < m && columns_[k1].cell == group) ++k1;
+    // make_sites() emits the sites by increasing cap already (pinned squares:
+    // Q/4, 3Q/4, Q; polygons: one cap), so the sort is normally skipped.
+    auto by_mass = [this](int a, int b) {
+      const double ma = columns_[static_cast<size_t>(a)].cap, mb = columns_[static_cast<size_t>(b)].cap;
+      return ma != mb ? ma < mb : a < b;
+    };
+    const auto first = mass_order_.begin() + static_cast<long>(k0), last = mass_order_.begin() + static_cast<long>(k1);
+    if (capped && !std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
+    k0 = k1;
+    group_end_.push_back(static_cast<int>(k1));
+  }
+  // The columns' positions and caps in that order, contiguous for price().
+  mo_x_.resize(m);
+  mo_y_.resize(m);
+  mo_cap_.resize(m);
+  for (size_t i = 0; i < m; ++i) {
+    const Column& c = columns_[static_cast<size_t>(mass_order_[i])];
+    mo_x_[i] = c.x;
+    mo_y_[i] = c.y;
+    mo_cap_[i] = c.cap;
+  }
+}
+
+void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
+                             double cap) {
+  const double h2 = 0.5 * side;
+  if (pinned) {
+    sites_.resize(9);
+    for (int k = 0; k < 4; ++k) sites_[k] = {(k & 1) ? h2 : -h2, (k & 2) ? h2 : -h2, 0.25 * cap};
+    for (int k = 0; k < 4; ++k) sites_[4 + k] = {(k & 1) ? h2 / 3 : -h2 / 3, (k & 2) ? h2 / 3 : -h2 / 3, 0.75 * cap};
+    sites_[8] = {0.0, 0.0, cap};
+  } else {
+    sites_.resize(poly.size());
+    for (size_t k = 0; k < poly.size(); ++k) sites_[k] = {poly[k].x() - ux, poly[k].y() - uy, cap};
+  }
+}
+
+void OuterSolver::build_columns(double w, bool upper) {
+  columns_.clear();
+  group_caps_.clear();
+  leaves_ = 0;
+  const double hs = set_->side / scale_;
+  const size_t n = set_->size();
+  if (nodes_.empty()) {
+    // The cells themselves (their children follow on demand, see Node).
+    nodes_.reserve(4 * n);
+    for (size_t i = 0; i < n; ++i)
+      add_node({hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1])},
+               square_[i], hs, full_[i] != 0);
+  }
+  for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, upper);
+  if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
+  order_by_mass();
+}
+
+void OuterSolver::build_sine_columns(double nu, bool upper) {
+  // 6 in the header; leaves are the cells themselves (no refinement: the COR
+  // is beyond the region on the whole cell).
+  columns_.clear();
+  group_caps_.clear();
+  leaves_ = 0;
+  sine_valid_ = true;
+  const double u = std::max(0.0, -nu);
+  const double hs = set_->side / scale_;
+  const double rho_lift = 0.25 * width_ * width_;  // times r_L^2: the interpolation error of x2^2 over J
+  const bool capped = set_->capped();
+  std::vector<mechanics::Vec2> poly;
+  for (size_t i = 0; i < set_->size(); ++i) {
+    poly.assign(hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1]));
+    const mechanics::Vec2 centre = geometry::bounding_box(poly).centre();
+    const double ux = centre.x(), uy = centre.y();
+    double r2 = 0.0;
+    for (const auto& v : poly) r2 = std::max(r2, v.squaredNorm());
+    const double r_leaf = std::sqrt(r2) * (1.0 + 1e-15);
+    // I's range on the leaf and the cell (6 in the header): a = omega x1 over
+    // omega = nu s, s in [s_lo, s_hi], and x1 over the vertices' arcs.
+    double x1lo = kInf, x1hi = -kInf;
+    for (const auto& v : poly) {
+      const double vx = ca_ * v.x() - sa_ * v.y(), vy = sa_ * v.x() + ca_ * v.y();
+      const double wx = cb_ * v.x() - sb_ * v.y(), wy = sb_ * v.x() + cb_ * v.y();
+      const mechanics::Box box = arc_box_ends(vx, vy, wx, wy, norm_up(v.x(), v.y()));
+      x1lo = std::min(x1lo, box.xlo);
+      x1hi = std::max(x1hi, box.xhi);
+    }
+    const double om_a = nu * sine_slo_, om_b = nu * sine_shi_;
+    const double a_min = std::min({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
+    const double a_max = std::max({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
+    const double b_max = std::max(om_a * om_a, om_b * om_b) * r2;
+    if (!(1.0 + 2.0 * a_min >= kSineMinQ)) sine_valid_ = false;  // no certificate at this nu
+    const double f3 = upper ? sine_integral(2.0 * a_min) * (1.0 + 1e-14)
+                            : sine_integral(2.0 * a_max + b_max) * (1.0 - 1e-14);
+    const bool full = full_[i] != 0;
+    int group = static_cast<int>(i);
+    double cap = kInf;
+    if (capped) {
+      group = static_cast<int>(group_caps_.size());
+      cap = (full ? hs * hs : polygon_area(poly)) * leaf_cap_per_area_;
+      group_caps_.push_back(cap);
+    }
+    const bool pinned = capped && full;
+    make_sites(poly, ux, uy, hs, pinned, cap);
+    const double lift = r_leaf * r_leaf * rho_lift + (upper && pinned ? 0.5 * hs * hs : 0.0);
+    const double aa = sa_ * ux + ca_ * uy, ab = sb_ * ux + cb_ * uy;  // x2 of the centre at the ends
+    ++leaves_;
+    for (const Site& st : sites_) {
+      const double px = ux + st.dx, py = uy + st.dy;
+      const double x2a = sa_ * px + ca_ * py, x2b = sb_ * px + cb_ * py;
+      double va, vb;
+      if (upper) {
+        va = u * f3 * (x2a * x2a + lift);
+        vb = u * f3 * (x2b * x2b + lift);
+        va += kOuterRoundoff * (1.0 + va) - sine_d_;
+        vb += kOuterRoundoff * (1.0 + vb) - sine_d_;
+      } else {
+        const double la = u * f3 * (2.0 * aa * x2a - aa * aa - lift);
+        const double lb = u * f3 * (2.0 * ab * x2b - ab * ab - lift);
+        va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_d_;
+        vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_d_;
+      }
+      columns_.push_back(Column{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
+    }
+  }
+  if (!capped) group_caps_.assign(set_->size(), kInf);
+  order_by_mass();
+}
+
+}  // namespace pullbounds::solve

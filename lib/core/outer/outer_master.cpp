@@ -1,0 +1,348 @@
+#include "outer/outer_solver.h"
+#include "outer/outer_detail.h"
+#include "pullbounds/angles.h"
+
+#include "geometry/polygon.h"
+#include "outer/cell_moment.h"
+#include "mechanics/moment_curvature.h"
+#include "mechanics/sin_range.h"
+#include "pullbounds_internal/option_rules.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+// OuterSolver, the certificates: the column-generation master (Dantzig-Wolfe over the caps) and its
+// fill pools (outer/outer_solver.h has the mathematics).
+namespace pullbounds::solve {
+using namespace outer_detail;
+
+double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
+  const Eigen::Vector3d b(1.0, copx_, copy_);
+  const size_t groups = group_caps_.size();
+  double best = kInf;
+  // Column generation: each round's restricted LP holds, per group, the best
+  // column under the current lambda, plus the columns the previous round's
+  // solution used elsewhere in their group (capped at their weight, the main
+  // column at the rest of the group's cap). The previous solution stays
+  // feasible, so the restricted value (a lower bound) never falls; any lambda
+  // gives a certificate (an upper bound), and the rounds stop when they meet.
+  if (set_->capped()) return capped_certificate(v, end, empty, primal);
+  std::vector<std::pair<int, double>> kept;  // (column, weight) of the last solution
+  for (int round = 0; round <= options_.max_rounds; ++round) {
+    best = std::min(best, price(v, end.lx, end.ly));
+    if (best - primal <= kOuterRoundoff * 16.0 || round == options_.max_rounds) break;
+    if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
+    rx_.clear();
+    ry_.clear();
+    rcap_.clear();
+    rcost_.clear();
+    rmap_.clear();
+    used_.assign(groups, 0.0);
+    for (const auto& [k, w] : kept)
+      if (chosen_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
+        used_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] += w;
+    auto add = [&](int k, double cap) {
+      rx_.push_back(columns_[static_cast<size_t>(k)].x);
+      ry_.push_back(columns_[static_cast<size_t>(k)].y);
+      rcap_.push_back(cap);
+      rcost_.push_back(-v[static_cast<size_t>(k)]);
+      rmap_.push_back(k);
+    };
+    for (size_t g = 0; g < groups; ++g) add(chosen_[g], std::max(0.0, group_caps_[g] - used_[g]));
+    for (const auto& [k, w] : kept)
+      if (chosen_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
+        add(k, std::isfinite(group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)]) ? w : kInf);
+    const auto s = end.lp.solve({rx_.data(), ry_.data(), rcap_.data(), static_cast<int>(rx_.size())}, rcost_.data(), b);
+    if (s == ThreeRowSimplex::Status::Optimal) {
+      primal = std::max(primal, -end.lp.objective());
+      const Eigen::Vector3d pi = end.lp.duals();
+      end.lx = -pi[1];
+      end.ly = -pi[2];
+      kept.clear();
+      for (const auto& e : end.lp.support()) kept.emplace_back(rmap_[static_cast<size_t>(e.column)], e.value);
+      continue;
+    }
+    // One column per cell is too few (a CoP near the class's limit).
+    double value = 0.0;
+    const auto fs = solve_every_column(v, end.lx, end.ly, value);
+    if (fs == ThreeRowSimplex::Status::Infeasible) {
+      empty = true;
+      return kInf;
+    }
+    if (fs != ThreeRowSimplex::Status::Optimal) break;
+    primal = std::max(primal, value);  // uncapped (capped classes returned above): the relaxation itself
+  }
+  return best;
+}
+
+double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
+  // Dantzig-Wolfe on the group caps. Without the CoP rows the feasible set
+  // {w >= 0, sum w = 1, group sums <= caps} has the greedy knapsack fills as
+  // its extreme points; the master LP mixes the fills found so far (columns
+  // (1, CoP of the fill), value of the fill: three rows, uncapped), its CoP
+  // duals price the next fill (price()), which is also the certificate of
+  // that lambda. Master value: a lower bound; certificate: an upper bound.
+  const Eigen::Vector3d b(1.0, copx_, copy_);
+  double best = kInf;
+  mx_.clear();
+  my_.clear();
+  mcost_.clear();
+  mo_v_.resize(v.size());
+  for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];  // price()'s order
+  std::vector<Fill> fills;  // the master's columns, in the order of mx_, my_, mcost_
+  // A fill equal to a column the master has already adds nothing but a
+  // degenerate tie (many equal and clustered columns can make the master's
+  // simplex cycle): it is dropped.
+  auto known_column = [&](double x, double y, double cost) {
+    for (size_t j = 0; j < mx_.size(); ++j)
+      if (mx_[j] == x && my_[j] == y && mcost_[j] == cost) return true;
+    return false;
+  };
+  auto add_fill = [&](double lx, double ly) {
+    fills.emplace_back();
+    fills.back().weights.reserve(record_capacity_);  // fills of one set are of similar size
+    record_ = &fills.back().weights;
+    best = std::min(best, price(v, lx, ly));
+    record_ = nullptr;
+    record_capacity_ = std::max(record_capacity_, fills.back().weights.size());
+    if (known_column(solution_x_, solution_y_, -solution_value_)) {
+      fills.pop_back();
+      return;
+    }
+    mx_.push_back(solution_x_);
+    my_.push_back(solution_y_);
+    mcost_.push_back(-solution_value_);
+  };
+  // Seeds: none and steep multipliers in eight directions (fills pushed to
+  // the region's extremes, so that the CoP is surrounded).
+  auto add_seeds = [&] {
+    add_fill(0.0, 0.0);
+    for (int k = 0; k < 8; ++k) add_fill(1e3 * std::cos(k * kPi / 4), 1e3 * std::sin(k * kPi / 4));
+  };
+  // The last multipliers first: a search needing only the sign stops at the
+  // first negative certificate (most often this one: neighbouring omegas
+  // share them).
+  add_fill(end.lx, end.ly);
+  if (sign_only_ && best < 0.0) return best;
+  // The previous evaluation's fills, valued at v: certify_columns() has
+  // carried the pool onto these columns (carry_pools()), so they are
+  // feasible points here too, and a master over them starts at (a lower
+  // bound near) the optimum instead of at the seeds. Without a pool, or when
+  // the pool's CoPs do not surround the CoP, the seeds.
+  const bool pooled = !end.pool.empty();
+  for (Fill& f : end.pool) {
+    double value = 0.0, x = 0.0, y = 0.0;
+    for (const auto& [k, w] : f.weights) {
+      const Column& c = columns_[static_cast<size_t>(k)];
+      value += w * v[static_cast<size_t>(k)];
+      x += w * c.x;
+      y += w * c.y;
+    }
+    if (known_column(x, y, -value)) continue;
+    mx_.push_back(x);
+    my_.push_back(y);
+    mcost_.push_back(-value);
+    fills.push_back(std::move(f));
+  }
+  end.pool.clear();
+  const size_t pool_end = fills.size();  // fills [1, pool_end) came from the pool
+  // The fills price() records from here on are compacted when kept (the
+  // first one, of the last multipliers, is kept as recorded: its entries
+  // may repeat a column, which every reader sums).
+  size_t first_new = pool_end;
+  bool seeded = !pooled, fell_back = false, pool_dropped = false;
+  std::vector<int> support;  // the last optimal master's fills
+  if (!pooled) add_seeds();
+  if (!(sign_only_ && best < 0.0)) {
+    for (int round = 0; round < options_.max_rounds * 3; ++round) {
+      minf_.assign(mx_.size(), kInf);
+      ThreeRowSimplex master;
+      const auto s = master.solve({mx_.data(), my_.data(), minf_.data(), static_cast<int>(mx_.size())}, mcost_.data(), b);
+      if (s != ThreeRowSimplex::Status::Optimal) {
+        if (!seeded) {  // the pool does not surround the CoP: the seeds
+          seeded = true;
+          add_seeds();
+          if (sign_only_ && best < 0.0) break;
+          continue;
+        }
+        if (s == ThreeRowSimplex::Status::IterationLimit && pooled && !pool_dropped) {
+          // The master did not converge (near-equal fills: ill-conditioned
+          // bases); start it again without the pool, as without one.
+          pool_dropped = true;
+          const auto from = static_cast<long>(1), to = static_cast<long>(pool_end);
+          fills.erase(fills.begin() + from, fills.begin() + to);
+          mx_.erase(mx_.begin() + from, mx_.begin() + to);
+          my_.erase(my_.begin() + from, my_.begin() + to);
+          mcost_.erase(mcost_.begin() + from, mcost_.begin() + to);
+          support.clear();
+          first_new = 1;
+          continue;
+        }
+        // No mix of the seeds has the CoP. (The every-column value relaxes
+        // the group rows: not attained, so not a primal value here.)
+        double lx = 0.0, ly = 0.0, value = 0.0;
+        const auto fs = solve_every_column(v, lx, ly, value);
+        if (fs == ThreeRowSimplex::Status::Infeasible) {
+          empty = true;
+          return kInf;
+        }
+        if (fs != ThreeRowSimplex::Status::Optimal || fell_back) break;
+        fell_back = true;
+        add_fill(lx, ly);
+        continue;
+      }
+      primal = std::max(primal, -master.objective());
+      support.clear();
+      for (const auto& e : master.support()) support.push_back(e.column);
+      const Eigen::Vector3d pi = master.duals();
+      end.lx = -pi[1];
+      end.ly = -pi[2];
+      add_fill(end.lx, end.ly);
+      if (best - primal <= kFillGap) break;
+      if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
+    }
+  }
+  // The next pool: the last master's support (a mix of it has the CoP, so
+  // the next master is usually feasible from the start: a rotation to the
+  // next rho cell moves the CoP and the fills' CoPs together) and the most
+  // recent fills.
+  std::vector<char> keep(fills.size(), 0);
+  size_t kept = 0;
+  for (const int j : support) {
+    if (!keep[static_cast<size_t>(j)]) ++kept;
+    keep[static_cast<size_t>(j)] = 1;
+  }
+  for (size_t j = fills.size(); j-- > 0 && kept < kPoolFills;)
+    if (!keep[j]) {
+      keep[j] = 1;
+      ++kept;
+    }
+  for (size_t j = 0; j < fills.size(); ++j) {
+    if (!keep[j]) continue;
+    if (j >= first_new) compact(fills[j]);
+    end.pool.push_back(std::move(fills[j]));
+  }
+  return best;
+}
+
+void OuterSolver::compact(Fill& f) {
+  // One entry per column (price() records each piece's two ends; most
+  // cancel), in the order the columns were first met.
+  dense_.resize(columns_.size(), 0.0);
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [k, w] : f.weights) {
+    double& d = dense_[static_cast<size_t>(k)];
+    if (d == 0.0) out.emplace_back(k, 0.0);
+    d += w;
+  }
+  size_t n = 0;
+  for (auto& [k, w] : out) {
+    w = dense_[static_cast<size_t>(k)];
+    dense_[static_cast<size_t>(k)] = 0.0;
+    if (w != 0.0) out[n++] = {k, w};
+  }
+  out.resize(n);
+  f.weights.swap(out);
+}
+
+void OuterSolver::carry_pools(bool upper) {
+  // A fill is a point w of {w >= 0, sum w = 1, sum_{k in G} w_k / u_k <= 1}:
+  // only the columns' caps and groups decide whether it is one (the CoP and
+  // the value are recomputed from the weights by capped_certificate()). A
+  // cell whose columns have the same caps and group layout as before keeps
+  // its weights; in a cell refined otherwise the fill's mass q_i of the cell
+  // is spread over the new leaves in proportion to their caps (the caps sum
+  // to the cell's area / (f area(R)) >= q_i either way), each share on the
+  // leaf's column with the group's whole cap (a pinned square's centre, a
+  // polygon's first vertex). Any feasible points serve (they only start the
+  // master; its value is attained by them, the certificates come from price()).
+  std::vector<ColumnLayout>& known = pool_layout_[upper ? 1 : 0];
+  EndState* ends = upper ? upper_ : lower_;
+  auto same = [](const Column& p, const ColumnLayout& q) { return p.cap == q.cap && p.cell == q.group; };
+  if (std::equal(columns_.begin(), columns_.end(), known.begin(), known.end(), same)) return;
+  const size_t n = set_->size();
+  auto cell_begins = [n](const auto& cols, std::vector<int>& begin) {
+    begin.assign(n + 1, static_cast<int>(cols.size()));
+    for (size_t k = cols.size(); k-- > 0;) begin[static_cast<size_t>(cols[k].region_cell)] = static_cast<int>(k);
+    for (size_t i = n; i-- > 0;) begin[i] = std::min(begin[i], begin[i + 1]);
+  };
+  const bool carry = !known.empty() && (!ends[0].pool.empty() || !ends[1].pool.empty());
+  if (carry) {
+    cell_begins(known, old_begin_);
+    cell_begins(columns_, new_begin_);
+    // carry_map_[old column]: its new column, or -1 - cell when the cell changed.
+    carry_map_.assign(known.size(), 0);
+    spread_.clear();
+    spread_begin_.assign(n + 1, 0);
+    for (size_t i = 0; i < n; ++i) {
+      const int ob = old_begin_[i], oe = old_begin_[i + 1], nb = new_begin_[i], ne = new_begin_[i + 1];
+      bool kept = oe - ob == ne - nb;
+      for (int j = 0; kept && j < oe - ob; ++j) {
+        const ColumnLayout& p = known[static_cast<size_t>(ob + j)];
+        const Column& q = columns_[static_cast<size_t>(nb + j)];
+        kept = p.cap == q.cap &&
+               p.group - known[static_cast<size_t>(ob)].group == q.cell - columns_[static_cast<size_t>(nb)].cell;
+      }
+      for (int j = ob; j < oe; ++j) carry_map_[static_cast<size_t>(j)] = kept ? nb + (j - ob) : -1 - static_cast<int>(i);
+      // A changed cell's shares, once for every fill: per new group, its
+      // first column with the group's whole cap and cap / (the cell's caps).
+      spread_begin_[i] = static_cast<int>(spread_.size());
+      if (kept || ob == oe) continue;
+      double caps = 0.0;
+      for (int k = nb; k < ne; ++k)
+        if (k == nb || columns_[static_cast<size_t>(k)].cell != columns_[static_cast<size_t>(k - 1)].cell)
+          caps += group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)];
+      if (!(caps > 0.0)) continue;  // no leaves now: a fill with mass here is dropped below
+      int group = -1;  // the last group given its share
+      for (int k = nb; k < ne; ++k) {
+        const Column& c = columns_[static_cast<size_t>(k)];
+        const double cap = group_caps_[static_cast<size_t>(c.cell)];
+        if (c.cell != group && c.cap == cap) {
+          spread_.push_back({k, cap / caps});
+          group = c.cell;
+        }
+      }
+    }
+    spread_begin_[n] = static_cast<int>(spread_.size());
+    carry_mass_.assign(n, 0.0);
+    std::vector<int> touched;
+    for (EndState* e : {&ends[0], &ends[1]}) {
+      std::vector<Fill> carried;
+      for (Fill& f : e->pool) {
+        Fill g;
+        touched.clear();
+        for (const auto& [k, w] : f.weights) {
+          const int to = carry_map_[static_cast<size_t>(k)];
+          if (to >= 0) {
+            g.weights.emplace_back(to, w);
+          } else {
+            const size_t i = static_cast<size_t>(-1 - to);
+            if (carry_mass_[i] == 0.0) touched.push_back(static_cast<int>(i));
+            carry_mass_[i] += w;
+          }
+        }
+        bool ok = true;
+        for (const int ti : touched) {
+          const size_t i = static_cast<size_t>(ti);
+          const double q = carry_mass_[i];
+          carry_mass_[i] = 0.0;
+          if (!(q > 0.0)) continue;  // entries that cancel
+          const int b = spread_begin_[i], e = spread_begin_[i + 1];
+          if (b == e) ok = false;  // the cell has no leaves now: the mass has nowhere to go
+          for (int k = b; k < e; ++k) g.weights.emplace_back(spread_[k].column, q * spread_[k].share);
+        }
+        if (ok) carried.push_back(std::move(g));
+      }
+      e->pool.swap(carried);
+    }
+  } else {
+    ends[0].pool.clear();
+    ends[1].pool.clear();
+  }
+  known.resize(columns_.size());
+  for (size_t k = 0; k < columns_.size(); ++k) known[k] = {columns_[k].cap, columns_[k].cell, columns_[k].region_cell};
+}
+
+}  // namespace pullbounds::solve
