@@ -512,7 +512,8 @@ Config parse_config(const std::string& text, const std::string& path) {
                  "the sweep would solve more than 1e7 (task, rho) pairs (tasks = objects x contacts x classes, "
                  "rho = rho.count x fit.check_factor = " +
                      std::to_string(static_cast<long>(dense_rho)) + "): use fewer objects, contacts or rho");
-      const size_t n = geometry::discretize_support(spec.outline, h).size();
+      spec.support = geometry::discretize_support(spec.outline, h);
+      const size_t n = spec.support.size();
       total_points += static_cast<double>(n);
       if (total_points > kMaxTotalSupportPoints)
         c.r.fail(o, op, "the objects hold more than 5e6 support points in all: use fewer objects or larger spacings");

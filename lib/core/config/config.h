@@ -38,6 +38,10 @@ struct ObjectSpec {
   double press_pull_weight = 0.0;  // w for PressPull
   std::vector<Vec2> contacts;      // body frame
   std::vector<Vec2> cops;          // one per contact
+  // The grid + outline support points (geometry::discretize_support), computed
+  // once by the config reader: it needs their exact count for its limits and
+  // the class rule (f N >= 1), and model::build_model takes them from here.
+  std::vector<Vec2> support;
   mechanics::PeshkinDisc peshkin;
   int config_line = 0;             // where the object is defined (for messages)
 };

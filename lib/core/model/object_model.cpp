@@ -11,7 +11,10 @@ mechanics::SupportSet ObjectModel::support_set(size_t contact,
 }
 
 ObjectModel build_model(const config::ObjectSpec& spec) {
-  return ObjectModel{spec, geometry::discretize_support(spec.outline, spec.grid_spacing)};
+  // A config's objects carry their support already (discretised once, by the
+  // reader); a spec built by hand is discretised here.
+  return ObjectModel{spec, spec.support.empty() ? geometry::discretize_support(spec.outline, spec.grid_spacing)
+                                                : spec.support};
 }
 
 std::vector<ObjectModel> build_models(const config::Config& config) {
