@@ -4,6 +4,7 @@
 // its evaluations and its interval relaxation for the covering proof.
 // Internal to lib/core/cells.
 
+#include "pullbounds/bound_side.h"
 #include "cells/cell_detail.h"
 #include "mechanics/moment.h"
 #include "mechanics/moment_curvature.h"
@@ -36,7 +37,7 @@ struct Piece {
 // Lifted node problem: one side (upper: max, lower: min) at one node.
 class NodeProblem {
  public:
-  enum class Side { Upper, Lower };
+  using Side = pullbounds::BoundSide;  // pullbounds/bound_side.h
 
   // Per node: the points' radii and the bounding boxes of their arcs over the
   // two cells next to the node (independent of the omega range), and the columns.

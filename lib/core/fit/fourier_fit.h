@@ -20,6 +20,7 @@
 // Order selection: see fit_curve. least_squares is the
 // paper's plain series (no kink terms, f(0) free). Pure function: thread-safe.
 
+#include "pullbounds/bound_side.h"
 #include "fit/fit_options.h"
 #include "pullbounds/cell_domination.h"
 #include "pullbounds/fourier.h"
@@ -29,7 +30,7 @@
 
 namespace pullbounds::fit {
 
-enum class Side { Upper, Lower };
+using Side = pullbounds::BoundSide;  // pullbounds/bound_side.h
 
 inline constexpr double kSafetySlack = 1e-12;  // relative to 1 + max |y|
 

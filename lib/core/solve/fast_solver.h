@@ -62,6 +62,7 @@
 // every task, or fixed chunk of rho, its own FastSolver, so they are
 // bit-reproducible at any thread count.
 
+#include "pullbounds/bound_side.h"
 #include "mechanics/support_set.h"
 #include "solve/bound_result.h"
 #include "solve/frame_problem.h"
@@ -120,7 +121,7 @@ class FastSolver {
     double predict(double rho) const;
     void record(double rho, double root);
   };
-  enum class Which { Lower, Upper };
+  using Which = pullbounds::BoundSide;  // pullbounds/bound_side.h
   // One discretisation the searches run on: the set's points (fine_) or
   // every coarse_stride-th of them (coarse_), with the LP columns of both
   // ends; columns n and n + 1 are the two COR points.

@@ -21,6 +21,7 @@
 //
 // Header-only template; no state: thread-safe if `evaluate` is.
 
+#include "pullbounds/bound_side.h"
 #include "solve/bound_result.h"
 
 #include <algorithm>
@@ -57,7 +58,7 @@ inline double attainable_tolerance(double tolerance, double a, double b) {
                                  std::max(std::abs(a), std::abs(b)));
 }
 
-enum class RootEnd { Lower, Upper };
+using RootEnd = pullbounds::BoundSide;  // which end a root search is for (pullbounds/bound_side.h)
 
 struct RootEval {
   bool ok = false;

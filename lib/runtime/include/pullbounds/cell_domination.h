@@ -28,6 +28,7 @@
 ///
 /// Pure functions: thread-safe.
 
+#include "pullbounds/bound_side.h"
 #include "pullbounds/fourier.h"
 
 #include <cstdint>
@@ -37,7 +38,6 @@
 PULLBOUNDS_PUBLIC_BEGIN
 namespace pullbounds {
 
-enum class BoundSide { Upper, Lower };
 
 /// M2 above.
 double series_curvature_bound(const FourierSeries& f);

@@ -35,6 +35,7 @@
 /// shift of rho by the heading can lose.
 /// Thread-safe after construction (pure).
 
+#include "pullbounds/bound_side.h"
 #include "pullbounds/node_grid.h"
 #include "pullbounds/table.h"
 
@@ -47,7 +48,7 @@ namespace pullbounds {
 
 class LinearBound {
  public:
-  enum class Side { Upper, Lower };
+  using Side = BoundSide;  ///< pullbounds/bound_side.h
   LinearBound() = default;
   /// Throws EmptyClassError for an empty class; std::invalid_argument for
   /// malformed cells or a grid that is not a power of two in 16..2^20.

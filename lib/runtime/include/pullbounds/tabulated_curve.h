@@ -15,6 +15,7 @@
 /// the derivative is that of the interpolant (consistent with its values).
 /// Thread-safe after construction.
 
+#include "pullbounds/bound_side.h"
 #include "pullbounds/angles.h"
 #include "pullbounds/fourier.h"
 
@@ -27,7 +28,7 @@ namespace pullbounds {
 
 class TabulatedCurve {
  public:
-  enum class Side { Upper, Lower };
+  using Side = BoundSide;  ///< pullbounds/bound_side.h
   TabulatedCurve() = default;
   TabulatedCurve(const FourierSeries& series, Side side, int cells = 4096);
 
