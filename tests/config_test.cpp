@@ -1,4 +1,6 @@
 #include "config/config.h"
+#include "geometry/discretize.h"
+#include "model/object_model.h"
 #include "mechanics/bound_class.h"
 #include "mechanics/support_set.h"
 
@@ -267,4 +269,23 @@ TEST(Config, FirstDayFormsAndHints) {
   // A 90 mm square written in millimetres is 90 m across.
   const std::string mm = error_of(good_with("width: 0.09, height: 0.09", "width: 90, height: 90"));
   EXPECT_NE(mm.find("millimetres"), std::string::npos) << mm;
+}
+
+// The reader's support points are reused by the model only while the spec
+// still has the outline and grid spacing they were computed for: a spec made
+// coarser after reading is discretised again (a stale cache would silently
+// solve the finer grid).
+TEST(Config, TheReadersSupportIsReusedOnlyForTheSameGrid) {
+  const auto cfg = pc::parse_config(kGood, "mem.yaml");
+  pc::ObjectSpec spec = cfg.objects.at(0);
+  const auto as_read = pullbounds::model::build_model(spec);
+  EXPECT_EQ(as_read.support.size(), pullbounds::geometry::discretize_support(spec.outline, spec.grid_spacing).size());
+  spec.grid_spacing *= 2.0;
+  const auto coarser = pullbounds::model::build_model(spec);
+  EXPECT_EQ(coarser.support.size(), pullbounds::geometry::discretize_support(spec.outline, spec.grid_spacing).size());
+  EXPECT_LT(coarser.support.size(), as_read.support.size());
+  spec.grid_spacing /= 2.0;
+  spec.outline[0].vertices[0] *= 0.9;  // another outline, the same spacing
+  const auto moved = pullbounds::model::build_model(spec);
+  EXPECT_EQ(moved.support, pullbounds::geometry::discretize_support(spec.outline, spec.grid_spacing));
 }

@@ -513,6 +513,8 @@ Config parse_config(const std::string& text, const std::string& path) {
                  "rho = rho.count x fit.check_factor = " +
                      std::to_string(static_cast<long>(dense_rho)) + "): use fewer objects, contacts or rho");
       spec.support = geometry::discretize_support(spec.outline, h);
+      spec.support_outline = spec.outline;
+      spec.support_grid_spacing = h;
       const size_t n = spec.support.size();
       total_points += static_cast<double>(n);
       if (total_points > kMaxTotalSupportPoints)

@@ -39,9 +39,14 @@ struct ObjectSpec {
   std::vector<Vec2> contacts;      // body frame
   std::vector<Vec2> cops;          // one per contact
   // The grid + outline support points (geometry::discretize_support), computed
-  // once by the config reader: it needs their exact count for its limits and
-  // the class rule (f N >= 1), and model::build_model takes them from here.
+  // once by the config reader for the outline and grid spacing it read: it
+  // needs their exact count for its limits and the class rule (f N >= 1).
+  // model::build_model takes them while outline and grid_spacing are still
+  // those (support_outline, support_grid_spacing); a spec edited after
+  // reading (a coarser grid, another outline) is discretised again.
   std::vector<Vec2> support;
+  Region support_outline;
+  double support_grid_spacing = 0.0;
   mechanics::PeshkinDisc peshkin;
   int config_line = 0;             // where the object is defined (for messages)
 };

@@ -10,11 +10,25 @@ mechanics::SupportSet ObjectModel::support_set(size_t contact,
                                      bound_class, spec.peshkin);
 }
 
+namespace {
+bool same_region(const geometry::Region& a, const geometry::Region& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (a[i].vertices.size() != b[i].vertices.size()) return false;
+    for (size_t j = 0; j < a[i].vertices.size(); ++j)
+      if (a[i].vertices[j] != b[i].vertices[j]) return false;
+  }
+  return true;
+}
+}  // namespace
+
 ObjectModel build_model(const config::ObjectSpec& spec) {
   // A config's objects carry their support already (discretised once, by the
-  // reader); a spec built by hand is discretised here.
-  return ObjectModel{spec, spec.support.empty() ? geometry::discretize_support(spec.outline, spec.grid_spacing)
-                                                : spec.support};
+  // reader) for the outline and grid spacing read; a spec built by hand, or
+  // edited since, is discretised here.
+  const bool current = !spec.support.empty() && spec.support_grid_spacing == spec.grid_spacing &&
+                       same_region(spec.support_outline, spec.outline);
+  return ObjectModel{spec, current ? spec.support : geometry::discretize_support(spec.outline, spec.grid_spacing)};
 }
 
 std::vector<ObjectModel> build_models(const config::Config& config) {
