@@ -78,6 +78,35 @@ std::string where(const Group& g) {
   return g.object->name + "/" + schema::contact_group(g.contact) + "/" + g.curves->class_key;
 }
 
+// Checks `items` in fixed chunks of kChunk, in parallel (the results do not
+// depend on the thread count). Within a chunk one FastSolver per group,
+// walking rho in the items' order as the sweep does per task (a warm start
+// from another support set may land on a looser, still valid, end: not what
+// the table's sweep computed), one covering and one random stream seeded by
+// the chunk. body(item, group, solver, cover, rng, out) for every item.
+template <class Body>
+std::vector<Partial> check_in_chunks(const std::vector<Item>& items, const std::vector<Group>& groups, double tol,
+                                     int threads, uint64_t seed, Body body) {
+  const long chunks = (static_cast<long>(items.size()) + kChunk - 1) / kChunk;
+  std::vector<Partial> parts(static_cast<size_t>(chunks));
+  parallel::for_each_index(chunks, threads, [&](long chunk) {
+    std::optional<solve::FastSolver> solver;
+    size_t solver_group = static_cast<size_t>(-1);
+    solve::OmegaCover cover(cover_options(tol));
+    std::mt19937_64 rng(seed ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(chunk + 1)));
+    Partial& out = parts[static_cast<size_t>(chunk)];
+    for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(items.size())); ++i) {
+      const Item& it = items[static_cast<size_t>(i)];
+      if (it.group != solver_group) {
+        solver.emplace(solve::FastOptions{tol});
+        solver_group = it.group;
+      }
+      body(it, groups[it.group], *solver, cover, rng, out);
+    }
+  });
+  return parts;
+}
+
 }  // namespace
 
 double table_solver_tolerance(const Table& table) {
@@ -141,120 +170,92 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
   const double tol = options.tolerance;
 
   // Samples.
-  const long sample_chunks = (static_cast<long>(samples.size()) + kChunk - 1) / kChunk;
-  std::vector<Partial> sp(static_cast<size_t>(sample_chunks));
-  parallel::for_each_index(sample_chunks, options.threads, [&](long chunk) {
-    // One solver per group, walking rho in order as the sweep's per task (a
-    // warm start from another support set may land on a looser, still valid,
-    // end: not what the table's sweep computed).
-    std::optional<solve::FastSolver> solver;
-    size_t solver_group = static_cast<size_t>(-1);
-    solve::OmegaCover fp_cover(cover_options(tol));
-    Partial& out = sp[static_cast<size_t>(chunk)];
-    for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(samples.size())); ++i) {
-      const Item& it = samples[static_cast<size_t>(i)];
-      const Group& g = groups[it.group];
-      if (it.group != solver_group) {
-        solver.emplace(solve::FastOptions{tol});
-        solver_group = it.group;
-      }
-      solve::FastSolver& fast = *solver;
-      const BoundCurves& k = *g.curves;
-      const ContactEntry& c = g.object->contacts[g.contact];
-      ++out.solves;
-      if (it.index < 0) {
-        const solve::BoundResult b = fast.solve(g.set, 0.3);
-        if (b.status != solve::BoundStatus::InfeasibleClass)
-          out.problem(where(g) + ": marked empty (feasible = 0), but the class has distributions");
-        continue;
-      }
-      const size_t j = static_cast<size_t>(it.index);
-      const double rho = c.rho[j];
-      const solve::BoundResult b = fast.solve(g.set, rho);
-      const bool stored_ok = k.status[j] == 0;
-      if ((b.status == solve::BoundStatus::Ok) != stored_ok) {
-        out.problem(where(g) + "/status[" + std::to_string(j) + "]: stored " + std::to_string(k.status[j]) +
-                    ", recomputed " + solve::to_string(b.status));
-        continue;
-      }
-      if (!stored_ok) continue;
-      const double sl = slack(tol, std::max(std::abs(b.omega_lo), std::abs(b.omega_hi)));
-      // Stored further out than recomputed: an outward edit (or a looser
-      // sweep), refused. Stored further in: either an inward edit or a
-      // recomputation that landed on a looser valid end; a covering from the
-      // stored value decides (it moves only past a feasible omega).
-      double lo_in = b.omega_lo - k.omega_lo[j];   // > 0: the stored lower end is further out
-      double hi_in = k.omega_hi[j] - b.omega_hi;   // > 0: the stored upper end is further out
-      if (lo_in < -sl)
-        lo_in = k.omega_lo[j] - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, k.omega_lo[j]);
-      if (hi_in < -sl)
-        hi_in = proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, k.omega_hi[j]) - k.omega_hi[j];
-      const double d = std::max(std::abs(lo_in), std::abs(hi_in));
-      out.worst_sample = std::max(out.worst_sample, d);
-      if (d > sl) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "[%zu] (rho = %.6f): stored [%.12g, %.12g], recomputed [%.12g, %.12g] rad/m",
-                      j, rho, k.omega_lo[j], k.omega_hi[j], b.omega_lo, b.omega_hi);
-        out.problem(where(g) + "/samples" + buf);
-      }
-    }
-  });
+  const std::vector<Partial> sp = check_in_chunks(
+      samples, groups, tol, options.threads, options.seed,
+      [&](const Item& it, const Group& g, solve::FastSolver& fast, solve::OmegaCover& fp_cover, std::mt19937_64&,
+          Partial& out) {
+        const BoundCurves& k = *g.curves;
+        const ContactEntry& c = g.object->contacts[g.contact];
+        ++out.solves;
+        if (it.index < 0) {
+          const solve::BoundResult b = fast.solve(g.set, 0.3);
+          if (b.status != solve::BoundStatus::InfeasibleClass)
+            out.problem(where(g) + ": marked empty (feasible = 0), but the class has distributions");
+          return;
+        }
+        const size_t j = static_cast<size_t>(it.index);
+        const double rho = c.rho[j];
+        const solve::BoundResult b = fast.solve(g.set, rho);
+        const bool stored_ok = k.status[j] == 0;
+        if ((b.status == solve::BoundStatus::Ok) != stored_ok) {
+          out.problem(where(g) + "/status[" + std::to_string(j) + "]: stored " + std::to_string(k.status[j]) +
+                      ", recomputed " + solve::to_string(b.status));
+          return;
+        }
+        if (!stored_ok) return;
+        const double sl = slack(tol, std::max(std::abs(b.omega_lo), std::abs(b.omega_hi)));
+        // Stored further out than recomputed: an outward edit (or a looser
+        // sweep), refused. Stored further in: either an inward edit or a
+        // recomputation that landed on a looser valid end; a covering from the
+        // stored value decides (it moves only past a feasible omega).
+        double lo_in = b.omega_lo - k.omega_lo[j];   // > 0: the stored lower end is further out
+        double hi_in = k.omega_hi[j] - b.omega_hi;   // > 0: the stored upper end is further out
+        if (lo_in < -sl)
+          lo_in = k.omega_lo[j] - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, k.omega_lo[j]);
+        if (hi_in < -sl)
+          hi_in = proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, k.omega_hi[j]) - k.omega_hi[j];
+        const double d = std::max(std::abs(lo_in), std::abs(hi_in));
+        out.worst_sample = std::max(out.worst_sample, d);
+        if (d > sl) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "[%zu] (rho = %.6f): stored [%.12g, %.12g], recomputed [%.12g, %.12g] rad/m",
+                        j, rho, k.omega_lo[j], k.omega_hi[j], b.omega_lo, b.omega_hi);
+          out.problem(where(g) + "/samples" + buf);
+        }
+      });
 
   // Cells: the point solves at the ends and inside lie within each cell.
-  const long cell_chunks = (static_cast<long>(cells.size()) + kChunk - 1) / kChunk;
-  std::vector<Partial> cp(static_cast<size_t>(cell_chunks));
-  parallel::for_each_index(cell_chunks, options.threads, [&](long chunk) {
-    std::optional<solve::FastSolver> solver;
-    size_t solver_group = static_cast<size_t>(-1);
-    solve::OmegaCover fp_cover(cover_options(tol));
-    std::mt19937_64 local(options.seed ^ (0x9e3779b97f4a7c15ULL * static_cast<uint64_t>(chunk + 1)));
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    Partial& out = cp[static_cast<size_t>(chunk)];
-    for (long i = chunk * kChunk; i < std::min<long>((chunk + 1) * kChunk, static_cast<long>(cells.size())); ++i) {
-      const Item& it = cells[static_cast<size_t>(i)];
-      const Group& g = groups[it.group];
-      if (it.group != solver_group) {
-        solver.emplace(solve::FastOptions{tol});
-        solver_group = it.group;
-      }
-      solve::FastSolver& fast = *solver;
-      const BoundCurves& k = *g.curves;
-      const size_t c = static_cast<size_t>(it.index);
-      const double a = k.cell_rho[c], b = k.cell_rho[c + 1];
-      std::vector<double> probes{a, b};
-      for (int p = 0; p < options.probes_per_cell; ++p) probes.push_back(a + u(local) * (b - a));
-      for (double rho : probes) {
-        const solve::BoundResult r = fast.solve(g.set, rho);
-        ++out.solves;
-        if (r.status != solve::BoundStatus::Ok) {
-          out.problem(where(g) + "/cells[" + std::to_string(c) + "]: certified, but the point solve at rho " +
-                      std::to_string(rho) + " says " + solve::to_string(r.status));
-          continue;
+  const std::vector<Partial> cp = check_in_chunks(
+      cells, groups, tol, options.threads, options.seed,
+      [&](const Item& it, const Group& g, solve::FastSolver& fast, solve::OmegaCover& fp_cover,
+          std::mt19937_64& local, Partial& out) {
+          std::uniform_real_distribution<double> u(0.0, 1.0);
+        const BoundCurves& k = *g.curves;
+        const size_t c = static_cast<size_t>(it.index);
+        const double a = k.cell_rho[c], b = k.cell_rho[c + 1];
+        std::vector<double> probes{a, b};
+        for (int p = 0; p < options.probes_per_cell; ++p) probes.push_back(a + u(local) * (b - a));
+        for (double rho : probes) {
+          const solve::BoundResult r = fast.solve(g.set, rho);
+          ++out.solves;
+          if (r.status != solve::BoundStatus::Ok) {
+            out.problem(where(g) + "/cells[" + std::to_string(c) + "]: certified, but the point solve at rho " +
+                        std::to_string(rho) + " says " + solve::to_string(r.status));
+            continue;
+          }
+          const double s = std::sin(rho);
+          const double up = k.cell_upper[2 * c] + k.cell_upper[2 * c + 1] * s;
+          const double lo = k.cell_lower[2 * c] + k.cell_lower[2 * c + 1] * s;
+          double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
+          if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
+            // The point solve may be looser than the truth (a valid end further
+            // out): the cell is checked by proof instead, a covering from the
+            // cell's own bound (omega_cover.h), which moves only where a
+            // feasible omega lies beyond it.
+            excess = std::max(proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, up) - up,
+                              lo - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, lo));
+          }
+          out.worst_cell = std::max(out.worst_cell, excess);
+          if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
+            char buf[220];
+            std::snprintf(buf, sizeof buf,
+                          "[%zu] [%.6f, %.6f]: at rho %.6f the recomputed [%.12g, %.12g] leaves the cell [%.12g, "
+                          "%.12g] rad/m",
+                          c, a, b, rho, r.omega_lo, r.omega_hi, lo, up);
+            out.problem(where(g) + "/cells" + buf);
+          }
         }
-        const double s = std::sin(rho);
-        const double up = k.cell_upper[2 * c] + k.cell_upper[2 * c + 1] * s;
-        const double lo = k.cell_lower[2 * c] + k.cell_lower[2 * c + 1] * s;
-        double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
-        if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
-          // The point solve may be looser than the truth (a valid end further
-          // out): the cell is checked by proof instead, a covering from the
-          // cell's own bound (omega_cover.h), which moves only where a
-          // feasible omega lies beyond it.
-          excess = std::max(proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Upper, up) - up,
-                            lo - proven_beyond(fp_cover, g.set, rho, solve::RootEnd::Lower, lo));
-        }
-        out.worst_cell = std::max(out.worst_cell, excess);
-        if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
-          char buf[220];
-          std::snprintf(buf, sizeof buf,
-                        "[%zu] [%.6f, %.6f]: at rho %.6f the recomputed [%.12g, %.12g] leaves the cell [%.12g, "
-                        "%.12g] rad/m",
-                        c, a, b, rho, r.omega_lo, r.omega_hi, lo, up);
-          out.problem(where(g) + "/cells" + buf);
-        }
-      }
-    }
-  });
+      });
 
   for (const auto* parts : {&sp, &cp})
     for (const Partial& p : *parts) {
