@@ -2,6 +2,7 @@
 #include "io/atomic_output.h"
 #include "cli.h"
 #include "config/config.h"
+#include "pullbounds_internal/h5io.h"
 #include "pullbounds_internal/sha256.h"
 #include "model/object_model.h"
 #include "progress.h"
@@ -20,6 +21,7 @@
 #include <cstdio>
 #include <vector>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 
 namespace {
@@ -90,6 +92,21 @@ std::string certified_gap(const pullbounds::Table& t) {
   return b;
 }
 
+// Puts the finished table at `from` in place of `target` with the stage's
+// output rules (atomic, a link followed, the old output intact on failure):
+// the same bytes write_table would have written there (the image does not
+// depend on its path), without fitting again.
+void install_table(const std::string& from, const std::string& target) {
+  std::ifstream in(from, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  std::vector<char> image(size > 0 ? static_cast<size_t>(size) : 0);
+  if (size <= 0 || !in.seekg(0) || !in.read(image.data(), size))
+    throw std::runtime_error(from + ": cannot read the new table back");
+  pullbounds::io::AtomicOutput out(target);
+  pullbounds::h5::write_image(out.temporary_path(), image);
+  out.commit();
+}
+
 bool same_table(const pullbounds::Table& a, const pullbounds::Table& b) {
   return a.config_text() == b.config_text() && a.schema_major() == b.schema_major() &&
          a.schema_minor() == b.schema_minor() && pullbounds::diff_tables(a, b, 0.0, 1).beyond_count == 0;
@@ -116,21 +133,24 @@ int main(int argc, char** argv) {
     const auto report = [&](size_t done, size_t total) { progress.update(done, total); };
     table::TableSummary s;
     bool unchanged = false;
+    std::optional<Table> written;  // the new table as every reader loads it (for the certified gap)
     if (const std::optional<Table> old = existing_table(out)) {
       const ScratchDir scratch;
       const std::string fresh = scratch.path() + "/table.h5";
       s = table::write_table(cfg, models, sweep, fresh, threads, report);
-      unchanged = same_table(*old, Table::open(fresh));
+      written = Table::open(fresh);
+      unchanged = same_table(*old, *written);
       if (unchanged) {
         if (utimensat(AT_FDCWD, out.c_str(), nullptr, 0) != 0)
           throw std::runtime_error(out + ": unchanged, but its modification time cannot be updated");
       } else {
-        s = table::write_table(cfg, models, sweep, out, threads);  // deterministic: the same table, in place
+        install_table(fresh, out);
       }
     } else {
       s = table::write_table(cfg, models, sweep, out, threads, report);
+      written = Table::open(out);
     }
-    const std::string gap = certified_gap(Table::open(out));
+    const std::string gap = certified_gap(*written);
     char buf[480];
     std::snprintf(buf, sizeof buf,
                   "%d curves (%d in empty classes skipped), K <= %d, worst fit error on the check grid %.3g rad/m, "
