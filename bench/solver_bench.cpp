@@ -255,7 +255,7 @@ int main(int argc, char** argv) {
   long evals = 0, ends = 0;
   for (const auto& t : sweep.tasks) {
     evals += t.evaluations;
-    for (int32_t s : t.status) ends += s == 0 ? 2 : 0;
+    for (BoundStatus s : t.status) ends += s == BoundStatus::Ok ? 2 : 0;
   }
   const double per_end = ends ? static_cast<double>(evals) / ends : 0.0;
   std::printf("%-28s %zu tasks x %zu rho on %d threads: %.2f s, %.2f LP evaluations per bound end\n",

@@ -123,21 +123,18 @@ int main(int argc, char** argv) {
     io::AtomicOutput::check_target(out);
     const int threads = args.threads(omp_get_max_threads());
     const config::Config cfg = config::load_config(args.positionals()[0]);
-    std::string sha;
-    const auto sweep = table::read_sweep(args.positionals()[1], &sha);
-    if (sha != io::sha256_hex(cfg.text))
-      throw std::runtime_error(args.positionals()[1] + ": made from another config than " + cfg.path +
-                               " (config_sha256 differs): rerun the sweep");
+    const auto sweep = table::read_sweep(args.positionals()[1], cfg);
     const auto models = model::build_models(cfg);
     cli::ProgressLine progress("pullbounds-fit " + cfg.name, args.has("--quiet"));
     const auto report = [&](size_t done, size_t total) { progress.update(done, total); };
-    table::TableSummary s;
+    const fit::SweepFits fits = fit::fit_sweep(cfg, sweep, threads, report);
+    const fit::FitSummary& s = fits.summary;
     bool unchanged = false;
     std::optional<Table> written;  // the new table as every reader loads it (for the certified gap)
     if (const std::optional<Table> old = existing_table(out)) {
       const ScratchDir scratch;
       const std::string fresh = scratch.path() + "/table.h5";
-      s = table::write_table(cfg, models, sweep, fresh, threads, report);
+      table::write_table(cfg, models, sweep, fits, fresh);
       written = Table::open(fresh);
       unchanged = same_table(*old, *written);
       if (unchanged) {
@@ -147,18 +144,12 @@ int main(int argc, char** argv) {
         install_table(fresh, out);
       }
     } else {
-      s = table::write_table(cfg, models, sweep, out, threads, report);
+      table::write_table(cfg, models, sweep, fits, out);
       written = Table::open(out);
     }
     const std::string gap = certified_gap(*written);
-    char buf[480];
-    std::snprintf(buf, sizeof buf,
-                  "%d curves (%d in empty classes skipped), K <= %d, worst fit error on the check grid %.3g rad/m, "
-                  "%d over fit.tolerance; certified curves' gap to the samples %s -> %s%s",
-                  s.curves, s.infeasible_curves, s.max_order_used, s.worst_error_check, s.over_tolerance, gap.c_str(),
-                  out.c_str(),
-                  unchanged ? " (unchanged: every number and the config equal the existing table's; kept)" : "");
-    progress.finish(buf);
+    progress.finish(s.BriefReport() + "; certified curves' gap to the samples " + gap + " -> " + out +
+                    (unchanged ? " (unchanged: every number and the config equal the existing table's; kept)" : ""));
     if (s.over_tolerance > 0 && cfg.fit.method == config::FitMethod::Conservative)
       std::fprintf(stderr,
                    "pullbounds-fit: note: %d fits are further than fit.tolerance = %g rad/m from their samples even "

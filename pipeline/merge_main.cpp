@@ -26,15 +26,8 @@ int main(int argc, char** argv) {
     io::refuse_output_equal_to_input(out, args.positionals());
     io::AtomicOutput::check_target(out);
     const config::Config cfg = config::load_config(args.positionals()[0]);
-    const std::string sha = io::sha256_hex(cfg.text);
     std::vector<sweep::SweepResult> shards;
-    for (size_t i = 1; i < args.positionals().size(); ++i) {
-      std::string file_sha;
-      shards.push_back(table::read_sweep(args.positionals()[i], &file_sha));
-      if (file_sha != sha)
-        throw std::runtime_error(args.positionals()[i] + ": config_sha256 differs from " + cfg.path +
-                                 " (a shard of another config?)");
-    }
+    for (size_t i = 1; i < args.positionals().size(); ++i) shards.push_back(table::read_sweep(args.positionals()[i], cfg));
     // One build: shards of different commits may differ by more than the
     // tolerances, and the merged file would claim one commit for all.
     for (size_t i = 1; i < shards.size(); ++i)

@@ -5,6 +5,7 @@
 #include "model/object_model.h"
 #include "progress.h"
 #include "sweep/sweep.h"
+#include "sweep/sweep_summary.h"
 #include "table/sweep_file.h"
 
 #include <omp.h>
@@ -49,25 +50,8 @@ int main(int argc, char** argv) {
         sweep::run_sweep(cfg, models, shard, threads,
                          [&](size_t d, size_t t) { progress.update(d, t); });
     table::write_sweep(cfg, r, out);
-    size_t ran = 0, infeasible = 0;
-    long evals = 0, ends = 0, cover = 0, unproven = 0, cell_cover = 0, cell_unproven = 0;
-    for (const auto& t : r.tasks) {
-      if (!t.done) continue;
-      ++ran;
-      if (!t.status.empty() && t.status[0] == 1) ++infeasible;
-      evals += t.evaluations;
-      cover += t.cover_lps;
-      unproven += t.unproven;
-      cell_cover += t.cell_cover_lps;
-      cell_unproven += t.cell_unproven;
-      for (int32_t s : t.status) ends += s == 0 ? 2 : 0;
-    }
-    progress.finish(std::to_string(ran) + " tasks (" + std::to_string(infeasible) + " infeasible classes) x " +
-                    std::to_string(r.rho_dense.size()) + " rho, " +
-                    std::to_string(ends ? static_cast<double>(evals) / ends : 0.0).substr(0, 4) +
-                    " LP evaluations and " + std::to_string(ends ? static_cast<double>(cover) / ends : 0.0).substr(0, 4) +
-                    " covering LPs per bound end (cells: " + std::to_string(cell_cover) + " covering LPs), " +
-                    std::to_string(unproven + cell_unproven) + " unproven, shard " + shard.to_string() + " -> " + out);
+    const sweep::SweepSummary summary = sweep::summarize(r);
+    progress.finish(summary.BriefReport() + ", shard " + shard.to_string() + " -> " + out);
     if (args.has("--verbose")) {
       // One line per task this shard ran, in task order (stderr, after the summary).
       const auto index = sweep::enumerate_tasks(cfg);
@@ -79,14 +63,15 @@ int main(int argc, char** argv) {
                      "pullbounds-sweep: %s contact %zu %s: %d points, %ld LP evaluations, %ld covering LPs, %zu cells "
                      "(%ld evaluations, %ld covering LPs), %zu outer cells, %ld unproven%s\n",
                      spec.name.c_str(), index[t].contact, cfg.classes[index[t].bound_class].key().c_str(),
-                     task.n_points, task.evaluations, task.cover_lps, task.cell_status.size(), task.cell_evaluations,
-                     task.cell_cover_lps, task.outer_status.size(), task.unproven + task.cell_unproven,
-                     !task.status.empty() && task.status[0] == 1 ? " (empty class)" : "");
+                     task.n_points, task.evaluations, task.cover_lps, task.cells.size(), task.cell_evaluations,
+                     task.cell_cover_lps, task.outer.size(), task.unproven + task.cell_unproven,
+                     !task.status.empty() && task.status[0] == BoundStatus::InfeasibleClass ? " (empty class)" : "");
       }
     }
-    if (unproven + cell_unproven > 0)
+    if (summary.unproven > 0)
       cli::print_advisories("pullbounds-sweep",
-                            {std::to_string(unproven) + " point solves and " + std::to_string(cell_unproven) +
+                            {std::to_string(summary.point_unproven) + " point solves and " +
+                             std::to_string(summary.unproven - summary.point_unproven) +
                              " cell node roots hit the covering's work limit: their ends are the bisector "
                              "bracket's (valid, loose)"});
     return 0;

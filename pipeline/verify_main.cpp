@@ -52,8 +52,8 @@ int main(int argc, char** argv) {
             for (const auto& k : c.classes)
               if (k.feasible) {
                 curves += 2;
-                cells += 2 * (k.cell_rho.size() - 1);
-                if (!k.outer_cell_rho.empty()) outer += 2 * (k.outer_cell_rho.size() - 1);
+                cells += 2 * k.cells.size();
+                outer += 2 * k.outer_cells.size();
               }
         const std::string outer_text = outer ? " and " + std::to_string(outer) + " outer cells" : std::string();
         table::RecomputeReport report;

@@ -196,7 +196,7 @@ would write for this contact and class. Certifying costs seconds, not ms.)")
             r.fit_tolerance = fit_tolerance;
             r.max_order = max_order;
             r.threads = threads;
-            table::TableSummary t;
+            fit::FitSummary t;
             {
               py::gil_scoped_release release;
               t = online::save_table(o, file, points, cls, r);

@@ -255,12 +255,12 @@ positive), same shape. rho, omega_lo, omega_hi: the samples (rad, rad/m).)")
                              "contact point, body frame, m")
       .def_property_readonly("cop", [](const Curves& c) { return py::make_tuple(c.cop.x, c.cop.y); },
                              "centre of pressure, body frame, m")
-      .def_property_readonly("cell_rho", [](const Curves& c) { return vector_array(c.curves->cell_rho); },
+      .def_property_readonly("cell_rho", [](const Curves& c) { return vector_array(c.curves->cells.rho); },
                              "certified cell edges, rad")
-      .def_property_readonly("dominates", [](const Curves& c) { return c.curves->dominates; },
+      .def_property_readonly("dominates", [](const Curves& c) { return std::string(to_string(c.curves->dominates)); },
                              "what the fits are proven to dominate: 'inner_cells' or 'outer' (also the "
                              "continuous object's outer cells, docs/theory.md §10)")
-      .def_property_readonly("outer_cell_rho", [](const Curves& c) { return vector_array(c.curves->outer_cell_rho); },
+      .def_property_readonly("outer_cell_rho", [](const Curves& c) { return vector_array(c.curves->outer_cells.rho); },
                              "outer cell edges, rad (empty unless dominates == 'outer')")
       .def_property_readonly("n_points", [](const Curves& c) { return c.curves->n_points; },
                              "number of support points the bounds were computed for")

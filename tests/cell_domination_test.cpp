@@ -4,6 +4,7 @@
 // the fits rely on (equality at a cell end, the kink at rho = 0), and must
 // point at the cell that fails.
 #include "pullbounds/cell_domination.h"
+#include "support/cell_sets.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 #include <random>
 
 using pullbounds::BoundSide;
-using pullbounds::CellTable;
+using pullbounds::testing::cells_of;
 using pullbounds::DominationOptions;
 using pullbounds::FourierSeries;
 
@@ -43,13 +44,12 @@ TEST(CellDomination, ProvesEqualityAtCellEndsAndRefusesALift) {
     cert.push_back(m);
     cert.push_back(0.0);
   }
-  const CellTable cells{&rho, &cert, &status};
   DominationOptions o;
   o.slack = 1e-12;
-  EXPECT_TRUE(pullbounds::check_domination(sine_series(1.0), BoundSide::Upper, cells, o).ok);
+  EXPECT_TRUE(pullbounds::check_domination(sine_series(1.0), BoundSide::Upper, cells_of(rho, cert, status), o).ok);
   // Raise one cell's certificate by 1e-6: refused, and located.
   cert[2 * 20] += 1e-6;
-  const auto rep = pullbounds::check_domination(sine_series(1.0), BoundSide::Upper, cells, o);
+  const auto rep = pullbounds::check_domination(sine_series(1.0), BoundSide::Upper, cells_of(rho, cert, status), o);
   ASSERT_FALSE(rep.ok);
   ASSERT_FALSE(rep.failures.empty());
   EXPECT_GE(rep.failures[0].rho_lo, rho[20] - 1e-15);
@@ -60,7 +60,7 @@ TEST(CellDomination, ProvesEqualityAtCellEndsAndRefusesALift) {
     if (rho[c] < M_PI / 2 && rho[c + 1] > M_PI / 2) m = 1.0;
     cert[2 * c] = m;
   }
-  EXPECT_TRUE(pullbounds::check_domination(sine_series(1.0), BoundSide::Lower, cells, o).ok);
+  EXPECT_TRUE(pullbounds::check_domination(sine_series(1.0), BoundSide::Lower, cells_of(rho, cert, status), o).ok);
 }
 
 TEST(CellDomination, ProvesTheSlopeAtTheKinkAndRefusesTooShallowASlope) {
@@ -76,9 +76,9 @@ TEST(CellDomination, ProvesTheSlopeAtTheKinkAndRefusesTooShallowASlope) {
   DominationOptions o;
   o.slack = 1e-13;
   std::vector<double> good{0.0, -1.01 * s, 0.0, -1.01 * s};
-  EXPECT_TRUE(pullbounds::check_domination(f, BoundSide::Upper, CellTable{&rho, &good, &status}, o).ok);
+  EXPECT_TRUE(pullbounds::check_domination(f, BoundSide::Upper, cells_of(rho, good, status), o).ok);
   std::vector<double> bad{0.0, -0.99 * s, 0.0, -1.01 * s};
-  EXPECT_FALSE(pullbounds::check_domination(f, BoundSide::Upper, CellTable{&rho, &bad, &status}, o).ok);
+  EXPECT_FALSE(pullbounds::check_domination(f, BoundSide::Upper, cells_of(rho, bad, status), o).ok);
 }
 
 TEST(CellDomination, NeverAcceptsAFitThatDipsBelowACellOverRandomCases) {
@@ -117,7 +117,7 @@ TEST(CellDomination, NeverAcceptsAFitThatDipsBelowACellOverRandomCases) {
     }
     DominationOptions o;
     o.slack = 1e-12;
-    const auto rep = pullbounds::check_domination(f, BoundSide::Upper, CellTable{&rho, &cert, &status}, o);
+    const auto rep = pullbounds::check_domination(f, BoundSide::Upper, cells_of(rho, cert, status), o);
     // Dense truth: the smallest f - cert over 2000 points per cell.
     double worst = 1e300;
     for (size_t c = 0; c + 1 < rho.size(); ++c)

@@ -138,10 +138,10 @@ TEST(Config, RejectsBadRhoAndClasses) {
 
 TEST(Config, FitDominateIsReadAndChecked) {
   const auto with = [](const std::string& fit) { return good_with("rho: {count: 5}", "rho: {count: 5}\nfit: " + fit); };
-  EXPECT_EQ(pc::parse_config(kGood, "mem.yaml").fit.dominate, pullbounds::fit::Dominate::InnerCells);  // the default
-  EXPECT_EQ(pc::parse_config(with("{dominate: outer}"), "mem.yaml").fit.dominate, pullbounds::fit::Dominate::Outer);
+  EXPECT_EQ(pc::parse_config(kGood, "mem.yaml").fit.dominate, pullbounds::fit::Dominates::InnerCells);  // the default
+  EXPECT_EQ(pc::parse_config(with("{dominate: outer}"), "mem.yaml").fit.dominate, pullbounds::fit::Dominates::Outer);
   EXPECT_EQ(pc::parse_config(with("{dominate: inner_cells}"), "mem.yaml").fit.dominate,
-            pullbounds::fit::Dominate::InnerCells);
+            pullbounds::fit::Dominates::InnerCells);
   const std::string e = error_of(with("{dominate: inner}"));
   EXPECT_EQ(e.rfind("mem.yaml:3: fit.dominate", 0), 0u) << e;
   EXPECT_NE(e.find("must be inner_cells or outer"), std::string::npos) << e;

@@ -189,18 +189,21 @@ TEST(OnlineObject, CertifiedCellsContainDenseRandomPointSolves) {
     const auto bc = pm::parse_bound_class(cls);
     const auto b = object.bounds(c.contact, po::uniform_rho(41), bc, cert);
     ASSERT_TRUE(b.feasible()) << cls;
-    ASSERT_EQ(b.cell_status.size() + 1, b.cell_rho.size());
+    ASSERT_TRUE(b.cells.shape_error().empty()) << b.cells.shape_error();
+    const pullbounds::CellSet& cells = b.cells;
     const pm::SupportSet set = object.support_set(c.contact, bc);
     ps::FastSolver fast;
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (size_t k = 0; k + 1 < b.cell_rho.size(); ++k)
+    for (size_t k = 0; k < cells.size(); ++k)
       for (int q = 0; q < 6; ++q) {
-        const double r = q == 0 ? b.cell_rho[k] : q == 1 ? b.cell_rho[k + 1] : b.cell_rho[k] + u(rng) * (b.cell_rho[k + 1] - b.cell_rho[k]);
+        const double r = q == 0   ? cells.rho[k]
+                         : q == 1 ? cells.rho[k + 1]
+                                  : cells.rho[k] + u(rng) * (cells.rho[k + 1] - cells.rho[k]);
         const auto p = fast.solve(set, r);
         ASSERT_EQ(p.status, ps::BoundStatus::Ok);
-        const double up = b.cell_upper[2 * k] + b.cell_upper[2 * k + 1] * std::sin(r);
-        const double lo = b.cell_lower[2 * k] + b.cell_lower[2 * k + 1] * std::sin(r);
+        const double up = cells.upper[2 * k] + cells.upper[2 * k + 1] * std::sin(r);
+        const double lo = cells.lower[2 * k] + cells.lower[2 * k + 1] * std::sin(r);
         const double slack = 4e-10 * (1.0 + std::abs(up) + std::abs(lo));
         EXPECT_LE(p.omega_hi, up + slack) << cls << " cell " << k << " rho " << r;
         EXPECT_GE(p.omega_lo, lo - slack) << cls << " cell " << k << " rho " << r;
@@ -235,10 +238,8 @@ TEST(OnlineObject, InMemoryFitsDominateAndThePlannerTakesThem) {
     for (double v : c.omega_lo) scale = std::max(scale, 1.0 + std::abs(v));
     pullbounds::DominationOptions dom;
     dom.slack = 1e-11 * scale;
-    const pullbounds::CellTable up{&c.cell_rho, &c.cell_upper, &c.cell_status};
-    const pullbounds::CellTable low{&c.cell_rho, &c.cell_lower, &c.cell_status};
-    EXPECT_TRUE(pullbounds::check_domination(c.upper, pullbounds::BoundSide::Upper, up, dom).ok);
-    EXPECT_TRUE(pullbounds::check_domination(c.lower, pullbounds::BoundSide::Lower, low, dom).ok);
+    EXPECT_TRUE(pullbounds::check_domination(c.upper, pullbounds::BoundSide::Upper, c.cells, dom).ok);
+    EXPECT_TRUE(pullbounds::check_domination(c.lower, pullbounds::BoundSide::Lower, c.cells, dom).ok);
     const pm::SupportSet set = box.support_set(contacts[k], cls);
     ps::FastSolver fast;
     for (int q = 0; q < 200; ++q) {

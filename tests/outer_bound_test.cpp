@@ -636,7 +636,7 @@ TEST(OuterCells, InnerSolvesAndUniformDensityStayInsideUpToTheZeros) {
   for (int j = 0; j <= 12; ++j) rho.push_back(-M_PI + 2 * M_PI * j / 12);
   long checked = 0, uniform_checked = 0, sine_cells = 0;
   double worst_ratio = 0.0;  // sine upper / inner omega_hi next to rho = 0 (tightness, printed)
-  auto random_rho = [&](size_t c, const ps::OuterCells& oc) {
+  auto random_rho = [&](size_t c, const pullbounds::CellSet& oc) {
     std::vector<double> r;
     const double a = oc.rho[c], b = oc.rho[c + 1];
     for (int k = 0; k < 3; ++k) r.push_back(a + u(rng) * (b - a));
@@ -654,8 +654,8 @@ TEST(OuterCells, InnerSolvesAndUniformDensityStayInsideUpToTheZeros) {
       for (const BoundClass& bc : {kExact, kPeshkin}) {
         const pm::SupportSet coarse = inner_set(o, bc, 1), fine = inner_set(o, bc, 2);
         std::vector<double> lo(rho.size() - 1, 0.0), hi(rho.size() - 1, 0.0);
-        const ps::OuterCells oc = ps::outer_cells(outer_set(o, bc), rho, lo, hi);
-        ASSERT_TRUE(oc.message.empty()) << oc.message;
+        const pullbounds::CellSet oc = ps::outer_cells(outer_set(o, bc), rho, lo, hi).cells;
+        ASSERT_TRUE(oc.shape_error().empty());
         ASSERT_GT(oc.rho.size(), rho.size());  // the cells at the zeros were split
         for (size_t c = 0; c + 1 < oc.rho.size(); ++c) {
           ASSERT_EQ(oc.status[c], ps::BoundStatus::Ok) << "cell " << c;
@@ -664,7 +664,7 @@ TEST(OuterCells, InnerSolvesAndUniformDensityStayInsideUpToTheZeros) {
             EXPECT_EQ(oc.upper[2 * c], 0.0);
             EXPECT_EQ(oc.lower[2 * c], 0.0);
           }
-          sine_cells += oc.kind[c] == 1;
+          sine_cells += oc.kind[c] == pullbounds::CellKind::Sine;
           for (double r : random_rho(c, oc)) {
             const double up = oc.upper[2 * c] + oc.upper[2 * c + 1] * std::sin(r);
             const double low = oc.lower[2 * c] + oc.lower[2 * c + 1] * std::sin(r);
@@ -689,8 +689,8 @@ TEST(OuterCells, InnerSolvesAndUniformDensityStayInsideUpToTheZeros) {
       const Object uo{o.outline, o.contact, centroid, o.h};
       for (const BoundClass& bc : {kHalf, kExact}) {
         std::vector<double> lo(rho.size() - 1, 0.0), hi(rho.size() - 1, 0.0);
-        const ps::OuterCells oc = ps::outer_cells(outer_set(uo, bc), rho, lo, hi);
-        ASSERT_TRUE(oc.message.empty()) << oc.message;
+        const pullbounds::CellSet oc = ps::outer_cells(outer_set(uo, bc), rho, lo, hi).cells;
+        ASSERT_TRUE(oc.shape_error().empty());
         for (size_t c = 0; c + 1 < oc.rho.size(); ++c) {
           ASSERT_EQ(oc.status[c], ps::BoundStatus::Ok);
           // The quadrature is the cost: every cell within 0.5 of a zero, every 4th elsewhere.

@@ -1,6 +1,8 @@
 // Sweep determinism and sharding, conservative fits, the table round trip
 // through the runtime reader, corrupt-table rejection and the diff.
 #include "config/config.h"
+#include "fit/sweep_fits.h"
+#include "support/cell_sets.h"
 #include "fit/fourier_fit.h"
 #include "solve/fast_solver.h"
 #include "model/object_model.h"
@@ -65,12 +67,14 @@ const sweep::SweepResult& full_sweep() {
   static const auto r = [] {
     const char* path = std::getenv("PULLBOUNDS_SMOKE_SWEEP");
     if (!path || !fs::exists(path)) return sweep::run_sweep(smoke(), models(), sweep::Shard{}, 2);
-    std::string sha;
-    sweep::SweepResult s = table::read_sweep(path, &sha);
-    if (sha != io::sha256_hex(smoke().text)) throw std::runtime_error(std::string(path) + ": not the smoke config's sweep");
-    return s;
+    return table::read_sweep(path, smoke());
   }();
   return r;
+}
+// The fit stage as pullbounds-fit runs it: the fits, then the table.
+void fit_and_write(const config::Config& cfg, const std::vector<model::ObjectModel>& ms, const sweep::SweepResult& sw,
+                   const std::string& path, int threads) {
+  table::write_table(cfg, ms, sw, fit::fit_sweep(cfg, sw, threads), path);
 }
 fs::path tmp(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("pullbounds_pipeline_" + std::to_string(::getpid()));
@@ -97,7 +101,7 @@ TEST(Sweep, BitIdenticalAtAnyThreadCount) {
 TEST(Sweep, RecordsTheEmptyClassAndKeepsGoing) {
   // smoke's tri1 has a corner contact where fraction 0.5 is empty under press-pull.
   int infeasible = 0, ok = 0;
-  for (const auto& t : full_sweep().tasks) (t.status.front() == 1 ? infeasible : ok) += 1;
+  for (const auto& t : full_sweep().tasks) (t.status.front() == BoundStatus::InfeasibleClass ? infeasible : ok) += 1;
   EXPECT_GE(infeasible, 1);
   EXPECT_GT(ok, infeasible);
 }
@@ -109,7 +113,7 @@ TEST(Sweep, ShardsMergeIntoExactlyTheSingleRunFile) {
   for (int k = 0; k < 3; ++k) {
     const fs::path p = tmp("shard" + std::to_string(k) + ".h5");
     table::write_sweep(smoke(), sweep::run_sweep(smoke(), models(), sweep::Shard{k, 3}, 1), p.string());
-    parts.push_back(table::read_sweep(p.string()));
+    parts.push_back(table::read_sweep(p.string(), smoke()));
   }
   table::write_sweep(smoke(), sweep::merge(parts), merged.string());
   EXPECT_EQ(bytes(single), bytes(merged));
@@ -176,7 +180,7 @@ TEST(Fit, ConservativeFitsStayOnTheSafeSideOfEveryCheckPoint) {
   const int factor = r.check_factor;
   int fitted = 0;
   for (const auto& t : r.tasks) {
-    if (t.status.front() != 0) continue;
+    if (t.status.front() != BoundStatus::Ok) continue;
     std::vector<double> lo, hi;
     for (size_t j = 0; j < t.omega_lo.size(); j += static_cast<size_t>(factor)) {
       lo.push_back(t.omega_lo[j]);
@@ -234,7 +238,7 @@ TEST(Fit, EquilibriumWeightTightensTheFitNearTheEquilibriumAndStaysProven) {
         }
         status.push_back(0);
       }
-      const CellTable cells{&cell_rho, &cell_cert, &status};
+      const CellSet cells = pullbounds::testing::cells_of(cell_rho, cell_cert, status);
       double err[2];
       for (int weighted = 0; weighted < 2; ++weighted) {
         fit::FitOptions o;
@@ -255,7 +259,7 @@ TEST(Fit, EquilibriumWeightTightensTheFitNearTheEquilibriumAndStaysProven) {
 
 TEST(Table, RoundTripThroughTheRuntimeReader) {
   const fs::path p = tmp("smoke.h5");
-  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  fit_and_write(smoke(), models(), full_sweep(), p.string(), 2);
   const Table t = Table::open(p.string());
   EXPECT_EQ(t.schema_major(), 2);
   EXPECT_EQ(t.config_text(), smoke().text);
@@ -276,7 +280,7 @@ TEST(Table, RoundTripThroughTheRuntimeReader) {
   EXPECT_THROW(t.curves("nosuch", 0, "exact"), TableError);
   // Same content, same bytes.
   const fs::path again = tmp("smoke_again.h5");
-  table::write_table(smoke(), models(), full_sweep(), again.string(), 1);
+  fit_and_write(smoke(), models(), full_sweep(), again.string(), 1);
   EXPECT_EQ(bytes(p), bytes(again));
   const TableDiffReport same = diff_tables(t, Table::open(again.string()), 0.0);
   EXPECT_EQ(same.beyond_count, 0u);
@@ -285,7 +289,7 @@ TEST(Table, RoundTripThroughTheRuntimeReader) {
 
 TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
   const fs::path p = tmp("smoke_c.h5");
-  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  fit_and_write(smoke(), models(), full_sweep(), p.string(), 2);
   // Truncated file.
   const fs::path cut = tmp("truncated.h5");
   const std::string all = bytes(p);
@@ -352,33 +356,34 @@ objects:
     cop: {rule: centroid}
     contacts: {rule: points, points: [[0.0, 0.02], [0.03, -0.01]]}
 )", "outer_smoke.yaml");
-  ASSERT_EQ(cfg.fit.dominate, fit::Dominate::Outer);
+  ASSERT_EQ(cfg.fit.dominate, fit::Dominates::Outer);
   const auto ms = model::build_models(cfg);
   const sweep::SweepResult one = sweep::run_sweep(cfg, ms, sweep::Shard{}, 1);
   const sweep::SweepResult two = sweep::run_sweep(cfg, ms, sweep::Shard{}, 2);
   long inside = 0;
   for (size_t t = 0; t < two.tasks.size(); ++t) {
     const auto& r = two.tasks[t];
-    ASSERT_FALSE(r.outer_rho.empty());
-    EXPECT_EQ(r.outer_upper, one.tasks[t].outer_upper);  // bit-identical at any thread count
-    EXPECT_EQ(r.outer_lower, one.tasks[t].outer_lower);
-    EXPECT_GT(r.outer_rho.size(), cfg.rho.size());  // split next to the zeros
+    const CellSet& oc = r.outer;
+    ASSERT_FALSE(oc.empty());
+    EXPECT_EQ(oc.upper, one.tasks[t].outer.upper);  // bit-identical at any thread count
+    EXPECT_EQ(oc.lower, one.tasks[t].outer.lower);
+    EXPECT_GT(oc.rho.size(), cfg.rho.size());  // split next to the zeros
     if (sweep::enumerate_tasks(cfg)[t].bound_class != 0) continue;
     // Exact class: the discrete interval lies inside the continuous one (docs/theory.md §10).
     for (size_t j = 0; j < two.rho_dense.size(); ++j) {
       const double x = two.rho_dense[j];
-      for (size_t c = 0; c + 1 < r.outer_rho.size(); ++c) {
-        if (x < r.outer_rho[c] || x > r.outer_rho[c + 1] || r.outer_status[c] != 0) continue;
+      for (size_t c = 0; c < oc.size(); ++c) {
+        if (x < oc.rho[c] || x > oc.rho[c + 1] || !oc.certified(c)) continue;
         const double slack = 1e-9 * (1.0 + std::abs(r.omega_hi[j]) + std::abs(r.omega_lo[j]));
-        EXPECT_GE(r.outer_upper[2 * c] + r.outer_upper[2 * c + 1] * std::sin(x), r.omega_hi[j] - slack) << "rho " << x;
-        EXPECT_LE(r.outer_lower[2 * c] + r.outer_lower[2 * c + 1] * std::sin(x), r.omega_lo[j] + slack) << "rho " << x;
+        EXPECT_GE(oc.upper[2 * c] + oc.upper[2 * c + 1] * std::sin(x), r.omega_hi[j] - slack) << "rho " << x;
+        EXPECT_LE(oc.lower[2 * c] + oc.lower[2 * c + 1] * std::sin(x), r.omega_lo[j] + slack) << "rho " << x;
         ++inside;
       }
     }
   }
   EXPECT_GT(inside, 30);
   const fs::path p = tmp("outer.h5");
-  table::write_table(cfg, ms, two, p.string(), 2);
+  fit_and_write(cfg, ms, two, p.string(), 2);
   const Table t = Table::open(p.string());
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(-M_PI, M_PI);
@@ -386,15 +391,16 @@ objects:
     for (const auto& c : obj.contacts)
       for (const auto& b : c.classes) {
         ASSERT_TRUE(b.feasible) << b.class_key;
-        EXPECT_EQ(b.dominates, "outer");
-        ASSERT_GE(b.outer_cell_rho.size(), 2u);
+        EXPECT_EQ(b.dominates, Dominates::Outer);
+        const CellSet& oc = b.outer_cells;
+        ASSERT_GE(oc.rho.size(), 2u);
         for (int k = 0; k < 500; ++k) {
           const double x = k < 40 ? std::pow(10.0, -8.0 + 0.2 * k) * (k % 2 ? 1 : -1) : u(rng);
-          const auto it = std::upper_bound(b.outer_cell_rho.begin(), b.outer_cell_rho.end(), x);
-          const size_t cc = static_cast<size_t>(std::max<long>(0, (it - b.outer_cell_rho.begin()) - 1));
-          if (cc + 1 >= b.outer_cell_rho.size() || b.outer_cell_status[cc] != 0) continue;
-          EXPECT_GE(b.upper.value(x), b.outer_cell_upper[2 * cc] + b.outer_cell_upper[2 * cc + 1] * std::sin(x) - 1e-9);
-          EXPECT_LE(b.lower.value(x), b.outer_cell_lower[2 * cc] + b.outer_cell_lower[2 * cc + 1] * std::sin(x) + 1e-9);
+          const auto it = std::upper_bound(oc.rho.begin(), oc.rho.end(), x);
+          const size_t cc = static_cast<size_t>(std::max<long>(0, (it - oc.rho.begin()) - 1));
+          if (cc >= oc.size() || !oc.certified(cc)) continue;
+          EXPECT_GE(b.upper.value(x), oc.upper[2 * cc] + oc.upper[2 * cc + 1] * std::sin(x) - 1e-9);
+          EXPECT_LE(b.lower.value(x), oc.lower[2 * cc] + oc.lower[2 * cc + 1] * std::sin(x) + 1e-9);
         }
       }
   const std::string py = "/usr/bin/python3 " + std::string(PULLBOUNDS_SOURCE_DIR) + "/tools/read_table.py ";
@@ -432,7 +438,7 @@ objects:
 
 TEST(Table, PythonReaderAgreesWithTheRuntime) {
   const fs::path p = tmp("smoke_py.h5");
-  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  fit_and_write(smoke(), models(), full_sweep(), p.string(), 2);
   const Table t = Table::open(p.string());
   const std::vector<double> rho{-3.0, -1.234, -0.1, 0.0, 0.4, 2.5, 3.1};
   std::string cmd = "/usr/bin/python3 " + std::string(PULLBOUNDS_SOURCE_DIR) + "/tools/read_table.py " + p.string() +
@@ -456,7 +462,7 @@ TEST(Table, PythonReaderAgreesWithTheRuntime) {
 
 TEST(Table, DiffNamesWhatChangedAndByHowMuch) {
   const fs::path p = tmp("smoke_d.h5"), q = tmp("smoke_d2.h5");
-  table::write_table(smoke(), models(), full_sweep(), p.string(), 2);
+  fit_and_write(smoke(), models(), full_sweep(), p.string(), 2);
   fs::copy_file(p, q, fs::copy_options::overwrite_existing);
   edit_doubles(q, "/objects/square/contact_001/exact/omega_hi", [](std::vector<double>& v) { v[3] += 1e-6; });
   resign(q);  // a sample moved upwards stays on the safe side: only the digest would refuse it

@@ -1,6 +1,7 @@
 // Bound propagation (pullbounds/propagation.h) against closed-form solutions,
 // the planner's first-order step against finite differences, and the path
 // file reader's rules.
+#include "support/cell_sets.h"
 #include "pullbounds/cell_envelope.h"
 #include "pullbounds/linear_bound.h"
 #include "pullbounds/propagation.h"
@@ -283,10 +284,7 @@ namespace {
 using pullbounds::CellEnvelope;
 using pullbounds::CertifiedCurve;
 
-struct RandomCells {
-  std::vector<double> rho, upper, lower;
-  std::vector<int32_t> status;
-};
+using RandomCells = pullbounds::CellSet;
 
 // A ragged random cell set over [-pi, pi]: random widths, staircase jumps of
 // both signs at the nodes, sine cells (k0 = 0) at the zeros of sin, tiny and
@@ -307,7 +305,8 @@ RandomCells random_cells(std::mt19937_64& rng, int n, double scale) {
     const double gap = scale * u(rng) * 5.0;
     c.upper.insert(c.upper.end(), {k0 + gap, k1});
     c.lower.insert(c.lower.end(), {k0 - gap, k1});
-    c.status.push_back(0);
+    c.status.push_back(pullbounds::BoundStatus::Ok);
+    c.kind.push_back(pullbounds::CellKind::Affine);
   }
   return c;
 }
@@ -330,7 +329,7 @@ TEST(CellEnvelope, HoldsOnEveryCellIsContinuousAndWraps) {
     for (const auto side : {CellEnvelope::Side::Upper, CellEnvelope::Side::Lower}) {
       const bool upper = side == CellEnvelope::Side::Upper;
       const std::vector<double>& cert = upper ? c.upper : c.lower;
-      const CellEnvelope e(c.rho, cert, c.status, side);
+      const CellEnvelope e(c, side);
       ASSERT_FALSE(e.empty());
       const double sigma = upper ? 1.0 : -1.0;
       for (size_t k = 0; k + 1 < c.rho.size(); ++k) {
@@ -369,7 +368,7 @@ TEST(CellEnvelope, IsTheCellsThemselvesWhereTheyChain) {
     cert.insert(cert.end(), {0.0, -7.5});
     status.push_back(0);
   }
-  const CellEnvelope e(rho, cert, status, CellEnvelope::Side::Upper);
+  const CellEnvelope e(pullbounds::testing::cells_of(rho, cert, status), CellEnvelope::Side::Upper);
   for (double r = -3.1; r < 3.1; r += 0.0137) {
     EXPECT_GE(e.value(r), -7.5 * std::sin(r));
     EXPECT_LE(e.value(r), -7.5 * std::sin(r) + 1e-10);
@@ -377,16 +376,18 @@ TEST(CellEnvelope, IsTheCellsThemselvesWhereTheyChain) {
 }
 
 TEST(CellEnvelope, RefusesMalformedCellsAndIsEmptyWithAnUncertifiedCell) {
+  using pullbounds::testing::cells_of;
+  const auto up = CellEnvelope::Side::Upper;
   std::vector<double> rho{-M_PI, 0.0, M_PI}, cert{0.0, 1.0, 0.0, 1.0};
   std::vector<int32_t> status{0, 0};
-  EXPECT_NO_THROW(CellEnvelope(rho, cert, status, CellEnvelope::Side::Upper));
-  EXPECT_THROW(CellEnvelope({-M_PI}, {}, {}, CellEnvelope::Side::Upper), std::invalid_argument);
-  EXPECT_THROW(CellEnvelope(rho, {0.0, 1.0}, status, CellEnvelope::Side::Upper), std::invalid_argument);
-  EXPECT_THROW(CellEnvelope(rho, cert, {0}, CellEnvelope::Side::Upper), std::invalid_argument);
-  EXPECT_THROW(CellEnvelope({-M_PI, 1.0, 0.5}, cert, status, CellEnvelope::Side::Upper), std::invalid_argument);
-  EXPECT_THROW(CellEnvelope({-M_PI, 0.0, 3.0}, cert, status, CellEnvelope::Side::Upper), std::invalid_argument);
-  EXPECT_THROW(CellEnvelope(rho, {0.0, NAN, 0.0, 1.0}, status, CellEnvelope::Side::Upper), std::invalid_argument);
-  EXPECT_TRUE(CellEnvelope(rho, cert, {0, 1}, CellEnvelope::Side::Upper).empty());
+  EXPECT_NO_THROW(CellEnvelope(cells_of(rho, cert, status), up));
+  EXPECT_THROW(CellEnvelope(cells_of({-M_PI}, {}, {}), up), std::invalid_argument);
+  EXPECT_THROW(CellEnvelope(cells_of(rho, {0.0, 1.0}, status), up), std::invalid_argument);
+  EXPECT_THROW(CellEnvelope(cells_of(rho, cert, {0}), up), std::invalid_argument);
+  EXPECT_THROW(CellEnvelope(cells_of({-M_PI, 1.0, 0.5}, cert, status), up), std::invalid_argument);
+  EXPECT_THROW(CellEnvelope(cells_of({-M_PI, 0.0, 3.0}, cert, status), up), std::invalid_argument);
+  EXPECT_THROW(CellEnvelope(cells_of(rho, {0.0, NAN, 0.0, 1.0}, status), up), std::invalid_argument);
+  EXPECT_TRUE(CellEnvelope(cells_of(rho, cert, {0, 1}), up).empty());
 }
 
 TEST(CertifiedCurve, IsTheTighterOfFitAndCellsAndCoversTheOuterCellsToo) {
@@ -396,27 +397,24 @@ TEST(CertifiedCurve, IsTheTighterOfFitAndCellsAndCoversTheOuterCellsToo) {
   // uncertified outer cell leaves the fit alone (the inner cells do not bound
   // the continuous object). Lower mirrored with -10 / -1 / -2.
   BoundCurves c = curves(FourierSeries{{10.0}, {0.0}}, FourierSeries{{-10.0}, {0.0}});
-  c.cell_rho = {-M_PI, 0.0, M_PI};
-  c.cell_upper = {1.0, 0.0, 1.0, 0.0};
-  c.cell_lower = {-1.0, 0.0, -1.0, 0.0};
-  c.cell_status = {0, 0};
-  c.outer_cell_rho = {-M_PI, -1.0, 1.0, M_PI};
-  c.outer_cell_upper = {2.0, 0.0, 2.0, 0.0, 2.0, 0.0};
-  c.outer_cell_lower = {-2.0, 0.0, -2.0, 0.0, -2.0, 0.0};
-  c.outer_cell_status = {0, 0, 0};
+  using pullbounds::testing::cells_of;
+  c.cells = cells_of({-M_PI, 0.0, M_PI}, {1.0, 0.0, 1.0, 0.0}, {0, 0});
+  c.cells.lower = {-1.0, 0.0, -1.0, 0.0};
+  c.outer_cells = cells_of({-M_PI, -1.0, 1.0, M_PI}, {2.0, 0.0, 2.0, 0.0, 2.0, 0.0}, {0, 0, 0});
+  c.outer_cells.lower = {-2.0, 0.0, -2.0, 0.0, -2.0, 0.0};
   auto check = [&](const BoundCurves& b, double expect) {
     const CertifiedCurve up(b, CertifiedCurve::Side::Upper), lo(b, CertifiedCurve::Side::Lower);
     for (double r : {-3.0, -1.0, 0.0, 0.5, 2.9, 7.0}) {
-      EXPECT_NEAR(up.value(r), expect, 1e-9) << b.dominates << " rho " << r;
+      EXPECT_NEAR(up.value(r), expect, 1e-9) << to_string(b.dominates) << " rho " << r;
       EXPECT_GE(up.value(r), expect);
-      EXPECT_NEAR(lo.value(r), -expect, 1e-9) << b.dominates << " rho " << r;
+      EXPECT_NEAR(lo.value(r), -expect, 1e-9) << to_string(b.dominates) << " rho " << r;
       EXPECT_LE(lo.value(r), -expect);
     }
   };
   check(c, 1.0);
-  c.dominates = "outer";
+  c.dominates = pullbounds::Dominates::Outer;
   check(c, 2.0);
-  c.outer_cell_status[1] = 1;
+  c.outer_cells.status[1] = pullbounds::BoundStatus::InfeasibleClass;
   check(c, 10.0);
   c.feasible = false;
   EXPECT_THROW(CertifiedCurve(c, CertifiedCurve::Side::Upper), pullbounds::EmptyClassError);
@@ -457,7 +455,7 @@ TEST(LinearBound, StaysOnTheSafeSideOfTheCertifiedCurveAndClose) {
         ASSERT_TRUE(lb.uses_cells());
         std::vector<double> at;
         for (int k = 0; k < 3000; ++k) at.push_back(u(rng));
-        for (double r : c.cell_rho)
+        for (double r : c.cells.rho)
           for (double x : {r, std::nextafter(r, -10.0), std::nextafter(r, 10.0)}) at.push_back(x);
         for (double r : at) {
           const double gap = (upper ? 1.0 : -1.0) * (lb.value(r) - certified_target(c, cc, upper, r));

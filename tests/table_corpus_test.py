@@ -150,6 +150,14 @@ def status_2(f):
     f[f"{K0}/status"][...] = 2
 
 
+def cell_kind_3(f):
+    f[f"{K0}/cell_kind"][0] = 3
+
+
+def status_7(f):
+    f[f"{K0}/status"][...] = 7
+
+
 def feasible_7(f):
     f[K0].attrs["feasible"] = np.int64(7)
 
@@ -220,7 +228,8 @@ cases = [
     ("outline offsets out of range", bad_offsets), ("extra contact rows", extra_contact_row),
     ("gap in contact numbering", numbering_gap), ("int64 status holding 2^32", int64_status),
     ("float32 samples", float32_samples), ("an extra dataset", extra_dataset), ("units changed", units_changed),
-    ("a sample outside its cell", sample_outside_cell),
+    ("a sample outside its cell", sample_outside_cell), ("cell kind 3", cell_kind_3),
+    ("sample status 7", status_7),
 ]
 
 simulate = [os.path.join(bin_dir, "pullbounds-simulate"), "--object", obj, "--contact", "0", "--class",

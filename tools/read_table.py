@@ -257,15 +257,22 @@ def dominates(f, upper, rho_cells, cert, status, slack, max_depth=24):
     return False, (float(s[0]), float(t[0]))
 
 
-def _cells(group, where, prefix_rho, upper, lower, status):
+def _cells(group, where, prefix_rho, upper, lower, status, kind):
     rho_cells = _finite(group, prefix_rho)
     cu, cl = _finite(group, upper), _finite(group, lower)
     st = group[status][:]
+    kd = group[kind][:] if kind in group else None
     if len(rho_cells) < 2 or np.any(np.diff(rho_cells) <= 0):
         raise TableError(f"{where}/{prefix_rho}: must increase strictly")
     n = len(rho_cells) - 1
-    if cu.shape != (n, 2) or cl.shape != (n, 2) or st.shape != (n,):
+    if cu.shape != (n, 2) or cl.shape != (n, 2) or st.shape != (n,) or kd is None or kd.shape != (n,):
         raise TableError(f"{where}: cell datasets do not match {prefix_rho}")
+    # The enums' values (pullbounds/cell_set.h), as the C++ codec checks them.
+    for name, values, allowed in ((status, st, (0, 1, 2)), (kind, kd, (0, 1, 2))):
+        bad = np.flatnonzero(~np.isin(values, allowed))
+        if bad.size:
+            j = int(bad[0])
+            raise TableError(f"{where}/{name}: element {j} = {int(values[j])}: must be one of {allowed}")
     return rho_cells, cu, cl, st
 
 
@@ -344,7 +351,7 @@ class Curves:
                               else "an empty class (feasible = 0) has status 1 everywhere"))
         self.upper = self.lower = None
         self.cell_rho, self.cell_upper, self.cell_lower, self.cell_status = _cells(
-            group, where, "rho_cells", "cell_upper", "cell_lower", "cell_status")
+            group, where, "rho_cells", "cell_upper", "cell_lower", "cell_status", "cell_kind")
         # Schema 2.2: what the fits dominate (required, never defaulted); older
         # tables dominate their inner cells.
         self.dominates = "inner_cells"
@@ -358,7 +365,7 @@ class Curves:
         self.outer_rho = self.outer_upper = self.outer_lower = self.outer_status = None
         if self.dominates == "outer":
             self.outer_rho, self.outer_upper, self.outer_lower, self.outer_status = _cells(
-                group, where, "outer_rho_cells", "outer_upper", "outer_lower", "outer_status")
+                group, where, "outer_rho_cells", "outer_upper", "outer_lower", "outer_status", "outer_kind")
             cell_sets.append(("outer", self.outer_rho, self.outer_upper, self.outer_lower, self.outer_status))
         if self.feasible:
             self.upper = _series(group["upper"])

@@ -18,6 +18,9 @@ add_library(pullbounds_core STATIC
   experiments/discretization_error.cpp
   fit/fit_options.cpp
   cells/cell_union.cpp
+  cells/certify_grid.cpp
+  fit/sweep_fits.cpp
+  sweep/sweep_summary.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp

@@ -14,6 +14,7 @@ add_custom_target(pullbounds_git_commit
 # the public API (include/pullbounds, PULLBOUNDS_PUBLIC_BEGIN in each header).
 add_library(pullbounds_runtime_internal STATIC
   src/h5io.cpp
+  src/cell_set_io.cpp
   src/sha256.cpp
   src/table_digest.cpp
 )

@@ -129,7 +129,7 @@ struct CellBound {
   double at(double rho) const;
 };
 
-enum class CellKind { Constant = 0, Sine = 1, Affine = 2 };
+using pullbounds::CellKind;  // pullbounds/cell_set.h
 
 struct CellResult {
   BoundStatus status = BoundStatus::Ok;

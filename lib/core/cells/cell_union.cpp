@@ -12,13 +12,11 @@ namespace pullbounds::fit {
 namespace {
 
 void check(const CellSet& s, const char* name) {
-  if (!s.rho || !s.upper || !s.lower || !s.status || s.rho->size() < 2)
-    throw std::invalid_argument(std::string("unite_cells: set ") + name + " is empty");
-  const size_t n = s.rho->size() - 1;
-  if (s.upper->size() != 2 * n || s.lower->size() != 2 * n || s.status->size() != n)
-    throw std::invalid_argument(std::string("unite_cells: set ") + name + " has datasets of different sizes");
-  for (size_t i = 0; i < n; ++i)
-    if (!((*s.rho)[i + 1] > (*s.rho)[i]))
+  if (s.empty()) throw std::invalid_argument(std::string("unite_cells: set ") + name + " is empty");
+  if (const std::string e = s.shape_error(); !e.empty())
+    throw std::invalid_argument(std::string("unite_cells: set ") + name + ": " + e);
+  for (size_t i = 0; i < s.size(); ++i)
+    if (!(s.rho[i + 1] > s.rho[i]))
       throw std::invalid_argument(std::string("unite_cells: set ") + name + "'s grid does not increase");
 }
 
@@ -53,14 +51,14 @@ void chord(const double* lines[2], int count, double s_lo, double s_hi, bool upp
 
 }  // namespace
 
-CellUnion unite_cells(const CellSet& a, const CellSet& b) {
+CellSet unite_cells(const CellSet& a, const CellSet& b) {
   check(a, "a");
   check(b, "b");
-  const auto& ra = *a.rho;
-  const auto& rb = *b.rho;
+  const auto& ra = a.rho;
+  const auto& rb = b.rho;
   if (ra.front() != rb.front() || ra.back() != rb.back())
     throw std::invalid_argument("unite_cells: the two grids span different rho ranges");
-  CellUnion u;
+  CellSet u;
   std::merge(ra.begin(), ra.end(), rb.begin(), rb.end(), std::back_inserter(u.rho));
   u.rho.erase(std::unique(u.rho.begin(), u.rho.end()), u.rho.end());
   size_t ca = 0, cb = 0;
@@ -68,13 +66,14 @@ CellUnion unite_cells(const CellSet& a, const CellSet& b) {
     const double x = u.rho[i], y = u.rho[i + 1];
     while (ra[ca + 1] <= x) ++ca;
     while (rb[cb + 1] <= x) ++cb;
-    const bool ok_a = (*a.status)[ca] == 0, ok_b = (*b.status)[cb] == 0;
+    const bool ok_a = a.certified(ca), ok_b = b.certified(cb);
+    bool chord_taken = false;
     double s_lo, s_hi;
     mechanics::sin_range(x, y, s_lo, s_hi);
     for (int side = 0; side < 2; ++side) {
       const bool upper = side == 0;
-      const std::vector<double>& la = upper ? *a.upper : *a.lower;
-      const std::vector<double>& lb = upper ? *b.upper : *b.lower;
+      const std::vector<double>& la = upper ? a.upper : a.lower;
+      const std::vector<double>& lb = upper ? b.upper : b.lower;
       const double* lines[2];
       int count = 0;
       if (ok_a) lines[count++] = la.data() + 2 * ca;
@@ -85,10 +84,12 @@ CellUnion unite_cells(const CellSet& a, const CellSet& b) {
         k1 = lines[0][1];
       } else if (count == 2) {
         chord(lines, count, s_lo, s_hi, upper, k0, k1);
+        chord_taken = true;
       }
       (upper ? u.upper : u.lower).insert((upper ? u.upper : u.lower).end(), {k0, k1});
     }
-    u.status.push_back(ok_a || ok_b ? 0 : (*a.status)[ca]);
+    u.status.push_back(ok_a || ok_b ? BoundStatus::Ok : a.status[ca]);
+    u.kind.push_back(chord_taken ? CellKind::Affine : ok_a || !ok_b ? a.kind[ca] : b.kind[cb]);
   }
   return u;
 }

@@ -19,24 +19,14 @@
 // it is; where neither does, the interval keeps the first set's status.
 // Pure function: thread-safe.
 
-#include <cstdint>
-#include <vector>
+#include "pullbounds/cell_set.h"
 
 namespace pullbounds::fit {
 
-struct CellSet {
-  const std::vector<double>* rho = nullptr;      // (C + 1,)
-  const std::vector<double>* upper = nullptr;    // (C, 2): k0, k1
-  const std::vector<double>* lower = nullptr;    // (C, 2)
-  const std::vector<int32_t>* status = nullptr;  // (C,): 0 certified
-};
-
-struct CellUnion {
-  std::vector<double> rho, upper, lower;
-  std::vector<int32_t> status;
-};
-
-// Throws std::invalid_argument when a set is inconsistent or the spans differ.
-CellUnion unite_cells(const CellSet& a, const CellSet& b);
+// The kind of a united cell is Affine where a chord was taken, else that of
+// the set whose line it keeps. Throws std::invalid_argument when a set is
+// empty or inconsistent (CellSet::shape_error, a grid that does not increase)
+// or the spans differ.
+CellSet unite_cells(const CellSet& a, const CellSet& b);
 
 }  // namespace pullbounds::fit

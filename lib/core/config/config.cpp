@@ -416,7 +416,7 @@ Config parse_config(const std::string& text, const std::string& path) {
     }
     if (f["dominate"]) {
       try {
-        cfg.fit.dominate = fit::parse_dominate(c.r.string(f["dominate"], "fit.dominate"));
+        cfg.fit.dominate = fit::parse_dominates(c.r.string(f["dominate"], "fit.dominate"));
       } catch (const std::invalid_argument& e) {
         c.r.fail(f["dominate"], "fit.dominate", e.what());
       }

@@ -6,24 +6,6 @@
 
 namespace pullbounds::fit {
 
-const char* to_string(FitMethod method) {
-  return method == FitMethod::LeastSquares ? "least_squares" : "conservative";
-}
-
-FitMethod parse_fit_method(const std::string& text) {
-  if (text == "least_squares") return FitMethod::LeastSquares;
-  if (text == "conservative") return FitMethod::Conservative;
-  throw std::invalid_argument("'" + text + "': fit method must be least_squares or conservative");
-}
-
-const char* to_string(Dominate d) { return d == Dominate::Outer ? "outer" : "inner_cells"; }
-
-Dominate parse_dominate(const std::string& text) {
-  if (text == "inner_cells") return Dominate::InnerCells;
-  if (text == "outer") return Dominate::Outer;
-  throw std::invalid_argument("'" + text + "': must be inner_cells or outer");
-}
-
 std::vector<std::string> FitOptions::validate() const {
   std::vector<std::string> out;
   char v[40];

@@ -3,21 +3,21 @@
 // validate() lists every broken rule as "FitOptions::field = value: rule".
 // Configs fill them from their `fit:` key (configs/README.md).
 
+#include "pullbounds/fit_method.h"
+
 #include <string>
 #include <vector>
 
 namespace pullbounds::fit {
 
-enum class FitMethod { LeastSquares, Conservative };
-const char* to_string(FitMethod method);              // "least_squares", "conservative"
-FitMethod parse_fit_method(const std::string& text);  // throws std::invalid_argument
-
-// What a conservative fit is proven to dominate (configs/README.md, docs/theory.md §9-§10):
-// the inner (discrete support) certified cells, or those and the outer cells
-// of the continuous object as well (the sweep then computes the outer cells).
-enum class Dominate { InnerCells, Outer };
-const char* to_string(Dominate d);                  // "inner_cells", "outer"
-Dominate parse_dominate(const std::string& text);   // throws std::invalid_argument
+// The runtime's enums (pullbounds/fit_method.h), one type from the config to
+// the table reader. Dominates::Outer: the sweep also computes the outer cells
+// of the continuous object (configs/README.md, docs/theory.md §9-§10).
+using pullbounds::Dominates;
+using pullbounds::FitMethod;
+using pullbounds::parse_dominates;
+using pullbounds::parse_fit_method;
+using pullbounds::to_string;
 
 struct FitOptions {
   FitMethod method = FitMethod::Conservative;
@@ -31,7 +31,7 @@ struct FitOptions {
   // there is a large relative one: it is what sets the distance to
   // convergence and the planner's final widths. In [0, 100].
   double equilibrium_weight = 0.1;
-  Dominate dominate = Dominate::InnerCells;
+  Dominates dominate = Dominates::InnerCells;
   std::vector<std::string> validate() const;  // empty: valid
 };
 

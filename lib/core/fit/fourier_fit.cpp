@@ -144,18 +144,15 @@ constexpr double kZeroNode = 1e-12;
 constexpr int kLiftDoublings = 60;
 constexpr double kDominationMarginFactor = 2.0;  // extra constraint margin: this many times M2 w^2 / 8
 
-BoundSide bound_side(Side s) { return s == Side::Upper ? BoundSide::Upper : BoundSide::Lower; }
-
 // Node targets: at each node the stricter of the adjacent certified cells.
-void node_targets(const CellTable& cells, Side side, std::vector<double>& r, std::vector<double>& t) {
-  const auto& rho = *cells.rho;
-  const auto& cert = *cells.cert;
-  const auto& st = *cells.status;
+void node_targets(const CellSet& cells, Side side, std::vector<double>& r, std::vector<double>& t) {
+  const auto& rho = cells.rho;
+  const auto& cert = cells.side(side);
   for (size_t j = 0; j < rho.size(); ++j) {
     bool any = false;
     double v = side == Side::Upper ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
     for (size_t c : {j - 1, j}) {
-      if (c >= st.size() || st[c] != 0) continue;  // j - 1 wraps to huge at j = 0
+      if (c >= cells.size() || !cells.certified(c)) continue;  // j - 1 wraps to huge at j = 0
       const double x = cert[2 * c] + cert[2 * c + 1] * std::sin(rho[j]);
       v = side == Side::Upper ? std::max(v, x) : std::min(v, x);
       any = true;
@@ -169,11 +166,11 @@ void node_targets(const CellTable& cells, Side side, std::vector<double>& r, std
 }
 
 // The certificate of the cell holding rho.
-double cert_at(const CellTable& cells, double rho) {
-  const auto& g = *cells.rho;
+double cert_at(const CellSet& cells, Side side, double rho) {
+  const auto& g = cells.rho;
   const size_t c = static_cast<size_t>(std::upper_bound(g.begin(), g.end(), rho) - g.begin());
   const size_t k = std::min(c == 0 ? 0 : c - 1, g.size() - 2);
-  return (*cells.cert)[2 * k] + (*cells.cert)[2 * k + 1] * std::sin(rho);
+  return cells.line_at(side, k, std::sin(rho));
 }
 
 // The objective rows of the conservative fit: the samples at weight 1 and
@@ -227,7 +224,7 @@ const char* to_string(FitStatus status) {
 
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                   const FitOptions& options, const CellTable* cells) {
+                   const FitOptions& options, const CellSet* cells) {
   if (const auto broken = options.validate(); !broken.empty()) {
     std::string all;
     for (const auto& b : broken) all += (all.empty() ? "" : "; ") + b;
@@ -268,7 +265,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         c = at.c;
         have = true;
         if (!use_cells) break;
-        const DominationReport rep = check_domination(basis.series(c), bound_side(side), *cells, dom);
+        const DominationReport rep = check_domination(basis.series(c), side, *cells, dom);
         if (rep.ok) {
           proof = rep;
           break;
@@ -278,7 +275,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
         for (const DominationFailure& f : rep.failures) {
           const double m = 0.5 * (f.rho_lo + f.rho_hi), w = f.rho_hi - f.rho_lo;
           cr.push_back(m);
-          cy.push_back(cert_at(*cells, m) + lift_sign * (kDominationMarginFactor * M2 * w * w / 8.0 + f.deficit));
+          cy.push_back(cert_at(*cells, side, m) + lift_sign * (kDominationMarginFactor * M2 * w * w / 8.0 + f.deficit));
         }
       }
       if (!have) {
@@ -298,7 +295,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
           if (violation(sr.value(rho[i]), y[i], side) > slack) return false;
         for (size_t i = 0; i < rho_check.size(); ++i)
           if (violation(sr.value(rho_check[i]), y_check[i], side) > slack) return false;
-        return !use_cells || !prove || check_domination(sr, bound_side(side), *cells, dom).ok;
+        return !use_cells || !prove || check_domination(sr, side, *cells, dom).ok;
       };
       if (!safe_now(c, !proof.has_value())) {
         proof.reset();
@@ -333,7 +330,7 @@ CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
     }
     fit.within_tolerance = fit.max_error_check <= options.tolerance;
     if (use_cells) {
-      const DominationReport rep = proof ? *proof : check_domination(fit.series, bound_side(side), *cells, dom);
+      const DominationReport rep = proof ? *proof : check_domination(fit.series, side, *cells, dom);
       fit.cells_given = true;
       fit.dominates_cells = rep.ok;
       fit.min_cell_margin = rep.min_margin;

@@ -63,8 +63,8 @@ struct CurveFit {
   std::string message;
 };
 
-// With `cells` (conservative method), the fit must dominate every certified
-// cell: constraints at the cell nodes (the larger of the two adjacent
+// With `cells` (conservative method), the fit must dominate the `side`
+// certificate of every certified cell: constraints at the cell nodes (the larger of the two adjacent
 // certificates, smaller for Lower), then the rigorous check; each interval it
 // cannot prove adds a constraint at its midpoint with the margin the proof
 // needs (M2 w^2 / 8 plus the deficit), up to kDominationRounds; if that does
@@ -76,6 +76,6 @@ struct CurveFit {
 // Throws std::invalid_argument listing every rule `options` breaks (FitOptions::validate).
 CurveFit fit_curve(const std::vector<double>& rho, const std::vector<double>& y,
                    const std::vector<double>& rho_check, const std::vector<double>& y_check, Side side,
-                   const FitOptions& options, const CellTable* cells = nullptr);
+                   const FitOptions& options, const CellSet* cells = nullptr);
 
 }  // namespace pullbounds::fit

@@ -3,6 +3,7 @@
 
 #include "mechanics/near_contact.h"
 
+#include "cells/certify_grid.h"
 #include "config/config.h"
 #include "fit/fourier_fit.h"
 #include "geometry/cop_rules.h"
@@ -52,7 +53,7 @@ void check_rho(const std::vector<double>& rho, bool certify) {
 bool CurveBounds::feasible() const {
   return !status.empty() && std::all_of(status.begin(), status.end(), [](solve::BoundStatus s) {
            return s == solve::BoundStatus::Ok;
-         }) && std::all_of(cell_status.begin(), cell_status.end(), [](int32_t s) { return s == 0; });
+         }) && cells.all_certified();
 }
 
 std::vector<double> uniform_rho(size_t n) {
@@ -171,28 +172,25 @@ CurveBounds Object::bounds(const Vec2& contact, const std::vector<double>& rho,
     return out;
 
   // Cells in parallel over fixed pieces of kCellPiece intervals; each piece is
-  // certified exactly as a sweep task certifies its grid (sweep::certify_task),
+  // certified exactly as a sweep task certifies its grid (cells/certify_grid.h),
   // and the pieces' cell grids are joined at their shared nodes.
   constexpr size_t kCellPiece = 16;
   const size_t intervals = n - 1;
   const long pieces = static_cast<long>((intervals + kCellPiece - 1) / kCellPiece);
-  std::vector<sweep::TaskResult> part(static_cast<size_t>(pieces));
+  std::vector<cells::GridCertificate> part(static_cast<size_t>(pieces));
   parallel::for_each_index(pieces, options.threads, [&](long p) {
     const size_t i0 = static_cast<size_t>(p) * kCellPiece, i1 = std::min(intervals, i0 + kCellPiece);
-    sweep::TaskResult& r = part[static_cast<size_t>(p)];
-    const std::vector<double> sub(rho.begin() + static_cast<long>(i0), rho.begin() + static_cast<long>(i1) + 1);
-    r.omega_lo.assign(out.omega_lo.begin() + static_cast<long>(i0), out.omega_lo.begin() + static_cast<long>(i1) + 1);
-    r.omega_hi.assign(out.omega_hi.begin() + static_cast<long>(i0), out.omega_hi.begin() + static_cast<long>(i1) + 1);
-    r.status.assign(sub.size(), static_cast<int32_t>(solve::BoundStatus::Ok));
-    sweep::certify_task(set, sub, options.tolerance, r);
+    const auto slice = [&](const std::vector<double>& v) {
+      return std::vector<double>(v.begin() + static_cast<long>(i0), v.begin() + static_cast<long>(i1) + 1);
+    };
+    const std::vector<double> sub = slice(rho);
+    part[static_cast<size_t>(p)] = cells::certify_grid(set, sub, slice(out.omega_lo), slice(out.omega_hi),
+                                                       std::vector<BoundStatus>(sub.size(), BoundStatus::Ok),
+                                                       options.tolerance);
   });
-  for (const sweep::TaskResult& r : part) {
-    const size_t skip = out.cell_rho.empty() ? 0 : 1;  // the shared node
-    out.cell_rho.insert(out.cell_rho.end(), r.cell_rho.begin() + static_cast<long>(skip), r.cell_rho.end());
-    out.cell_upper.insert(out.cell_upper.end(), r.cell_upper.begin(), r.cell_upper.end());
-    out.cell_lower.insert(out.cell_lower.end(), r.cell_lower.begin(), r.cell_lower.end());
-    out.cell_status.insert(out.cell_status.end(), r.cell_status.begin(), r.cell_status.end());
-    out.evaluations += r.cell_evaluations;
+  for (const cells::GridCertificate& r : part) {
+    out.cells.append(r.cells);  // the shared node once
+    out.evaluations += r.evaluations;
   }
   return out;
 }
@@ -216,7 +214,7 @@ BoundCurves fit_curves(const Object& object, const Vec2& contact, const mechanic
   BoundCurves out;
   out.class_key = bound_class.key();
   out.n_points = b.n_points;
-  out.fit_method = "conservative";
+  out.fit_method = FitMethod::Conservative;
   out.feasible = b.feasible();
   const size_t f = static_cast<size_t>(request.check_factor);
   for (size_t j = 0; j < dense.size(); j += f) {
@@ -224,20 +222,15 @@ BoundCurves fit_curves(const Object& object, const Vec2& contact, const mechanic
     out.omega_hi.push_back(out.feasible ? b.omega_hi[j] : 0.0);
   }
   if (!out.feasible) return out;
-  out.cell_rho = b.cell_rho;
-  out.cell_upper = b.cell_upper;
-  out.cell_lower = b.cell_lower;
-  out.cell_status = b.cell_status;
+  out.cells = b.cells;
   config::FitOptions fo;
   fo.tolerance = request.fit_tolerance;
   fo.max_order = request.max_order;
   fo.check_factor = request.check_factor;
-  const CellTable up{&out.cell_rho, &out.cell_upper, &out.cell_status};
-  const CellTable low{&out.cell_rho, &out.cell_lower, &out.cell_status};
   fit::CurveFit fits[2];
   parallel::for_each_index(2, request.threads, [&](long side) {
-    fits[side] = side == 0 ? fit::fit_curve(samples, out.omega_hi, dense, b.omega_hi, fit::Side::Upper, fo, &up)
-                           : fit::fit_curve(samples, out.omega_lo, dense, b.omega_lo, fit::Side::Lower, fo, &low);
+    fits[side] = side == 0 ? fit::fit_curve(samples, out.omega_hi, dense, b.omega_hi, fit::Side::Upper, fo, &out.cells)
+                           : fit::fit_curve(samples, out.omega_lo, dense, b.omega_lo, fit::Side::Lower, fo, &out.cells);
   });
   for (int side = 0; side < 2; ++side)
     if (!fits[side].usable())

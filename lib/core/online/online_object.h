@@ -74,11 +74,8 @@ struct CurveBounds {
   double mass_cap = 0;                     // U of the fraction class (inf otherwise)
   long evaluations = 0;                    // LP evaluations, all rho, both ends
   // certify = true: cells between consecutive rho (refined next to 0 and
-  // +-pi), as in tables (pullbounds/table.h BoundCurves): on
-  // [cell_rho[c], cell_rho[c+1]], omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho)
-  // and omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho); cell_status 0 = certified.
-  std::vector<double> cell_rho, cell_upper, cell_lower;
-  std::vector<int32_t> cell_status;
+  // +-pi), as in tables (pullbounds/cell_set.h).
+  CellSet cells;
   bool feasible() const;  // every status is Ok
 };
 

@@ -96,7 +96,7 @@ std::string table_config(const Object& object, const std::vector<Vec2>& contacts
   return y.str();
 }
 
-table::TableSummary save_table(const Object& object, const std::string& path, const std::vector<Vec2>& contacts,
+fit::FitSummary save_table(const Object& object, const std::string& path, const std::vector<Vec2>& contacts,
                                const std::vector<mechanics::BoundClass>& classes, const SaveTableRequest& request) {
   if (request.threads < 0 || request.threads > 1024) throw std::invalid_argument("save_table: threads must be in 0..1024");
   const std::string text = table_config(object, contacts, classes, request);
@@ -104,7 +104,9 @@ table::TableSummary save_table(const Object& object, const std::string& path, co
   const config::Config cfg = config::parse_config(text, "<save_table " + request.name + ">");
   const auto models = model::build_models(cfg);
   const sweep::SweepResult sweep = sweep::run_sweep(cfg, models, sweep::Shard{}, request.threads);
-  return table::write_table(cfg, models, sweep, path, request.threads);
+  const fit::SweepFits fits = fit::fit_sweep(cfg, sweep, request.threads);
+  table::write_table(cfg, models, sweep, fits, path);
+  return fits.summary;
 }
 
 }  // namespace pullbounds::online

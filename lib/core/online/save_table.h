@@ -39,7 +39,7 @@ struct SaveTableRequest {
 std::string table_config(const Object& object, const std::vector<Vec2>& contacts,
                          const std::vector<mechanics::BoundClass>& classes, const SaveTableRequest& request);
 
-table::TableSummary save_table(const Object& object, const std::string& path, const std::vector<Vec2>& contacts,
+fit::FitSummary save_table(const Object& object, const std::string& path, const std::vector<Vec2>& contacts,
                                const std::vector<mechanics::BoundClass>& classes, const SaveTableRequest& request);
 
 }  // namespace pullbounds::online

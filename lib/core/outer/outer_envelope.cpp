@@ -56,12 +56,12 @@ struct OuterCellBuilder {
   OuterCells& out;
   double lo_offset = 0.0, hi_offset = 0.0;  // last constant cell: outer bound beyond its start, rad/m
 
-  void emit(double b, const double up[2], const double lo[2], int32_t kind, BoundStatus st) {
-    out.rho.push_back(b);
-    out.upper.insert(out.upper.end(), {up[0], up[1]});
-    out.lower.insert(out.lower.end(), {lo[0], lo[1]});
-    out.kind.push_back(kind);
-    out.status.push_back(st);
+  void emit(double b, const double up[2], const double lo[2], CellKind kind, BoundStatus st) {
+    out.cells.rho.push_back(b);
+    out.cells.upper.insert(out.cells.upper.end(), {up[0], up[1]});
+    out.cells.lower.insert(out.cells.lower.end(), {lo[0], lo[1]});
+    out.cells.kind.push_back(kind);
+    out.cells.status.push_back(st);
     if (st == BoundStatus::Failed && out.message.empty()) out.message = "outer cell failed";
   }
 
@@ -82,7 +82,7 @@ struct OuterCellBuilder {
     if (za || zb) {
       if (sr.applicable && sr.status != BoundStatus::Failed) {
         ++out.sine_cells;
-        emit(b, sine_up, sine_lo, static_cast<int32_t>(CellKind::Sine), sr.status);
+        emit(b, sine_up, sine_lo, CellKind::Sine, sr.status);
         return;
       }
       if (splits < kMaxOuterSineSplits && !(za && zb)) {
@@ -93,7 +93,7 @@ struct OuterCellBuilder {
         return;
       }
       if (out.message.empty()) out.message = "outer cell at a zero of sin: the sine form does not apply: " + sr.message;
-      emit(b, zero, zero, 0, BoundStatus::Failed);
+      emit(b, zero, zero, CellKind::Constant, BoundStatus::Failed);
       return;
     }
     // Start where the neighbouring cell put the outer bound relative to its
@@ -108,24 +108,24 @@ struct OuterCellBuilder {
     }
     if (r.status != BoundStatus::Ok) {
       if (r.status == BoundStatus::Failed && out.message.empty()) out.message = r.message;
-      emit(b, zero, zero, 0, r.status);
+      emit(b, zero, zero, CellKind::Constant, r.status);
       return;
     }
     double up[2] = {r.outer_hi, 0.0}, lo[2] = {r.outer_lo, 0.0};
-    int32_t kind = 0;
+    CellKind kind = CellKind::Constant;
     if (sr.applicable && sr.status == BoundStatus::Ok) {
       const double ss = std::sin(a) + std::sin(b);
       if (sine_up[1] * ss < 2.0 * r.outer_hi) {
         up[0] = 0.0;
         up[1] = sine_up[1];
-        kind = static_cast<int32_t>(CellKind::Sine);
+        kind = CellKind::Sine;
       }
       if (sine_lo[1] * ss > 2.0 * r.outer_lo) {
         lo[0] = 0.0;
         lo[1] = sine_lo[1];
-        kind = static_cast<int32_t>(CellKind::Sine);
+        kind = CellKind::Sine;
       }
-      if (kind != 0) ++out.sine_cells;
+      if (kind != CellKind::Constant) ++out.sine_cells;
     }
     emit(b, up, lo, kind, BoundStatus::Ok);
   }
@@ -144,7 +144,7 @@ OuterCells outer_cells(const mechanics::OuterSet& set, const std::vector<double>
       throw std::invalid_argument("outer_cells: rho must increase in steps < pi/2");
   OuterCells out;
   OuterCellBuilder b{set, OuterSolver(options), out};
-  out.rho.push_back(rho[0]);
+  out.cells.rho.push_back(rho[0]);
   for (size_t c = 0; c + 1 < n; ++c) {
     double lo = start_lo[c], hi = start_hi[c];
     if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi)) lo = hi = 0.0;

@@ -45,10 +45,10 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
 inline constexpr int kMaxOuterSineSplits = 30;
 
 struct OuterCells {
-  std::vector<double> rho;           // cell grid: `rho` plus the nodes sine splitting added
-  std::vector<double> upper, lower;  // (C, 2) row-major: k0, k1 (rad/m)
-  std::vector<int32_t> kind;         // 0 constant, 1 a side uses the sine form (CellKind)
-  std::vector<BoundStatus> status;   // Ok cells carry a claim; InfeasibleClass: the continuum class is empty
+  // On the grid `rho` plus the nodes sine splitting added; kind Constant, or
+  // Sine where a side uses the sine form; Ok cells carry a claim,
+  // InfeasibleClass: the continuum class is empty.
+  CellSet cells;
   long evaluations = 0;
   long sine_cells = 0;
   std::string message;  // first failure

@@ -4,15 +4,6 @@
 
 namespace pullbounds::solve {
 
-const char* to_string(BoundStatus status) {
-  switch (status) {
-    case BoundStatus::Ok: return "ok";
-    case BoundStatus::InfeasibleClass: return "infeasible_class";
-    case BoundStatus::Failed: return "failed";
-  }
-  return "?";
-}
-
 const char* to_string(SolverMethod method) {
   return method == SolverMethod::Reference ? "reference" : "fast";
 }

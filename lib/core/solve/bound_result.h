@@ -2,17 +2,18 @@
 // Result of one bound computation: Omega = [omega_lo, omega_hi] in radians per
 // metre of contact travel (docs/theory.md §2), counter-clockwise positive.
 
+#include "pullbounds/cell_set.h"
+
 #include <string>
 
 namespace pullbounds::solve {
 
-enum class BoundStatus {
-  Ok,               // omega_lo <= omega_hi are valid
-  InfeasibleClass,  // no distribution of the class has the requested CoP (docs/theory.md §3)
-  Failed,           // numerical failure (message says why); never silent
-};
-
-const char* to_string(BoundStatus status);
+// Ok: omega_lo <= omega_hi are valid; InfeasibleClass: no distribution of the
+// class has the requested CoP (docs/theory.md §3); Failed: a numerical failure
+// (message says why), never silent. The runtime's enum (pullbounds/cell_set.h),
+// one type from the solvers to the table codec.
+using pullbounds::BoundStatus;
+using pullbounds::to_string;
 
 struct BoundResult {
   BoundStatus status = BoundStatus::Ok;

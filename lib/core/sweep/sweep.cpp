@@ -1,7 +1,7 @@
 #include "sweep/sweep.h"
 
 #include "parallel/parallel_for.h"
-#include "cells/cell_solver.h"
+#include "cells/certify_grid.h"
 #include "outer/outer_envelope.h"
 #include "solve/fast_solver.h"
 #include "solve/solve_bound.h"
@@ -43,50 +43,6 @@ std::vector<double> dense_grid(const std::vector<double>& samples, int factor) {
   return out;
 }
 
-void certify_task(const mechanics::SupportSet& set, const std::vector<double>& rho, double tolerance, TaskResult& r) {
-  r.cell_rho = solve::refine_for_sine_cells(set, rho);
-  // Point values at the cell nodes: the sweep's where the grids share a node,
-  // a fresh solve at the added ones (fixed order: deterministic).
-  solve::NodeValues nodes;
-  solve::FastSolver fast(solve::FastOptions{tolerance});
-  size_t j = 0;
-  for (double x : r.cell_rho) {
-    while (j < rho.size() && rho[j] < x) ++j;
-    if (j < rho.size() && rho[j] == x) {
-      nodes.omega_lo.push_back(r.omega_lo[j]);
-      nodes.omega_hi.push_back(r.omega_hi[j]);
-      nodes.status.push_back(static_cast<solve::BoundStatus>(r.status[j]));
-    } else {
-      const solve::BoundResult b = fast.solve(set, x);
-      nodes.omega_lo.push_back(b.omega_lo);
-      nodes.omega_hi.push_back(b.omega_hi);
-      nodes.status.push_back(b.status);
-    }
-  }
-  solve::CellOptions options;
-  options.tolerance = tolerance;
-  const solve::CellCertificate cert = solve::certify_cells(set, r.cell_rho, options, &nodes);
-  r.cell_rho = cert.rho;
-  const size_t n = cert.cells.size();
-  r.cell_upper.assign(2 * n, 0.0);
-  r.cell_lower.assign(2 * n, 0.0);
-  r.cell_kind.assign(n, 0);
-  r.cell_status.assign(n, 0);
-  for (size_t c = 0; c < n; ++c) {
-    const solve::CellResult& cell = cert.cells[c];
-    r.cell_status[c] = static_cast<int32_t>(cell.status);
-    r.cell_kind[c] = static_cast<int32_t>(cell.kind);
-    if (cell.status != solve::BoundStatus::Ok) continue;
-    r.cell_upper[2 * c] = cell.upper.constant;
-    r.cell_upper[2 * c + 1] = cell.upper.sine;
-    r.cell_lower[2 * c] = cell.lower.constant;
-    r.cell_lower[2 * c + 1] = cell.lower.sine;
-  }
-  r.cell_evaluations = cert.evaluations;
-  r.cell_cover_lps = cert.cover_lps;
-  r.cell_unproven = cert.unproven_covers;
-}
-
 void outer_task(const mechanics::OuterSet& set, const std::vector<double>& samples, const std::vector<double>& rho_dense,
                 int factor, TaskResult& r) {
   const size_t cells = samples.size() - 1;
@@ -94,7 +50,7 @@ void outer_task(const mechanics::OuterSet& set, const std::vector<double>& sampl
   for (size_t c = 0; c < cells; ++c) {
     double l = INFINITY, h = -INFINITY;
     for (size_t j = c * static_cast<size_t>(factor); j <= (c + 1) * static_cast<size_t>(factor) && j < rho_dense.size(); ++j)
-      if (r.status[j] == static_cast<int32_t>(solve::BoundStatus::Ok)) {
+      if (r.status[j] == BoundStatus::Ok) {
         l = std::min(l, r.omega_lo[j]);
         h = std::max(h, r.omega_hi[j]);
       }
@@ -106,12 +62,7 @@ void outer_task(const mechanics::OuterSet& set, const std::vector<double>& sampl
   solve::OuterOptions options;
   options.tolerance = kTableOuterTolerance;
   solve::OuterCells oc = solve::outer_cells(set, samples, lo, hi, options);
-  r.outer_rho = std::move(oc.rho);
-  r.outer_upper = std::move(oc.upper);
-  r.outer_lower = std::move(oc.lower);
-  r.outer_kind = std::move(oc.kind);
-  r.outer_status.clear();
-  for (solve::BoundStatus s : oc.status) r.outer_status.push_back(static_cast<int32_t>(s));
+  r.outer = std::move(oc.cells);
   r.outer_evaluations = oc.evaluations;
 }
 
@@ -146,11 +97,11 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
     const size_t n = result.rho_dense.size();
     r.omega_lo.assign(n, 0.0);
     r.omega_hi.assign(n, 0.0);
-    r.status.assign(n, 0);
+    r.status.assign(n, BoundStatus::Ok);
     solve::BoundSolver solver(config.solver.method, config.solver.tolerance);
     for (size_t j = 0; j < n; ++j) {
       const solve::BoundResult b = solver.solve(set, result.rho_dense[j]);
-      r.status[j] = static_cast<int32_t>(b.status);
+      r.status[j] = b.status;
       r.evaluations += b.evaluations;
       r.cover_lps += b.cover_lps;
       r.unproven += b.proven ? 0 : 1;
@@ -159,8 +110,15 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
         r.omega_hi[j] = b.omega_hi;
       }
     }
-    if (certify) certify_task(set, result.rho_dense, config.solver.tolerance, r);
-    if (certify && config.fit.dominate == fit::Dominate::Outer) {
+    if (certify) {
+      cells::GridCertificate cert =
+          cells::certify_grid(set, result.rho_dense, r.omega_lo, r.omega_hi, r.status, config.solver.tolerance);
+      r.cells = std::move(cert.cells);
+      r.cell_evaluations = cert.evaluations;
+      r.cell_cover_lps = cert.cover_lps;
+      r.cell_unproven = cert.unproven;
+    }
+    if (certify && config.fit.dominate == fit::Dominates::Outer) {
       const model::ObjectModel& m = models[ti.object];
       const mechanics::OuterSet outer = mechanics::make_outer_set(m.spec.outline, m.spec.grid_spacing, set.contact,
                                                                   set.cop, config.classes[ti.bound_class], m.spec.peshkin);

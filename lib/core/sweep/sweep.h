@@ -12,6 +12,7 @@
 // result is bit-identical at any thread count and any sharding.
 
 #include "config/config.h"
+#include "pullbounds/cell_set.h"
 #include "outer/outer_cells.h"
 #include "model/object_model.h"
 
@@ -34,30 +35,21 @@ struct TaskResult {
   int n_points = 0;                  // support points of the class
   double mass_cap = 0.0;             // U (inf = none)
   std::vector<double> omega_lo, omega_hi;  // on the dense grid, rad/m (0 where not ok)
-  std::vector<int32_t> status;       // solve::BoundStatus per dense rho
+  std::vector<BoundStatus> status;   // per dense rho
   long evaluations = 0;
   // The covering proofs (solve/omega_cover.h) of the point solves and of the
   // cells' node roots: LP solves, and solves / node roots whose covering hit
   // its work limit (their ends are the bracket's: valid, loose).
   long cover_lps = 0, unproven = 0;
   long cell_cover_lps = 0, cell_unproven = 0;
-  // Certified cells (docs/theory.md §9) on the task's cell grid: the dense grid refined
-  // next to rho = 0 and +-pi (solve::refine_for_sine_cells). On cell c,
-  // omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho) and
-  // omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho) (rad/m).
-  std::vector<double> cell_rho;                // (cells + 1,) radians
-  std::vector<double> cell_upper, cell_lower;  // (cells, 2) row-major: constant, sine
-  std::vector<int32_t> cell_kind;              // solve::CellKind per cell
-  std::vector<int32_t> cell_status;            // solve::BoundStatus per cell
+  // Certified cells (docs/theory.md §9, cells/certify_grid.h) on the dense
+  // grid refined next to rho = 0 and +-pi.
+  CellSet cells;
   long cell_evaluations = 0;
   // Outer cells of the continuous object (docs/theory.md §10; outer/outer_envelope.h:
   // outer_cells) on the sample grid refined next to the zeros of sin, when
-  // the config's fit.dominate is outer (else empty): omega_hi^cont <=
-  // outer_upper[2c] + outer_upper[2c+1] sin(rho) on [outer_rho[c], outer_rho[c+1]],
-  // the lower side mirrored.
-  std::vector<double> outer_rho;
-  std::vector<double> outer_upper, outer_lower;  // (cells, 2)
-  std::vector<int32_t> outer_kind, outer_status;
+  // the config's fit.dominate is outer (else empty).
+  CellSet outer;
   long outer_evaluations = 0;
 };
 
@@ -68,9 +60,6 @@ struct SweepResult {
   std::string git_commit;            // read from a sweep file: the build that wrote it
   std::vector<TaskResult> tasks;     // size objects x contacts x classes
 };
-
-// Fills r's cell fields from its point solves on `rho` (thread-safe).
-void certify_task(const mechanics::SupportSet& set, const std::vector<double>& rho, double tolerance, TaskResult& r);
 
 // Fills r's outer fields (thread-safe): outer cells on the sample grid
 // `samples` (every factor-th dense node), searches started from the dense

@@ -12,14 +12,14 @@
 
 namespace pullbounds::table {
 
-// A task's certified cells (rho_cells, cell_upper, cell_lower, cell_kind,
-// cell_status) under `node`: the same datasets in sweep files and tables.
-void write_cells(const h5::Node& node, const sweep::TaskResult& r);
-// The outer cells (schema 2.2), when r has them; nothing otherwise.
-void write_outer_cells(const h5::Node& node, const sweep::TaskResult& r);
-
+// Cells are written and read by the one codec of tables and sweep files
+// (pullbounds_internal/cell_set_io.h): the same datasets in both.
 void write_sweep(const config::Config& config, const sweep::SweepResult& result, const std::string& path);
-// Reads a sweep file; `config_sha256_out` receives the config hash it was made from.
-sweep::SweepResult read_sweep(const std::string& path, std::string* config_sha256_out = nullptr);
+// Reads a sweep file made from `config` (its digest, then its config_sha256
+// against the config's text: a file of another config throws
+// std::runtime_error "PATH: config_sha256 differs from CONFIG (made from
+// another config: rerun the sweep)"); every dataset checked on the way in
+// (the cell codec's rules, lengths against rho_dense).
+sweep::SweepResult read_sweep(const std::string& path, const config::Config& config);
 
 }  // namespace pullbounds::table

@@ -162,8 +162,8 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
       continue;
     }
     for (size_t j = 0; j < k.omega_lo.size(); ++j) samples.push_back({g, static_cast<long>(j)});
-    for (size_t c = 0; c + 1 < k.cell_rho.size(); ++c)
-      if (k.cell_status[c] == 0) cells.push_back({g, static_cast<long>(c)});
+    for (size_t c = 0; c < k.cells.size(); ++c)
+      if (k.cells.certified(c)) cells.push_back({g, static_cast<long>(c)});
   }
   samples = choose(std::move(samples), options.samples, rng);
   cells = choose(std::move(cells), options.cells, rng);
@@ -186,9 +186,9 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
         const size_t j = static_cast<size_t>(it.index);
         const double rho = c.rho[j];
         const solve::BoundResult b = fast.solve(g.set, rho);
-        const bool stored_ok = k.status[j] == 0;
+        const bool stored_ok = k.status[j] == BoundStatus::Ok;
         if ((b.status == solve::BoundStatus::Ok) != stored_ok) {
-          out.problem(where(g) + "/status[" + std::to_string(j) + "]: stored " + std::to_string(k.status[j]) +
+          out.problem(where(g) + "/status[" + std::to_string(j) + "]: stored " + to_string(k.status[j]) +
                       ", recomputed " + solve::to_string(b.status));
           return;
         }
@@ -222,7 +222,7 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
           std::uniform_real_distribution<double> u(0.0, 1.0);
         const BoundCurves& k = *g.curves;
         const size_t c = static_cast<size_t>(it.index);
-        const double a = k.cell_rho[c], b = k.cell_rho[c + 1];
+        const double a = k.cells.rho[c], b = k.cells.rho[c + 1];
         std::vector<double> probes{a, b};
         for (int p = 0; p < options.probes_per_cell; ++p) probes.push_back(a + u(local) * (b - a));
         for (double rho : probes) {
@@ -234,8 +234,8 @@ RecomputeReport recompute_table(const Table& table, const std::string& path, con
             continue;
           }
           const double s = std::sin(rho);
-          const double up = k.cell_upper[2 * c] + k.cell_upper[2 * c + 1] * s;
-          const double lo = k.cell_lower[2 * c] + k.cell_lower[2 * c + 1] * s;
+          const double up = k.cells.line_at(BoundSide::Upper, c, s);
+          const double lo = k.cells.line_at(BoundSide::Lower, c, s);
           double excess = std::max(r.omega_hi - up, lo - r.omega_lo);
           if (excess > slack(tol, std::max(std::abs(up), std::abs(lo)))) {
             // The point solve may be looser than the truth (a valid end further

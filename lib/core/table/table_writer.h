@@ -1,13 +1,11 @@
 #pragma once
-// The fit + write stage: Fourier fits for every (object, contact, class,
-// bound) of a complete sweep, then the versioned table (tables/SCHEMA.md),
-// written atomically. Fits run in parallel (OpenMP); each writes its own slot,
-// so the table is bit-identical at any thread count.
-//
-// Fails (throws std::runtime_error naming object/contact/class/bound) when a
-// conservative fit is unsafe on the check grid after widening.
+// The table: a complete sweep and its fits (fit/sweep_fits.h) as the
+// versioned HDF5 table of tables/SCHEMA.md, written atomically (nothing at
+// `path` unless the whole table was written). The same inputs always give
+// the same bytes.
 
 #include "config/config.h"
+#include "fit/sweep_fits.h"
 #include "model/object_model.h"
 #include "sweep/sweep.h"
 
@@ -16,18 +14,9 @@
 
 namespace pullbounds::table {
 
-struct TableSummary {
-  int curves = 0;
-  int infeasible_curves = 0;        // (contact, class) pairs whose class is empty, x2 bounds
-  int over_tolerance = 0;           // fits whose check error exceeds fit.tolerance at max_order
-  double worst_error_check = 0.0;   // rad/m
-  int max_order_used = 0;
-};
-
-// `progress` (optional) is called from one thread at a time with (tasks
-// fitted, tasks).
-TableSummary write_table(const config::Config& config, const std::vector<model::ObjectModel>& models,
-                         const sweep::SweepResult& sweep, const std::string& path, int threads,
-                         const sweep::Progress& progress = {});
+// Throws std::invalid_argument when the fits, the sweep and the config
+// differ in their task count; I/O errors as std::runtime_error naming `path`.
+void write_table(const config::Config& config, const std::vector<model::ObjectModel>& models,
+                 const sweep::SweepResult& sweep, const fit::SweepFits& fits, const std::string& path);
 
 }  // namespace pullbounds::table

@@ -100,18 +100,17 @@ double series_curvature_bound(const FourierSeries& f) {
   return m + 0.25 * (std::abs(f.kink_zero) + std::abs(f.kink_pi));
 }
 
-DominationReport check_domination(const FourierSeries& f, BoundSide side, const CellTable& cells,
+DominationReport check_domination(const FourierSeries& f, BoundSide side, const CellSet& cells,
                                   const DominationOptions& options) {
-  const auto& rho = *cells.rho;
-  const auto& cert = *cells.cert;
-  const auto& status = *cells.status;
-  if (rho.size() < 2 || cert.size() != 2 * (rho.size() - 1) || status.size() != rho.size() - 1)
+  const auto& rho = cells.rho;
+  const auto& cert = cells.side(side);
+  if (cells.empty() || !cells.shape_error().empty())
     throw std::invalid_argument("check_domination: cell arrays do not match in size");
   DominationReport rep;
   rep.min_margin = std::numeric_limits<double>::infinity();
   const double M2f = series_curvature_bound(f);
   for (size_t c = 0; c + 1 < rho.size(); ++c) {
-    if (status[c] != 0) continue;
+    if (!cells.certified(c)) continue;
     const double a = rho[c], b = rho[c + 1];
     if (!(b > a) || kink_inside(a, b)) throw std::invalid_argument("check_domination: a cell is empty or holds a kink");
     Checker ck{f, side, cert[2 * c], cert[2 * c + 1], M2f + std::abs(cert[2 * c + 1]), options.slack,

@@ -18,14 +18,12 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 }  // namespace
 
-CellEnvelope::CellEnvelope(const std::vector<double>& rho, const std::vector<double>& cert,
-                           const std::vector<int32_t>& status, Side side)
-    : side_(side) {
+CellEnvelope::CellEnvelope(const CellSet& cells, Side side) : side_(side) {
+  const std::vector<double>& rho = cells.rho;
+  const std::vector<double>& cert = cells.side(side);
   const size_t n = rho.size() < 2 ? 0 : rho.size() - 1;
   if (n == 0 || n > kMaxCells) throw std::invalid_argument("cell envelope: need 1.." + std::to_string(kMaxCells) + " cells");
-  if (cert.size() != 2 * n || status.size() != n)
-    throw std::invalid_argument("cell envelope: " + std::to_string(n) + " cells need " + std::to_string(2 * n) +
-                                " coefficients and " + std::to_string(n) + " statuses");
+  if (const std::string e = cells.shape_error(); !e.empty()) throw std::invalid_argument("cell envelope: " + e);
   for (size_t j = 0; j <= n; ++j)
     if (!std::isfinite(rho[j]) || (j > 0 && !(rho[j] > rho[j - 1])))
       throw std::invalid_argument("cell envelope: the cell grid must be finite and strictly increasing");
@@ -33,8 +31,7 @@ CellEnvelope::CellEnvelope(const std::vector<double>& rho, const std::vector<dou
     throw std::invalid_argument("cell envelope: the cell grid must span [-pi, pi]");
   for (double v : cert)
     if (!std::isfinite(v)) throw std::invalid_argument("cell envelope: non-finite cell coefficient");
-  for (int32_t s : status)
-    if (s != 0) return;  // an uncertified cell: no envelope (empty)
+  if (!cells.all_certified()) return;  // an uncertified cell: no envelope (empty)
   const double sigma = side == Side::Upper ? 1.0 : -1.0;
   // Each cell's certificate at its two ends, and V_j: the stricter
   // (sigma-larger) of the two cells' at node j (the end nodes are one node).
@@ -96,12 +93,10 @@ double CellEnvelope::value(double rho) const {
 
 CellEnvelopes proven_envelopes(const BoundCurves& curves, CellEnvelope::Side side) {
   CellEnvelopes e;
-  if (curves.cell_rho.empty()) return e;  // schema 1.x: no cells
-  const bool upper = side == CellEnvelope::Side::Upper;
-  e.inner = CellEnvelope(curves.cell_rho, upper ? curves.cell_upper : curves.cell_lower, curves.cell_status, side);
-  if (curves.dominates == "outer") {
-    e.outer = CellEnvelope(curves.outer_cell_rho, upper ? curves.outer_cell_upper : curves.outer_cell_lower,
-                           curves.outer_cell_status, side);
+  if (curves.cells.empty()) return e;  // schema 1.x: no cells
+  e.inner = CellEnvelope(curves.cells, side);
+  if (curves.dominates == Dominates::Outer) {
+    e.outer = CellEnvelope(curves.outer_cells, side);
     // The cell bound must hold for the continuous object too: without the
     // outer envelope the inner one alone does not, so neither is used.
     if (e.outer.empty()) e.inner = CellEnvelope();

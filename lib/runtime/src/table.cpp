@@ -3,6 +3,7 @@
 
 #include "pullbounds/cell_domination.h"
 #include "pullbounds/table_schema.h"
+#include "pullbounds_internal/cell_set_io.h"
 #include "pullbounds_internal/h5io.h"
 #include "pullbounds_internal/sha256.h"
 #include "pullbounds_internal/table_digest.h"
@@ -36,26 +37,27 @@ double sample_slack(double omega) { return kSampleSlack * (1.0 + std::abs(omega)
 // inside their cells, fits on the safe side of their own samples.
 void check_group_invariants(const h5::Node& kn, const ContactEntry& c, const BoundCurves& b) {
   for (size_t j = 0; j < b.status.size(); ++j) {
-    const int32_t s = b.status[j];
-    if (b.feasible ? s != 0 : s != 1)
-      fail(kn.where(schema::kStatus), "status[" + std::to_string(j) + "] = " + std::to_string(s) +
+    const BoundStatus s = b.status[j];
+    if (b.feasible ? s != BoundStatus::Ok : s != BoundStatus::InfeasibleClass)
+      fail(kn.where(schema::kStatus), "status[" + std::to_string(j) + "] = " + std::to_string(static_cast<int32_t>(s)) +
                                           (b.feasible ? ": a feasible class has every sample solved (status 0)"
                                                       : ": an empty class (feasible = 0) has status 1 everywhere"));
   }
   if (!b.feasible) return;
-  for (size_t k = 0; k < b.cell_status.size(); ++k)
-    if (b.cell_status[k] != 0)
+  const CellSet& cells = b.cells;
+  for (size_t k = 0; k < cells.size(); ++k)
+    if (!cells.certified(k))
       fail(kn.where(schema::kCellStatus), "cell " + std::to_string(k) + " has status " +
-                                              std::to_string(b.cell_status[k]) + " in a feasible class");
-  if (!(std::abs(b.cell_rho.front() - c.rho.front()) <= kRhoSlack && std::abs(b.cell_rho.back() - c.rho.back()) <= kRhoSlack))
+                                              std::to_string(static_cast<int32_t>(cells.status[k])) + " in a feasible class");
+  if (!(std::abs(cells.rho.front() - c.rho.front()) <= kRhoSlack && std::abs(cells.rho.back() - c.rho.back()) <= kRhoSlack))
     fail(kn.where(schema::kRhoCells), "the cells do not span the samples' rho range");
   size_t cell = 0;
   for (size_t j = 0; j < c.rho.size(); ++j) {
     const double r = c.rho[j];
-    while (cell + 2 < b.cell_rho.size() && b.cell_rho[cell + 1] < r) ++cell;
+    while (cell + 2 < cells.rho.size() && cells.rho[cell + 1] < r) ++cell;
     const double s = std::sin(r);
-    const double up = b.cell_upper[2 * cell] + b.cell_upper[2 * cell + 1] * s;
-    const double lo = b.cell_lower[2 * cell] + b.cell_lower[2 * cell + 1] * s;
+    const double up = cells.line_at(BoundSide::Upper, cell, s);
+    const double lo = cells.line_at(BoundSide::Lower, cell, s);
     const double hi = b.omega_hi[j], low = b.omega_lo[j];
     if (hi < low - sample_slack(low))
       fail(kn.where(schema::kOmegaHi), "sample " + std::to_string(j) + ": omega_hi below omega_lo");
@@ -77,20 +79,7 @@ void check_children(const h5::Node& node, const std::vector<std::string>& allowe
 }
 
 std::vector<double> finite_doubles(const h5::Node& n, const std::string& name, size_t rows, size_t cols) {
-  std::vector<hsize_t> dims;
-  std::vector<double> v = h5::read_doubles(n, name, &dims);
-  const bool shape_ok = cols == 0 ? (dims.size() == 1 && (rows == 0 || dims[0] == rows))
-                                  : (dims.size() == 2 && dims[1] == cols && (rows == 0 || dims[0] == rows));
-  if (!shape_ok) {
-    std::ostringstream os;
-    os << "wrong shape (";
-    for (size_t i = 0; i < dims.size(); ++i) os << (i ? ", " : "") << dims[i];
-    os << "), expected (" << (rows ? std::to_string(rows) : std::string("N")) << (cols ? ", " + std::to_string(cols) : "") << ")";
-    fail(n.where(name), os.str());
-  }
-  for (size_t i = 0; i < v.size(); ++i)
-    if (!std::isfinite(v[i])) fail(n.where(name), "element " + std::to_string(i) + " is not finite");
-  return v;
+  return h5::read_finite_doubles(n, name, rows, cols);
 }
 
 std::vector<Point2> points(const std::vector<double>& flat) {
@@ -99,7 +88,7 @@ std::vector<Point2> points(const std::vector<double>& flat) {
   return out;
 }
 
-FourierSeries read_series(const h5::Node& n, const std::string& name, std::string& method, double& err) {
+FourierSeries read_series(const h5::Node& n, const std::string& name, FitMethod& method, double& err) {
   h5::Handle g = h5::open_group(n, name);
   const h5::Node gn{g.id(), n.file, n.path + "/" + name};
   check_children(gn, {schema::kCoeffA, schema::kCoeffB});
@@ -115,28 +104,13 @@ FourierSeries read_series(const h5::Node& n, const std::string& name, std::strin
     *value = h5::read_attr_double(gn, attr);
     if (!std::isfinite(*value)) fail(gn.where(std::string("@") + attr), "is not finite");
   }
-  method = h5::read_attr_string(gn, schema::kAttrFitMethod);
+  try {
+    method = parse_fit_method(h5::read_attr_string(gn, schema::kAttrFitMethod));
+  } catch (const std::invalid_argument& e) {
+    fail(gn.where(std::string("@") + schema::kAttrFitMethod), e.what());
+  }
   err = h5::read_attr_double(gn, schema::kAttrErrorCheck);
   return s;
-}
-
-// One set of cells (the certified ones, or the outer ones of schema 2.2): a
-// strictly increasing grid of >= 2 nodes, finite (C, 2) certificates and one
-// status per cell.
-struct CellNames {
-  const char *rho, *upper, *lower, *status;
-};
-void read_cells(const h5::Node& kn, const CellNames& names, std::vector<double>& rho, std::vector<double>& upper,
-                std::vector<double>& lower, std::vector<int32_t>& status) {
-  rho = finite_doubles(kn, names.rho, 0, 0);
-  if (rho.size() < 2) fail(kn.where(names.rho), "needs at least two nodes");
-  for (size_t i = 0; i + 1 < rho.size(); ++i)
-    if (!(rho[i + 1] > rho[i])) fail(kn.where(names.rho), "must increase strictly");
-  const size_t n = rho.size() - 1;
-  upper = finite_doubles(kn, names.upper, n, 2);
-  lower = finite_doubles(kn, names.lower, n, 2);
-  status = h5::read_ints(kn, names.status);
-  if (status.size() != n) fail(kn.where(names.status), std::string("does not match ") + names.rho);
 }
 
 // The semantics that are cheap to prove (docs/theory.md §11): fits on the safe side of
@@ -148,14 +122,11 @@ void verify_curves(const h5::Node& kn, const BoundCurves& b) {
   DominationOptions o;
   o.slack = kDominationSlack * scale;
   o.max_failures = 1;
-  const bool outer = b.dominates == schema::kDominatesOuter;
+  const bool outer = b.dominates == Dominates::Outer;
   for (int pass = 0; pass < (outer ? 4 : 2); ++pass) {
     const bool up = pass % 2 == 0, outer_pass = pass >= 2;
-    const CellTable cells = outer_pass
-                                ? CellTable{&b.outer_cell_rho, up ? &b.outer_cell_upper : &b.outer_cell_lower,
-                                            &b.outer_cell_status}
-                                : CellTable{&b.cell_rho, up ? &b.cell_upper : &b.cell_lower, &b.cell_status};
-    const DominationReport rep = check_domination(up ? b.upper : b.lower, up ? BoundSide::Upper : BoundSide::Lower, cells, o);
+    const DominationReport rep = check_domination(up ? b.upper : b.lower, up ? BoundSide::Upper : BoundSide::Lower,
+                                                  outer_pass ? b.outer_cells : b.cells, o);
     if (!rep.ok) {
       std::ostringstream os;
       os.precision(17);
@@ -289,36 +260,38 @@ Table Table::open(const std::string& path) {
           if (feasible != 0 && feasible != 1)
             fail(kn.where(std::string("@") + schema::kAttrFeasible), "is " + std::to_string(feasible) + ": must be 0 or 1");
           b.feasible = feasible == 1;
-          b.status = h5::read_ints(kn, schema::kStatus);
-          if (b.status.size() != c.rho.size()) fail(kn.where(schema::kStatus), "does not match rho in length");
+          b.status = h5::read_statuses(kn, schema::kStatus, c.rho.size());
           b.n_points = static_cast<int>(h5::read_attr_int(kn, schema::kAttrNPoints));
-          read_cells(kn, {schema::kRhoCells, schema::kCellUpper, schema::kCellLower, schema::kCellStatus}, b.cell_rho,
-                     b.cell_upper, b.cell_lower, b.cell_status);
+          b.cells = h5::read_cell_set(kn, h5::kInnerCellNames);
           if (t.schema_minor_ >= 2) {
             // Required from 2.2 on: never a default.
             if (!h5::has_attr(kn, schema::kAttrDominates))
               fail(kn.where(std::string("@") + schema::kAttrDominates), "required attribute is missing");
-            b.dominates = h5::read_attr_string(kn, schema::kAttrDominates);
-            if (b.dominates != schema::kDominatesInner && b.dominates != schema::kDominatesOuter)
-              fail(kn.where(std::string("@") + schema::kAttrDominates),
-                   "is '" + b.dominates + "': must be inner_cells or outer");
+            const std::string dominates = h5::read_attr_string(kn, schema::kAttrDominates);
+            try {
+              b.dominates = parse_dominates(dominates);
+            } catch (const std::invalid_argument&) {
+              fail(kn.where(std::string("@") + schema::kAttrDominates), "is '" + dominates + "': must be inner_cells or outer");
+            }
           }
-          if (b.dominates == schema::kDominatesOuter)
-            read_cells(kn, {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower, schema::kOuterStatus},
-                       b.outer_cell_rho, b.outer_cell_upper, b.outer_cell_lower, b.outer_cell_status);
+          if (b.dominates == Dominates::Outer) b.outer_cells = h5::read_cell_set(kn, h5::kOuterCellNames);
           {
             std::vector<std::string> allowed{schema::kOmegaLo,   schema::kOmegaHi,    schema::kStatus,
                                              schema::kRhoCells,  schema::kCellUpper,  schema::kCellLower,
                                              schema::kCellStatus, schema::kCellKind};
             if (b.feasible) allowed.insert(allowed.end(), {schema::kUpper, schema::kLower});
-            if (b.dominates == schema::kDominatesOuter)
+            if (b.dominates == Dominates::Outer)
               allowed.insert(allowed.end(), {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower,
                                              schema::kOuterStatus, schema::kOuterKind});
             check_children(kn, allowed);
           }
           if (b.feasible) {
+            FitMethod lower_method = FitMethod::Conservative;
             b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
-            b.lower = read_series(kn, schema::kLower, b.fit_method, b.max_error_check_lower);
+            b.lower = read_series(kn, schema::kLower, lower_method, b.max_error_check_lower);
+            if (lower_method != b.fit_method)
+              fail(kn.where(schema::kLower), std::string("@method is ") + to_string(lower_method) + ", the upper fit's " +
+                                                 to_string(b.fit_method) + ": one method per class");
             verify_curves(kn, b);
           }
           check_group_invariants(kn, c, b);

@@ -45,9 +45,9 @@ struct Differ {
   // (refinement): on the merged grid every piece lies in one cell of each
   // table, and both bounds are compared at the piece's ends and middle. A
   // cell certified in one table only is a structural difference.
-  void cells(const std::string& where, const std::vector<double>& ra, const std::vector<double>& ca,
-             const std::vector<int32_t>& sa, const std::vector<double>& rb, const std::vector<double>& cb,
-             const std::vector<int32_t>& sb) {
+  void cells(const std::string& where, const CellSet& a, const CellSet& b, BoundSide side) {
+    const std::vector<double>& ra = a.rho;
+    const std::vector<double>& rb = b.rho;
     if (ra.size() < 2 || rb.size() < 2) {
       if (ra.size() != rb.size()) structural(where + ": certified cells in one table only");
       return;
@@ -62,16 +62,16 @@ struct Differ {
       const double lo = merged[m], hi = merged[m + 1];
       while (ia + 2 < ra.size() && ra[ia + 1] <= lo) ++ia;
       while (ib + 2 < rb.size() && rb[ib + 1] <= lo) ++ib;
-      if ((sa[ia] == 0) != (sb[ib] == 0)) {
+      if (a.certified(ia) != b.certified(ib)) {
         structural(where + ": cell at rho " + std::to_string(lo) + " certified in one table only");
         continue;
       }
-      if (sa[ia] != 0) continue;
+      if (!a.certified(ia)) continue;
       for (double r : {lo, 0.5 * (lo + hi), hi}) {
         char buf[64];
         std::snprintf(buf, sizeof buf, "(rho = %.6f)", r);
         const double s = std::sin(r);
-        value(where + buf, ca[2 * ia] + ca[2 * ia + 1] * s, cb[2 * ib] + cb[2 * ib + 1] * s);
+        value(where + buf, a.line_at(side, ia, s), b.line_at(side, ib, s));
       }
     }
   }
@@ -115,21 +115,20 @@ TableDiffReport diff_tables(const Table& a, const Table& b, double tolerance, si
           continue;
         }
         if (ka.dominates != kb->dominates) {
-          d.structural(where + ": the fits dominate " + ka.dominates + " in one table, " + kb->dominates + " in the other");
+          d.structural(where + ": the fits dominate " + to_string(ka.dominates) + " in one table, " +
+                       to_string(kb->dominates) + " in the other");
           continue;
         }
-        if (ka.outer_cell_rho != kb->outer_cell_rho) {
+        if (ka.outer_cells.rho != kb->outer_cells.rho) {
           d.structural(where + "/outer_rho_cells: outer cell grids differ");
           continue;
         }
-        if (!ka.outer_cell_rho.empty()) {
-          d.series(where + "/outer_upper", ka.outer_cell_upper, kb->outer_cell_upper, nullptr);
-          d.series(where + "/outer_lower", ka.outer_cell_lower, kb->outer_cell_lower, nullptr);
+        if (!ka.outer_cells.empty()) {
+          d.series(where + "/outer_upper", ka.outer_cells.upper, kb->outer_cells.upper, nullptr);
+          d.series(where + "/outer_lower", ka.outer_cells.lower, kb->outer_cells.lower, nullptr);
         }
-        d.cells(where + "/cell_upper", ka.cell_rho, ka.cell_upper, ka.cell_status, kb->cell_rho, kb->cell_upper,
-                kb->cell_status);
-        d.cells(where + "/cell_lower", ka.cell_rho, ka.cell_lower, ka.cell_status, kb->cell_rho, kb->cell_lower,
-                kb->cell_status);
+        d.cells(where + "/cell_upper", ka.cells, kb->cells, BoundSide::Upper);
+        d.cells(where + "/cell_lower", ka.cells, kb->cells, BoundSide::Lower);
         d.series(where + "/omega_lo", ka.omega_lo, kb->omega_lo, &ca.rho);
         d.series(where + "/omega_hi", ka.omega_hi, kb->omega_hi, &ca.rho);
         if (ka.feasible) {

@@ -29,6 +29,7 @@
 /// Pure functions: thread-safe.
 
 #include "pullbounds/bound_side.h"
+#include "pullbounds/cell_set.h"
 #include "pullbounds/fourier.h"
 
 #include <cstdint>
@@ -41,14 +42,6 @@ namespace pullbounds {
 
 /// M2 above.
 double series_curvature_bound(const FourierSeries& f);
-
-/// Cells: rho_cells (C + 1) increasing; cert (C, 2) row-major (k0, k1); status
-/// (C,) with 0 = certified (other cells are skipped: no claim is made there).
-struct CellTable {
-  const std::vector<double>* rho = nullptr;
-  const std::vector<double>* cert = nullptr;
-  const std::vector<int32_t>* status = nullptr;
-};
 
 struct DominationFailure {
   double rho_lo = 0, rho_hi = 0;  ///< the leaf interval that could not be proven
@@ -68,7 +61,11 @@ struct DominationOptions {
   int max_failures = 64;
 };
 
-DominationReport check_domination(const FourierSeries& f, BoundSide side, const CellTable& cells,
+/// f against the certificates of `side` of every certified cell (cells of
+/// another status are skipped: no claim is made there). Throws
+/// std::invalid_argument when the cells are inconsistent
+/// (CellSet::shape_error), a cell is empty or holds a kink.
+DominationReport check_domination(const FourierSeries& f, BoundSide side, const CellSet& cells,
                                   const DominationOptions& options = {});
 
 }  // namespace pullbounds

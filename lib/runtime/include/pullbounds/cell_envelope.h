@@ -41,6 +41,7 @@
 /// Evaluation: O(1) bucket lookup plus one sin; thread-safe after construction.
 
 #include "pullbounds/table.h"
+#include "pullbounds/cell_set.h"
 #include "pullbounds/tabulated_curve.h"
 #include "pullbounds/node_grid.h"
 
@@ -56,12 +57,11 @@ class CellEnvelope {
  public:
   using Side = TabulatedCurve::Side;
   CellEnvelope() = default;  ///< empty(): no envelope
-  /// rho: the cell grid (strictly increasing, from -pi to pi within 1e-9);
-  /// cert: 2 per cell (k0, k1); status: 0 = certified. Throws
+  /// The certificates of `side` of `cells` (pullbounds/cell_set.h), whose
+  /// grid must be strictly increasing and span [-pi, pi] within 1e-9. Throws
   /// std::invalid_argument for a malformed set; a set with an uncertified cell
   /// gives an empty envelope.
-  CellEnvelope(const std::vector<double>& rho, const std::vector<double>& cert, const std::vector<int32_t>& status,
-               Side side);
+  CellEnvelope(const CellSet& cells, Side side);
 
   bool empty() const { return rho_.empty(); }
   /// The envelope at rho (any real: wrapped), moved to the safe side by its

@@ -14,6 +14,8 @@
 /// upper fit must not fall below the lower one at the samples.
 /// A loaded Table is immutable and thread-safe to read.
 
+#include "pullbounds/cell_set.h"
+#include "pullbounds/fit_method.h"
 #include "pullbounds/fourier.h"
 
 #include <stdexcept>
@@ -46,28 +48,25 @@ struct BoundCurves {
   bool feasible = false;             ///< false: the class is empty here (no fits)
   std::vector<double> omega_lo;      ///< beta samples at ContactEntry::rho, rad/m
   std::vector<double> omega_hi;      ///< alpha samples
-  std::vector<int32_t> status;       ///< per sample: 0 solved, 1 empty class (every sample of an empty class)
+  std::vector<BoundStatus> status;   ///< per sample: Ok, or InfeasibleClass at every sample of an empty class
   FourierSeries upper;               ///< alpha_hat
   FourierSeries lower;               ///< beta_hat
-  std::string fit_method;            ///< "conservative" or "least_squares"
+  FitMethod fit_method = FitMethod::Conservative;
   double max_error_check_upper = 0;  ///< rad/m, against direct solves on the check grid
   double max_error_check_lower = 0;
   int n_points = 0;
-  /// Certified cells (schema 2.0, pullbounds/cell_domination.h): on
-  /// [cell_rho[c], cell_rho[c+1]], omega_hi <= cell_upper[2c] + cell_upper[2c+1] sin(rho)
-  /// and omega_lo >= cell_lower[2c] + cell_lower[2c+1] sin(rho); cell_status 0 = certified.
-  /// open() has proven upper >= every upper cell and lower <= every lower cell on the
-  /// whole interval, so upper.value(rho) >= omega_hi(rho) at EVERY rho.
-  std::vector<double> cell_rho, cell_upper, cell_lower;
-  std::vector<int32_t> cell_status;
-  /// What the fits are proven to dominate (schema 2.2; "inner_cells" for older
-  /// tables): "outer" adds the outer cells of the continuous object (docs/theory.md §10),
+  /// Certified cells (schema 2.0, pullbounds/cell_set.h; every one certified
+  /// in a feasible class). open() has proven upper >= every upper cell and
+  /// lower <= every lower cell on the whole interval, so
+  /// upper.value(rho) >= omega_hi(rho) at EVERY rho.
+  CellSet cells;
+  /// What the fits are proven to dominate (schema 2.2; InnerCells for older
+  /// tables): Outer adds the outer cells of the continuous object (docs/theory.md §10),
   /// same form, own grid; open() has proven the fits on the safe side of those
   /// too, so the fits bound every motion of the real (continuous) object's
   /// class as well as the discrete one's.
-  std::string dominates = "inner_cells";
-  std::vector<double> outer_cell_rho, outer_cell_upper, outer_cell_lower;
-  std::vector<int32_t> outer_cell_status;
+  Dominates dominates = Dominates::InnerCells;
+  CellSet outer_cells;  ///< empty unless dominates == Outer
 };
 
 struct ContactEntry {
