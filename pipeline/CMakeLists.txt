@@ -1,7 +1,8 @@
 # One thin main per stage binary; the work lives in pullbounds::core.
-add_library(pullbounds_cli STATIC cli.cpp plan_csv.cpp)
+add_library(pullbounds_cli STATIC cli.cpp plan_csv.cpp json_output.cpp)
 target_include_directories(pullbounds_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pullbounds_cli PRIVATE pullbounds::runtime pullbounds_runtime_internal)  # --version; HDF5 error printing
+# --version, HDF5 error printing; the JSON lines of query and plan (core's result types).
+target_link_libraries(pullbounds_cli PRIVATE pullbounds::core pullbounds::runtime pullbounds_runtime_internal)
 
 # Man pages from each binary's --help and --version (help2man, from Debian:
 # tools/install_deps.sh --docs), built with the binaries when help2man is

@@ -1,6 +1,7 @@
 // pullbounds-plan: a convergent pull from a start to a goal object pose
 // (a stable interface: flags, JSON keys, CSV columns). Prints one JSON line; writes the plan as CSV.
 #include "cli.h"
+#include "json_output.h"
 #include "io/atomic_output.h"
 #include "pullbounds/planner.h"
 
@@ -34,7 +35,6 @@ const char* kUsage =
     "  deltas in [1e-9, 1e3], 1..16 radii in [1e-4, 100] m.\n"
     "  Exit 0: planned; 3: no plan inside the workspace (a result); 1: bad input; 2: usage.";
 
-std::string num(double v) { return pullbounds::cli::json_number(v, 10); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -105,26 +105,7 @@ int main(int argc, char** argv) {
       opt.contacts = {static_cast<size_t>(kk)};
     }
     const Plan plan = planner.plan(start, goal, ws, opt);
-    std::ostringstream js;
-    js << "{\"status\":\"" << to_string(plan.status) << "\",\"object\":" << cli::json_string(object) << ",\"class\":\""
-       << class_key_of(cls) << "\",\"class_key\":\"" << class_key_of(cls) << "\",\"planning_ms\":" << num(plan.milliseconds) << ",\"contacts_planned\":"
-       << plan.candidates.size();
-    if (const ContactPlan* b = plan.best()) {
-      const auto fin = b->guarantee.final_bounds();
-      const double beta = b->theta_target - goal.psi;  // theta - psi of this contact (on the target branch)
-      js << ",\"contact\":" << b->contact << ",\"cost\":" << num(b->guaranteed_cost) << ",\"predicted_cost\":" << num(b->ddp.cost) << ",\"ddp_status\":\""
-         << to_string(b->ddp.status) << "\",\"ddp_iterations\":" << b->ddp.iterations << ",\"turning_radius_m\":"
-         << num(b->radius) << ",\"dubins_word\":\"" << b->dubins_word << "\",\"length_m\":"
-         << num(b->guarantee.nodes.back().s) << ",\"theta_target\":" << num(b->theta_target)
-         << ",\"theta_interval\":[" << num(fin.lower) << "," << num(fin.upper) << "],\"psi_interval\":["
-         << num(fin.lower - beta) << "," << num(fin.upper - beta) << "],\"final_width_deg\":"
-         << num(fin.width() * 180.0 / M_PI) << ",\"final_contact\":[" << num(b->guarantee.nodes.back().x) << ","
-         << num(b->guarantee.nodes.back().y) << "]";
-    } else {
-      js << ",\"message\":" << cli::json_string(plan.message);
-    }
-    js << ",\"units\":\"m, rad\"}";
-    std::cout << js.str() << "\n";
+    std::cout << cli::to_json(plan, object, class_key_of(cls), goal) << "\n";
 
     const auto out = args.get("-o") ? args.get("-o") : args.get("--output");
     if (out) io::refuse_output_equal_to_input(*out, {args.require("--table")});

@@ -1,5 +1,6 @@
 // pullbounds-query: one bound, printed as one JSON line (a stable interface).
 #include "cli.h"
+#include "json_output.h"
 #include "config/config.h"
 #include "io/atomic_output.h"
 #include "mechanics/bound_class.h"
@@ -92,6 +93,66 @@ pullbounds::online::CopChoice cop_of(const std::string& text) {
   const auto xy = pullbounds::cli::parse_numbers(text, 2, "--cop x,y", -100.0, 100.0, "m");
   return CopChoice::at({xy[0], xy[1]});
 }
+// What is asked about: a polygon given on the command line, or a config's
+// object and contact; its support set (and the continuous object's cells
+// with --outer), the solver and tolerance a config states.
+struct Subject {
+  std::string name;
+  long contact_index = 0;  // -1: a point given by coordinates
+  pullbounds::mechanics::SupportSet set;
+  double grid_spacing = 0.0;  // h of the set, metres (for the near-contact advice)
+  std::optional<pullbounds::mechanics::OuterSet> outer_set;
+  pullbounds::solve::SolverMethod method = pullbounds::solve::SolverMethod::Fast;
+  double default_tolerance = 1e-10;
+  std::vector<std::string> inputs;  // files read (never overwritten by an output)
+};
+
+Subject select_subject(const pullbounds::cli::Args& args, const pullbounds::mechanics::BoundClass& bc, bool polygon_mode,
+                       bool outer) {
+  using namespace pullbounds;
+  Subject q;
+  std::optional<config::Config> cfg;
+  if (polygon_mode) {
+    online::ObjectOptions oo;
+    oo.grid_spacing = args.number("--grid-spacing", 1e-5, 10.0, "m", 0.004);
+    if (auto c = args.get("--cop")) oo.cop = cop_of(*c);
+    // A point: --contact-point x,y (the distinct flag), or --contact x,y as before.
+    if (args.get("--contact") && args.get("--contact-point"))
+      throw cli::UsageError("--contact and --contact-point name the same contact: give one");
+    const std::string point = args.get("--contact-point") ? *args.get("--contact-point") : args.require("--contact");
+    const auto xy = cli::parse_numbers(point, 2, "--contact-point x,y", -100.0, 100.0, "m");
+    const online::Object object(polygons_of(*args.get("--polygon")), oo);
+    q.set = object.support_set({xy[0], xy[1]}, bc);
+    q.grid_spacing = oo.grid_spacing;
+    if (outer)
+      q.outer_set = mechanics::make_outer_set(object.outline(), oo.grid_spacing, q.set.contact, q.set.cop, bc, oo.peshkin);
+    q.name = "polygon";
+    q.contact_index = -1;
+  } else {
+    q.inputs.push_back(args.require("--config"));
+    cfg = config::load_config(q.inputs.back());
+    q.method = cfg->solver.method;
+    q.default_tolerance = cfg->solver.tolerance;
+    if (args.get("--contact-point"))
+      throw cli::UsageError("--contact-point goes with --polygon; a config's contacts are chosen by index, --contact K");
+    q.name = args.require("--object");
+    const config::ObjectSpec* spec = cfg->find_object(q.name);
+    if (!spec) {
+      std::string names;
+      for (size_t i = 0; i < cfg->objects.size() && i < 20; ++i) names += (i ? ", " : "") + cfg->objects[i].name;
+      if (cfg->objects.size() > 20) names += ", ... (" + std::to_string(cfg->objects.size()) + " in all)";
+      throw cli::UsageError("--object '" + q.name + "': no such object in " + cfg->path + " (has: " + names + ")");
+    }
+    q.contact_index = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
+    const model::ObjectModel m = model::build_model(*spec);
+    q.set = m.support_set(static_cast<size_t>(q.contact_index), bc);
+    q.grid_spacing = spec->grid_spacing;
+    if (outer)
+      q.outer_set = mechanics::make_outer_set(spec->outline, spec->grid_spacing, q.set.contact, q.set.cop, bc, spec->peshkin);
+  }
+  return q;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -113,55 +174,17 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw cli::UsageError(std::string("--class ") + e.what());
     }
-    solve::SolverMethod method = solve::SolverMethod::Fast;
-    double default_tolerance = 1e-10;
-    std::vector<std::string> inputs;
-    std::string name;
-    long k = 0;
-    mechanics::SupportSet set;
-    double grid_spacing = 0.0;  // h of the set, metres (for the near-contact advice)
-    std::optional<mechanics::OuterSet> outer_set;
     const bool outer = args.has("--outer");
     if (!outer && args.get("--outer-tolerance")) throw cli::UsageError("--outer-tolerance goes with --outer");
-    std::optional<config::Config> cfg;
-    if (polygon_mode) {
-      online::ObjectOptions oo;
-      oo.grid_spacing = args.number("--grid-spacing", 1e-5, 10.0, "m", 0.004);
-      if (auto c = args.get("--cop")) oo.cop = cop_of(*c);
-      // A point: --contact-point x,y (the distinct flag), or --contact x,y as before.
-      if (args.get("--contact") && args.get("--contact-point"))
-        throw cli::UsageError("--contact and --contact-point name the same contact: give one");
-      const std::string point = args.get("--contact-point") ? *args.get("--contact-point") : args.require("--contact");
-      const auto xy = cli::parse_numbers(point, 2, "--contact-point x,y", -100.0, 100.0, "m");
-      const online::Object object(polygons_of(*args.get("--polygon")), oo);
-      set = object.support_set({xy[0], xy[1]}, bc);
-      grid_spacing = oo.grid_spacing;
-      if (outer)
-        outer_set = mechanics::make_outer_set(object.outline(), oo.grid_spacing, set.contact, set.cop, bc, oo.peshkin);
-      name = "polygon";
-      k = -1;
-    } else {
-      inputs.push_back(args.require("--config"));
-      cfg = config::load_config(inputs.back());
-      method = cfg->solver.method;
-      default_tolerance = cfg->solver.tolerance;
-      if (args.get("--contact-point"))
-        throw cli::UsageError("--contact-point goes with --polygon; a config's contacts are chosen by index, --contact K");
-      name = args.require("--object");
-      const config::ObjectSpec* spec = cfg->find_object(name);
-      if (!spec) {
-        std::string names;
-        for (size_t i = 0; i < cfg->objects.size() && i < 20; ++i) names += (i ? ", " : "") + cfg->objects[i].name;
-        if (cfg->objects.size() > 20) names += ", ... (" + std::to_string(cfg->objects.size()) + " in all)";
-        throw cli::UsageError("--object '" + name + "': no such object in " + cfg->path + " (has: " + names + ")");
-      }
-      k = args.integer("--contact", 0, static_cast<long>(spec->contacts.size()) - 1);
-      const model::ObjectModel m = model::build_model(*spec);
-      set = m.support_set(static_cast<size_t>(k), bc);
-      grid_spacing = spec->grid_spacing;
-      if (outer)
-        outer_set = mechanics::make_outer_set(spec->outline, spec->grid_spacing, set.contact, set.cop, bc, spec->peshkin);
-    }
+    Subject subject = select_subject(args, bc, polygon_mode, outer);
+    const std::string& name = subject.name;
+    const long k = subject.contact_index;
+    const mechanics::SupportSet& set = subject.set;
+    const double grid_spacing = subject.grid_spacing;
+    const std::optional<mechanics::OuterSet>& outer_set = subject.outer_set;
+    solve::SolverMethod method = subject.method;
+    const double default_tolerance = subject.default_tolerance;
+    const std::vector<std::string>& inputs = subject.inputs;
     if (const std::string advice = mechanics::near_contact_advice((set.cop - set.contact).norm(), grid_spacing);
         !advice.empty())
       cli::print_advisories("pullbounds-query", {advice});
@@ -198,7 +221,7 @@ int main(int argc, char** argv) {
       // Start the outer searches at the inner bounds (inside the continuous
       // interval for exact and Peshkin); any start gives a valid result.
       const bool ok = results[j].status == solve::BoundStatus::Ok;
-      const double rho = std::remainder(rhos[j], 2.0 * M_PI);
+      const double rho = std::remainder(rhos[j], 2.0 * kPi);
       outers[j] = outer_solver->solve(*outer_set, rho, rho, ok ? results[j].omega_lo : 0.0,
                                       ok ? results[j].omega_hi : 0.0);
       outer_seconds[j] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -239,28 +262,17 @@ int main(int argc, char** argv) {
       failed = failed || r.status == solve::BoundStatus::Failed ||
                (outer && outers[j].status == solve::BoundStatus::Failed);
       if (csv) continue;
-      const bool ok = r.status == solve::BoundStatus::Ok;
-      std::ostringstream js;
-      js << "{\"object\":" << cli::json_string(name) << ",\"contact_index\":" << (k >= 0 ? std::to_string(k) : "null")
-         << ",\"class\":\"" << bc.to_string() << "\",\"class_key\":\"" << bc.key() << "\",\"rho\":" << num(rhos[j]) << ",\"solver\":\""
-         << solve::to_string(method) << "\",\"status\":\"" << solve::to_string(r.status)
-         << "\",\"omega_lo\":" << (ok ? num(r.omega_lo) : "null") << ",\"omega_hi\":" << (ok ? num(r.omega_hi) : "null")
-         << ",\"units\":\"rad/m\"" << ",\"n_points\":" << set.points.size() << ",\"cop\":[" << num(set.cop.x())
-         << "," << num(set.cop.y()) << "],\"contact\":[" << num(set.contact.x()) << "," << num(set.contact.y())
-         << "],\"tolerance\":" << num(tol) << ",\"evaluations\":" << r.evaluations << ",\"proven\":" << (r.proven ? "true" : "false") << ",\"cover_lps\":" << r.cover_lps << ",\"cover_certified\":" << r.cover_certified << ",\"cover_moves\":" << r.cover_moves
-         << ",\"seconds\":" << num(seconds[j]);
-      if (!r.message.empty()) js << ",\"message\":" << cli::json_string(r.message);
-      if (outer) {
-        const solve::OuterResult& o = outers[j];
-        js << ",\"outer_status\":\"" << solve::to_string(o.status) << "\",\"outer_lo\":"
-           << (o.usable() ? num(o.outer_lo) : "null") << ",\"outer_hi\":" << (o.usable() ? num(o.outer_hi) : "null")
-           << ",\"outer_cells\":" << outer_set->size() << ",\"outer_grid_spacing\":" << num(outer_set->side)
-           << ",\"outer_tolerance\":" << num(outer_options.tolerance) << ",\"outer_evaluations\":" << o.evaluations
-           << ",\"outer_leaves\":" << o.leaves << ",\"outer_seconds\":" << num(outer_seconds[j]);
-        if (!o.message.empty()) js << ",\"outer_message\":" << cli::json_string(o.message);
-      }
-      js << "}";
-      std::cout << js.str() << "\n";
+      cli::BoundQuery q;
+      q.object = name;
+      q.contact_index = k;
+      q.bound_class = bc;
+      q.rho = rhos[j];
+      q.method = method;
+      q.tolerance = tol;
+      q.seconds = seconds[j];
+      std::optional<cli::OuterQuery> o;
+      if (outer) o = cli::OuterQuery{outers[j], outer_set->size(), outer_set->side, outer_options.tolerance, outer_seconds[j]};
+      std::cout << cli::to_json(q, set, r, o) << "\n";
     }
     std::cout.flush();
     return failed ? 1 : 0;

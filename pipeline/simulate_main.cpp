@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
                  "pullbounds-simulate %s contact %ld %s %s: %zu segments, %.4f m, final theta %.6f in [%.6f, %.6f] "
                  "rad (width %.3f deg), %d of %zu nodes outside the bounds by > 1e-6 rad (worst excess %.3g rad)\n",
                  object.name.c_str(), k, curves.class_key.c_str(), spec.to_string().c_str(), path.size(),
-                 truth.back().s, truth.back().theta, fin.lower, fin.upper, fin.width() * 180.0 / M_PI, outside,
+                 truth.back().s, truth.back().theta, fin.lower, fin.upper, fin.width() * 180.0 / kPi, outside,
                  truth.size(), worst);
     if (plan) {
       // The plan's guaranteed bounds were propagated by the planner from the

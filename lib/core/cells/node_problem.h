@@ -5,6 +5,7 @@
 // Internal to lib/core/cells.
 
 #include "pullbounds/bound_side.h"
+#include "geometry/outward_rounding.h"
 #include "cells/cell_detail.h"
 #include "mechanics/moment.h"
 #include "mechanics/moment_curvature.h"
@@ -224,7 +225,7 @@ class NodeProblem {
         const Vec2 at(theta0 == 0.0 ? R : -R, 0.0);
         column(at, -Rmax - kCellRoundoff);
         column(at, Rmin - kCellRoundoff);
-        range = cop_range_ + std::min(1.0, 2.0 * set_->mass_cap) * std::abs(Ra - Rb) * (1.0 + 1e-15);
+        range = cop_range_ + geometry::up(std::min(1.0, 2.0 * set_->mass_cap) * std::abs(Ra - Rb), geometry::kFewOps);
       } else {
         const double half = 0.5 * (dminus_ + dplus_);
         const double mid = theta0 + 0.5 * (dminus_ - dplus_);

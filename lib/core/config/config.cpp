@@ -306,6 +306,71 @@ std::vector<double> read_rho(const Ctx& c, const Node& node) {
   return rho;
 }
 
+// `classes`: a non-empty list of distinct class spellings (mechanics/bound_class.h).
+std::vector<mechanics::BoundClass> read_classes(Ctx& c, const Node& classes) {
+  std::vector<mechanics::BoundClass> out;
+  if (!classes.IsDefined()) c.r.fail(classes, "classes", "required: a list such as [exact, fraction:0.5, peshkin]");
+  c.r.require_sequence(classes, "classes");
+  for (size_t i = 0; i < classes.size(); ++i) {
+    try {
+      const auto bc = mechanics::parse_bound_class(c.r.string(classes[i], idx("classes", i)));
+      for (const auto& prev : out)
+        if (prev == bc) c.r.fail(classes[i], idx("classes", i), "class listed twice");
+      out.push_back(bc);
+    } catch (const std::invalid_argument& e) {
+      c.r.fail(classes[i], idx("classes", i), e.what());
+    }
+  }
+  if (out.empty()) c.r.fail(classes, "classes", "needs at least one class");
+  return out;
+}
+
+// `solver:` (method, tolerance), validated as FastOptions validates them.
+void read_solver(Ctx& c, const Node& s, SolverOptions& solver) {
+  c.r.check_keys(s, "solver", {"method", "tolerance"});
+  if (s["method"]) {
+    try {
+      solver.method = solve::parse_solver_method(c.r.string(s["method"], "solver.method"));
+    } catch (const std::invalid_argument& e) {
+      c.r.fail(s["method"], "solver.method", e.what());
+    }
+  }
+  if (s["tolerance"]) solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
+  solve::FastOptions fast;
+  fast.tolerance = solver.tolerance;
+  fail_on_first_rule(c, s, "solver", fast.validate());
+}
+
+// `fit:`, validated as FitOptions validates them.
+void read_fit(Ctx& c, const Node& f, FitOptions& opt) {
+  c.r.check_keys(f, "fit",
+                 {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight", "dominate"});
+  if (f["method"]) {
+    try {
+      opt.method = parse_fit_method(c.r.string(f["method"], "fit.method"));
+    } catch (const std::invalid_argument& e) {
+      c.r.fail(f["method"], "fit.method", e.what());
+    }
+  }
+  if (f["dominate"]) {
+    try {
+      opt.dominate = fit::parse_dominates(c.r.string(f["dominate"], "fit.dominate"));
+    } catch (const std::invalid_argument& e) {
+      c.r.fail(f["dominate"], "fit.dominate", e.what());
+    }
+  }
+  if (f["tolerance"]) opt.tolerance = c.r.positive(f["tolerance"], "fit.tolerance");
+  if (f["min_order"]) opt.min_order = static_cast<int>(c.r.integer(f["min_order"], "fit.min_order", 0, 200));
+  if (f["max_order"]) opt.max_order = static_cast<int>(c.r.integer(f["max_order"], "fit.max_order", 0, 200));
+  if (f["check_factor"])
+    opt.check_factor = static_cast<int>(c.r.integer(f["check_factor"], "fit.check_factor", 1, 64));
+  if (f["equilibrium_weight"])
+    opt.equilibrium_weight = c.r.number(f["equilibrium_weight"], "fit.equilibrium_weight");
+  if (opt.min_order > opt.max_order)
+    c.r.fail(f["min_order"], "fit.min_order", "must be <= fit.max_order");
+  fail_on_first_rule(c, f, "fit", opt.validate());
+}
+
 }  // namespace
 
 const char* to_string(CopRule rule) {
@@ -376,62 +441,9 @@ Config parse_config(const std::string& text, const std::string& path) {
   cfg.rho = read_rho(c, root["rho"]);
 
   const Node classes = root["classes"];
-  if (!classes.IsDefined()) c.r.fail(classes, "classes", "required: a list such as [exact, fraction:0.5, peshkin]");
-  c.r.require_sequence(classes, "classes");
-  for (size_t i = 0; i < classes.size(); ++i) {
-    try {
-      const auto bc = mechanics::parse_bound_class(c.r.string(classes[i], idx("classes", i)));
-      for (const auto& prev : cfg.classes)
-        if (prev == bc) c.r.fail(classes[i], idx("classes", i), "class listed twice");
-      cfg.classes.push_back(bc);
-    } catch (const std::invalid_argument& e) {
-      c.r.fail(classes[i], idx("classes", i), e.what());
-    }
-  }
-  if (cfg.classes.empty()) c.r.fail(classes, "classes", "needs at least one class");
-
-  if (const Node s = root["solver"]) {
-    c.r.check_keys(s, "solver", {"method", "tolerance"});
-    if (s["method"]) {
-      try {
-        cfg.solver.method = solve::parse_solver_method(c.r.string(s["method"], "solver.method"));
-      } catch (const std::invalid_argument& e) {
-        c.r.fail(s["method"], "solver.method", e.what());
-      }
-    }
-    if (s["tolerance"]) cfg.solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
-    solve::FastOptions fast;
-    fast.tolerance = cfg.solver.tolerance;
-    fail_on_first_rule(c, s, "solver", fast.validate());
-  }
-  if (const Node f = root["fit"]) {
-    c.r.check_keys(f, "fit",
-                   {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight", "dominate"});
-    if (f["method"]) {
-      try {
-        cfg.fit.method = parse_fit_method(c.r.string(f["method"], "fit.method"));
-      } catch (const std::invalid_argument& e) {
-        c.r.fail(f["method"], "fit.method", e.what());
-      }
-    }
-    if (f["dominate"]) {
-      try {
-        cfg.fit.dominate = fit::parse_dominates(c.r.string(f["dominate"], "fit.dominate"));
-      } catch (const std::invalid_argument& e) {
-        c.r.fail(f["dominate"], "fit.dominate", e.what());
-      }
-    }
-    if (f["tolerance"]) cfg.fit.tolerance = c.r.positive(f["tolerance"], "fit.tolerance");
-    if (f["min_order"]) cfg.fit.min_order = static_cast<int>(c.r.integer(f["min_order"], "fit.min_order", 0, 200));
-    if (f["max_order"]) cfg.fit.max_order = static_cast<int>(c.r.integer(f["max_order"], "fit.max_order", 0, 200));
-    if (f["check_factor"])
-      cfg.fit.check_factor = static_cast<int>(c.r.integer(f["check_factor"], "fit.check_factor", 1, 64));
-    if (f["equilibrium_weight"])
-      cfg.fit.equilibrium_weight = c.r.number(f["equilibrium_weight"], "fit.equilibrium_weight");
-    if (cfg.fit.min_order > cfg.fit.max_order)
-      c.r.fail(f["min_order"], "fit.min_order", "must be <= fit.max_order");
-    fail_on_first_rule(c, f, "fit", cfg.fit.validate());
-  }
+  cfg.classes = read_classes(c, classes);
+  if (const Node s = root["solver"]) read_solver(c, s, cfg.solver);
+  if (const Node f = root["fit"]) read_fit(c, f, cfg.fit);
 
   const Node defaults = root["defaults"];
   if (defaults) c.r.check_keys(defaults, "defaults", {"grid_spacing", "cop", "contacts", "peshkin"});

@@ -124,13 +124,184 @@ void ThreeRowSimplex::cold_start(const Eigen::Vector3d& b, bool keep_bounds) {
   refactor();  // identity up to signs: never singular
 }
 
+// Pricing: d_j = c_j - pi . a_j, on raw arrays for the n real columns (the
+// hot loop, price_columns), then the three artificials and two slacks. Bland:
+// the first improving column; else Dantzig: the first attaining the largest
+// gain. Columns in `excluded` are skipped. -1 when none improves.
+int ThreeRowSimplex::price_entering(const double* cost, bool phase_one, const Eigen::Vector3d& pi, bool bland,
+                                    const std::vector<int>& excluded) {
+  int enter = -1;
+  double best = 0.0;
+  const int8_t* st = status_.data();
+  static_assert(kLower == 0 && kUpper == 1 && kBasic == 2, "price_columns' status codes");
+  double top = price_columns(cost, cols_.x, cols_.y, cols_.upper, st, n_, pi[0], pi[1], pi[2], phase_one, gain_.data());
+  if (!excluded.empty()) {
+    for (int j : excluded)
+      if (j < n_) gain_[static_cast<size_t>(j)] = 0.0;
+    top = *std::max_element(gain_.begin(), gain_.end());
+  }
+  if (bland) {
+    // Bland: the first column that improves (basic and fixed columns have gain 0).
+    const auto first = std::find_if(gain_.begin(), gain_.end(), [](double g) { return g > kOptimalityTolerance; });
+    if (first != gain_.end()) {
+      best = *first;
+      enter = static_cast<int>(first - gain_.begin());
+    }
+  } else if (top > kOptimalityTolerance) {
+    best = top;
+    enter = static_cast<int>(std::find(gain_.begin(), gain_.end(), top) - gain_.begin());
+  }
+  for (int j = n_; j < n_ + kExtra && !(bland && enter >= 0); ++j) {
+    const int8_t s = st[j];
+    if (s == kBasic || !(upper(j) > 0.0)) continue;
+    if (!excluded.empty() && std::find(excluded.begin(), excluded.end(), j) != excluded.end()) continue;
+    const double d = cost_of(j, cost, phase_one) - pi.dot(column(j));
+    const double gain = (s == kLower) ? -d : d;
+    if (gain > kOptimalityTolerance && (bland ? enter < 0 : gain > best)) {
+      best = gain;
+      enter = j;
+    }
+  }
+  return enter;
+}
+
+// Ratio test along x_B(t) = x_B - sigma t w: the step t (the entering
+// column's own bound when no basic variable blocks first: a bound flip,
+// leave = -1) and the leaving row. Strictly smaller ratio wins; on a tie
+// (within kDegenerateStep) a basis change beats a bound flip, then the larger
+// pivot (Bland: the smaller column index).
+ThreeRowSimplex::PrimalStep ThreeRowSimplex::primal_ratio_test(int enter, const Eigen::Vector3d& w, double sigma,
+                                                              bool bland) const {
+  PrimalStep step;
+  step.t = upper(enter);
+  double leave_pivot = 0.0;
+  const double wscale = std::max(1.0, w.cwiseAbs().maxCoeff());
+  for (int k = 0; k < 3; ++k) {
+    const double delta = sigma * w[k];
+    if (std::abs(delta) <= kPivotTolerance * wscale) continue;
+    const int col = basis_[k];
+    double ratio;
+    bool to_upper;
+    if (delta > 0) {
+      ratio = std::max(xb_[k], 0.0) / delta;
+      to_upper = false;
+    } else {
+      const double u = upper(col);
+      if (!std::isfinite(u)) continue;
+      ratio = std::max(u - xb_[k], 0.0) / -delta;
+      to_upper = true;
+    }
+    bool take = false;
+    if (ratio < step.t - kDegenerateStep)
+      take = true;
+    else if (ratio <= step.t + kDegenerateStep)
+      take = step.leave < 0 || (bland ? col < basis_[step.leave] : std::abs(delta) > leave_pivot);
+    if (take) {
+      step.t = std::min(step.t, ratio);
+      step.leave = k;
+      step.to_upper = to_upper;
+      leave_pivot = std::abs(delta);
+    }
+  }
+  return step;
+}
+
+// A bound flip of `enter` (the basis unchanged), then, in the same O(n)
+// pass, every other improving column whose full flip keeps the basic
+// variables within their bounds: pi and every reduced cost are unchanged, so
+// each is a valid improving simplex step (in class K_f many capped columns
+// change sides between neighbouring omegas).
+void ThreeRowSimplex::flip_bounds_batched(const double* cost, bool phase_one, const Eigen::Vector3d& pi, int enter) {
+  flip_bound(enter);
+  xb_ = binv_ * rhs_;
+  for (int j = 0; j < n_; ++j) {
+    const int8_t s = status_[j];
+    if (s == kBasic || j == enter) continue;
+    const double u = cols_.upper[j];
+    if (!(u > 0.0) || !std::isfinite(u)) continue;
+    const Eigen::Vector3d a = column(j);
+    const double d = cost_of(j, cost, phase_one) - pi.dot(a);
+    const double gain = (s == kLower) ? -d : d;
+    if (!(gain > kOptimalityTolerance)) continue;
+    const double sj = s == kLower ? 1.0 : -1.0;
+    const Eigen::Vector3d next = xb_ - sj * u * (binv_ * a);
+    bool fits = true;
+    for (int k = 0; k < 3 && fits; ++k)
+      fits = next[k] >= -kFeasibilityTolerance && next[k] <= upper(basis_[k]) + kFeasibilityTolerance;
+    if (!fits) continue;
+    status_[j] = s == kLower ? kUpper : kLower;
+    rhs_ -= sj * u * a;
+    xb_ = next;
+    ++iterations_;
+  }
+}
+
+// `enter` replaces basis row `row`, the leaving column going to its upper
+// bound when `to_upper`; false (and everything restored) when the new basis
+// is singular. Fail: the restored basis could not be factored again.
+ThreeRowSimplex::PivotOutcome ThreeRowSimplex::try_pivot(int enter, int row, bool to_upper) {
+  const int out = basis_[row];
+  const int8_t enter_status = status_[enter];
+  const Eigen::Vector3d rhs_before = rhs_;
+  if (status_[enter] == kUpper) rhs_ += upper(enter) * column(enter);
+  status_[enter] = kBasic;
+  basis_[row] = enter;
+  status_[out] = to_upper ? kUpper : kLower;
+  if (to_upper) rhs_ -= upper(out) * column(out);
+  if (refactor()) return PivotOutcome::Done;
+  basis_[row] = out;
+  status_[out] = kBasic;
+  status_[enter] = enter_status;
+  rhs_ = rhs_before;
+  return refactor() ? PivotOutcome::Singular : PivotOutcome::Fail;
+}
+
+// The pivot passed the pivot tolerance but the new basis is singular (its
+// determinant is the old one times the pivot: three nearly collinear points,
+// e.g. on the edge that holds a CoP on the outline, where the degenerate
+// third basic column is the one the ratio test removes). The other rows as
+// the leaving one, largest pivot first, where the step keeps every basic
+// variable within the feasibility tolerance of its bounds (a Harris-style
+// choice, made only here).
+ThreeRowSimplex::PivotOutcome ThreeRowSimplex::pivot_other_row(int enter, int leave, const Eigen::Vector3d& w,
+                                                               double sigma) {
+  const double wscale = std::max(1.0, w.cwiseAbs().maxCoeff());
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int p, int q) { return std::abs(w[p]) > std::abs(w[q]); });
+  for (int k : order) {
+    if (k == leave) continue;
+    const double delta = sigma * w[k];
+    if (std::abs(delta) <= kPivotTolerance * wscale) continue;
+    const int col = basis_[k];
+    double ratio;
+    bool to_upper = false;
+    if (delta > 0) {
+      ratio = std::max(xb_[k], 0.0) / delta;
+    } else {
+      const double u = upper(col);
+      if (!std::isfinite(u)) continue;
+      ratio = std::max(u - xb_[k], 0.0) / -delta;
+      to_upper = true;
+    }
+    if (!(ratio <= upper(enter))) continue;  // the entering column's own bound comes first
+    const Eigen::Vector3d next = xb_ - sigma * ratio * w;
+    bool fits = true;
+    for (int r = 0; r < 3 && fits; ++r)
+      fits = r == k || (next[r] >= -kFeasibilityTolerance && next[r] <= upper(basis_[r]) + kFeasibilityTolerance);
+    if (!fits) continue;
+    const PivotOutcome o = try_pivot(enter, k, to_upper);
+    if (o != PivotOutcome::Singular) return o;
+  }
+  return PivotOutcome::Singular;
+}
+
 ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_one) {
   at_cap_current_ = false;  // primal pivots set the statuses alone
   gain_.resize(static_cast<size_t>(n_));  // pricing scratch
   const int cap = std::max(kMinIterationCap, kIterationsPerColumn * (n_ + kExtra));
   int degenerate_run = 0;
   // Entering columns whose pivot made the basis singular, for the current
-  // basis only (see the pivot below); empty on every path that never meets one.
+  // basis only (see pivot_other_row); empty on every path that never meets one.
   std::vector<int> excluded;
   for (int it = 0; it < cap; ++it) {
     // Duals pi = B^-T c_B.
@@ -139,189 +310,26 @@ ThreeRowSimplex::Status ThreeRowSimplex::iterate(const double* cost, bool phase_
     const Eigen::Vector3d pi = binv_.transpose() * cb;
     duals_ = pi;
     const bool bland = degenerate_run >= kDegenerateLimit;
-
-    // Pricing: d_j = c_j - pi . a_j, on raw arrays for the n real columns
-    // (the hot loop), then the three artificials.
-    int enter = -1;
-    double best = 0.0;
-    const double p0 = pi[0], p1 = pi[1], p2 = pi[2];
-    const double* x = cols_.x;
-    const double* y = cols_.y;
-    const double* up = cols_.upper;
-    const int8_t* st = status_.data();
-    static_assert(kLower == 0 && kUpper == 1 && kBasic == 2, "price_columns' status codes");
-    double top = price_columns(cost, x, y, up, st, n_, p0, p1, p2, phase_one, gain_.data());
-    if (!excluded.empty()) {
-      for (int j : excluded)
-        if (j < n_) gain_[static_cast<size_t>(j)] = 0.0;
-      top = *std::max_element(gain_.begin(), gain_.end());
-    }
-    if (bland) {
-      // Bland: the first column that improves (basic and fixed columns have gain 0).
-      const auto first = std::find_if(gain_.begin(), gain_.end(), [](double g) { return g > kOptimalityTolerance; });
-      if (first != gain_.end()) {
-        best = *first;
-        enter = static_cast<int>(first - gain_.begin());
-      }
-    } else if (top > kOptimalityTolerance) {
-      // Dantzig: the first column attaining the largest gain.
-      best = top;
-      enter = static_cast<int>(std::find(gain_.begin(), gain_.end(), top) - gain_.begin());
-    }
-    for (int j = n_; j < n_ + kExtra && !(bland && enter >= 0); ++j) {
-      const int8_t s = st[j];
-      if (s == kBasic || !(upper(j) > 0.0)) continue;
-      if (!excluded.empty() && std::find(excluded.begin(), excluded.end(), j) != excluded.end()) continue;
-      const double d = cost_of(j, cost, phase_one) - pi.dot(column(j));
-      const double gain = (s == kLower) ? -d : d;
-      if (gain > kOptimalityTolerance && (bland ? enter < 0 : gain > best)) {
-        best = gain;
-        enter = j;
-      }
-    }
+    const int enter = price_entering(cost, phase_one, pi, bland, excluded);
     if (enter < 0) return excluded.empty() ? Status::Optimal : Status::IterationLimit;
     ++iterations_;
 
-    // Ratio test along x_B(t) = x_B - sigma t w.
     const Eigen::Vector3d w = binv_ * column(enter);
     const double sigma = status_[enter] == kLower ? 1.0 : -1.0;
-    double t = upper(enter);  // bound flip
-    int leave = -1;
-    bool leave_to_upper = false;
-    double leave_pivot = 0.0;
-    const double wscale = std::max(1.0, w.cwiseAbs().maxCoeff());
-    for (int k = 0; k < 3; ++k) {
-      const double delta = sigma * w[k];
-      if (std::abs(delta) <= kPivotTolerance * wscale) continue;
-      const int col = basis_[k];
-      double ratio;
-      bool to_upper;
-      if (delta > 0) {
-        ratio = std::max(xb_[k], 0.0) / delta;
-        to_upper = false;
-      } else {
-        const double u = upper(col);
-        if (!std::isfinite(u)) continue;
-        ratio = std::max(u - xb_[k], 0.0) / -delta;
-        to_upper = true;
-      }
-      // Strictly smaller ratio wins; on a tie (within kDegenerateStep) a basis
-      // change beats a bound flip, then the larger pivot (Bland: smaller index).
-      bool take = false;
-      if (ratio < t - kDegenerateStep)
-        take = true;
-      else if (ratio <= t + kDegenerateStep)
-        take = leave < 0 || (bland ? col < basis_[leave] : std::abs(delta) > leave_pivot);
-      if (take) {
-        t = std::min(t, ratio);
-        leave = k;
-        leave_to_upper = to_upper;
-        leave_pivot = std::abs(delta);
-      }
-    }
-    if (!std::isfinite(t)) return Status::IterationLimit;  // unbounded: impossible with p in a simplex
-    degenerate_run = t <= kDegenerateStep ? degenerate_run + 1 : 0;
-
-    const Eigen::Vector3d a_enter = column(enter);
-    if (leave < 0) {
-      // Bound flip: the entering column moves to its other bound, basis unchanged.
-      flip_bound(enter);
-      xb_ = binv_ * rhs_;
-      // Batched bound flips: the basis (so pi and every reduced cost) is
-      // unchanged, so in the same O(n) pass flip every other improving column
-      // whose full flip keeps the basic variables within their bounds. Each is
-      // a valid improving simplex step; in class K_f many capped columns
-      // change sides between neighbouring omegas.
-      for (int j = 0; j < n_; ++j) {
-        const int8_t s = status_[j];
-        if (s == kBasic || j == enter) continue;
-        const double u = cols_.upper[j];
-        if (!(u > 0.0) || !std::isfinite(u)) continue;
-        const Eigen::Vector3d a = column(j);
-        const double d = cost_of(j, cost, phase_one) - pi.dot(a);
-        const double gain = (s == kLower) ? -d : d;
-        if (!(gain > kOptimalityTolerance)) continue;
-        const double sj = s == kLower ? 1.0 : -1.0;
-        const Eigen::Vector3d next = xb_ - sj * u * (binv_ * a);
-        bool fits = true;
-        for (int k = 0; k < 3 && fits; ++k)
-          fits = next[k] >= -kFeasibilityTolerance && next[k] <= upper(basis_[k]) + kFeasibilityTolerance;
-        if (!fits) continue;
-        status_[j] = s == kLower ? kUpper : kLower;
-        rhs_ -= sj * u * a;
-        xb_ = next;
-        ++iterations_;
-      }
+    const PrimalStep step = primal_ratio_test(enter, w, sigma, bland);
+    if (!std::isfinite(step.t)) return Status::IterationLimit;  // unbounded: impossible with p in a simplex
+    degenerate_run = step.t <= kDegenerateStep ? degenerate_run + 1 : 0;
+    if (step.leave < 0) {
+      flip_bounds_batched(cost, phase_one, pi, enter);
       continue;
     }
-    const int out = basis_[leave];
-    const int8_t enter_status = status_[enter];
-    const Eigen::Vector3d rhs_before = rhs_;
-    if (status_[enter] == kUpper) rhs_ += upper(enter) * a_enter;
-    status_[enter] = kBasic;
-    basis_[leave] = enter;
-    status_[out] = leave_to_upper ? kUpper : kLower;
-    if (leave_to_upper) rhs_ -= upper(out) * column(out);
-    if (refactor()) {
-      excluded.clear();
-      continue;
-    }
-    // The pivot passed the pivot tolerance but the new basis is singular (its
-    // determinant is the old one times the pivot: three nearly collinear
-    // points, e.g. on the edge that holds a CoP on the outline, where the
-    // degenerate third basic column is the one the ratio test removes).
-    // Undo it; try the other rows as the leaving one, largest pivot first,
-    // where the step keeps every basic variable within the feasibility
-    // tolerance of its bounds (a Harris-style choice, made only here); else
-    // price again without this column, for this basis. A basis whose only
-    // improving columns are such pivots ends the solve as the iteration
-    // limit would.
-    basis_[leave] = out;
-    status_[out] = kBasic;
-    status_[enter] = enter_status;
-    rhs_ = rhs_before;
-    if (!refactor()) return Status::IterationLimit;
-    int order[3] = {0, 1, 2};
-    std::sort(order, order + 3, [&](int p, int q) { return std::abs(w[p]) > std::abs(w[q]); });
-    bool pivoted = false;
-    for (int k : order) {
-      if (k == leave || pivoted) continue;
-      const double delta = sigma * w[k];
-      if (std::abs(delta) <= kPivotTolerance * wscale) continue;
-      const int col = basis_[k];
-      double ratio;
-      bool to_upper = false;
-      if (delta > 0) {
-        ratio = std::max(xb_[k], 0.0) / delta;
-      } else {
-        const double u = upper(col);
-        if (!std::isfinite(u)) continue;
-        ratio = std::max(u - xb_[k], 0.0) / -delta;
-        to_upper = true;
-      }
-      if (!(ratio <= upper(enter))) continue;  // the entering column's own bound comes first
-      const Eigen::Vector3d next = xb_ - sigma * ratio * w;
-      bool fits = true;
-      for (int r = 0; r < 3 && fits; ++r)
-        fits = r == k || (next[r] >= -kFeasibilityTolerance && next[r] <= upper(basis_[r]) + kFeasibilityTolerance);
-      if (!fits) continue;
-      const int leaving = basis_[k];
-      if (status_[enter] == kUpper) rhs_ += upper(enter) * a_enter;
-      status_[enter] = kBasic;
-      basis_[k] = enter;
-      status_[leaving] = to_upper ? kUpper : kLower;
-      if (to_upper) rhs_ -= upper(leaving) * column(leaving);
-      if (refactor()) {
-        pivoted = true;
-        break;
-      }
-      basis_[k] = leaving;
-      status_[leaving] = kBasic;
-      status_[enter] = enter_status;
-      rhs_ = rhs_before;
-      if (!refactor()) return Status::IterationLimit;
-    }
-    if (pivoted) {
+    PivotOutcome o = try_pivot(enter, step.leave, step.to_upper);
+    // A singular new basis (undone): another leaving row; else price again
+    // without this column, for this basis. A basis whose only improving
+    // columns are such pivots ends the solve as the iteration limit would.
+    if (o == PivotOutcome::Singular) o = pivot_other_row(enter, step.leave, w, sigma);
+    if (o == PivotOutcome::Fail) return Status::IterationLimit;
+    if (o == PivotOutcome::Done) {
       excluded.clear();
       continue;
     }
@@ -429,6 +437,126 @@ bool ThreeRowSimplex::crash_basis(const double* cost, const Eigen::Vector3d& b) 
   return true;
 }
 
+// The dual start: every nonbasic column at the bound its reduced cost asks
+// for (ties keep their bound), so the basis is dual feasible by
+// construction; then rhs_ and xb_ for those bounds. at_cap_ holds each
+// column's bound (p_j) unless the statuses were set elsewhere (a cold start,
+// seed_basis, the primal path).
+void ThreeRowSimplex::dual_start(const double* cost, const Eigen::Vector3d& b, bool warm, const Eigen::Vector3d& pi) {
+  const int total = n_ + kExtra;
+  const double* x = cols_.x;
+  const double* y = cols_.y;
+  const double* up = cols_.upper;
+  int8_t* st = status_.data();
+  if (!warm || !at_cap_current_)
+    for (int j = 0; j < n_; ++j) at_cap_[static_cast<size_t>(j)] = st[j] == kUpper ? up[j] : 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (basis_[k] < n_) at_cap_[static_cast<size_t>(basis_[k])] = 0.0;
+  Eigen::Vector3d moved = assign_bounds(cost, x, y, up, n_, pi[0], pi[1], pi[2], kOptimalityTolerance, at_cap_.data());
+  bool basic_moved = false;
+  for (int k = 0; k < 3; ++k)
+    if (basis_[k] < n_ && at_cap_[static_cast<size_t>(basis_[k])] != 0.0) {
+      at_cap_[static_cast<size_t>(basis_[k])] = 0.0;  // a basic column is no bound's
+      basic_moved = true;
+    }
+  if (basic_moved) moved = moved_mass(at_cap_.data(), x, y, n_);
+  statuses_from_bounds(at_cap_.data(), n_, st);
+  at_cap_current_ = true;
+  rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y) - moved;
+  for (int j = n_; j < total; ++j) {
+    if (st[j] == kBasic) continue;
+    const Eigen::Vector3d a = column(j);
+    const double d = -pi.dot(a);
+    if (!(upper(j) > 0.0))
+      st[j] = kLower;
+    else if (d < -kOptimalityTolerance)
+      st[j] = kUpper;
+    else if (d > kOptimalityTolerance)
+      st[j] = kLower;
+    if (st[j] == kUpper) rhs_ -= upper(j) * a;
+  }
+  xb_ = binv_ * rhs_;
+}
+
+// The leaving row of a dual iteration: the largest primal infeasibility
+// (delta < 0 below 0, > 0 above the cap); -1 when the basis is feasible.
+int ThreeRowSimplex::dual_leaving_row(double& delta) const {
+  int r = -1;
+  delta = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double below = -xb_[k];
+    const double above = xb_[k] - upper(basis_[k]);
+    if (below > kFeasibilityTolerance && below > std::abs(delta)) {
+      r = k;
+      delta = -below;
+    } else if (above > kFeasibilityTolerance && above > std::abs(delta)) {
+      r = k;
+      delta = above;
+    }
+  }
+  return r;
+}
+
+// The bound-flipping ratio test of leaving row r: reduced costs d_j from the
+// duals pi and the pivot row alpha_j; candidates are the columns whose move
+// reduces |delta|. Candidates [0, turn) are passed and flip to their other
+// bound; `chosen` enters. First over the candidates up to the histogram's
+// bucket of the turn, then a partial set 16 times further out, then all of
+// them. False when there is no candidate or all are passed (infeasible: the
+// primal phase 1 decides).
+bool ThreeRowSimplex::dual_ratio_test(const double* cost, int r, double delta, const Eigen::Vector3d& pi, size_t& turn,
+                                      size_t& chosen) {
+  const int total = n_ + kExtra;
+  const int8_t* st = status_.data();
+  const Eigen::RowVector3d row = binv_.row(r);
+  const double pivot_floor = kPivotTolerance * std::max(1.0, row.cwiseAbs().maxCoeff());
+  const PivotRow pr{row[0], row[1], row[2], pi[0], pi[1], pi[2], delta < 0 ? -1.0 : 1.0, pivot_floor};
+  const double toward = pr.toward;
+  // The slacks of ranged rows (the artificials are fixed at 0 here).
+  Candidate extra[kExtra];
+  size_t extras = 0;
+  for (int j = n_; j < total; ++j) {
+    const int8_t s = st[j];
+    const double u = upper(j);
+    if (s == kBasic || !(u > 0.0)) continue;
+    const Eigen::Vector3d col = column(j);
+    const double alpha = row.dot(col);
+    const double side = s == kLower ? toward : -toward;
+    if (!(alpha * side > 0.0) || std::abs(alpha) <= pivot_floor) continue;
+    const double d = std::max(s == kLower ? -pi.dot(col) : pi.dot(col), 0.0);
+    extra[extras++] = {d / std::abs(alpha), std::abs(alpha) * u, std::abs(alpha), j};
+  }
+  const double slope = std::abs(delta);
+  const double threshold = turn_threshold(slope, pr, cost, extra, extras);
+  const double limit = gather_limit(threshold);
+  dual_ratios(cost, cols_.x, cols_.y, cols_.upper, at_cap_.data(), n_, pr, numerator_.data(), pivot_.data());
+  for (int k = 0; k < 3; ++k)
+    if (basis_[k] < n_) numerator_[static_cast<size_t>(basis_[k])] = kInf;  // basic: never a candidate
+  flag_candidates(numerator_.data(), pivot_.data(), n_, limit, keep_.data());
+  size_t count = gather_candidates(limit, threshold == kInf, extra, extras);
+  const bool complete = threshold == kInf;
+  double residual = 0.0;
+  bool found = count > 0 && pass_breakpoints(slope, count, complete, threshold, turn, chosen, residual);
+  ++ratio_tests_;
+  if (complete) ++full_ratio_tests_;
+  if (!found && !complete) {
+    // The estimate was low: a second partial set, 16 times further out
+    // (the flags again, from the same ratios), before every candidate.
+    ++wide_ratio_tests_;
+    const double wider = threshold * 16.0;
+    const double wide_limit = gather_limit(wider);
+    flag_candidates(numerator_.data(), pivot_.data(), n_, wide_limit, keep_.data());
+    count = gather_candidates(wide_limit, false, extra, extras);
+    found = count > 0 && pass_breakpoints(slope, count, false, wider, turn, chosen, residual);
+  }
+  if (!found && !complete) {
+    ++full_ratio_tests_;
+    count = gather_candidates(kInf, true, extra, extras);
+    found = count > 0 && pass_breakpoints(slope, count, true, kInf, turn, chosen, residual);
+  }
+  return found && !(residual > kFeasibilityTolerance);
+}
+
 ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Eigen::Vector3d& b) {
   const int total = cols_.n + kExtra;
   const bool warm = basis_valid_ && n_ == cols_.n && static_cast<int>(status_.size()) == total;
@@ -457,9 +585,6 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   std::fill(keep_.data() + n_, keep_.data() + n_ + 8, uint8_t{0});  // flag_candidates writes [0, n)
   sample_bucket_.resize(static_cast<size_t>(n_ / kSampleStride + 1 + kExtra));
   sample_weight_.resize(sample_bucket_.size());
-  const double* x = cols_.x;
-  const double* y = cols_.y;
-  const double* up = cols_.upper;
   int8_t* st = status_.data();
   auto duals_of_basis = [&]() {
     Eigen::Vector3d cb;
@@ -468,114 +593,17 @@ ThreeRowSimplex::Status ThreeRowSimplex::solve_dual(const double* cost, const Ei
   };
   if (!refactor()) return Status::IterationLimit;
   Eigen::Vector3d pi = duals_of_basis();
-  {
-    // Every nonbasic column at the bound its reduced cost asks for (ties keep
-    // their bound): the basis is dual feasible by construction. at_cap_
-    // holds each column's bound (p_j) unless the statuses were set
-    // elsewhere (a cold start, seed_basis, the primal path).
-    if (!warm || !at_cap_current_)
-      for (int j = 0; j < n_; ++j) at_cap_[static_cast<size_t>(j)] = st[j] == kUpper ? up[j] : 0.0;
-    for (int k = 0; k < 3; ++k)
-      if (basis_[k] < n_) at_cap_[static_cast<size_t>(basis_[k])] = 0.0;
-    Eigen::Vector3d moved = assign_bounds(cost, x, y, up, n_, pi[0], pi[1], pi[2], kOptimalityTolerance, at_cap_.data());
-    bool basic_moved = false;
-    for (int k = 0; k < 3; ++k)
-      if (basis_[k] < n_ && at_cap_[static_cast<size_t>(basis_[k])] != 0.0) {
-        at_cap_[static_cast<size_t>(basis_[k])] = 0.0;  // a basic column is no bound's
-        basic_moved = true;
-      }
-    if (basic_moved) moved = moved_mass(at_cap_.data(), x, y, n_);
-    statuses_from_bounds(at_cap_.data(), n_, st);
-    at_cap_current_ = true;
-    rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y) - moved;
-    for (int j = n_; j < total; ++j) {
-      if (st[j] == kBasic) continue;
-      const Eigen::Vector3d a = column(j);
-      const double d = -pi.dot(a);
-      if (!(upper(j) > 0.0))
-        st[j] = kLower;
-      else if (d < -kOptimalityTolerance)
-        st[j] = kUpper;
-      else if (d > kOptimalityTolerance)
-        st[j] = kLower;
-      if (st[j] == kUpper) rhs_ -= upper(j) * a;
-    }
-    xb_ = binv_ * rhs_;
-  }
+  dual_start(cost, b, warm, pi);
   for (int it = 0; it < kDualIterationCap; ++it) {
-    // Leaving row: the largest primal infeasibility.
-    int r = -1;
     double delta = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const double below = -xb_[k];
-      const double above = xb_[k] - upper(basis_[k]);
-      if (below > kFeasibilityTolerance && below > std::abs(delta)) {
-        r = k;
-        delta = -below;
-      } else if (above > kFeasibilityTolerance && above > std::abs(delta)) {
-        r = k;
-        delta = above;
-      }
-    }
+    const int r = dual_leaving_row(delta);
     if (r < 0) {
       duals_ = pi;
       return Status::Optimal;
     }
     ++iterations_;
-    // Reduced costs d_j from the current duals and the pivot row alpha_j;
-    // candidates are the columns whose move reduces |delta|.
-    const Eigen::RowVector3d row = binv_.row(r);
-    const double pivot_floor = kPivotTolerance * std::max(1.0, row.cwiseAbs().maxCoeff());
-    const PivotRow pr{row[0], row[1], row[2], pi[0], pi[1], pi[2], delta < 0 ? -1.0 : 1.0, pivot_floor};
-    const double toward = pr.toward;
-    // The slacks of ranged rows (the artificials are fixed at 0 here).
-    Candidate extra[kExtra];
-    size_t extras = 0;
-    for (int j = n_; j < total; ++j) {
-      const int8_t s = st[j];
-      const double u = upper(j);
-      if (s == kBasic || !(u > 0.0)) continue;
-      const Eigen::Vector3d col = column(j);
-      const double alpha = row.dot(col);
-      const double side = s == kLower ? toward : -toward;
-      if (!(alpha * side > 0.0) || std::abs(alpha) <= pivot_floor) continue;
-      const double d = std::max(s == kLower ? -pi.dot(col) : pi.dot(col), 0.0);
-      extra[extras++] = {d / std::abs(alpha), std::abs(alpha) * u, std::abs(alpha), j};
-    }
-    // Bound-flipping ratio test: candidates [0, turn) are passed and flip to
-    // their other bound; `chosen` enters. First over the candidates up to the
-    // histogram's bucket of the turn, over all of them if that fails.
-    const double slope = std::abs(delta);
-    const double threshold = turn_threshold(slope, pr, cost, extra, extras);
-    const double limit = gather_limit(threshold);
-    dual_ratios(cost, x, y, up, at_cap_.data(), n_, pr, numerator_.data(), pivot_.data());
-    for (int k = 0; k < 3; ++k)
-      if (basis_[k] < n_) numerator_[static_cast<size_t>(basis_[k])] = kInf;  // basic: never a candidate
-    flag_candidates(numerator_.data(), pivot_.data(), n_, limit, keep_.data());
-    size_t count = gather_candidates(limit, threshold == kInf, extra, extras);
-    const bool complete = threshold == kInf;
     size_t turn = 0, chosen = 0;
-    double residual = 0.0;
-    bool found = count > 0 && pass_breakpoints(slope, count, complete, threshold, turn, chosen, residual);
-    ++ratio_tests_;
-    if (complete) ++full_ratio_tests_;
-    if (!found && !complete) {
-      // The estimate was low: a second partial set, 16 times further out
-      // (the flags again, from the same ratios), before every candidate.
-      ++wide_ratio_tests_;
-      const double wider = threshold * 16.0;
-      const double wide_limit = gather_limit(wider);
-      flag_candidates(numerator_.data(), pivot_.data(), n_, wide_limit, keep_.data());
-      count = gather_candidates(wide_limit, false, extra, extras);
-      found = count > 0 && pass_breakpoints(slope, count, false, wider, turn, chosen, residual);
-    }
-    if (!found && !complete) {
-      ++full_ratio_tests_;
-      count = gather_candidates(kInf, true, extra, extras);
-      found = count > 0 && pass_breakpoints(slope, count, true, kInf, turn, chosen, residual);
-    }
-    if (!found) return Status::IterationLimit;  // no candidate: infeasible, the primal phase 1 decides
-    if (residual > kFeasibilityTolerance) return Status::IterationLimit;  // all passed: infeasible
+    if (!dual_ratio_test(cost, r, delta, pi, turn, chosen)) return Status::IterationLimit;
     flip_passed(turn);
     const int q = candidates_[chosen].column;
     const int out = basis_[r];

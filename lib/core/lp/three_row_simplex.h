@@ -211,6 +211,19 @@ class ThreeRowSimplex {
   bool refactor();
   void cold_start(const Eigen::Vector3d& b, bool keep_bounds);
   Status iterate(const double* cost, bool phase_one);
+  // The parts of one primal iteration (three_row_simplex.cpp).
+  struct PrimalStep {
+    double t = 0.0;      // the step length
+    int leave = -1;      // the leaving basis row; -1: a bound flip of the entering column
+    bool to_upper = false;  // the leaving column goes to its upper bound
+  };
+  enum class PivotOutcome { Done, Singular, Fail };
+  int price_entering(const double* cost, bool phase_one, const Eigen::Vector3d& pi, bool bland,
+                     const std::vector<int>& excluded);
+  PrimalStep primal_ratio_test(int enter, const Eigen::Vector3d& w, double sigma, bool bland) const;
+  void flip_bounds_batched(const double* cost, bool phase_one, const Eigen::Vector3d& pi, int enter);
+  PivotOutcome try_pivot(int enter, int row, bool to_upper);
+  PivotOutcome pivot_other_row(int enter, int leave, const Eigen::Vector3d& w, double sigma);
   double cost_of(int j, const double* cost, bool phase_one) const;
   void recompute_rhs(const Eigen::Vector3d& b);
   // A nonbasic column to its other bound (0 <-> upper_j), rhs_ kept consistent.
@@ -224,6 +237,10 @@ class ThreeRowSimplex {
   // The dual simplex; Optimal, or IterationLimit when the caller should fall
   // back to the primal path (also for a suspected infeasibility).
   Status solve_dual(const double* cost, const Eigen::Vector3d& b);
+  // Its parts (three_row_simplex.cpp).
+  void dual_start(const double* cost, const Eigen::Vector3d& b, bool warm, const Eigen::Vector3d& pi);
+  int dual_leaving_row(double& delta) const;
+  bool dual_ratio_test(const double* cost, int r, double delta, const Eigen::Vector3d& pi, size_t& turn, size_t& chosen);
   // Bound-flipping ratio test over candidates_[0, count): false when the
   // slope outlasts every candidate of a partial set (complete = false), or
   // when the turn's tie window may reach past `threshold` (ratios above it

@@ -4,6 +4,7 @@
 // lib/core/outer.
 
 #include "outer/outer_solver.h"
+#include "geometry/outward_rounding.h"
 #include "geometry/polygon.h"
 #include "outer/cell_moment.h"
 #include "mechanics/moment_curvature.h"
@@ -16,7 +17,7 @@ namespace pullbounds::solve::outer_detail {
 
 // Area of a leaf polygon, rounded up (a cap may only grow).
 inline double polygon_area(const std::vector<mechanics::Vec2>& ring) {
-  return std::abs(geometry::signed_area(geometry::Polygon{ring})) * (1.0 + 1e-12);
+  return geometry::up(std::abs(geometry::signed_area(geometry::Polygon{ring})), geometry::kSums);
 }
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();

@@ -1,4 +1,5 @@
 #include "outer/outer_solver.h"
+#include "geometry/outward_rounding.h"
 #include "outer/outer_detail.h"
 #include "pullbounds/angles.h"
 
@@ -29,7 +30,7 @@ OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics
   const double ux = g.ux, uy = g.uy;
   double hd2 = 0.0;
   for (const auto& v : poly) hd2 = std::max(hd2, (v.x() - ux) * (v.x() - ux) + (v.y() - uy) * (v.y() - uy));
-  g.hd = std::sqrt(hd2) * (1.0 + 1e-15);
+  g.hd = geometry::up(std::sqrt(hd2), geometry::kFewOps);
   g.cxa = ca_ * ux - sa_ * uy;
   g.cya = sa_ * ux + ca_ * uy;
   g.cxb = cb_ * ux - sb_ * uy;
@@ -259,7 +260,7 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
     const double ux = centre.x(), uy = centre.y();
     double r2 = 0.0;
     for (const auto& v : poly) r2 = std::max(r2, v.squaredNorm());
-    const double r_leaf = std::sqrt(r2) * (1.0 + 1e-15);
+    const double r_leaf = geometry::up(std::sqrt(r2), geometry::kFewOps);
     // I's range on the leaf and the cell (6 in the header): a = omega x1 over
     // omega = nu s, s in [s_lo, s_hi], and x1 over the vertices' arcs.
     double x1lo = kInf, x1hi = -kInf;
@@ -275,8 +276,8 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
     const double a_max = std::max({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
     const double b_max = std::max(om_a * om_a, om_b * om_b) * r2;
     if (!(1.0 + 2.0 * a_min >= kSineMinQ)) sine_valid_ = false;  // no certificate at this nu
-    const double f3 = upper ? sine_integral(2.0 * a_min) * (1.0 + 1e-14)
-                            : sine_integral(2.0 * a_max + b_max) * (1.0 - 1e-14);
+    const double f3 = upper ? geometry::up(sine_integral(2.0 * a_min), geometry::kLibm)
+                            : geometry::down(sine_integral(2.0 * a_max + b_max), geometry::kLibm);
     const bool full = full_[i] != 0;
     int group = static_cast<int>(i);
     double cap = kInf;

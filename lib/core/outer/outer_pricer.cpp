@@ -18,194 +18,210 @@
 namespace pullbounds::solve {
 using namespace outer_detail;
 
-double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
-  // Uncapped: a_i = max over the cell's columns of v - lambda . y (a cell's
-  // columns are contiguous), the chosen column per cell (column generation
-  // reads it), K = max_i a_i. Capped: the knapsack below.
-  ++prices_;
-  const bool capped = set_->capped();
+// Uncapped: a_i = max over the cell's columns of v - lambda . y (a cell's
+// columns are contiguous), the chosen column per cell (column generation
+// reads it); K = max_i a_i is returned.
+double OuterSolver::price_uncapped(const std::vector<double>& v, double lx, double ly) {
   double best_any = -kInf;
-  chosen_.clear();
-  if (!capped) {
-    // Groups end at group_end_, positions in mo_x_, mo_y_ (column order: order_by_mass()).
-    const double* mx = mo_x_.data();
-    const double* my = mo_y_.data();
-    size_t k = 0;
-    for (const int group_end : group_end_) {
-      const size_t k1 = static_cast<size_t>(group_end);
-      double a = -kInf;
-      size_t arg = k;
-      for (; k < k1; ++k) {
-        const double ak = v[k] - lx * mx[k] - ly * my[k];
-        if (ak > a) {
-          a = ak;
-          arg = k;
-        }
+  // Groups end at group_end_, positions in mo_x_, mo_y_ (column order: order_by_mass()).
+  const double* mx = mo_x_.data();
+  const double* my = mo_y_.data();
+  size_t k = 0;
+  for (const int group_end : group_end_) {
+    const size_t k1 = static_cast<size_t>(group_end);
+    double a = -kInf;
+    size_t arg = k;
+    for (; k < k1; ++k) {
+      const double ak = v[k] - lx * mx[k] - ly * my[k];
+      if (ak > a) {
+        a = ak;
+        arg = k;
       }
-      chosen_.push_back(static_cast<int>(arg));
-      best_any = std::max(best_any, a);
+    }
+    chosen_.push_back(static_cast<int>(arg));
+    best_any = std::max(best_any, a);
+  }
+  return best_any;
+}
+
+// Capped, the pieces: per group the upper concave envelope of (0, 0) and the
+// points (cap_k, cap_k a_k) (the best value of a group mass m: sum_k
+// u_k/cap_k <= 1 mixes its sites with the origin), as pieces_ of decreasing
+// slope within each group.
+void OuterSolver::build_pieces(double lx, double ly) {
+  pieces_.clear();
+  const double* mv = mo_v_.data();
+  const double* mx = mo_x_.data();
+  const double* my = mo_y_.data();
+  const double* mcap = mo_cap_.data();
+  size_t k0 = 0;
+  for (const int group_end : group_end_) {
+    const size_t k1 = static_cast<size_t>(group_end);
+    // Per distinct mass (in increasing order: mass_order_, fixed per build)
+    // the best point, the lowest column among equal values: what sorting
+    // by (mass, -value, column) and keeping the first of each mass gave.
+    // (Raw arrays: this runs once per group and price call, and the
+    // vectors' push_back was not inlined; mo_* are the columns in
+    // mass_order_, mo_v_ the values v in that order.)
+    if (hull_pts_.size() < k1 - k0) hull_pts_.resize(k1 - k0);
+    if (chain_.size() < k1 - k0 + 1) chain_.resize(k1 - k0 + 1);
+    HullPoint* pts = hull_pts_.data();
+    size_t npts = 0;
+    for (size_t i = k0; i < k1;) {
+      const double mass = mcap[i];
+      HullPoint best{mass, mass * (mv[i] - lx * mx[i] - ly * my[i]), mass_order_[i]};
+      for (++i; i < k1 && mcap[i] == mass; ++i) {
+        const double value = mass * (mv[i] - lx * mx[i] - ly * my[i]);
+        if (value > best.value || (value == best.value && mass_order_[i] < best.column))
+          best = {mass, value, mass_order_[i]};
+      }
+      pts[npts++] = best;
+    }
+    HullPoint* chain = chain_.data();
+    size_t nchain = 1;
+    chain[0] = HullPoint{0.0, 0.0, -1};
+    for (size_t ip = 0; ip < npts; ++ip) {
+      const HullPoint& p = pts[ip];
+      if (p.mass == chain[nchain - 1].mass) continue;  // a zero mass: the origin is better
+      while (nchain >= 2) {
+        const HullPoint& o = chain[nchain - 2];
+        const HullPoint& q = chain[nchain - 1];
+        // Drop q unless it lies strictly above the chord o -> p.
+        if ((q.mass - o.mass) * (p.value - o.value) - (q.value - o.value) * (p.mass - o.mass) >= 0.0) --nchain;
+        else break;
+      }
+      chain[nchain++] = p;
+    }
+    for (size_t i = 1; i < nchain; ++i) {
+      const double length = chain[i].mass - chain[i - 1].mass;
+      pieces_.push_back({(chain[i].value - chain[i - 1].value) / length, length, columns_[k0].cell,
+                         static_cast<int>(i), chain[i - 1].column, chain[i].column});
+    }
+    k0 = k1;
+  }
+}
+
+// Capped, the fill: the knapsack takes the envelopes' pieces by decreasing
+// slope until the mass is 1; their sum K is returned (inf if the caps cannot
+// reach mass 1, which they always can: they sum to 1 / f >= 1), the
+// solution's moments in solution_x_, solution_y_, solution_value_.
+double OuterSolver::fill_pieces(const std::vector<double>& v) {
+  auto by_slope = [](const Piece& p, const Piece& q) {
+    if (p.slope != q.slope) return p.slope > q.slope;
+    return p.group != q.group ? p.group < q.group : p.order < q.order;
+  };
+  double mass = 0.0, sum = 0.0;
+  solution_x_ = solution_y_ = solution_value_ = 0.0;
+  // A point of a piece: (cap, cap * y, cap * v) of its column (origin: 0).
+  auto moment_of = [&](int k, double& mx, double& my, double& mv) {
+    if (k < 0) {
+      mx = my = mv = 0.0;
+      return;
+    }
+    const Column& c = columns_[static_cast<size_t>(k)];
+    mx = c.cap * c.x;
+    my = c.cap * c.y;
+    mv = c.cap * v[static_cast<size_t>(k)];
+  };
+  auto take_piece = [&](const Piece& p, double take) {
+    const double t = take / p.length;
+    double ax, ay, av, bx, by, bv;
+    moment_of(p.from, ax, ay, av);
+    moment_of(p.to, bx, by, bv);
+    if (record_) {  // the piece moves weight t cap from its `from` column to its `to` column
+      if (p.from >= 0) record_->emplace_back(p.from, -t * columns_[static_cast<size_t>(p.from)].cap);
+      record_->emplace_back(p.to, t * columns_[static_cast<size_t>(p.to)].cap);
+    }
+    sum += take * p.slope;
+    mass += take;
+    solution_x_ += t * (bx - ax);
+    solution_y_ += t * (by - ay);
+    solution_value_ += t * (bv - av);
+  };
+  // Weighted quickselect over list[lo, hi) instead of a full sort (the sort
+  // was most of the time): a range is split at its median; the steeper half
+  // is taken whole if the mass stays below 1, else the search goes into it,
+  // until the piece where the mass reaches 1 is in a short range. Within a
+  // group slopes strictly decrease, so its pieces are taken in order.
+  auto select_and_take = [&](std::vector<Piece>& list, size_t lo, size_t hi) {
+    const size_t end = hi;
+    while (hi - lo > 32) {
+      const size_t mid = lo + (hi - lo) / 2;
+      std::nth_element(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(mid),
+                       list.begin() + static_cast<long>(hi), by_slope);
+      double m_top = 0.0;
+      for (size_t i = lo; i < mid; ++i) m_top += list[i].length;
+      if (mass + m_top >= 1.0) {
+        hi = mid;
+      } else {
+        for (size_t i = lo; i < mid; ++i) take_piece(list[i], list[i].length);
+        lo = mid;
+      }
+    }
+    std::sort(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(hi), by_slope);
+    for (size_t i = lo; i < hi && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
+    if (mass < 1.0 && hi < end) {
+      // Round-off at the split: continue into the rest in order.
+      std::sort(list.begin() + static_cast<long>(hi), list.begin() + static_cast<long>(end), by_slope);
+      for (size_t i = hi; i < end && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
+    }
+  };
+  // Many pieces: first a band of slopes around the one where the mass
+  // reaches 1, estimated from every kPieceSample-th piece. Every piece
+  // steeper than the band is taken whole, in any order; the band is
+  // selected as above. Valid when the steeper pieces' mass stays below 1
+  // and the band's brings it to 1 (then the band holds the split, and every
+  // tie with it); otherwise the accumulators are reset and the whole list
+  // is selected. Either way the fill is the same up to summation order.
+  bool done = false;
+  if (pieces_.size() >= 8 * kPieceSample) {
+    sample_.clear();
+    for (size_t i = 0; i < pieces_.size(); i += kPieceSample) sample_.push_back({pieces_[i].slope, pieces_[i].length});
+    std::sort(sample_.begin(), sample_.end(), [](const SlopeLength& p, const SlopeLength& q) { return p.slope > q.slope; });
+    double cum = 0.0, top = kInf, bottom = -kInf;
+    for (const SlopeLength& p : sample_) {
+      cum += kPieceSample * p.length;
+      if (cum < kBandLow) top = p.slope;  // the band starts below this slope
+      if (cum >= kBandHigh) {
+        bottom = p.slope;
+        break;
+      }
+    }
+    band_.clear();
+    double band_mass = 0.0;
+    for (const Piece& p : pieces_) {
+      if (p.slope > top) {
+        take_piece(p, p.length);
+      } else if (p.slope >= bottom) {
+        band_.push_back(p);
+        band_mass += p.length;
+      }
+    }
+    if (mass < 1.0 && mass + band_mass >= 1.0) {
+      select_and_take(band_, 0, band_.size());
+      done = mass >= 1.0;
+    }
+    if (!done) {  // the estimate missed: start again over the whole list
+      mass = sum = 0.0;
+      solution_x_ = solution_y_ = solution_value_ = 0.0;
+      if (record_) record_->clear();
     }
   }
-  double k_value = best_any;
-  if (capped) {
-    // Per group the upper concave envelope of (0, 0) and the points
-    // (cap_k, cap_k a_k) (the best value of a group mass m: sum_k u_k/cap_k
-    // <= 1 mixes its sites with the origin); the knapsack takes the
-    // envelopes' pieces by decreasing slope until the mass is 1.
-    pieces_.clear();
-    const double* mv = mo_v_.data();
-    const double* mx = mo_x_.data();
-    const double* my = mo_y_.data();
-    const double* mcap = mo_cap_.data();
-    size_t k0 = 0;
-    for (const int group_end : group_end_) {
-      const size_t k1 = static_cast<size_t>(group_end);
-      // Per distinct mass (in increasing order: mass_order_, fixed per build)
-      // the best point, the lowest column among equal values: what sorting
-      // by (mass, -value, column) and keeping the first of each mass gave.
-      // (Raw arrays: this runs once per group and price call, and the
-      // vectors' push_back was not inlined; mo_* are the columns in
-      // mass_order_, mo_v_ the values v in that order.)
-      if (hull_pts_.size() < k1 - k0) hull_pts_.resize(k1 - k0);
-      if (chain_.size() < k1 - k0 + 1) chain_.resize(k1 - k0 + 1);
-      HullPoint* pts = hull_pts_.data();
-      size_t npts = 0;
-      for (size_t i = k0; i < k1;) {
-        const double mass = mcap[i];
-        HullPoint best{mass, mass * (mv[i] - lx * mx[i] - ly * my[i]), mass_order_[i]};
-        for (++i; i < k1 && mcap[i] == mass; ++i) {
-          const double value = mass * (mv[i] - lx * mx[i] - ly * my[i]);
-          if (value > best.value || (value == best.value && mass_order_[i] < best.column))
-            best = {mass, value, mass_order_[i]};
-        }
-        pts[npts++] = best;
-      }
-      HullPoint* chain = chain_.data();
-      size_t nchain = 1;
-      chain[0] = HullPoint{0.0, 0.0, -1};
-      for (size_t ip = 0; ip < npts; ++ip) {
-        const HullPoint& p = pts[ip];
-        if (p.mass == chain[nchain - 1].mass) continue;  // a zero mass: the origin is better
-        while (nchain >= 2) {
-          const HullPoint& o = chain[nchain - 2];
-          const HullPoint& q = chain[nchain - 1];
-          // Drop q unless it lies strictly above the chord o -> p.
-          if ((q.mass - o.mass) * (p.value - o.value) - (q.value - o.value) * (p.mass - o.mass) >= 0.0) --nchain;
-          else break;
-        }
-        chain[nchain++] = p;
-      }
-      for (size_t i = 1; i < nchain; ++i) {
-        const double length = chain[i].mass - chain[i - 1].mass;
-        pieces_.push_back({(chain[i].value - chain[i - 1].value) / length, length, columns_[k0].cell,
-                           static_cast<int>(i), chain[i - 1].column, chain[i].column});
-      }
-      k0 = k1;
-    }
-    auto by_slope = [](const Piece& p, const Piece& q) {
-      if (p.slope != q.slope) return p.slope > q.slope;
-      return p.group != q.group ? p.group < q.group : p.order < q.order;
-    };
-    double mass = 0.0, sum = 0.0;
-    solution_x_ = solution_y_ = solution_value_ = 0.0;
-    // A point of a piece: (cap, cap * y, cap * v) of its column (origin: 0).
-    auto moment_of = [&](int k, double& mx, double& my, double& mv) {
-      if (k < 0) {
-        mx = my = mv = 0.0;
-        return;
-      }
-      const Column& c = columns_[static_cast<size_t>(k)];
-      mx = c.cap * c.x;
-      my = c.cap * c.y;
-      mv = c.cap * v[static_cast<size_t>(k)];
-    };
-    auto take_piece = [&](const Piece& p, double take) {
-      const double t = take / p.length;
-      double ax, ay, av, bx, by, bv;
-      moment_of(p.from, ax, ay, av);
-      moment_of(p.to, bx, by, bv);
-      if (record_) {  // the piece moves weight t cap from its `from` column to its `to` column
-        if (p.from >= 0) record_->emplace_back(p.from, -t * columns_[static_cast<size_t>(p.from)].cap);
-        record_->emplace_back(p.to, t * columns_[static_cast<size_t>(p.to)].cap);
-      }
-      sum += take * p.slope;
-      mass += take;
-      solution_x_ += t * (bx - ax);
-      solution_y_ += t * (by - ay);
-      solution_value_ += t * (bv - av);
-    };
-    // Weighted quickselect over list[lo, hi) instead of a full sort (the sort
-    // was most of the time): a range is split at its median; the steeper half
-    // is taken whole if the mass stays below 1, else the search goes into it,
-    // until the piece where the mass reaches 1 is in a short range. Within a
-    // group slopes strictly decrease, so its pieces are taken in order.
-    auto select_and_take = [&](std::vector<Piece>& list, size_t lo, size_t hi) {
-      const size_t end = hi;
-      while (hi - lo > 32) {
-        const size_t mid = lo + (hi - lo) / 2;
-        std::nth_element(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(mid),
-                         list.begin() + static_cast<long>(hi), by_slope);
-        double m_top = 0.0;
-        for (size_t i = lo; i < mid; ++i) m_top += list[i].length;
-        if (mass + m_top >= 1.0) {
-          hi = mid;
-        } else {
-          for (size_t i = lo; i < mid; ++i) take_piece(list[i], list[i].length);
-          lo = mid;
-        }
-      }
-      std::sort(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(hi), by_slope);
-      for (size_t i = lo; i < hi && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
-      if (mass < 1.0 && hi < end) {
-        // Round-off at the split: continue into the rest in order.
-        std::sort(list.begin() + static_cast<long>(hi), list.begin() + static_cast<long>(end), by_slope);
-        for (size_t i = hi; i < end && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
-      }
-    };
-    // Many pieces: first a band of slopes around the one where the mass
-    // reaches 1, estimated from every kPieceSample-th piece. Every piece
-    // steeper than the band is taken whole, in any order; the band is
-    // selected as above. Valid when the steeper pieces' mass stays below 1
-    // and the band's brings it to 1 (then the band holds the split, and every
-    // tie with it); otherwise the accumulators are reset and the whole list
-    // is selected. Either way the fill is the same up to summation order.
-    bool done = false;
-    if (pieces_.size() >= 8 * kPieceSample) {
-      sample_.clear();
-      for (size_t i = 0; i < pieces_.size(); i += kPieceSample) sample_.push_back({pieces_[i].slope, pieces_[i].length});
-      std::sort(sample_.begin(), sample_.end(), [](const SlopeLength& p, const SlopeLength& q) { return p.slope > q.slope; });
-      double cum = 0.0, top = kInf, bottom = -kInf;
-      for (const SlopeLength& p : sample_) {
-        cum += kPieceSample * p.length;
-        if (cum < kBandLow) top = p.slope;  // the band starts below this slope
-        if (cum >= kBandHigh) {
-          bottom = p.slope;
-          break;
-        }
-      }
-      band_.clear();
-      double band_mass = 0.0;
-      for (const Piece& p : pieces_) {
-        if (p.slope > top) {
-          take_piece(p, p.length);
-        } else if (p.slope >= bottom) {
-          band_.push_back(p);
-          band_mass += p.length;
-        }
-      }
-      if (mass < 1.0 && mass + band_mass >= 1.0) {
-        select_and_take(band_, 0, band_.size());
-        done = mass >= 1.0;
-      }
-      if (!done) {  // the estimate missed: start again over the whole list
-        mass = sum = 0.0;
-        solution_x_ = solution_y_ = solution_value_ = 0.0;
-        if (record_) record_->clear();
-      }
-    }
-    if (!done) select_and_take(pieces_, 0, pieces_.size());
-    if (mass < 1.0) return kInf;  // caps sum to 1 / f >= 1: unreachable
-    k_value = sum;
+  if (!done) select_and_take(pieces_, 0, pieces_.size());
+  if (mass < 1.0) return kInf;  // caps sum to 1 / f >= 1: unreachable
+  return sum;
+}
+
+double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
+  ++prices_;
+  chosen_.clear();
+  double k_value;
+  if (set_->capped()) {
+    build_pieces(lx, ly);
+    k_value = fill_pieces(v);
+    if (k_value == kInf) return kInf;
+  } else {
+    k_value = price_uncapped(v, lx, ly);
   }
   return lx * copx_ + ly * copy_ + k_value + 4.0 * kOuterRoundoff * (1.0 + std::abs(lx) + std::abs(ly));
 }

@@ -1,4 +1,5 @@
 #include "outer/outer_solver.h"
+#include "geometry/outward_rounding.h"
 #include "outer/outer_detail.h"
 #include "pullbounds/angles.h"
 
@@ -69,7 +70,7 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
     // Interior cells: the hull is the whole square (children need no clipping).
     const size_t b = set.hull_offsets[i], e = set.hull_offsets[i + 1];
     const mechanics::Vec2 size = geometry::bounding_box(hull_.data() + b, hull_.data() + e).size();
-    full_[i] = e - b == 4 && size.x() >= hs * (1 - 1e-12) && size.y() >= hs * (1 - 1e-12);
+    full_[i] = e - b == 4 && size.x() >= geometry::down(hs, geometry::kSums) && size.y() >= geometry::down(hs, geometry::kSums);
   }
   const mechanics::Vec2 c = fa.to_frame(set.cop) / scale_;
   copx_ = c.x();
@@ -275,14 +276,14 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   prepare(set, rho_a, rho_b);
   // The range of sin on the cell; S >= |sin| there.
   mechanics::sin_range(rho_a, rho_b, sine_slo_, sine_shi_);
-  const double S = std::max(std::abs(sine_slo_), std::abs(sine_shi_)) * (1.0 + 1e-15);
+  const double S = geometry::up(std::max(std::abs(sine_slo_), std::abs(sine_shi_)), geometry::kFewOps);
   const double d = (set.cop - set.contact).norm() / scale_;
   double r_max = 0.0;
   for (const auto& v : hull_) r_max = std::max(r_max, v.norm());
   r.speed = kInf;
   if (!(d > 0.0)) return r;
-  const double numax = 2.0 / d * (1.0 + 1e-15);  // the bisector bracket, rounded outwards
-  r.speed = numax * S * r_max * (1.0 + 1e-12);
+  const double numax = geometry::up(2.0 / d, geometry::kFewOps);  // the bisector bracket, rounded outwards
+  r.speed = geometry::up(numax * S * r_max, geometry::kSums);
   if (!(r.speed < max_speed)) return r;
   r.applicable = true;
   sign_only_ = set.capped();

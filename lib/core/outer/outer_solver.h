@@ -331,6 +331,11 @@ class OuterSolver {
   // capped, solution_* to the fill's CoP and value).
   // Capped classes read the values from mo_v_ (capped_certificate sets it from v).
   double price(const std::vector<double>& v, double lx, double ly);
+  // price's parts (outer_pricer.cpp): the uncapped max, and the capped knapsack's
+  // envelope pieces and their fill.
+  double price_uncapped(const std::vector<double>& v, double lx, double ly);
+  void build_pieces(double lx, double ly);
+  double fill_pieces(const std::vector<double>& v);
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);

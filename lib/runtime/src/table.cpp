@@ -142,6 +142,56 @@ void verify_curves(const h5::Node& kn, const BoundCurves& b) {
       fail(kn.where(schema::kUpper), "the upper fit falls below the lower fit at rho = " + std::to_string(r));
 }
 
+// One class group: samples, statuses, cells, what the fits dominate and
+// the fits, each checked as read, then the fits' proof (verify_curves) and
+// the group's invariants.
+BoundCurves read_class_group(const h5::Node& kn, const std::string& key, const ContactEntry& c, int schema_minor) {
+  BoundCurves b;
+  b.class_key = key;
+  b.omega_lo = finite_doubles(kn, schema::kOmegaLo, c.rho.size(), 0);
+  b.omega_hi = finite_doubles(kn, schema::kOmegaHi, c.rho.size(), 0);
+  const int64_t feasible = h5::read_attr_int(kn, schema::kAttrFeasible);
+  if (feasible != 0 && feasible != 1)
+    fail(kn.where(std::string("@") + schema::kAttrFeasible), "is " + std::to_string(feasible) + ": must be 0 or 1");
+  b.feasible = feasible == 1;
+  b.status = h5::read_statuses(kn, schema::kStatus, c.rho.size());
+  b.n_points = static_cast<int>(h5::read_attr_int(kn, schema::kAttrNPoints));
+  b.cells = h5::read_cell_set(kn, h5::kInnerCellNames);
+  if (schema_minor >= 2) {
+    // Required from 2.2 on: never a default.
+    if (!h5::has_attr(kn, schema::kAttrDominates))
+      fail(kn.where(std::string("@") + schema::kAttrDominates), "required attribute is missing");
+    const std::string dominates = h5::read_attr_string(kn, schema::kAttrDominates);
+    try {
+      b.dominates = parse_dominates(dominates);
+    } catch (const std::invalid_argument&) {
+      fail(kn.where(std::string("@") + schema::kAttrDominates), "is '" + dominates + "': must be inner_cells or outer");
+    }
+  }
+  if (b.dominates == Dominates::Outer) b.outer_cells = h5::read_cell_set(kn, h5::kOuterCellNames);
+  {
+    std::vector<std::string> allowed{schema::kOmegaLo,   schema::kOmegaHi,    schema::kStatus,
+                                     schema::kRhoCells,  schema::kCellUpper,  schema::kCellLower,
+                                     schema::kCellStatus, schema::kCellKind};
+    if (b.feasible) allowed.insert(allowed.end(), {schema::kUpper, schema::kLower});
+    if (b.dominates == Dominates::Outer)
+      allowed.insert(allowed.end(), {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower,
+                                     schema::kOuterStatus, schema::kOuterKind});
+    check_children(kn, allowed);
+  }
+  if (b.feasible) {
+    FitMethod lower_method = FitMethod::Conservative;
+    b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
+    b.lower = read_series(kn, schema::kLower, lower_method, b.max_error_check_lower);
+    if (lower_method != b.fit_method)
+      fail(kn.where(schema::kLower), std::string("@method is ") + to_string(lower_method) + ", the upper fit's " +
+                                         to_string(b.fit_method) + ": one method per class");
+    verify_curves(kn, b);
+  }
+  check_group_invariants(kn, c, b);
+  return b;
+}
+
 }  // namespace
 
 std::string class_key_of(const std::string& spelling) {
@@ -252,50 +302,7 @@ Table Table::open(const std::string& path) {
         for (const std::string& key : t.class_keys_) {
           h5::Handle kg = h5::open_group(cn, key);
           const h5::Node kn{kg.id(), path, cn.path + "/" + key};
-          BoundCurves b;
-          b.class_key = key;
-          b.omega_lo = finite_doubles(kn, schema::kOmegaLo, c.rho.size(), 0);
-          b.omega_hi = finite_doubles(kn, schema::kOmegaHi, c.rho.size(), 0);
-          const int64_t feasible = h5::read_attr_int(kn, schema::kAttrFeasible);
-          if (feasible != 0 && feasible != 1)
-            fail(kn.where(std::string("@") + schema::kAttrFeasible), "is " + std::to_string(feasible) + ": must be 0 or 1");
-          b.feasible = feasible == 1;
-          b.status = h5::read_statuses(kn, schema::kStatus, c.rho.size());
-          b.n_points = static_cast<int>(h5::read_attr_int(kn, schema::kAttrNPoints));
-          b.cells = h5::read_cell_set(kn, h5::kInnerCellNames);
-          if (t.schema_minor_ >= 2) {
-            // Required from 2.2 on: never a default.
-            if (!h5::has_attr(kn, schema::kAttrDominates))
-              fail(kn.where(std::string("@") + schema::kAttrDominates), "required attribute is missing");
-            const std::string dominates = h5::read_attr_string(kn, schema::kAttrDominates);
-            try {
-              b.dominates = parse_dominates(dominates);
-            } catch (const std::invalid_argument&) {
-              fail(kn.where(std::string("@") + schema::kAttrDominates), "is '" + dominates + "': must be inner_cells or outer");
-            }
-          }
-          if (b.dominates == Dominates::Outer) b.outer_cells = h5::read_cell_set(kn, h5::kOuterCellNames);
-          {
-            std::vector<std::string> allowed{schema::kOmegaLo,   schema::kOmegaHi,    schema::kStatus,
-                                             schema::kRhoCells,  schema::kCellUpper,  schema::kCellLower,
-                                             schema::kCellStatus, schema::kCellKind};
-            if (b.feasible) allowed.insert(allowed.end(), {schema::kUpper, schema::kLower});
-            if (b.dominates == Dominates::Outer)
-              allowed.insert(allowed.end(), {schema::kOuterRhoCells, schema::kOuterUpper, schema::kOuterLower,
-                                             schema::kOuterStatus, schema::kOuterKind});
-            check_children(kn, allowed);
-          }
-          if (b.feasible) {
-            FitMethod lower_method = FitMethod::Conservative;
-            b.upper = read_series(kn, schema::kUpper, b.fit_method, b.max_error_check_upper);
-            b.lower = read_series(kn, schema::kLower, lower_method, b.max_error_check_lower);
-            if (lower_method != b.fit_method)
-              fail(kn.where(schema::kLower), std::string("@method is ") + to_string(lower_method) + ", the upper fit's " +
-                                                 to_string(b.fit_method) + ": one method per class");
-            verify_curves(kn, b);
-          }
-          check_group_invariants(kn, c, b);
-          c.classes.push_back(std::move(b));
+          c.classes.push_back(read_class_group(kn, key, c, t.schema_minor_));
         }
         obj.contacts.push_back(std::move(c));
       }
