@@ -15,12 +15,7 @@
 #include <cstdio>
 #include <random>
 
-namespace pm = pullbounds::mechanics;
-namespace ps = pullbounds::solve;
-namespace pt = pullbounds::testing;
-namespace geometry = pullbounds::geometry;
-using pm::BoundClass;
-using pm::ClassKind;
+#include "support/solver_test_names.h"
 
 namespace {
 constexpr double kTol = 1e-10;
@@ -36,13 +31,7 @@ std::vector<double> uniform_grid(int nodes) {
 }
 
 pm::SupportSet scaled_set(const pt::RandomCase& c, const BoundClass& bc, double scale) {
-  pm::SupportSet s = pt::support_set(c, bc);
-  for (auto& p : s.points) p *= scale;
-  for (auto& poly : s.cor_region)
-    for (auto& v : poly.vertices) v *= scale;
-  s.contact *= scale;
-  s.cop *= scale;
-  return s;
+  return pt::scaled(pt::support_set(c, bc), scale);
 }
 
 struct Tally {

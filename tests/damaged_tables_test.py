@@ -18,18 +18,12 @@ import numpy as np
 good, bin_dir, src, work = sys.argv[1:5]
 sys.path.insert(0, os.path.join(src, "tools"))
 import read_table  # noqa: E402
+sys.path.insert(0, os.path.join(src, "tests", "support"))
+from checks import Checks  # noqa: E402
 
 os.makedirs(work, exist_ok=True)
-passed = failed = 0
-
-
-def check(name, ok, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name}: {detail}")
+checks = Checks()
+check = checks.check
 
 
 def numbers(path):
@@ -203,5 +197,4 @@ check("a re-signed sample edit passes the digest (what the digest cannot see)",
 check("verify --recompute all refuses the re-signed sample edit",
       deep.returncode == 1 and "recomputation disagrees" in deep.stderr and ": ok" not in deep.stdout, deep.stderr)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(0 if failed == 0 else 1)
+sys.exit(checks.finish())

@@ -21,9 +21,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
-namespace pm = pullbounds::mechanics;
-namespace ps = pullbounds::solve;
-namespace pt = pullbounds::testing;
+#include "support/solver_test_names.h"
 
 namespace {
 constexpr double kFastTol = 1e-10;

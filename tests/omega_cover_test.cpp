@@ -30,12 +30,7 @@
 #include <filesystem>
 #include <random>
 
-namespace pm = pullbounds::mechanics;
-namespace ps = pullbounds::solve;
-namespace pt = pullbounds::testing;
-namespace geometry = pullbounds::geometry;
-using pm::BoundClass;
-using pm::ClassKind;
+#include "support/solver_test_names.h"
 
 namespace {
 
@@ -99,15 +94,7 @@ geometry::Vec2 toward(const geometry::Vec2& from, const geometry::Vec2& to, doub
   return from + distance * (to - from) / (to - from).norm();
 }
 
-pm::SupportSet scaled(const pm::SupportSet& s0, double k) {
-  pm::SupportSet s = s0;
-  for (auto& p : s.points) p *= k;
-  for (auto& poly : s.cor_region)
-    for (auto& q : poly.vertices) q *= k;
-  s.contact *= k;
-  s.cop *= k;
-  return s;
-}
+using pt::scaled;
 
 }  // namespace
 

@@ -24,12 +24,7 @@
 #include <cstdlib>
 #include <random>
 
-namespace pg = pullbounds::geometry;
-namespace pm = pullbounds::mechanics;
-namespace ps = pullbounds::solve;
-namespace pt = pullbounds::testing;
-using pm::BoundClass;
-using pm::ClassKind;
+#include "support/solver_test_names.h"
 
 namespace {
 

@@ -14,12 +14,7 @@
 #include <cmath>
 #include <functional>
 
-namespace pm = pullbounds::mechanics;
-namespace ps = pullbounds::solve;
-namespace pg = pullbounds::geometry;
-namespace pt = pullbounds::testing;
-using pm::BoundClass;
-using pm::ClassKind;
+#include "support/solver_test_names.h"
 
 namespace {
 constexpr double kFastTol = 1e-10;

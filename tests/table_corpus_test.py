@@ -9,7 +9,6 @@ tables/SCHEMA.md ("What every loader checks").
 usage: table_corpus_test.py GOOD_TABLE BIN_DIR SOURCE_DIR BUILD_PYTHON_DIR WORK_DIR
 Prints 'N passed, N failed' and exits 0 only when every case passed.
 """
-import hashlib
 import os
 import shutil
 import subprocess
@@ -22,60 +21,18 @@ good, bin_dir, src, pydir, work = sys.argv[1:6]
 sys.path.insert(0, pydir)
 sys.path.insert(0, os.path.join(src, "tools"))  # first: read_table is the source's, whatever the build holds
 import read_table  # noqa: E402
+sys.path.insert(0, os.path.join(src, "tests", "support"))
+from checks import Checks  # noqa: E402
 import pullbounds as pb  # noqa: E402
 
 os.makedirs(work, exist_ok=True)
-passed = failed = 0
-
-
-def check(name, ok, detail=""):
-    global passed, failed
-    if ok:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAIL {name}: {detail}")
+checks = Checks()
+check = checks.check
 
 
 def resign(f):
-    """The digest over the file as it now is: read_table's walk, with integers at
-    whatever width they are stored (so that a width edit is re-signed too)."""
-    h = hashlib.sha256()
-
-    def walk(node, path, root):
-        for name in sorted(node.attrs.keys()):
-            if root and name == "content_sha256":
-                continue
-            v = node.attrs[name]
-            head = f"A {path}@{name}"
-            if isinstance(v, (bytes, np.bytes_, str)):
-                b = read_table._text(v).encode()
-                h.update(f"{head} s {len(b)}\n".encode())
-                h.update(b)
-            elif np.issubdtype(np.asarray(v).dtype, np.integer):
-                h.update(f"{head} i8\n".encode())
-                h.update(np.asarray(v, dtype="<i8").tobytes())
-            else:
-                h.update(f"{head} f8\n".encode())
-                h.update(np.asarray(v, dtype="<f8").tobytes())
-        for name in sorted(node.keys()):
-            obj = node[name]
-            p = f"{path}/{name}"
-            if isinstance(obj, h5py.Group):
-                walk(obj, p, False)
-            elif obj.dtype.kind == "f":
-                h.update(f"D {p} f8 {','.join(str(d) for d in obj.shape)}\n".encode())
-                h.update(np.asarray(obj[()], dtype="<f8").tobytes())
-            elif obj.dtype.kind in "iu":
-                h.update(f"D {p} i4 {','.join(str(d) for d in obj.shape)}\n".encode())
-                h.update(np.asarray(obj[()]).astype("<i4").tobytes())
-            else:
-                b = read_table._text(obj[()]).encode()
-                h.update(f"D {p} s {len(b)}\n".encode())
-                h.update(b)
-
-    walk(f, "", True)
-    f.attrs["content_sha256"] = np.bytes_(h.hexdigest().encode())
+    """The digest over the file as it now is (read_table's walk at the widths stored)."""
+    f.attrs["content_sha256"] = np.bytes_(read_table.content_digest(f, as_stored=True).encode())
 
 
 t0 = read_table.Table(good)
@@ -268,5 +225,4 @@ check("the shipped table verifies", v.returncode == 0, v.stderr)
 pb.Table.open(good)
 read_table.Table(good)
 
-print(f"{passed} passed, {failed} failed")
-sys.exit(0 if failed == 0 else 1)
+sys.exit(checks.finish())

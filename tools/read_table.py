@@ -88,9 +88,12 @@ class Fourier:
                 + sgn * (self.kink_zero * np.abs(np.cos(0.5 * rho)) - self.kink_pi * np.abs(np.sin(0.5 * rho))))
 
 
-def content_digest(f):
+def content_digest(f, as_stored=False):
     """SHA-256 of the canonical serialisation of every attribute and dataset
-    (the walk of lib/runtime/internal/pullbounds_internal/table_digest.h, byte for byte)."""
+    (the walk of lib/runtime/internal/pullbounds_internal/table_digest.h, byte for byte).
+    as_stored: hash whatever widths and kinds the file holds instead of refusing
+    those the schema does not use (for tests that re-sign a tampered file, so
+    that a width edit is re-signed too)."""
     h = hashlib.sha256()
 
     def walk(node, path, root):
@@ -109,6 +112,9 @@ def content_digest(f):
             elif np.issubdtype(np.asarray(v).dtype, np.floating):
                 h.update(f"{head} f8\n".encode())
                 h.update(np.asarray(v, dtype="<f8").tobytes())
+            elif as_stored:
+                h.update(f"{head} f8\n".encode())
+                h.update(np.asarray(v, dtype="<f8").tobytes())
             else:
                 raise TableError(f"{f.filename}:{path}@{name}: attribute of a type the schema does not use")
         for name in sorted(node.keys()):
@@ -120,9 +126,9 @@ def content_digest(f):
             kind = obj.dtype.kind
             # Stored at the schema's widths, as the C++ reader requires: a wider
             # integer would hash (and read) differently in the two readers.
-            if kind == "f" and obj.dtype.itemsize != 8:
+            if kind == "f" and obj.dtype.itemsize != 8 and not as_stored:
                 raise TableError(f"{f.filename}:{p}: stored as {8 * obj.dtype.itemsize}-bit floats: the schema stores 64-bit floats")
-            if kind in "iu" and (kind != "i" or obj.dtype.itemsize != 4):
+            if kind in "iu" and (kind != "i" or obj.dtype.itemsize != 4) and not as_stored:
                 raise TableError(f"{f.filename}:{p}: stored as {8 * obj.dtype.itemsize}-bit integers: the schema stores 32-bit integers")
             if kind == "f":
                 data = np.asarray(obj[()], dtype="<f8")
@@ -132,7 +138,7 @@ def content_digest(f):
                 data = np.asarray(obj[()], dtype="<i4")
                 h.update(f"D {p} i4 {','.join(str(d) for d in obj.shape)}\n".encode())
                 h.update(data.tobytes())
-            elif kind in "SOU":
+            elif kind in "SOU" or as_stored:
                 b = _text(obj[()]).encode("utf-8")
                 h.update(f"D {p} s {len(b)}\n".encode())
                 h.update(b)

@@ -56,4 +56,14 @@ mechanics::SupportSet support_set(const RandomCase& c, const mechanics::BoundCla
   return mechanics::make_support_set(c.support, c.outline, c.contact, c.cop, bc, disc);
 }
 
+mechanics::SupportSet scaled(const mechanics::SupportSet& s0, double k) {
+  mechanics::SupportSet s = s0;
+  for (auto& p : s.points) p *= k;
+  for (auto& poly : s.cor_region)
+    for (auto& q : poly.vertices) q *= k;
+  s.contact *= k;
+  s.cop *= k;
+  return s;
+}
+
 }  // namespace pullbounds::testing

@@ -28,5 +28,8 @@ geometry::Polygon random_polygon(geometry::Random& rng, bool convex, double size
 RandomCase random_case(uint64_t seed, int target_points);
 
 mechanics::SupportSet support_set(const RandomCase& c, const mechanics::BoundClass& bc);
+// s with every length times k (points, COR region, contact, CoP): the same
+// problem in other units, its omegas divided by k.
+mechanics::SupportSet scaled(const mechanics::SupportSet& s, double k);
 
 }  // namespace pullbounds::testing

@@ -11,6 +11,17 @@ namespace {
 constexpr double kInfCap = std::numeric_limits<double>::infinity();
 constexpr int kLanes = 8;  // independent accumulators: the loops vectorise (any order is covered, see the header)
 
+// Column k's reduced cost d_k = c_k - pi . (1, x_k, y_k), and the sum of its
+// operands' magnitudes (what bounds its rounding, see the header).
+inline double reduced_cost(const double* cost, const double* x, const double* y, int k, double pi0, double pi1,
+                           double pi2) {
+  return cost[k] - pi0 - pi1 * x[k] - pi2 * y[k];
+}
+inline double operand_sum(const double* cost, const double* x, const double* y, int k, double pi0, double pi1,
+                          double pi2) {
+  return std::abs(cost[k]) + std::abs(pi0) + std::abs(pi1 * x[k]) + std::abs(pi2 * y[k]);
+}
+
 // Pass 1 over the uncapped columns (u_j = +inf): the smallest reduced cost
 // (<= 0) and the largest operand sum; also counts the capped columns
 // (0 < u_j < inf). Branch-free, one clone per vector width.
@@ -28,8 +39,8 @@ UncappedScan scan_uncapped(const double* cost, const double* x, const double* y,
     for (int l = 0; l < kLanes; ++l) {
       const int k = j + l;
       const bool open = up[k] == kInfCap;
-      const double d = cost[k] - pi0 - pi1 * x[k] - pi2 * y[k];
-      const double s = std::abs(cost[k]) + std::abs(pi0) + std::abs(pi1 * x[k]) + std::abs(pi2 * y[k]);
+      const double d = reduced_cost(cost, x, y, k, pi0, pi1, pi2);
+      const double s = operand_sum(cost, x, y, k, pi0, pi1, pi2);
       const double dd = open ? d : 0.0, ss = open ? s : 0.0;
       dmin[l] = dd < dmin[l] ? dd : dmin[l];
       smax[l] = ss > smax[l] ? ss : smax[l];
@@ -38,8 +49,8 @@ UncappedScan scan_uncapped(const double* cost, const double* x, const double* y,
   UncappedScan out;
   for (; j < n; ++j) {
     const bool open = up[j] == kInfCap;
-    const double d = cost[j] - pi0 - pi1 * x[j] - pi2 * y[j];
-    const double s = std::abs(cost[j]) + std::abs(pi0) + std::abs(pi1 * x[j]) + std::abs(pi2 * y[j]);
+    const double d = reduced_cost(cost, x, y, j, pi0, pi1, pi2);
+    const double s = operand_sum(cost, x, y, j, pi0, pi1, pi2);
     if (open) {
       out.d_min = std::min(out.d_min, d);
       out.s_max = std::max(out.s_max, s);
@@ -71,17 +82,17 @@ CappedSum sum_capped(const double* cost, const double* x, const double* y, const
     for (int l = 0; l < kLanes; ++l) {
       const int k = j + l;
       const double cap = up[k] > 0.0 && up[k] < kInfCap ? up[k] : 0.0;
-      const double d = cost[k] - pi0 - pi1 * x[k] - pi2 * y[k];
+      const double d = reduced_cost(cost, x, y, k, pi0, pi1, pi2);
       v[l] += cap * (d < 0.0 ? d : 0.0);
-      t[l] += cap * (std::abs(cost[k]) + std::abs(pi0) + std::abs(pi1 * x[k]) + std::abs(pi2 * y[k]));
+      t[l] += cap * operand_sum(cost, x, y, k, pi0, pi1, pi2);
       open[l] += up[k] == kInfCap ? 1 : 0;
     }
   CappedSum out;
   for (; j < n; ++j) {
     const double cap = up[j] > 0.0 && up[j] < kInfCap ? up[j] : 0.0;
-    const double d = cost[j] - pi0 - pi1 * x[j] - pi2 * y[j];
+    const double d = reduced_cost(cost, x, y, j, pi0, pi1, pi2);
     out.value += cap * std::min(0.0, d);
-    out.total += cap * (std::abs(cost[j]) + std::abs(pi0) + std::abs(pi1 * x[j]) + std::abs(pi2 * y[j]));
+    out.total += cap * operand_sum(cost, x, y, j, pi0, pi1, pi2);
     out.uncapped += up[j] == kInfCap ? 1 : 0;
   }
   for (int l = 0; l < kLanes; ++l) {

@@ -17,6 +17,28 @@
 // OuterSolver, the set-up, the evaluations at one omega and the root searches (outer/outer_solver.h
 // has the mathematics).
 namespace pullbounds::solve {
+namespace {
+
+// The upper end, then (when it succeeded) the lower one, by `end(upper)`;
+// false when a search did not end Ok (its status and message are the result's).
+template <class End>
+bool both_ends(const End& end, const BoundStatus& status, double& lo, double& hi) {
+  hi = end(true);
+  lo = status == BoundStatus::Ok ? end(false) : 0.0;
+  return status == BoundStatus::Ok;
+}
+
+// Every value above lo and every value below hi is proven infeasible, so all
+// are when lo > hi: the continuum class has no distribution with this CoP.
+bool excludes_everything(double lo, double hi, const char* variable, BoundStatus& status, std::string& message) {
+  if (!(lo > hi)) return false;
+  status = BoundStatus::InfeasibleClass;
+  message = std::string("the certificates exclude every ") + variable + ": the continuum class is empty at this CoP";
+  return true;
+}
+
+}  // namespace
+
 using namespace outer_detail;
 
 std::vector<std::string> OuterOptions::validate() const {
@@ -204,20 +226,15 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
     throw std::invalid_argument("OuterSolver: need finite lo_start <= hi_start");
   prepare(set, rho_a, rho_b);
   sign_only_ = set.capped();  // measured: halves the fraction class's time, costs the others 10%
-  const double hi = search(true, hi_start * scale_, r.evaluations, r.status, r.message);
-  const double lo = r.status == BoundStatus::Ok ? search(false, lo_start * scale_, r.evaluations, r.status, r.message)
-                                                : 0.0;
-  if (r.status != BoundStatus::Ok) return r;
+  double lo = 0.0, hi = 0.0;
+  const auto end = [&](bool upper) {
+    return search(upper, (upper ? hi_start : lo_start) * scale_, r.evaluations, r.status, r.message);
+  };
+  if (!both_ends(end, r.status, lo, hi)) return r;
   r.leaves = leaves_;
-  if (lo > hi) {
-    // Every omega above lo and every omega below hi is proven infeasible, so
-    // all are: the continuum class has no distribution with this CoP (the
-    // per-column-capped relaxation that decides emptiness directly can miss
-    // it; the certificates cannot).
-    r.status = BoundStatus::InfeasibleClass;
-    r.message = "the certificates exclude every omega: the continuum class is empty at this CoP";
-    return r;
-  }
+  // The per-column-capped relaxation that decides emptiness directly can
+  // miss an empty class; the certificates cannot.
+  if (excludes_everything(lo, hi, "omega", r.status, r.message)) return r;
   r.outer_hi = hi / scale_;
   r.outer_lo = lo / scale_;
   return r;
@@ -290,14 +307,9 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   sine_s_ = S;
   sine_d_ = d;
   sine_rmax_ = r_max;
-  const double hi = search_sine(true, numax, r.evaluations, r.status, r.message);
-  const double lo = r.status == BoundStatus::Ok ? search_sine(false, numax, r.evaluations, r.status, r.message) : 0.0;
-  if (r.status != BoundStatus::Ok) return r;
-  if (lo > hi) {
-    r.status = BoundStatus::InfeasibleClass;
-    r.message = "the certificates exclude every nu: the continuum class is empty at this CoP";
-    return r;
-  }
+  double lo = 0.0, hi = 0.0;
+  const auto end = [&](bool upper) { return search_sine(upper, numax, r.evaluations, r.status, r.message); };
+  if (!both_ends(end, r.status, lo, hi) || excludes_everything(lo, hi, "nu", r.status, r.message)) return r;
   r.nu_hi = hi / scale_;
   r.nu_lo = lo / scale_;
   return r;
