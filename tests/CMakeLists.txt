@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(pullbounds_test_support STATIC support/random_cases.cpp support/bound_checks.cpp support/cor_oracle.cpp)
+add_library(pullbounds_test_support STATIC support/random_cases.cpp support/bound_checks.cpp support/cor_oracle.cpp support/cor_probe.cpp)
 target_include_directories(pullbounds_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pullbounds_test_support PUBLIC pullbounds::core GTest::gtest)
 
@@ -54,6 +54,8 @@ pullbounds_add_test(outer_bound_test)
 pullbounds_add_test(dual_qp_test)
 pullbounds_add_test(shipped_tables_test)
 pullbounds_add_test(fast_vs_reference_test)
+pullbounds_add_test(solver_matrix_test)
+pullbounds_add_test(derived_constants_test)
 pullbounds_add_test(cli_test)
 target_link_libraries(cli_test PRIVATE pullbounds_cli)  # the JSON formatters
 pullbounds_add_test(pipeline_test FIXTURES_REQUIRED smoke_sweep ENVIRONMENT PULLBOUNDS_SMOKE_SWEEP=${PULLBOUNDS_SMOKE_SWEEP})

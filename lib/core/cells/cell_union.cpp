@@ -47,6 +47,21 @@ void chord(const double* lines[2], int count, double s_lo, double s_hi, bool upp
     else if (s_hi < 0.0) k1 = std::nextafter(k1, -out);
     else k0 = std::nextafter(k0, out);
   }
+  // The k1 steps above can fail: where |s_hi| is so small that an ulp of k1
+  // does not move k1 s_hi past an ulp of k0 (s_hi = sin(-pi) = -1.2e-16 at
+  // the grid's end), and where s_lo < 0 < s_hi, since turning the line about
+  // s = 0 to lift the s_hi end lowers the s_lo end. Then move the line out by
+  // the deficit, doubling while rounding absorbs it: k0 lifts both ends
+  // alike; with s_lo = 0 (whose value k0 = m_lo is exact, and a line through
+  // 0 at s = 0 must stay so) k1 turns it about that end. Lines that were
+  // safe after the ulp steps are not touched.
+  for (int guard = 0; guard < 64; ++guard) {
+    const double deficit = std::max(dir * (m_lo - (k0 + k1 * s_lo)), dir * (m_hi - (k0 + k1 * s_hi)));
+    if (!(deficit > 0.0)) break;
+    const double step = std::ldexp(deficit, guard);
+    if (s_lo == 0.0) k1 += dir * step / s_hi;
+    else k0 += dir * step;
+  }
 }
 
 }  // namespace
