@@ -172,42 +172,6 @@ void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
   }
 }
 
-void OuterSolver::order_by_mass() {
-  // Within each group (contiguous), column indices by increasing mass cap,
-  // then index: price() walks them instead of sorting on every call
-  // (uncapped classes: every cap is +inf, the order is the columns' own).
-  const size_t m = columns_.size();
-  mass_order_.resize(m);
-  for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
-  group_end_.clear();
-  const bool capped = set_->capped();
-  for (size_t k0 = 0; k0 < m;) {
-    size_t k1 = k0;
-    const int group = columns_[k0].cell;
-    while (k1 < m && columns_[k1].cell == group) ++k1;
-    // make_sites() emits the sites by increasing cap already (pinned squares:
-    // Q/4, 3Q/4, Q; polygons: one cap), so the sort is normally skipped.
-    auto by_mass = [this](int a, int b) {
-      const double ma = columns_[static_cast<size_t>(a)].cap, mb = columns_[static_cast<size_t>(b)].cap;
-      return ma != mb ? ma < mb : a < b;
-    };
-    const auto first = mass_order_.begin() + static_cast<long>(k0), last = mass_order_.begin() + static_cast<long>(k1);
-    if (capped && !std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
-    k0 = k1;
-    group_end_.push_back(static_cast<int>(k1));
-  }
-  // The columns' positions and caps in that order, contiguous for price().
-  mo_x_.resize(m);
-  mo_y_.resize(m);
-  mo_cap_.resize(m);
-  for (size_t i = 0; i < m; ++i) {
-    const Column& c = columns_[static_cast<size_t>(mass_order_[i])];
-    mo_x_[i] = c.x;
-    mo_y_[i] = c.y;
-    mo_cap_[i] = c.cap;
-  }
-}
-
 void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
                              double cap) {
   const double h2 = 0.5 * side;
@@ -238,7 +202,7 @@ void OuterSolver::build_columns(double w, bool upper) {
   }
   for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, upper);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
-  order_by_mass();
+  pricer_.set_columns(columns_, set_->capped());
 }
 
 void OuterSolver::build_sine_columns(double nu, bool upper) {
@@ -310,7 +274,7 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
     }
   }
   if (!capped) group_caps_.assign(set_->size(), kInf);
-  order_by_mass();
+  pricer_.set_columns(columns_, set_->capped());
 }
 
 }  // namespace pullbounds::solve

@@ -13,7 +13,8 @@
 #include <limits>
 #include <stdexcept>
 
-// OuterSolver, the certificates: the column-generation master (Dantzig-Wolfe over the caps) and its
+// OuterSolver, the certificates: the column-generation master (Dantzig-Wolfe over the caps), the
+// every-column relaxation and its
 // fill pools (outer/outer_solver.h has the mathematics).
 namespace pullbounds::solve {
 using namespace outer_detail;
@@ -41,7 +42,7 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
     rmap_.clear();
     used_.assign(groups, 0.0);
     for (const auto& [k, w] : kept)
-      if (chosen_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
+      if (pricer_.chosen()[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
         used_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] += w;
     auto add = [&](int k, double cap) {
       rx_.push_back(columns_[static_cast<size_t>(k)].x);
@@ -50,9 +51,9 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       rcost_.push_back(-v[static_cast<size_t>(k)]);
       rmap_.push_back(k);
     };
-    for (size_t g = 0; g < groups; ++g) add(chosen_[g], std::max(0.0, group_caps_[g] - used_[g]));
+    for (size_t g = 0; g < groups; ++g) add(pricer_.chosen()[g], std::max(0.0, group_caps_[g] - used_[g]));
     for (const auto& [k, w] : kept)
-      if (chosen_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
+      if (pricer_.chosen()[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
         add(k, std::isfinite(group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)]) ? w : kInf);
     const auto s = end.lp.solve({rx_.data(), ry_.data(), rcap_.data(), static_cast<int>(rx_.size())}, rcost_.data(), b);
     if (s == ThreeRowSimplex::Status::Optimal) {
@@ -77,6 +78,34 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
   return best;
 }
 
+ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double>& v, double& lx, double& ly,
+                                                        double& value) {
+  // Every column, each capped by its own u_k alone (group rows dropped: a
+  // relaxation): infeasible proves the continuum class empty; else its
+  // duals are a lambda to start from.
+  const size_t m = columns_.size();
+  px_.resize(m);
+  py_.resize(m);
+  cap_.resize(m);
+  cost_.resize(m);
+  for (size_t k = 0; k < m; ++k) {
+    px_[k] = columns_[k].x;
+    py_[k] = columns_[k].y;
+    cap_[k] = columns_[k].cap;
+    cost_[k] = -v[k];
+  }
+  ThreeRowSimplex lp;
+  const auto status = lp.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(),
+                               Eigen::Vector3d(1.0, copx_, copy_));
+  if (status == ThreeRowSimplex::Status::Optimal) {
+    const Eigen::Vector3d pi = lp.duals();
+    lx = -pi[1];
+    ly = -pi[2];
+    value = -lp.objective();
+  }
+  return status;
+}
+
 double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
   // Dantzig-Wolfe on the group caps. Without the CoP rows the feasible set
   // {w >= 0, sum w = 1, group sums <= caps} has the greedy knapsack fills as
@@ -89,8 +118,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   mx_.clear();
   my_.clear();
   mcost_.clear();
-  mo_v_.resize(v.size());
-  for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];  // price()'s order
+  pricer_.set_values(v);
   std::vector<Fill> fills;  // the master's columns, in the order of mx_, my_, mcost_
   // A fill equal to a column the master has already adds nothing but a
   // degenerate tie (many equal and clustered columns can make the master's
@@ -103,17 +131,17 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   auto add_fill = [&](double lx, double ly) {
     fills.emplace_back();
     fills.back().weights.reserve(record_capacity_);  // fills of one set are of similar size
-    record_ = &fills.back().weights;
+    pricer_.record_into(&fills.back().weights);
     best = std::min(best, price(v, lx, ly));
-    record_ = nullptr;
+    pricer_.record_into(nullptr);
     record_capacity_ = std::max(record_capacity_, fills.back().weights.size());
-    if (known_column(solution_x_, solution_y_, -solution_value_)) {
+    if (known_column(pricer_.solution_x(), pricer_.solution_y(), -pricer_.solution_value())) {
       fills.pop_back();
       return;
     }
-    mx_.push_back(solution_x_);
-    my_.push_back(solution_y_);
-    mcost_.push_back(-solution_value_);
+    mx_.push_back(pricer_.solution_x());
+    my_.push_back(pricer_.solution_y());
+    mcost_.push_back(-pricer_.solution_value());
   };
   // Seeds: none and steep multipliers in eight directions (fills pushed to
   // the region's extremes, so that the CoP is surrounded).

@@ -117,7 +117,7 @@ OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, bool upper) {
 
 OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   Certificate c;
-  const int prices_before = prices_;
+  const int prices_before = pricer_.prices();
   const size_t m = columns_.size();
   va_.resize(m);
   vb_.resize(m);
@@ -134,7 +134,7 @@ OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
   c.primal = std::max(primal_a, primal_b);
-  c.prices = prices_ - prices_before;
+  c.prices = pricer_.prices() - prices_before;
   return c;
 }
 

@@ -167,7 +167,9 @@
 // Not thread-safe: one OuterSolver per thread. Deterministic for a given
 // sequence of calls (the CoP multipliers and fills of the last call seed the next).
 
+#include "outer/knapsack_pricer.h"
 #include "outer/outer_cells.h"
+#include "outer/outer_column.h"
 #include "mechanics/moment_curvature.h"
 #include "solve/bound_result.h"
 #include "lp/three_row_simplex.h"
@@ -258,14 +260,7 @@ class OuterSolver {
   Relaxation relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
 
  private:
-  struct Column {
-    double x, y;    // scaled frame-a position of a corner
-    double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
-    double cap;  // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
-    int leaf;
-    int cell;  // column group (see refine in the .cpp): its members share group_caps_[cell]
-    int region_cell;  // the OuterSet cell whose leaf this is (columns are contiguous per cell)
-  };
+  using Column = OuterColumn;  // its members share group_caps_[cell] (see refine in outer_leaves.cpp)
   void prepare(const mechanics::OuterSet& set, double rho_a, double rho_b);
   // Leaves and columns at scaled omega w, for the requested side.
   void build_columns(double w, bool upper);
@@ -327,15 +322,10 @@ class OuterSolver {
   ThreeRowSimplex::Status solve_every_column(const std::vector<double>& v, double& lx, double& ly, double& value);
   // The fraction class: Dantzig-Wolfe over the knapsack fills (see the .cpp).
   double capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
-  // lambda . c + K(lambda) with chosen_ set to each cell's best column (and,
-  // capped, solution_* to the fill's CoP and value).
-  // Capped classes read the values from mo_v_ (capped_certificate sets it from v).
-  double price(const std::vector<double>& v, double lx, double ly);
-  // price's parts (outer_pricer.cpp): the uncapped max, and the capped knapsack's
-  // envelope pieces and their fill.
-  double price_uncapped(const std::vector<double>& v, double lx, double ly);
-  void build_pieces(double lx, double ly);
-  double fill_pieces(const std::vector<double>& v);
+  // lambda . c + K(lambda) for the columns just built (the pricer, knapsack_pricer.h).
+  double price(const std::vector<double>& v, double lx, double ly) {
+    return pricer_.price(columns_, v, lx, ly, copx_, copy_);
+  }
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);
@@ -343,8 +333,6 @@ class OuterSolver {
   void carry_pools(bool upper);
   // One weight per column, in the order the columns were first met.
   void compact(Fill& f);
-  // mass_order_, group_end_ and mo_* for the columns just built.
-  void order_by_mass();
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
   // Columns of 6 at scaled nu for one side (values include the -d / +d shift).
@@ -368,22 +356,11 @@ class OuterSolver {
   double leaf_cap_per_area_ = 0.0;
   std::vector<Column> columns_;
   std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
-  std::vector<int> chosen_, rmap_, mass_order_;
-  // Each group's end in mass_order_, and the columns' x, y,
-  // cap and (per certificate) value in that order (price() reads them).
-  std::vector<int> group_end_;
-  std::vector<double> mo_x_, mo_y_, mo_cap_, mo_v_;
+  std::vector<int> rmap_;
+  KnapsackPricer pricer_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   struct Site {
     double dx, dy, cap;
-  };
-  struct HullPoint {
-    double mass, value;
-    int column;  // -1: the origin
-  };
-  struct Piece {
-    double slope, length;
-    int group, order, from, to;  // from/to: columns (-1: the origin)
   };
   std::vector<Site> sites_;
   // Capped classes: the columns the pools of each side (0 lower, 1 upper)
@@ -403,16 +380,7 @@ class OuterSolver {
   };
   std::vector<Share> spread_;       // carry_pools(): the changed cells' shares
   std::vector<int> spread_begin_;   // cell i's shares: spread_[spread_begin_[i], spread_begin_[i + 1])
-  std::vector<std::pair<int, double>>* record_ = nullptr;  // price() writes the fill's weights here when set
-  int prices_ = 0;  // price() calls so far
   size_t record_capacity_ = 0;  // the largest fill recorded so far (entries)
-  std::vector<HullPoint> hull_pts_, chain_;
-  struct SlopeLength {
-    double slope, length;
-  };
-  std::vector<Piece> pieces_, band_;
-  std::vector<SlopeLength> sample_;
-  double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
   EndState upper_[2], lower_[2];  // ends a and b of each side
   int leaves_ = 0;
   // Searches only need the certificate's sign: the rounds of 3 stop once the

@@ -1,27 +1,60 @@
-#include "outer/outer_solver.h"
-#include "outer/outer_detail.h"
-#include "pullbounds/angles.h"
+#include "outer/knapsack_pricer.h"
 
-#include "geometry/polygon.h"
-#include "outer/cell_moment.h"
-#include "mechanics/moment_curvature.h"
-#include "mechanics/sin_range.h"
-#include "pullbounds_internal/option_rules.h"
+#include "outer/outer_detail.h"
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
-#include <stdexcept>
 
-// OuterSolver, the pricer: the fractional knapsack over the leaves for given CoP multipliers
-// (outer/outer_solver.h has the mathematics).
+// The outer solver's pricer: the fractional knapsack over the leaves for
+// given CoP multipliers (outer/outer_solver.h, 3, has the mathematics).
 namespace pullbounds::solve {
 using namespace outer_detail;
+
+void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool capped) {
+  // Within each group (contiguous), column indices by increasing mass cap,
+  // then index: price() walks them instead of sorting on every call
+  // (uncapped classes: every cap is +inf, the order is the columns' own).
+  capped_ = capped;
+  const size_t m = columns.size();
+  mass_order_.resize(m);
+  for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
+  group_end_.clear();
+  for (size_t k0 = 0; k0 < m;) {
+    size_t k1 = k0;
+    const int group = columns[k0].cell;
+    while (k1 < m && columns[k1].cell == group) ++k1;
+    // make_sites() emits the sites by increasing cap already (pinned squares:
+    // Q/4, 3Q/4, Q; polygons: one cap), so the sort is normally skipped.
+    auto by_mass = [&columns](int a, int b) {
+      const double ma = columns[static_cast<size_t>(a)].cap, mb = columns[static_cast<size_t>(b)].cap;
+      return ma != mb ? ma < mb : a < b;
+    };
+    const auto first = mass_order_.begin() + static_cast<long>(k0), last = mass_order_.begin() + static_cast<long>(k1);
+    if (capped && !std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
+    k0 = k1;
+    group_end_.push_back(static_cast<int>(k1));
+  }
+  // The columns' positions and caps in that order, contiguous for price().
+  mo_x_.resize(m);
+  mo_y_.resize(m);
+  mo_cap_.resize(m);
+  for (size_t i = 0; i < m; ++i) {
+    const OuterColumn& c = columns[static_cast<size_t>(mass_order_[i])];
+    mo_x_[i] = c.x;
+    mo_y_[i] = c.y;
+    mo_cap_[i] = c.cap;
+  }
+}
+
+void KnapsackPricer::set_values(const std::vector<double>& v) {
+  mo_v_.resize(v.size());
+  for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];
+}
 
 // Uncapped: a_i = max over the cell's columns of v - lambda . y (a cell's
 // columns are contiguous), the chosen column per cell (column generation
 // reads it); K = max_i a_i is returned.
-double OuterSolver::price_uncapped(const std::vector<double>& v, double lx, double ly) {
+double KnapsackPricer::price_uncapped(const std::vector<double>& v, double lx, double ly) {
   double best_any = -kInf;
   // Groups end at group_end_, positions in mo_x_, mo_y_ (column order: order_by_mass()).
   const double* mx = mo_x_.data();
@@ -48,7 +81,7 @@ double OuterSolver::price_uncapped(const std::vector<double>& v, double lx, doub
 // points (cap_k, cap_k a_k) (the best value of a group mass m: sum_k
 // u_k/cap_k <= 1 mixes its sites with the origin), as pieces_ of decreasing
 // slope within each group.
-void OuterSolver::build_pieces(double lx, double ly) {
+void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, double lx, double ly) {
   pieces_.clear();
   const double* mv = mo_v_.data();
   const double* mx = mo_x_.data();
@@ -94,7 +127,7 @@ void OuterSolver::build_pieces(double lx, double ly) {
     }
     for (size_t i = 1; i < nchain; ++i) {
       const double length = chain[i].mass - chain[i - 1].mass;
-      pieces_.push_back({(chain[i].value - chain[i - 1].value) / length, length, columns_[k0].cell,
+      pieces_.push_back({(chain[i].value - chain[i - 1].value) / length, length, columns[k0].cell,
                          static_cast<int>(i), chain[i - 1].column, chain[i].column});
     }
     k0 = k1;
@@ -105,7 +138,7 @@ void OuterSolver::build_pieces(double lx, double ly) {
 // slope until the mass is 1; their sum K is returned (inf if the caps cannot
 // reach mass 1, which they always can: they sum to 1 / f >= 1), the
 // solution's moments in solution_x_, solution_y_, solution_value_.
-double OuterSolver::fill_pieces(const std::vector<double>& v) {
+double KnapsackPricer::fill_pieces(const std::vector<OuterColumn>& columns, const std::vector<double>& v) {
   auto by_slope = [](const Piece& p, const Piece& q) {
     if (p.slope != q.slope) return p.slope > q.slope;
     return p.group != q.group ? p.group < q.group : p.order < q.order;
@@ -118,7 +151,7 @@ double OuterSolver::fill_pieces(const std::vector<double>& v) {
       mx = my = mv = 0.0;
       return;
     }
-    const Column& c = columns_[static_cast<size_t>(k)];
+    const OuterColumn& c = columns[static_cast<size_t>(k)];
     mx = c.cap * c.x;
     my = c.cap * c.y;
     mv = c.cap * v[static_cast<size_t>(k)];
@@ -129,8 +162,8 @@ double OuterSolver::fill_pieces(const std::vector<double>& v) {
     moment_of(p.from, ax, ay, av);
     moment_of(p.to, bx, by, bv);
     if (record_) {  // the piece moves weight t cap from its `from` column to its `to` column
-      if (p.from >= 0) record_->emplace_back(p.from, -t * columns_[static_cast<size_t>(p.from)].cap);
-      record_->emplace_back(p.to, t * columns_[static_cast<size_t>(p.to)].cap);
+      if (p.from >= 0) record_->emplace_back(p.from, -t * columns[static_cast<size_t>(p.from)].cap);
+      record_->emplace_back(p.to, t * columns[static_cast<size_t>(p.to)].cap);
     }
     sum += take * p.slope;
     mass += take;
@@ -212,46 +245,19 @@ double OuterSolver::fill_pieces(const std::vector<double>& v) {
   return sum;
 }
 
-double OuterSolver::price(const std::vector<double>& v, double lx, double ly) {
+double KnapsackPricer::price(const std::vector<OuterColumn>& columns, const std::vector<double>& v, double lx, double ly,
+                             double copx, double copy) {
   ++prices_;
   chosen_.clear();
   double k_value;
-  if (set_->capped()) {
-    build_pieces(lx, ly);
-    k_value = fill_pieces(v);
+  if (capped_) {
+    build_pieces(columns, lx, ly);
+    k_value = fill_pieces(columns, v);
     if (k_value == kInf) return kInf;
   } else {
     k_value = price_uncapped(v, lx, ly);
   }
-  return lx * copx_ + ly * copy_ + k_value + 4.0 * kOuterRoundoff * (1.0 + std::abs(lx) + std::abs(ly));
-}
-
-ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double>& v, double& lx, double& ly,
-                                                        double& value) {
-  // Every column, each capped by its own u_k alone (group rows dropped: a
-  // relaxation): infeasible proves the continuum class empty; else its
-  // duals are a lambda to start from.
-  const size_t m = columns_.size();
-  px_.resize(m);
-  py_.resize(m);
-  cap_.resize(m);
-  cost_.resize(m);
-  for (size_t k = 0; k < m; ++k) {
-    px_[k] = columns_[k].x;
-    py_[k] = columns_[k].y;
-    cap_[k] = columns_[k].cap;
-    cost_[k] = -v[k];
-  }
-  ThreeRowSimplex lp;
-  const auto status = lp.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(),
-                               Eigen::Vector3d(1.0, copx_, copy_));
-  if (status == ThreeRowSimplex::Status::Optimal) {
-    const Eigen::Vector3d pi = lp.duals();
-    lx = -pi[1];
-    ly = -pi[2];
-    value = -lp.objective();
-  }
-  return status;
+  return lx * copx + ly * copy + k_value + 4.0 * kOuterRoundoff * (1.0 + std::abs(lx) + std::abs(ly));
 }
 
 }  // namespace pullbounds::solve

@@ -1,0 +1,18 @@
+#pragma once
+// One column of the outer relaxation (outer_solver.h, 2): a site of a leaf
+// in the scaled frame-a coordinates, its values at the two ends of the rho
+// cell and its mass cap, and where it belongs. Columns are contiguous per
+// group and per region cell.
+
+namespace pullbounds::solve {
+
+struct OuterColumn {
+  double x, y;    // scaled frame-a position of a site
+  double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
+  double cap;     // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
+  int leaf;
+  int cell;         // column group: its members share the group's cap
+  int region_cell;  // the OuterSet cell whose leaf this is
+};
+
+}  // namespace pullbounds::solve
