@@ -13,13 +13,13 @@
 #include <limits>
 #include <stdexcept>
 
-// OuterSolver, the certificates: the column-generation master (Dantzig-Wolfe over the caps), the
-// every-column relaxation and its
-// fill pools (outer/outer_solver.h has the mathematics).
+// OuterSolver, the certificates: the column-generation master (Dantzig-Wolfe over the caps) and the
+// every-column relaxation (outer/outer_solver.h has the mathematics; the fill pools are fill_pool.h).
 namespace pullbounds::solve {
 using namespace outer_detail;
 
-double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
+double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool, bool& empty,
+                                    double& primal) {
   const Eigen::Vector3d b(1.0, copx_, copy_);
   const size_t groups = group_caps_.size();
   double best = kInf;
@@ -29,7 +29,7 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
   // column at the rest of the group's cap). The previous solution stays
   // feasible, so the restricted value (a lower bound) never falls; any lambda
   // gives a certificate (an upper bound), and the rounds stop when they meet.
-  if (set_->capped()) return capped_certificate(v, end, empty, primal);
+  if (set_->capped()) return capped_certificate(v, end, pool, empty, primal);
   std::vector<std::pair<int, double>> kept;  // (column, weight) of the last solution
   for (int round = 0; round <= options_.max_rounds; ++round) {
     best = std::min(best, price(v, end.lx, end.ly));
@@ -106,7 +106,8 @@ ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double
   return status;
 }
 
-double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal) {
+double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool,
+                                       bool& empty, double& primal) {
   // Dantzig-Wolfe on the group caps. Without the CoP rows the feasible set
   // {w >= 0, sum w = 1, group sums <= caps} has the greedy knapsack fills as
   // its extreme points; the master LP mixes the fills found so far (columns
@@ -155,12 +156,12 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   add_fill(end.lx, end.ly);
   if (sign_only_ && best < 0.0) return best;
   // The previous evaluation's fills, valued at v: certify_columns() has
-  // carried the pool onto these columns (carry_pools()), so they are
+  // carried the pool onto these columns (FillPool::carry), so they are
   // feasible points here too, and a master over them starts at (a lower
   // bound near) the optimum instead of at the seeds. Without a pool, or when
   // the pool's CoPs do not surround the CoP, the seeds.
-  const bool pooled = !end.pool.empty();
-  for (Fill& f : end.pool) {
+  const bool pooled = !pool.empty();
+  for (Fill& f : pool) {
     double value = 0.0, x = 0.0, y = 0.0;
     for (const auto& [k, w] : f.weights) {
       const Column& c = columns_[static_cast<size_t>(k)];
@@ -174,7 +175,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     mcost_.push_back(-value);
     fills.push_back(std::move(f));
   }
-  end.pool.clear();
+  pool.clear();
   const size_t pool_end = fills.size();  // fills [1, pool_end) came from the pool
   // The fills price() records from here on are compacted when kept (the
   // first one, of the last multipliers, is kept as recorded: its entries
@@ -249,128 +250,10 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     }
   for (size_t j = 0; j < fills.size(); ++j) {
     if (!keep[j]) continue;
-    if (j >= first_new) compact(fills[j]);
-    end.pool.push_back(std::move(fills[j]));
+    if (j >= first_new) compact(fills[j], columns_.size(), dense_);
+    pool.push_back(std::move(fills[j]));
   }
   return best;
-}
-
-void OuterSolver::compact(Fill& f) {
-  // One entry per column (price() records each piece's two ends; most
-  // cancel), in the order the columns were first met.
-  dense_.resize(columns_.size(), 0.0);
-  std::vector<std::pair<int, double>> out;
-  for (const auto& [k, w] : f.weights) {
-    double& d = dense_[static_cast<size_t>(k)];
-    if (d == 0.0) out.emplace_back(k, 0.0);
-    d += w;
-  }
-  size_t n = 0;
-  for (auto& [k, w] : out) {
-    w = dense_[static_cast<size_t>(k)];
-    dense_[static_cast<size_t>(k)] = 0.0;
-    if (w != 0.0) out[n++] = {k, w};
-  }
-  out.resize(n);
-  f.weights.swap(out);
-}
-
-void OuterSolver::carry_pools(bool upper) {
-  // A fill is a point w of {w >= 0, sum w = 1, sum_{k in G} w_k / u_k <= 1}:
-  // only the columns' caps and groups decide whether it is one (the CoP and
-  // the value are recomputed from the weights by capped_certificate()). A
-  // cell whose columns have the same caps and group layout as before keeps
-  // its weights; in a cell refined otherwise the fill's mass q_i of the cell
-  // is spread over the new leaves in proportion to their caps (the caps sum
-  // to the cell's area / (f area(R)) >= q_i either way), each share on the
-  // leaf's column with the group's whole cap (a pinned square's centre, a
-  // polygon's first vertex). Any feasible points serve (they only start the
-  // master; its value is attained by them, the certificates come from price()).
-  std::vector<ColumnLayout>& known = pool_layout_[upper ? 1 : 0];
-  EndState* ends = upper ? upper_ : lower_;
-  auto same = [](const Column& p, const ColumnLayout& q) { return p.cap == q.cap && p.cell == q.group; };
-  if (std::equal(columns_.begin(), columns_.end(), known.begin(), known.end(), same)) return;
-  const size_t n = set_->size();
-  auto cell_begins = [n](const auto& cols, std::vector<int>& begin) {
-    begin.assign(n + 1, static_cast<int>(cols.size()));
-    for (size_t k = cols.size(); k-- > 0;) begin[static_cast<size_t>(cols[k].region_cell)] = static_cast<int>(k);
-    for (size_t i = n; i-- > 0;) begin[i] = std::min(begin[i], begin[i + 1]);
-  };
-  const bool carry = !known.empty() && (!ends[0].pool.empty() || !ends[1].pool.empty());
-  if (carry) {
-    cell_begins(known, old_begin_);
-    cell_begins(columns_, new_begin_);
-    // carry_map_[old column]: its new column, or -1 - cell when the cell changed.
-    carry_map_.assign(known.size(), 0);
-    spread_.clear();
-    spread_begin_.assign(n + 1, 0);
-    for (size_t i = 0; i < n; ++i) {
-      const int ob = old_begin_[i], oe = old_begin_[i + 1], nb = new_begin_[i], ne = new_begin_[i + 1];
-      bool kept = oe - ob == ne - nb;
-      for (int j = 0; kept && j < oe - ob; ++j) {
-        const ColumnLayout& p = known[static_cast<size_t>(ob + j)];
-        const Column& q = columns_[static_cast<size_t>(nb + j)];
-        kept = p.cap == q.cap &&
-               p.group - known[static_cast<size_t>(ob)].group == q.cell - columns_[static_cast<size_t>(nb)].cell;
-      }
-      for (int j = ob; j < oe; ++j) carry_map_[static_cast<size_t>(j)] = kept ? nb + (j - ob) : -1 - static_cast<int>(i);
-      // A changed cell's shares, once for every fill: per new group, its
-      // first column with the group's whole cap and cap / (the cell's caps).
-      spread_begin_[i] = static_cast<int>(spread_.size());
-      if (kept || ob == oe) continue;
-      double caps = 0.0;
-      for (int k = nb; k < ne; ++k)
-        if (k == nb || columns_[static_cast<size_t>(k)].cell != columns_[static_cast<size_t>(k - 1)].cell)
-          caps += group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)];
-      if (!(caps > 0.0)) continue;  // no leaves now: a fill with mass here is dropped below
-      int group = -1;  // the last group given its share
-      for (int k = nb; k < ne; ++k) {
-        const Column& c = columns_[static_cast<size_t>(k)];
-        const double cap = group_caps_[static_cast<size_t>(c.cell)];
-        if (c.cell != group && c.cap == cap) {
-          spread_.push_back({k, cap / caps});
-          group = c.cell;
-        }
-      }
-    }
-    spread_begin_[n] = static_cast<int>(spread_.size());
-    carry_mass_.assign(n, 0.0);
-    std::vector<int> touched;
-    for (EndState* e : {&ends[0], &ends[1]}) {
-      std::vector<Fill> carried;
-      for (Fill& f : e->pool) {
-        Fill g;
-        touched.clear();
-        for (const auto& [k, w] : f.weights) {
-          const int to = carry_map_[static_cast<size_t>(k)];
-          if (to >= 0) {
-            g.weights.emplace_back(to, w);
-          } else {
-            const size_t i = static_cast<size_t>(-1 - to);
-            if (carry_mass_[i] == 0.0) touched.push_back(static_cast<int>(i));
-            carry_mass_[i] += w;
-          }
-        }
-        bool ok = true;
-        for (const int ti : touched) {
-          const size_t i = static_cast<size_t>(ti);
-          const double q = carry_mass_[i];
-          carry_mass_[i] = 0.0;
-          if (!(q > 0.0)) continue;  // entries that cancel
-          const int b = spread_begin_[i], e = spread_begin_[i + 1];
-          if (b == e) ok = false;  // the cell has no leaves now: the mass has nowhere to go
-          for (int k = b; k < e; ++k) g.weights.emplace_back(spread_[k].column, q * spread_[k].share);
-        }
-        if (ok) carried.push_back(std::move(g));
-      }
-      e->pool.swap(carried);
-    }
-  } else {
-    ends[0].pool.clear();
-    ends[1].pool.clear();
-  }
-  known.resize(columns_.size());
-  for (size_t k = 0; k < columns_.size(); ++k) known[k] = {columns_[k].cap, columns_[k].cell, columns_[k].region_cell};
 }
 
 }  // namespace pullbounds::solve

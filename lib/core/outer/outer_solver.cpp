@@ -63,8 +63,11 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
   // The multipliers carry over between calls on the same set (neighbouring
   // rho have similar ones); they only choose where the search for a
   // certificate starts, so results stay deterministic for a given call order.
-  if (set_ != &set)
+  if (set_ != &set) {
     for (EndState* e : {&upper_[0], &upper_[1], &lower_[0], &lower_[1]}) *e = EndState{};
+    pools_[0].clear();
+    pools_[1].clear();
+  }
   set_ = &set;
   width_ = rho_b - rho_a;
   const mechanics::ContactFrame fa = mechanics::contact_frame(set.contact, set.cop, rho_a);
@@ -127,10 +130,11 @@ OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   }
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
-  if (set_->capped()) carry_pools(upper);
-  double value = end_certificate(va_, ends[0], c.empty, primal_a);
+  FillPool& pool = pools_[upper ? 1 : 0];
+  if (set_->capped()) pool.carry(columns_, group_caps_, set_->size());
+  double value = end_certificate(va_, ends[0], pool.fills(0), c.empty, primal_a);
   if (width_ > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
-    value = std::max(value, end_certificate(vb_, ends[1], c.empty, primal_b));
+    value = std::max(value, end_certificate(vb_, ends[1], pool.fills(1), c.empty, primal_b));
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
   c.primal = std::max(primal_a, primal_b);

@@ -167,6 +167,7 @@
 // Not thread-safe: one OuterSolver per thread. Deterministic for a given
 // sequence of calls (the CoP multipliers and fills of the last call seed the next).
 
+#include "outer/fill_pool.h"
 #include "outer/knapsack_pricer.h"
 #include "outer/outer_cells.h"
 #include "outer/outer_column.h"
@@ -300,28 +301,21 @@ class OuterSolver {
   void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full);
   // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
   void refine(int cell, int node, int depth, double w, bool upper);
-  // A knapsack fill (capped classes): an extreme point of {w >= 0, sum w = 1,
-  // group rows}. Those rows depend on the columns' caps and groups only (the
-  // positions give the fill's CoP, the values its value: both recomputed),
-  // so a fill stays a feasible point of every evaluation that builds columns
-  // with the same caps and groups, and carry_pools() maps it onto others.
-  struct Fill {
-    std::vector<std::pair<int, double>> weights;  // (column, weight) entries; w_k sums column k's
-  };
-  // One end problem's LP (warm-started), the last multipliers of its CoP
-  // rows and (capped classes) the last master's fills.
+  // One end problem's warm start: its LP and the last multipliers of its
+  // CoP rows (its fills are in the side's FillPool).
   struct EndState {
     ThreeRowSimplex lp;
     double lx = 0.0, ly = 0.0;
-    std::vector<Fill> pool;
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
-  double end_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
+  double end_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool, bool& empty,
+                         double& primal);
   // The LP over every column with its own cap u_k (a relaxation of the group
   // rows). When Optimal: lx, ly its CoP multipliers (scaled), value its optimum.
   ThreeRowSimplex::Status solve_every_column(const std::vector<double>& v, double& lx, double& ly, double& value);
   // The fraction class: Dantzig-Wolfe over the knapsack fills (see the .cpp).
-  double capped_certificate(const std::vector<double>& v, EndState& end, bool& empty, double& primal);
+  double capped_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool, bool& empty,
+                            double& primal);
   // lambda . c + K(lambda) for the columns just built (the pricer, knapsack_pricer.h).
   double price(const std::vector<double>& v, double lx, double ly) {
     return pricer_.price(columns_, v, lx, ly, copx_, copy_);
@@ -329,10 +323,6 @@ class OuterSolver {
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);
-  // The pools of one side onto the columns just built (capped classes; see the .cpp).
-  void carry_pools(bool upper);
-  // One weight per column, in the order the columns were first met.
-  void compact(Fill& f);
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
   // Columns of 6 at scaled nu for one side (values include the -d / +d shift).
@@ -343,7 +333,12 @@ class OuterSolver {
   double search_sine(bool upper, double numax, int& evaluations, BoundStatus& status, std::string& message);
   double search(bool upper, double start_scaled, int& evaluations, BoundStatus& status, std::string& message);
 
+  // The solver's state in three parts (as Pinocchio keeps a Model apart
+  // from its Data): what a call sets up, the scratch of one evaluation, and
+  // the warm start carried from call to call.
   OuterOptions options_;
+
+  // Set up per call (prepare(), solve_sine()): the problem and its cell.
   const mechanics::OuterSet* set_ = nullptr;
   double scale_ = 1.0;          // L, metres
   double width_ = 0.0;          // rho_b - rho_a
@@ -354,35 +349,6 @@ class OuterSolver {
   std::vector<char> full_;
   std::vector<double> group_caps_;
   double leaf_cap_per_area_ = 0.0;
-  std::vector<Column> columns_;
-  std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
-  std::vector<int> rmap_;
-  KnapsackPricer pricer_;
-  std::vector<double> used_, mx_, my_, mcost_, minf_;
-  struct Site {
-    double dx, dy, cap;
-  };
-  std::vector<Site> sites_;
-  // Capped classes: the columns the pools of each side (0 lower, 1 upper)
-  // refer to; a build with other leaves carries the pools over
-  // (carry_pools()).
-  struct ColumnLayout {
-    double cap;
-    int group, region_cell;
-  };
-  std::vector<ColumnLayout> pool_layout_[2];
-  std::vector<double> dense_;  // compact()'s scratch, all zero between calls
-  std::vector<int> carry_map_, old_begin_, new_begin_;
-  std::vector<double> carry_mass_;
-  struct Share {
-    int column;
-    double share;  // of the cell's carried mass
-  };
-  std::vector<Share> spread_;       // carry_pools(): the changed cells' shares
-  std::vector<int> spread_begin_;   // cell i's shares: spread_[spread_begin_[i], spread_begin_[i + 1])
-  size_t record_capacity_ = 0;  // the largest fill recorded so far (entries)
-  EndState upper_[2], lower_[2];  // ends a and b of each side
-  int leaves_ = 0;
   // Searches only need the certificate's sign: the rounds of 3 stop once the
   // certificate is negative (a proof) or the restricted value is >= 0 (no
   // certificate can be negative), and end b is skipped when end a is unproven.
@@ -393,7 +359,30 @@ class OuterSolver {
   double sine_s_ = 0.0, sine_d_ = 0.0;  // S and d (scaled) of the current sine cell
   double sine_slo_ = 0.0, sine_shi_ = 0.0;  // range of sin(rho) on it
   double sine_rmax_ = 0.0;                  // the region's reach from the contact (scaled)
-  bool sine_valid_ = true;                  // the last build_sine_columns gave valid bounds
+
+  // Scratch of one evaluation: the relaxation's columns (the quadtree nodes
+  // above are its cache for the current rho cell), the pricer, the
+  // restricted LPs' and the master's arrays.
+  std::vector<Column> columns_;
+  struct Site {
+    double dx, dy, cap;
+  };
+  std::vector<Site> sites_;
+  int leaves_ = 0;
+  bool sine_valid_ = true;  // the last build_sine_columns gave valid bounds
+  KnapsackPricer pricer_;
+  std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
+  std::vector<int> rmap_;
+  std::vector<double> used_, mx_, my_, mcost_, minf_;
+  std::vector<double> dense_;   // compact()'s scratch, all zero between calls
+  size_t record_capacity_ = 0;  // the largest fill recorded so far (entries): a reserve hint
+
+  // The warm start, carried between calls on the same OuterSet (reset when
+  // the set changes): each end problem's LP and multipliers, each side's
+  // fills. It only decides where a search for a certificate starts, so
+  // results are deterministic for a given call order.
+  EndState upper_[2], lower_[2];  // ends a and b of each side
+  FillPool pools_[2];             // the fills of each side (0 lower, 1 upper)
 };
 
 }  // namespace pullbounds::solve
