@@ -36,7 +36,7 @@ test: build
 # inner ones of grids h, h/2, h/4 on every MIT object and contact at 4 mm.
 verify: build
 	PULLBOUNDS_VERIFY_GRID=0.004 PULLBOUNDS_VERIFY_RHO=21 $(BIN)/fast_vs_reference_test --gtest_filter='Mit/*'
-	PULLBOUNDS_OUTER_FULL=1 $(BIN)/outer_bound_test --gtest_filter='OuterSolver.FinerInnerIntervalsLieInsideTheOuterOne'
+	PULLBOUNDS_OUTER_FULL=1 $(BIN)/outer_solver_test --gtest_filter='OuterSolver.FinerInnerIntervalsLieInsideTheOuterOne'
 
 # `make tables` rebuilds a table only when its config, its data or a stage
 # binary is newer than it (a fresh clone rebuilds both: checkout times).

@@ -30,7 +30,7 @@ endfunction()
 
 # The smoke config's sweep, computed once per ctest run by the stage binary
 # and read by the pipeline tests (each test is its own process: computing it
-# in each cost ~25 CPU-s of make test). Run directly, pipeline_test computes
+# in each cost ~25 CPU-s of make test). Run directly, sweep_test, fourier_fit_test and table_writer_test compute
 # it itself (PULLBOUNDS_SMOKE_SWEEP unset).
 set(PULLBOUNDS_SMOKE_SWEEP ${PROJECT_BINARY_DIR}/test_data/smoke.sweep.h5)
 add_test(NAME smoke_sweep_fixture
@@ -50,7 +50,10 @@ pullbounds_add_test(solver_properties_test)
 pullbounds_add_test(cell_solver_test)
 pullbounds_add_test(omega_cover_test)
 pullbounds_add_test(cell_domination_test)
-pullbounds_add_test(outer_bound_test)
+pullbounds_add_test(cell_moment_test)
+pullbounds_add_test(outer_cells_test)
+pullbounds_add_test(outer_envelope_test)
+pullbounds_add_test(outer_solver_test)
 pullbounds_add_test(dual_qp_test)
 pullbounds_add_test(shipped_tables_test)
 pullbounds_add_test(fast_vs_reference_test)
@@ -58,10 +61,20 @@ pullbounds_add_test(solver_matrix_test)
 pullbounds_add_test(derived_constants_test)
 pullbounds_add_test(cli_test)
 target_link_libraries(cli_test PRIVATE pullbounds_cli)  # the JSON formatters
-pullbounds_add_test(pipeline_test FIXTURES_REQUIRED smoke_sweep ENVIRONMENT PULLBOUNDS_SMOKE_SWEEP=${PULLBOUNDS_SMOKE_SWEEP})
+foreach(pipeline_unit sweep_test fourier_fit_test table_writer_test)
+  pullbounds_add_test(${pipeline_unit} FIXTURES_REQUIRED smoke_sweep ENVIRONMENT PULLBOUNDS_SMOKE_SWEEP=${PULLBOUNDS_SMOKE_SWEEP})
+endforeach()
 pullbounds_add_test(propagation_test)
+pullbounds_add_test(pull_step_test)
+pullbounds_add_test(path_test)
+pullbounds_add_test(tabulated_curve_test)
+pullbounds_add_test(cell_envelope_test)
+pullbounds_add_test(linear_bound_test)
 pullbounds_add_test(guarantee_test)
 pullbounds_add_test(report_test)
+pullbounds_add_test(dubins_test)
+pullbounds_add_test(box_qp_test)
+pullbounds_add_test(pull_ddp_test)
 pullbounds_add_test(planner_test)
 pullbounds_add_test(online_object_test)
 pullbounds_add_test(pulling_experiment_test)

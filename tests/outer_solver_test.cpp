@@ -1,9 +1,5 @@
-// Outer bounds for the continuous object (docs/theory.md §10): the moment bounds of every
-// leaf hold at random points of the leaf and random rho of the cell (next to
-// the COR too, tiny and huge objects); the dual certificate is never below
-// the exact LP optimum (CGAL) and meets it; fast and reference roots agree;
-// every inner interval of a finer grid lies inside the outer interval
-// (random polygons and the MIT objects); the gap shrinks as h halves.
+// The outer bounds of the continuous object (outer/outer_solver.h): the relaxation leaf by leaf,
+// the certificates, and the continuum class against discrete and density members.
 #include "config/config.h"
 #include "geometry/discretize.h"
 #include "outer/cell_moment.h"
@@ -23,13 +19,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
-
 #include "support/solver_test_names.h"
 
 namespace {
 
 const BoundClass kExact{ClassKind::Exact, 1.0};
+
 const BoundClass kHalf{ClassKind::Fraction, 0.5};
+
 const BoundClass kPeshkin{ClassKind::Peshkin, 1.0};
 
 pm::PeshkinDisc disc_for(double h) {
@@ -93,8 +90,6 @@ std::vector<double> random_weights(std::mt19937_64& rng, size_t n) {
   for (auto& x : w) x /= s;
   return w;
 }
-
-}  // namespace
 
 // The core inequality of the relaxation, leaf by leaf: for a point mass at y
 // (the worst case of any measure on the leaf) and rho = (1 - t) rho_a + t rho_b,
@@ -160,47 +155,6 @@ TEST(OuterSolver, LeafMomentBoundsHoldAtRandomPointsAndRho) {
               violations, worst);
   EXPECT_EQ(violations, 0);
   EXPECT_GT(checked, 100000);
-}
-
-// The zeroth-order box bound and the first-order Taylor bound of
-// cell_moment.h, directly: random boxes (some holding the COR), omegas from
-// 1e-9 (|x_r| = 1e9 box sizes: cancellation) to the COR inside the box,
-// random points of the box.
-TEST(CellMoment, BoxAndTaylorBoundsHoldAtRandomPoints) {
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  long checked = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
-    const double cx = 2 * u(rng) - 1, cy = 2 * u(rng) - 1, half = std::pow(10.0, -4 * u(rng));
-    const pm::Box box{cx - half, cx + half, cy - half, cy + half};
-    double omega;
-    switch (trial % 4) {
-      case 0: omega = -1.0 / (cx + half * (2 * u(rng) - 1)); break;  // x_r over the box's x range
-      case 1: omega = (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, -9 * u(rng)); break;
-      case 2: omega = (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, 3 * u(rng)); break;
-      default: omega = 0.0;
-    }
-    const pm::MomentRange range = pm::box_moment_range(box, omega);
-    // Taylor about the centre, where the box keeps a distance from the COR.
-    const double xr = omega == 0.0 ? INFINITY : -1.0 / omega;
-    const double d_min = omega == 0.0 ? INFINITY : pm::box_to_axis_segment(box, xr, xr);
-    const double h = pm::moment_hessian_bound(std::hypot(std::abs(cx) + half, std::abs(cy) + half), d_min);
-    const pm::MomentGradient c = d_min > 0 ? pm::moment_gradient(cx, cy, omega) : pm::MomentGradient{0, 0, 0};
-    for (int k = 0; k < 20; ++k) {
-      const double x = box.xlo + u(rng) * 2 * half, y = box.ylo + u(rng) * 2 * half;
-      const double g = pm::moment(x, y, omega).g;
-      const double scale = 1e-12 * (1 + std::abs(g));
-      EXPECT_LE(g, range.hi + scale) << "box at " << cx << "," << cy << " half " << half << " omega " << omega;
-      EXPECT_GE(g, range.lo - scale) << "box at " << cx << "," << cy << " half " << half << " omega " << omega;
-      if (std::isfinite(h)) {
-        const double d2 = (x - cx) * (x - cx) + (y - cy) * (y - cy);
-        const double lin = c.g + c.gx * (x - cx) + c.gy * (y - cy);
-        EXPECT_LE(std::abs(g - lin), 0.5 * h * d2 + scale) << "Taylor, omega " << omega;
-      }
-      ++checked;
-    }
-  }
-  EXPECT_EQ(checked, 60000);
 }
 
 // The pinning of capped full cells (outer_solver.cpp, refine): a mass q of a
@@ -578,144 +532,6 @@ TEST(OuterSolver, GapShrinksAtLeastByHalfAsTheGridHalves) {
   }
 }
 
-// The envelope over a whole rho grid (what tables store): point solves at
-// dense random rho, and of the finer grid, stay inside their cell's interval.
-TEST(OuterEnvelope, DenseInnerSolvesStayInsideTheirCells) {
-  const pt::RandomCase c = pt::random_case(71, 40);
-  const Object o = scaled(c, 1.0);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  long checked = 0;
-  for (const BoundClass& bc : {kExact, kPeshkin}) {
-    const pm::SupportSet coarse = inner_set(o, bc, 1), fine = inner_set(o, bc, 2);
-    std::vector<double> rho, lo, hi;
-    std::vector<ps::BoundStatus> st;
-    for (int j = 0; j <= 40; ++j) {
-      rho.push_back(-M_PI + 2 * M_PI * j / 40);
-      const ps::BoundResult b = ps::FastSolver().solve(coarse, rho.back());
-      lo.push_back(b.omega_lo);
-      hi.push_back(b.omega_hi);
-      st.push_back(b.status);
-    }
-    const ps::OuterEnvelope e = ps::outer_envelope(outer_set(o, bc), rho, lo, hi, st);
-    for (size_t k = 0; k + 1 < rho.size(); ++k) {
-      ASSERT_EQ(e.status[k], ps::BoundStatus::Ok) << e.message;
-      for (int trial = 0; trial < 4; ++trial) {
-        const double r = rho[k] + u(rng) * (rho[k + 1] - rho[k]);
-        for (const pm::SupportSet* s : {&coarse, &fine}) {
-          const ps::BoundResult b = ps::FastSolver().solve(*s, r);
-          ASSERT_TRUE(b.usable());
-          EXPECT_LE(e.lower[k], b.omega_lo + 1e-9 * (1 + std::abs(b.omega_lo))) << bc.to_string() << " rho " << r;
-          EXPECT_GE(e.upper[k], b.omega_hi - 1e-9 * (1 + std::abs(b.omega_hi))) << bc.to_string() << " rho " << r;
-          ++checked;
-        }
-      }
-    }
-  }
-  EXPECT_EQ(checked, 2 * 40 * 4 * 2);
-  EXPECT_THROW(ps::outer_envelope(outer_set(o, kExact), {0.0, 2.0}, {0, 0}, {0, 0}, {ps::BoundStatus::Ok, ps::BoundStatus::Ok}),
-               std::invalid_argument);
-}
-
-// Outer cells as tables store them (outer/outer_envelope.h): inner solves of
-// grids h and h/2 at random rho of every cell, and at rho log-uniform down to
-// 1e-7 next to the zeros of sin (the sine cells), lie inside; the cells
-// touching rho = 0 and +-pi vanish there (k0 = 0). The fraction class has no
-// inner model inside it, so a member of the continuum class is checked
-// instead: the uniform density of the whole region (CoP = its centroid),
-// whose rotation rate comes from a fine quadrature grid (h / 16).
-TEST(OuterCells, InnerSolvesAndUniformDensityStayInsideUpToTheZeros) {
-  std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> rho;
-  for (int j = 0; j <= 12; ++j) rho.push_back(-M_PI + 2 * M_PI * j / 12);
-  long checked = 0, uniform_checked = 0, sine_cells = 0;
-  double worst_ratio = 0.0;  // sine upper / inner omega_hi next to rho = 0 (tightness, printed)
-  auto random_rho = [&](size_t c, const pullbounds::CellSet& oc) {
-    std::vector<double> r;
-    const double a = oc.rho[c], b = oc.rho[c + 1];
-    for (int k = 0; k < 3; ++k) r.push_back(a + u(rng) * (b - a));
-    for (double z : {-M_PI, 0.0, M_PI})
-      for (double side : {-1.0, 1.0}) {
-        const double x = z + side * std::pow(10.0, -7.0 + 6.0 * u(rng));
-        if (x > a && x < b) r.push_back(x);
-      }
-    return r;
-  };
-  for (const auto& [seed, scale] : {std::pair{81u, 1.0}, std::pair{82u, 1e-3}, std::pair{83u, 1e3}}) {
-    const pt::RandomCase rc = pt::random_case(seed, 40);
-    {
-      Object o = scaled(rc, scale);
-      for (const BoundClass& bc : {kExact, kPeshkin}) {
-        const pm::SupportSet coarse = inner_set(o, bc, 1), fine = inner_set(o, bc, 2);
-        std::vector<double> lo(rho.size() - 1, 0.0), hi(rho.size() - 1, 0.0);
-        const pullbounds::CellSet oc = ps::outer_cells(outer_set(o, bc), rho, lo, hi).cells;
-        ASSERT_TRUE(oc.shape_error().empty());
-        ASSERT_GT(oc.rho.size(), rho.size());  // the cells at the zeros were split
-        for (size_t c = 0; c + 1 < oc.rho.size(); ++c) {
-          ASSERT_EQ(oc.status[c], ps::BoundStatus::Ok) << "cell " << c;
-          const bool at_zero = std::abs(std::sin(oc.rho[c])) < 1e-9 || std::abs(std::sin(oc.rho[c + 1])) < 1e-9;
-          if (at_zero) {
-            EXPECT_EQ(oc.upper[2 * c], 0.0);
-            EXPECT_EQ(oc.lower[2 * c], 0.0);
-          }
-          sine_cells += oc.kind[c] == pullbounds::CellKind::Sine;
-          for (double r : random_rho(c, oc)) {
-            const double up = oc.upper[2 * c] + oc.upper[2 * c + 1] * std::sin(r);
-            const double low = oc.lower[2 * c] + oc.lower[2 * c + 1] * std::sin(r);
-            for (const pm::SupportSet* s : {&coarse, &fine}) {
-              const ps::BoundResult b = ps::FastSolver().solve(*s, r);
-              ASSERT_TRUE(b.usable());
-              const double slack = 1e-9 * (1.0 + std::abs(b.omega_lo) + std::abs(b.omega_hi));
-              EXPECT_LE(low, b.omega_lo + slack) << bc.to_string() << " seed " << seed << " scale " << scale << " rho " << r;
-              EXPECT_GE(up, b.omega_hi - slack) << bc.to_string() << " seed " << seed << " scale " << scale << " rho " << r;
-              if (at_zero && std::abs(r) < 1e-3 && std::abs(b.omega_hi) > 0)
-                worst_ratio = std::max(worst_ratio, std::abs(up / b.omega_hi));
-              ++checked;
-            }
-          }
-        }
-      }
-      // Fraction 0.5 and exact against the uniform density (CoP at the centroid).
-      const std::vector<pg::Vec2> quad = pg::discretize_interior_grid(o.outline, o.h / 16);
-      pg::Vec2 centroid = pg::Vec2::Zero();
-      for (const auto& p : quad) centroid += p;
-      centroid /= static_cast<double>(quad.size());
-      const Object uo{o.outline, o.contact, centroid, o.h};
-      for (const BoundClass& bc : {kHalf, kExact}) {
-        std::vector<double> lo(rho.size() - 1, 0.0), hi(rho.size() - 1, 0.0);
-        const pullbounds::CellSet oc = ps::outer_cells(outer_set(uo, bc), rho, lo, hi).cells;
-        ASSERT_TRUE(oc.shape_error().empty());
-        for (size_t c = 0; c + 1 < oc.rho.size(); ++c) {
-          ASSERT_EQ(oc.status[c], ps::BoundStatus::Ok);
-          // The quadrature is the cost: every cell within 0.5 of a zero, every 4th elsewhere.
-          const double mid = 0.5 * (oc.rho[c] + oc.rho[c + 1]);
-          if (std::abs(std::sin(mid)) > std::sin(0.5) && c % 4 != 0) continue;
-          const std::vector<double> rs = random_rho(c, oc);
-          for (size_t i = 0; i < rs.size(); i += 2) {  // every other one: the quadrature is the cost
-            const double r = rs[i];
-            const double star = uniform_rate(quad, uo.contact, uo.cop, r, 1e4 / scale, 1e-13);
-            // Quadrature: the grid's measure differs from the density by O(h / 16),
-            // relative to the rate; next to a zero the rate itself is ~ sin(rho).
-            const double slack = 1e-3 * std::abs(star) + 1e-9 / scale;
-            EXPECT_LE(oc.lower[2 * c] + oc.lower[2 * c + 1] * std::sin(r), star + slack)
-                << bc.to_string() << " seed " << seed << " scale " << scale << " rho " << r;
-            EXPECT_GE(oc.upper[2 * c] + oc.upper[2 * c + 1] * std::sin(r), star - slack)
-                << bc.to_string() << " seed " << seed << " scale " << scale << " rho " << r;
-            ++uniform_checked;
-          }
-        }
-      }
-    }
-  }
-  std::printf("outer cells: %ld inner solves and %ld uniform densities checked, %ld sine cells; next to rho = 0 the "
-              "outer upper is at most %.4g x the inner omega_hi\n",
-              checked, uniform_checked, sine_cells, worst_ratio);
-  EXPECT_GT(checked, 600);
-  EXPECT_GT(uniform_checked, 150);
-  EXPECT_GT(sine_cells, 24);
-}
-
 TEST(OuterSolver, EmptyContinuumClassIsReported) {
   // CoP almost at a corner: no density <= 1 / (0.5 area) has it as its centre.
   const Object o{{pg::Polygon{{{0, 0}, {0.05, 0}, {0.05, 0.05}, {0, 0.05}}}}, {0.025, 0.05}, {0.002, 0.002}, 0.005};
@@ -751,21 +567,4 @@ TEST(OuterSolver, RejectsBadOptionsAndIntervals) {
   EXPECT_THROW(pm::make_outer_set(o.outline, 1e-6, o.contact, o.cop, kExact, {}), std::invalid_argument);
 }
 
-// The cells partition the region: their clipped areas sum to area(R), and
-// each hull lies in its square.
-TEST(OuterCells, ClippedAreasSumToTheRegionAndHullsStayInTheirSquares) {
-  for (uint64_t seed = 51; seed <= 58; ++seed) {
-    const pt::RandomCase c = pt::random_case(seed, 50);
-    const pm::OuterSet set = pm::make_outer_set(c.outline, c.grid_spacing, c.contact, c.cop, kHalf, {});
-    double caps = 0.0;
-    for (size_t i = 0; i < set.size(); ++i) {
-      caps += set.caps[i];
-      for (size_t k = set.hull_offsets[i]; k < set.hull_offsets[i + 1]; ++k) {
-        const pg::Vec2 d = set.hull_points[k] - set.centres[i];
-        EXPECT_LE(std::max(std::abs(d.x()), std::abs(d.y())), 0.5 * set.side * (1 + 1e-12));
-      }
-    }
-    // sum cap_i = sum area_i / (f area) = 1 / f.
-    EXPECT_NEAR(caps, 2.0, 1e-9) << "seed " << seed;
-  }
-}
+}  // namespace
