@@ -6,6 +6,8 @@
 #include "pullbounds/table.h"
 #include "pullbounds/pull_step.h"
 
+#include "support/curve_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,22 +19,7 @@
 
 namespace {
 
-using pullbounds::BoundCurves;
-using pullbounds::FourierSeries;
-using pullbounds::Segment;
-using pullbounds::CellEnvelope;
-using pullbounds::CertifiedCurve;
-using RandomCells = pullbounds::CellSet;
-using pullbounds::LinearBound;
-
-BoundCurves curves(const FourierSeries& upper, const FourierSeries& lower) {
-  BoundCurves c;
-  c.class_key = "test";
-  c.feasible = true;
-  c.upper = upper;
-  c.lower = lower;
-  return c;
-}
+using namespace pullbounds::testing::curve_fixtures;
 
 // A ragged random cell set over [-pi, pi]: random widths, staircase jumps of
 // both signs at the nodes, sine cells (k0 = 0) at the zeros of sin, tiny and

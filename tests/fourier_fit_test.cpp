@@ -15,6 +15,8 @@
 #include "table/sweep_file.h"
 #include "table/table_writer.h"
 
+#include "support/smoke_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -33,27 +35,7 @@ using namespace pullbounds;
 
 namespace {
 
-const config::Config& smoke() {
-  static const config::Config cfg = config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/smoke.yaml");
-  return cfg;
-}
-
-const std::vector<model::ObjectModel>& models() {
-  static const auto m = model::build_models(smoke());
-  return m;
-}
-
-// The smoke sweep at 2 threads: ctest's smoke_sweep_fixture writes it once
-// per run with pullbounds-sweep (PULLBOUNDS_SMOKE_SWEEP); without it (the
-// binary run by hand) it is computed here. A file of another config is refused.
-const sweep::SweepResult& full_sweep() {
-  static const auto r = [] {
-    const char* path = std::getenv("PULLBOUNDS_SMOKE_SWEEP");
-    if (!path || !fs::exists(path)) return sweep::run_sweep(smoke(), models(), sweep::Shard{}, 2);
-    return table::read_sweep(path, smoke());
-  }();
-  return r;
-}
+using namespace pullbounds::testing::smoke_fixtures;
 
 TEST(Fit, LeastSquaresRecoversAnExactSeries) {
   std::vector<double> rho, y;

@@ -6,6 +6,8 @@
 #include "pullbounds/table.h"
 #include "pullbounds/pull_step.h"
 
+#include "support/curve_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,30 +19,7 @@
 
 namespace {
 
-using pullbounds::BoundCurves;
-using pullbounds::FourierSeries;
-using pullbounds::Segment;
-using pullbounds::CellEnvelope;
-using pullbounds::CertifiedCurve;
-using RandomCells = pullbounds::CellSet;
-using pullbounds::LinearBound;
-
-// omega(rho) = -k sin(rho): rho' = -k sin rho has tan(rho/2) = tan(rho0/2) exp(-k s).
-FourierSeries sine_curve(double k) {
-  FourierSeries f;
-  f.a = {0.0, 0.0};
-  f.b = {0.0, -k};
-  return f;
-}
-
-BoundCurves curves(const FourierSeries& upper, const FourierSeries& lower) {
-  BoundCurves c;
-  c.class_key = "test";
-  c.feasible = true;
-  c.upper = upper;
-  c.lower = lower;
-  return c;
-}
+using namespace pullbounds::testing::curve_fixtures;
 
 // The bound a LinearBound must stay above: min(series, cell envelopes) for
 // the upper side (the series exactly, not its tabulation), max for the lower.

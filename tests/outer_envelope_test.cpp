@@ -11,6 +11,8 @@
 #include "outer/outer_solver.h"
 #include "support/random_cases.h"
 
+#include "support/outer_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,39 +24,7 @@
 
 namespace {
 
-const BoundClass kExact{ClassKind::Exact, 1.0};
-
-const BoundClass kPeshkin{ClassKind::Peshkin, 1.0};
-
-pm::PeshkinDisc disc_for(double h) {
-  pm::PeshkinDisc d;
-  d.vertices = 32;
-  d.grid_spacing = 2.0 * h;
-  return d;
-}
-
-struct Object {
-  pg::Region outline;
-  pg::Vec2 contact, cop;
-  double h;
-};
-
-Object scaled(const pt::RandomCase& c, double s) {
-  Object o{c.outline, c.contact * s, c.cop * s, c.grid_spacing * s};
-  for (auto& p : o.outline)
-    for (auto& v : p.vertices) v *= s;
-  return o;
-}
-
-pm::OuterSet outer_set(const Object& o, const BoundClass& bc) {
-  return pm::make_outer_set(o.outline, o.h, o.contact, o.cop, bc, disc_for(o.h));
-}
-
-// The inner (discrete) problem of docs/theory.md §3 on grid h / refine.
-pm::SupportSet inner_set(const Object& o, const BoundClass& bc, int refine) {
-  const double h = o.h / refine;
-  return pm::make_support_set(pg::discretize_support(o.outline, h), o.outline, o.contact, o.cop, bc, disc_for(h));
-}
+using namespace pullbounds::testing::outer_fixtures;
 
 // The envelope over a whole rho grid (what tables store): point solves at
 // dense random rho, and of the finer grid, stay inside their cell's interval.

@@ -6,6 +6,8 @@
 #include "pullbounds/table.h"
 #include "pullbounds/pull_step.h"
 
+#include "support/curve_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,13 +19,7 @@
 
 namespace {
 
-using pullbounds::BoundCurves;
-using pullbounds::FourierSeries;
-using pullbounds::Segment;
-using pullbounds::CellEnvelope;
-using pullbounds::CertifiedCurve;
-using RandomCells = pullbounds::CellSet;
-using pullbounds::LinearBound;
+using namespace pullbounds::testing::curve_fixtures;
 
 std::string write_file(const std::string& name, const std::string& text) {
   const std::string path = testing::TempDir() + name;

@@ -6,6 +6,8 @@
 #include "pullbounds/table.h"
 #include "pullbounds/pull_step.h"
 
+#include "support/curve_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,32 +19,9 @@
 
 namespace {
 
-using pullbounds::BoundCurves;
-using pullbounds::FourierSeries;
-using pullbounds::Segment;
-using pullbounds::CellEnvelope;
-using pullbounds::CertifiedCurve;
-using RandomCells = pullbounds::CellSet;
-using pullbounds::LinearBound;
-
-// omega(rho) = -k sin(rho): rho' = -k sin rho has tan(rho/2) = tan(rho0/2) exp(-k s).
-FourierSeries sine_curve(double k) {
-  FourierSeries f;
-  f.a = {0.0, 0.0};
-  f.b = {0.0, -k};
-  return f;
-}
+using namespace pullbounds::testing::curve_fixtures;
 
 double sine_solution(double rho0, double k, double s) { return 2.0 * std::atan(std::tan(0.5 * rho0) * std::exp(-k * s)); }
-
-BoundCurves curves(const FourierSeries& upper, const FourierSeries& lower) {
-  BoundCurves c;
-  c.class_key = "test";
-  c.feasible = true;
-  c.upper = upper;
-  c.lower = lower;
-  return c;
-}
 
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 

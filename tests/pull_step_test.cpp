@@ -6,6 +6,8 @@
 #include "pullbounds/table.h"
 #include "pullbounds/pull_step.h"
 
+#include "support/curve_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,22 +19,7 @@
 
 namespace {
 
-using pullbounds::BoundCurves;
-using pullbounds::FourierSeries;
-using pullbounds::Segment;
-using pullbounds::CellEnvelope;
-using pullbounds::CertifiedCurve;
-using RandomCells = pullbounds::CellSet;
-using pullbounds::LinearBound;
-
-BoundCurves curves(const FourierSeries& upper, const FourierSeries& lower) {
-  BoundCurves c;
-  c.class_key = "test";
-  c.feasible = true;
-  c.upper = upper;
-  c.lower = lower;
-  return c;
-}
+using namespace pullbounds::testing::curve_fixtures;
 
 TEST(PullStep, JacobiansMatchCentralDifferences) {
   FourierSeries up, lo;

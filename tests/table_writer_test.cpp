@@ -15,6 +15,8 @@
 #include "table/sweep_file.h"
 #include "table/table_writer.h"
 
+#include "support/smoke_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,6 +34,8 @@ namespace fs = std::filesystem;
 using namespace pullbounds;
 
 namespace {
+
+using namespace pullbounds::testing::smoke_fixtures;
 
 // Re-signs a table after a deliberate edit, so that a test reaches the checks behind the digest.
 void resign(const std::filesystem::path& path) { h5::write_content_digest(path.string()); }
@@ -51,43 +55,10 @@ void edit_doubles(const std::filesystem::path& path, const char* dataset, Edit e
   H5Fclose(f);
 }
 
-const config::Config& smoke() {
-  static const config::Config cfg = config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/smoke.yaml");
-  return cfg;
-}
-
-const std::vector<model::ObjectModel>& models() {
-  static const auto m = model::build_models(smoke());
-  return m;
-}
-
-// The smoke sweep at 2 threads: ctest's smoke_sweep_fixture writes it once
-// per run with pullbounds-sweep (PULLBOUNDS_SMOKE_SWEEP); without it (the
-// binary run by hand) it is computed here. A file of another config is refused.
-const sweep::SweepResult& full_sweep() {
-  static const auto r = [] {
-    const char* path = std::getenv("PULLBOUNDS_SMOKE_SWEEP");
-    if (!path || !fs::exists(path)) return sweep::run_sweep(smoke(), models(), sweep::Shard{}, 2);
-    return table::read_sweep(path, smoke());
-  }();
-  return r;
-}
-
 // The fit stage as pullbounds-fit runs it: the fits, then the table.
 void fit_and_write(const config::Config& cfg, const std::vector<model::ObjectModel>& ms, const sweep::SweepResult& sw,
                    const std::string& path, int threads) {
   table::write_table(cfg, ms, sw, fit::fit_sweep(cfg, sw, threads), path);
-}
-
-fs::path tmp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("pullbounds_pipeline_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
-
-std::string bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
 TEST(Table, RoundTripThroughTheRuntimeReader) {

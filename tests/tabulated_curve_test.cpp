@@ -6,6 +6,8 @@
 #include "pullbounds/table.h"
 #include "pullbounds/pull_step.h"
 
+#include "support/curve_fixtures.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,21 +19,7 @@
 
 namespace {
 
-using pullbounds::BoundCurves;
-using pullbounds::FourierSeries;
-using pullbounds::Segment;
-using pullbounds::CellEnvelope;
-using pullbounds::CertifiedCurve;
-using RandomCells = pullbounds::CellSet;
-using pullbounds::LinearBound;
-
-// omega(rho) = -k sin(rho): rho' = -k sin rho has tan(rho/2) = tan(rho0/2) exp(-k s).
-FourierSeries sine_curve(double k) {
-  FourierSeries f;
-  f.a = {0.0, 0.0};
-  f.b = {0.0, -k};
-  return f;
-}
+using namespace pullbounds::testing::curve_fixtures;
 
 // The tabulated curve is on the safe side of its series everywhere (upper
 // above, lower below), within its certified margin of it, periodic, and its
