@@ -41,7 +41,7 @@ add_library(pullbounds_core STATIC
   cells/node_problem.cpp
   cells/node_root.cpp
   outer/outer_solver.cpp
-  outer/outer_leaves.cpp
+  outer/outer_relaxation.cpp
   outer/knapsack_pricer.cpp
   outer/fill_pool.cpp
   outer/outer_master.cpp
@@ -79,7 +79,7 @@ add_library(pullbounds_core STATIC
 # interpose; nothing interposes ours (measured: a cold fraction pair on
 # make bench's ~600 points 5% faster).
 set_source_files_properties(solve/fast_solver.cpp cells/cell_solver.cpp cells/cor_arc.cpp cells/node_problem.cpp
-  cells/node_root.cpp outer/outer_solver.cpp outer/outer_leaves.cpp outer/knapsack_pricer.cpp outer/fill_pool.cpp outer/outer_master.cpp
+  cells/node_root.cpp outer/outer_solver.cpp outer/outer_relaxation.cpp outer/knapsack_pricer.cpp outer/fill_pool.cpp outer/outer_master.cpp
   lp/three_row_simplex.cpp
   lp/three_row_kernels.cpp lp/three_row_ratio_test.cpp lp/weak_dual_bound.cpp solve/omega_cover.cpp solve/frame_problem.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;-fno-rounding-math;-fno-semantic-interposition")

@@ -1,6 +1,6 @@
 #pragma once
 // Constants and small helpers shared by the outer solver's files
-// (outer_solver, outer_leaves, knapsack_pricer, outer_master); internal to
+// (outer_solver, outer_relaxation, knapsack_pricer, fill_pool, outer_master); internal to
 // lib/core/outer.
 
 #include "outer/outer_solver.h"

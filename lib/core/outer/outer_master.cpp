@@ -20,8 +20,10 @@ using namespace outer_detail;
 
 double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool, bool& empty,
                                     double& primal) {
-  const Eigen::Vector3d b(1.0, copx_, copy_);
-  const size_t groups = group_caps_.size();
+  const std::vector<Column>& columns = rel_.columns();
+  const std::vector<double>& group_caps = rel_.group_caps();
+  const Eigen::Vector3d b(1.0, rel_.cop_x(), rel_.cop_y());
+  const size_t groups = group_caps.size();
   double best = kInf;
   // Column generation: each round's restricted LP holds, per group, the best
   // column under the current lambda, plus the columns the previous round's
@@ -29,7 +31,7 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
   // column at the rest of the group's cap). The previous solution stays
   // feasible, so the restricted value (a lower bound) never falls; any lambda
   // gives a certificate (an upper bound), and the rounds stop when they meet.
-  if (set_->capped()) return capped_certificate(v, end, pool, empty, primal);
+  if (rel_.set().capped()) return capped_certificate(v, end, pool, empty, primal);
   std::vector<std::pair<int, double>> kept;  // (column, weight) of the last solution
   for (int round = 0; round <= options_.max_rounds; ++round) {
     best = std::min(best, price(v, end.lx, end.ly));
@@ -42,19 +44,19 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
     rmap_.clear();
     used_.assign(groups, 0.0);
     for (const auto& [k, w] : kept)
-      if (pricer_.chosen()[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
-        used_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] += w;
+      if (pricer_.chosen()[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)] != k)
+        used_[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)] += w;
     auto add = [&](int k, double cap) {
-      rx_.push_back(columns_[static_cast<size_t>(k)].x);
-      ry_.push_back(columns_[static_cast<size_t>(k)].y);
+      rx_.push_back(columns[static_cast<size_t>(k)].x);
+      ry_.push_back(columns[static_cast<size_t>(k)].y);
       rcap_.push_back(cap);
       rcost_.push_back(-v[static_cast<size_t>(k)]);
       rmap_.push_back(k);
     };
-    for (size_t g = 0; g < groups; ++g) add(pricer_.chosen()[g], std::max(0.0, group_caps_[g] - used_[g]));
+    for (size_t g = 0; g < groups; ++g) add(pricer_.chosen()[g], std::max(0.0, group_caps[g] - used_[g]));
     for (const auto& [k, w] : kept)
-      if (pricer_.chosen()[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)] != k)
-        add(k, std::isfinite(group_caps_[static_cast<size_t>(columns_[static_cast<size_t>(k)].cell)]) ? w : kInf);
+      if (pricer_.chosen()[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)] != k)
+        add(k, std::isfinite(group_caps[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)]) ? w : kInf);
     const auto s = end.lp.solve({rx_.data(), ry_.data(), rcap_.data(), static_cast<int>(rx_.size())}, rcost_.data(), b);
     if (s == ThreeRowSimplex::Status::Optimal) {
       primal = std::max(primal, -end.lp.objective());
@@ -80,23 +82,24 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
 
 ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double>& v, double& lx, double& ly,
                                                         double& value) {
+  const std::vector<Column>& columns = rel_.columns();
   // Every column, each capped by its own u_k alone (group rows dropped: a
   // relaxation): infeasible proves the continuum class empty; else its
   // duals are a lambda to start from.
-  const size_t m = columns_.size();
+  const size_t m = columns.size();
   px_.resize(m);
   py_.resize(m);
   cap_.resize(m);
   cost_.resize(m);
   for (size_t k = 0; k < m; ++k) {
-    px_[k] = columns_[k].x;
-    py_[k] = columns_[k].y;
-    cap_[k] = columns_[k].cap;
+    px_[k] = columns[k].x;
+    py_[k] = columns[k].y;
+    cap_[k] = columns[k].cap;
     cost_[k] = -v[k];
   }
   ThreeRowSimplex lp;
   const auto status = lp.solve({px_.data(), py_.data(), cap_.data(), static_cast<int>(m)}, cost_.data(),
-                               Eigen::Vector3d(1.0, copx_, copy_));
+                               Eigen::Vector3d(1.0, rel_.cop_x(), rel_.cop_y()));
   if (status == ThreeRowSimplex::Status::Optimal) {
     const Eigen::Vector3d pi = lp.duals();
     lx = -pi[1];
@@ -108,13 +111,14 @@ ThreeRowSimplex::Status OuterSolver::solve_every_column(const std::vector<double
 
 double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool,
                                        bool& empty, double& primal) {
+  const std::vector<Column>& columns = rel_.columns();
   // Dantzig-Wolfe on the group caps. Without the CoP rows the feasible set
   // {w >= 0, sum w = 1, group sums <= caps} has the greedy knapsack fills as
   // its extreme points; the master LP mixes the fills found so far (columns
   // (1, CoP of the fill), value of the fill: three rows, uncapped), its CoP
   // duals price the next fill (price()), which is also the certificate of
   // that lambda. Master value: a lower bound; certificate: an upper bound.
-  const Eigen::Vector3d b(1.0, copx_, copy_);
+  const Eigen::Vector3d b(1.0, rel_.cop_x(), rel_.cop_y());
   double best = kInf;
   mx_.clear();
   my_.clear();
@@ -164,7 +168,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   for (Fill& f : pool) {
     double value = 0.0, x = 0.0, y = 0.0;
     for (const auto& [k, w] : f.weights) {
-      const Column& c = columns_[static_cast<size_t>(k)];
+      const Column& c = columns[static_cast<size_t>(k)];
       value += w * v[static_cast<size_t>(k)];
       x += w * c.x;
       y += w * c.y;
@@ -250,7 +254,7 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
     }
   for (size_t j = 0; j < fills.size(); ++j) {
     if (!keep[j]) continue;
-    if (j >= first_new) compact(fills[j], columns_.size(), dense_);
+    if (j >= first_new) compact(fills[j], columns.size(), dense_);
     pool.push_back(std::move(fills[j]));
   }
   return best;

@@ -57,83 +57,48 @@ OuterSolver::OuterSolver(const OuterOptions& options) : options_(options) {
 }
 
 void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double rho_b) {
-  if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * kPi))
-    throw std::invalid_argument("OuterSolver: need rho_a <= rho_b < rho_a + pi/2");
-  if (set.size() == 0) throw std::invalid_argument("OuterSolver: the outer set has no cells");
   // The multipliers carry over between calls on the same set (neighbouring
   // rho have similar ones); they only choose where the search for a
   // certificate starts, so results stay deterministic for a given call order.
-  if (set_ != &set) {
+  if (warm_set_ != &set) {
     for (EndState* e : {&upper_[0], &upper_[1], &lower_[0], &lower_[1]}) *e = EndState{};
     pools_[0].clear();
     pools_[1].clear();
   }
-  set_ = &set;
-  width_ = rho_b - rho_a;
-  const mechanics::ContactFrame fa = mechanics::contact_frame(set.contact, set.cop, rho_a);
-  const mechanics::ContactFrame fb = mechanics::contact_frame(set.contact, set.cop, rho_b);
-  ca_ = fa.cos_angle;
-  sa_ = fa.sin_angle;
-  cb_ = fb.cos_angle;
-  sb_ = fb.sin_angle;
-  const double half_diagonal = kHalfSqrt2 * set.side;
-  double reach = (set.cop - set.contact).norm();
-  for (const auto& c : set.centres) reach = std::max(reach, (c - set.contact).norm() + half_diagonal);
-  if (set.hull_offsets.size() != set.size() + 1 || set.caps.size() != set.size())
-    throw std::invalid_argument("OuterSolver: inconsistent outer set");
-  scale_ = reach;
-  const size_t n = set.size();
-  // Body frame relative to the contact, scaled: frame coordinates are one
-  // rotation away (R_a u, R_b u).
-  hull_.resize(set.hull_points.size());
-  for (size_t k = 0; k < hull_.size(); ++k) hull_[k] = (set.hull_points[k] - set.contact) / scale_;
-  square_.resize(n);
-  full_.resize(n);
-  const double hs = set.side / scale_;
-  for (size_t i = 0; i < n; ++i) {
-    square_[i] = (set.centres[i] - set.contact) / scale_;
-    // Interior cells: the hull is the whole square (children need no clipping).
-    const size_t b = set.hull_offsets[i], e = set.hull_offsets[i + 1];
-    const mechanics::Vec2 size = geometry::bounding_box(hull_.data() + b, hull_.data() + e).size();
-    full_[i] = e - b == 4 && size.x() >= geometry::down(hs, geometry::kSums) && size.y() >= geometry::down(hs, geometry::kSums);
-  }
-  const mechanics::Vec2 c = fa.to_frame(set.cop) / scale_;
-  copx_ = c.x();
-  copy_ = c.y();
-  // Scaled leaf area -> cap: area * L^2 / (f area(R)).
-  leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
-  tau_ = options_.refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
-  nodes_.clear();  // build_columns() builds them for this rho cell (sine cells never need them)
-  node_sites_.clear();
+  rel_.prepare(set, rho_a, rho_b, options_.refine_share, options_.max_refine_depth);
+  warm_set_ = &set;
 }
 
 OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
-  build_columns(w, upper);
+  rel_.build_columns(w, upper);
+  pricer_.set_columns(rel_.columns(), rel_.set().capped());
   return certify_columns(upper);
 }
 
 OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, bool upper) {
-  build_sine_columns(nu, upper);
-  if (!sine_valid_) return Certificate{};  // ok = false: the search treats nu as unproven
+  rel_.build_sine_columns(nu, upper);
+  pricer_.set_columns(rel_.columns(), rel_.set().capped());
+  if (!rel_.sine_valid()) return Certificate{};  // ok = false: the search treats nu as unproven
   return certify_columns(upper);
 }
 
 OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
   Certificate c;
   const int prices_before = pricer_.prices();
-  const size_t m = columns_.size();
+  const std::vector<Column>& columns = rel_.columns();
+  const size_t m = columns.size();
   va_.resize(m);
   vb_.resize(m);
   for (size_t k = 0; k < m; ++k) {
-    va_[k] = columns_[k].va;
-    vb_[k] = columns_[k].vb;
+    va_[k] = columns[k].va;
+    vb_[k] = columns[k].vb;
   }
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
   FillPool& pool = pools_[upper ? 1 : 0];
-  if (set_->capped()) pool.carry(columns_, group_caps_, set_->size());
+  if (rel_.set().capped()) pool.carry(rel_.columns(), rel_.group_caps(), rel_.set().size());
   double value = end_certificate(va_, ends[0], pool.fills(0), c.empty, primal_a);
-  if (width_ > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
+  if (rel_.width() > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
     value = std::max(value, end_certificate(vb_, ends[1], pool.fills(1), c.empty, primal_b));
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
@@ -146,36 +111,38 @@ OuterSolver::Certificate OuterSolver::certificate(const mechanics::OuterSet& set
                                                   double omega, bool upper) {
   prepare(set, rho_a, rho_b);
   sign_only_ = false;  // the full certificate (tests compare it with the LP optimum)
-  Certificate c = evaluate_scaled(omega * scale_, upper);
-  c.value *= upper ? scale_ : -scale_;
-  c.primal *= upper ? scale_ : -scale_;
+  const double scale = rel_.scale();
+  Certificate c = evaluate_scaled(omega * scale, upper);
+  c.value *= upper ? scale : -scale;
+  c.primal *= upper ? scale : -scale;
   return c;
 }
 
 OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b,
                                                 double omega, bool upper) {
   prepare(set, rho_a, rho_b);
-  build_columns(omega * scale_, upper);
+  const double scale = rel_.scale(), ca = rel_.cos_a(), sa = rel_.sin_a();
+  rel_.build_columns(omega * scale, upper);
   Relaxation r;
   const double sign = upper ? 1.0 : -1.0;
-  for (const Column& c : columns_) {
+  for (const Column& c : rel_.columns()) {
     // Frame a back to the body: u = R_a^T x.
-    const double ux = ca_ * c.x + sa_ * c.y, uy = -sa_ * c.x + ca_ * c.y;
-    r.position.push_back(set.contact + mechanics::Vec2(ux, uy) * scale_);
-    r.value_a.push_back(sign * c.va * scale_);
-    r.value_b.push_back(sign * c.vb * scale_);
+    const double ux = ca * c.x + sa * c.y, uy = -sa * c.x + ca * c.y;
+    r.position.push_back(set.contact + mechanics::Vec2(ux, uy) * scale);
+    r.value_a.push_back(sign * c.va * scale);
+    r.value_b.push_back(sign * c.vb * scale);
     r.leaf.push_back(c.leaf);
     r.group.push_back(c.cell);
     r.column_cap.push_back(c.cap);
   }
-  r.group_cap = group_caps_;
+  r.group_cap = rel_.group_caps();
   r.cop = set.cop;
   return r;
 }
 
 double OuterSolver::search(bool upper, double start, int& evaluations, BoundStatus& status, std::string& message) {
   const double dir = upper ? 1.0 : -1.0;
-  const double tol = options_.tolerance * scale_;
+  const double tol = options_.tolerance * rel_.scale();
   const int first_evaluation = evaluations;  // max_evaluations counts per end
   bool empty = false;
   // f < 0 proves the end (see 1 and 3 in the header); NaN = no certificate.
@@ -232,21 +199,21 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   sign_only_ = set.capped();  // measured: halves the fraction class's time, costs the others 10%
   double lo = 0.0, hi = 0.0;
   const auto end = [&](bool upper) {
-    return search(upper, (upper ? hi_start : lo_start) * scale_, r.evaluations, r.status, r.message);
+    return search(upper, (upper ? hi_start : lo_start) * rel_.scale(), r.evaluations, r.status, r.message);
   };
   if (!both_ends(end, r.status, lo, hi)) return r;
-  r.leaves = leaves_;
+  r.leaves = rel_.leaves();
   // The per-column-capped relaxation that decides emptiness directly can
   // miss an empty class; the certificates cannot.
   if (excludes_everything(lo, hi, "omega", r.status, r.message)) return r;
-  r.outer_hi = hi / scale_;
-  r.outer_lo = lo / scale_;
+  r.outer_hi = hi / rel_.scale();
+  r.outer_lo = lo / rel_.scale();
   return r;
 }
 
 double OuterSolver::search_sine(bool upper, double numax, int& evaluations, BoundStatus& status,
                                 std::string& message) {
-  const double tol = options_.tolerance * scale_;
+  const double tol = options_.tolerance * rel_.scale();
   const int first_evaluation = evaluations;
   bool empty = false;
   auto f = [&](double nu) {
@@ -295,12 +262,8 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   const double s_a = std::sin(rho_a), s_b = std::sin(rho_b);
   if (s_a * s_b < 0.0) return r;  // a zero of sin inside the cell
   prepare(set, rho_a, rho_b);
-  // The range of sin on the cell; S >= |sin| there.
-  mechanics::sin_range(rho_a, rho_b, sine_slo_, sine_shi_);
-  const double S = geometry::up(std::max(std::abs(sine_slo_), std::abs(sine_shi_)), geometry::kFewOps);
-  const double d = (set.cop - set.contact).norm() / scale_;
-  double r_max = 0.0;
-  for (const auto& v : hull_) r_max = std::max(r_max, v.norm());
+  const OuterRelaxation::SineCell cell = rel_.sine_cell(rho_a, rho_b);
+  const double S = cell.S, d = cell.d, r_max = cell.r_max;
   r.speed = kInf;
   if (!(d > 0.0)) return r;
   const double numax = geometry::up(2.0 / d, geometry::kFewOps);  // the bisector bracket, rounded outwards
@@ -309,13 +272,12 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   r.applicable = true;
   sign_only_ = set.capped();
   sine_s_ = S;
-  sine_d_ = d;
   sine_rmax_ = r_max;
   double lo = 0.0, hi = 0.0;
   const auto end = [&](bool upper) { return search_sine(upper, numax, r.evaluations, r.status, r.message); };
   if (!both_ends(end, r.status, lo, hi) || excludes_everything(lo, hi, "nu", r.status, r.message)) return r;
-  r.nu_hi = hi / scale_;
-  r.nu_lo = lo / scale_;
+  r.nu_hi = hi / rel_.scale();
+  r.nu_lo = lo / rel_.scale();
   return r;
 }
 

@@ -171,6 +171,7 @@
 #include "outer/knapsack_pricer.h"
 #include "outer/outer_cells.h"
 #include "outer/outer_column.h"
+#include "outer/outer_relaxation.h"
 #include "mechanics/moment_curvature.h"
 #include "solve/bound_result.h"
 #include "lp/three_row_simplex.h"
@@ -261,46 +262,9 @@ class OuterSolver {
   Relaxation relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
 
  private:
-  using Column = OuterColumn;  // its members share group_caps_[cell] (see refine in outer_leaves.cpp)
+  using Column = OuterColumn;
+  // The relaxation's set-up for [rho_a, rho_b], the warm start reset when the set changes.
   void prepare(const mechanics::OuterSet& set, double rho_a, double rho_b);
-  // Leaves and columns at scaled omega w, for the requested side.
-  void build_columns(double w, bool upper);
-  // What a leaf's columns need that does not depend on omega (refine() in the
-  // .cpp): linearisation point, circumradius, frame-a and -b centres, the box
-  // holding the leaf over the rho cell, and its area (capped classes).
-  struct LeafGeometry {
-    double ux = 0, uy = 0, hd = 0, cxa = 0, cya = 0, cxb = 0, cyb = 0, rc = 0, area = 0;
-    mechanics::Box box{};
-    double box_reach = 0;  // mechanics::box_reach(box)
-  };
-  LeafGeometry leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side, bool full) const;
-  // A quadtree node of a cell for the current rho cell: its polygon (body
-  // frame relative to the contact, scaled) inside the square (centre, side);
-  // `full`: the polygon is that square. Nothing here depends on omega, so
-  // the nodes are built on first use and kept until prepare() (the
-  // evaluations of one rho cell refine the same cells to similar depths).
-  struct Node {
-    LeafGeometry g;
-    std::vector<mechanics::Vec2> poly;
-    mechanics::Vec2 square = mechanics::Vec2::Zero();
-    double side = 0.0;
-    bool full = false;
-    int child = -1;  // the first of its four children in nodes_ (-1: not built yet)
-    int sites = -1;  // its first site in node_sites_ when a leaf (-1: not built yet)
-    int site_count = 0;
-  };
-  std::vector<Node> nodes_;  // 0 .. n-1: the cells; then children, four at a time
-  // A leaf's site (3 of the .cpp's refine) in frame a: position x, y; offset
-  // from the linearisation point in frames a and b; mass cap.
-  struct NodeSite {
-    double x, y, oxa, oya, oxb, oyb, cap;
-  };
-  std::vector<NodeSite> node_sites_;
-  // Appends the node of `poly` (polygons with fewer than 3 vertices are kept
-  // as empty nodes: the cell's hull misses that quarter, no mass there).
-  void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full);
-  // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
-  void refine(int cell, int node, int depth, double w, bool upper);
   // One end problem's warm start: its LP and the last multipliers of its
   // CoP rows (its fills are in the side's FillPool).
   struct EndState {
@@ -318,15 +282,11 @@ class OuterSolver {
                             double& primal);
   // lambda . c + K(lambda) for the columns just built (the pricer, knapsack_pricer.h).
   double price(const std::vector<double>& v, double lx, double ly) {
-    return pricer_.price(columns_, v, lx, ly, copx_, copy_);
+    return pricer_.price(rel_.columns(), v, lx, ly, rel_.cop_x(), rel_.cop_y());
   }
   Certificate evaluate_scaled(double w, bool upper);
   // The certificate of the columns just built (both ends when the cell has width).
   Certificate certify_columns(bool upper);
-  // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
-  void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
-  // Columns of 6 at scaled nu for one side (values include the -d / +d shift).
-  void build_sine_columns(double nu, bool upper);
   // The certificate of 6 at scaled nu: upper bound on max H (upper) or on max -H.
   Certificate evaluate_sine(double nu, bool upper);
   // Bracketed search of 6 for one side on [-numax, 0] (scaled).
@@ -338,17 +298,10 @@ class OuterSolver {
   // the warm start carried from call to call.
   OuterOptions options_;
 
-  // Set up per call (prepare(), solve_sine()): the problem and its cell.
-  const mechanics::OuterSet* set_ = nullptr;
-  double scale_ = 1.0;          // L, metres
-  double width_ = 0.0;          // rho_b - rho_a
-  double ca_ = 1, sa_ = 0, cb_ = 1, sb_ = 0;  // frame a and b rotations
-  double copx_ = 0, copy_ = 0;  // scaled frame-a CoP
-  double tau_ = 0.0;            // refinement threshold (scaled)
-  std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
-  std::vector<char> full_;
-  std::vector<double> group_caps_;
-  double leaf_cap_per_area_ = 0.0;
+  // Set up per call: the relaxation (its cell, leaves and columns; the
+  // quadtree nodes are its cache for the current rho cell) and how the
+  // searches use it.
+  OuterRelaxation rel_;
   // Searches only need the certificate's sign: the rounds of 3 stop once the
   // certificate is negative (a proof) or the restricted value is >= 0 (no
   // certificate can be negative), and end b is skipped when end a is unproven.
@@ -356,20 +309,10 @@ class OuterSolver {
   // and stopping them early saves about a third of its sweep); for the others the
   // cruder values cost the regula falsi more evaluations than they save.
   bool sign_only_ = false;
-  double sine_s_ = 0.0, sine_d_ = 0.0;  // S and d (scaled) of the current sine cell
-  double sine_slo_ = 0.0, sine_shi_ = 0.0;  // range of sin(rho) on it
-  double sine_rmax_ = 0.0;                  // the region's reach from the contact (scaled)
+  double sine_s_ = 0.0, sine_rmax_ = 0.0;  // S and r_max (scaled) of the current sine cell
 
-  // Scratch of one evaluation: the relaxation's columns (the quadtree nodes
-  // above are its cache for the current rho cell), the pricer, the
-  // restricted LPs' and the master's arrays.
-  std::vector<Column> columns_;
-  struct Site {
-    double dx, dy, cap;
-  };
-  std::vector<Site> sites_;
-  int leaves_ = 0;
-  bool sine_valid_ = true;  // the last build_sine_columns gave valid bounds
+  // Scratch of one evaluation: the pricer, the restricted LPs' and the
+  // master's arrays.
   KnapsackPricer pricer_;
   std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
   std::vector<int> rmap_;
@@ -381,6 +324,7 @@ class OuterSolver {
   // the set changes): each end problem's LP and multipliers, each side's
   // fills. It only decides where a search for a certificate starts, so
   // results are deterministic for a given call order.
+  const mechanics::OuterSet* warm_set_ = nullptr;
   EndState upper_[2], lower_[2];  // ends a and b of each side
   FillPool pools_[2];             // the fills of each side (0 lower, 1 upper)
 };

@@ -1,4 +1,4 @@
-#include "outer/outer_solver.h"
+#include "outer/outer_relaxation.h"
 #include "geometry/outward_rounding.h"
 #include "outer/outer_detail.h"
 #include "pullbounds/angles.h"
@@ -14,12 +14,70 @@
 #include <limits>
 #include <stdexcept>
 
-// OuterSolver, the relaxation: the region's cells refined into leaves near the COR, and their LP
-// columns (outer/outer_solver.h has the mathematics).
+// The outer solver's relaxation: the region's cells refined into leaves near the COR, and their LP
+// columns (outer/outer_solver.h has the mathematics, outer/outer_relaxation.h the contract).
 namespace pullbounds::solve {
 using namespace outer_detail;
 
-OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side,
+void OuterRelaxation::prepare(const mechanics::OuterSet& set, double rho_a, double rho_b, double refine_share,
+                              int max_refine_depth) {
+  if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * kPi))
+    throw std::invalid_argument("OuterSolver: need rho_a <= rho_b < rho_a + pi/2");
+  if (set.size() == 0) throw std::invalid_argument("OuterSolver: the outer set has no cells");
+  set_ = &set;
+  max_refine_depth_ = max_refine_depth;
+  width_ = rho_b - rho_a;
+  const mechanics::ContactFrame fa = mechanics::contact_frame(set.contact, set.cop, rho_a);
+  const mechanics::ContactFrame fb = mechanics::contact_frame(set.contact, set.cop, rho_b);
+  ca_ = fa.cos_angle;
+  sa_ = fa.sin_angle;
+  cb_ = fb.cos_angle;
+  sb_ = fb.sin_angle;
+  const double half_diagonal = kHalfSqrt2 * set.side;
+  double reach = (set.cop - set.contact).norm();
+  for (const auto& c : set.centres) reach = std::max(reach, (c - set.contact).norm() + half_diagonal);
+  if (set.hull_offsets.size() != set.size() + 1 || set.caps.size() != set.size())
+    throw std::invalid_argument("OuterSolver: inconsistent outer set");
+  scale_ = reach;
+  const size_t n = set.size();
+  // Body frame relative to the contact, scaled: frame coordinates are one
+  // rotation away (R_a u, R_b u).
+  hull_.resize(set.hull_points.size());
+  for (size_t k = 0; k < hull_.size(); ++k) hull_[k] = (set.hull_points[k] - set.contact) / scale_;
+  square_.resize(n);
+  full_.resize(n);
+  const double hs = set.side / scale_;
+  for (size_t i = 0; i < n; ++i) {
+    square_[i] = (set.centres[i] - set.contact) / scale_;
+    // Interior cells: the hull is the whole square (children need no clipping).
+    const size_t b = set.hull_offsets[i], e = set.hull_offsets[i + 1];
+    const mechanics::Vec2 size = geometry::bounding_box(hull_.data() + b, hull_.data() + e).size();
+    full_[i] = e - b == 4 && size.x() >= geometry::down(hs, geometry::kSums) && size.y() >= geometry::down(hs, geometry::kSums);
+  }
+  const mechanics::Vec2 c = fa.to_frame(set.cop) / scale_;
+  copx_ = c.x();
+  copy_ = c.y();
+  // Scaled leaf area -> cap: area * L^2 / (f area(R)).
+  leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
+  tau_ = refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
+  nodes_.clear();  // build_columns() builds them for this rho cell (sine cells never need them)
+  node_sites_.clear();
+}
+
+OuterRelaxation::SineCell OuterRelaxation::sine_cell(double rho_a, double rho_b) {
+  SineCell c;
+  // The range of sin on the cell; S >= |sin| there.
+  mechanics::sin_range(rho_a, rho_b, c.s_lo, c.s_hi);
+  c.S = geometry::up(std::max(std::abs(c.s_lo), std::abs(c.s_hi)), geometry::kFewOps);
+  c.d = (set_->cop - set_->contact).norm() / scale_;
+  for (const auto& v : hull_) c.r_max = std::max(c.r_max, v.norm());
+  sine_slo_ = c.s_lo;
+  sine_shi_ = c.s_hi;
+  sine_d_ = c.d;
+  return c;
+}
+
+OuterRelaxation::LeafGeometry OuterRelaxation::leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side,
                                                      bool full) const {
   // Linearisation point: the centre of the polygon's bounding box (body
   // frame, relative to the contact, scaled); hd bounds |y - x| over the polygon.
@@ -50,7 +108,7 @@ OuterSolver::LeafGeometry OuterSolver::leaf_geometry(const std::vector<mechanics
   return g;
 }
 
-void OuterSolver::add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full) {
+void OuterRelaxation::add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full) {
   Node node;
   if (poly.size() >= 3) node.g = leaf_geometry(poly, side, full);
   node.poly = std::move(poly);
@@ -60,7 +118,7 @@ void OuterSolver::add_node(std::vector<mechanics::Vec2> poly, const mechanics::V
   nodes_.push_back(std::move(node));
 }
 
-void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
+void OuterRelaxation::refine(int cell, int node, int depth, double w, bool upper) {
   // The omega-independent part, kept per rho cell (nodes_).
   const Node& nd = nodes_[static_cast<size_t>(node)];
   const LeafGeometry g = nd.g;
@@ -84,7 +142,7 @@ void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
   // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
   // nothing by splitting: both bounds are then set by the sweep.
   const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
-  if (depth < options_.max_refine_depth && error * weight > tau_ && !swept_out) {
+  if (depth < max_refine_depth_ && error * weight > tau_ && !swept_out) {
     if (nd.child < 0) {
       const mechanics::Vec2 square = nd.square;
       const std::vector<mechanics::Vec2> poly = nd.poly;  // nodes_ grows below
@@ -149,13 +207,13 @@ void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
     const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
     double worst = upper ? -kInf : kInf;
     columns_.resize(begin + count);  // written in place (push_back was not inlined here)
-    Column* out = columns_.data() + begin;
+    OuterColumn* out = columns_.data() + begin;
     for (size_t k = 0; k < count; ++k) {
       const NodeSite& st = sites[k];
       const double va = ga.g + ga.gx * st.oxa + ga.gy * st.oya + sign * e_first;
       const double vb = gb.g + gb.gx * st.oxb + gb.gy * st.oyb + sign * e_first;
       worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
-      *out++ = Column{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group, cell};
+      *out++ = OuterColumn{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group, cell};
     }
     // Keep the tighter of the two valid forms (one form for both ends).
     if (upper ? worst > range.hi : worst < range.lo) {
@@ -166,13 +224,13 @@ void OuterSolver::refine(int cell, int node, int depth, double w, bool upper) {
   if (!first) {
     const double v = upper ? range.hi : range.lo;
     columns_.resize(begin + count);
-    Column* out = columns_.data() + begin;
+    OuterColumn* out = columns_.data() + begin;
     for (size_t k = 0; k < count; ++k)
-      *out++ = Column{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
+      *out++ = OuterColumn{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
   }
 }
 
-void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
+void OuterRelaxation::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
                              double cap) {
   const double h2 = 0.5 * side;
   if (pinned) {
@@ -186,7 +244,7 @@ void OuterSolver::make_sites(const std::vector<mechanics::Vec2>& poly, double ux
   }
 }
 
-void OuterSolver::build_columns(double w, bool upper) {
+void OuterRelaxation::build_columns(double w, bool upper) {
   columns_.clear();
   group_caps_.clear();
   leaves_ = 0;
@@ -202,10 +260,9 @@ void OuterSolver::build_columns(double w, bool upper) {
   }
   for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, upper);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
-  pricer_.set_columns(columns_, set_->capped());
 }
 
-void OuterSolver::build_sine_columns(double nu, bool upper) {
+void OuterRelaxation::build_sine_columns(double nu, bool upper) {
   // 6 in the header; leaves are the cells themselves (no refinement: the COR
   // is beyond the region on the whole cell).
   columns_.clear();
@@ -270,11 +327,10 @@ void OuterSolver::build_sine_columns(double nu, bool upper) {
         va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_d_;
         vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_d_;
       }
-      columns_.push_back(Column{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
+      columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
     }
   }
   if (!capped) group_caps_.assign(set_->size(), kInf);
-  pricer_.set_columns(columns_, set_->capped());
 }
 
 }  // namespace pullbounds::solve

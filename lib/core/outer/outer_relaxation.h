@@ -1,0 +1,118 @@
+#pragma once
+// The outer solver's relaxation (outer_solver.h, 2, 4 and 6): for one rho cell
+// [rho_a, rho_b] of an OuterSet, the region's cells refined into leaves near
+// the rotation centre (a quadtree per cell, cached for the cell), and their
+// LP columns at one (scaled) omega, or the sine cell's columns at one nu.
+// Scaled units of FrameProblem: lengths / L, omega * L, L the reach of the
+// cell corners from the contact. The certificates over these columns are the
+// outer solver's (its pricer and master).
+//
+// prepare() once per rho cell, then build_columns() / build_sine_columns()
+// per evaluation; columns() and group_caps() hold the last build. Not
+// thread-safe; owned by one OuterSolver. Deterministic.
+
+#include "mechanics/moment_curvature.h"
+#include "outer/outer_cells.h"
+#include "outer/outer_column.h"
+
+#include <vector>
+
+namespace pullbounds::solve {
+
+class OuterRelaxation {
+ public:
+  // The cell [rho_a, rho_b] of `set` (0 <= rho_b - rho_a < pi/2; throws
+  // std::invalid_argument otherwise, or for an empty or inconsistent set);
+  // leaves are refined while their error estimate exceeds refine_share that
+  // of a cell at unit distance, down to max_refine_depth levels.
+  void prepare(const mechanics::OuterSet& set, double rho_a, double rho_b, double refine_share, int max_refine_depth);
+  // The sine cell of 6 on the prepared cell: the range of sin on it, S >=
+  // |sin| there (rounded up), d = |CoP - contact| and r_max, the region's
+  // reach from the contact (both scaled).
+  struct SineCell {
+    double s_lo = 0, s_hi = 0, S = 0, d = 0, r_max = 0;
+  };
+  SineCell sine_cell(double rho_a, double rho_b);
+
+  // Leaves and columns at scaled omega w, for the requested side.
+  void build_columns(double w, bool upper);
+  // Columns of 6 at scaled nu for one side (values include the -d / +d
+  // shift), after sine_cell(); sine_valid() false when a leaf fails the
+  // validity condition (no certificate at this nu).
+  void build_sine_columns(double nu, bool upper);
+  bool sine_valid() const { return sine_valid_; }
+
+  const mechanics::OuterSet& set() const { return *set_; }
+  const std::vector<OuterColumn>& columns() const { return columns_; }
+  const std::vector<double>& group_caps() const { return group_caps_; }  // per column group
+  int leaves() const { return leaves_; }
+  double scale() const { return scale_; }  // L, metres
+  double width() const { return width_; }  // rho_b - rho_a
+  double cop_x() const { return copx_; }   // scaled frame-a CoP
+  double cop_y() const { return copy_; }
+  double cos_a() const { return ca_; }     // frame a's rotation (body -> frame)
+  double sin_a() const { return sa_; }
+
+ private:
+  // What a leaf's columns need that does not depend on omega (refine() in the
+  // .cpp): linearisation point, circumradius, frame-a and -b centres, the box
+  // holding the leaf over the rho cell, and its area (capped classes).
+  struct LeafGeometry {
+    double ux = 0, uy = 0, hd = 0, cxa = 0, cya = 0, cxb = 0, cyb = 0, rc = 0, area = 0;
+    mechanics::Box box{};
+    double box_reach = 0;  // mechanics::box_reach(box)
+  };
+  LeafGeometry leaf_geometry(const std::vector<mechanics::Vec2>& poly, double side, bool full) const;
+  // A quadtree node of a cell for the current rho cell: its polygon (body
+  // frame relative to the contact, scaled) inside the square (centre, side);
+  // `full`: the polygon is that square. Nothing here depends on omega, so
+  // the nodes are built on first use and kept until prepare() (the
+  // evaluations of one rho cell refine the same cells to similar depths).
+  struct Node {
+    LeafGeometry g;
+    std::vector<mechanics::Vec2> poly;
+    mechanics::Vec2 square = mechanics::Vec2::Zero();
+    double side = 0.0;
+    bool full = false;
+    int child = -1;  // the first of its four children in nodes_ (-1: not built yet)
+    int sites = -1;  // its first site in node_sites_ when a leaf (-1: not built yet)
+    int site_count = 0;
+  };
+  std::vector<Node> nodes_;  // 0 .. n-1: the cells; then children, four at a time
+  // A leaf's site (3 of the .cpp's refine) in frame a: position x, y; offset
+  // from the linearisation point in frames a and b; mass cap.
+  struct NodeSite {
+    double x, y, oxa, oya, oxb, oyb, cap;
+  };
+  std::vector<NodeSite> node_sites_;
+  // Appends the node of `poly` (polygons with fewer than 3 vertices are kept
+  // as empty nodes: the cell's hull misses that quarter, no mass there).
+  void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full);
+  // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
+  void refine(int cell, int node, int depth, double w, bool upper);
+  // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
+  void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
+
+  const mechanics::OuterSet* set_ = nullptr;
+  double scale_ = 1.0;
+  double width_ = 0.0;
+  double ca_ = 1, sa_ = 0, cb_ = 1, sb_ = 0;  // frame a and b rotations
+  double copx_ = 0, copy_ = 0;
+  double tau_ = 0.0;  // refinement threshold (scaled)
+  int max_refine_depth_ = 0;
+  std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
+  std::vector<char> full_;
+  double leaf_cap_per_area_ = 0.0;
+  double sine_d_ = 0.0, sine_slo_ = 0.0, sine_shi_ = 0.0;  // the sine cell's d and range of sin(rho)
+  // The last build.
+  std::vector<OuterColumn> columns_;
+  std::vector<double> group_caps_;
+  struct Site {
+    double dx, dy, cap;
+  };
+  std::vector<Site> sites_;
+  int leaves_ = 0;
+  bool sine_valid_ = true;
+};
+
+}  // namespace pullbounds::solve
