@@ -81,6 +81,18 @@ void warn_near_contact(const online::Object& o, const Vec2& contact) {
   const std::string advice = o.advice(contact);
   if (!advice.empty() && PyErr_WarnEx(PyExc_UserWarning, advice.c_str(), 1) < 0) throw py::error_already_set();
 }
+
+// A query's contact and class as Python gives them, checked, with the
+// near-contact advice issued.
+struct ContactQuery {
+  Vec2 contact;
+  mechanics::BoundClass bound_class;
+};
+ContactQuery contact_query(const online::Object& o, py::handle contact, const std::string& cls) {
+  ContactQuery q{contact_of(contact), class_of(cls)};
+  warn_near_contact(o, q.contact);
+  return q;
+}
 }  // namespace
 
 void bind_object(py::module_& m) {
@@ -132,9 +144,7 @@ one raises ValueError naming it.)")
             bool scalar = false;
             std::vector<py::ssize_t> shape;
             const std::vector<double> values = rho_values(rho, scalar, shape);
-            const Vec2 c = contact_of(contact);
-            const mechanics::BoundClass bc = class_of(cls);
-            warn_near_contact(o, c);
+            const auto [c, bc] = contact_query(o, contact, cls);
             online::CurveOptions co;
             co.threads = threads;
             co.tolerance = tolerance;
@@ -156,9 +166,7 @@ not depend on the thread count.)")
       .def(
           "curves",
           [](const online::Object& o, py::handle contact, const std::string& cls, size_t samples, int threads) {
-            const Vec2 c = contact_of(contact);
-            const mechanics::BoundClass bc = class_of(cls);
-            warn_near_contact(o, c);
+            const auto [c, bc] = contact_query(o, contact, cls);
             online::FitRequest r;
             r.samples = samples;
             r.threads = threads;

@@ -17,6 +17,8 @@
 
 #include "support/smoke_fixtures.h"
 
+#include "support/option_checks.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -180,12 +182,10 @@ TEST(Fit, OptionsValidateThemselves) {
   o.max_order = 30;
   o.check_factor = 0;
   o.equilibrium_weight = -0.5;
-  const auto broken = o.validate();
-  ASSERT_EQ(broken.size(), 4u);
-  EXPECT_EQ(broken[0], "FitOptions::tolerance = -1: must be > 0 rad/m");
-  EXPECT_EQ(broken[1], "FitOptions::min_order = 40: must be <= max_order (30)");
-  EXPECT_EQ(broken[2], "FitOptions::check_factor = 0: must be in 1..64");
-  EXPECT_EQ(broken[3], "FitOptions::equilibrium_weight = -0.5: must be in [0, 100]");
+  EXPECT_TRUE(pullbounds::testing::BreaksExactly(o.validate(), {"FitOptions::tolerance = -1: must be > 0 rad/m",
+                                                                  "FitOptions::min_order = 40: must be <= max_order (30)",
+                                                                  "FitOptions::check_factor = 0: must be in 1..64",
+                                                                  "FitOptions::equilibrium_weight = -0.5: must be in [0, 100]"}));
   const std::vector<double> rho{-1, 0, 1}, y{0, 0, 0};
   EXPECT_THROW(fit::fit_curve(rho, y, rho, y, fit::Side::Upper, o), std::invalid_argument);
 }

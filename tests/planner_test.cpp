@@ -5,6 +5,8 @@
 #include "pullbounds/planner.h"
 #include "pullbounds/pull_ddp.h"
 
+#include "support/option_checks.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -85,20 +87,17 @@ TEST(Options, DefaultsValidateAndEveryBrokenRuleIsNamed) {
   d.mu_factor = 1.0;
   d.trusted_step = 0.05;  // below untrusted_step (0.1)
   d.line_search_steps = 0;
-  const auto bd = d.validate();
-  ASSERT_EQ(bd.size(), 4u);
-  EXPECT_EQ(bd[0], "DdpOptions::d_max = 0: must be in [1e-6, 1] m");
-  EXPECT_EQ(bd[1], "DdpOptions::mu_factor = 1: must be in (1, 100]");
-  EXPECT_EQ(bd[2], "DdpOptions::line_search_steps = 0: must be in 1..100");
-  EXPECT_EQ(bd[3], "DdpOptions::untrusted_step = 0.1: must be in (0, trusted_step]");
+  using pullbounds::testing::BreaksExactly;
+  EXPECT_TRUE(BreaksExactly(d.validate(), {"DdpOptions::d_max = 0: must be in [1e-6, 1] m",
+                                           "DdpOptions::mu_factor = 1: must be in (1, 100]",
+                                           "DdpOptions::line_search_steps = 0: must be in 1..100",
+                                           "DdpOptions::untrusted_step = 0.1: must be in (0, trusted_step]"}));
 
   PropagationOptions p;
   p.tolerance = 0.5;
   p.initial_step = -1;
-  const auto bp = p.validate();
-  ASSERT_EQ(bp.size(), 2u);
-  EXPECT_EQ(bp[0], "PropagationOptions::tolerance = 0.5: must be in [1e-14, 1e-2] rad");
-  EXPECT_EQ(bp[1], "PropagationOptions::initial_step = -1: must be in (0, 100] m");
+  EXPECT_TRUE(BreaksExactly(p.validate(), {"PropagationOptions::tolerance = 0.5: must be in [1e-14, 1e-2] rad",
+                                           "PropagationOptions::initial_step = -1: must be in (0, 100] m"}));
 
   // Nested options are reported under the planner's field names, and the
   // entry points refuse invalid options with every rule in the message.
