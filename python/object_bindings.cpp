@@ -95,48 +95,11 @@ ContactQuery contact_query(const online::Object& o, py::handle contact, const st
 }
 }  // namespace
 
-void bind_object(py::module_& m) {
-  py::class_<online::Object>(m, "Object", R"(A new object, for bounds without a config or a table.
+namespace {
 
-Object(outline, grid_spacing=0.004, cop="centroid", peshkin_grid_spacing=0.005)
-outline: an (n, 2) array of vertices (body frame, m; either orientation) or a
-list of them (a support of several disjoint parts, e.g. the feet of a chair);
-grid_spacing: the docs/theory.md §3 grid h (m); cop: "centroid" (the area centroid),
-an (x, y) point (body frame, m), or ("press_pull", w) for
-CoP = (1 - w) centroid + w contact. Rules as for config objects; a broken
-one raises ValueError naming it.)")
-      .def(py::init([](py::handle outline, double grid_spacing, py::handle cop, double peshkin_grid_spacing) {
-             online::ObjectOptions o;
-             o.grid_spacing = grid_spacing;
-             o.cop = cop_of(cop);
-             o.peshkin.grid_spacing = peshkin_grid_spacing;
-             return online::Object(outline_of(outline), o);
-           }),
-           py::arg("outline"), py::arg("grid_spacing") = 0.004, py::arg("cop") = "centroid",
-           py::arg("peshkin_grid_spacing") = 0.005)
-      .def(
-          "support_points",
-          [](const online::Object& o) {
-            const auto& s = o.support_points();
-            Array a({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
-            double* d = a.mutable_data();
-            for (const Vec2& p : s) {
-              *d++ = p.x();
-              *d++ = p.y();
-            }
-            return a;
-          },
-          "(n, 2) support points (docs/theory.md §3 discretisation: grid inside, outline points), body frame, m")
-      .def("cop", [](const online::Object& o, py::handle contact) {
-             const Vec2 c = o.cop(contact_of(contact));
-             return py::make_tuple(c.x(), c.y());
-           }, py::arg("contact"), "the CoP for a contact, body frame, m")
-      .def("advice", [](const online::Object& o, py::handle contact) { return o.advice(contact_of(contact)); },
-           py::arg("contact"),
-           "advice for a contact, '' when none: the CoP closer to the contact than the grid spacing gives correct "
-           "but huge bounds (bounds() and curves() also issue it as a UserWarning)")
-      .def_property_readonly("centroid", [](const online::Object& o) { return py::make_tuple(o.centroid().x(), o.centroid().y()); },
-                             "the support region's area centroid, body frame, m")
+// The Object class's bounds, curves and tables.
+void bind_object_bounds(py::class_<online::Object>& object) {
+  object
       .def(
           "bounds",
           [](const online::Object& o, py::handle contact, py::handle rho, const std::string& cls, int threads,
@@ -230,7 +193,10 @@ other. One outline polygon only. Takes seconds to minutes (every cell is
 certified); returns a dict: path, curves, infeasible_curves (empty classes),
 over_tolerance (fits looser than fit_tolerance, still proven safe),
 max_order_used.)");
+}
 
+// plan() for an Object (pullbounds._plan_object, wrapped by pullbounds.plan).
+void bind_plan_object(py::module_& m) {
   m.def(
       "_plan_object",
       [](const online::Object& o, py::handle start, py::handle goal, py::object workspace, py::handle contacts,
@@ -258,6 +224,55 @@ max_order_used.)");
       py::arg("d_max") = 0.01, py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(),
       py::arg("delta") = py::none(), py::arg("lambda_") = py::none(), py::arg("threads") = 0,
       "plan() for an Object: bounds certified in memory at the given contact points (see pullbounds.plan)");
+}
+
+}  // namespace
+
+void bind_object(py::module_& m) {
+  py::class_<online::Object> object(m, "Object", R"(A new object, for bounds without a config or a table.
+
+Object(outline, grid_spacing=0.004, cop="centroid", peshkin_grid_spacing=0.005)
+outline: an (n, 2) array of vertices (body frame, m; either orientation) or a
+list of them (a support of several disjoint parts, e.g. the feet of a chair);
+grid_spacing: the docs/theory.md §3 grid h (m); cop: "centroid" (the area centroid),
+an (x, y) point (body frame, m), or ("press_pull", w) for
+CoP = (1 - w) centroid + w contact. Rules as for config objects; a broken
+one raises ValueError naming it.)");
+  object
+      .def(py::init([](py::handle outline, double grid_spacing, py::handle cop, double peshkin_grid_spacing) {
+             online::ObjectOptions o;
+             o.grid_spacing = grid_spacing;
+             o.cop = cop_of(cop);
+             o.peshkin.grid_spacing = peshkin_grid_spacing;
+             return online::Object(outline_of(outline), o);
+           }),
+           py::arg("outline"), py::arg("grid_spacing") = 0.004, py::arg("cop") = "centroid",
+           py::arg("peshkin_grid_spacing") = 0.005)
+      .def(
+          "support_points",
+          [](const online::Object& o) {
+            const auto& s = o.support_points();
+            Array a({static_cast<py::ssize_t>(s.size()), py::ssize_t{2}});
+            double* d = a.mutable_data();
+            for (const Vec2& p : s) {
+              *d++ = p.x();
+              *d++ = p.y();
+            }
+            return a;
+          },
+          "(n, 2) support points (docs/theory.md §3 discretisation: grid inside, outline points), body frame, m")
+      .def("cop", [](const online::Object& o, py::handle contact) {
+             const Vec2 c = o.cop(contact_of(contact));
+             return py::make_tuple(c.x(), c.y());
+           }, py::arg("contact"), "the CoP for a contact, body frame, m")
+      .def("advice", [](const online::Object& o, py::handle contact) { return o.advice(contact_of(contact)); },
+           py::arg("contact"),
+           "advice for a contact, '' when none: the CoP closer to the contact than the grid spacing gives correct "
+           "but huge bounds (bounds() and curves() also issue it as a UserWarning)")
+      .def_property_readonly("centroid", [](const online::Object& o) { return py::make_tuple(o.centroid().x(), o.centroid().y()); },
+                             "the support region's area centroid, body frame, m");
+  bind_object_bounds(object);
+  bind_plan_object(m);
 }
 
 }  // namespace pullbounds::python

@@ -220,6 +220,77 @@ PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goa
   return r;
 }
 
+namespace {
+// propagate() and plan() over a loaded table, and the plan's result.
+void bind_propagation_and_plan(py::module_& m) {
+  m.def(
+      "propagate",
+      [](const Curves& curves, py::handle contact_xy, py::handle bounds, py::handle path, double tolerance,
+         const std::string& rates) {
+        const auto c = numbers_of(contact_xy, 2, "contact_xy (x, y)");
+        const auto b = numbers_of(bounds, 2, "bounds (lower, upper)");
+        const std::vector<Segment> segments = path_of(path);
+        if (!(tolerance >= 1e-14 && tolerance <= 1e-2)) throw py::value_error("tolerance must be in [1e-14, 1e-2] rad");
+        if (rates != "certified" && rates != "fits") throw py::value_error("rates must be 'certified' or 'fits'");
+        const BoundPropagator& p = curves.get_propagator();
+        PropagationOptions o;
+        o.tolerance = tolerance;
+        o.rates = rates == "fits" ? Rates::Fits : Rates::Certified;
+        BoundsAlongPath r;
+        {
+          py::gil_scoped_release release;
+          r = p.propagate({c[0], c[1]}, {b[0], b[1]}, segments, o);
+        }
+        return node_array(r);
+      },
+      py::arg("curves"), py::arg("contact_xy"), py::arg("bounds"), py::arg("path"), py::arg("tolerance") = 1e-7,
+      py::arg("rates") = "certified",
+      R"(Guaranteed orientation bounds along a pull (docs/theory.md §5).
+
+curves: a Curves; contact_xy: the contact's start (x, y), world, m;
+bounds: (lower, upper) of theta at the start, rad (theta: world angle of
+contact -> CoP); path: (n, 2) array of segments (d, phi): length m, world
+heading rad. Returns an (n + 1, 5) array of s, x, y, lower, upper
+(m, m, m, rad, rad): row 0 the start, row i after segment i - 1, the same
+numbers as the C++ BoundPropagator. rates: 'certified' (default: the exact
+flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
+(Dormand-Prince at tolerance, rad per step).)");
+
+  py::class_<PlanResult>(m, "PlanResult", "Result of pullbounds.plan")
+      .def_readonly("status", &PlanResult::status, "'planned', 'no_plan_inside_workspace' or 'no_feasible_contact'")
+      .def_readonly("message", &PlanResult::message, "why there is no plan, '' when planned")
+      .def_readonly("contact", &PlanResult::contact, "index of the chosen contact (None without a plan)")
+      .def_readonly("controls", &PlanResult::controls, "(N, 2): d (m), phi (rad, world heading) per step")
+      .def_readonly("predicted", &PlanResult::predicted,
+                    "(N + 1, 5): s, x, y, lower, upper (m, m, m, rad, rad): the guaranteed bounds along the plan")
+      .def_readonly("cost", &PlanResult::cost, "final cost with the guaranteed bounds (how plans are ranked)")
+      .def_readonly("predicted_cost", &PlanResult::predicted_cost, "the optimiser's first-order cost")
+      .def_readonly("theta_target", &PlanResult::theta_target, "goal theta of the chosen contact, rad")
+      .def_readonly("dubins_word", &PlanResult::dubins_word, "the Dubins path type of the chosen start, e.g. 'LSR'")
+      .def_readonly("ddp_status", &PlanResult::ddp_status, "how the DDP solve of the chosen plan ended, e.g. 'converged'")
+      .def_readonly("planning_ms", &PlanResult::planning_ms, "wall time of the whole plan, ms")
+      .def_readonly("contacts_planned", &PlanResult::contacts_planned, "how many contacts were planned")
+      .def("usable", [](const PlanResult& r) { return r.status == "planned"; }, "True when status is 'planned'")
+      .def("__repr__", [](const PlanResult& r) {
+        return "<pullbounds.PlanResult " + r.status + (r.contact ? " contact " + std::to_string(*r.contact) : "") + ">";
+      });
+
+  m.def("plan", &plan, py::arg("table"), py::arg("object"), py::arg("start"), py::arg("goal"),
+        py::arg("workspace") = py::none(), py::kw_only(), py::arg("class_key") = py::none(),
+        py::arg("steps") = 100, py::arg("d_max") = 0.01, py::arg("contacts") = py::none(),
+        py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(), py::arg("delta") = py::none(),
+        py::arg("lambda_") = py::none(), py::arg("threads") = 0,
+        R"(A convergent pull from start to goal (docs/theory.md §7), as pullbounds-plan.
+
+start, goal: object poses (x, y, psi): body origin in the world (m) and body
+rotation (rad); workspace: (width, height) of [0, W] x [0, H] (m) or None.
+Options: class_key (default: the table's first class), steps N, d_max (m
+per step), contacts (indices to consider), turning_radii (m), weights (kx, ky, ku, kl), delta (m, m, rad,
+rad), lambda_ (1/m^2), threads (0: all cores). Invalid options raise
+ValueError listing every broken rule.)");
+}
+
+}  // namespace
 
 void bind_table(py::module_& m) {
   py::class_<Curves>(m, "Curves", R"(Bounds of one class at one contact: samples, fits, certified cells.
@@ -312,71 +383,7 @@ the file and dataset otherwise.)")
       .def_property_readonly("config_name", &Table::config_name, "name of the config the table was built from")
       .def("__repr__", [](const Table& t) { return "<pullbounds.Table '" + t.path() + "'>"; });
 
-  m.def(
-      "propagate",
-      [](const Curves& curves, py::handle contact_xy, py::handle bounds, py::handle path, double tolerance,
-         const std::string& rates) {
-        const auto c = numbers_of(contact_xy, 2, "contact_xy (x, y)");
-        const auto b = numbers_of(bounds, 2, "bounds (lower, upper)");
-        const std::vector<Segment> segments = path_of(path);
-        if (!(tolerance >= 1e-14 && tolerance <= 1e-2)) throw py::value_error("tolerance must be in [1e-14, 1e-2] rad");
-        if (rates != "certified" && rates != "fits") throw py::value_error("rates must be 'certified' or 'fits'");
-        const BoundPropagator& p = curves.get_propagator();
-        PropagationOptions o;
-        o.tolerance = tolerance;
-        o.rates = rates == "fits" ? Rates::Fits : Rates::Certified;
-        BoundsAlongPath r;
-        {
-          py::gil_scoped_release release;
-          r = p.propagate({c[0], c[1]}, {b[0], b[1]}, segments, o);
-        }
-        return node_array(r);
-      },
-      py::arg("curves"), py::arg("contact_xy"), py::arg("bounds"), py::arg("path"), py::arg("tolerance") = 1e-7,
-      py::arg("rates") = "certified",
-      R"(Guaranteed orientation bounds along a pull (docs/theory.md §5).
-
-curves: a Curves; contact_xy: the contact's start (x, y), world, m;
-bounds: (lower, upper) of theta at the start, rad (theta: world angle of
-contact -> CoP); path: (n, 2) array of segments (d, phi): length m, world
-heading rad. Returns an (n + 1, 5) array of s, x, y, lower, upper
-(m, m, m, rad, rad): row 0 the start, row i after segment i - 1, the same
-numbers as the C++ BoundPropagator. rates: 'certified' (default: the exact
-flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
-(Dormand-Prince at tolerance, rad per step).)");
-
-  py::class_<PlanResult>(m, "PlanResult", "Result of pullbounds.plan")
-      .def_readonly("status", &PlanResult::status, "'planned', 'no_plan_inside_workspace' or 'no_feasible_contact'")
-      .def_readonly("message", &PlanResult::message, "why there is no plan, '' when planned")
-      .def_readonly("contact", &PlanResult::contact, "index of the chosen contact (None without a plan)")
-      .def_readonly("controls", &PlanResult::controls, "(N, 2): d (m), phi (rad, world heading) per step")
-      .def_readonly("predicted", &PlanResult::predicted,
-                    "(N + 1, 5): s, x, y, lower, upper (m, m, m, rad, rad): the guaranteed bounds along the plan")
-      .def_readonly("cost", &PlanResult::cost, "final cost with the guaranteed bounds (how plans are ranked)")
-      .def_readonly("predicted_cost", &PlanResult::predicted_cost, "the optimiser's first-order cost")
-      .def_readonly("theta_target", &PlanResult::theta_target, "goal theta of the chosen contact, rad")
-      .def_readonly("dubins_word", &PlanResult::dubins_word, "the Dubins path type of the chosen start, e.g. 'LSR'")
-      .def_readonly("ddp_status", &PlanResult::ddp_status, "how the DDP solve of the chosen plan ended, e.g. 'converged'")
-      .def_readonly("planning_ms", &PlanResult::planning_ms, "wall time of the whole plan, ms")
-      .def_readonly("contacts_planned", &PlanResult::contacts_planned, "how many contacts were planned")
-      .def("usable", [](const PlanResult& r) { return r.status == "planned"; }, "True when status is 'planned'")
-      .def("__repr__", [](const PlanResult& r) {
-        return "<pullbounds.PlanResult " + r.status + (r.contact ? " contact " + std::to_string(*r.contact) : "") + ">";
-      });
-
-  m.def("plan", &plan, py::arg("table"), py::arg("object"), py::arg("start"), py::arg("goal"),
-        py::arg("workspace") = py::none(), py::kw_only(), py::arg("class_key") = py::none(),
-        py::arg("steps") = 100, py::arg("d_max") = 0.01, py::arg("contacts") = py::none(),
-        py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(), py::arg("delta") = py::none(),
-        py::arg("lambda_") = py::none(), py::arg("threads") = 0,
-        R"(A convergent pull from start to goal (docs/theory.md §7), as pullbounds-plan.
-
-start, goal: object poses (x, y, psi): body origin in the world (m) and body
-rotation (rad); workspace: (width, height) of [0, W] x [0, H] (m) or None.
-Options: class_key (default: the table's first class), steps N, d_max (m
-per step), contacts (indices to consider), turning_radii (m), weights (kx, ky, ku, kl), delta (m, m, rad,
-rad), lambda_ (1/m^2), threads (0: all cores). Invalid options raise
-ValueError listing every broken rule.)");
+  bind_propagation_and_plan(m);
 }
 
 }  // namespace pullbounds::python
