@@ -15,7 +15,11 @@ sed 's/width: 0.09/width: 1.0e+308/' $C > wide.yaml; sed 's/grid_spacing: 0.012/
 sed 's/count: 17}/count: 999999}/' $C > rho.yaml; sed 's/count: 3}/count: 100000}/' $C > contacts.yaml
 sed 's/check_factor: 4/check_factor: 1e9/' $C > cf.yaml; sed 's/max_order: 12/max_order: 1e300/' $C > mo.yaml
 sed 's/tolerance: 1.0e-10/tolerance: -1/' $C > tol.yaml; head -c 100 $C > cut.yaml; printf '\x00\x01\x02' > bin.yaml
-head -c 5000 $T > trunc.h5; cp $T flip.h5; printf '\xff' | dd of=flip.h5 bs=1 seek=700000 conv=notrunc 2>/dev/null
+head -c 5000 $T > trunc.h5; cp $T flip.h5
+# Damage: a byte flipped at five offsets through the file (one flip alone
+# can land in bytes no reader uses, e.g. free space in a heap, and change
+# nothing; these reach dataset chunks whatever the layout).
+for at in 300000 600000 900000 1200000 1500000; do printf '\xff' | dd of=flip.h5 bs=1 seek=$at conv=notrunc 2>/dev/null; done
 mkfifo fifo.h5 2>/dev/null
 # Config strictness: a duplicate key, a second document, an empty object name.
 sed 's/^rho: {count: 17}/rho: {count: 17}\nrho: {count: 9}/' $C > dup.yaml
