@@ -380,13 +380,13 @@ TEST(CellSolver, NodeRelaxationDerivativeMatchesDifferences) {
         const bool upper = k % 2 == 0;
         const double w = (k % 4 < 2 ? 1.0 : -1.0) * (0.8 + 0.25 * k);  // scaled omega: the COR at 1/|w|
         const double lo = std::min(0.0, 2.0 * w), hi = std::max(0.0, 2.0 * w);
-        const auto at = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper, w, true);
+        const auto at = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper ? pullbounds::BoundSide::Upper : pullbounds::BoundSide::Lower, w, true);
         ASSERT_TRUE(at.ok) << seed << " " << k;
         if (!(at.cor_mass > 1e-3)) continue;
         ++with_cor_mass;
         const double h = 1e-6 * std::abs(w);
-        const auto plus = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper, w + h, true);
-        const auto minus = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper, w - h, true);
+        const auto plus = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper ? pullbounds::BoundSide::Upper : pullbounds::BoundSide::Lower, w + h, true);
+        const auto minus = ps::node_relaxation(s, c.rho, 0.02, 0.02, lo, hi, upper ? pullbounds::BoundSide::Upper : pullbounds::BoundSide::Lower, w - h, true);
         ASSERT_TRUE(plus.ok && minus.ok);
         const double difference = (plus.value - minus.value) / (2.0 * h);
         ++compared;

@@ -25,6 +25,8 @@
 
 namespace {
 
+pullbounds::BoundSide side_of(bool upper) { return upper ? pullbounds::BoundSide::Upper : pullbounds::BoundSide::Lower; }
+
 using namespace pullbounds::testing::outer_fixtures;
 
 // A random convex combination (Dirichlet(1)) of the leaf's columns.
@@ -65,7 +67,7 @@ TEST(OuterSolver, LeafMomentBoundsHoldAtRandomPointsAndRho) {
         }
         for (double omega : omegas)
           for (bool upper : {true, false}) {
-            const auto r = solver.relaxation(set, rho_a, rho_b, omega, upper);
+            const auto r = solver.relaxation(set, rho_a, rho_b, omega, side_of(upper));
             size_t k0 = 0;
             while (k0 < r.position.size()) {
               size_t k1 = k0;
@@ -162,13 +164,13 @@ TEST(OuterSolver, CertificateBoundsAndMeetsTheExactLpOptimum) {
         if (!b.usable()) continue;
         for (double omega : {b.omega_lo, b.omega_hi, 0.5 * (b.omega_lo + b.omega_hi)})
           for (bool upper : {true, false}) {
-            const auto cert = solver.certificate(set, rho_a, rho_a + width, omega, upper);
-            const auto relax = solver.relaxation(set, rho_a, rho_a + width, omega, upper);
+            const auto cert = solver.certificate(set, rho_a, rho_a + width, omega, side_of(upper));
+            const auto relax = solver.relaxation(set, rho_a, rho_a + width, omega, side_of(upper));
             double exact = upper ? -INFINITY : INFINITY;
             bool feasible = true;
             for (bool end_b : {false, true}) {
               if (end_b && width == 0.0) break;
-              const auto v = ps::outer_relaxed_optimum(relax, upper, end_b);
+              const auto v = ps::outer_relaxed_optimum(relax, side_of(upper), end_b);
               if (!v) feasible = false;
               else exact = upper ? std::max(exact, *v) : std::min(exact, *v);
             }
@@ -221,9 +223,9 @@ TEST(OuterSolver, CarriedFillsStayFeasibleAndSaveWork) {
         for (int k = 0; k < 5; ++k) {
           const double omega = b.omega_lo - 0.5 * span + 2.0 * span * k / 4;
           for (bool upper : {true, false}) {
-            const auto warm = walker.certificate(set, rho, rho + 0.03, omega, upper);
+            const auto warm = walker.certificate(set, rho, rho + 0.03, omega, side_of(upper));
             ps::OuterSolver fresh_solver;
-            const auto fresh = fresh_solver.certificate(set, rho, rho + 0.03, omega, upper);
+            const auto fresh = fresh_solver.certificate(set, rho, rho + 0.03, omega, side_of(upper));
             ASSERT_EQ(warm.ok, fresh.ok) << bc.to_string() << " seed " << seed << " omega " << omega;
             if (!warm.ok) continue;
             ++cases;

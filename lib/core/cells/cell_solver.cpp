@@ -627,13 +627,13 @@ class Certifier {
 }  // namespace
 
 NodeRelaxationValue node_relaxation(const mechanics::SupportSet& set, double rho, double dminus, double dplus,
-                                    double range_lo, double range_hi, bool upper, double w, bool cor) {
+                                    double range_lo, double range_hi, BoundSide side, double w, bool cor) {
   const FrameProblem fp = make_frame_problem(set, rho);
   NodeProblem prob;
   prob.prepare(set, fp, dminus, dplus, region_reach(set.cor_region, set.contact));
   prob.set_range(range_lo, range_hi);
   ThreeRowSimplex lp;
-  const RootEval e = prob.evaluate(lp, upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, w, cor);
+  const RootEval e = prob.evaluate(lp, side, w, cor);
   NodeRelaxationValue out{e.ok, e.value, e.derivative, 0.0};
   if (e.ok)
     for (int k = 0; k < kCorColumns; ++k) out.cor_mass += lp.value(fp.size() + k);

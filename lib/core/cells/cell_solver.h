@@ -212,7 +212,7 @@ struct NodeRelaxationValue {
   double value = 0.0, derivative = 0.0, cor_mass = 0.0;
 };
 NodeRelaxationValue node_relaxation(const mechanics::SupportSet& set, double rho, double dminus, double dplus,
-                                    double range_lo, double range_hi, bool upper, double w, bool cor);
+                                    double range_lo, double range_hi, BoundSide side, double w, bool cor);
 
 // rho: strictly increasing, spacing < pi/2 (throws std::invalid_argument otherwise).
 // Without `nodes` the point solves are made here (FastSolver, same tolerance).

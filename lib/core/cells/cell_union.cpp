@@ -21,7 +21,8 @@ void check(const CellSet& s, const char* name) {
 }
 
 // The chord of the max (upper) or min of the given lines over [s_lo, s_hi].
-void chord(const double* lines[2], int count, double s_lo, double s_hi, bool upper, double& k0, double& k1) {
+void chord(const double* lines[2], int count, double s_lo, double s_hi, BoundSide side, double& k0, double& k1) {
+  const bool upper = side == BoundSide::Upper;
   const double dir = upper ? 1.0 : -1.0;
   double m_lo = -dir * std::numeric_limits<double>::infinity(), m_hi = m_lo;
   for (int i = 0; i < count; ++i) {
@@ -98,7 +99,7 @@ CellSet unite_cells(const CellSet& a, const CellSet& b) {
         k0 = lines[0][0];
         k1 = lines[0][1];
       } else if (count == 2) {
-        chord(lines, count, s_lo, s_hi, upper, k0, k1);
+        chord(lines, count, s_lo, s_hi, upper ? BoundSide::Upper : BoundSide::Lower, k0, k1);
         chord_taken = true;
       }
       (upper ? u.upper : u.lower).insert((upper ? u.upper : u.lower).end(), {k0, k1});

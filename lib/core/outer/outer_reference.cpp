@@ -16,7 +16,8 @@ constexpr double kLpQuantum = 0x1.0p-40;
 double snap(double v) { return std::nearbyint(v / kLpQuantum) * kLpQuantum; }
 }  // namespace
 
-std::optional<double> outer_relaxed_optimum(const OuterSolver::Relaxation& r, bool upper, bool end_b) {
+std::optional<double> outer_relaxed_optimum(const OuterSolver::Relaxation& r, BoundSide side, bool end_b) {
+  const bool upper = side == BoundSide::Upper;
   const size_t n = r.position.size();
   if (n == 0) return std::nullopt;
   ExactLp lp;
@@ -62,11 +63,12 @@ OuterResult solve_outer_reference(const mechanics::OuterSet& set, double rho_a, 
   // f < 0 proves the end: the exact optimum over both ends has the right sign.
   auto f = [&](double omega, bool upper) {
     ++result.evaluations;
-    const OuterSolver::Relaxation r = relaxer.relaxation(set, rho_a, rho_b, omega, upper);
+    const BoundSide side = upper ? BoundSide::Upper : BoundSide::Lower;
+    const OuterSolver::Relaxation r = relaxer.relaxation(set, rho_a, rho_b, omega, side);
     double worst = -std::numeric_limits<double>::infinity();
     for (bool end_b : {false, true}) {
       if (end_b && rho_b == rho_a) break;
-      const auto v = outer_relaxed_optimum(r, upper, end_b);
+      const auto v = outer_relaxed_optimum(r, side, end_b);
       if (!v) {
         empty = true;
         return std::numeric_limits<double>::infinity();

@@ -19,9 +19,9 @@
 
 namespace pullbounds::solve {
 
-// The exact optimum of the relaxation at end a (end_b = false) or b, metres;
+// The exact optimum of the relaxation of `side` at end a (end_b = false) or b, metres;
 // nullopt when the relaxation is infeasible (the continuum class is empty).
-std::optional<double> outer_relaxed_optimum(const OuterSolver::Relaxation& relaxation, bool upper, bool end_b);
+std::optional<double> outer_relaxed_optimum(const OuterSolver::Relaxation& relaxation, BoundSide side, bool end_b);
 
 struct OuterReferenceOptions {
   double tolerance = 1e-5;  // rad/m, bisection bracket width

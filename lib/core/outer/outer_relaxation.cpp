@@ -118,7 +118,8 @@ void OuterRelaxation::add_node(std::vector<mechanics::Vec2> poly, const mechanic
   nodes_.push_back(std::move(node));
 }
 
-void OuterRelaxation::refine(int cell, int node, int depth, double w, bool upper) {
+void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide bound) {
+  const bool upper = bound == BoundSide::Upper;
   // The omega-independent part, kept per rho cell (nodes_).
   const Node& nd = nodes_[static_cast<size_t>(node)];
   const LeafGeometry g = nd.g;
@@ -160,7 +161,7 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, bool upper
     }
     const int first = nodes_[static_cast<size_t>(node)].child;
     for (int k = 0; k < 4; ++k)
-      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, upper);
+      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound);
     return;
   }
   ++leaves_;
@@ -244,7 +245,7 @@ void OuterRelaxation::make_sites(const std::vector<mechanics::Vec2>& poly, doubl
   }
 }
 
-void OuterRelaxation::build_columns(double w, bool upper) {
+void OuterRelaxation::build_columns(double w, BoundSide bound) {
   columns_.clear();
   group_caps_.clear();
   leaves_ = 0;
@@ -258,11 +259,12 @@ void OuterRelaxation::build_columns(double w, bool upper) {
                 hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1])},
                square_[i], hs, full_[i] != 0);
   }
-  for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, upper);
+  for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, bound);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
 }
 
-void OuterRelaxation::build_sine_columns(double nu, bool upper) {
+void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
+  const bool upper = bound == BoundSide::Upper;
   // 6 in the header; leaves are the cells themselves (no refinement: the COR
   // is beyond the region on the whole cell).
   columns_.clear();

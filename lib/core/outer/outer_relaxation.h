@@ -14,6 +14,7 @@
 #include "mechanics/moment_curvature.h"
 #include "outer/outer_cells.h"
 #include "outer/outer_column.h"
+#include "pullbounds/bound_side.h"
 
 #include <vector>
 
@@ -35,11 +36,11 @@ class OuterRelaxation {
   SineCell sine_cell(double rho_a, double rho_b);
 
   // Leaves and columns at scaled omega w, for the requested side.
-  void build_columns(double w, bool upper);
+  void build_columns(double w, BoundSide bound);
   // Columns of 6 at scaled nu for one side (values include the -d / +d
   // shift), after sine_cell(); sine_valid() false when a leaf fails the
   // validity condition (no certificate at this nu).
-  void build_sine_columns(double nu, bool upper);
+  void build_sine_columns(double nu, BoundSide bound);
   bool sine_valid() const { return sine_valid_; }
 
   const mechanics::OuterSet& set() const { return *set_; }
@@ -89,7 +90,7 @@ class OuterRelaxation {
   // as empty nodes: the cell's hull misses that quarter, no mass there).
   void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full);
   // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
-  void refine(int cell, int node, int depth, double w, bool upper);
+  void refine(int cell, int node, int depth, double w, BoundSide bound);
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
 

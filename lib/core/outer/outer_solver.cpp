@@ -19,12 +19,12 @@
 namespace pullbounds::solve {
 namespace {
 
-// The upper end, then (when it succeeded) the lower one, by `end(upper)`;
+// The upper end, then (when it succeeded) the lower one, by `end(side)`;
 // false when a search did not end Ok (its status and message are the result's).
 template <class End>
 bool both_ends(const End& end, const BoundStatus& status, double& lo, double& hi) {
-  hi = end(true);
-  lo = status == BoundStatus::Ok ? end(false) : 0.0;
+  hi = end(BoundSide::Upper);
+  lo = status == BoundStatus::Ok ? end(BoundSide::Lower) : 0.0;
   return status == BoundStatus::Ok;
 }
 
@@ -69,20 +69,21 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
   warm_set_ = &set;
 }
 
-OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, bool upper) {
-  rel_.build_columns(w, upper);
+OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) {
+  rel_.build_columns(w, side);
   pricer_.set_columns(rel_.columns(), rel_.set().capped());
-  return certify_columns(upper);
+  return certify_columns(side);
 }
 
-OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, bool upper) {
-  rel_.build_sine_columns(nu, upper);
+OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, BoundSide side) {
+  rel_.build_sine_columns(nu, side);
   pricer_.set_columns(rel_.columns(), rel_.set().capped());
   if (!rel_.sine_valid()) return Certificate{};  // ok = false: the search treats nu as unproven
-  return certify_columns(upper);
+  return certify_columns(side);
 }
 
-OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
+OuterSolver::Certificate OuterSolver::certify_columns(BoundSide side) {
+  const bool upper = side == BoundSide::Upper;
   Certificate c;
   const int prices_before = pricer_.prices();
   const std::vector<Column>& columns = rel_.columns();
@@ -108,21 +109,23 @@ OuterSolver::Certificate OuterSolver::certify_columns(bool upper) {
 }
 
 OuterSolver::Certificate OuterSolver::certificate(const mechanics::OuterSet& set, double rho_a, double rho_b,
-                                                  double omega, bool upper) {
+                                                  double omega, BoundSide side) {
+  const bool upper = side == BoundSide::Upper;
   prepare(set, rho_a, rho_b);
   sign_only_ = false;  // the full certificate (tests compare it with the LP optimum)
   const double scale = rel_.scale();
-  Certificate c = evaluate_scaled(omega * scale, upper);
+  Certificate c = evaluate_scaled(omega * scale, side);
   c.value *= upper ? scale : -scale;
   c.primal *= upper ? scale : -scale;
   return c;
 }
 
 OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b,
-                                                double omega, bool upper) {
+                                                double omega, BoundSide side) {
+  const bool upper = side == BoundSide::Upper;
   prepare(set, rho_a, rho_b);
   const double scale = rel_.scale(), ca = rel_.cos_a(), sa = rel_.sin_a();
-  rel_.build_columns(omega * scale, upper);
+  rel_.build_columns(omega * scale, side);
   Relaxation r;
   const double sign = upper ? 1.0 : -1.0;
   for (const Column& c : rel_.columns()) {
@@ -140,7 +143,8 @@ OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, 
   return r;
 }
 
-double OuterSolver::search(bool upper, double start, int& evaluations, BoundStatus& status, std::string& message) {
+double OuterSolver::search(BoundSide side, double start, int& evaluations, BoundStatus& status, std::string& message) {
+  const bool upper = side == BoundSide::Upper;
   const double dir = upper ? 1.0 : -1.0;
   const double tol = options_.tolerance * rel_.scale();
   const int first_evaluation = evaluations;  // max_evaluations counts per end
@@ -148,7 +152,7 @@ double OuterSolver::search(bool upper, double start, int& evaluations, BoundStat
   // f < 0 proves the end (see 1 and 3 in the header); NaN = no certificate.
   auto f = [&](double w) {
     ++evaluations;
-    const Certificate c = evaluate_scaled(w, upper);
+    const Certificate c = evaluate_scaled(w, side);
     empty = empty || c.empty;
     return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
   };
@@ -198,8 +202,9 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   prepare(set, rho_a, rho_b);
   sign_only_ = set.capped();  // measured: halves the fraction class's time, costs the others 10%
   double lo = 0.0, hi = 0.0;
-  const auto end = [&](bool upper) {
-    return search(upper, (upper ? hi_start : lo_start) * rel_.scale(), r.evaluations, r.status, r.message);
+  const auto end = [&](BoundSide side) {
+    return search(side, (side == BoundSide::Upper ? hi_start : lo_start) * rel_.scale(), r.evaluations, r.status,
+                  r.message);
   };
   if (!both_ends(end, r.status, lo, hi)) return r;
   r.leaves = rel_.leaves();
@@ -211,14 +216,15 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   return r;
 }
 
-double OuterSolver::search_sine(bool upper, double numax, int& evaluations, BoundStatus& status,
+double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, BoundStatus& status,
                                 std::string& message) {
+  const bool upper = side == BoundSide::Upper;
   const double tol = options_.tolerance * rel_.scale();
   const int first_evaluation = evaluations;
   bool empty = false;
   auto f = [&](double nu) {
     ++evaluations;
-    const Certificate c = evaluate_sine(nu, upper);
+    const Certificate c = evaluate_sine(nu, side);
     empty = empty || c.empty;
     return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
   };
@@ -274,7 +280,7 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   sine_s_ = S;
   sine_rmax_ = r_max;
   double lo = 0.0, hi = 0.0;
-  const auto end = [&](bool upper) { return search_sine(upper, numax, r.evaluations, r.status, r.message); };
+  const auto end = [&](BoundSide side) { return search_sine(side, numax, r.evaluations, r.status, r.message); };
   if (!both_ends(end, r.status, lo, hi) || excludes_everything(lo, hi, "nu", r.status, r.message)) return r;
   r.nu_hi = hi / rel_.scale();
   r.nu_lo = lo / rel_.scale();

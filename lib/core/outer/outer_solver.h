@@ -213,7 +213,7 @@ class OuterSolver {
                     double hi_start);
 
   // The certificate of 3 at one omega (rad/m): an upper bound on m_max
-  // (upper = true) or a lower bound on m_min over J, in metres (moment per
+  // (side Upper) or a lower bound on m_min over J (Lower), in metres (moment per
   // unit normal force). `empty` when the continuum class is proven empty.
   struct Certificate {
     bool ok = false;
@@ -222,7 +222,7 @@ class OuterSolver {
     double primal = 0.0;  // best restricted LP value (a value the relaxation attains), metres
     int prices = 0;       // pricing passes over the columns behind it (work; the fill pools save most)
   };
-  Certificate certificate(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
+  Certificate certificate(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, BoundSide side);
 
   // Sine cell of 6 over [rho_a, rho_b] (0 < rho_b - rho_a < pi/2).
   // applicable = false when sin changes sign inside or the conditions of 6 fail
@@ -245,7 +245,7 @@ class OuterSolver {
 
   // The relaxation of 2 itself at one omega (rad/m), for independent checks
   // (tests, the reference path): the columns of every leaf, body frame.
-  // upper: value_a/value_b bound g from above at rho_a/rho_b; lower: from below.
+  // Upper: value_a/value_b bound g from above at rho_a/rho_b; Lower: from below.
   // Leaf L's columns are those with leaf[k] == L (contiguous); for every mass
   // q in L with centre of mass y = sum_k w_k position_k (w >= 0, sum w = q),
   //   int_L g(x; rho) dmu <= (>=) sum_k w_k ((1 - t) value_a[k] + t value_b[k]),
@@ -259,7 +259,7 @@ class OuterSolver {
     std::vector<double> column_cap;         // +inf: none
     mechanics::Vec2 cop = mechanics::Vec2::Zero();
   };
-  Relaxation relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, bool upper);
+  Relaxation relaxation(const mechanics::OuterSet& set, double rho_a, double rho_b, double omega, BoundSide side);
 
  private:
   using Column = OuterColumn;
@@ -284,14 +284,14 @@ class OuterSolver {
   double price(const std::vector<double>& v, double lx, double ly) {
     return pricer_.price(rel_.columns(), v, lx, ly, rel_.cop_x(), rel_.cop_y());
   }
-  Certificate evaluate_scaled(double w, bool upper);
+  Certificate evaluate_scaled(double w, BoundSide side);
   // The certificate of the columns just built (both ends when the cell has width).
-  Certificate certify_columns(bool upper);
+  Certificate certify_columns(BoundSide side);
   // The certificate of 6 at scaled nu: upper bound on max H (upper) or on max -H.
-  Certificate evaluate_sine(double nu, bool upper);
+  Certificate evaluate_sine(double nu, BoundSide side);
   // Bracketed search of 6 for one side on [-numax, 0] (scaled).
-  double search_sine(bool upper, double numax, int& evaluations, BoundStatus& status, std::string& message);
-  double search(bool upper, double start_scaled, int& evaluations, BoundStatus& status, std::string& message);
+  double search_sine(BoundSide side, double numax, int& evaluations, BoundStatus& status, std::string& message);
+  double search(BoundSide side, double start_scaled, int& evaluations, BoundStatus& status, std::string& message);
 
   // The solver's state in three parts (as Pinocchio keeps a Model apart
   // from its Data): what a call sets up, the scratch of one evaluation, and
