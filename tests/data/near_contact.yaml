@@ -3,7 +3,7 @@
 # (-0.009, -0.045), i.e. 0.46 mm from it. The monotone searches missed
 # omega_lo ~ -429.8 rad/m at rho = 0.14 (they gave -291.9); a table built by
 # sweep + fit verified and was unsafe by up to 136 rad/m for rho in
-# [0.137, 0.144]. pipeline_test builds this table and checks it there.
+# [0.137, 0.144]. omega_cover_test builds this table and checks it there.
 name: near_contact
 rho: {count: 201}
 classes: [exact]
