@@ -3,7 +3,6 @@
 #include "cli.h"
 #include "config/config.h"
 #include "pullbounds_internal/h5io.h"
-#include "pullbounds_internal/sha256.h"
 #include "model/object_model.h"
 #include "progress.h"
 #include "table/sweep_file.h"

@@ -2,7 +2,6 @@
 #include "io/atomic_output.h"
 #include "cli.h"
 #include "config/config.h"
-#include "pullbounds_internal/sha256.h"
 #include "sweep/sweep.h"
 #include "table/sweep_file.h"
 

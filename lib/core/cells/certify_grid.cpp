@@ -6,6 +6,9 @@
 
 namespace pullbounds::cells {
 
+namespace {
+
+// The cells of a certificate as stored (coefficients of non-Ok cells zero).
 CellSet to_cell_set(const solve::CellCertificate& cert) {
   CellSet s;
   s.rho = cert.rho;
@@ -26,6 +29,8 @@ CellSet to_cell_set(const solve::CellCertificate& cert) {
   }
   return s;
 }
+
+}  // namespace
 
 GridCertificate certify_grid(const mechanics::SupportSet& set, const std::vector<double>& rho,
                              const std::vector<double>& omega_lo, const std::vector<double>& omega_hi,

@@ -30,7 +30,4 @@ GridCertificate certify_grid(const mechanics::SupportSet& set, const std::vector
                              const std::vector<double>& omega_lo, const std::vector<double>& omega_hi,
                              const std::vector<BoundStatus>& status, double tolerance);
 
-// The cells of a certificate as stored (coefficients of non-Ok cells zero).
-CellSet to_cell_set(const solve::CellCertificate& certificate);
-
 }  // namespace pullbounds::cells

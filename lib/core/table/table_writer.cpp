@@ -4,7 +4,6 @@
 #include "pullbounds/table_schema.h"
 #include "pullbounds_internal/cell_set_io.h"
 #include "pullbounds_internal/table_digest.h"
-#include "table/sweep_file.h"
 #include "solve/bound_result.h"
 #include "table/geometry_writer.h"
 
