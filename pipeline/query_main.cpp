@@ -176,16 +176,10 @@ int main(int argc, char** argv) {
     }
     const bool outer = args.has("--outer");
     if (!outer && args.get("--outer-tolerance")) throw cli::UsageError("--outer-tolerance goes with --outer");
-    Subject subject = select_subject(args, bc, polygon_mode, outer);
-    const std::string& name = subject.name;
-    const long k = subject.contact_index;
+    const Subject subject = select_subject(args, bc, polygon_mode, outer);
     const mechanics::SupportSet& set = subject.set;
-    const double grid_spacing = subject.grid_spacing;
-    const std::optional<mechanics::OuterSet>& outer_set = subject.outer_set;
-    solve::SolverMethod method = subject.method;
-    const double default_tolerance = subject.default_tolerance;
-    const std::vector<std::string>& inputs = subject.inputs;
-    if (const std::string advice = mechanics::near_contact_advice((set.cop - set.contact).norm(), grid_spacing);
+    solve::SolverMethod method = subject.method;  // --solver overrides the config's
+    if (const std::string advice = mechanics::near_contact_advice((set.cop - set.contact).norm(), subject.grid_spacing);
         !advice.empty())
       cli::print_advisories("pullbounds-query", {advice});
     const std::vector<double> rhos = rho_values(args);
@@ -196,12 +190,12 @@ int main(int argc, char** argv) {
         throw cli::UsageError(std::string("--solver ") + e.what());
       }
     }
-    const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad/m", default_tolerance);
+    const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad/m", subject.default_tolerance);
     // -o is --csv, as every stage's output flag.
     if (args.get("--csv") && args.get("-o")) throw cli::UsageError("-o and --csv are the same output: give one");
     const auto csv = args.get("--csv") ? args.get("--csv") : args.get("-o");
-    if (csv) io::refuse_output_equal_to_input(*csv, inputs);
-    if (auto sc = args.get("--support-csv")) io::refuse_output_equal_to_input(*sc, inputs);
+    if (csv) io::refuse_output_equal_to_input(*csv, subject.inputs);
+    if (auto sc = args.get("--support-csv")) io::refuse_output_equal_to_input(*sc, subject.inputs);
     if (csv && args.get("--support-csv") && *csv == *args.get("--support-csv"))
       throw cli::UsageError("--csv and --support-csv name the same file");
 
@@ -222,7 +216,7 @@ int main(int argc, char** argv) {
       // interval for exact and Peshkin); any start gives a valid result.
       const bool ok = results[j].status == solve::BoundStatus::Ok;
       const double rho = std::remainder(rhos[j], 2.0 * kPi);
-      outers[j] = outer_solver->solve(*outer_set, rho, rho, ok ? results[j].omega_lo : 0.0,
+      outers[j] = outer_solver->solve(*subject.outer_set, rho, rho, ok ? results[j].omega_lo : 0.0,
                                       ok ? results[j].omega_hi : 0.0);
       outer_seconds[j] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
@@ -263,15 +257,15 @@ int main(int argc, char** argv) {
                (outer && outers[j].status == solve::BoundStatus::Failed);
       if (csv) continue;
       cli::BoundQuery q;
-      q.object = name;
-      q.contact_index = k;
+      q.object = subject.name;
+      q.contact_index = subject.contact_index;
       q.bound_class = bc;
       q.rho = rhos[j];
       q.method = method;
       q.tolerance = tol;
       q.seconds = seconds[j];
       std::optional<cli::OuterQuery> o;
-      if (outer) o = cli::OuterQuery{outers[j], outer_set->size(), outer_set->side, outer_options.tolerance, outer_seconds[j]};
+      if (outer) o = cli::OuterQuery{outers[j], subject.outer_set->size(), subject.outer_set->side, outer_options.tolerance, outer_seconds[j]};
       std::cout << cli::to_json(q, set, r, o) << "\n";
     }
     std::cout.flush();
