@@ -86,10 +86,9 @@ CellSet unite_cells(const CellSet& a, const CellSet& b) {
     bool chord_taken = false;
     double s_lo, s_hi;
     mechanics::sin_range(x, y, s_lo, s_hi);
-    for (int side = 0; side < 2; ++side) {
-      const bool upper = side == 0;
-      const std::vector<double>& la = upper ? a.upper : a.lower;
-      const std::vector<double>& lb = upper ? b.upper : b.lower;
+    for (const BoundSide side : {BoundSide::Upper, BoundSide::Lower}) {
+      const std::vector<double>& la = a.side(side);
+      const std::vector<double>& lb = b.side(side);
       const double* lines[2];
       int count = 0;
       if (ok_a) lines[count++] = la.data() + 2 * ca;
@@ -99,10 +98,11 @@ CellSet unite_cells(const CellSet& a, const CellSet& b) {
         k0 = lines[0][0];
         k1 = lines[0][1];
       } else if (count == 2) {
-        chord(lines, count, s_lo, s_hi, upper ? BoundSide::Upper : BoundSide::Lower, k0, k1);
+        chord(lines, count, s_lo, s_hi, side, k0, k1);
         chord_taken = true;
       }
-      (upper ? u.upper : u.lower).insert((upper ? u.upper : u.lower).end(), {k0, k1});
+      std::vector<double>& out = side == BoundSide::Upper ? u.upper : u.lower;
+      out.insert(out.end(), {k0, k1});
     }
     u.status.push_back(ok_a || ok_b ? BoundStatus::Ok : a.status[ca]);
     u.kind.push_back(chord_taken ? CellKind::Affine : ok_a || !ok_b ? a.kind[ca] : b.kind[cb]);

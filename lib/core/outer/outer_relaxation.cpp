@@ -71,9 +71,7 @@ OuterRelaxation::SineCell OuterRelaxation::sine_cell(double rho_a, double rho_b)
   c.S = geometry::up(std::max(std::abs(c.s_lo), std::abs(c.s_hi)), geometry::kFewOps);
   c.d = (set_->cop - set_->contact).norm() / scale_;
   for (const auto& v : hull_) c.r_max = std::max(c.r_max, v.norm());
-  sine_slo_ = c.s_lo;
-  sine_shi_ = c.s_hi;
-  sine_d_ = c.d;
+  sine_ = c;
   return c;
 }
 
@@ -294,7 +292,7 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
       x1lo = std::min(x1lo, box.xlo);
       x1hi = std::max(x1hi, box.xhi);
     }
-    const double om_a = nu * sine_slo_, om_b = nu * sine_shi_;
+    const double om_a = nu * sine_.s_lo, om_b = nu * sine_.s_hi;
     const double a_min = std::min({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
     const double a_max = std::max({om_a * x1lo, om_a * x1hi, om_b * x1lo, om_b * x1hi});
     const double b_max = std::max(om_a * om_a, om_b * om_b) * r2;
@@ -321,13 +319,13 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
       if (upper) {
         va = u * f3 * (x2a * x2a + lift);
         vb = u * f3 * (x2b * x2b + lift);
-        va += kOuterRoundoff * (1.0 + va) - sine_d_;
-        vb += kOuterRoundoff * (1.0 + vb) - sine_d_;
+        va += kOuterRoundoff * (1.0 + va) - sine_.d;
+        vb += kOuterRoundoff * (1.0 + vb) - sine_.d;
       } else {
         const double la = u * f3 * (2.0 * aa * x2a - aa * aa - lift);
         const double lb = u * f3 * (2.0 * ab * x2b - ab * ab - lift);
-        va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_d_;
-        vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_d_;
+        va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_.d;
+        vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_.d;
       }
       columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
     }

@@ -34,6 +34,7 @@ class OuterRelaxation {
     double s_lo = 0, s_hi = 0, S = 0, d = 0, r_max = 0;
   };
   SineCell sine_cell(double rho_a, double rho_b);
+  const SineCell& sine() const { return sine_; }  // the last sine_cell()
 
   // Leaves and columns at scaled omega w, for the requested side.
   void build_columns(double w, BoundSide bound);
@@ -104,7 +105,7 @@ class OuterRelaxation {
   std::vector<mechanics::Vec2> hull_, square_;  // scaled, body frame relative to the contact
   std::vector<char> full_;
   double leaf_cap_per_area_ = 0.0;
-  double sine_d_ = 0.0, sine_slo_ = 0.0, sine_shi_ = 0.0;  // the sine cell's d and range of sin(rho)
+  SineCell sine_;  // the last sine_cell()
   // The last build.
   std::vector<OuterColumn> columns_;
   std::vector<double> group_caps_;

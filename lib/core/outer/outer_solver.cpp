@@ -247,7 +247,7 @@ double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, 
     fu = f(u);
     if (!empty) {
       // The most negative nu where every evaluation is valid (or the bracket).
-      p = -std::min(numax, kSineSafeSpeed / std::max(sine_s_ * sine_rmax_, 1e-300));
+      p = -std::min(numax, kSineSafeSpeed / std::max(rel_.sine().S * rel_.sine().r_max, 1e-300));
       fp = f(p);
       if (!(fp < 0.0)) return -numax;  // not provable: the bisector bracket bounds it
     }
@@ -277,8 +277,6 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   if (!(r.speed < max_speed)) return r;
   r.applicable = true;
   sign_only_ = set.capped();
-  sine_s_ = S;
-  sine_rmax_ = r_max;
   double lo = 0.0, hi = 0.0;
   const auto end = [&](BoundSide side) { return search_sine(side, numax, r.evaluations, r.status, r.message); };
   if (!both_ends(end, r.status, lo, hi) || excludes_everything(lo, hi, "nu", r.status, r.message)) return r;

@@ -309,7 +309,6 @@ class OuterSolver {
   // and stopping them early saves about a third of its sweep); for the others the
   // cruder values cost the regula falsi more evaluations than they save.
   bool sign_only_ = false;
-  double sine_s_ = 0.0, sine_rmax_ = 0.0;  // S and r_max (scaled) of the current sine cell
 
   // Scratch of one evaluation: the pricer, the restricted LPs' and the
   // master's arrays.
