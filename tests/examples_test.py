@@ -23,14 +23,12 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
+from checks import Checks  # noqa: E402
+
 NUMBER = re.compile(r"[-+]?(?:\d+\.\d*|\.\d+|\d+)(?:[eE][-+]?\d+)?(\.\.\.)?")
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
+checks = Checks()
+check = checks.expect
 
 
 def numbers(text):
@@ -154,8 +152,8 @@ def main():
     m = re.search(r"final theta in \[([-\d.]+), ([-\d.]+)\] rad", out)
     check(m is not None and float(m.group(1)) <= float(m.group(2)), f"outline_to_plan.py: {out!r}")
 
-    if failures:
-        print(f"examples_test: {len(failures)} failure(s)")
+    if checks.failed:
+        print(f"examples_test: {checks.failed} failure(s)")
         return 1
     print(f"examples_test: README quick start ({shell_commands} commands, C++, Python) and examples/ as written")
     shutil.rmtree(work, ignore_errors=True)

@@ -36,9 +36,7 @@
 namespace {
 
 constexpr double kTol = 1e-10;
-// Distance beyond an end at which the oracle is consulted: the end's own
-// tolerance and a relative allowance for the rounding of the frame.
-double beyond(double omega) { return 4 * kTol + 1e-9 * std::abs(omega); }
+using pt::beyond;  // support/cor_probe.h: 4 tolerances and 1e-9 relative
 
 // The public example of docs/theory.md §4.3: MIT rect1 (90 mm square), 4 mm
 // grid, press-pull CoP at `weight` toward the contact (-0.009, -0.045).

@@ -26,15 +26,13 @@ import subprocess
 import sys
 import textwrap
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "support"))
+from checks import Checks  # noqa: E402
+
 build, source, work = (os.path.abspath(a) for a in sys.argv[1:4])
 bin_dir = os.path.join(build, "bin")
-failures = []
-
-
-def check(cond, what):
-    if not cond:
-        failures.append(what)
-        print("FAIL:", what)
+checks = Checks()
+check = checks.expect
 
 
 def run(cmd, cwd, env=None, what=None, fatal=False):
@@ -121,8 +119,8 @@ run(["/usr/bin/python3", os.path.join(source, "tools", "plot_plan.py"), "plan.cs
 check(os.path.isfile(os.path.join(elsewhere, "plan.png")) and os.path.getsize(os.path.join(elsewhere, "plan.png")) > 10000,
       "plot_plan.py wrote no figure")
 
-if failures:
-    print(f"python_package_test: {len(failures)} failure(s)")
+if checks.failed:
+    print(f"python_package_test: {checks.failed} failure(s)")
     sys.exit(1)
 print("python_package_test: pip install, shipped tables, save_table, both plan routes, replay and plot")
 shutil.rmtree(work, ignore_errors=True)

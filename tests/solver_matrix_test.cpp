@@ -25,7 +25,6 @@
 #include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
 #include "geometry/shapes.h"
-#include "mechanics/moment.h"
 #include "outer/outer_cells.h"
 #include "outer/outer_solver.h"
 #include "pullbounds/angles.h"
@@ -35,6 +34,7 @@
 #include "solve/reference_solver.h"
 #include "support/cor_oracle.h"
 #include "support/cor_probe.h"
+#include "support/outer_fixtures.h"
 #include "support/solver_test_names.h"
 
 #include <gtest/gtest.h>
@@ -97,23 +97,9 @@ struct Plate {
 };
 
 // The rotation rate of the uniform density on the region (CoP the
-// centroid): the root of its mean moment, monotone in omega, by bisection,
-// the density taken on the plate's quadrature grid.
+// centroid), the density taken on the plate's quadrature grid.
 double uniform_rate(const Plate& p, double rho) {
-  const pm::ContactFrame frame = pm::contact_frame(p.contact, p.cop, rho);
-  std::vector<pg::Vec2> x;
-  for (const auto& q : p.quadrature) x.push_back(frame.to_frame(q));
-  const auto mean_moment = [&](double omega) {
-    double m = 0.0;
-    for (const auto& q : x) m += pm::moment(q.x(), q.y(), omega).g;
-    return m / static_cast<double>(x.size());
-  };
-  double lo = -1e4 / p.scale, hi = 1e4 / p.scale;
-  for (int it = 0; it < 200 && hi - lo > 1e-12 * (1 + std::abs(lo)); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (mean_moment(mid) > 0.0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return pt::outer_fixtures::uniform_rate(p.quadrature, p.contact, p.cop, rho, 1e4 / p.scale, 1e-12);
 }
 
 // The omegas where the rotation centre crosses the COR region's boundary,
