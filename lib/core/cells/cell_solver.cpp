@@ -222,18 +222,18 @@ class Certifier {
     const double S = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
     const int n = fp.size();
     // The two conditions first: they fail on every cell away from the zeros
-    // of sin (S large), and the arcs below cost an atan2 and two sincos per point.
+    // of sin (S large), and the arcs below cost a pass over the points.
     if (!(dh / (2.0 * S) > R_cor_ / L)) return false;  // the COR could enter the region
     const double numax = 2.0 / dh;  // |nu| <= 2 / d (scaled)
     std::vector<double> radius(static_cast<size_t>(n));
     double rmax = 0.0;
-    for (int i = 0; i < n; ++i) rmax = std::max(rmax, radius[i] = std::hypot(fp.x1[i], fp.x2[i]));
+    for (int i = 0; i < n; ++i) rmax = std::max(rmax, radius[i] = mechanics::norm_up(fp.x1[i], fp.x2[i]));
     if (!(numax * S * rmax < kSineCellMaxSpeed)) return false;
     std::vector<double> A_hi(static_cast<size_t>(n)), A_lo(static_cast<size_t>(n)), B(static_cast<size_t>(n));
+    const double cw = std::cos(w), sw = std::sin(w);
     for (int i = 0; i < n; ++i) {
       const double x = fp.x1[i], y = fp.x2[i], rr = radius[i];
-      const double t = std::atan2(y, x);
-      const mechanics::Box box = mechanics::arc_box(rr, t, t + w);
+      const mechanics::Box box = mechanics::turned_arc_box(x, y, cw, sw, true, rr);  // the arc over the cell
       const double ymax = std::max(std::abs(box.ylo), std::abs(box.yhi));
       const double ymin = (box.ylo <= 0 && box.yhi >= 0) ? 0.0 : std::min(std::abs(box.ylo), std::abs(box.yhi));
       A_hi[i] = ymax * ymax;

@@ -2,6 +2,7 @@
 
 #include "solve/fast_solver.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace pullbounds::cells {
@@ -55,7 +56,7 @@ GridCertificate certify_grid(const mechanics::SupportSet& set, const std::vector
     }
   }
   solve::CellOptions options;
-  options.tolerance = tolerance;
+  options.tolerance = std::max(tolerance, kCellRootTolerance);
   const solve::CellCertificate cert = solve::certify_cells(set, grid, options, &nodes);
   GridCertificate out;
   out.cells = to_cell_set(cert);

@@ -17,6 +17,14 @@
 
 namespace pullbounds::cells {
 
+// The cells' root tolerance (rad/m) when the point solves' is finer: every
+// node root, sine root and covering is returned on its outer side, so a
+// coarser tolerance loosens a cell by at most this much and never breaks it.
+// Against the cells' excess over the curve (medians 2e-3 to 8e-3 rad/m on the
+// MIT table) 1e-6 is invisible, and it saves the last Newton and covering
+// rounds of every node (a tenth of a certified sweep).
+inline constexpr double kCellRootTolerance = 1e-6;
+
 struct GridCertificate {
   CellSet cells;            // on the refined grid; failed cells carry zero coefficients
   long evaluations = 0;     // LP solves of the cells
@@ -26,6 +34,8 @@ struct GridCertificate {
 
 // The point solves' values on `rho` (one per node, rad/m; values where the
 // status is not Ok are ignored). rho strictly increasing, steps < pi/2.
+// `tolerance` (rad/m) is the point solves'; the cells use
+// max(tolerance, kCellRootTolerance).
 GridCertificate certify_grid(const mechanics::SupportSet& set, const std::vector<double>& rho,
                              const std::vector<double>& omega_lo, const std::vector<double>& omega_hi,
                              const std::vector<BoundStatus>& status, double tolerance);

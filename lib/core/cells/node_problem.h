@@ -55,14 +55,16 @@ class NodeProblem {
     zeroth_distance_.assign(2 * static_cast<size_t>(n), 0.0);
     dminus_ = dminus;
     dplus_ = dplus;
+    // The arcs over [theta - d-, theta] and [theta, theta + d+] by turning
+    // each point (mechanics::turned_arc_box: no trigonometry per point).
+    const double cm = std::cos(dminus), sm = std::sin(dminus), cp = std::cos(dplus), sp = std::sin(dplus);
     for (int i = 0; i < n; ++i) {
       const double x = fp.x1[i], y = fp.x2[i];
-      const double r = std::hypot(x, y);
+      const double r = mechanics::norm_up(x, y);  // an upper bound: lifts and |g| <= r stay valid
       radius_[i] = r;
       if (!(r > 0)) continue;
-      const double t = std::atan2(y, x);
-      if (dminus > 0) boxes_[2 * i] = mechanics::arc_box(r, t - dminus, t);
-      if (dplus > 0) boxes_[2 * i + 1] = mechanics::arc_box(r, t, t + dplus);
+      if (dminus > 0) boxes_[2 * i] = mechanics::turned_arc_box(x, y, cm, sm, false, r);
+      if (dplus > 0) boxes_[2 * i + 1] = mechanics::turned_arc_box(x, y, cp, sp, true, r);
       // set_range's threshold per side (it depends on r and the cell width only).
       if (dminus > 0) zeroth_distance_[2 * i] = mechanics::zeroth_order_distance(r, dminus);
       if (dplus > 0) zeroth_distance_[2 * i + 1] = mechanics::zeroth_order_distance(r, dplus);

@@ -30,8 +30,8 @@
 // M2 w^2 / 8, which is the lift E_i of docs/theory.md §9. Where D can reach 0 the
 // bound fails and the cell uses |g| <= r instead (|x . e| <= |x|).
 
+#include <algorithm>
 #include <cmath>
-#include "pullbounds/angles.h"
 #include <limits>
 
 namespace pullbounds::mechanics {
@@ -60,22 +60,47 @@ struct Box {
   double xlo, xhi, ylo, yhi;
 };
 
-// Bounding box of the arc r (cos t, sin t), t in [t0, t1] (t1 - t0 < pi):
-// the end points plus the extreme points of the axis directions it passes.
-inline Box arc_box(double r, double t0, double t1) {
-  Box b{r * std::cos(t0), r * std::cos(t0), r * std::sin(t0), r * std::sin(t0)};
-  auto add = [&b](double x, double y) {
-    b.xlo = std::min(b.xlo, x);
-    b.xhi = std::max(b.xhi, x);
-    b.ylo = std::min(b.ylo, y);
-    b.yhi = std::max(b.yhi, y);
-  };
-  add(r * std::cos(t1), r * std::sin(t1));
-  const double quarter = 0.5 * kPi;
-  for (double k = std::ceil(t0 / quarter); k * quarter <= t1; k += 1.0) {
-    const int q = static_cast<int>(std::fmod(std::fmod(k, 4.0) + 4.0, 4.0));
-    add(q == 0 ? r : (q == 2 ? -r : 0.0), q == 1 ? r : (q == 3 ? -r : 0.0));
-  }
+// |(x, y)| rounded up: x^2, y^2 and their sum are within 1.5 eps (relative)
+// of the truth, the sqrt halves that and adds half an ulp, < 1.5 eps in all,
+// so the factor 1 + 4 eps covers it (no hypot: the solvers' hot paths; their
+// coordinates are scaled, O(1), far from overflow).
+inline double norm_up(double x, double y) {
+  return std::sqrt(x * x + y * y) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
+}
+
+// The box of the counter-clockwise arc of radius r from (xa, ya) to (xb, yb)
+// (an angle below pi/2, so at most one half-axis is crossed): the ends, and
+// +-r where a half-axis is crossed (y turns positive at x > 0: the +x
+// half-axis, x turns negative at y > 0: +y, and so on). The same box as
+// the arc's bounding box without trigonometry.
+inline Box arc_box_ends(double xa, double ya, double xb, double yb, double r) {
+  Box b{std::min(xa, xb), std::max(xa, xb), std::min(ya, yb), std::max(ya, yb)};
+  if (ya < 0.0 && yb >= 0.0) b.xhi = r;
+  if (xa > 0.0 && xb <= 0.0) b.yhi = r;
+  if (ya > 0.0 && yb <= 0.0) b.xlo = -r;
+  if (xa < 0.0 && xb >= 0.0) b.ylo = -r;
+  return b;
+}
+
+// The point (x, y) turned by an angle d in (0, pi/2) (cos d = c, sin d = s,
+// as libm returns them) counter-clockwise (ccw) or clockwise, and a box that
+// holds the exact arc between the two. Rounding: c and s are within an ulp
+// of the truth and each rotated coordinate takes two products and a sum, so
+// the computed end is within 4 eps r of the exact one (r = |(x, y)|); the
+// box is widened by 8 eps r_up on every side (r_up >= r, norm_up), which
+// also covers the axis tests deciding on a rounded end: a half-axis crossing
+// missed or added because an end sits within 4 eps r of the axis changes
+// that side of the box by at most r - r cos(8 eps) < eps r.
+// Thread-safe; no trigonometry per point.
+inline Box turned_arc_box(double x, double y, double c, double s, bool ccw, double r_up) {
+  const double sn = ccw ? s : -s;
+  const double xt = c * x - sn * y, yt = sn * x + c * y;
+  Box b = ccw ? arc_box_ends(x, y, xt, yt, r_up) : arc_box_ends(xt, yt, x, y, r_up);
+  const double pad = 8.0 * std::numeric_limits<double>::epsilon() * r_up;
+  b.xlo -= pad;
+  b.xhi += pad;
+  b.ylo -= pad;
+  b.yhi += pad;
   return b;
 }
 

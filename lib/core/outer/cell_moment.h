@@ -74,14 +74,6 @@ inline double moment_hessian_bound(double r_max, double d_min) {
   return 2.0 / d_min + kTwoOverSqrt3 * r_max / (d_min * d_min);
 }
 
-// |(x, y)| rounded up: x^2, y^2 and their sum are within 1.5 eps (relative)
-// of the truth, the sqrt halves that and adds half an ulp, < 1.5 eps in all,
-// so the factor 1 + 4 eps covers it (no hypot: the outer solver's hot path;
-// its coordinates are scaled, O(1), far from overflow).
-inline double norm_up(double x, double y) {
-  return std::sqrt(x * x + y * y) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
-}
-
 struct MomentRange {
   double lo, hi;  // lo <= g(x; omega) <= hi for every x in the box (COR included)
 };

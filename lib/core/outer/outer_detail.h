@@ -54,21 +54,8 @@ inline double sine_integral(double e) {
   return 2.0 / (p * (p + 1.0));
 }
 
-using mechanics::norm_up;  // |(x, y)| rounded up (cell_moment.h)
-
-// The box of the counter-clockwise arc of radius r from (xa, ya) to (xb, yb)
-// (an angle below pi/2, so at most one half-axis is crossed): the ends, and
-// +-r where a half-axis is crossed (y turns positive at x > 0: the +x
-// half-axis, x turns negative at y > 0: +y, and so on). The same box as
-// mechanics::arc_box without its trigonometry.
-inline mechanics::Box arc_box_ends(double xa, double ya, double xb, double yb, double r) {
-  mechanics::Box b{std::min(xa, xb), std::max(xa, xb), std::min(ya, yb), std::max(ya, yb)};
-  if (ya < 0.0 && yb >= 0.0) b.xhi = r;
-  if (xa > 0.0 && xb <= 0.0) b.yhi = r;
-  if (ya > 0.0 && yb <= 0.0) b.xlo = -r;
-  if (xa < 0.0 && xb >= 0.0) b.ylo = -r;
-  return b;
-}
+using mechanics::arc_box_ends;  // mechanics/moment_curvature.h
+using mechanics::norm_up;
 
 // What the searches interpolate: the relaxation's optimum lies between the
 // attained value (primal) and the certificate (value); with the rounds cut
