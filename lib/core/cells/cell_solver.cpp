@@ -53,7 +53,11 @@ class Certifier {
   // point values at their ends exceeds the tolerance (CellOptions), up to
   // max_refine_depth halvings of an original cell, and up to max_gross_depth
   // for cells still grossly loose. Only the nodes next to a split cell are
-  // solved again (node_cache_).
+  // solved again (node_cache_). A cell E times over its tolerance is halved
+  // ceil(log4 E) times at once (within max_refine_depth): its excess (slope
+  // times width plus the lifts, ~ width^2) falls at most 4x per halving, so
+  // one-at-a-time halving would reach that depth too, solving every
+  // intermediate grid's nodes on the way.
   CellCertificate run_adaptive() {
     std::vector<int> depth(rho_.size() - 1, 0);
     long evaluations = 0, covers = 0, cover_lps = 0, unproven = 0;
@@ -64,7 +68,7 @@ class Certifier {
       cover_lps += out.cover_lps;
       unproven += out.unproven_covers;
       out.evaluations = 0;
-      std::vector<char> split(out.cells.size(), 0);
+      std::vector<int> split(out.cells.size(), 0);  // halvings this pass
       bool any = false;
       for (size_t c = 0; c < out.cells.size(); ++c) {
         const CellResult& cell = out.cells[c];
@@ -77,7 +81,13 @@ class Certifier {
         const double tol = depth[c] < options_.max_refine_depth
                                ? options_.refine_tolerance + options_.refine_relative * scale
                                : options_.gross_excess + options_.gross_relative * scale;
-        if (excess > tol) split[c] = any = true;
+        if (!(excess > tol)) continue;
+        any = true;
+        split[c] = 1;
+        if (depth[c] < options_.max_refine_depth && tol > 0.0) {
+          const int jump = static_cast<int>(std::ceil(0.5 * std::log2(excess / tol)));
+          split[c] = std::clamp(jump, 1, options_.max_refine_depth - depth[c]);
+        }
       }
       if (!any) {
         if (options_.affine_levels > 0) {
@@ -103,14 +113,25 @@ class Certifier {
           dep.push_back(depth[c]);
           continue;
         }
-        const double m = 0.5 * (rho_[c] + rho_[c + 1]);
-        const BoundResult b = fast_.solve(set_, m);
-        rho.push_back(m);
-        lo.push_back(b.omega_lo);
-        hi.push_back(b.omega_hi);
-        st.push_back(b.status);
-        dep.push_back(depth[c] + 1);
-        dep.push_back(depth[c] + 1);
+        // 2^h pieces, their nodes by repeated halving (the same arithmetic as
+        // h passes of single halvings), in increasing order.
+        std::vector<double> nodes{rho_[c], rho_[c + 1]};
+        for (int h = 0; h < split[c]; ++h) {
+          std::vector<double> finer{nodes.front()};
+          for (size_t k = 0; k + 1 < nodes.size(); ++k) {
+            finer.push_back(0.5 * (nodes[k] + nodes[k + 1]));
+            finer.push_back(nodes[k + 1]);
+          }
+          nodes = std::move(finer);
+        }
+        for (size_t k = 1; k + 1 < nodes.size(); ++k) {
+          const BoundResult b = fast_.solve(set_, nodes[k]);
+          rho.push_back(nodes[k]);
+          lo.push_back(b.omega_lo);
+          hi.push_back(b.omega_hi);
+          st.push_back(b.status);
+        }
+        for (size_t k = 0; k + 1 < nodes.size(); ++k) dep.push_back(depth[c] + split[c]);
       }
       rho.push_back(rho_.back());
       lo.push_back(point_lo_.back());
@@ -402,9 +423,13 @@ class Certifier {
       // point at some omega between the curve and the node roots.
       const NodeProblem::Side ps = upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower;
       const int levels = static_cast<int>(level.size());
-      std::vector<double> A(level.size()), B(level.size());
+      // Top down: a level holds only where the chain above it holds, so once
+      // the chain's t-set is empty no lower level can add a step and they
+      // are not evaluated (they keep values >= 0: holding nowhere).
+      std::vector<double> A(level.size(), 1.0), B(level.size(), 1.0);
       bool ok = true;
-      for (int k = 0; k < levels && ok; ++k) {
+      LevelRange chain{0.0, 1.0};
+      for (int k = levels; k-- > 0 && ok;) {
         const double y0 = level[static_cast<size_t>(k)];
         const double y1 = k + 1 < levels ? level[static_cast<size_t>(k) + 1] : ymax;
         const double from = std::min(sigma * y0, sigma * y1), to = std::max(sigma * y0, sigma * y1);  // rad/m
@@ -441,6 +466,9 @@ class Certifier {
         }
         A[static_cast<size_t>(k)] = value[0];
         B[static_cast<size_t>(k)] = value[1];
+        const LevelRange r = level_range(value[0], value[1]);
+        chain = {std::max(chain.lo, r.lo), std::min(chain.hi, r.hi)};
+        if (chain.empty()) break;
       }
       if (!ok) continue;
       const double stepsize = n > 0 ? spread / (n + 1) : step;

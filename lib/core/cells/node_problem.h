@@ -102,8 +102,8 @@ class NodeProblem {
         if (!(w > 0)) continue;
         const mechanics::Box& box = boxes_[2 * i + side];
         double D = kInf;
-        if (has_pos) D = std::min(D, mechanics::box_to_axis_segment(box, pos0, pos1));
-        if (has_neg) D = std::min(D, mechanics::box_to_axis_segment(box, neg0, neg1));
+        if (has_pos) D = std::min(D, mechanics::box_to_axis_segment_below(box, pos0, pos1));
+        if (has_neg) D = std::min(D, mechanics::box_to_axis_segment_below(box, neg0, neg1));
         // Cell-local choice (see the header): this cell uses |g| <= r when the
         // COR comes within the distance at which the lift would reach r.
         if (D < zeroth_distance_[2 * i + side])  // mechanics::zeroth_order_distance(r, w)

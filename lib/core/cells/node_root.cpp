@@ -6,26 +6,19 @@
 namespace pullbounds::solve::cells_detail {
 
 // Declared and documented in cells/node_root.h.
+LevelRange level_range(double a, double b) {
+  if (a < 0.0 && b < 0.0) return {0.0, 1.0};
+  if (a >= 0.0 && b < 0.0) return {a / (a - b) + kAffineShrink, 1.0};  // t > a / (a - b); a - b >= |a|: no cancellation
+  if (a < 0.0 && b >= 0.0) return {0.0, -a / (b - a) - kAffineShrink};  // t < -a / (b - a)
+  return {2.0, -1.0};
+}
+
 AffineBound affine_majorant(double ra, double rb, const std::vector<double>& y, const std::vector<double>& A,
                             const std::vector<double>& B, double ymax, double cap) {
-  struct Range {
-    double lo, hi;  // closed; empty when lo > hi
-  };
   const size_t n = y.size();
-  std::vector<Range> sets(n);
+  std::vector<LevelRange> sets(n);
   std::vector<double> cuts{0.0, 1.0};
-  for (size_t k = 0; k < n; ++k) {
-    const double a = A[k], b = B[k];
-    Range r{2.0, -1.0};
-    if (a < 0.0 && b < 0.0) {
-      r = {0.0, 1.0};
-    } else if (a >= 0.0 && b < 0.0) {
-      r = {a / (a - b) + kAffineShrink, 1.0};  // t > a / (a - b); a - b >= |a|: no cancellation
-    } else if (a < 0.0 && b >= 0.0) {
-      r = {0.0, -a / (b - a) - kAffineShrink};  // t < -a / (b - a)
-    }
-    sets[k] = r;
-  }
+  for (size_t k = 0; k < n; ++k) sets[k] = level_range(A[k], B[k]);
   // Chain (levels ascending): a level holds where every level above it holds.
   for (size_t k = n; k-- > 1;) {
     sets[k - 1].lo = std::max(sets[k - 1].lo, sets[k].lo);

@@ -27,6 +27,14 @@ struct AffineBound {
 
 inline constexpr double kAffineShrink = 1e-9;
 
+// The t-set of one level on its own: where (1 - t) a + t b < 0 on [0, 1],
+// shrunk by kAffineShrink at an end inside the cell; empty when lo > hi.
+struct LevelRange {
+  double lo, hi;
+  bool empty() const { return lo > hi; }
+};
+LevelRange level_range(double a, double b);
+
 
 struct NodeRoot {
   BoundStatus status = BoundStatus::Ok;
