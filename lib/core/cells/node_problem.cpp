@@ -20,4 +20,36 @@ void lifted_moment_pass(const double* __restrict x1, const double* __restrict x2
   }
 }
 
+// Declared and documented in cells/node_problem.h.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const double* __restrict ylo,
+               const double* __restrict yhi, const double* __restrict zeroth_distance,
+               const double* __restrict radius, int n, const LiftSegments& seg, double* __restrict lift,
+               double* __restrict floor_radius) {
+  // A gap above 1e150 is clamped there (a lower bound still) so that its
+  // square cannot overflow; the box coordinates are O(1) (scaled frame).
+  constexpr double kGapCap = 1e150;
+  const double down = 1.0 - 4.0 * std::numeric_limits<double>::epsilon();
+  const double w2 = seg.width * seg.width;
+  const double pos0 = seg.pos0, pos1 = seg.pos1, neg0 = seg.neg0, neg1 = seg.neg1;
+  const double pos_on = seg.has_pos ? 1.0 : 0.0, neg_on = seg.has_neg ? 1.0 : 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double dy = std::max(std::max(ylo[i], -yhi[i]), 0.0);
+    const double dxp = std::min(std::max(std::max(pos0 - xhi[i], xlo[i] - pos1), 0.0), kGapCap);
+    const double dxn = std::min(std::max(std::max(neg0 - xhi[i], xlo[i] - neg1), 0.0), kGapCap);
+    const double dp = pos_on > 0.0 ? std::sqrt(dxp * dxp + dy * dy) * down : kInf;
+    const double dn = neg_on > 0.0 ? std::sqrt(dxn * dxn + dy * dy) * down : kInf;
+    const double D = std::min(dp, dn);
+    const double r = radius[i];
+    const bool zeroth = D < zeroth_distance[i];
+    // r = 0: no lift (u = 0, not 0 / 0); D = 0 < zeroth_distance: zeroth (the
+    // infinite M2 is not used); D = inf: u = 0, M2 = r.
+    const double u = r > 0.0 ? r / D : 0.0;
+    const double M2 = r * (1.0 + 3.0 * u + mechanics::kTwoOverSqrt3 * u * u);
+    const double l = zeroth ? 0.0 : M2 * w2 / 8.0;
+    lift[i] = std::max(lift[i], l);
+    floor_radius[i] = zeroth ? r : floor_radius[i];
+  }
+}
+
 }  // namespace pullbounds::solve::cells_detail

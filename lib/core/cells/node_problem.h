@@ -30,6 +30,25 @@ void lifted_moment_pass(const double* __restrict x1, const double* __restrict x2
                         const double* __restrict floor_radius, int n, double w, double sign, double up, double roundoff,
                         double* __restrict cost, double* __restrict dcost);
 
+// The COR segments of an omega range (NodeProblem::set_range) and one
+// side's cell width.
+struct LiftSegments {
+  bool has_pos, has_neg;
+  double pos0, pos1, neg0, neg1;  // x_r in [pos0, pos1] and in [neg0, neg1]
+  double width;
+};
+
+// One side's lifts (NodeProblem::set_range): per point, the distance D from
+// its arc's box to the COR segments, rounded down (as
+// mechanics::box_to_axis_segment_below); where D < zeroth_distance the point
+// takes |g| <= r (floor_radius = r), else lift = max(lift, M2(r, D) w^2 / 8)
+// (mechanics::moment_curvature_bound). Branch-free, one clone per vector
+// width, the same IEEE operations in each.
+void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const double* __restrict ylo,
+               const double* __restrict yhi, const double* __restrict zeroth_distance,
+               const double* __restrict radius, int n, const LiftSegments& seg, double* __restrict lift,
+               double* __restrict floor_radius);
+
 struct Piece {
   double lo, hi;  // scaled omega
   bool cor;       // COR columns included on this piece
@@ -48,11 +67,9 @@ class NodeProblem {
     set_ = &set;
     const int n = fp.size();
     lift_.assign(static_cast<size_t>(n), 0.0);
-    zeroth_.assign(static_cast<size_t>(n), 0);
     radius_.assign(static_cast<size_t>(n), 0.0);
     floor_radius_.assign(static_cast<size_t>(n), 0.0);
-    boxes_.assign(2 * static_cast<size_t>(n), mechanics::Box{0, 0, 0, 0});
-    zeroth_distance_.assign(2 * static_cast<size_t>(n), 0.0);
+    for (ArcSide& a : arcs_) a.resize(static_cast<size_t>(n));
     dminus_ = dminus;
     dplus_ = dplus;
     // The arcs over [theta - d-, theta] and [theta, theta + d+] by turning
@@ -62,12 +79,8 @@ class NodeProblem {
       const double x = fp.x1[i], y = fp.x2[i];
       const double r = mechanics::norm_up(x, y);  // an upper bound: lifts and |g| <= r stay valid
       radius_[i] = r;
-      if (!(r > 0)) continue;
-      if (dminus > 0) boxes_[2 * i] = mechanics::turned_arc_box(x, y, cm, sm, false, r);
-      if (dplus > 0) boxes_[2 * i + 1] = mechanics::turned_arc_box(x, y, cp, sp, true, r);
-      // set_range's threshold per side (it depends on r and the cell width only).
-      if (dminus > 0) zeroth_distance_[2 * i] = mechanics::zeroth_order_distance(r, dminus);
-      if (dplus > 0) zeroth_distance_[2 * i + 1] = mechanics::zeroth_order_distance(r, dplus);
+      if (dminus > 0) arcs_[0].set(i, mechanics::turned_arc_box(x, y, cm, sm, false, r), r, dminus);
+      if (dplus > 0) arcs_[1].set(i, mechanics::turned_arc_box(x, y, cp, sp, true, r), r, dplus);
     }
     const size_t cols = static_cast<size_t>(n + kCoverColumns);
     x_.assign(cols, 0.0);
@@ -92,28 +105,15 @@ class NodeProblem {
     const double pos1 = has_pos ? (range_hi < 0 ? 1.0 / -range_hi : kInf) : kInf;
     const double neg1 = has_neg ? -1.0 / range_hi : -kInf;
     const double neg0 = has_neg ? (range_lo > 0 ? -1.0 / range_lo : -kInf) : -kInf;
-    for (int i = 0; i < n; ++i) {
-      const double r = radius_[i];
-      if (!(r > 0)) continue;
-      double lift = 0.0;
-      bool zeroth = false;
-      for (int side = 0; side < 2; ++side) {
-        const double w = side == 0 ? dminus_ : dplus_;
-        if (!(w > 0)) continue;
-        const mechanics::Box& box = boxes_[2 * i + side];
-        double D = kInf;
-        if (has_pos) D = std::min(D, mechanics::box_to_axis_segment_below(box, pos0, pos1));
-        if (has_neg) D = std::min(D, mechanics::box_to_axis_segment_below(box, neg0, neg1));
-        // Cell-local choice (see the header): this cell uses |g| <= r when the
-        // COR comes within the distance at which the lift would reach r.
-        if (D < zeroth_distance_[2 * i + side])  // mechanics::zeroth_order_distance(r, w)
-          zeroth = true;
-        else
-          lift = std::max(lift, mechanics::moment_curvature_bound(r, D) * w * w / 8.0);
-      }
-      zeroth_[i] = zeroth ? 1 : 0;
-      floor_radius_[i] = zeroth ? radius_[i] : -std::numeric_limits<double>::infinity();
-      lift_[i] = lift;  // the largest lift of the second-order cells next to the node
+    std::fill(lift_.begin(), lift_.end(), 0.0);
+    std::fill(floor_radius_.begin(), floor_radius_.end(), -kInf);
+    for (int side = 0; side < 2; ++side) {
+      const double w = side == 0 ? dminus_ : dplus_;
+      if (!(w > 0)) continue;
+      const ArcSide& a = arcs_[side];
+      const LiftSegments seg{has_pos, has_neg, pos0, pos1, neg0, neg1, w};
+      lift_pass(a.xlo.data(), a.xhi.data(), a.ylo.data(), a.yhi.data(), a.zeroth_distance.data(), radius_.data(), n,
+                seg, lift_.data(), floor_radius_.data());
     }
   }
 
@@ -248,10 +248,23 @@ class NodeProblem {
  private:
   const FrameProblem* fp_ = nullptr;
   const mechanics::SupportSet* set_ = nullptr;
+  // One side's arcs (0: the cell before the node, 1: after), by coordinate
+  // so that lift_pass vectorises, and the zeroth-order threshold per point.
+  struct ArcSide {
+    std::vector<double> xlo, xhi, ylo, yhi, zeroth_distance;
+    void resize(size_t n) {
+      for (auto* v : {&xlo, &xhi, &ylo, &yhi, &zeroth_distance}) v->assign(n, 0.0);
+    }
+    void set(int i, const mechanics::Box& b, double r, double w) {
+      xlo[i] = b.xlo;
+      xhi[i] = b.xhi;
+      ylo[i] = b.ylo;
+      yhi[i] = b.yhi;
+      zeroth_distance[i] = mechanics::zeroth_order_distance(r, w);
+    }
+  };
   std::vector<double> lift_, radius_, floor_radius_;
-  std::vector<mechanics::Box> boxes_;  // per point: arcs over the left and right cells
-  std::vector<double> zeroth_distance_;  // per point and side: mechanics::zeroth_order_distance(r, cell width)
-  std::vector<char> zeroth_;
+  ArcSide arcs_[2];
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
   std::vector<double> x_, y_, cap_, cost_, dcost_;
 };
