@@ -19,6 +19,9 @@ inline constexpr double kSineCellMaxSpeed = 0.5;
 // Lift passes per node end, and the shrink of the omega range that earns another pass.
 inline constexpr int kLiftPasses = 4;
 inline constexpr double kLiftPassShrink = 0.5;
+// A node's first pass covers the range beyond this many times the previous
+// node root's excess over its point value (cell_solver.cpp, solve_node).
+inline constexpr double kExcessGuess = 1.3;
 // Refinement target: this share of the largest |sin| the sine-cell conditions allow.
 inline constexpr double kSineRefineShare = 0.9;
 // First Newton iterate of a node root: this share of the piece inside its inner end.

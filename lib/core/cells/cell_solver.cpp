@@ -550,45 +550,72 @@ class Certifier {
     search.max_evaluations = options_.max_evaluations;
     int evals = 0;
     double U = W_hi, Lo = W_lo;
+    // One pass: the outermost root of the relaxation with lifts for
+    // [from, to], proven outermost (omega_cover.h: the pieces are monotone
+    // only where the COR columns carry no mass, so the range beyond the root
+    // is covered; a covering that does not close gives the range's end).
+    // No root in the range: its inner end.
+    auto pass = [&](bool upper, double from, double to, double& root) {
+      prob.set_range(from, to);
+      const RootOutcome r = outermost_root(prob, upper ? lp_hi_ : lp_lo_,
+                                           upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, pieces, from,
+                                           to, search, evals);
+      if (r.status != BoundStatus::Ok) {
+        res.status = r.status;
+        res.message = "cell node at rho = " + std::to_string(rj) + ": " + r.message;
+        return false;
+      }
+      root = r.root;
+      if (options_.cover) {
+        const NodeProblem::Side ps = upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower;
+        NodeCover problem(prob, ps, pieces, upper ? lp_hi_ : lp_lo_);
+        CoverOptions co;
+        co.tolerance = options_.tolerance;
+        co.max_lps = options_.cover_max_lps;
+        co.max_root_evaluations = options_.max_evaluations;
+        const CoverResult c = cover_beyond(problem, prover_, upper ? RootEnd::Upper : RootEnd::Lower, root,
+                                           upper ? to : from, problem.jumps(), search.tolerance, co);
+        evals += c.lps;
+        root = c.end;
+        ++out.covers;
+        out.cover_lps += c.lps;
+        if (!c.proven) ++out.unproven_covers;
+      }
+      return true;
+    };
     for (int side = 0; side < 2; ++side) {
       const bool upper = side == 0;
-      for (int pass = 0; pass < kLiftPasses; ++pass) {
+      // A first pass over the range beyond a guess (the last node's excess
+      // over its point value, times kExcessGuess): where it finds no root
+      // there, the lifts of the passes below need only hold up to the guess
+      // (the chain of docs/theory.md §9: beyond it the wide pass's relaxation
+      // is negative), which saves the widest of them.
+      const double guess = kExcessGuess * last_excess_[side] * L;
+      if (guess > 0.0 && std::isfinite(guess)) {
+        const double from = upper ? pt_hi + guess : Lo, to = upper ? U : pt_lo - guess;
+        double root = 0.0;
+        if (to > from) {
+          if (!pass(upper, from, to, root)) {
+            out.evaluations += evals;
+            return res;
+          }
+          (upper ? U : Lo) = root;
+        }
+      }
+      for (int p = 0; p < kLiftPasses; ++p) {
         const double from = upper ? pt_hi : Lo, to = upper ? U : pt_lo;
         if (!(to > from)) break;
-        prob.set_range(from, to);
-        const RootOutcome r = outermost_root(prob, upper ? lp_hi_ : lp_lo_,
-                                             upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, pieces,
-                                             from, to, search, evals);
-        if (r.status != BoundStatus::Ok) {
+        double root = 0.0;
+        if (!pass(upper, from, to, root)) {
           out.evaluations += evals;
-          res.status = r.status;
-          res.message = "cell node at rho = " + std::to_string(rj) + ": " + r.message;
           return res;
-        }
-        // Outermost, proven (omega_cover.h): the pieces are monotone only
-        // where the COR columns carry no mass, so the range beyond the root
-        // is covered; a covering that does not close gives the range's end.
-        double root = r.root;
-        if (options_.cover) {
-          const NodeProblem::Side ps = upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower;
-          NodeCover problem(prob, ps, pieces, upper ? lp_hi_ : lp_lo_);
-          CoverOptions co;
-          co.tolerance = options_.tolerance;
-          co.max_lps = options_.cover_max_lps;
-          co.max_root_evaluations = options_.max_evaluations;
-          const CoverResult c = cover_beyond(problem, prover_, upper ? RootEnd::Upper : RootEnd::Lower, root,
-                                             upper ? to : from, problem.jumps(), search.tolerance, co);
-          evals += c.lps;
-          root = c.end;
-          ++out.covers;
-          out.cover_lps += c.lps;
-          if (!c.proven) ++out.unproven_covers;
         }
         const double before = to - from;
         (upper ? U : Lo) = root;
         const double after = upper ? U - pt_hi : pt_lo - Lo;
         if (!(after < kLiftPassShrink * before)) break;  // the range no longer shrinks much
       }
+      last_excess_[side] = (upper ? U - pt_hi : pt_lo - Lo) / L;
     }
     out.evaluations += evals;
     res.hi = U / L;
@@ -646,6 +673,7 @@ class Certifier {
   double d_ = 0, R_cor_ = 0;
   ThreeRowSimplex lp_hi_, lp_lo_;
   CoverProver prover_;  // the node coverings' relaxation LP (warm between nodes)
+  double last_excess_[2] = {0.0, 0.0};  // the last node root's distance beyond its point value, per side, rad/m
   ThreeRowSimplex affine_lp_;  // the affine levels' interval relaxations
   // Kept so that their arrays (a dozen per point) are allocated once per task,
   // not per node and cell: prepare() rewrites every element it reads.
