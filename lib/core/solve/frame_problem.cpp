@@ -17,13 +17,23 @@ FrameProblem make_frame_problem(const mechanics::SupportSet& set, double rho) {
   const size_t n = set.points.size();
   fp.x1.resize(n);
   fp.x2.resize(n);
-  double scale = 0.0;
+  // ContactFrame::to_frame, spelled out over the arrays so that it
+  // vectorises; L = max |q_i| as sqrt(max |q_i|^2), the same number (sqrt is
+  // correctly rounded, hence monotone).
+  const double c = fp.frame.cos_angle, sn = fp.frame.sin_angle;
+  const double ox = fp.frame.origin.x(), oy = fp.frame.origin.y();
+  const geometry::Vec2* p = set.points.data();
+  double* x1 = fp.x1.data();
+  double* x2 = fp.x2.data();
+  double max2 = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    const geometry::Vec2 q = fp.frame.to_frame(set.points[i]);
-    fp.x1[i] = q.x();
-    fp.x2[i] = q.y();
-    scale = std::max(scale, q.norm());
+    const double rx = p[i].x() - ox, ry = p[i].y() - oy;
+    const double qx = c * rx - sn * ry, qy = sn * rx + c * ry;
+    x1[i] = qx;
+    x2[i] = qy;
+    max2 = std::max(max2, qx * qx + qy * qy);
   }
+  double scale = std::sqrt(max2);
   // The CoP in the frame is exactly d (sin rho, -cos rho); use that form, not
   // the rotated vector, so that rho = 0 gives c_x = 0 exactly.
   const double d = (set.cop - set.contact).norm();
