@@ -85,17 +85,27 @@ void ThreeRowSimplex::flip_passed(size_t count) {
   rhs_ -= Eigen::Vector3d(s0, s1, s2);
 }
 
+bool ThreeRowSimplex::any_real_at_upper() const {
+  // An integer OR over the statuses (vectorises); skips the floating-point
+  // loops that would add nothing, without changing their order where they run.
+  int any = 0;
+  const int8_t* st = status_.data();
+  for (int j = 0; j < n_; ++j) any |= st[j] == kUpper;
+  return any != 0;
+}
+
 void ThreeRowSimplex::recompute_rhs(const Eigen::Vector3d& b) {
   // Ranged rows: row_k . p + s_k = b_k + r_k with s_k in [0, 2 r_k].
   rhs_ = b + Eigen::Vector3d(0.0, cols_.range_x, cols_.range_y);
   double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-  for (int j = 0; j < n_; ++j)
-    if (status_[j] == kUpper) {
-      const double u = cols_.upper[j];
-      s0 += u;
-      s1 += u * cols_.x[j];
-      s2 += u * cols_.y[j];
-    }
+  if (any_real_at_upper())  // the unbounded classes: never; the sums below would be 0
+    for (int j = 0; j < n_; ++j)
+      if (status_[j] == kUpper) {
+        const double u = cols_.upper[j];
+        s0 += u;
+        s1 += u * cols_.x[j];
+        s2 += u * cols_.y[j];
+      }
   rhs_ -= Eigen::Vector3d(s0, s1, s2);
   for (int j = n_ + 3; j < n_ + kExtra; ++j)
     if (status_[j] == kUpper) rhs_ -= upper(j) * column(j);
@@ -362,11 +372,12 @@ void ThreeRowSimplex::solution_dots(const double* v, const double* w, double& sv
     }
   if (!used_dual_) {
     // Primal path: few columns at a cap (none in the unbounded classes).
-    for (int j = 0; j < n_; ++j)
-      if (status_[j] == kUpper && cols_.upper[j] > 0) {
-        bv += v[j] * cols_.upper[j];
-        if (w != nullptr) bw += w[j] * cols_.upper[j];
-      }
+    if (any_real_at_upper())
+      for (int j = 0; j < n_; ++j)
+        if (status_[j] == kUpper && cols_.upper[j] > 0) {
+          bv += v[j] * cols_.upper[j];
+          if (w != nullptr) bw += w[j] * cols_.upper[j];
+        }
     sv = bv;
     sw = bw;
     return;

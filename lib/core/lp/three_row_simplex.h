@@ -202,6 +202,7 @@ class ThreeRowSimplex {
 
  private:
   enum : int8_t { kLower = 0, kUpper = 1, kBasic = 2 };
+  bool any_real_at_upper() const;  // a column j < n at its upper bound
   // Columns n..n+2 are the artificials (sign_k e_k, only in phase 1);
   // n+3 and n+4 the slacks of the ranged x and y rows (e_1, e_2).
   static constexpr int kExtra = 5;

@@ -17,7 +17,7 @@ namespace {
 
 // Datasets smaller than this are stored compact (inside the object header):
 // a chunk index costs more than deflate saves on a few hundred numbers.
-constexpr hsize_t kMinElementsToCompress = 4096;
+constexpr hsize_t kMinElementsToCompress = 1024;
 constexpr size_t kMaxCompactBytes = 48 * 1024;
 // Largest dataset a reader accepts (the MIT table's largest holds ~3.7e6).
 constexpr hsize_t kMaxDatasetElements = 100000000;
