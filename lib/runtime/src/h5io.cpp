@@ -16,7 +16,8 @@ namespace pullbounds::h5 {
 namespace {
 
 // Datasets smaller than this are stored compact (inside the object header):
-// a chunk index costs more than deflate saves on a few hundred numbers.
+// a chunk index costs more than deflate saves on a few hundred numbers. A
+// table curve's cell grid, kinds and statuses (~3,000 each) are above it.
 constexpr hsize_t kMinElementsToCompress = 1024;
 constexpr size_t kMaxCompactBytes = 48 * 1024;
 // Largest dataset a reader accepts (the MIT table's largest holds ~3.7e6).
