@@ -46,7 +46,11 @@
 //   Lift range: the lifts are needed only where the search relies on Mbar:
 //   between the point values at the node's grid points (the relaxed root
 //   lies beyond them) and the outer bound found so far; each pass's root
-//   narrows that range for the next (see solve_node in the .cpp).
+//   narrows that range for the next (see solve_node in the .cpp). The first
+//   pass covers only the range beyond a guess (1.3 times the previous node's
+//   excess): with no root there, the relaxation with lifts for
+//   [guess, bracket end] is negative on it, so the later passes' lifts need
+//   hold only up to the guess (a two-link chain, as for the affine levels).
 //   Root search valid for the relaxation: the lifted real columns are
 //   non-increasing in omega (lifts are constants), but the COR columns move
 //   with omega (positions R u_k, moments +-R, R = 1/|omega|), so Mbar_j is
@@ -144,7 +148,8 @@ struct CellOptions {
   // Adaptive refinement: a constant cell whose excess over the larger point
   // value at its ends (upper; smaller for lower) exceeds
   // refine_tolerance + refine_relative |omega| is halved, at most
-  // max_refine_depth times (0: never; gross cells: max_gross_depth below). Near the COR the curvature lift grows
+  // max_refine_depth times (0: never; gross cells: max_gross_depth below);
+  // E times over the tolerance, ceil(log4 E) times at once. Near the COR the curvature lift grows
   // like r^3 / D^2 and a cell can carry 10+ rad/m of excess; each halving
   // cuts that part ~4x.
   double refine_tolerance = 1e-2;  // rad/m
