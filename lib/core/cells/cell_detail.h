@@ -10,6 +10,7 @@
 namespace pullbounds::solve::cells_detail {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Round-off allowance added to every lifted moment (scaled units, ~1 m / L).
 inline constexpr double kCellRoundoff = 1e-12;
 // A cell whose closure comes this close (in |sin rho|) to a zero of sin is a sine cell.

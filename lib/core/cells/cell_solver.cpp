@@ -555,11 +555,11 @@ class Certifier {
     // only where the COR columns carry no mass, so the range beyond the root
     // is covered; a covering that does not close gives the range's end).
     // No root in the range: its inner end.
-    auto pass = [&](bool upper, double from, double to, double& root) {
+    auto pass = [&](bool upper, double from, double to, double hint, double& root) {
       prob.set_range(from, to);
       const RootOutcome r = outermost_root(prob, upper ? lp_hi_ : lp_lo_,
                                            upper ? NodeProblem::Side::Upper : NodeProblem::Side::Lower, pieces, from,
-                                           to, search, evals);
+                                           to, search, evals, hint);
       if (r.status != BoundStatus::Ok) {
         res.status = r.status;
         res.message = "cell node at rho = " + std::to_string(rj) + ": " + r.message;
@@ -595,18 +595,20 @@ class Certifier {
         const double from = upper ? pt_hi + guess : Lo, to = upper ? U : pt_lo - guess;
         double root = 0.0;
         if (to > from) {
-          if (!pass(upper, from, to, root)) {
+          if (!pass(upper, from, to, kNaN, root)) {
             out.evaluations += evals;
             return res;
           }
           (upper ? U : Lo) = root;
         }
       }
+      // Newton starts where the last node's excess puts the root.
+      const double hint = guess > 0.0 && std::isfinite(guess) ? (upper ? pt_hi : pt_lo) + (upper ? 1.0 : -1.0) * guess / kExcessGuess : kNaN;
       for (int p = 0; p < kLiftPasses; ++p) {
         const double from = upper ? pt_hi : Lo, to = upper ? U : pt_lo;
         if (!(to > from)) break;
         double root = 0.0;
-        if (!pass(upper, from, to, root)) {
+        if (!pass(upper, from, to, p == 0 ? hint : kNaN, root)) {
           out.evaluations += evals;
           return res;
         }

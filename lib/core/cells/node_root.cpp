@@ -64,7 +64,7 @@ AffineBound affine_majorant(double ra, double rb, const std::vector<double>& y, 
 
 RootOutcome outermost_root(NodeProblem& prob, ThreeRowSimplex& lp, NodeProblem::Side side,
                            const std::vector<Piece>& all, double lo, double hi, const RootSearch& search,
-                           int& evals) {
+                           int& evals, double hint) {
   RootOutcome out;
   const bool upper = side == NodeProblem::Side::Upper;
   std::vector<Piece> pieces;
@@ -90,7 +90,8 @@ RootOutcome outermost_root(NodeProblem& prob, ThreeRowSimplex& lp, NodeProblem::
     RootSearch s = search;
     s.clamp_to_bracket = true;
     const double span = pc.hi - pc.lo;
-    const double guess = upper ? pc.lo + kGuessShare * span : pc.hi - kGuessShare * span;
+    double guess = upper ? pc.lo + kGuessShare * span : pc.hi - kGuessShare * span;
+    if (hint > pc.lo && hint < pc.hi) guess = hint;  // false for NaN
     return find_monotone_root(eval, upper ? RootEnd::Upper : RootEnd::Lower, pc.lo, pc.hi, upper, !upper, guess, s,
                               evals);
   }

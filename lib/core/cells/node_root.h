@@ -4,6 +4,7 @@
 
 #include "cells/node_problem.h"
 
+#include <limits>
 #include <vector>
 
 namespace pullbounds::solve::cells_detail {
@@ -49,8 +50,11 @@ AffineBound affine_majorant(double ra, double rb, const std::vector<double>& y, 
 // end; see the header). No sign change in the range: the relaxed problem
 // is infeasible on all of it, and the inner end (lo for Upper, hi for Lower)
 // is returned, which is then a valid bound.
+// `hint` (scaled omega; NaN: none): where the root is expected. Newton starts
+// there when it lies inside the piece holding the root, else just inside the
+// piece's inner end; where it starts decides only the cost (monotone_root.h).
 RootOutcome outermost_root(NodeProblem& prob, ThreeRowSimplex& lp, NodeProblem::Side side,
                            const std::vector<Piece>& all, double lo, double hi, const RootSearch& search,
-                           int& evals);
+                           int& evals, double hint = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace pullbounds::solve::cells_detail
