@@ -13,7 +13,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit $(BIN)/pullbounds-verif
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build test verify tables bench nightly report plots experiment sanitize cluster-test docs clean
+.PHONY: all deps configure build stages test verify tables bench nightly report plots experiment sanitize cluster-test docs clean
 
 all: build
 
@@ -26,6 +26,11 @@ configure: deps
 
 build: configure
 	@cmake --build $(BUILD) -j$(JOBS)
+
+# Only the stage binaries (what `make tables` and `make nightly` run): a fresh
+# clone's tables do not wait for the tests, the benches and the Python module.
+stages: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target pullbounds-discretize pullbounds-sweep pullbounds-fit pullbounds-verify pullbounds-diff
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
@@ -40,7 +45,7 @@ verify: build
 
 # `make tables` rebuilds a table only when its config, its data or a stage
 # binary is newer than it (a fresh clone rebuilds both: checkout times).
-tables: build
+tables: stages
 	@$(MAKE) --no-print-directory $(TABLES)
 
 tables/mit.h5: configs/data/butter_outline.csv
@@ -56,7 +61,7 @@ tables/%.h5: configs/%.yaml $(STAGES)
 # diff's valid negative answer); any other non-zero exit: the job CRASHED
 # (a stage failed or a table could not be read).
 NIGHTLY_TOL ?= 1e-9
-nightly: build
+nightly: stages
 	@rm -rf $(BUILD)/nightly && mkdir -p $(BUILD)/nightly
 	$(BIN)/pullbounds-sweep configs/mit.yaml -o $(BUILD)/nightly/mit.sweep.h5
 	$(BIN)/pullbounds-fit configs/mit.yaml $(BUILD)/nightly/mit.sweep.h5 -o $(BUILD)/nightly/mit.h5
