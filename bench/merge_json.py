@@ -27,6 +27,8 @@ FIGURES = {
     "online_curve_ms_exact": ("ms", "a 201-rho online curve, exact"),
     "online_curve_ms_fraction": ("ms", "a 201-rho online curve, fraction 0.5"),
     "outer_over_inner_sweep": ("x", "outer-cell sweep time / inner sweep time, one acrylic contact"),
+    "inner_cells_seconds": ("s", "that inner sweep: point solves and certified cells, exact + fraction 0.25, 1 thread"),
+    "outer_cells_seconds": ("s", "that outer-cell sweep, exact + fraction 0.25, 1 thread"),
     "propagate_100_us": ("us", "certified propagation along a 100-segment path, median of 160 paths"),
     "propagate_100_us_max": ("us", "the same, slowest path"),
     "propagate_fits_100_us": ("us", "propagation of the fits (Dormand-Prince), median"),

@@ -19,7 +19,9 @@
 // tolerance sweep::kTableOuterTolerance) against the inner sweep of the
 // same curves (point solves plus certified cells on that grid), acrylic plate
 // (75 x 50 mm, 2 mm grid), contact at the top edge's inset midpoint, exact and
-// fraction 0.25, one thread, measured in this run.
+// fraction 0.25, one thread, measured in this run; inner_cells_seconds and
+// outer_cells_seconds are its two terms (the ratio alone falls when the
+// inner cells get slower).
 // `pullbounds-bench --quick` skips the certified MIT sweep (minutes).
 #include "config/config.h"
 #include "pullbounds/fourier.h"
@@ -275,9 +277,11 @@ int main(int argc, char** argv) {
       "{\"speedup_n600\": %.1f, \"speedup_n2500\": %.1f, \"speedup_fraction_n600\": %.1f, "
       "\"fraction_over_exact\": %.2f, \"growth_4n\": %.2f, \"mit_sweep_seconds\": %.2f, \"evals_per_bound\": %.2f, "
       "\"mit_certified_sweep_seconds\": %.2f, \"fourier_eval_ns\": %.1f, \"online_curve_ms_exact\": %.1f, "
-      "\"online_curve_ms_fraction\": %.1f, \"outer_over_inner_sweep\": %.2f}\n",
+      "\"online_curve_ms_fraction\": %.1f, \"outer_over_inner_sweep\": %.2f, \"inner_cells_seconds\": %.2f, "
+      "\"outer_cells_seconds\": %.2f}\n",
       rows[0].ref / rows[0].fast, rows[1].ref / rows[1].fast, rows[2].ref / rows[2].fast, rows[2].fast / rows[0].fast,
-      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval, online_ms[0], online_ms[1], outer_ratio);
+      fast_4n / fast_n, mit_seconds, per_end, certified_seconds, ns_per_eval, online_ms[0], online_ms[1], outer_ratio,
+      inner_curve_s, outer_curve_s);
   return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pullbounds-bench: error: %s\n", e.what());
