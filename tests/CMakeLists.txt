@@ -159,5 +159,9 @@ if(PULLBOUNDS_BUILD_PYTHON)
   add_test(NAME python_package
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_package_test.py ${PROJECT_BINARY_DIR}
                    ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/python_package_test)
-  set_tests_properties(python_package PROPERTIES TIMEOUT 900)
+  # Alone: its pip install runs `cmake --build` on this build tree, which
+  # relinks libpullbounds_runtime when the commit changed since the build (the
+  # library embeds it), and a test loading the library meanwhile failed with
+  # "file too short".
+  set_tests_properties(python_package PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
