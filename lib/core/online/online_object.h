@@ -62,7 +62,9 @@ struct CurveOptions {
   int threads = 0;            // 0: all cores
   double tolerance = 1e-10;   // rad/m, per bound end (the returned interval is wider by at most this)
   // Also certify every interval between consecutive rho (docs/theory.md §9): needs rho
-  // strictly increasing with steps < pi/2. Costs ~10-50x the point solves.
+  // strictly increasing with steps < pi/2. Costs ~10-50x the point solves. The
+  // cells' roots are solved to max(tolerance, cells::kCellRootTolerance = 1e-6
+  // rad/m), on their outer side.
   bool certify = false;
 };
 
