@@ -325,16 +325,21 @@ std::vector<mechanics::BoundClass> read_classes(Ctx& c, const Node& classes) {
   return out;
 }
 
+// A named choice (`node` at `key_path`) through its parser: the parser's
+// std::invalid_argument becomes the reader's error at that key.
+template <class Parse>
+auto parse_choice(const Ctx& c, const Node& node, const std::string& key_path, Parse parse) {
+  try {
+    return parse(c.r.string(node, key_path));
+  } catch (const std::invalid_argument& e) {
+    c.r.fail(node, key_path, e.what());
+  }
+}
+
 // `solver:` (method, tolerance), validated as FastOptions validates them.
 void read_solver(Ctx& c, const Node& s, SolverOptions& solver) {
   c.r.check_keys(s, "solver", {"method", "tolerance"});
-  if (s["method"]) {
-    try {
-      solver.method = solve::parse_solver_method(c.r.string(s["method"], "solver.method"));
-    } catch (const std::invalid_argument& e) {
-      c.r.fail(s["method"], "solver.method", e.what());
-    }
-  }
+  if (s["method"]) solver.method = parse_choice(c, s["method"], "solver.method", solve::parse_solver_method);
   if (s["tolerance"]) solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
   solve::FastOptions fast;
   fast.tolerance = solver.tolerance;
@@ -345,20 +350,8 @@ void read_solver(Ctx& c, const Node& s, SolverOptions& solver) {
 void read_fit(Ctx& c, const Node& f, FitOptions& opt) {
   c.r.check_keys(f, "fit",
                  {"method", "tolerance", "min_order", "max_order", "check_factor", "equilibrium_weight", "dominate"});
-  if (f["method"]) {
-    try {
-      opt.method = parse_fit_method(c.r.string(f["method"], "fit.method"));
-    } catch (const std::invalid_argument& e) {
-      c.r.fail(f["method"], "fit.method", e.what());
-    }
-  }
-  if (f["dominate"]) {
-    try {
-      opt.dominate = fit::parse_dominates(c.r.string(f["dominate"], "fit.dominate"));
-    } catch (const std::invalid_argument& e) {
-      c.r.fail(f["dominate"], "fit.dominate", e.what());
-    }
-  }
+  if (f["method"]) opt.method = parse_choice(c, f["method"], "fit.method", parse_fit_method);
+  if (f["dominate"]) opt.dominate = parse_choice(c, f["dominate"], "fit.dominate", fit::parse_dominates);
   if (f["tolerance"]) opt.tolerance = c.r.positive(f["tolerance"], "fit.tolerance");
   if (f["min_order"]) opt.min_order = static_cast<int>(c.r.integer(f["min_order"], "fit.min_order", 0, 200));
   if (f["max_order"]) opt.max_order = static_cast<int>(c.r.integer(f["max_order"], "fit.max_order", 0, 200));
