@@ -37,6 +37,17 @@ namespace {
 
 using namespace pullbounds::testing::smoke_fixtures;
 
+// Table::open must refuse `path` (`what`: the edit, for the message) with an
+// error that contains `expected`.
+void expect_refused(const fs::path& path, const std::string& expected, const std::string& what) {
+  try {
+    Table::open(path.string());
+    ADD_FAILURE() << what << " accepted";
+  } catch (const TableError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
 // Re-signs a table after a deliberate edit, so that a test reaches the checks behind the digest.
 void resign(const std::filesystem::path& path) { h5::write_content_digest(path.string()); }
 
@@ -98,33 +109,16 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
   const fs::path cut = tmp("truncated.h5");
   const std::string all = bytes(p);
   std::ofstream(cut, std::ios::binary) << all.substr(0, all.size() / 2);
-  try {
-    Table::open(cut.string());
-    FAIL() << "truncated table accepted";
-  } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
-  }
+  expect_refused(cut, cut.string(), "truncated table");
   // A NaN in one dataset, and an unknown schema major.
   const fs::path bad = tmp("nan.h5");
   fs::copy_file(p, bad, fs::copy_options::overwrite_existing);
   edit_doubles(bad, "/objects/square/contact_001/exact/omega_hi", [](std::vector<double>& v) { v[3] = NAN; });
   // The digest sees the edit first, naming the file.
-  try {
-    Table::open(bad.string());
-    FAIL() << "NaN accepted";
-  } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find(bad.string() + ": content digest mismatch"), std::string::npos) << e.what();
-  }
+  expect_refused(bad, bad.string() + ": content digest mismatch", "NaN");
   // Re-signed (as a deliberate editor would): the finite-number check names the dataset.
   resign(bad);
-  try {
-    Table::open(bad.string());
-    FAIL() << "NaN accepted";
-  } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find("/objects/square/contact_001/exact/omega_hi: element 3 is not finite"),
-              std::string::npos)
-        << e.what();
-  }
+  expect_refused(bad, "/objects/square/contact_001/exact/omega_hi: element 3 is not finite", "NaN");
   const fs::path v2 = tmp("v2.h5");
   fs::copy_file(p, v2, fs::copy_options::overwrite_existing);
   {
@@ -135,12 +129,7 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
     H5Fclose(h);
   }
   resign(v2);
-  try {
-    Table::open(v2.string());
-    FAIL() << "schema 2 accepted";
-  } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find("schema_major = 3"), std::string::npos) << e.what();
-  }
+  expect_refused(v2, "schema_major = 3", "schema_major 3");
 }
 
 // fit.dominate = outer (docs/theory.md §10): the sweep adds outer cells of the
@@ -215,12 +204,7 @@ objects:
   edit_doubles(lifted, "/objects/plate/contact_000/exact/outer_upper",
                [](std::vector<double>& v) { v[2 * (v.size() / 4)] += 5.0; });  // k0 of a middle cell, +5 rad/m
   resign(lifted);
-  try {
-    Table::open(lifted.string());
-    FAIL() << "a lifted outer cell was accepted";
-  } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find("safe side of its outer cells"), std::string::npos) << e.what();
-  }
+  expect_refused(lifted, "safe side of its outer cells", "a lifted outer cell");
   EXPECT_NE(std::system((py + lifted.string() + " --eval plate 0 exact 0.5 > /dev/null 2>&1").c_str()), 0);
   // The required attribute deleted, re-signed.
   const fs::path bare = tmp("outer_bare.h5");
@@ -231,12 +215,7 @@ objects:
     H5Fclose(f);
   }
   resign(bare);
-  try {
-    Table::open(bare.string());
-    FAIL() << "a table without @dominates was accepted";
-  } catch (const TableError& e) {
-    EXPECT_NE(std::string(e.what()).find("@dominates: required attribute is missing"), std::string::npos) << e.what();
-  }
+  expect_refused(bare, "@dominates: required attribute is missing", "a table without @dominates");
   EXPECT_NE(std::system((py + bare.string() + " --eval plate 0 exact 0.5 > /dev/null 2>&1").c_str()), 0);
 }
 
