@@ -590,8 +590,9 @@ class Certifier {
       // there, the lifts of the passes below need only hold up to the guess
       // (the chain of docs/theory.md §9: beyond it the wide pass's relaxation
       // is negative), which saves the widest of them.
-      const double guess = kExcessGuess * last_excess_[side] * L;
-      if (guess > 0.0 && std::isfinite(guess)) {
+      const double guess = kExcessGuess * last_excess_[side] * L;  // scaled; 0 before the first node
+      const bool guessed = guess > 0.0 && std::isfinite(guess);
+      if (guessed) {
         const double from = upper ? pt_hi + guess : Lo, to = upper ? U : pt_lo - guess;
         double root = 0.0;
         if (to > from) {
@@ -603,7 +604,7 @@ class Certifier {
         }
       }
       // Newton starts where the last node's excess puts the root.
-      const double hint = guess > 0.0 && std::isfinite(guess) ? (upper ? pt_hi : pt_lo) + (upper ? 1.0 : -1.0) * guess / kExcessGuess : kNaN;
+      const double hint = !guessed ? kNaN : upper ? pt_hi + guess / kExcessGuess : pt_lo - guess / kExcessGuess;
       for (int p = 0; p < kLiftPasses; ++p) {
         const double from = upper ? pt_hi : Lo, to = upper ? U : pt_lo;
         if (!(to > from)) break;

@@ -32,6 +32,8 @@ void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const
   const double down = 1.0 - 4.0 * std::numeric_limits<double>::epsilon();
   const double w2 = seg.width * seg.width;
   const double pos0 = seg.pos0, pos1 = seg.pos1, neg0 = seg.neg0, neg1 = seg.neg1;
+  // Locals, not seg's members: the outputs are written through pointers that
+  // could alias seg, which would keep the loop from vectorising (20% slower).
   const double pos_on = seg.has_pos ? 1.0 : 0.0, neg_on = seg.has_neg ? 1.0 : 0.0;
   for (int i = 0; i < n; ++i) {
     const double dy = std::max(std::max(ylo[i], -yhi[i]), 0.0);
