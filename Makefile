@@ -122,6 +122,9 @@ plots: report
 # (fit.dominate: outer); the same trials are run on a table built here with
 # fits that dominate the inner cells only (build/tables/acrylic_inner.h5,
 # ~45 s), and both final widths are printed (reports/inner_cells/).
+# The main run is also closed loop (an observation every 10 segments, error
+# <= 0.5 deg: pulling.json's closed_loop block); reports/tolerance/ repeats the
+# trials with plans that must prove |theta - goal| <= 1 deg.
 EXPERIMENT_TRIALS ?= 80
 ACRYLIC_INNER := $(BUILD)/tables/acrylic_inner.h5
 $(BUILD)/configs/acrylic_inner.yaml: configs/acrylic.yaml
@@ -134,13 +137,17 @@ $(ACRYLIC_INNER): $(BUILD)/configs/acrylic_inner.yaml $(STAGES)
 experiment: build
 	@$(MAKE) --no-print-directory $(ACRYLIC_INNER)
 	$(BIN)/pullbounds-experiment --table tables/acrylic.h5 --class fraction:0.25 --trials $(EXPERIMENT_TRIALS) \
-	  --seed 2017 --workspace 0.91,0.61 --out-dir $(REPORTS)
+	  --seed 2017 --workspace 0.91,0.61 --feedback-every 10 --sensor-noise-deg 0.5 --out-dir $(REPORTS)
+	$(BIN)/pullbounds-experiment --table tables/acrylic.h5 --class fraction:0.25 --trials $(EXPERIMENT_TRIALS) \
+	  --seed 2017 --workspace 0.91,0.61 --goal-tolerance-deg 1 --out-dir $(REPORTS)/tolerance
 	$(BIN)/pullbounds-experiment --table $(ACRYLIC_INNER) --class fraction:0.25 --trials $(EXPERIMENT_TRIALS) \
 	  --seed 2017 --workspace 0.91,0.61 --out-dir $(REPORTS)/inner_cells
 	$(PYTHON) tools/plot_pulling.py --table tables/acrylic.h5 --dir $(REPORTS) -o $(REPORTS)/pulling_trial.png
 	@$(PYTHON) -c 'import json; \
 	  o, i = (json.load(open(p))["final_width_deg"] for p in ("$(REPORTS)/pulling.json", "$(REPORTS)/inner_cells/pulling.json")); \
-	  print("final guaranteed width, deg (mean / max): outer-dominated table %.2f / %.2f, inner-only %.2f / %.2f" % (o["mean"], o["max"], i["mean"], i["max"]))'
+	  print("final guaranteed width, deg (mean / max): outer-dominated table %.2f / %.2f, inner-only %.2f / %.2f" % (o["mean"], o["max"], i["mean"], i["max"])); \
+	  c = json.load(open("$(REPORTS)/pulling.json"))["closed_loop"]; t = json.load(open("$(REPORTS)/tolerance/pulling.json")); \
+	  print("closed loop (K = 10, S = 0.5 deg): final width %.2f deg mean; goal tolerance 1 deg proven on %d of %d trials" % (c["final_width_deg_mean"], t["goal_tolerance"]["within"], t["trials"]))'
 
 # Each harness prints its table and a JSON line; the last line of `make bench`
 # is all of them joined (one run, so ratios compare like with like).

@@ -86,7 +86,12 @@ std::string to_json(const Plan& plan, const std::string& object, const std::stri
         .point("theta_interval", fin.lower, fin.upper)
         .point("psi_interval", fin.lower - beta, fin.upper - beta)
         .number("final_width_deg", fin.width() * 180.0 / kPi)
-        .point("final_contact", b->guarantee.nodes.back().x, b->guarantee.nodes.back().y);
+        .point("final_contact", b->guarantee.nodes.back().x, b->guarantee.nodes.back().y)
+        .number("goal_deviation_deg", b->goal_deviation * 180.0 / kPi)
+        .number("approach_length_m", b->approach_length)
+        .number("position_error_mm", b->position_error * 1000.0)
+        .string("clearance", b->clearance.message());
+    if (plan.status != PlanStatus::Planned) js.string("message", plan.message);
   } else {
     js.string("message", plan.message);
   }

@@ -2,7 +2,9 @@
 // (a stable interface: flags, JSON keys, CSV columns). Prints one JSON line; writes the plan as CSV.
 #include "cli.h"
 #include "json_output.h"
+#include "config/scene_yaml.h"
 #include "io/atomic_output.h"
+#include "pullbounds/angles.h"
 #include "pullbounds/planner.h"
 
 #include <cmath>
@@ -17,7 +19,8 @@ const char* kUsage =
     "usage: pullbounds-plan --table T.h5 --start x,y,psi --goal x,y,psi [--workspace W,H]\n"
     "                       [--class C] [--object NAME] [--contact K] [--steps N]\n"
     "                       [--d-max M] [--weights KX,KY,KU,KL] [--delta DX,DY,DU,DL]\n"
-    "                       [--lambda L] [--radii R1,R2,...] [-o PLAN.csv]\n"
+    "                       [--lambda L] [--radii R1,R2,...] [--obstacles SCENE.yaml]\n"
+    "                       [--finger-radius R] [--goal-tolerance-deg T] [-o PLAN.csv]\n"
     "  Poses are object poses: body-frame origin (m) and body rotation psi (rad). The workspace\n"
     "  is the rectangle [0, W] x [0, H] (m). Plans every contact (or only K), keeps the lowest-cost\n"
     "  plan whose contact path stays inside the workspace, and prints one JSON line: status,\n"
@@ -33,7 +36,15 @@ const char* kUsage =
     "  [-1000, 1000] rad, W, H in (0, 1e4] m; the planner's own rules (PlannerOptions::validate,\n"
     "  reported with the flag): N 1..100000, M in [1e-6, 1] m, weights and lambda in [0, 1e9],\n"
     "  deltas in [1e-9, 1e3], 1..16 radii in [1e-4, 100] m.\n"
-    "  Exit 0: planned; 3: no plan inside the workspace (a result); 1: bad input; 2: usage.";
+    "  --obstacles: a scene file (configs/scenes/README.md: obstacles, optional finger_radius and\n"
+    "  workspace; the flags win): a plan is kept only if every segment is proven clear of every\n"
+    "  obstacle for every motion its bounds allow (pullbounds/swept_footprint.h) and it reaches the\n"
+    "  goal's contact position within 5 mm. --finger-radius R in [0, 1] m (default 0).\n"
+    "  --goal-tolerance-deg T in (0, 180]: the plan must prove |theta - goal| <= T at the end,\n"
+    "  pulling a straight approach into the goal where needed (JSON: goal_deviation_deg).\n"
+    "  Exit 0: planned; 3: a result without a plan: status no_plan_inside_workspace,\n"
+    "  no_collision_free_plan or cannot_guarantee (then with the best plan found); 1: bad input;\n"
+    "  2: usage.";
 
 }  // namespace
 
@@ -42,7 +53,8 @@ int main(int argc, char** argv) {
   return cli::run("pullbounds-plan", kUsage, argc, argv, [&] {
     cli::Args args(argc, argv,
                    {"--table", "--start", "--goal", "--workspace", "--class", "--object", "--contact", "--steps",
-                    "--d-max", "--weights", "--delta", "--lambda", "--radii", "-o", "--output"},
+                    "--d-max", "--weights", "--delta", "--lambda", "--radii", "-o", "--output", "--obstacles",
+                    "--finger-radius", "--goal-tolerance-deg"},
                    {});
     if (!args.positionals().empty()) throw cli::UsageError("unexpected argument " + args.positionals()[0]);
     const Table table = Table::open(args.require("--table"));
@@ -57,7 +69,10 @@ int main(int argc, char** argv) {
     const auto g = cli::parse_numbers(args.require("--goal"), 3, "--goal x,y,psi", -1e4, 1e4, "m, m, rad");
     if (!(std::abs(s[2]) <= 1000.0 && std::abs(g[2]) <= 1000.0))
       throw cli::UsageError("--start/--goal psi must be in [-1000, 1000] rad");
-    std::optional<Workspace> ws;
+    Scene scene;
+    if (auto f = args.get("--obstacles")) scene = config::load_scene(*f);
+    if (args.get("--finger-radius")) scene.finger_radius = args.number("--finger-radius", 0.0, 1.0, "m", 0.0);
+    std::optional<Workspace> ws = scene.workspace;
     if (auto w = args.get("--workspace")) {
       const auto wh = cli::parse_numbers(*w, 2, "--workspace W,H", 0.0, 1e4, "m");
       if (!(wh[0] > 0 && wh[1] > 0)) throw cli::UsageError("--workspace W,H must be positive (metres)");
@@ -80,6 +95,8 @@ int main(int argc, char** argv) {
       opt.cost.delta = Eigen::Vector4d(d[0], d[1], d[2], d[3]);
     }
     opt.cost.lambda = args.number("--lambda", -kAny, kAny, "1/m^2", opt.cost.lambda);
+    if (args.get("--goal-tolerance-deg"))
+      opt.goal_tolerance = args.number("--goal-tolerance-deg", 1e-9, 180.0, "deg", 0.0) * kPi / 180.0;
     if (auto r = args.get("--radii")) {
       opt.turning_radii.clear();
       std::stringstream rs(*r);
@@ -104,7 +121,8 @@ int main(int argc, char** argv) {
         throw EmptyClassError("class '" + cls + "' is empty at contact " + *k);
       opt.contacts = {static_cast<size_t>(kk)};
     }
-    const Plan plan = planner.plan(start, goal, ws, opt);
+    scene.workspace = ws;
+    const Plan plan = planner.plan(start, goal, scene, opt);
     std::cout << cli::to_json(plan, object, class_key_of(cls), goal) << "\n";
 
     const auto out = args.get("-o") ? args.get("-o") : args.get("--output");
@@ -129,6 +147,6 @@ int main(int argc, char** argv) {
         io::write_text_atomically(*out, f.str());
       }
     }
-    return plan.status == PlanStatus::Planned ? 0 : 3;
+    return plan.status == PlanStatus::Planned ? 0 : 3;  // a CannotGuarantee plan is still written
   });
 }

@@ -76,6 +76,8 @@ pullbounds_add_test(dubins_test)
 pullbounds_add_test(box_qp_test)
 pullbounds_add_test(pull_ddp_test)
 pullbounds_add_test(planner_test)
+pullbounds_add_test(swept_footprint_test)
+pullbounds_add_test(planner_goal_test)
 pullbounds_add_test(online_object_test)
 pullbounds_add_test(pulling_experiment_test)
 

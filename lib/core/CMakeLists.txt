@@ -12,6 +12,7 @@ add_library(pullbounds_core STATIC
   simulate/pressure_distribution.cpp
   config/config.cpp
   config/yaml_reader.cpp
+  config/scene_yaml.cpp
   experiments/convergence_distance.cpp
   experiments/pulling_experiment.cpp
   experiments/table1.cpp

@@ -42,6 +42,8 @@ add_library(pullbounds_runtime SHARED
   src/dubins.cpp
   src/pull_ddp.cpp
   src/planner.cpp
+  src/scene.cpp
+  src/swept_footprint.cpp
 )
 add_library(pullbounds::runtime ALIAS pullbounds_runtime)
 add_dependencies(pullbounds_runtime pullbounds_git_commit)

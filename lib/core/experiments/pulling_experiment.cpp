@@ -23,6 +23,9 @@ void PullingExperimentOptions::validate() const {
   if (!(min_distance < std::hypot(workspace.width - 2 * margin, workspace.height - 2 * margin)))
     fail("min_distance does not fit inside the workspace");
   if (!(violation_tolerance > 0.0 && simulation_tolerance > 0.0)) fail("tolerances must be > 0");
+  if (!(feedback_every >= 0 && feedback_every <= 100000)) fail("feedback_every must be in 0..100000 (0: open loop)");
+  if (!(sensor_noise >= 0.0 && sensor_noise <= kPi / 2)) fail("sensor_noise must be in [0, pi/2] rad");
+  if (feedback_every > 0 && !(sensor_noise >= 0.0)) fail("closed loop needs a sensor noise bound");
 }
 
 namespace {
@@ -53,6 +56,99 @@ std::string num(double v) {
 
 double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
+// The closed loop of PullingExperimentOptions::feedback_every: execute K
+// segments of the plan in force, observe, intersect, replan the remaining
+// steps from the observed interval (same contact). The true motion is one
+// distribution throughout, simulated segment by segment from the true state.
+ClosedLoopRecord run_closed_loop(const PullPlanner& planner, const ContactPlan& first, const ObjectPose& start,
+                                 const ObjectPose& goal, const Workspace& ws, const simulate::TrueMotion& motion,
+                                 const PullingExperimentOptions& o, geometry::Random& noise) {
+  ClosedLoopRecord rec;
+  const size_t k = static_cast<size_t>(first.contact);
+  const size_t total = first.segments.size();
+  (void)start;
+  const int K = o.feedback_every;
+  ContactPlan plan = first;
+  size_t at = 0;  // index into plan.segments
+  ContactPoint contact = planner.contact_position(k, start);
+  double theta = first.theta_start;
+  OrientationInterval bounds{theta, theta};
+  Scene scene;
+  scene.workspace = ws;
+  // Replans until the plan in force has at most K segments left, then runs
+  // it out; at most `cap` replans (each covers >= 1 segment of the plan).
+  const int cap = static_cast<int>(2 * total / static_cast<size_t>(K) + 2);
+  for (;;) {
+    const size_t left = plan.segments.size() - at;
+    const bool last = left <= static_cast<size_t>(K) || rec.replans >= cap;
+    const size_t n = last ? left : static_cast<size_t>(K);
+    const std::vector<Segment> chunk(plan.segments.begin() + static_cast<long>(at),
+                                     plan.segments.begin() + static_cast<long>(at + n));
+    const auto truth = motion.simulate(contact, theta, chunk, o.simulation_tolerance);
+    for (size_t i = 1; i < truth.size(); ++i) {
+      const auto& g = plan.guarantee.nodes[at + i].bounds;
+      if (truth[i].theta < g.lower - o.violation_tolerance || truth[i].theta > g.upper + o.violation_tolerance)
+        ++rec.violations;
+    }
+    contact = {truth.back().x, truth.back().y};
+    theta = truth.back().theta;
+    bounds = plan.guarantee.nodes[at + n].bounds;
+    at += n;
+    if (last) break;
+    // Observe: |error| <= S, so theta is in [obs - S, obs + S] and in the prediction.
+    const double observed = theta + noise.uniform(-o.sensor_noise, o.sensor_noise);
+    const OrientationInterval seen{std::max(bounds.lower, observed - o.sensor_noise),
+                                   std::min(bounds.upper, observed + o.sensor_noise)};
+    if (!(seen.lower <= seen.upper)) {  // only if a bound was violated
+      ++rec.violations;
+      continue;
+    }
+    bounds = seen;
+    // The remaining optimised steps (the approach, if any, is planned anew).
+    const size_t tail = plan.approach_length > 0
+                            ? static_cast<size_t>(std::ceil(plan.approach_length / o.planner.ddp.d_max - 1e-9))
+                            : 0;
+    const size_t ddp_left = plan.segments.size() - std::min(plan.segments.size(), at + tail);
+    // The same approach (or none) as the plan in force, so that the steps
+    // left still reach the goal; L = 0 is tried first, as always.
+    PlannerOptions po = o.planner;
+    po.steps = static_cast<int>(std::max<size_t>(1, ddp_left));
+    po.approach_lengths.clear();
+    if (plan.approach_length > 0) po.approach_lengths.push_back(plan.approach_length);
+    const double mid = 0.5 * (bounds.lower + bounds.upper);
+    const ObjectPose here = planner.object_pose(k, contact, mid);
+    ContactPlan fresh = planner.plan_contact(k, here, goal, scene, po, bounds);
+    // Or keep the plan in force: its rest, propagated from the observed
+    // interval (a sub-interval of the prediction, so never wider than before).
+    ContactPlan keep;
+    keep.segments.assign(plan.segments.begin() + static_cast<long>(at), plan.segments.end());
+    keep.guarantee = planner.propagator(k)->propagate(contact, bounds, keep.segments, o.planner.propagation);
+    keep.approach_length = plan.approach_length;
+    double length = 0;
+    for (const Segment& sg : keep.segments) length += sg.length;
+    PullState xg;
+    const ContactPoint gc = planner.contact_position(k, goal);
+    xg << keep.guarantee.nodes.back().x, keep.guarantee.nodes.back().y, keep.guarantee.final_bounds().upper,
+        keep.guarantee.final_bounds().lower, length;
+    const Eigen::Vector4d target(gc.x, gc.y, fresh.theta_target, fresh.theta_target);
+    keep.guaranteed_cost = pull_final_cost(xg, target, o.planner.cost);
+    ++rec.replans;
+    if (fresh.guaranteed_cost < keep.guaranteed_cost) {
+      plan = std::move(fresh);
+      ++rec.adopted;
+    } else {
+      plan = std::move(keep);
+    }
+    at = 0;
+  }
+  rec.executed = true;
+  const ObjectPose final_pose = planner.object_pose(k, contact, theta);
+  rec.position_error_mm = 1000.0 * std::hypot(final_pose.x - goal.x, final_pose.y - goal.y);
+  rec.orientation_error_deg = std::abs(wrap(final_pose.psi - goal.psi)) * 180.0 / kPi;
+  rec.final_width_deg = bounds.width() * 180.0 / kPi;
+  return rec;
+}
+
 }  // namespace
 
 PullingExperimentResult run_pulling_experiment(const Table& table, const PullingExperimentOptions& o,
@@ -68,6 +164,7 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
   std::vector<geometry::Vec2> support;
   for (const auto& p : planner.object().support) support.emplace_back(p.x, p.y);
   geometry::Random rng(o.seed);
+  geometry::Random noise(o.seed ^ 0x5e5e5e5eULL);  // the sensor's, apart from the trials' draws
   const Workspace& ws = o.workspace;
   for (int t = 0; t < o.trials; ++t) {
     TrialRecord rec;
@@ -113,6 +210,10 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
       rec.position_error_mm = 1000.0 * std::hypot(rec.final_pose.x - rec.goal.x, rec.final_pose.y - rec.goal.y);
       rec.orientation_error_deg = std::abs(wrap(rec.final_pose.psi - rec.goal.psi)) * 180.0 / kPi;
       rec.final_width_deg = b->guarantee.final_bounds().width() * 180.0 / kPi;
+      rec.meets_tolerance = b->meets_tolerance;
+      rec.goal_deviation_deg = b->goal_deviation * 180.0 / kPi;
+      if (plan.status == PlanStatus::Planned) ++res.within_tolerance;
+      if (o.feedback_every > 0) rec.closed_loop = run_closed_loop(planner, *b, rec.start, rec.goal, ws, motion, o, noise);
     }
     res.trials.push_back(rec);
     if (progress) progress(t + 1, o.trials);
@@ -141,7 +242,38 @@ std::string pulling_json(const PullingExperimentResult& r) {
      << "},\n  \"orientation_error_deg\": {\"mean\": " << num(O.mean) << ", \"std\": " << num(O.std)
      << "},\n  \"final_width_deg\": {\"mean\": " << num(W.mean) << ", \"max\": " << num(W.max)
      << "},\n  \"bound_violations\": " << r.violations << ",\n  \"nodes_checked\": " << r.nodes_checked
-     << ",\n  \"plan_ms\": {\"median\": " << num(T.median) << ", \"max\": " << num(T.max) << "},\n  \"figure_trial\": ";
+     << ",\n  \"plan_ms\": {\"median\": " << num(T.median) << ", \"max\": " << num(T.max) << "},\n";
+  if (r.options.planner.goal_tolerance > 0) {
+    std::vector<double> dev;
+    for (const auto& t : r.trials)
+      if (t.contact >= 0) dev.push_back(t.goal_deviation_deg);
+    const Stats D = stats(dev);
+    js << "  \"goal_tolerance\": {\"tolerance_deg\": " << num(r.options.planner.goal_tolerance * 180.0 / kPi)
+       << ", \"within\": " << r.within_tolerance << ", \"deviation_deg\": {\"mean\": " << num(D.mean)
+       << ", \"max\": " << num(D.max) << "}},\n";
+  }
+  if (r.options.feedback_every > 0) {
+    std::vector<double> cw, ce, cp;
+    int replans = 0, adopted = 0, cviol = 0, runs = 0;
+    for (const auto& t : r.trials)
+      if (t.closed_loop.executed) {
+        ++runs;
+        cw.push_back(t.closed_loop.final_width_deg);
+        ce.push_back(t.closed_loop.orientation_error_deg);
+        cp.push_back(t.closed_loop.position_error_mm);
+        replans += t.closed_loop.replans;
+        adopted += t.closed_loop.adopted;
+        cviol += t.closed_loop.violations;
+      }
+    const Stats W2 = stats(cw), E2 = stats(ce), P2 = stats(cp);
+    js << "  \"closed_loop\": {\"feedback_every\": " << r.options.feedback_every
+       << ", \"sensor_noise_deg\": " << num(r.options.sensor_noise * 180.0 / kPi) << ", \"executed\": " << runs
+       << ", \"final_width_deg_mean\": " << num(W2.mean) << ", \"final_width_deg_max\": " << num(W2.max)
+       << ", \"orientation_error_deg_mean\": " << num(E2.mean) << ", \"position_error_mm_mean\": " << num(P2.mean)
+       << ", \"replans\": " << replans << ", \"replans_adopted\": " << adopted << ", \"bound_violations\": " << cviol
+       << "},\n";
+  }
+  js << "  \"figure_trial\": ";
   if (fig)
     js << "{\"trial\": " << fig->trial << ", \"contact\": " << fig->contact << ", \"start\": [" << num(fig->start.x)
        << ", " << num(fig->start.y) << ", " << num(fig->start.psi) << "], \"goal\": [" << num(fig->goal.x) << ", "

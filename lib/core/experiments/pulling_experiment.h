@@ -30,9 +30,25 @@ struct PullingExperimentOptions {
   int figure_trial = 0;                    // trial whose every step is recorded
   double violation_tolerance = 1e-6;       // rad, beyond the bounds counts as a violation
   double simulation_tolerance = 1e-9;      // rad per step of the true-motion integrator
-  PlannerOptions planner;
+  PlannerOptions planner;  // planner.goal_tolerance > 0: plans must prove it (PlanStatus::CannotGuarantee otherwise)
+  // Closed loop (0: off): every `feedback_every` executed segments the robot
+  // observes theta with an error of at most `sensor_noise` (rad; the
+  // simulated error is uniform in [-S, S], seeded), intersects the predicted
+  // bounds with [observed - S, observed + S] and replans the remaining steps
+  // from there with the same contact. Each trial then runs open loop (the
+  // figures above) and closed loop (ClosedLoopRecord).
+  int feedback_every = 0;
+  double sensor_noise = 0;
   // Throws std::invalid_argument naming the field and the rule.
   void validate() const;
+};
+
+struct ClosedLoopRecord {
+  bool executed = false;
+  double orientation_error_deg = 0, position_error_mm = 0, final_width_deg = 0;
+  int replans = 0;      // observations followed by a replan
+  int adopted = 0;      // replans whose plan beat the rest of the plan in force (guaranteed cost)
+  int violations = 0;  // nodes where the simulated theta left the bounds in force
 };
 
 struct TrialRecord {
@@ -43,6 +59,9 @@ struct TrialRecord {
   double guaranteed_cost = 0, plan_ms = 0, length_m = 0;
   double position_error_mm = 0, orientation_error_deg = 0, final_width_deg = 0;
   int violations = 0;  // nodes where the simulated theta left [l, u]
+  bool meets_tolerance = true;  // the plan proves the goal tolerance (always, without one)
+  double goal_deviation_deg = 0;  // the plan's guaranteed max |theta - goal| at the end
+  ClosedLoopRecord closed_loop;
 };
 
 struct FigureRow {
@@ -55,6 +74,7 @@ struct PullingExperimentResult {
   std::vector<TrialRecord> trials;
   std::vector<FigureRow> figure;  // the figure trial, if it was planned
   int planned = 0, violations = 0, nodes_checked = 0;
+  int within_tolerance = 0;  // planned trials whose plan proves the goal tolerance
 };
 
 PullingExperimentResult run_pulling_experiment(const Table& table, const PullingExperimentOptions& options,

@@ -17,13 +17,29 @@
 /// (propagation.h), not from the optimiser's first-order rollout, and plans
 /// are ranked by their guaranteed cost: the final cost with those bounds in
 /// place of the first-order ones (the two differ where |alpha'| d is large,
-/// e.g. near the unstable pose). Per contact the best plan inside the
-/// workspace is kept (else the best one, flagged); over contacts, the best
-/// plan inside the workspace; none inside is a status, not an error.
+/// e.g. near the unstable pose). Per contact the best acceptable plan is
+/// kept (else the best one, flagged); over contacts, the best acceptable
+/// plan; none is a status, not an error. Acceptable: the contact path stays
+/// inside the workspace and, with obstacles (Scene, scene.h), every segment
+/// is proven clear of them for every motion the bounds allow
+/// (swept_footprint.h).
+///
+/// Goal tolerance (PlannerOptions::goal_tolerance T > 0): the plan must prove
+/// |theta - theta_goal| <= T at the end for every admissible motion. The
+/// planner then also tries an approach: DDP to the pre-goal point a length L
+/// behind the goal along the stable heading phi_g = theta_goal + pi, then a
+/// straight pull of L along phi_g into the goal. Along that pull rho = theta -
+/// theta_goal, so both bounds flow towards theta_goal, the stable pulling
+/// equilibrium; the guarantee is the propagation's, as for every plan. The
+/// lengths of PlannerOptions::approach_lengths are tried in order after L = 0,
+/// stopping at the first that meets T; a plan that meets none answers
+/// PlanStatus::CannotGuarantee with the smallest deviation found.
 
 #include "pullbounds/dubins.h"
 #include "pullbounds/propagation.h"
 #include "pullbounds/pull_ddp.h"
+#include "pullbounds/scene.h"
+#include "pullbounds/swept_footprint.h"
 #include "pullbounds/table.h"
 
 #include <memory>
@@ -40,12 +56,6 @@ struct ObjectPose {
   double psi = 0;       ///< body rotation, rad
 };
 
-/// The robot's workspace: the rectangle [0, width] x [0, height] (m).
-struct Workspace {
-  double width = 0, height = 0;
-  bool contains(double x, double y) const { return x >= 0.0 && y >= 0.0 && x <= width && y <= height; }
-};
-
 struct PlannerOptions {
   int steps = 100;                               ///< N
   int threads = 0;                               ///< contacts planned in parallel; 0 = all cores
@@ -55,6 +65,18 @@ struct PlannerOptions {
   PullCost cost;
   DdpOptions ddp;
   PropagationOptions propagation;
+  /// rad; > 0: the plan must prove |theta - theta_goal| <= goal_tolerance at
+  /// the end (see the file comment); 0: no requirement.
+  double goal_tolerance = 0;
+  /// m; with a goal_tolerance or obstacles, a plan must also bring the
+  /// contact within this of the goal's contact position (exact: the contact
+  /// path is commanded), or it is not acceptable (a plan that stops short is
+  /// trivially clear of the obstacles).
+  double position_tolerance = 0.005;
+  /// m, tried in order after 0 when goal_tolerance > 0 (each <= 10 m).
+  std::vector<double> approach_lengths{0.02, 0.05, 0.1, 0.15, 0.25, 0.4};
+  static constexpr size_t kMaxApproachLengths = 32;
+  FootprintOptions footprint;  ///< the obstacle test's covers
   /// Every broken rule as "PlannerOptions::field = value: rule" (empty: valid);
   /// plan() and plan_contact() throw std::invalid_argument with all of them.
   std::vector<std::string> validate() const;
@@ -70,10 +92,30 @@ struct ContactPlan {
   std::vector<Segment> segments;             ///< the controls as a path
   BoundsAlongPath guarantee;                 ///< accurate propagation of the bounds
   bool inside_workspace = true;
-  double milliseconds = 0;                   ///< planning time for this contact (all radii)
+  Clearance clearance;                       ///< against the scene's obstacles (clear without obstacles)
+  double approach_length = 0;                ///< m, the final straight pull (0: none)
+  /// max(upper - theta_target, theta_target - lower) at the end, rad: the
+  /// guaranteed orientation error bound at the goal.
+  double goal_deviation = 0;
+  double position_error = 0;                 ///< m, contact's end to the goal's contact position
+  /// position_error <= position_tolerance (true without obstacles: then a
+  /// plan that stops short is still ranked by its cost).
+  bool reaches_goal = true;
+  /// goal_deviation <= goal_tolerance and position_error <= position_tolerance
+  /// (true without a goal_tolerance).
+  bool meets_tolerance = true;
+  bool acceptable() const { return inside_workspace && clearance.clear && reaches_goal; }
+  double milliseconds = 0;                   ///< planning time for this contact (all radii and lengths)
 };
 
-enum class PlanStatus { Planned, NoPlanInsideWorkspace, NoFeasibleContact };
+/// Planned: an acceptable plan (meeting the goal tolerance, if any).
+/// NoPlanInsideWorkspace: every plan leaves the workspace.
+/// NoFeasibleContact: the class is empty at every contact considered.
+/// Blocked ("no_collision_free_plan"): inside, but none proven clear of the
+///   obstacles while reaching the goal (PlannerOptions::position_tolerance).
+/// CannotGuarantee: acceptable plans, none proving the goal tolerance; the
+///   chosen one is the acceptable plan with the smallest goal_deviation.
+enum class PlanStatus { Planned, NoPlanInsideWorkspace, NoFeasibleContact, Blocked, CannotGuarantee };
 const char* to_string(PlanStatus status);
 
 struct Plan {
@@ -111,11 +153,28 @@ class PullPlanner {
                            const std::optional<Workspace>& workspace, const PlannerOptions& options = {}) const;
   Plan plan(const ObjectPose& start, const ObjectPose& goal, const std::optional<Workspace>& workspace,
             const PlannerOptions& options = {}) const;
+  /// With a scene (workspace, obstacles, finger). start_theta: the start
+  /// orientation is only known to lie in this interval (theta of `contact`,
+  /// rad; e.g. after an observation); by default it is exactly theta_of(start.psi).
+  /// Throws std::invalid_argument for an invalid scene (Scene::validate).
+  ContactPlan plan_contact(size_t contact, const ObjectPose& start, const ObjectPose& goal, const Scene& scene,
+                           const PlannerOptions& options = {},
+                           const std::optional<OrientationInterval>& start_theta = std::nullopt) const;
+  Plan plan(const ObjectPose& start, const ObjectPose& goal, const Scene& scene,
+            const PlannerOptions& options = {}) const;
+
+  /// The footprint of contact k (swept_footprint.h), for checking plans.
+  /// Throws std::invalid_argument when the entry has no outline.
+  const ObjectFootprint& footprint(size_t contact) const;
+  const BoundPropagator* propagator(size_t contact) const {
+    return propagators_.at(contact) ? &*propagators_[contact] : nullptr;
+  }
 
  private:
   std::shared_ptr<const ObjectEntry> object_;
   std::vector<std::optional<BoundPropagator>> propagators_;  ///< empty where the class is empty
   std::vector<double> cop_angle_;                            ///< body angle of contact -> CoP
+  std::vector<std::optional<ObjectFootprint>> footprints_;  ///< empty without an outline
 };
 
 /// theta + 2 pi n nearest to reference.
