@@ -13,7 +13,7 @@ STAGES  := $(BIN)/pullbounds-sweep $(BIN)/pullbounds-fit $(BIN)/pullbounds-verif
 # The reference tables shipped in tables/ (small, compressed, committed).
 TABLES  := tables/acrylic.h5 tables/mit.h5
 
-.PHONY: all deps configure build stages test verify tables bench nightly report plots experiment sanitize cluster-test docs clean
+.PHONY: all deps configure build stages test verify tables bench nightly report plots experiment experiment-clutter sanitize cluster-test docs clean
 
 all: build
 
@@ -148,6 +148,17 @@ experiment: build
 	  print("final guaranteed width, deg (mean / max): outer-dominated table %.2f / %.2f, inner-only %.2f / %.2f" % (o["mean"], o["max"], i["mean"], i["max"])); \
 	  c = json.load(open("$(REPORTS)/pulling.json"))["closed_loop"]; t = json.load(open("$(REPORTS)/tolerance/pulling.json")); \
 	  print("closed loop (K = 10, S = 0.5 deg): final width %.2f deg mean; goal tolerance 1 deg proven on %d of %d trials" % (c["final_width_deg_mean"], t["goal_tolerance"]["within"], t["trials"]))'
+
+# Pulling among obstacles (docs/planning.md): 100 seeded scenes (a wall that
+# forces a detour plus 0-5 obstacles; the acrylic plate and the MIT shapes),
+# planned by pullbounds::clutter (the direct route, else SST over the
+# certified bounds) and executed 20 times each with random and extreme
+# distributions; reports/clutter.json and reports/clutter.png.
+CLUTTER_SCENES ?= 100
+experiment-clutter: build
+	$(BIN)/pullbounds-clutter-experiment --table tables/acrylic.h5 --table tables/mit.h5 --scenes $(CLUTTER_SCENES) \
+	  --seed 2027 --executions 20 --out-dir $(REPORTS)
+	$(PYTHON) tools/plot_clutter.py $(REPORTS)/clutter_figure.json -o $(REPORTS)/clutter.png
 
 # Each harness prints its table and a JSON line; the last line of `make bench`
 # is all of them joined (one run, so ratios compare like with like).

@@ -3,6 +3,7 @@
 #include "cli.h"
 #include "json_output.h"
 #include "config/scene_yaml.h"
+#include "pullbounds/clutter_planner.h"
 #include "io/atomic_output.h"
 #include "pullbounds/angles.h"
 #include "pullbounds/planner.h"
@@ -39,7 +40,9 @@ const char* kUsage =
     "  --obstacles: a scene file (configs/scenes/README.md: obstacles, optional finger_radius and\n"
     "  workspace; the flags win): a plan is kept only if every segment is proven clear of every\n"
     "  obstacle for every motion its bounds allow (pullbounds/swept_footprint.h) and it reaches the\n"
-    "  goal's contact position within 5 mm. --finger-radius R in [0, 1] m (default 0).\n"
+    "  goal's contact position within 5 mm; where the direct route (Dubins + DDP) is blocked, OMPL's\n"
+    "  SST searches over the certified bounds (pullbounds/clutter_planner.h; JSON: method ddp, sst\n"
+    "  or sst+ddp, sst_iterations). --finger-radius R in [0, 1] m (default 0).\n"
     "  --goal-tolerance-deg T in (0, 180]: the plan must prove |theta - goal| <= T at the end,\n"
     "  pulling a straight approach into the goal where needed (JSON: goal_deviation_deg).\n"
     "  Exit 0: planned; 3: a result without a plan: status no_plan_inside_workspace,\n"
@@ -122,8 +125,33 @@ int main(int argc, char** argv) {
       opt.contacts = {static_cast<size_t>(kk)};
     }
     scene.workspace = ws;
-    const Plan plan = planner.plan(start, goal, scene, opt);
-    std::cout << cli::to_json(plan, object, class_key_of(cls), goal) << "\n";
+    Plan plan;
+    std::string method = "ddp";
+    long iterations = 0;
+    if (!scene.obstacles.empty()) {
+      // Among obstacles: the route above first, then SST (pullbounds/clutter_planner.h).
+      clutter::ClutterOptions co;
+      co.planner = opt;
+      const clutter::ClutterResult r = clutter::plan_in_clutter(planner, start, goal, scene, co);
+      plan.status = r.status;
+      plan.message = r.message;
+      plan.milliseconds = r.milliseconds;
+      if (r.has_plan) {
+        plan.candidates = {r.plan};
+        plan.chosen = 0;
+      }
+      method = r.method;
+      iterations = r.iterations;
+    } else {
+      plan = planner.plan(start, goal, scene, opt);
+    }
+    std::string line = cli::to_json(plan, object, class_key_of(cls), goal);
+    if (!scene.obstacles.empty()) {
+      line.pop_back();  // '}'
+      line += ",\"obstacles\":" + std::to_string(scene.obstacles.size()) + ",\"method\":\"" + method +
+              "\",\"sst_iterations\":" + std::to_string(iterations) + "}";
+    }
+    std::cout << line << "\n";
 
     const auto out = args.get("-o") ? args.get("-o") : args.get("--output");
     if (out) io::refuse_output_equal_to_input(*out, {args.require("--table")});

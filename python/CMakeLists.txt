@@ -21,7 +21,7 @@ if(pullbounds_stale_python)
   file(REMOVE ${pullbounds_stale_python})
 endif()
 pybind11_add_module(pullbounds_python MODULE NO_EXTRAS core_module.cpp table_bindings.cpp object_bindings.cpp)
-target_link_libraries(pullbounds_python PRIVATE pullbounds::core pullbounds::runtime)
+target_link_libraries(pullbounds_python PRIVATE pullbounds::core pullbounds::runtime pullbounds::clutter)
 # $ORIGIN first: a wheel carries libpullbounds_runtime beside the extension;
 # an installed package finds it in PREFIX/lib (four levels up).
 set_target_properties(pullbounds_python PROPERTIES

@@ -58,11 +58,16 @@ struct PlanResult {
   Array controls, predicted;
   double cost = std::nan(""), predicted_cost = std::nan(""), planning_ms = 0, theta_target = std::nan("");
   int contacts_planned = 0;
+  std::string method, clearance;  // "ddp", "sst", "sst+ddp"; the clearance verdict
+  double goal_deviation_deg = std::nan("");
+  py::list footprints;  // per segment: list of (hull (n, 2), radius)
 };
 // Plans with `planner` from start to goal (object poses) in the workspace
 // ((W, H) or None), the GIL released while it runs.
+// obstacles: None or a list of (n, 2) arrays (world, m); with any, plans
+// through pullbounds::clutter::plan_in_clutter.
 PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goal, py::object workspace,
-                    const PlannerOptions& options);
+                    const PlannerOptions& options, py::object obstacles = py::none(), double finger_radius = 0.0);
 // The planner options from Python's keyword arguments (validated by the planner).
 PlannerOptions planner_options(int steps, double d_max, std::optional<std::vector<double>> turning_radii,
                                std::optional<py::object> weights, std::optional<py::object> delta,

@@ -2,6 +2,8 @@
 #include "bindings.h"
 
 #include "pullbounds/planner.h"
+#include "pullbounds/clutter_planner.h"
+#include "pullbounds/angles.h"
 
 #include <pybind11/stl.h>
 
@@ -165,21 +167,26 @@ PlanResult plan(const Table& table, const std::string& object, py::handle start,
                 py::object workspace, std::optional<std::string> class_key, int steps, double d_max,
                 std::optional<std::vector<size_t>> contacts, std::optional<std::vector<double>> turning_radii,
                 std::optional<py::object> weights, std::optional<py::object> delta, std::optional<double> lambda,
-                int threads) {
+                int threads, py::object obstacles, double finger_radius, std::optional<double> goal_tolerance_deg) {
   PlannerOptions o = planner_options(steps, d_max, turning_radii, weights, delta, lambda, threads);
   if (contacts) o.contacts = *contacts;
+  if (goal_tolerance_deg) {
+    if (!(*goal_tolerance_deg > 0 && *goal_tolerance_deg <= 180))
+      throw py::value_error("goal_tolerance_deg must be in (0, 180] deg");
+    o.goal_tolerance = *goal_tolerance_deg * kPi / 180.0;
+  }
   // The default class is the table's first: every table has it.
   const PullPlanner planner(table, object, class_key ? *class_key : table.class_keys().at(0));
   for (size_t k : o.contacts)
     if (k >= planner.contacts() || !planner.feasible(k))
       throw py::value_error("contacts: " + std::to_string(k) + " is not a contact whose class is non-empty");
-  return run_plan(planner, start, goal, workspace, o);
+  return run_plan(planner, start, goal, workspace, o, obstacles, finger_radius);
 }
 
 }  // namespace
 
 PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goal, py::object workspace,
-                    const PlannerOptions& o) {
+                    const PlannerOptions& o, py::object obstacles, double finger_radius) {
   const auto s = numbers_of(start, 3, "start (x, y, psi)");
   const auto g = numbers_of(goal, 3, "goal (x, y, psi)");
   std::optional<Workspace> ws;
@@ -189,10 +196,43 @@ PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goa
       throw py::value_error("workspace: width and height must be in (0, 1e4] m");
     ws = Workspace{wh[0], wh[1]};
   }
+  Scene scene;
+  scene.workspace = ws;
+  scene.finger_radius = finger_radius;
+  if (!obstacles.is_none()) {
+    size_t i = 0;
+    for (py::handle h : obstacles) {
+      if (++i > Scene::kMaxObstacles) throw py::value_error("obstacles: at most 1000 polygons");
+      const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
+      if (!a || a.ndim() != 2 || a.shape(1) != 2)
+        throw py::value_error("obstacles[" + std::to_string(i - 1) + "]: an (n, 2) array of x, y (m)");
+      Polygon2 q;
+      for (py::ssize_t j = 0; j < a.shape(0) && j <= static_cast<py::ssize_t>(Scene::kMaxVertices); ++j)
+        q.push_back({a.at(j, 0), a.at(j, 1)});
+      scene.obstacles.push_back(std::move(q));
+    }
+  }
+  if (const auto broken = scene.validate(); !broken.empty()) {
+    std::string m;
+    for (const std::string& b : broken) m += (m.empty() ? "" : "; ") + b;
+    throw py::value_error(m);
+  }
   Plan p;
+  std::string method = "ddp";
   {
     py::gil_scoped_release release;
-    p = planner.plan({s[0], s[1], s[2]}, {g[0], g[1], g[2]}, ws, o);
+    if (scene.obstacles.empty()) {
+      p = planner.plan({s[0], s[1], s[2]}, {g[0], g[1], g[2]}, scene, o);
+    } else {
+      clutter::ClutterOptions co;
+      co.planner = o;
+      const clutter::ClutterResult cr = clutter::plan_in_clutter(planner, {s[0], s[1], s[2]}, {g[0], g[1], g[2]}, scene, co);
+      p.status = cr.status;
+      p.message = cr.message;
+      p.milliseconds = cr.milliseconds;
+      if (cr.has_plan) p.candidates = {cr.plan}, p.chosen = 0;
+      method = cr.method;
+    }
   }
   PlanResult r;
   r.status = to_string(p.status);
@@ -213,6 +253,23 @@ PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goa
       *c++ = u[1];
     }
     r.predicted = node_array(b->guarantee);
+    r.method = method;
+    r.clearance = b->clearance.message();
+    r.goal_deviation_deg = b->goal_deviation * 180.0 / kPi;
+    if (!planner.object().outline.empty()) {
+      std::vector<std::vector<PaddedHull>> covers;
+      check_clearance(scene, planner.footprint(static_cast<size_t>(b->contact)), b->guarantee, o.footprint, &covers);
+      for (const auto& seg : covers) {
+        py::list pieces;
+        for (const PaddedHull& h : seg) {
+          Array a({static_cast<py::ssize_t>(h.points.size()), py::ssize_t{2}});
+          double* d = a.mutable_data();
+          for (const Point2& q : h.points) *d++ = q.x, *d++ = q.y;
+          pieces.append(py::make_tuple(a, h.radius));
+        }
+        r.footprints.append(pieces);
+      }
+    }
   } else {
     r.controls = Array(std::vector<py::ssize_t>{0, 2});
     r.predicted = Array(std::vector<py::ssize_t>{0, 5});
@@ -257,7 +314,9 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
 (Dormand-Prince at tolerance, rad per step).)");
 
   py::class_<PlanResult>(m, "PlanResult", "Result of pullbounds.plan")
-      .def_readonly("status", &PlanResult::status, "'planned', 'no_plan_inside_workspace' or 'no_feasible_contact'")
+      .def_readonly("status", &PlanResult::status,
+                    "'planned', 'no_plan_inside_workspace', 'no_feasible_contact', 'no_collision_free_plan' or "
+                    "'cannot_guarantee'")
       .def_readonly("message", &PlanResult::message, "why there is no plan, '' when planned")
       .def_readonly("contact", &PlanResult::contact, "index of the chosen contact (None without a plan)")
       .def_readonly("controls", &PlanResult::controls, "(N, 2): d (m), phi (rad, world heading) per step")
@@ -270,6 +329,13 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
       .def_readonly("ddp_status", &PlanResult::ddp_status, "how the DDP solve of the chosen plan ended, e.g. 'converged'")
       .def_readonly("planning_ms", &PlanResult::planning_ms, "wall time of the whole plan, ms")
       .def_readonly("contacts_planned", &PlanResult::contacts_planned, "how many contacts were planned")
+      .def_readonly("method", &PlanResult::method, "'ddp' (direct route), 'sst' or 'sst+ddp' (among obstacles)")
+      .def_readonly("clearance", &PlanResult::clearance, "'clear', or which segment may touch which obstacle")
+      .def_readonly("goal_deviation_deg", &PlanResult::goal_deviation_deg,
+                    "guaranteed max |theta - goal| at the end, deg")
+      .def_readonly("footprints", &PlanResult::footprints,
+                    "per segment, the swept footprint's cover: a list of (hull (n, 2), radius) (m): the object "
+                    "lies in the union of each convex hull grown by its radius, for every admissible motion")
       .def("usable", [](const PlanResult& r) { return r.status == "planned"; }, "True when status is 'planned'")
       .def("__repr__", [](const PlanResult& r) {
         return "<pullbounds.PlanResult " + r.status + (r.contact ? " contact " + std::to_string(*r.contact) : "") + ">";
@@ -279,15 +345,20 @@ flow of the piecewise-linear bound under min(fit, cells)) or 'fits'
         py::arg("workspace") = py::none(), py::kw_only(), py::arg("class_key") = py::none(),
         py::arg("steps") = 100, py::arg("d_max") = 0.01, py::arg("contacts") = py::none(),
         py::arg("turning_radii") = py::none(), py::arg("weights") = py::none(), py::arg("delta") = py::none(),
-        py::arg("lambda_") = py::none(), py::arg("threads") = 0,
+        py::arg("lambda_") = py::none(), py::arg("threads") = 0, py::arg("obstacles") = py::none(),
+        py::arg("finger_radius") = 0.0, py::arg("goal_tolerance_deg") = py::none(),
         R"(A convergent pull from start to goal (docs/theory.md §7), as pullbounds-plan.
 
 start, goal: object poses (x, y, psi): body origin in the world (m) and body
 rotation (rad); workspace: (width, height) of [0, W] x [0, H] (m) or None.
 Options: class_key (default: the table's first class), steps N, d_max (m
 per step), contacts (indices to consider), turning_radii (m), weights (kx, ky, ku, kl), delta (m, m, rad,
-rad), lambda_ (1/m^2), threads (0: all cores). Invalid options raise
-ValueError listing every broken rule.)");
+rad), lambda_ (1/m^2), threads (0: all cores). obstacles: a list of (n, 2)
+arrays (solid polygons, world frame, m) and finger_radius (m): the plan must
+be proven clear of them for every admissible motion (docs/planning.md),
+searched by OMPL's SST where the direct route is blocked. goal_tolerance_deg:
+the plan must prove |theta - goal| <= T at the end ('cannot_guarantee'
+otherwise). Invalid options raise ValueError listing every broken rule.)");
 }
 
 }  // namespace

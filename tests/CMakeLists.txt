@@ -78,6 +78,8 @@ pullbounds_add_test(pull_ddp_test)
 pullbounds_add_test(planner_test)
 pullbounds_add_test(swept_footprint_test)
 pullbounds_add_test(planner_goal_test)
+pullbounds_add_test(clutter_planner_test)
+target_link_libraries(clutter_planner_test PRIVATE pullbounds::clutter)
 pullbounds_add_test(online_object_test)
 pullbounds_add_test(pulling_experiment_test)
 

@@ -156,6 +156,29 @@ class Plan(unittest.TestCase):
         self.assertIn("PlannerOptions::steps = 0", str(e.exception))
         self.assertIn("PlannerOptions::ddp.d_max = 5", str(e.exception))
 
+    def test_obstacles_goal_tolerance_and_footprints(self):
+        t = pb.Table.open(ACRYLIC)
+        wall = np.array([[0.44, 0.0], [0.47, 0.0], [0.47, 0.42], [0.44, 0.42]])
+        r = pb.plan(t, "acrylic", (0.25, 0.2, 0.0), (0.7, 0.2, 0.0), (0.91, 0.61), obstacles=[wall],
+                    finger_radius=0.005)
+        self.assertEqual(r.status, "planned", r.message)
+        self.assertEqual(r.clearance, "clear")
+        self.assertIn(r.method, ("sst", "sst+ddp"))
+        self.assertEqual(len(r.footprints), len(r.controls))
+        # Every node's contact lies in the cover of its segments (the finger
+        # holds the object: the contact is a point of the object).
+        for i, pieces in enumerate(r.footprints):
+            x, y = r.predicted[i, 1], r.predicted[i, 2]
+            best = min(max(0.0, float(np.min(np.hypot(h[:, 0] - x, h[:, 1] - y))) - rad) for h, rad in pieces)
+            self.assertLessEqual(best, 0.2)  # loose: the hull vertices are not the nearest points
+        r = pb.plan(t, "acrylic", (0.25, 0.2, 0.0), (0.7, 0.3, 1.0), (0.91, 0.61), goal_tolerance_deg=1.0)
+        self.assertEqual(r.status, "planned", r.message)
+        self.assertLessEqual(r.goal_deviation_deg, 1.0)
+        self.assertLessEqual(r.predicted[-1, 4] - r.predicted[-1, 3], np.radians(2.0))
+        with self.assertRaises(ValueError) as e:
+            pb.plan(t, "acrylic", (0.25, 0.2, 0.0), (0.7, 0.3, 1.0), obstacles=[np.zeros((2, 2))])
+        self.assertIn("Scene::obstacles[0]", str(e.exception))
+
     def test_start_outside_the_workspace_is_a_status(self):
         t = pb.Table.open(ACRYLIC)
         r = pb.plan(t, "acrylic", (2.0, 0.3, 0.0), (0.5, 0.35, 1.0), workspace=(0.91, 0.61))

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libeigen3-dev libhdf5-dev hdf5-tools libcgal-dev libgmp-dev libmpfr-dev libboost-dev
-  libyaml-cpp-dev libgtest-dev libgmock-dev pybind11-dev
+  libyaml-cpp-dev libgtest-dev libgmock-dev pybind11-dev libompl-dev
   python3 python3-dev python3-numpy python3-h5py python3-matplotlib
   python3-pip python3-venv python3-setuptools python3-wheel
 )

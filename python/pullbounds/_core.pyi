@@ -1,6 +1,6 @@
 # Type stubs of the extension pullbounds._core (python/*_bindings.cpp).
 # Units: metres, radians; omega in rad per metre of contact travel (CCW positive).
-from typing import Optional, Sequence, Tuple, Union, overload
+from typing import List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -73,7 +73,7 @@ class Table:
     def config_name(self) -> str: ...
 
 class PlanResult:
-    status: str  # "planned", "no_plan_inside_workspace" or "no_feasible_contact"
+    status: str  # "planned", "no_plan_inside_workspace", "no_feasible_contact", "no_collision_free_plan", "cannot_guarantee"
     message: str
     contact: Optional[int]
     controls: np.ndarray  # (N, 2): d (m), phi (rad)
@@ -85,6 +85,10 @@ class PlanResult:
     ddp_status: str
     planning_ms: float
     contacts_planned: int
+    method: str  # "ddp", "sst" or "sst+ddp"
+    clearance: str  # "clear" or which segment may touch which obstacle
+    goal_deviation_deg: float  # guaranteed max |theta - goal| at the end
+    footprints: List[List[Tuple[np.ndarray, float]]]  # per segment: (hull (n, 2), radius), m
     def usable(self) -> bool: ...
 
 class Object:
@@ -113,7 +117,8 @@ def plan(table: Table, object: str, start: Pose, goal: Pose, workspace: Optional
          class_key: Optional[str] = None, steps: int = 100, d_max: float = 0.01,
          contacts: Optional[Sequence[int]] = None, turning_radii: Optional[Sequence[float]] = None,
          weights: Optional[Sequence[float]] = None, delta: Optional[Sequence[float]] = None,
-         lambda_: Optional[float] = None, threads: int = 0) -> PlanResult: ...
+         lambda_: Optional[float] = None, threads: int = 0, obstacles: Optional[Sequence[npt.ArrayLike]] = None,
+         finger_radius: float = 0.0, goal_tolerance_deg: Optional[float] = None) -> PlanResult: ...
 
 def _plan_object(object: Object, start: Pose, goal: Pose, workspace: Optional[Tuple[float, float]] = None, *,
                  contacts: Sequence[Point], class_key: str = "exact", samples: int = 201, steps: int = 100,
