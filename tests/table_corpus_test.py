@@ -69,8 +69,13 @@ def hard_link_twice(f):
 
 
 def external_link(f):
+    # To a private copy: resigning walks the tree, which opens the link's
+    # target with this file's write intent (an exclusive HDF5 lock), and the
+    # shipped table is read by tests running beside this one.
+    target = os.path.join(work, "external_link_target.h5")
+    shutil.copyfile(good, target)
     del f[f"{O}/contact_001"]
-    f[f"{O}/contact_001"] = h5py.ExternalLink(os.path.abspath(good), f"/{O}/contact_001")
+    f[f"{O}/contact_001"] = h5py.ExternalLink(os.path.abspath(target), f"/{O}/contact_001")
 
 
 def move_cop(f):
