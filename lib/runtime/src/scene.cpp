@@ -1,6 +1,7 @@
 #include "pullbounds/scene.h"
 
 #include "pullbounds_internal/option_rules.h"
+#include "pullbounds_internal/plane_geometry.h"
 
 #include <cmath>
 #include <limits>
@@ -9,10 +10,6 @@ namespace pullbounds {
 
 namespace {
 
-double orient(const Point2& o, const Point2& a, const Point2& b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
-
 bool on_segment(const Point2& p, const Point2& a, const Point2& b) {
   return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
          p.y <= std::max(a.y, b.y);
@@ -20,7 +17,8 @@ bool on_segment(const Point2& p, const Point2& a, const Point2& b) {
 
 // Closed segments ab and cd meet (touching counts).
 bool segments_meet(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
+  using plane::cross;
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
   if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) return true;
   return (d1 == 0 && on_segment(a, c, d)) || (d2 == 0 && on_segment(b, c, d)) || (d3 == 0 && on_segment(c, a, b)) ||
          (d4 == 0 && on_segment(d, a, b));

@@ -2,6 +2,7 @@
 #include "pullbounds/angles.h"
 
 #include "pullbounds_internal/option_rules.h"
+#include "pullbounds_internal/plane_geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,9 +15,7 @@ namespace {
 
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-double cross(const Point2& o, const Point2& a, const Point2& b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
+using plane::cross;
 
 // Andrew's monotone chain: CCW, collinear points dropped. Rounding in the
 // orientation tests can drop a point lying within a few ulp outside the
@@ -198,15 +197,17 @@ std::string Clearance::message() const {
   return "segment " + std::to_string(segment) + ": the " + what + " may touch obstacle " + std::to_string(obstacle);
 }
 
-int first_obstacle_touched(const Scene& scene, const ObjectFootprint& fp, const Point2& w0, const Point2& w1, double lo,
-                           double hi, const FootprintOptions& o, std::string* what) {
-  if (scene.obstacles.empty()) return -1;
-  const std::vector<PaddedHull> cover = fp.cover(w0, w1, lo, hi, o);
+namespace {
+
+// The first obstacle the segment's object cover or finger capsule (w0 -> w1)
+// may touch, or -1; *what says which.
+int first_touched_by(const Scene& scene, const std::vector<PaddedHull>& cover, double reach, const Point2& w0,
+                     const Point2& w1, std::string* what) {
   const PaddedHull finger{std::vector<Point2>{w0, w1}, scene.finger_radius};
   for (size_t k = 0; k < scene.obstacles.size(); ++k) {
     const Polygon2& q = scene.obstacles[k];
     const double margin = Scene::clearance_margin(
-        std::max({largest_coordinate(q), std::abs(w0.x), std::abs(w0.y), std::abs(w1.x), std::abs(w1.y)}) + fp.reach());
+        std::max({largest_coordinate(q), std::abs(w0.x), std::abs(w0.y), std::abs(w1.x), std::abs(w1.y)}) + reach);
     if (!hull_clear_of(finger, q, margin)) {
       if (what) *what = "finger";
       return static_cast<int>(k);
@@ -220,6 +221,14 @@ int first_obstacle_touched(const Scene& scene, const ObjectFootprint& fp, const 
   return -1;
 }
 
+}  // namespace
+
+int first_obstacle_touched(const Scene& scene, const ObjectFootprint& fp, const Point2& w0, const Point2& w1, double lo,
+                           double hi, const FootprintOptions& o, std::string* what) {
+  if (scene.obstacles.empty()) return -1;
+  return first_touched_by(scene, fp.cover(w0, w1, lo, hi, o), fp.reach(), w0, w1, what);
+}
+
 Clearance check_clearance(const Scene& scene, const ObjectFootprint& fp, const BoundsAlongPath& b,
                           const FootprintOptions& o, std::vector<std::vector<PaddedHull>>* covers) {
   Clearance c;
@@ -227,18 +236,23 @@ Clearance check_clearance(const Scene& scene, const ObjectFootprint& fp, const B
   for (size_t i = 0; i + 1 < b.nodes.size(); ++i) {
     const auto& n0 = b.nodes[i];
     const auto& n1 = b.nodes[i + 1];
+    const bool test = c.clear && !scene.obstacles.empty();
+    if (!covers && !test) break;
+    const Point2 w0{n0.x, n0.y}, w1{n1.x, n1.y};
     const double lo = std::min(n0.bounds.lower, n1.bounds.lower), hi = std::max(n0.bounds.upper, n1.bounds.upper);
-    if (covers) covers->push_back(fp.cover({n0.x, n0.y}, {n1.x, n1.y}, lo, hi, o));
-    if (!c.clear) continue;
-    std::string what;
-    const int k = first_obstacle_touched(scene, fp, {n0.x, n0.y}, {n1.x, n1.y}, lo, hi, o, &what);
-    if (k >= 0) {
-      c.clear = false;
-      c.segment = static_cast<int>(i);
-      c.obstacle = k;
-      c.what = what;
-      if (!covers) return c;
+    // One cover per segment, for the test and for the caller.
+    std::vector<PaddedHull> cover = fp.cover(w0, w1, lo, hi, o);
+    if (test) {
+      std::string what;
+      const int k = first_touched_by(scene, cover, fp.reach(), w0, w1, &what);
+      if (k >= 0) {
+        c.clear = false;
+        c.segment = static_cast<int>(i);
+        c.obstacle = k;
+        c.what = what;
+      }
     }
+    if (covers) covers->push_back(std::move(cover));
   }
   return c;
 }
