@@ -394,35 +394,14 @@ std::vector<std::string> advisories(const Config& config, const std::string& pat
 }
 
 Config load_config(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ":0: (file) = " + path + ": cannot open config file");
   // Bounded: a config is text of a few kilobytes; a device or a huge file
   // is refused before it is held in memory.
-  std::string text;
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxConfigBytes)
-      throw ConfigError(path + ":0: (file) = " + path + ": larger than " + std::to_string(kMaxConfigBytes >> 20) +
-                        " MiB: not a config");
-  }
-  if (text.find('\0') != std::string::npos)
-    throw ConfigError(path + ":0: (file) = " + path + ": holds a NUL byte: not a text config");
-  return parse_config(text, path);
+  return parse_config(read_yaml_text(path, kMaxConfigBytes, "config"), path);
 }
 
 Config parse_config(const std::string& text, const std::string& path) {
   Ctx c{YamlReader(path), fs::path(path).parent_path()};
-  Node root;
-  try {
-    const std::vector<Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1)
-      throw ConfigError(path + ":" + std::to_string(YamlReader::line(docs[1])) +
-                        ": (yaml) = second document: a config is one YAML document (a second one would be ignored)");
-    if (!docs.empty()) root = docs[0];
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": (yaml) = ?: " + e.msg);
-  }
+  const Node root = parse_one_document(text, path, "config");
   Config cfg;
   cfg.path = path;
   cfg.text = text;

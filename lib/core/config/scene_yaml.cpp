@@ -3,40 +3,17 @@
 #include "config/yaml_reader.h"
 #include "geometry/polygon_validity.h"
 
-#include <fstream>
-
 namespace pullbounds::config {
 
 namespace {
 constexpr size_t kMaxSceneBytes = size_t{16} << 20;
 }
 
-Scene load_scene(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path + ":0: (file) = " + path + ": cannot open scene file");
-  std::string text;
-  char buf[65536];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
-    text.append(buf, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxSceneBytes)
-      throw ConfigError(path + ":0: (file) = " + path + ": larger than 16 MiB: not a scene file");
-  }
-  if (text.find('\0') != std::string::npos)
-    throw ConfigError(path + ":0: (file) = " + path + ": holds a NUL byte: not a text file");
-  return parse_scene(text, path);
-}
+Scene load_scene(const std::string& path) { return parse_scene(read_yaml_text(path, kMaxSceneBytes, "scene"), path); }
 
 Scene parse_scene(const std::string& text, const std::string& path) {
   const YamlReader r(path);
-  YAML::Node root;
-  try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) throw ConfigError(path + ":" + std::to_string(YamlReader::line(docs[1])) +
-                                           ": (yaml) = second document: a scene is one YAML document");
-    if (!docs.empty()) root = docs[0];
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": (yaml) = ?: " + e.msg);
-  }
+  const YAML::Node root = parse_one_document(text, path, "scene");
   r.require_map(root, "(root)");
   r.check_keys(root, "", {"obstacles", "finger_radius", "workspace"});
   Scene s;

@@ -3,10 +3,39 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <set>
 #include <sstream>
 
 namespace pullbounds::config {
+
+std::string read_yaml_text(const std::string& path, size_t max_bytes, const std::string& noun) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path + ":0: (file) = " + path + ": cannot open " + noun + " file");
+  std::string text;
+  char buf[65536];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw ConfigError(path + ":0: (file) = " + path + ": larger than " + std::to_string(max_bytes >> 20) +
+                        " MiB: not a " + noun);
+  }
+  if (text.find('\0') != std::string::npos)
+    throw ConfigError(path + ":0: (file) = " + path + ": holds a NUL byte: not a text " + noun);
+  return text;
+}
+
+YAML::Node parse_one_document(const std::string& text, const std::string& path, const std::string& noun) {
+  try {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1)
+      throw ConfigError(path + ":" + std::to_string(YamlReader::line(docs[1])) + ": (yaml) = second document: a " +
+                        noun + " is one YAML document (a second one would be ignored)");
+    return docs.empty() ? YAML::Node() : docs[0];
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": (yaml) = ?: " + e.msg);
+  }
+}
 
 size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);

@@ -13,6 +13,17 @@
 
 namespace pullbounds::config {
 
+// The text of a YAML file, bounded before it is held in memory: ConfigError
+// "PATH:0: (file) = PATH: rule" when it cannot be opened, is larger than
+// max_bytes or holds a NUL byte. `noun` ("config", "scene") names the kind
+// of file in the rules.
+std::string read_yaml_text(const std::string& path, size_t max_bytes, const std::string& noun);
+
+// The one YAML document of `text` (a null node when there is none):
+// ConfigError "PATH:LINE: (yaml) = ...: rule" for a syntax error or a second
+// document (which yaml-cpp's Load would silently ignore).
+YAML::Node parse_one_document(const std::string& text, const std::string& path, const std::string& noun);
+
 class YamlReader {
  public:
   explicit YamlReader(std::string file) : file_(std::move(file)) {}
