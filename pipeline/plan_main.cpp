@@ -133,13 +133,7 @@ int main(int argc, char** argv) {
       clutter::ClutterOptions co;
       co.planner = opt;
       const clutter::ClutterResult r = clutter::plan_in_clutter(planner, start, goal, scene, co);
-      plan.status = r.status;
-      plan.message = r.message;
-      plan.milliseconds = r.milliseconds;
-      if (r.has_plan) {
-        plan.candidates = {r.plan};
-        plan.chosen = 0;
-      }
+      plan = r.as_plan();
       method = r.method;
       iterations = r.iterations;
     } else {

@@ -227,10 +227,7 @@ PlanResult run_plan(const PullPlanner& planner, py::handle start, py::handle goa
       clutter::ClutterOptions co;
       co.planner = o;
       const clutter::ClutterResult cr = clutter::plan_in_clutter(planner, {s[0], s[1], s[2]}, {g[0], g[1], g[2]}, scene, co);
-      p.status = cr.status;
-      p.message = cr.message;
-      p.milliseconds = cr.milliseconds;
-      if (cr.has_plan) p.candidates = {cr.plan}, p.chosen = 0;
+      p = cr.as_plan();
       method = cr.method;
     }
   }

@@ -107,7 +107,7 @@ class PreGoal : public ob::GoalSampleableRegion {
 // A complete candidate from segments: propagated again from the start and
 // judged like every plan of planner.h.
 ContactPlan judge(const Context& c, const ObjectPose& start, const ObjectPose& goal, const OrientationInterval& theta0,
-                  std::vector<Segment> segments, double approach) {
+                  std::vector<Segment> segments, double approach, int approach_segments) {
   ContactPlan p;
   p.contact = static_cast<int>(c.contact);
   p.theta_start = theta0.lower;
@@ -117,6 +117,7 @@ ContactPlan judge(const Context& c, const ObjectPose& start, const ObjectPose& g
   const OrientationInterval end = p.guarantee.final_bounds();
   p.theta_target = nearest_branch(c.planner.theta_of(c.contact, goal.psi), 0.5 * (end.lower + end.upper));
   p.approach_length = approach;
+  p.approach_segments = approach_segments;
   p.goal_deviation = std::max(end.upper - p.theta_target, p.theta_target - end.lower);
   const auto& last = p.guarantee.nodes.back();
   p.position_error = std::hypot(last.x - c1.x, last.y - c1.y);
@@ -191,10 +192,22 @@ std::vector<std::string> ClutterOptions::validate() const {
   return r;
 }
 
+Plan ClutterResult::as_plan() const {
+  Plan p;
+  p.status = status;
+  p.message = message;
+  p.milliseconds = milliseconds;
+  if (has_plan) {
+    p.candidates = {plan};
+    p.chosen = 0;
+  }
+  return p;
+}
+
 ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& start, const ObjectPose& goal,
                               const Scene& scene, const ClutterOptions& o) {
   if (const auto broken = o.validate(); !broken.empty()) throw std::invalid_argument(joined(broken));
-  if (const auto broken = scene.validate(); !broken.empty()) throw std::invalid_argument(joined(broken));
+  // The scene is checked by planner.plan() below, before anything uses it.
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   ClutterResult res;
@@ -322,7 +335,7 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     }
     const int tail = o.approach > 0 ? static_cast<int>(std::ceil(o.approach / o.step - 1e-9)) : 0;
     for (int i = 0; i < tail; ++i) segs.push_back({o.approach / tail, phi_in});
-    ContactPlan found = judge(c, start, goal, {theta0, theta0}, segs, o.approach);
+    ContactPlan found = judge(c, start, goal, {theta0, theta0}, segs, o.approach, tail);
     // DDP refinement from the found controls; kept only if acceptable and cheaper.
     std::vector<PullControl> init;
     for (const Segment& s : found.segments) init.emplace_back(std::min(s.length, o.planner.ddp.d_max), s.heading);
@@ -334,7 +347,7 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     if (refined.usable()) {
       std::vector<Segment> rs;
       for (const auto& u : refined.U) rs.push_back({u[0], u[1]});
-      ContactPlan r = judge(c, start, goal, {theta0, theta0}, rs, o.approach);
+      ContactPlan r = judge(c, start, goal, {theta0, theta0}, rs, o.approach, tail);
       if (good(r) && (!good(found) || r.guaranteed_cost < found.guaranteed_cost)) {
         r.ddp.status = refined.status;
         r.ddp.iterations = refined.iterations;

@@ -60,17 +60,16 @@ double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 // segments of the plan in force, observe, intersect, replan the remaining
 // steps from the observed interval (same contact). The true motion is one
 // distribution throughout, simulated segment by segment from the true state.
-ClosedLoopRecord run_closed_loop(const PullPlanner& planner, const ContactPlan& first, const ObjectPose& start,
+ClosedLoopRecord run_closed_loop(const PullPlanner& planner, const ContactPlan& first, const ContactPoint& start,
                                  const ObjectPose& goal, const Workspace& ws, const simulate::TrueMotion& motion,
                                  const PullingExperimentOptions& o, geometry::Random& noise) {
   ClosedLoopRecord rec;
   const size_t k = static_cast<size_t>(first.contact);
   const size_t total = first.segments.size();
-  (void)start;
   const int K = o.feedback_every;
   ContactPlan plan = first;
   size_t at = 0;  // index into plan.segments
-  ContactPoint contact = planner.contact_position(k, start);
+  ContactPoint contact = start;
   double theta = first.theta_start;
   OrientationInterval bounds{theta, theta};
   Scene scene;
@@ -105,9 +104,7 @@ ClosedLoopRecord run_closed_loop(const PullPlanner& planner, const ContactPlan& 
     }
     bounds = seen;
     // The remaining optimised steps (the approach, if any, is planned anew).
-    const size_t tail = plan.approach_length > 0
-                            ? static_cast<size_t>(std::ceil(plan.approach_length / o.planner.ddp.d_max - 1e-9))
-                            : 0;
+    const size_t tail = static_cast<size_t>(plan.approach_segments);
     const size_t ddp_left = plan.segments.size() - std::min(plan.segments.size(), at + tail);
     // The same approach (or none) as the plan in force, so that the steps
     // left still reach the goal; L = 0 is tried first, as always.
@@ -124,6 +121,7 @@ ClosedLoopRecord run_closed_loop(const PullPlanner& planner, const ContactPlan& 
     keep.segments.assign(plan.segments.begin() + static_cast<long>(at), plan.segments.end());
     keep.guarantee = planner.propagator(k)->propagate(contact, bounds, keep.segments, o.planner.propagation);
     keep.approach_length = plan.approach_length;
+    keep.approach_segments = static_cast<int>(std::min(keep.segments.size(), tail));
     double length = 0;
     for (const Segment& sg : keep.segments) length += sg.length;
     PullState xg;
@@ -213,7 +211,8 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
       rec.meets_tolerance = b->meets_tolerance;
       rec.goal_deviation_deg = b->goal_deviation * 180.0 / kPi;
       if (plan.status == PlanStatus::Planned) ++res.within_tolerance;
-      if (o.feedback_every > 0) rec.closed_loop = run_closed_loop(planner, *b, rec.start, rec.goal, ws, motion, o, noise);
+      if (o.feedback_every > 0) rec.closed_loop =
+          run_closed_loop(planner, *b, planner.contact_position(k, rec.start), rec.goal, ws, motion, o, noise);
     }
     res.trials.push_back(rec);
     if (progress) progress(t + 1, o.trials);

@@ -173,6 +173,12 @@ ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const O
                        start_theta->lower <= start_theta->upper && std::abs(start_theta->lower) <= 1e4 &&
                        std::abs(start_theta->upper) <= 1e4))
     throw std::invalid_argument("plan_contact: start_theta needs finite lower <= upper within 1e4 rad");
+  return plan_valid_contact(k, start, goal, scene, o, start_theta);
+}
+
+ContactPlan PullPlanner::plan_valid_contact(size_t k, const ObjectPose& start, const ObjectPose& goal,
+                                            const Scene& scene, const PlannerOptions& o,
+                                            const std::optional<OrientationInterval>& start_theta) const {
   const ObjectFootprint* fp = scene.obstacles.empty() ? nullptr : &footprint(k);
   const auto t0 = std::chrono::steady_clock::now();
   const BoundPropagator& prop = *propagators_[k];
@@ -191,12 +197,12 @@ ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const O
   if (with_tolerance) lengths.insert(lengths.end(), o.approach_lengths.begin(), o.approach_lengths.end());
   // The stable heading into the goal: rho = 0 there.
   const double phi_goal = best.theta_target + kPi;
+  const Eigen::Vector4d goal_target(c1.x, c1.y, best.theta_target, best.theta_target);
   bool have = false;
   for (double L : lengths) {
     const ContactPoint pre{c1.x - L * std::cos(phi_goal), c1.y - L * std::sin(phi_goal)};
     if (L > 0.0 && ws && !ws->contains(pre.x, pre.y)) continue;  // the approach would start outside
     const Eigen::Vector4d target(pre.x, pre.y, best.theta_target, best.theta_target);
-    const Eigen::Vector4d goal_target(c1.x, c1.y, best.theta_target, best.theta_target);
     // The approach as chords of at most d_max: the same guarantee as one
     // segment (the flows compose), finer covers for the obstacle test.
     const int tail = L > 0.0 ? static_cast<int>(std::ceil(L / o.ddp.d_max - 1e-9)) : 0;
@@ -228,6 +234,7 @@ ContactPlan PullPlanner::plan_contact(size_t k, const ObjectPose& start, const O
       xg[3] = cand.guarantee.final_bounds().lower;
       cand.guaranteed_cost = pull_final_cost(xg, goal_target, o.cost);
       cand.approach_length = L;
+      cand.approach_segments = tail;
       const OrientationInterval end = cand.guarantee.final_bounds();
       cand.goal_deviation = std::max(end.upper - best.theta_target, best.theta_target - end.lower);
       const BoundsAlongPath::Node& last = cand.guarantee.nodes.back();
@@ -293,7 +300,7 @@ Plan PullPlanner::plan(const ObjectPose& start, const ObjectPose& goal, const Sc
   std::vector<std::exception_ptr> errors(todo.size());
   auto work = [&](size_t i) {
     try {
-      p.candidates[i] = plan_contact(todo[i], start, goal, scene, o);
+      p.candidates[i] = plan_valid_contact(todo[i], start, goal, scene, o, std::nullopt);  // checked above
     } catch (...) {
       errors[i] = std::current_exception();
     }

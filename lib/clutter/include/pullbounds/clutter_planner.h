@@ -67,6 +67,8 @@ struct ClutterResult {
   long iterations = 0;        ///< SST iterations over all contacts searched
   double milliseconds = 0;
   bool usable() const { return status == PlanStatus::Planned && has_plan; }
+  /// As a Plan of planner.h (the plan as its one, chosen candidate), for code that reports plans.
+  Plan as_plan() const;
 };
 
 /// Throws std::invalid_argument for invalid options or scene.

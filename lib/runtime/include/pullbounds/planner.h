@@ -94,6 +94,7 @@ struct ContactPlan {
   bool inside_workspace = true;
   Clearance clearance;                       ///< against the scene's obstacles (clear without obstacles)
   double approach_length = 0;                ///< m, the final straight pull (0: none)
+  int approach_segments = 0;                 ///< the last approach_segments segments are that pull
   /// max(upper - theta_target, theta_target - lower) at the end, rad: the
   /// guaranteed orientation error bound at the goal.
   double goal_deviation = 0;
@@ -171,6 +172,11 @@ class PullPlanner {
   }
 
  private:
+  /// plan_contact after its checks (contact, options, scene, start_theta): plan() checks once for all contacts.
+  ContactPlan plan_valid_contact(size_t contact, const ObjectPose& start, const ObjectPose& goal, const Scene& scene,
+                                 const PlannerOptions& options,
+                                 const std::optional<OrientationInterval>& start_theta) const;
+
   std::shared_ptr<const ObjectEntry> object_;
   std::vector<std::optional<BoundPropagator>> propagators_;  ///< empty where the class is empty
   std::vector<double> cop_angle_;                            ///< body angle of contact -> CoP
