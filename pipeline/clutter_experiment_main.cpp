@@ -95,12 +95,8 @@ Polygon2 box(double cx, double cy, double hx, double hy, double a) {
   return q;
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+// Six significant digits, null when not finite (the experiments' JSON).
+std::string num(double v) { return cli::json_number(v, 6); }
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
@@ -235,7 +231,7 @@ int main(int argc, char** argv) {
                     std::to_string(collisions) + " collisions, " + std::to_string(violations) + " bound violations");
     std::ostringstream js;
     js << "{\n  \"tables\": [";
-    for (size_t i = 0; i < table_paths.size(); ++i) js << (i ? ", " : "") << "\"" << table_paths[i] << "\"";
+    for (size_t i = 0; i < table_paths.size(); ++i) js << (i ? ", " : "") << cli::json_string(table_paths[i]);
     js << "],\n  \"seed\": " << seed << ",\n  \"workspace_m\": [0.91, 0.61],\n  \"scenes\": " << n_scenes
        << ",\n  \"solved\": " << solved << ",\n  \"solved_direct\": " << via_ddp << ",\n  \"solved_sst\": " << via_sst
        << ",\n  \"executions\": " << executions << ",\n  \"collisions\": " << collisions
@@ -252,7 +248,8 @@ int main(int argc, char** argv) {
     for (const auto& r : records) {
       char line[400];
       const bool p = r.result.has_plan;
-      std::snprintf(line, sizeof line, "%d,%s,%s,%s,%s,%d,%zu,%.3f,%s,%.6f,%s,%ld,%d,%d,%d\n", r.scene, r.object.c_str(),
+      std::snprintf(line, sizeof line, "%d,%s,%s,%s,%s,%d,%zu,%.3f,%s,%.6f,%s,%ld,%d,%d,%d\n", r.scene,
+                    cli::csv_field(r.object).c_str(),
                     r.class_key.c_str(), to_string(r.result.status), r.result.method.c_str(),
                     p ? r.result.plan.contact : -1, r.world.obstacles.size(), r.result.milliseconds,
                     p ? num(r.result.plan.guarantee.nodes.back().s).c_str() : "",
@@ -271,8 +268,8 @@ int main(int argc, char** argv) {
       const size_t k = static_cast<size_t>(r.result.plan.contact);
       std::vector<std::vector<PaddedHull>> covers;
       check_clearance(r.world, planner.footprint(k), r.result.plan.guarantee, {}, &covers);
-      fig << (shown ? ",\n" : "\n") << "{\"scene\": " << r.scene << ", \"object\": \"" << r.object
-          << "\", \"method\": \"" << r.result.method << "\", \"obstacles\": [";
+      fig << (shown ? ",\n" : "\n") << "{\"scene\": " << r.scene << ", \"object\": " << cli::json_string(r.object)
+          << ", \"method\": " << cli::json_string(r.result.method) << ", \"obstacles\": [";
       for (size_t o = 0; o < r.world.obstacles.size(); ++o) fig << (o ? ", " : "") << polygon_json(r.world.obstacles[o]);
       fig << "], \"path\": ";
       std::vector<Point2> path;
