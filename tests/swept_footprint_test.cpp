@@ -180,6 +180,53 @@ TEST(SweptFootprint, CoversTheOutlineAtEverySampledPose) {
   EXPECT_GT(checked, 100000);
 }
 
+// Each piece is exactly conv((w0 + R(m) H) u (w1 + R(m) H)) up to rounding:
+// a convex CCW polygon whose every vertex is one of those 2n points, and
+// which holds all of them (the long-double hull of the candidates, recomputed
+// here by gift wrapping, has every vertex on or inside the piece). Covering
+// (the test above) with no larger hull than this is the cover's tightness.
+TEST(SweptFootprint, EachPieceIsTheHullOfTheTwoPlacedHulls) {
+  geometry::Random rng(29);
+  int pieces = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double scale = trial % 3 == 0 ? 1e-3 : trial % 3 == 1 ? 0.1 : 50.0;
+    Case c = random_case(rng, scale, trial % 4 == 0 ? 1e3 : 0.0);
+    if (c.hi - c.lo > 1.0) c.hi = c.lo + 1.0;  // pieces, not the capsule
+    if (trial % 7 == 0) c.w1 = {c.w0.x + (c.w1.x - c.w0.x) * 1e-9, c.w0.y};  // almost no motion, steep direction
+    FootprintOptions o;
+    o.max_padding = std::max(1e-6, scale * 0.01);
+    const ObjectFootprint fp(c.outline, c.contact, c.cop);
+    const auto cover = fp.cover(c.w0, c.w1, c.lo, c.hi, o);
+    const int m = static_cast<int>(cover.size());
+    const LD tol = 1e-12L * (scale + std::abs(c.w0.x) + std::abs(c.w0.y));
+    for (int j = 0; j < m; ++j) {
+      const PaddedHull& h = cover[static_cast<size_t>(j)];
+      if (h.points.size() < 3) continue;  // the capsule: a different rule, tested by coverage
+      ++pieces;
+      const LD mid = c.lo + (static_cast<LD>(c.hi) - c.lo) * (j + 0.5L) / m;
+      std::vector<P> cand;
+      for (const Point2* w : {&c.w0, &c.w1})
+        for (const Point2& q : fp.hull())
+          cand.push_back({w->x + std::cos(mid) * q.x - std::sin(mid) * q.y, w->y + std::sin(mid) * q.x + std::cos(mid) * q.y});
+      std::vector<P> piece;
+      for (const Point2& v : h.points) piece.push_back({v.x, v.y});
+      // Convex, CCW (collinear allowed).
+      for (size_t i = 0; i < piece.size(); ++i)
+        ASSERT_GE(cross(piece[i], piece[(i + 1) % piece.size()], piece[(i + 2) % piece.size()]), -tol * scale)
+            << "trial " << trial << " piece " << j << " vertex " << i;
+      // Every vertex is a candidate.
+      for (const P& v : piece) {
+        LD best = 1e300L;
+        for (const P& q : cand) best = std::min(best, std::hypot(v.x - q.x, v.y - q.y));
+        ASSERT_LE(best, tol) << "trial " << trial << " piece " << j;
+      }
+      // Every candidate is inside (distance to the piece within rounding).
+      for (const P& q : cand) ASSERT_LE(distance_to_hull(q, h.points), tol) << "trial " << trial << " piece " << j;
+    }
+  }
+  EXPECT_GT(pieces, 500);
+}
+
 // "Clear" is a proof: no sampled pose of the object (nor the finger) meets
 // the obstacle. And it is not vacuous: obstacles a little beyond the padding
 // from every sampled pose are found clear.

@@ -89,8 +89,15 @@ class PreGoal : public ob::GoalSampleableRegion {
     const double* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
     const double mid = 0.5 * (v[2] + v[3]);
     const double off = std::abs(std::remainder(mid - theta_, 2 * kPi));
-    return std::hypot(v[0] - p_.x, v[1] - p_.y) + kMetresPerRadian * std::max(0.0, off - orientation_);
+    const double d = std::hypot(v[0] - p_.x, v[1] - p_.y) + kMetresPerRadian * std::max(0.0, off - orientation_);
+    // SST asks only of the states it adds to its tree (and the sampled goal
+    // states are never asked): a state within the threshold is a solution.
+    if (d <= getThreshold()) reached_ = true;
+    return d;
   }
+  bool reached() const { return reached_; }
+  long first_reached() const { return first_; }
+  void mark_reached(long iteration) { first_ = iteration; }
   void sampleGoal(ob::State* st) const override {
     double* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
     const double w = rng_.uniformReal(0.0, 0.2), m = theta_ + rng_.uniformReal(-0.5, 0.5) * orientation_;
@@ -102,6 +109,8 @@ class PreGoal : public ob::GoalSampleableRegion {
   ContactPoint p_;
   double theta_, orientation_;
   mutable ompl::RNG rng_;
+  mutable bool reached_ = false;
+  long first_ = -1;
 };
 
 // A complete candidate from segments: propagated again from the start and
@@ -186,6 +195,8 @@ std::vector<std::string> ClutterOptions::validate() const {
         "must be in (0, selection_radius]");
   check(max_iterations >= 1 && max_iterations <= 100000000, "max_iterations", static_cast<double>(max_iterations),
         "must be in 1..1e8");
+  check(iterations_after_solution >= 0 && iterations_after_solution <= 100000000, "iterations_after_solution",
+        static_cast<double>(iterations_after_solution), "must be in 0..1e8");
   check(time_limit > 0 && time_limit <= 86400, "time_limit", time_limit, "must be in (0, 86400] s");
   check(max_contacts >= 1 && max_contacts <= 100000, "max_contacts", max_contacts, "must be in 1..100000");
   for (const std::string& b : planner.validate()) r.push_back("ClutterOptions::planner." + b.substr(b.find("::") + 2));
@@ -294,16 +305,22 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     ob::ScopedState<> s0(space);
     s0[0] = c0.x, s0[1] = c0.y, s0[2] = theta0, s0[3] = theta0;
     ss.setStartState(s0);
-    ss.setGoal(std::make_shared<PreGoal>(si, pre, theta_goal, o.goal_orientation, o.goal_radius));
+    const auto pregoal = std::make_shared<PreGoal>(si, pre, theta_goal, o.goal_orientation, o.goal_radius);
+    ss.setGoal(pregoal);
     auto sst = std::make_shared<oc::SST>(si);
     sst->setGoalBias(o.goal_bias);
     sst->setSelectionRadius(o.selection_radius);
     sst->setPruningRadius(o.pruning_radius);
     ss.setPlanner(sst);
     ss.setup();
+    // SST keeps improving until told to stop: it stops iterations_after_solution
+    // iterations after the tree first reaches the goal (or at max_iterations).
     long iterations = 0;
     const ob::PlannerTerminationCondition ptc([&] {
-      return ++iterations > o.max_iterations || elapsed() > o.time_limit;
+      ++iterations;
+      if (pregoal->first_reached() < 0 && pregoal->reached()) pregoal->mark_reached(iterations);
+      return iterations > o.max_iterations || elapsed() > o.time_limit ||
+             (pregoal->first_reached() >= 0 && iterations > pregoal->first_reached() + o.iterations_after_solution);
     });
     const ob::PlannerStatus status = ss.solve(ptc);
     res.iterations += std::min(iterations, o.max_iterations);

@@ -39,6 +39,44 @@ std::vector<Point2> convex_hull(std::vector<Point2> p) {
   return h;
 }
 
+// conv((w0 + P) u (w1 + P)) for a convex polygon P (CCW, >= 3 vertices, no
+// repeated vertex): P (+) [w0, w1], built in O(n) without sorting. With
+// d = w1 - w0 and f(p) = cross(d, p), let iR, iL be P's vertices of least and
+// greatest f. Going CCW from iR to iL walks the chain of P that faces d (its
+// outward normals n have n . d >= 0), which the sum carries at w1; from iL to
+// iR the chain facing away, carried at w0; the two joins are edges parallel to
+// d. Ties in f (an edge of P parallel to d) only add a collinear vertex. A
+// near-tie misjudged by rounding (f's error is at most 2 ulp |d| |p|) leaves
+// out a vertex within 2 ulp |p| of the returned polygon's boundary, inside the
+// rounding padding e of cover().
+std::vector<Point2> sum_with_segment(const std::vector<Point2>& p, const Point2& w0, const Point2& w1) {
+  const size_t n = p.size();
+  const double dx = w1.x - w0.x, dy = w1.y - w0.y;
+  std::vector<Point2> out;
+  if (dx == 0 && dy == 0) {
+    out.reserve(n);
+    for (const Point2& v : p) out.push_back({w0.x + v.x, w0.y + v.y});
+    return out;
+  }
+  size_t lo = 0, hi = 0;
+  double flo = dx * p[0].y - dy * p[0].x, fhi = flo;
+  for (size_t i = 1; i < n; ++i) {
+    const double f = dx * p[i].y - dy * p[i].x;
+    if (f < flo) flo = f, lo = i;
+    if (f > fhi) fhi = f, hi = i;
+  }
+  out.reserve(n + 2);
+  for (size_t i = lo;; i = (i + 1) % n) {
+    out.push_back({w1.x + p[i].x, w1.y + p[i].y});
+    if (i == hi) break;
+  }
+  for (size_t i = hi;; i = (i + 1) % n) {
+    out.push_back({w0.x + p[i].x, w0.y + p[i].y});
+    if (i == lo) break;
+  }
+  return out;
+}
+
 double point_segment_distance(const Point2& p, const Point2& a, const Point2& b) {
   const double dx = b.x - a.x, dy = b.y - a.y;
   const double len2 = dx * dx + dy * dy;
@@ -130,23 +168,30 @@ std::vector<Polygon2> ObjectFootprint::placed(const Point2& w, double theta) con
   return out;
 }
 
+double ObjectFootprint::rounding(const Point2& w0, const Point2& w1) const {
+  // Rounding of w + R(m) q and of the hull over it: 16 ulp of the largest
+  // coordinate involved.
+  const double scale = std::max({std::abs(w0.x), std::abs(w0.y), std::abs(w1.x), std::abs(w1.y)}) + reach_;
+  return 16 * kEps * scale;
+}
+
+PaddedHull ObjectFootprint::capsule(const Point2& w0, const Point2& w1) const {
+  return PaddedHull{w0.x == w1.x && w0.y == w1.y ? std::vector<Point2>{w0} : std::vector<Point2>{w0, w1},
+                    reach_ + rounding(w0, w1)};
+}
+
 std::vector<PaddedHull> ObjectFootprint::cover(const Point2& w0, const Point2& w1, double lo, double hi,
                                                const FootprintOptions& o) const {
   if (const auto broken = o.validate(); !broken.empty()) throw std::invalid_argument(options::joined(broken));
   if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi && std::isfinite(w0.x) && std::isfinite(w0.y) &&
         std::isfinite(w1.x) && std::isfinite(w1.y)))
     throw std::invalid_argument("ObjectFootprint::cover: needs finite points and lo <= hi");
-  // Rounding of w + R(m) q and of the hull over it: 16 ulp of the largest
-  // coordinate involved.
-  const double scale = std::max({std::abs(w0.x), std::abs(w0.y), std::abs(w1.x), std::abs(w1.y)}) + reach_;
-  const double e = 16 * kEps * scale;
+  const double e = rounding(w0, w1);
   const double width = hi - lo;
+  if (width >= 2 * kPi) return {capsule(w0, w1)};
   int m = static_cast<int>(std::min<double>(o.max_pieces, std::max(1.0, std::ceil(width * reach_ / (2 * o.max_padding)))));
   const double piece = width / m;
-  if (width >= 2 * kPi || reach_ * 0.5 * piece >= reach_) {
-    return {PaddedHull{w0.x == w1.x && w0.y == w1.y ? std::vector<Point2>{w0} : std::vector<Point2>{w0, w1},
-                       reach_ + e}};
-  }
+  if (reach_ * 0.5 * piece >= reach_) return {capsule(w0, w1)};
   std::vector<PaddedHull> out;
   out.reserve(static_cast<size_t>(m));
   for (int j = 0; j < m; ++j) {
@@ -155,11 +200,17 @@ std::vector<PaddedHull> ObjectFootprint::cover(const Point2& w0, const Point2& w
     // The subtractions below are exact to 4 ulp of |b|: added to h.
     const double h = std::max(mid - b0, b1 - mid) + 4 * kEps * std::max(std::abs(b0), std::abs(b1));
     const double c = std::cos(mid), s = std::sin(mid);
-    std::vector<Point2> pts;
-    pts.reserve(2 * hull_.size());
-    for (const Point2* w : {&w0, &w1})
-      for (const Point2& q : hull_) pts.push_back({w->x + c * q.x - s * q.y, w->y + s * q.x + c * q.y});
-    out.push_back(PaddedHull{convex_hull(std::move(pts)), reach_ * h + e});
+    std::vector<Point2> turned;
+    turned.reserve(hull_.size());
+    for (const Point2& q : hull_) turned.push_back({c * q.x - s * q.y, s * q.x + c * q.y});
+    if (turned.size() >= 3) {
+      out.push_back(PaddedHull{sum_with_segment(turned, w0, w1), reach_ * h + e});
+    } else {  // a degenerate outline (a point or a segment): the general hull
+      std::vector<Point2> pts;
+      for (const Point2* w : {&w0, &w1})
+        for (const Point2& q : turned) pts.push_back({w->x + q.x, w->y + q.y});
+      out.push_back(PaddedHull{convex_hull(std::move(pts)), reach_ * h + e});
+    }
   }
   return out;
 }
@@ -199,20 +250,31 @@ std::string Clearance::message() const {
 
 namespace {
 
-// The first obstacle the segment's object cover or finger capsule (w0 -> w1)
-// may touch, or -1; *what says which.
-int first_touched_by(const Scene& scene, const std::vector<PaddedHull>& cover, double reach, const Point2& w0,
-                     const Point2& w1, std::string* what) {
+// The first obstacle the segment's finger capsule (w0 -> w1) or object may
+// touch, or -1; *what says which. The object is tested first against the
+// capsule that holds it at every orientation (conv(w0, w1) (+) B(reach + e));
+// only obstacles that capsule may touch are tested against the cover's pieces,
+// which are built then, once (or taken from *cover when given).
+int first_touched_by(const Scene& scene, const ObjectFootprint& fp, const Point2& w0, const Point2& w1, double lo,
+                     double hi, const FootprintOptions& o, const std::vector<PaddedHull>* given, std::string* what) {
   const PaddedHull finger{std::vector<Point2>{w0, w1}, scene.finger_radius};
+  const PaddedHull whole = fp.capsule(w0, w1);
+  std::vector<PaddedHull> built;
+  const std::vector<PaddedHull>* cover = given;
   for (size_t k = 0; k < scene.obstacles.size(); ++k) {
     const Polygon2& q = scene.obstacles[k];
     const double margin = Scene::clearance_margin(
-        std::max({largest_coordinate(q), std::abs(w0.x), std::abs(w0.y), std::abs(w1.x), std::abs(w1.y)}) + reach);
+        std::max({largest_coordinate(q), std::abs(w0.x), std::abs(w0.y), std::abs(w1.x), std::abs(w1.y)}) + fp.reach());
     if (!hull_clear_of(finger, q, margin)) {
       if (what) *what = "finger";
       return static_cast<int>(k);
     }
-    for (const PaddedHull& c : cover)
+    if (hull_clear_of(whole, q, margin)) continue;
+    if (!cover) {
+      built = fp.cover(w0, w1, lo, hi, o);
+      cover = &built;
+    }
+    for (const PaddedHull& c : *cover)
       if (!hull_clear_of(c, q, margin)) {
         if (what) *what = "object";
         return static_cast<int>(k);
@@ -225,8 +287,12 @@ int first_touched_by(const Scene& scene, const std::vector<PaddedHull>& cover, d
 
 int first_obstacle_touched(const Scene& scene, const ObjectFootprint& fp, const Point2& w0, const Point2& w1, double lo,
                            double hi, const FootprintOptions& o, std::string* what) {
+  if (const auto broken = o.validate(); !broken.empty()) throw std::invalid_argument(options::joined(broken));
+  if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi && std::isfinite(w0.x) && std::isfinite(w0.y) &&
+        std::isfinite(w1.x) && std::isfinite(w1.y)))
+    throw std::invalid_argument("first_obstacle_touched: needs finite points and lo <= hi");
   if (scene.obstacles.empty()) return -1;
-  return first_touched_by(scene, fp.cover(w0, w1, lo, hi, o), fp.reach(), w0, w1, what);
+  return first_touched_by(scene, fp, w0, w1, lo, hi, o, nullptr, what);
 }
 
 Clearance check_clearance(const Scene& scene, const ObjectFootprint& fp, const BoundsAlongPath& b,
@@ -240,11 +306,12 @@ Clearance check_clearance(const Scene& scene, const ObjectFootprint& fp, const B
     if (!covers && !test) break;
     const Point2 w0{n0.x, n0.y}, w1{n1.x, n1.y};
     const double lo = std::min(n0.bounds.lower, n1.bounds.lower), hi = std::max(n0.bounds.upper, n1.bounds.upper);
-    // One cover per segment, for the test and for the caller.
-    std::vector<PaddedHull> cover = fp.cover(w0, w1, lo, hi, o);
+    // The cover is built for the caller; without one, only where needed.
+    std::vector<PaddedHull> cover;
+    if (covers) cover = fp.cover(w0, w1, lo, hi, o);
     if (test) {
       std::string what;
-      const int k = first_touched_by(scene, cover, fp.reach(), w0, w1, &what);
+      const int k = first_touched_by(scene, fp, w0, w1, lo, hi, o, covers ? &cover : nullptr, &what);
       if (k >= 0) {
         c.clear = false;
         c.segment = static_cast<int>(i);

@@ -27,7 +27,8 @@
 /// and cheaper.
 ///
 /// Determinism. OMPL draws from one process-wide seed (set once, from the
-/// first call's options.seed) and the search stops after max_iterations (the
+/// first call's options.seed) and the search stops after max_iterations, or
+/// iterations_after_solution after its tree first reached the goal (the
 /// time limit is a safety net only), so a process that makes the same calls
 /// in the same order gets the same plans. Not thread-safe: one call at a time.
 
@@ -51,6 +52,7 @@ struct ClutterOptions {
   double goal_bias = 0.1;
   double selection_radius = 0.03, pruning_radius = 0.01;  ///< SST, state metric (m; rad count 0.05 m)
   long max_iterations = 30000;   ///< per contact
+  long iterations_after_solution = 2000;  ///< SST goes on improving this long after it first reaches the goal
   double time_limit = 10.0;      ///< s, per call (safety net)
   int max_contacts = 4;          ///< contacts searched, cheapest DDP plans first
   uint32_t seed = 2017;

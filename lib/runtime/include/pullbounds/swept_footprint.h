@@ -33,7 +33,9 @@
 ///
 ///   conv( (w0 + R(m_j) H) u (w1 + R(m_j) H) )  (+)  B(reach h_j + e),
 ///
-/// a convex hull grown by a disc (PaddedHull), e covering the rounding of the
+/// a convex hull grown by a disc (PaddedHull), built in O(n) as the Minkowski
+/// sum (w0 + R(m_j) H) (+) [0, w1 - w0] (the chain of R(m_j) H facing the
+/// motion carried to w1, the rest left at w0), e covering the rounding of the
 /// rotated vertices and of the hull (16 ulp of the coordinates involved). The
 /// number of pieces makes reach h_j <= FootprintOptions::max_padding where
 /// max_pieces allows; when a piece would need a padding of at least reach, or
@@ -46,6 +48,9 @@
 /// cases where that distance would be ~0 anyway). dist(K, Q) > t holds iff no
 /// edge of K is within t of an edge of Q, no vertex of K lies in Q and no
 /// vertex of Q lies in K. The finger over a segment is (conv(w0, w1), radius).
+/// The object-against-obstacle test tries the capsule conv(w0, w1) (+)
+/// B(reach + e) first (it holds every piece: |R(theta) q| <= reach), and
+/// builds and tests the pieces only for obstacles the capsule may touch.
 /// These tests are conservative: "clear" proves clearance at every point of
 /// every segment, for every motion in the class; "touches" may be a false
 /// alarm within the padding.
@@ -91,10 +96,16 @@ class ObjectFootprint {
   std::vector<PaddedHull> cover(const Point2& w0, const Point2& w1, double lo, double hi,
                                 const FootprintOptions& options = {}) const;
 
+  /// The capsule conv(w0, w1) (+) B(reach + e) (e: the cover's rounding
+  /// padding): it holds the object at every orientation while the contact is
+  /// on the chord w0 -> w1, so an obstacle clear of it is clear of the cover.
+  PaddedHull capsule(const Point2& w0, const Point2& w1) const;
+
   /// The outline at one pose: contact at w, orientation theta (drawing, tests).
   std::vector<Polygon2> placed(const Point2& w, double theta) const;
 
  private:
+  double rounding(const Point2& w0, const Point2& w1) const;  ///< e of the file comment, m
   std::vector<Polygon2> outline_q_;  ///< the outline in q coordinates
   std::vector<Point2> hull_;
   double reach_ = 0;
