@@ -1,5 +1,6 @@
 #include "cli.h"
 
+#include "io/json_text.h"
 #include "pullbounds/build_info.h"
 
 #include <hdf5.h>
@@ -135,30 +136,9 @@ long Args::integer(const std::string& flag, long lo, long hi, std::optional<long
   return static_cast<long>(v);
 }
 
-std::string json_number(double value, int significant) {
-  if (!std::isfinite(value)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.*g", std::clamp(significant, 1, 17), value);
-  return buf;
-}
+std::string json_number(double value, int significant) { return io::json_number(value, significant); }
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (const char ch : text) {
-    const unsigned char c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
+std::string json_string(const std::string& text) { return io::json_string(text); }
 
 std::string csv_field(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;

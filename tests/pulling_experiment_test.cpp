@@ -35,6 +35,11 @@ TEST(PullingExperiment, FewTrialsStayInsideTheirBoundsAndReachTheGoal) {
                           "\"orientation_error_deg\": {\"mean\":", "\"final_width_deg\": {\"mean\":", "\"max\":",
                           "\"bound_violations\": 0", "\"plan_ms\": {\"median\":"})
     EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
+  // Names are JSON strings: a path with a quote and a backslash stays one string.
+  experiments::PullingExperimentResult named = r;
+  named.table_path = "tables/we\"ird\\name.h5";
+  EXPECT_NE(experiments::pulling_json(named).find("\"table\": \"tables/we\\\"ird\\\\name.h5\",\n"), std::string::npos)
+      << experiments::pulling_json(named).substr(0, 120);
   // Deterministic: the same options give the same trials.
   const auto again = experiments::run_pulling_experiment(acrylic(), o);
   EXPECT_EQ(experiments::pulling_trials_csv(again).substr(0, 200), experiments::pulling_trials_csv(r).substr(0, 200));

@@ -28,6 +28,7 @@ add_library(pullbounds_core STATIC
   geometry/cop_rules.cpp
   geometry/shapes.cpp
   io/atomic_output.cpp
+  io/json_text.cpp
   mechanics/bound_class.cpp
   mechanics/support_set.cpp
   outer/outer_cells.cpp

@@ -2,6 +2,7 @@
 #include "pullbounds/angles.h"
 
 #include "geometry/random.h"
+#include "io/json_text.h"
 #include "simulate/pressure_distribution.h"
 #include "simulate/true_motion.h"
 
@@ -47,12 +48,7 @@ Stats stats(std::vector<double> v) {
   return s;
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[40];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
+std::string num(double v) { return io::json_number(v, 6); }
 
 double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
 
@@ -233,9 +229,9 @@ std::string pulling_json(const PullingExperimentResult& r) {
   }
   const Stats P = stats(pe), O = stats(oe), W = stats(w), T = stats(ms);
   std::ostringstream js;
-  js << "{\n  \"table\": \"" << r.table_path << "\",\n  \"object\": \"" << r.options.object << "\",\n  \"class\": \""
-     << r.class_key << "\",\n  \"rates\": \"" << to_string(r.options.planner.propagation.rates)
-     << "\",\n  \"seed\": " << r.options.seed << ",\n  \"workspace_m\": [" << num(r.options.workspace.width)
+  js << "{\n  \"table\": " << io::json_string(r.table_path) << ",\n  \"object\": " << io::json_string(r.options.object)
+     << ",\n  \"class\": " << io::json_string(r.class_key) << ",\n  \"rates\": "
+     << io::json_string(to_string(r.options.planner.propagation.rates)) << ",\n  \"seed\": " << r.options.seed << ",\n  \"workspace_m\": [" << num(r.options.workspace.width)
      << ", " << num(r.options.workspace.height) << "],\n  \"trials\": " << r.trials.size() << ",\n  \"planned\": "
      << r.planned << ",\n  \"position_error_mm\": {\"mean\": " << num(P.mean) << ", \"std\": " << num(P.std)
      << "},\n  \"orientation_error_deg\": {\"mean\": " << num(O.mean) << ", \"std\": " << num(O.std)
