@@ -52,7 +52,7 @@ struct ClutterOptions {
   double goal_bias = 0.1;
   double selection_radius = 0.03, pruning_radius = 0.01;  ///< SST, state metric (m; rad count 0.05 m)
   long max_iterations = 30000;   ///< per contact
-  long iterations_after_solution = 2000;  ///< SST goes on improving this long after it first reaches the goal
+  long iterations_after_solution = 4000;  ///< SST goes on improving this long after it first reaches the goal
   double time_limit = 10.0;      ///< s, per call (safety net)
   int max_contacts = 4;          ///< contacts searched, cheapest DDP plans first
   uint32_t seed = 2017;
