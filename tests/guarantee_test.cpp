@@ -250,4 +250,57 @@ TEST(TrueMotion, OmegaIsTheRootOfTheMoment) {
   }
 }
 
+// The same on a real support set (the acrylic plate's, 8 contacts) with the
+// distributions the experiments use (random, extreme, uniform) at random rho:
+// hundreds of points, many near the rotation centre, where M_p is steep on
+// one side and flat on the other. The oracle is plain bisection to 1e-13 on
+// the perpendicular-bisector bracket, in long double. Includes the case that
+// found a root finder returning its bracket's midpoint after a one-sided
+// Newton run (contact 1, extreme:15, rho = -2.0008395: 16.66 for 16.254).
+TEST(TrueMotion, OmegaIsTheRootOnARealSupportAtRandomRho) {
+  const Table t = Table::open(std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/acrylic.h5");
+  const ObjectEntry& obj = t.objects().front();
+  std::vector<geometry::Vec2> support;
+  for (const Point2& q : obj.support) support.emplace_back(q.x, q.y);
+  geometry::Random rng(2027);
+  int checked = 0;
+  for (size_t k = 0; k < obj.contacts.size(); ++k) {
+    const ContactEntry& ce = obj.contacts[k];
+    const geometry::Vec2 cp(ce.contact.x, ce.contact.y), cop(ce.cop.x, ce.cop.y);
+    const auto constraints = simulate::class_constraints("fraction_0.25", cop, support.size());
+    for (const std::string spec : {"random:" + std::to_string(k), std::string("extreme:15"), std::string("uniform")}) {
+      const auto p = simulate::make_distribution(support, constraints, DistributionSpec::parse(spec));
+      const simulate::TrueMotion m(support, p, cp, cop);
+      const geometry::Vec2 r = cop - cp;
+      const long double d2 = static_cast<long double>(r.x()) * r.x() + static_cast<long double>(r.y()) * r.y();
+      // Contact 1 with extreme:15 also samples densely around the case above.
+      const bool dense = k == 1 && spec == "extreme:15";
+      for (int i = 0; i < (dense ? 240 : 40); ++i) {
+        const double rho = !dense || i >= 200 ? rng.uniform(-3.1, 3.1) : i == 0 ? -2.0008395 : rng.uniform(-2.0011, -2.0007);
+        const long double turn = -M_PI / 2 + static_cast<long double>(rho) - std::atan2(static_cast<long double>(r.y()), r.x());
+        const long double ct = std::cos(turn), st = std::sin(turn);
+        auto M = [&](long double w) {
+          long double s = 0;
+          for (size_t j = 0; j < support.size(); ++j) {
+            if (!(p.p[j] > 0)) continue;
+            const long double qx = static_cast<long double>(support[j].x()) - cp.x(), qy = static_cast<long double>(support[j].y()) - cp.y();
+            const long double x1 = ct * qx - st * qy, x2 = st * qx + ct * qy;
+            const long double v = std::hypot(-w * x2, 1 + w * x1);
+            if (v > 0) s += p.p[j] * (-(x1 + w * (x1 * x1 + x2 * x2)) / v);
+          }
+          return s;
+        };
+        const long double edge = -2.0L * std::sqrt(d2) * std::sin(static_cast<long double>(rho)) / d2;
+        long double lo = std::min(edge, 0.0L) - 1e-9L, hi = std::max(edge, 0.0L) + 1e-9L;
+        for (int it = 0; it < 200 && hi - lo > 1e-13L; ++it) (M(0.5L * (lo + hi)) > 0 ? lo : hi) = 0.5L * (lo + hi);
+        const double w = m.omega(rho);
+        ASSERT_NEAR(w, static_cast<double>(0.5L * (lo + hi)), 1e-9 * (1 + std::abs(w)))
+            << "contact " << k << " " << spec << " rho " << rho;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 8 * 3 * 40 + 200);
+}
+
 }  // namespace

@@ -346,7 +346,11 @@ TEST(SweptFootprint, OneSegmentStaysBetweenItsEndBounds) {
         EXPECT_GE(n.bounds.lower, lo - 1e-7) << "excess " << lo - n.bounds.lower << " trial " << trial;
         EXPECT_LE(n.bounds.upper, hi + 1e-7) << "excess " << n.bounds.upper - hi << " trial " << trial;
       }
-      if (trial % 6) continue;  // the true motion on five trials per contact (it is slow) of the trials (it is slow)
+      // The true motion on six trials per contact (it is slow). Trial 15 took
+      // minutes on contact 1 (extreme:15) while the simulator's root finder
+      // returned a bracket midpoint at some rho: a jump in omega that the
+      // integrator chased with 1e5 steps (TrueMotion.OmegaIsTheRootOnARealSupportAtRandomRho).
+      if (trial % 6 && trial != 15) continue;
       for (const std::string& spec : {"random:" + std::to_string(trial), "extreme:" + std::to_string(trial), std::string("uniform")}) {
         const auto p = simulate::make_distribution(support, constraints, simulate::DistributionSpec::parse(spec));
         const simulate::TrueMotion motion(support, p, cp, cop);

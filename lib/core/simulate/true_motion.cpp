@@ -5,6 +5,7 @@
 #include "pullbounds_internal/dormand_prince.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace pullbounds::simulate {
@@ -47,16 +48,28 @@ double TrueMotion::omega(double rho) const {
   const double pad = 1e-12 * (1.0 + std::abs(edge));
   lo -= pad;
   hi += pad;
+  // Safeguarded Newton. A Newton step is taken only if it stays inside the
+  // bracket and is at most half the step before the previous one; otherwise
+  // the bracket is bisected. So the steps shrink geometrically whichever is
+  // taken, and the search ends when a step is below 1e-13 rad/m (Newton
+  // converged at w) or the bracket is (its midpoint). Returning the midpoint
+  // after a run of one-sided Newton steps would be wrong: the far end of the
+  // bracket never moves then (M is convex or concave on that side).
   double w = 0.5 * (lo + hi);
-  for (int it = 0; it < 200 && hi - lo > 1e-13; ++it) {
+  double step = hi - lo, older = step;
+  for (int it = 0; it < 400 && hi - lo > 1e-13; ++it) {
     double dm = 0.0;
     const double m = total(w, dm);
     if (m == 0.0) return w;
     if (m > 0.0) lo = w;  // M non-increasing: the root is to the right
     else hi = w;
-    double next = dm < 0.0 ? w - m / dm : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double newton = dm < 0.0 ? w - m / dm : std::numeric_limits<double>::quiet_NaN();
+    const bool take = newton > lo && newton < hi && 2.0 * std::abs(newton - w) <= std::abs(older);
+    older = step;
+    const double next = take ? newton : 0.5 * (lo + hi);
+    step = next - w;
     w = next;
+    if (take && std::abs(step) <= 1e-13) return w;
   }
   return 0.5 * (lo + hi);
 }
