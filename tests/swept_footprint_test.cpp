@@ -146,7 +146,8 @@ TEST(SweptFootprint, CoversTheOutlineAtEverySampledPose) {
   for (int trial = 0; trial < 300; ++trial) {
     const double scale = trial % 3 == 0 ? 1e-3 : trial % 3 == 1 ? 0.1 : 50.0;
     const double offset = trial % 4 == 0 ? 1e3 : 0.0;
-    const Case c = random_case(rng, scale, offset);
+    Case c = random_case(rng, scale, offset);
+    if (trial % 13 == 0) c.w0 = {0, 0}, c.w1 = {0, 5e-324};  // a denormal motion (see the next test)
     FootprintOptions o;
     o.max_padding = std::max(1e-6, scale * rng.uniform(0.001, 0.05));
     o.max_pieces = trial % 5 == 0 ? 3 : 256;
@@ -193,6 +194,7 @@ TEST(SweptFootprint, EachPieceIsTheHullOfTheTwoPlacedHulls) {
     Case c = random_case(rng, scale, trial % 4 == 0 ? 1e3 : 0.0);
     if (c.hi - c.lo > 1.0) c.hi = c.lo + 1.0;  // pieces, not the capsule
     if (trial % 7 == 0) c.w1 = {c.w0.x + (c.w1.x - c.w0.x) * 1e-9, c.w0.y};  // almost no motion, steep direction
+    if (trial % 11 == 0) c.w0 = {0, 0}, c.w1 = {5e-324, 0};  // the least denormal motion: every cross product underflows
     FootprintOptions o;
     o.max_padding = std::max(1e-6, scale * 0.01);
     const ObjectFootprint fp(c.outline, c.contact, c.cop);
@@ -201,7 +203,8 @@ TEST(SweptFootprint, EachPieceIsTheHullOfTheTwoPlacedHulls) {
     const LD tol = 1e-12L * (scale + std::abs(c.w0.x) + std::abs(c.w0.y));
     for (int j = 0; j < m; ++j) {
       const PaddedHull& h = cover[static_cast<size_t>(j)];
-      if (h.points.size() < 3) continue;  // the capsule: a different rule, tested by coverage
+      // Widths up to 1 rad never need the capsule (a piece of at least 2 rad).
+      ASSERT_GE(h.points.size(), 3u) << "trial " << trial << " piece " << j;
       ++pieces;
       const LD mid = c.lo + (static_cast<LD>(c.hi) - c.lo) * (j + 0.5L) / m;
       std::vector<P> cand;

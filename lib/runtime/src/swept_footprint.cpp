@@ -48,7 +48,8 @@ std::vector<Point2> convex_hull(std::vector<Point2> p) {
 // d. Ties in f (an edge of P parallel to d) only add a collinear vertex. A
 // near-tie misjudged by rounding (f's error is at most 2 ulp |d| |p|) leaves
 // out a vertex within 2 ulp |p| of the returned polygon's boundary, inside the
-// rounding padding e of cover().
+// rounding padding e of cover(). Returns nothing when every f rounds to the
+// same value (a motion below the resolution of P's coordinates).
 std::vector<Point2> sum_with_segment(const std::vector<Point2>& p, const Point2& w0, const Point2& w1) {
   const size_t n = p.size();
   const double dx = w1.x - w0.x, dy = w1.y - w0.y;
@@ -65,6 +66,7 @@ std::vector<Point2> sum_with_segment(const std::vector<Point2>& p, const Point2&
     if (f < flo) flo = f, lo = i;
     if (f > fhi) fhi = f, hi = i;
   }
+  if (lo == hi) return out;  // every f equal: d underflows against P (the caller takes the general hull)
   out.reserve(n + 2);
   for (size_t i = lo;; i = (i + 1) % n) {
     out.push_back({w1.x + p[i].x, w1.y + p[i].y});
@@ -203,9 +205,10 @@ std::vector<PaddedHull> ObjectFootprint::cover(const Point2& w0, const Point2& w
     std::vector<Point2> turned;
     turned.reserve(hull_.size());
     for (const Point2& q : hull_) turned.push_back({c * q.x - s * q.y, s * q.x + c * q.y});
-    if (turned.size() >= 3) {
-      out.push_back(PaddedHull{sum_with_segment(turned, w0, w1), reach_ * h + e});
-    } else {  // a degenerate outline (a point or a segment): the general hull
+    std::vector<Point2> sum = turned.size() >= 3 ? sum_with_segment(turned, w0, w1) : std::vector<Point2>{};
+    if (!sum.empty()) {
+      out.push_back(PaddedHull{std::move(sum), reach_ * h + e});
+    } else {  // a degenerate outline (a point or a segment) or motion: the general hull
       std::vector<Point2> pts;
       for (const Point2* w : {&w0, &w1})
         for (const Point2& q : turned) pts.push_back({w->x + q.x, w->y + q.y});
