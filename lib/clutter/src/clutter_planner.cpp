@@ -113,6 +113,18 @@ class PreGoal : public ob::GoalSampleableRegion {
   long first_ = -1;
 };
 
+// One contact's SST search, kept between its turns (plan_in_clutter).
+struct Search {
+  explicit Search(const Context& context) : c(context) {}
+  Context c;
+  std::unique_ptr<oc::SimpleSetup> ss;
+  std::shared_ptr<PreGoal> pregoal;
+  ContactPoint c0, c1, pre;  // contact at the start and the goal; the pre-goal point
+  double theta0 = 0, theta_goal = 0;
+  long iterations = 0;
+  bool done = false;  // reached the goal (and was judged) or used max_iterations
+};
+
 // A complete candidate from segments: propagated again from the start and
 // judged like every plan of planner.h.
 ContactPlan judge(const Context& c, const ObjectPose& start, const ObjectPose& goal, const OrientationInterval& theta0,
@@ -197,6 +209,8 @@ std::vector<std::string> ClutterOptions::validate() const {
         "must be in 1..1e8");
   check(iterations_after_solution >= 0 && iterations_after_solution <= 100000000, "iterations_after_solution",
         static_cast<double>(iterations_after_solution), "must be in 0..1e8");
+  check(slice_iterations >= 1 && slice_iterations <= 100000000, "slice_iterations",
+        static_cast<double>(slice_iterations), "must be in 1..1e8");
   check(time_limit > 0 && time_limit <= 86400, "time_limit", time_limit, "must be in (0, 86400] s");
   check(max_contacts >= 1 && max_contacts <= 100000, "max_contacts", max_contacts, "must be in 1..100000");
   for (const std::string& b : planner.validate()) r.push_back("ClutterOptions::planner." + b.substr(b.find("::") + 2));
@@ -242,7 +256,8 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     res.milliseconds = 1000 * elapsed();
     return res;
   }
-  // 2. SST per contact, the contacts whose direct plans were cheapest first.
+  // 2. SST per contact (one search each, taking turns below), the contacts
+  // whose direct plans were cheapest first.
   std::vector<const ContactPlan*> order;
   for (const ContactPlan& c : direct.candidates) order.push_back(&c);
   std::stable_sort(order.begin(), order.end(),
@@ -251,16 +266,17 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
   seed_once(o.seed);
   ContactPlan best;
   bool have = false;
+  std::vector<std::unique_ptr<Search>> searches;
   for (const ContactPlan* cand : order) {
-    if (elapsed() > o.time_limit) break;
     const size_t k = static_cast<size_t>(cand->contact);
-    const Context c{planner, k, *planner.propagator(k), planner.footprint(k), scene, o};
     const ContactPoint c0 = planner.contact_position(k, start), c1 = planner.contact_position(k, goal);
     const double theta0 = planner.theta_of(k, start.psi);
     const double theta_goal = nearest_branch(planner.theta_of(k, goal.psi), theta0);
     const double phi_goal = theta_goal + kPi;
     const ContactPoint pre{c1.x - o.approach * std::cos(phi_goal), c1.y - o.approach * std::sin(phi_goal)};
     if (scene.workspace && !scene.workspace->contains(pre.x, pre.y)) continue;
+    auto search = std::make_unique<Search>(Context{planner, k, *planner.propagator(k), planner.footprint(k), scene, o});
+    const Context& c = search->c;
 
     auto space = std::make_shared<BoundsSpace>();
     ob::RealVectorBounds bounds(4);
@@ -275,11 +291,13 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     cb.setLow(-o.max_rho);
     cb.setHigh(o.max_rho);
     controls->setBounds(cb);
-    oc::SimpleSetup ss(controls);
+    search->ss = std::make_unique<oc::SimpleSetup>(controls);
+    oc::SimpleSetup& ss = *search->ss;
     const oc::SpaceInformationPtr si = ss.getSpaceInformation();
-    ss.setStateValidityChecker([si](const ob::State* st) {
+    // A raw pointer: the space information owns this checker.
+    ss.setStateValidityChecker([info = si.get()](const ob::State* st) {
       const double* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
-      return std::isfinite(v[0]) && si->satisfiesBounds(st);
+      return std::isfinite(v[0]) && info->satisfiesBounds(st);
     });
     ss.setStatePropagator([&c](const ob::State* from, const oc::Control* u, double duration, ob::State* to) {
       const double* v = from->as<ob::RealVectorStateSpace::StateType>()->values;
@@ -313,18 +331,19 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     sst->setPruningRadius(o.pruning_radius);
     ss.setPlanner(sst);
     ss.setup();
-    // SST keeps improving until told to stop: it stops iterations_after_solution
-    // iterations after the tree first reaches the goal (or at max_iterations).
-    long iterations = 0;
-    const ob::PlannerTerminationCondition ptc([&] {
-      ++iterations;
-      if (pregoal->first_reached() < 0 && pregoal->reached()) pregoal->mark_reached(iterations);
-      return iterations > o.max_iterations || elapsed() > o.time_limit ||
-             (pregoal->first_reached() >= 0 && iterations > pregoal->first_reached() + o.iterations_after_solution);
-    });
-    const ob::PlannerStatus status = ss.solve(ptc);
-    res.iterations += std::min(iterations, o.max_iterations);
-    if (status != ob::PlannerStatus::EXACT_SOLUTION) continue;
+    search->c0 = c0, search->c1 = c1, search->pre = pre;
+    search->theta0 = theta0, search->theta_goal = theta_goal;
+    search->pregoal = pregoal;
+    searches.push_back(std::move(search));
+  }
+  // The found path of a search that reached the goal: replayed, completed,
+  // judged, refined; kept in `best` if better. True when `best` is good.
+  auto finish = [&](Search& sr) {
+    const Context& c = sr.c;
+    oc::SimpleSetup& ss = *sr.ss;
+    const oc::SpaceInformationPtr si = ss.getSpaceInformation();
+    const ContactPoint c0 = sr.c0, c1 = sr.c1, pre = sr.pre;
+    const double theta0 = sr.theta0, theta_goal = sr.theta_goal;
     // Replay the controls (the same steps), connect to the pre-goal point, approach.
     const oc::PathControl& path = ss.getSolutionPath();
     std::vector<Segment> segs;
@@ -342,7 +361,7 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
         b = s.b1;
       }
     }
-    if (!replayed) continue;
+    if (!replayed) return false;
     const double gap = std::hypot(pre.x - w.x, pre.y - w.y);
     const double phi_in = nearest_branch(theta_goal, 0.5 * (b.lower + b.upper)) + kPi;
     if (gap > 0) {  // in chords of at most step
@@ -383,8 +402,37 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
       res.method = method;
       have = true;
     }
-    if (good(best)) break;
+    return good(best);
+  };
+  // SST on the contacts in turn, slice_iterations each, until a plan is good,
+  // every search has used max_iterations, or the time limit. A search that
+  // reaches the goal goes on iterations_after_solution iterations (SST keeps
+  // improving until told to stop) and is then judged.
+  for (bool more = true; more;) {
+    more = false;
+    for (const auto& sp : searches) {
+      Search& sr = *sp;
+      if (sr.done || elapsed() > o.time_limit) continue;
+      more = true;
+      const long until = std::min(o.max_iterations, sr.iterations + o.slice_iterations);
+      PreGoal& pg = *sr.pregoal;
+      const ob::PlannerTerminationCondition ptc([&] {
+        ++sr.iterations;
+        if (pg.first_reached() < 0 && pg.reached()) pg.mark_reached(sr.iterations);
+        if (elapsed() > o.time_limit) return true;
+        return pg.first_reached() < 0 ? sr.iterations >= until
+                                       : sr.iterations > pg.first_reached() + o.iterations_after_solution;
+      });
+      const ob::PlannerStatus status = sr.ss->solve(ptc);
+      if (pg.first_reached() >= 0 || sr.iterations >= o.max_iterations) sr.done = true;
+      if (status != ob::PlannerStatus::EXACT_SOLUTION || pg.first_reached() < 0) continue;
+      if (finish(sr)) {
+        more = false;
+        break;
+      }
+    }
   }
+  for (const auto& sp : searches) res.iterations += sp->iterations;
   res.milliseconds = 1000 * elapsed();
   if (have && best.acceptable()) {
     res.plan = std::move(best);

@@ -26,9 +26,16 @@
 /// initial guess) and the refinement replaces it only if it is acceptable too
 /// and cheaper.
 ///
+/// Turns. Up to max_contacts contacts are searched, each with its own SST
+/// tree, the cheapest direct plans first. They take turns of
+/// slice_iterations iterations, so a contact whose search is stuck does not
+/// hold up the others. A search that reaches the goal goes on for
+/// iterations_after_solution iterations (SST keeps improving) and is judged
+/// at once; the first good plan ends the call. A search that never reaches
+/// the goal stops after max_iterations.
+///
 /// Determinism. OMPL draws from one process-wide seed (set once, from the
-/// first call's options.seed) and the search stops after max_iterations, or
-/// iterations_after_solution after its tree first reached the goal (the
+/// first call's options.seed) and every stop is an iteration count (the
 /// time limit is a safety net only), so a process that makes the same calls
 /// in the same order gets the same plans. Not thread-safe: one call at a time.
 
@@ -51,8 +58,9 @@ struct ClutterOptions {
   double goal_orientation = 0.3; ///< rad, bounds' midpoint to theta_goal at the pre-goal point
   double goal_bias = 0.1;
   double selection_radius = 0.03, pruning_radius = 0.01;  ///< SST, state metric (m; rad count 0.05 m)
-  long max_iterations = 30000;   ///< per contact
+  long max_iterations = 30000;   ///< per contact, before its tree first reaches the goal
   long iterations_after_solution = 4000;  ///< SST goes on improving this long after it first reaches the goal
+  long slice_iterations = 5000;  ///< the contacts' searches take turns of this many iterations
   double time_limit = 10.0;      ///< s, per call (safety net)
   int max_contacts = 4;          ///< contacts searched, cheapest DDP plans first
   uint32_t seed = 2017;
