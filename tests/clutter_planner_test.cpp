@@ -84,12 +84,14 @@ TEST(ClutterPlanner, OptionsAreValidated) {
   clutter::ClutterOptions o;
   o.max_rho = 0;
   o.pruning_radius = 1;
+  o.shortcut_attempts = -1;
   o.planner.steps = 0;
   const auto broken = o.validate();
-  ASSERT_EQ(broken.size(), 3u);
+  ASSERT_EQ(broken.size(), 4u);
   EXPECT_EQ(broken[0], "ClutterOptions::max_rho = 0: must be in (0, pi] rad");
   EXPECT_NE(broken[1].find("ClutterOptions::pruning_radius"), std::string::npos);
-  EXPECT_NE(broken[2].find("ClutterOptions::planner.steps = 0"), std::string::npos) << broken[2];
+  EXPECT_EQ(broken[2], "ClutterOptions::shortcut_attempts = -1: must be in 0..100000");
+  EXPECT_NE(broken[3].find("ClutterOptions::planner.steps = 0"), std::string::npos) << broken[3];
 }
 
 }  // namespace

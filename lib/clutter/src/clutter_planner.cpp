@@ -16,6 +16,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <stdexcept>
 
 namespace pullbounds::clutter {
@@ -175,6 +176,45 @@ ContactPlan judge(const Context& c, const ObjectPose& start, const ObjectPose& g
 
 bool good(const ContactPlan& p) { return p.acceptable() && p.meets_tolerance; }
 
+double path_length(const std::vector<Segment>& segments) {
+  double l = 0;
+  for (const Segment& s : segments) l += s.length;
+  return l;
+}
+
+// Shortcuts (ClutterOptions::shortcut_attempts): the contact path between two
+// of its nodes i < j, outside the final approach, replaced by the straight
+// chord from w_i to w_j in pieces of at most `step`. The nodes after j stay
+// where they were (the segments are commanded), the bounds change, so every
+// candidate is judged again from the start like any plan; it replaces the
+// plan only if it is still good and shorter. Pairs are drawn from a
+// generator seeded by options.seed and the contact: deterministic.
+ContactPlan shortcut(const Context& c, const ObjectPose& start, const ObjectPose& goal, double theta0, ContactPlan plan,
+                     int tail) {
+  std::mt19937_64 rng(c.o.seed * 1000003ULL + c.contact);
+  for (int attempt = 0; attempt < c.o.shortcut_attempts; ++attempt) {
+    const size_t free = plan.segments.size() - std::min(plan.segments.size(), static_cast<size_t>(tail));
+    if (free < 3) break;
+    // Nodes 0..free: i in [0, free - 2], j in [i + 2, free].
+    const size_t i = rng() % (free - 1);
+    const size_t j = i + 2 + rng() % (free - i - 1);
+    const auto& a = plan.guarantee.nodes[i];
+    const auto& b = plan.guarantee.nodes[j];
+    const double gap = std::hypot(b.x - a.x, b.y - a.y);
+    double old = 0;
+    for (size_t k = i; k < j; ++k) old += plan.segments[k].length;
+    if (!(gap < old - 1e-9)) continue;
+    std::vector<Segment> segs(plan.segments.begin(), plan.segments.begin() + static_cast<long>(i));
+    const int n = std::max(1, static_cast<int>(std::ceil(gap / c.o.step - 1e-9)));
+    const double h = nearest_branch(std::atan2(b.y - a.y, b.x - a.x), plan.segments[i].heading);
+    for (int k = 0; k < n; ++k) segs.push_back({gap / n, h});
+    segs.insert(segs.end(), plan.segments.begin() + static_cast<long>(j), plan.segments.end());
+    ContactPlan cand = judge(c, start, goal, {theta0, theta0}, std::move(segs), c.o.approach, tail);
+    if (good(cand) && path_length(cand.segments) < path_length(plan.segments)) plan = std::move(cand);
+  }
+  return plan;
+}
+
 void seed_once(uint32_t seed) {
   static std::once_flag once;
   std::call_once(once, [&] {
@@ -211,6 +251,8 @@ std::vector<std::string> ClutterOptions::validate() const {
         static_cast<double>(iterations_after_solution), "must be in 0..1e8");
   check(slice_iterations >= 1 && slice_iterations <= 100000000, "slice_iterations",
         static_cast<double>(slice_iterations), "must be in 1..1e8");
+  check(shortcut_attempts >= 0 && shortcut_attempts <= 100000, "shortcut_attempts", shortcut_attempts,
+        "must be in 0..100000");
   check(time_limit > 0 && time_limit <= 86400, "time_limit", time_limit, "must be in (0, 86400] s");
   check(max_contacts >= 1 && max_contacts <= 100000, "max_contacts", max_contacts, "must be in 1..100000");
   for (const std::string& b : planner.validate()) r.push_back("ClutterOptions::planner." + b.substr(b.find("::") + 2));
@@ -372,6 +414,7 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
     const int tail = o.approach > 0 ? static_cast<int>(std::ceil(o.approach / o.step - 1e-9)) : 0;
     for (int i = 0; i < tail; ++i) segs.push_back({o.approach / tail, phi_in});
     ContactPlan found = judge(c, start, goal, {theta0, theta0}, segs, o.approach, tail);
+    if (good(found)) found = shortcut(c, start, goal, theta0, std::move(found), tail);
     // DDP refinement from the found controls; kept only if acceptable and cheaper.
     std::vector<PullControl> init;
     for (const Segment& s : found.segments) init.emplace_back(std::min(s.length, o.planner.ddp.d_max), s.heading);

@@ -22,7 +22,11 @@
 /// bounds flow to theta_goal), and is accepted only after the whole path is
 /// propagated again from the start and checked (clearance, workspace,
 /// position, goal tolerance): the search's states are not trusted on their
-/// own. DDP (pull_ddp.h) then refines the accepted path (its controls as the
+/// own. Shortcuts then straighten it: up to shortcut_attempts times, the
+/// path between two random nodes (outside the approach) is replaced by the
+/// straight chord between them, and the whole plan judged again; a
+/// candidate is kept only if it is still good and shorter. DDP (pull_ddp.h)
+/// then refines the path (its controls as the
 /// initial guess) and the refinement replaces it only if it is acceptable too
 /// and cheaper.
 ///
@@ -61,6 +65,7 @@ struct ClutterOptions {
   long max_iterations = 30000;   ///< per contact, before its tree first reaches the goal
   long iterations_after_solution = 4000;  ///< SST goes on improving this long after it first reaches the goal
   long slice_iterations = 5000;  ///< the contacts' searches take turns of this many iterations
+  int shortcut_attempts = 100;   ///< straight chords tried between nodes of a found path (0: none)
   double time_limit = 10.0;      ///< s, per call (safety net)
   int max_contacts = 4;          ///< contacts searched, cheapest DDP plans first
   uint32_t seed = 2017;
