@@ -9,8 +9,7 @@
 #include "progress.h"
 #include "pullbounds/angles.h"
 #include "pullbounds/clutter_planner.h"
-#include "simulate/pressure_distribution.h"
-#include "simulate/true_motion.h"
+#include "simulate/table_contact.h"
 
 #include <algorithm>
 #include <cmath>
@@ -183,18 +182,13 @@ int main(int argc, char** argv) {
       if (r.result.has_plan && r.result.status == PlanStatus::Planned) {
         const ContactPlan& b = r.result.plan;
         const size_t k = static_cast<size_t>(b.contact);
-        std::vector<geometry::Vec2> support;
-        for (const Point2& p : obj.support) support.emplace_back(p.x, p.y);
-        const ContactEntry& ce = obj.contacts[k];
-        const geometry::Vec2 cp(ce.contact.x, ce.contact.y), cop(ce.cop.x, ce.cop.y);
-        const auto constraints = simulate::class_constraints(r.class_key, cop, support.size());
+        const simulate::TableContact sim(obj, k, r.class_key);
         std::vector<Segment> fine;
         for (const Segment& s : b.segments)
           for (int q = 0; q < 4; ++q) fine.push_back({s.length / 4, s.heading});
         for (int e = 0; e < n_exec; ++e) {
           const std::string spec = (e % 2 ? "extreme:" : "random:") + std::to_string(i * 1000 + e);
-          const auto p = simulate::make_distribution(support, constraints, simulate::DistributionSpec::parse(spec));
-          const simulate::TrueMotion motion(support, p, cp, cop);
+          const simulate::TrueMotion motion = sim.motion(simulate::DistributionSpec::parse(spec));
           const auto truth = motion.simulate(planner.contact_position(k, r.start), b.theta_start, fine, 1e-9);
           bool hit = false;
           int viol = 0;

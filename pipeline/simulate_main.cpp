@@ -5,8 +5,7 @@
 #include "io/atomic_output.h"
 #include "pullbounds/propagation.h"
 #include "pullbounds/table.h"
-#include "simulate/pressure_distribution.h"
-#include "simulate/true_motion.h"
+#include "simulate/table_contact.h"
 
 #include <cmath>
 #include <cstdio>
@@ -67,7 +66,6 @@ int main(int argc, char** argv) {
     } else {
       k = args.integer("--contact", 0, kmax);
     }
-    const ContactEntry& contact = object.contacts[static_cast<size_t>(k)];
     const std::string class_key = plan ? plan->class_key : args.require("--class");
     const BoundCurves& curves = table.curves(object.name, static_cast<size_t>(k), class_key);
     if (plan && args.get("--class") && table.curves(object.name, static_cast<size_t>(k), *args.get("--class")).class_key != curves.class_key)
@@ -98,12 +96,8 @@ int main(int argc, char** argv) {
     }
     const double tol = args.number("--tolerance", 1e-14, 1e-2, "rad", 1e-10);
 
-    std::vector<geometry::Vec2> support;
-    for (const Point2& p : object.support) support.emplace_back(p.x, p.y);
-    const geometry::Vec2 cp(contact.contact.x, contact.contact.y), cop(contact.cop.x, contact.cop.y);
-    const auto constraints = simulate::class_constraints(curves.class_key, cop, support.size());
-    const simulate::PressureDistribution p = simulate::make_distribution(support, constraints, spec);
-    const simulate::TrueMotion motion(support, p, cp, cop);
+    const simulate::TrueMotion motion =
+        simulate::TableContact(object, static_cast<size_t>(k), curves.class_key).motion(spec);
     const auto truth = motion.simulate({start[0], start[1]}, start[2], path, tol);
     PropagationOptions po;
     po.tolerance = tol;

@@ -4,8 +4,7 @@
 // distributions, every simulated pose tested against the exact outline).
 #include "pullbounds/angles.h"
 #include "pullbounds/clutter_planner.h"
-#include "simulate/pressure_distribution.h"
-#include "simulate/true_motion.h"
+#include "simulate/table_contact.h"
 
 #include <gtest/gtest.h>
 
@@ -52,18 +51,13 @@ TEST(ClutterPlanner, GoesAroundAWallAndStaysClearInSimulation) {
   for (const auto& n : b.guarantee.nodes) top = std::max(top, n.y);
   EXPECT_GT(top, 0.42);
   // Simulated motions: every pose (each segment in 4 pieces) clear of the wall, inside the bounds.
-  std::vector<geometry::Vec2> support;
-  for (const Point2& p : planner.object().support) support.emplace_back(p.x, p.y);
-  const ContactEntry& ce = planner.object().contacts[k];
-  const geometry::Vec2 cp(ce.contact.x, ce.contact.y), cop(ce.cop.x, ce.cop.y);
-  const auto constraints = simulate::class_constraints("fraction_0.25", cop, support.size());
+  const simulate::TableContact sim(planner.object(), k, "fraction_0.25");
   std::vector<Segment> fine;
   for (const Segment& s : b.segments)
     for (int q = 0; q < 4; ++q) fine.push_back({s.length / 4, s.heading});
   for (int e = 0; e < 4; ++e) {
     const std::string spec = (e % 2 ? "extreme:" : "random:") + std::to_string(e);
-    const auto p = simulate::make_distribution(support, constraints, simulate::DistributionSpec::parse(spec));
-    const simulate::TrueMotion motion(support, p, cp, cop);
+    const simulate::TrueMotion motion = sim.motion(simulate::DistributionSpec::parse(spec));
     const auto truth = motion.simulate(planner.contact_position(k, start), b.theta_start, fine, 1e-9);
     for (size_t j = 0; j < truth.size(); ++j) {
       const auto& n = truth[j];

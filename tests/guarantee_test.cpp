@@ -10,6 +10,7 @@
 #include "pullbounds/propagation.h"
 #include "pullbounds/table.h"
 #include "simulate/pressure_distribution.h"
+#include "simulate/table_contact.h"
 #include "simulate/true_motion.h"
 
 #include <gtest/gtest.h>
@@ -260,16 +261,14 @@ TEST(TrueMotion, OmegaIsTheRootOfTheMoment) {
 TEST(TrueMotion, OmegaIsTheRootOnARealSupportAtRandomRho) {
   const Table t = Table::open(std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/acrylic.h5");
   const ObjectEntry& obj = t.objects().front();
-  std::vector<geometry::Vec2> support;
-  for (const Point2& q : obj.support) support.emplace_back(q.x, q.y);
   geometry::Random rng(2027);
   int checked = 0;
   for (size_t k = 0; k < obj.contacts.size(); ++k) {
-    const ContactEntry& ce = obj.contacts[k];
-    const geometry::Vec2 cp(ce.contact.x, ce.contact.y), cop(ce.cop.x, ce.cop.y);
-    const auto constraints = simulate::class_constraints("fraction_0.25", cop, support.size());
-    for (const std::string spec : {"random:" + std::to_string(k), std::string("extreme:15"), std::string("uniform")}) {
-      const auto p = simulate::make_distribution(support, constraints, DistributionSpec::parse(spec));
+    const simulate::TableContact sim(obj, k, "fraction_0.25");
+    const std::vector<geometry::Vec2>& support = sim.support;
+    const geometry::Vec2 &cp = sim.contact, &cop = sim.cop;
+    for (const std::string& spec : {"random:" + std::to_string(k), std::string("extreme:15"), std::string("uniform")}) {
+      const auto p = sim.distribution(DistributionSpec::parse(spec));
       const simulate::TrueMotion m(support, p, cp, cop);
       const geometry::Vec2 r = cop - cp;
       const long double d2 = static_cast<long double>(r.x()) * r.x() + static_cast<long double>(r.y()) * r.y();

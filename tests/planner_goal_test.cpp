@@ -5,8 +5,7 @@
 #include "geometry/random.h"
 #include "pullbounds/angles.h"
 #include "pullbounds/planner.h"
-#include "simulate/pressure_distribution.h"
-#include "simulate/true_motion.h"
+#include "simulate/table_contact.h"
 
 #include <gtest/gtest.h>
 
@@ -24,16 +23,11 @@ Table acrylic() { return Table::open(std::string(PULLBOUNDS_SOURCE_DIR) + "/tabl
 std::vector<std::vector<simulate::TrueMotion::Node>> executions(const PullPlanner& planner, const ContactPlan& b,
                                                                  const ObjectPose& start, int count) {
   const size_t k = static_cast<size_t>(b.contact);
-  std::vector<geometry::Vec2> support;
-  for (const Point2& p : planner.object().support) support.emplace_back(p.x, p.y);
-  const ContactEntry& c = planner.object().contacts[k];
-  const geometry::Vec2 cp(c.contact.x, c.contact.y), cop(c.cop.x, c.cop.y);
-  const auto constraints = simulate::class_constraints(kClass, cop, support.size());
+  const simulate::TableContact sim(planner.object(), k, kClass);
   std::vector<std::vector<simulate::TrueMotion::Node>> out;
   for (int i = 0; i < count; ++i) {
     const std::string spec = (i % 2 ? "extreme:" : "random:") + std::to_string(i);
-    const auto p = simulate::make_distribution(support, constraints, simulate::DistributionSpec::parse(spec));
-    const simulate::TrueMotion motion(support, p, cp, cop);
+    const simulate::TrueMotion motion = sim.motion(simulate::DistributionSpec::parse(spec));
     out.push_back(motion.simulate(planner.contact_position(k, start), b.theta_start, b.segments, 1e-10));
   }
   return out;

@@ -7,8 +7,7 @@
 #include "pullbounds/propagation.h"
 #include "pullbounds/swept_footprint.h"
 #include "pullbounds/table.h"
-#include "simulate/pressure_distribution.h"
-#include "simulate/true_motion.h"
+#include "simulate/table_contact.h"
 
 #include <gtest/gtest.h>
 
@@ -326,14 +325,10 @@ TEST(SweptFootprint, OnePoseIsTightInEveryDirection) {
 TEST(SweptFootprint, OneSegmentStaysBetweenItsEndBounds) {
   const Table t = Table::open(std::string(PULLBOUNDS_SOURCE_DIR) + "/tables/acrylic.h5");
   const ObjectEntry& obj = t.objects().front();
-  std::vector<geometry::Vec2> support;
-  for (const Point2& p : obj.support) support.emplace_back(p.x, p.y);
   geometry::Random rng(3);
   for (size_t k = 0; k < obj.contacts.size(); ++k) {
-    const ContactEntry& ce = obj.contacts[k];
     const BoundPropagator prop(t.curves(obj.name, k, "fraction_0.25"));
-    const geometry::Vec2 cp(ce.contact.x, ce.contact.y), cop(ce.cop.x, ce.cop.y);
-    const auto constraints = simulate::class_constraints("fraction_0.25", cop, support.size());
+    const simulate::TableContact sim(obj, k, "fraction_0.25");
     for (int trial = 0; trial < 30; ++trial) {
       const double rho0 = trial < 3 ? trial * kPi / 2 : rng.uniform(-kPi, kPi), w0 = rng.uniform(0.0, 0.3);
       const double d = rng.uniform(0.01, 0.3), phi = rng.uniform(-kPi, kPi);
@@ -355,8 +350,7 @@ TEST(SweptFootprint, OneSegmentStaysBetweenItsEndBounds) {
       // integrator chased with 1e5 steps (TrueMotion.OmegaIsTheRootOnARealSupportAtRandomRho).
       if (trial % 6 && trial != 15) continue;
       for (const std::string& spec : {"random:" + std::to_string(trial), "extreme:" + std::to_string(trial), std::string("uniform")}) {
-        const auto p = simulate::make_distribution(support, constraints, simulate::DistributionSpec::parse(spec));
-        const simulate::TrueMotion motion(support, p, cp, cop);
+        const simulate::TrueMotion motion = sim.motion(simulate::DistributionSpec::parse(spec));
         for (double start : {b0.lower, b0.upper, th0}) {
           for (const auto& n : motion.simulate({0, 0}, start, fine, 1e-11)) {
             EXPECT_GE(n.theta, lo - 1e-9) << spec;

@@ -36,6 +36,7 @@ add_library(pullbounds_core STATIC
   model/object_model.cpp
   online/online_object.cpp
   online/save_table.cpp
+  simulate/table_contact.cpp
   simulate/true_motion.cpp
   solve/bound_result.cpp
   cells/cell_solver.cpp

@@ -3,8 +3,7 @@
 
 #include "geometry/random.h"
 #include "io/json_text.h"
-#include "simulate/pressure_distribution.h"
-#include "simulate/true_motion.h"
+#include "simulate/table_contact.h"
 
 #include <algorithm>
 #include <cmath>
@@ -155,8 +154,6 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
   const std::string object = o.object.empty() ? table.objects().front().name : o.object;
   res.options.object = object;
   const PullPlanner planner(table, object, o.class_spelling);
-  std::vector<geometry::Vec2> support;
-  for (const auto& p : planner.object().support) support.emplace_back(p.x, p.y);
   geometry::Random rng(o.seed);
   geometry::Random noise(o.seed ^ 0x5e5e5e5eULL);  // the sensor's, apart from the trials' draws
   const Workspace& ws = o.workspace;
@@ -180,12 +177,8 @@ PullingExperimentResult run_pulling_experiment(const Table& table, const Pulling
       rec.contact = b->contact;
       rec.guaranteed_cost = b->guaranteed_cost;
       // Execute: the true motion under a random distribution of the class.
-      const ContactEntry& c = planner.object().contacts[k];
-      const geometry::Vec2 cp(c.contact.x, c.contact.y), cop(c.cop.x, c.cop.y);
-      const auto constraints = simulate::class_constraints(res.class_key, cop, support.size());
-      const auto p = simulate::make_distribution(
-          support, constraints, simulate::DistributionSpec::parse("random:" + std::to_string(distribution_seed)));
-      const simulate::TrueMotion motion(support, p, cp, cop);
+      const simulate::TrueMotion motion = simulate::TableContact(planner.object(), k, res.class_key)
+                                              .motion(simulate::DistributionSpec::parse("random:" + std::to_string(distribution_seed)));
       const auto truth = motion.simulate(planner.contact_position(k, rec.start), b->theta_start, b->segments,
                                          o.simulation_tolerance);
       for (size_t i = 0; i < truth.size(); ++i) {
