@@ -176,10 +176,14 @@ ContactPlan judge(const Context& c, const ObjectPose& start, const ObjectPose& g
 
 bool good(const ContactPlan& p) { return p.acceptable() && p.meets_tolerance; }
 
-double path_length(const std::vector<Segment>& segments) {
-  double l = 0;
-  for (const Segment& s : segments) l += s.length;
-  return l;
+// The straight chord a -> b appended in pieces of at most `step` (nothing
+// when a == b), its heading on the branch nearest `near`.
+void append_chord(std::vector<Segment>& segs, const ContactPoint& a, const ContactPoint& b, double step, double near) {
+  const double gap = std::hypot(b.x - a.x, b.y - a.y);
+  if (!(gap > 0)) return;
+  const int n = std::max(1, static_cast<int>(std::ceil(gap / step - 1e-9)));
+  const double h = nearest_branch(std::atan2(b.y - a.y, b.x - a.x), near);
+  for (int i = 0; i < n; ++i) segs.push_back({gap / n, h});
 }
 
 // Shortcuts (ClutterOptions::shortcut_attempts): the contact path between two
@@ -200,17 +204,13 @@ ContactPlan shortcut(const Context& c, const ObjectPose& start, const ObjectPose
     const size_t j = i + 2 + rng() % (free - i - 1);
     const auto& a = plan.guarantee.nodes[i];
     const auto& b = plan.guarantee.nodes[j];
-    const double gap = std::hypot(b.x - a.x, b.y - a.y);
-    double old = 0;
-    for (size_t k = i; k < j; ++k) old += plan.segments[k].length;
-    if (!(gap < old - 1e-9)) continue;
+    // Shorter by more than 1e-9 m, or not tried: the rest of the path is unchanged.
+    if (!(std::hypot(b.x - a.x, b.y - a.y) < b.s - a.s - 1e-9)) continue;
     std::vector<Segment> segs(plan.segments.begin(), plan.segments.begin() + static_cast<long>(i));
-    const int n = std::max(1, static_cast<int>(std::ceil(gap / c.o.step - 1e-9)));
-    const double h = nearest_branch(std::atan2(b.y - a.y, b.x - a.x), plan.segments[i].heading);
-    for (int k = 0; k < n; ++k) segs.push_back({gap / n, h});
+    append_chord(segs, {a.x, a.y}, {b.x, b.y}, c.o.step, plan.segments[i].heading);
     segs.insert(segs.end(), plan.segments.begin() + static_cast<long>(j), plan.segments.end());
     ContactPlan cand = judge(c, start, goal, {theta0, theta0}, std::move(segs), c.o.approach, tail);
-    if (good(cand) && path_length(cand.segments) < path_length(plan.segments)) plan = std::move(cand);
+    if (good(cand)) plan = std::move(cand);
   }
   return plan;
 }
@@ -404,13 +404,8 @@ ClutterResult plan_in_clutter(const PullPlanner& planner, const ObjectPose& star
       }
     }
     if (!replayed) return false;
-    const double gap = std::hypot(pre.x - w.x, pre.y - w.y);
     const double phi_in = nearest_branch(theta_goal, 0.5 * (b.lower + b.upper)) + kPi;
-    if (gap > 0) {  // in chords of at most step
-      const int n = static_cast<int>(std::ceil(gap / o.step - 1e-9));
-      const double h = nearest_branch(std::atan2(pre.y - w.y, pre.x - w.x), phi_in);
-      for (int i = 0; i < n; ++i) segs.push_back({gap / n, h});
-    }
+    append_chord(segs, w, pre, o.step, phi_in);
     const int tail = o.approach > 0 ? static_cast<int>(std::ceil(o.approach / o.step - 1e-9)) : 0;
     for (int i = 0; i < tail; ++i) segs.push_back({o.approach / tail, phi_in});
     ContactPlan found = judge(c, start, goal, {theta0, theta0}, segs, o.approach, tail);
