@@ -238,9 +238,15 @@ class Certifier {
   // Returns false when the sine relaxation's conditions fail (the caller falls back).
   bool sine_cell(size_t c, CellResult& r, CellCertificate& out) {
     const double a = rho_[c], b = rho_[c + 1], w = b - a;
+    const double S = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
+    // The first condition below is scale-free (d / (2 S) > R_cor); tested
+    // here without the frame, with a relative margin far above the scaled
+    // form's rounding, it rejects the cells away from the zeros of sin
+    // before their frame is built. Where the margin does not decide, the
+    // scaled test decides as before, so the result is unchanged.
+    if (d_ / (2.0 * S) < R_cor_ * (1.0 - 1e-9)) return false;
     const FrameProblem fp = make_frame_problem(set_, a);
     const double L = fp.scale, dh = d_ / L;
-    const double S = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
     const int n = fp.size();
     // The two conditions first: they fail on every cell away from the zeros
     // of sin (S large), and the arcs below cost a pass over the points.
