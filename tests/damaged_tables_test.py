@@ -76,6 +76,10 @@ def damaged(name, edit, resign=False):
         edit(f)
         if resign:  # recompute the digest, as someone editing on purpose would
             f.attrs["content_sha256"] = np.bytes_(read_table.content_digest(f).encode())
+    # The file digest too: these edits are deliberate, and what they test is
+    # the content digest and the proofs behind it (the file digest alone is
+    # tested by the truncations and bit flips below).
+    read_table.sign_file(path)
     return path
 
 
@@ -151,6 +155,7 @@ def edited_shard(name, edit, resign=False):
         edit(f)
         if resign:
             f.attrs["content_sha256"] = np.bytes_(read_table.content_digest(f).encode())
+    read_table.sign_file(path)  # deliberate: the checks behind the file digest are under test
     return path
 
 
@@ -190,6 +195,7 @@ with h5py.File(edited_table, "r+") as f:
     g = f["objects/square/contact_000/exact"]
     g["omega_hi"][5] -= 1e-3
     f.attrs["content_sha256"] = np.bytes_(read_table.content_digest(f).encode())
+read_table.sign_file(edited_table)  # re-signed like someone editing on purpose
 plain = subprocess.run([verify, edited_table], capture_output=True, text=True)
 deep = subprocess.run([verify, edited_table, "--recompute", "all"], capture_output=True, text=True)
 check("a re-signed sample edit passes the digest (what the digest cannot see)",

@@ -203,6 +203,7 @@ for name, edit in cases:
     with h5py.File(path, "r+") as f:
         edit(f)
         resign(f)
+    read_table.sign_file(path)  # a deliberate edit: the file digest re-signed too
     verdicts = {}
     v = subprocess.run([os.path.join(bin_dir, "pullbounds-verify"), path], capture_output=True, text=True)
     verdicts["verify"] = v.returncode == 1 and path in v.stderr and ": ok" not in v.stdout

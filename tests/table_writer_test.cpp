@@ -64,6 +64,7 @@ void edit_doubles(const std::filesystem::path& path, const char* dataset, Edit e
   H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
   H5Dclose(d);
   H5Fclose(f);
+  h5::sign_file(path.string());  // a deliberate edit: reach the checks behind the file digest
 }
 
 // The fit stage as pullbounds-fit runs it: the fits, then the table.
@@ -127,6 +128,7 @@ TEST(Table, CorruptAndForeignTablesAreRejectedWithTheirName) {
     const h5::Node root{h, v2.string(), ""};
     h5::write_attr(root, "schema_major", int64_t{3});
     H5Fclose(h);
+    h5::sign_file(v2.string());
   }
   resign(v2);
   expect_refused(v2, "schema_major = 3", "schema_major 3");
@@ -213,6 +215,7 @@ objects:
     hid_t f = H5Fopen(bare.string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(H5Adelete_by_name(f, "/objects/plate/contact_001/fraction_0.5", schema::kAttrDominates, H5P_DEFAULT), 0);
     H5Fclose(f);
+    h5::sign_file(bare.string());
   }
   resign(bare);
   expect_refused(bare, "@dominates: required attribute is missing", "a table without @dominates");

@@ -415,6 +415,48 @@ class Curves:
             raise TableError(f"{where}/upper: a fit is on the unsafe side of its own samples")
 
 
+# The file digest (lib/runtime/internal/pullbounds_internal/h5io.h): a
+# 512-byte HDF5 user block holding "pullbounds-file-sha256 <64 hex>\n" over
+# every byte after it. Checked before HDF5 parses anything (HDF5 1.10 can
+# crash on a damaged header); files without a user block are read as before.
+_USER_BLOCK = 512
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+_DIGEST_TAG = b"pullbounds-file-sha256 "
+
+
+def check_file_digest(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    if data[:8] == _HDF5_SIGNATURE:
+        return
+    if not data.startswith(_DIGEST_TAG):
+        if data[_USER_BLOCK:_USER_BLOCK + 8] == _HDF5_SIGNATURE:
+            raise TableError(f"{path}: damaged: its first 512 bytes do not hold the file digest (a changed or corrupted file)")
+        return  # not HDF5 (or not ours): h5py says so
+    n = len(_DIGEST_TAG)
+    if len(data) <= _USER_BLOCK:
+        raise TableError(f"{path}: damaged: truncated inside its first 512 bytes")
+    recorded = data[n:n + 64]
+    if data[n + 64:n + 65] != b"\n" or recorded != hashlib.sha256(data[_USER_BLOCK:]).hexdigest().encode():
+        raise TableError(f"{path}: damaged: its bytes do not match the file digest in its first 512 bytes "
+                         "(a changed or corrupted file)")
+
+
+def sign_file(path):
+    """(Re)writes the file digest of a file that has the user block, e.g. after a deliberate edit.
+    A file written before the digest (the HDF5 signature at byte 0) is left as it is."""
+    with open(path, "rb") as f:
+        data = bytearray(f.read())
+    if data[:8] == _HDF5_SIGNATURE:
+        return
+    if data[_USER_BLOCK:_USER_BLOCK + 8] != _HDF5_SIGNATURE:
+        raise TableError(f"{path}: cannot sign: no 512-byte user block before the HDF5 data")
+    line = _DIGEST_TAG + hashlib.sha256(bytes(data[_USER_BLOCK:])).hexdigest().encode() + b"\n"
+    data[:_USER_BLOCK] = line + b"\0" * (_USER_BLOCK - len(line))
+    with open(path, "wb") as f:
+        f.write(bytes(data))
+
+
 class Table:
     def __init__(self, path):
         self.path = path
@@ -422,6 +464,7 @@ class Table:
             raise TableError(f"{path}: no such file")
         if os.path.isdir(path):
             raise TableError(f"{path}: is a folder, not a file")
+        check_file_digest(path)
         try:
             f = h5py.File(path, "r")
         except OSError as e:

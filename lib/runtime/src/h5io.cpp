@@ -1,4 +1,5 @@
 #include "pullbounds_internal/h5io.h"
+#include "pullbounds_internal/sha256.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -7,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -224,12 +226,76 @@ std::string Node::where(const std::string& child) const {
   return file + ":" + path + "/" + child;
 }
 
+namespace {
+// The file digest (h5io.h): a 512-byte HDF5 user block holding
+// "pullbounds-file-sha256 <64 hex>\n" (zero padded) over every byte after it.
+constexpr size_t kUserBlock = 512;
+constexpr char kHdf5Signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+constexpr char kFileDigestTag[] = "pullbounds-file-sha256 ";
+constexpr size_t kFileDigestTagSize = sizeof(kFileDigestTag) - 1;
+
+bool has_signature_at(const std::vector<char>& bytes, size_t offset) {
+  return bytes.size() >= offset + sizeof kHdf5Signature &&
+         std::memcmp(bytes.data() + offset, kHdf5Signature, sizeof kHdf5Signature) == 0;
+}
+
+std::string body_digest(const std::vector<char>& bytes) {
+  return io::sha256_hex(std::string(bytes.data() + kUserBlock, bytes.size() - kUserBlock));
+}
+
+// Writes the digest line into the user block of a whole file image.
+void sign_image(std::vector<char>& image, const std::string& path) {
+  if (!has_signature_at(image, kUserBlock)) fail(path, "cannot sign: no 512-byte user block before the HDF5 data");
+  const std::string line = kFileDigestTag + body_digest(image) + "\n";
+  std::fill(image.begin(), image.begin() + kUserBlock, '\0');
+  std::copy(line.begin(), line.end(), image.begin());
+}
+
+std::vector<char> read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) fail(path, "cannot read");
+  const std::streamoff size = in.tellg();
+  std::vector<char> bytes(size > 0 ? static_cast<size_t>(size) : 0);
+  if (size < 0 || !in.seekg(0) || (size > 0 && !in.read(bytes.data(), size))) fail(path, "cannot read");
+  return bytes;
+}
+
+// Refuses a file whose bytes do not match its digest, before HDF5 parses
+// any of it. Files without a user block (the HDF5 signature at byte 0:
+// tables and sweeps written before the digest, or not by pullbounds) and
+// files that are not HDF5 at all go on to the checks that follow.
+void check_file_digest(const std::string& path) {
+  const std::vector<char> bytes = read_whole_file(path);
+  if (has_signature_at(bytes, 0)) return;
+  const bool tagged = bytes.size() >= kFileDigestTagSize + 65 &&
+                      std::memcmp(bytes.data(), kFileDigestTag, kFileDigestTagSize) == 0;
+  if (!tagged) {
+    if (has_signature_at(bytes, kUserBlock))
+      fail(path, "damaged: its first 512 bytes do not hold the file digest (a changed or corrupted file)");
+    return;  // not HDF5 (or not ours): H5Fis_hdf5 says so
+  }
+  if (bytes.size() <= kUserBlock) fail(path, "damaged: truncated inside its first 512 bytes");
+  const std::string recorded(bytes.data() + kFileDigestTagSize, 64);
+  if (bytes[kFileDigestTagSize + 64] != '\n' || recorded != body_digest(bytes))
+    fail(path, "damaged: its bytes do not match the file digest in its first 512 bytes (a changed or corrupted file)");
+}
+}  // namespace
+
+// Declared and documented in h5io.h.
+void sign_file(const std::string& path) {
+  std::vector<char> bytes = read_whole_file(path);
+  if (has_signature_at(bytes, 0)) return;  // written before the digest: left as it is
+  sign_image(bytes, path);
+  write_image(path, bytes);
+}
+
 File File::create(const std::string& path) {
   File f;
   f.path_ = path;
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::Plist);
   H5Pset_link_creation_order(fcpl.id(), 0);
   H5Pset_obj_track_times(fcpl.id(), false);  // the root group too: identical content, identical bytes
+  H5Pset_userblock(fcpl.id(), kUserBlock);    // for the file digest, written by close()
   // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
   // version-0 superblock has no checksum, which the file image below needs
   // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
@@ -255,6 +321,7 @@ File File::open_read(const std::string& path) {
   const auto status = std::filesystem::status(path, ec);
   if (!std::filesystem::exists(status)) fail(path, "no such file");
   if (std::filesystem::is_directory(status)) fail(path, "is a folder, not a file");
+  check_file_digest(path);
   if (H5Fis_hdf5(path.c_str()) <= 0) fail(path, "not an HDF5 file (truncated or corrupt, or not a table)");
   f.handle_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), Handle::Kind::File);
   if (!f.handle_.valid()) fail(path, "cannot open HDF5 file (truncated or corrupt?)");
@@ -318,6 +385,9 @@ void File::close() {
   if (H5Fflush(handle_.id(), H5F_SCOPE_GLOBAL) < 0) fail(path_, "cannot flush");
   if (!in_memory_) {
     handle_ = Handle();
+    // Edited in place (open_write): the digest covers the new bytes. A file
+    // without a user block (written before the digest) stays without one.
+    sign_file(path_);
     return;
   }
   const ssize_t size = H5Fget_file_image(handle_.id(), nullptr, 0);
@@ -325,7 +395,12 @@ void File::close() {
   std::vector<char> image(static_cast<size_t>(size));
   if (H5Fget_file_image(handle_.id(), image.data(), image.size()) != size) fail(path_, "cannot take the file image");
   handle_ = Handle();
-  write_image(path_, image);
+  // The core driver's image leaves out the user block (its superblock
+  // already places the data 512 bytes in): put the block in front, then sign.
+  std::vector<char> file(kUserBlock, '\0');
+  file.insert(file.end(), image.begin(), image.end());
+  sign_image(file, path_);
+  write_image(path_, file);
 }
 
 void write_image(const std::string& path, const std::vector<char>& image) {

@@ -83,6 +83,19 @@ class File {
 // Writes a finished file image to `path` (O_NOFOLLOW, every write, fsync and
 // close checked); throws H5Error naming the file.
 void write_image(const std::string& path, const std::vector<char>& image);
+
+// The file digest. Every file create() makes starts with a 512-byte HDF5
+// user block holding "pullbounds-file-sha256 <64 hex>\n" over all the bytes
+// after it, written by close() (and by close() after open_write). open_read
+// checks it before HDF5 parses anything: HDF5 1.10 can crash on a damaged
+// header (about 1 in 300 random single-bit flips of a table did), a
+// mismatch is refused in one line instead. Files without a user block (the
+// HDF5 signature at byte 0) are read as before.
+// sign_file: (re)writes the digest of an existing file that has the user
+// block, e.g. after a deliberate edit in a test; a file written before the
+// digest (the HDF5 signature at byte 0) is left as it is; throws H5Error
+// for anything else.
+void sign_file(const std::string& path);
 // The core driver's growth step for files built in memory (bytes).
 inline constexpr size_t kImageIncrement = size_t{1} << 20;
 
