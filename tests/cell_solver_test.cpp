@@ -144,14 +144,18 @@ TEST(CellSolver, AffineCellsHoldAndRemoveMostOfTheStaircase) {
     for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5}}) {
       const pm::SupportSet set = pt::support_set(c, bc);
       const std::string what = "seed " + std::to_string(seed) + " " + bc.to_string();
+      // Refinement off in both: it judges the final (affine) form, so with
+      // it the two would split different cells.
       ps::CellOptions constant;
       constant.affine_levels = 0;
+      constant.max_refine_depth = constant.max_gross_depth = 0;
       const ps::CellCertificate flat = ps::certify_cells(set, grid, constant);
-      ps::CellOptions fine;  // 16 levels wherever the constant's spread allows any
+      ps::CellOptions fine;  // all levels wherever the constant's spread allows any
       fine.affine_step = 1e-6;
       fine.affine_relative = 0.0;
+      fine.max_refine_depth = fine.max_gross_depth = 0;
       const ps::CellCertificate sloped = ps::certify_cells(set, grid, fine);
-      ASSERT_EQ(flat.rho, sloped.rho) << what;  // refinement does not depend on the affine pass
+      ASSERT_EQ(flat.rho, sloped.rho) << what;
       Tally tally;
       check_cells(set, sloped, rng, 4, tally, what);
       EXPECT_EQ(tally.violations, 0) << what;
@@ -198,10 +202,14 @@ TEST(CellSolver, SpikeLevelsHoldAndCutTheSpikes) {
     const pt::RandomCase c = pt::random_case(seed, 110);
     const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Exact, 1.0});
     const std::string what = "seed " + std::to_string(seed);
-    ps::CellOptions off;
+    // Refinement off in both (it judges the final form, which the spike
+    // levels change), so that the same cells are compared.
+    ps::CellOptions off, on;
     off.spike_levels = 0;
+    off.max_refine_depth = off.max_gross_depth = 0;
+    on.max_refine_depth = on.max_gross_depth = 0;
     const ps::CellCertificate before = ps::certify_cells(set, grid, off);
-    const ps::CellCertificate after = ps::certify_cells(set, grid);
+    const ps::CellCertificate after = ps::certify_cells(set, grid, on);
     ASSERT_EQ(before.rho, after.rho) << what;
     Tally tally;
     check_cells(set, after, rng, 2, tally, what);

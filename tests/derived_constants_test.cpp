@@ -4,7 +4,8 @@
 // needed: a weaker one fails on the same cases.
 //
 // - moment_curvature_bound (mechanics/moment_curvature.h, docs/theory.md §9):
-//   |d2 g / drho2| <= r + 3 r^2 / D + (2/sqrt 3) r^3 / D^2;
+//   |d2 g / drho2| <= r (1 + r / D)^2 (attained where the point lies between
+//   the contact and the COR on the frame's axis);
 // - sin_range and sin_monotone (mechanics/sin_range.h);
 // - the cell union's outward nudge (cells/cell_union.h): the chord of the
 //   max of two lines in sin(rho), rounded outwards until its end values are
@@ -59,7 +60,7 @@ TEST(MomentCurvature, BoundsTheSecondDerivativeAlongRhoAndItsCubicTermIsNeeded) 
     const double dist = std::abs(std::abs(xr) - r);
     const double omega = -1.0 / xr;
     const double bound = pm::moment_curvature_bound(r, dist);
-    const double without_cubic = r * (1.0 + 3.0 * r / dist);
+    const double without_cubic = r * (1.0 + 2.0 * r / dist);
     const double step = 1e-4;
     for (int k = 0; k < 400; ++k) {
       const double t = 2 * kPi * k / 400.0;
@@ -76,7 +77,7 @@ TEST(MomentCurvature, BoundsTheSecondDerivativeAlongRhoAndItsCubicTermIsNeeded) 
   std::printf("moment curvature: %ld cases, max |g''| / bound %.3f, / bound without the r^3/D^2 term %.3f\n", cases,
               worst_ratio, worst_without_cubic);
   EXPECT_GT(cases, 300);
-  EXPECT_GT(worst_ratio, 0.3);          // the bound is not vacuous near the COR
+  EXPECT_GT(worst_ratio, 0.99);         // attained (t = 0 or pi with the COR beyond the point)
   EXPECT_GT(worst_without_cubic, 1.0);  // dropping the cubic term breaks it
 }
 

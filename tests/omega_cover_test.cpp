@@ -271,10 +271,21 @@ TEST(OmegaCover, CertifiedCellsHoldNearTheContact) {
     // searches miss the far piece (rho in [0.137, 0.144] for rect1).
     std::vector<double> grid;
     for (int i = 0; i <= 24; ++i) grid.push_back(0.06 + 2.0 * M_PI / 800 * i);
-    for (bool cover : {false, true}) {
+    // The stretch at 64 times the table's spacing (the narrowest cells the
+    // refinement makes), without refinement, with and without the covering:
+    // without it the node searches stop at the near piece there; then the
+    // table's spacing with the covering and the default refinement.
+    std::vector<double> fine_grid;
+    for (int i = 0; i <= 256; ++i) fine_grid.push_back(0.13 + 2.0 * M_PI / 51200 * i);
+    struct Run {
+      bool cover, fine;
+    };
+    for (const Run run : {Run{false, true}, Run{true, true}, Run{true, false}}) {
+      const bool cover = run.cover;
       ps::CellOptions options;
       options.cover = cover;
-      const ps::CellCertificate cert = ps::certify_cells(cfg.set, grid, options);
+      if (run.fine) options.max_refine_depth = options.max_gross_depth = 0;
+      const ps::CellCertificate cert = ps::certify_cells(cfg.set, run.fine ? fine_grid : grid, options);
       ps::FastSolver fast(ps::FastOptions{kTol});
       long points = 0, outside = 0;
       double worst = 0.0;
@@ -297,9 +308,10 @@ TEST(OmegaCover, CertifiedCellsHoldNearTheContact) {
           if (cover && s == 2) probe(cfg.set, rho, lo, up, rng, 2, oracle, cfg.name + " cell " + std::to_string(k));
         }
       }
-      std::printf("%s cells (%s covering): %zu cells, %ld dense point solves, %ld outside (worst %.3g rad/m), "
+      std::printf("%s cells (%s covering, %s grid): %zu cells, %ld dense point solves, %ld outside (worst %.3g rad/m), "
                   "%ld covers, %ld cover LPs, %ld unproven\n",
-                  cfg.name.c_str(), cover ? "with" : "without", cert.cells.size(), points, outside, worst, cert.covers,
+                  cfg.name.c_str(), cover ? "with" : "without", run.fine ? "fine" : "table", cert.cells.size(), points,
+                  outside, worst, cert.covers,
                   cert.cover_lps, cert.unproven_covers);
       if (cover) {
         EXPECT_EQ(outside, 0) << cfg.name;

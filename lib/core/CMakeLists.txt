@@ -41,6 +41,7 @@ add_library(pullbounds_core STATIC
   solve/bound_result.cpp
   cells/cell_solver.cpp
   cells/cor_arc.cpp
+  cells/cor_interpolation.cpp
   cells/node_problem.cpp
   cells/node_root.cpp
   outer/outer_solver.cpp

@@ -1,5 +1,6 @@
 #include "cells/cell_solver.h"
 #include "cells/cor_arc.h"
+#include "cells/cor_interpolation.h"
 #include "cells/node_problem.h"
 #include "cells/node_root.h"
 #include "pullbounds/angles.h"
@@ -69,19 +70,32 @@ class Certifier {
       unproven += out.unproven_covers;
       out.evaluations = 0;
       std::vector<int> split(out.cells.size(), 0);  // halvings this pass
+      std::vector<char> final_form(out.cells.size(), 0);  // affine_cell already run on this pass's nodes
       bool any = false;
       for (size_t c = 0; c < out.cells.size(); ++c) {
-        const CellResult& cell = out.cells[c];
+        CellResult& cell = out.cells[c];
         if (cell.status != BoundStatus::Ok || cell.kind != CellKind::Constant ||
             depth[c] >= std::max(options_.max_refine_depth, options_.max_gross_depth))
           continue;
         const double hi = std::max(point_hi_[c], point_hi_[c + 1]), lo = std::min(point_lo_[c], point_lo_[c + 1]);
-        const double excess = std::max(cell.upper.constant - hi, lo - cell.lower.constant);
+        double excess = std::max(cell.upper.constant - hi, lo - cell.lower.constant);
         const double scale = std::max(std::abs(hi), std::abs(lo));
         const double tol = depth[c] < options_.max_refine_depth
                                ? options_.refine_tolerance + options_.refine_relative * scale
                                : options_.gross_excess + options_.gross_relative * scale;
         if (!(excess > tol)) continue;
+        // The constant form is loose; the final (affine) form may not be: it
+        // follows the slope and, where the COR carries mass, interpolates it
+        // (cells/cor_interpolation.h). Judge that form, at the ends and at
+        // the midpoint (a point solve, kept for the split).
+        if (options_.affine_levels > 0) {
+          affine_cell(c, out);
+          final_form[c] = 1;
+          if (cell.kind != CellKind::Constant) {
+            excess = final_excess(c, cell);
+            if (!(excess > tol)) continue;
+          }
+        }
         any = true;
         split[c] = 1;
         if (depth[c] < options_.max_refine_depth && tol > 0.0) {
@@ -91,7 +105,8 @@ class Certifier {
       }
       if (!any) {
         if (options_.affine_levels > 0) {
-          for (size_t c = 0; c < out.cells.size(); ++c) affine_cell(c, out);
+          for (size_t c = 0; c < out.cells.size(); ++c)
+            if (!final_form[c]) affine_cell(c, out);
         }
         out.rho = rho_;
         out.evaluations += evaluations;
@@ -125,7 +140,7 @@ class Certifier {
           nodes = std::move(finer);
         }
         for (size_t k = 1; k + 1 < nodes.size(); ++k) {
-          const BoundResult b = fast_.solve(set_, nodes[k]);
+          const BoundResult b = point_solve(nodes[k]);
           rho.push_back(nodes[k]);
           lo.push_back(b.omega_lo);
           hi.push_back(b.omega_hi);
@@ -143,6 +158,29 @@ class Certifier {
       point_status_ = std::move(st);
       depth = std::move(dep);
     }
+  }
+
+  // A point solve at rho, remembered: the refinement's midpoint checks
+  // become nodes when their cell is split.
+  BoundResult point_solve(double rho) {
+    const auto hit = point_cache_.find(rho);
+    if (hit != point_cache_.end()) return hit->second;
+    const BoundResult b = fast_.solve(set_, rho);
+    point_cache_.emplace(rho, b);
+    return b;
+  }
+
+  // The largest distance of cell c's bounds beyond the point values at its
+  // two ends and its midpoint (rad/m; the midpoint skipped where its solve
+  // did not succeed).
+  double final_excess(size_t c, const CellResult& cell) {
+    const double ra = rho_[c], rb = rho_[c + 1], mid = 0.5 * (ra + rb);
+    double e = std::max(std::max(cell.upper.at(ra) - point_hi_[c], point_lo_[c] - cell.lower.at(ra)),
+                        std::max(cell.upper.at(rb) - point_hi_[c + 1], point_lo_[c + 1] - cell.lower.at(rb)));
+    const BoundResult m = point_solve(mid);
+    if (m.status == BoundStatus::Ok)
+      e = std::max(e, std::max(cell.upper.at(mid) - m.omega_hi, m.omega_lo - cell.lower.at(mid)));
+    return e;
   }
 
   CellCertificate run() {
@@ -350,13 +388,30 @@ class Certifier {
   // tighter (by the sum at the ends). Any doubt (COR breakpoint inside the
   // levels' range, a failed LP, sin not monotone on the cell, a clamped
   // constant) keeps the constant form, which stays valid.
+  // The affine form of cell c, remembered: it depends only on the cell's
+  // ends, its node roots and its current form (the end problems carry the
+  // cell's own arc), so a refinement pass that leaves them as they were
+  // gets the same result without solving again.
   void affine_cell(size_t c, CellCertificate& out) {
     CellResult& r = out.cells[c];
     if (r.status != BoundStatus::Ok || is_sine_cell(c)) return;  // cells at 0 and pi keep vanishing there
-    const double ra = rho_[c], rb = rho_[c + 1], w = rb - ra;
+    const double ra = rho_[c], rb = rho_[c + 1];
     if (!mechanics::sin_monotone(ra, rb)) return;
     const NodeRoot na = solve_node(c, out), nb = solve_node(c + 1, out);  // cached: the cell's own roots
     if (na.status != BoundStatus::Ok || nb.status != BoundStatus::Ok) return;
+    const AffineKey key{ra, rb, na.lo, na.hi, nb.lo, nb.hi, r.upper.constant, r.upper.sine, r.lower.constant, r.lower.sine};
+    const auto hit = affine_cache_.find(key);
+    if (hit != affine_cache_.end()) {
+      r = hit->second;
+      return;
+    }
+    affine_cell_uncached(c, na, nb, out);
+    affine_cache_.emplace(key, r);
+  }
+
+  void affine_cell_uncached(size_t c, const NodeRoot& na, const NodeRoot& nb, CellCertificate& out) {
+    CellResult& r = out.cells[c];
+    const double ra = rho_[c], rb = rho_[c + 1], w = rb - ra;
     // Each end in its own scaled frame (the scales agree to round-off; every
     // value below is converted back to rad/m and metres).
     struct End {
@@ -407,11 +462,19 @@ class Certifier {
       // passes a support point, whose moment is then only |g| <= r). Levels
       // between the point values, each with lifts for its own omega, usually
       // prove the curve itself.
+      // The top spike level sits two steps above the curve; a ladder of
+      // levels 8, 32 and 128 steps above it lets the chain reach it where
+      // the lifts of the wide interval above it are too large to prove it
+      // directly (each rung's interval is narrower than that whole range).
       const bool spike = options_.spike_levels > 0 && ymax - pmax > 4.0 * step && pmax < ymax;
       if (spike) {
         const int m = options_.spike_levels;
         const double top = std::min(ymin, pmax + 2.0 * step + (pmax - pmin));
         for (int k = 0; k <= m; ++k) level.push_back(pmin + (top - pmin) * k / m);
+        for (double rung : {8.0, 32.0, 128.0}) {
+          const double y = pmax + rung * step + (pmax - pmin);
+          if (y < ymin) level.push_back(y);
+        }
       }
       if (level.empty()) continue;
       std::sort(level.begin(), level.end());
@@ -452,7 +515,27 @@ class Certifier {
             }
         }
         double value[2] = {1.0, 1.0};  // >= 0 at both ends: the level holds for no t
-        for (int e = 0; e < 2 && ok && one_piece; ++e) {
+        // Both ends with the COR columns in (uncapped): each end's COR at its
+        // own axis, the arc between by the duals' interpolation
+        // (cells/cor_interpolation.h) instead of the arc's triangle.
+        const bool interpolated = one_piece && cor[0] && cor[1] && options_.cover && !std::isfinite(set_.mass_cap);
+        if (interpolated) {
+          Eigen::Vector3d pi[2];
+          double v[2] = {0.0, 0.0};
+          for (int e = 0; e < 2 && ok; ++e) {
+            const double L = ends[e].fp.scale;
+            ends[e].prob.set_range(from * L, to * L);
+            ++out.evaluations;
+            ok = relaxed_bound(ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
+          }
+          const double r_max = 1.0 / std::min(std::abs(from), std::abs(to));  // metres (from, to one side of 0, nonzero)
+          const double axis_sign = from < 0.0 ? 1.0 : -1.0;  // omega < 0: x_r > 0
+          const double penalty =
+              cor_interpolation_penalty(ends[0].fp.frame, ends[1].fp.frame, pi[0].tail<2>(), pi[1].tail<2>(), r_max, w, axis_sign);
+          if (ok)
+            for (int e = 0; e < 2; ++e) value[e] = -v[e] * ends[e].fp.scale + penalty;
+        }
+        for (int e = 0; e < 2 && ok && one_piece && !interpolated; ++e) {
           const double L = ends[e].fp.scale;
           ends[e].prob.set_range(from * L, to * L);
           ++out.evaluations;
@@ -501,12 +584,17 @@ class Certifier {
   // A proven lower bound v of the min-form interval relaxation of `prob` on
   // the scaled [a, b] (NodeProblem::relaxation, COR columns in): weak
   // duality with the duals of its LP. False when the LP fails.
-  bool relaxed_bound(NodeProblem& prob, NodeProblem::Side side, double a, double b, double& v) {
+  // node_only: the COR columns at the node's own axis only, and `duals`
+  // (when given) receives the duals the bound used (pi0 as lowered by
+  // weak_dual_bound), for cells/cor_interpolation.h.
+  bool relaxed_bound(NodeProblem& prob, NodeProblem::Side side, double a, double b, double& v, bool node_only = false,
+                     Eigen::Vector3d* duals = nullptr) {
     CoverProblem::Relaxation r;
-    if (!prob.relaxation(side, a, b, true, r)) return false;
+    if (!prob.relaxation(side, a, b, true, r, node_only)) return false;
     if (affine_lp_.solve(r.columns, r.cost, r.rhs) != ThreeRowSimplex::Status::Optimal) return false;
     const WeakDualBound bound = weak_dual_bound(r.columns, r.cost, r.rhs, affine_lp_.duals());
     v = bound.value - bound.margin;
+    if (duals) *duals = Eigen::Vector3d(bound.pi0, affine_lp_.duals()[1], affine_lp_.duals()[2]);
     return true;
   }
 
@@ -677,6 +765,9 @@ class Certifier {
   CellOptions options_;
   FastSolver fast_;  // point solves at added nodes
   std::map<std::array<double, 3>, NodeRoot> node_cache_;  // (rho_j, d-, d+) -> node roots
+  std::map<double, BoundResult> point_cache_;              // point solves at added nodes and midpoints
+  using AffineKey = std::array<double, 10>;  // cell ends, node roots, current form
+  std::map<AffineKey, CellResult> affine_cache_;
   std::vector<double> point_lo_, point_hi_;  // point solves at the nodes, rad/m
   std::vector<BoundStatus> point_status_;
   double d_ = 0, R_cor_ = 0;

@@ -79,7 +79,11 @@
 //   nowhere); then C_t(y_k) < 0 proves m_max(omega; rho_t) < 0 on all of
 //   W_k, where an end's value is Mbar at y_k on a COR-free piece and, on a
 //   piece with the COR columns (not monotone there), the interval
-//   relaxation's weak-duality bound over all of W_k (omega_cover.h). A level holds at t only where every level above it holds as well
+//   relaxation's weak-duality bound over all of W_k (omega_cover.h). For
+//   uncapped classes with the COR columns in at both ends, each end keeps
+//   them at its own axis position only and both values are raised by the
+//   penalty of cells/cor_interpolation.h (the duals interpolated across the
+//   cell: second order in the width, where the arc's triangle is first). A level holds at t only where every level above it holds as well
 //   (a chain: W_k, W_k+1, ..., up to y_max, and beyond y_max the node
 //   relaxations), and then omega_hi(rho_t) <= y_k. C_t(y_k) < 0 is linear in
 //   t, so each level's set is an interval of t and the chain intersects
@@ -145,15 +149,20 @@ struct CellResult {
 struct CellOptions {
   double tolerance = 1e-10;  // rad/m, on every root (outer side returned)
   int max_evaluations = 200; // per root
-  // Adaptive refinement: a constant cell whose excess over the larger point
-  // value at its ends (upper; smaller for lower) exceeds
-  // refine_tolerance + refine_relative |omega| is halved, at most
-  // max_refine_depth times (0: never; gross cells: max_gross_depth below);
-  // E times over the tolerance, ceil(log4 E) times at once. Near the COR the curvature lift grows
-  // like r^3 / D^2 and a cell can carry 10+ rad/m of excess; each halving
-  // cuts that part ~4x.
-  double refine_tolerance = 1e-2;  // rad/m
-  double refine_relative = 1e-3;
+  // Adaptive refinement: a cell is halved when its constant form's excess
+  // over the larger point value at its ends (upper; smaller for lower) and
+  // then its final form's (affine, COR interpolated: the largest distance
+  // beyond the point values at its ends and midpoint) both exceed
+  // refine_tolerance + refine_relative |omega|, at most max_refine_depth
+  // times (0: never; gross cells: max_gross_depth below); E times over the
+  // tolerance, ceil(log4 E) times at once. The constant form is first order
+  // in the width where the COR carries mass (its node roots enclose the COR
+  // arc over both neighbours); the final form is second order there too, so
+  // it is what decides. The tolerance is loose because the final forms come
+  // out far tighter than it (the MIT table's median gaps are 2e-3 to 5e-3
+  // rad/m): it only catches the steps and spikes the levels cannot follow.
+  double refine_tolerance = 0.05;  // rad/m
+  double refine_relative = 5e-3;
   int max_refine_depth = 3;
   // Gross cells (excess above gross_excess + gross_relative |omega|, rad/m) may
   // be halved up to max_gross_depth times: where a node's point solve puts the
@@ -168,9 +177,9 @@ struct CellOptions {
   // Affine cells (see the header): up to affine_levels levels per side, spaced
   // so that a step is about affine_step + affine_relative |omega| (rad/m); 0
   // levels keeps every cell constant.
-  int affine_levels = 16;
-  double affine_step = 5e-4;      // rad/m
-  double affine_relative = 5e-4;
+  int affine_levels = 24;
+  double affine_step = 2e-4;      // rad/m
+  double affine_relative = 2e-4;
   // Spike cells (the larger node root more than 4 steps beyond the larger point
   // value at the cell's ends): spike_levels + 1 more levels between the
   // point values (see the header); 0: none.

@@ -47,7 +47,7 @@ void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const
     // r = 0: no lift (u = 0, not 0 / 0); D = 0 < zeroth_distance: zeroth (the
     // infinite M2 is not used); D = inf: u = 0, M2 = r.
     const double u = r > 0.0 ? r / D : 0.0;
-    const double M2 = r * (1.0 + 3.0 * u + mechanics::kTwoOverSqrt3 * u * u);
+    const double M2 = r * mechanics::moment_curvature_factor(u);
     const double l = zeroth ? 0.0 : M2 * w2 / 8.0;
     lift[i] = std::max(lift[i], l);
     floor_radius[i] = zeroth ? r : floor_radius[i];

@@ -199,7 +199,11 @@ class NodeProblem {
   // the inner end with moments -R_max and +R_min, both CoP rows widened by
   // what the COR mass (<= min(1, 2U)) can move radially, |R(a) - R(b)|.
   // False when an end is 0 with the COR columns in (R unbounded).
-  bool relaxation(Side side, double a, double b, bool cor, CoverProblem::Relaxation& out) {
+  // node_only (uncapped classes): the COR columns along the node's own axis
+  // direction only (four columns: R(a), R(b), moments +-R), for the affine
+  // levels' interpolation of the COR (cell_solver.h); its optimum then holds
+  // at rho_j alone, not over the node's cells.
+  bool relaxation(Side side, double a, double b, bool cor, CoverProblem::Relaxation& out, bool node_only = false) {
     const FrameProblem& fp = *fp_;
     const int n = fp.size();
     const bool upper = side == Side::Upper;
@@ -234,9 +238,10 @@ class NodeProblem {
         const Vec2 dirs[3] = {Vec2(std::cos(theta0 - dplus_), std::sin(theta0 - dplus_)),
                               Vec2(std::cos(theta0 + dminus_), std::sin(theta0 + dminus_)),
                               Vec2(std::cos(mid), std::sin(mid)) / std::cos(half)};
+        const Vec2 axis(theta0 == 0.0 ? 1.0 : -1.0, 0.0);
         for (double R : {Ra, Rb})
-          for (const Vec2& u : dirs)
-            for (double s : {-1.0, 1.0}) column(R * u, sign * (s * R + rnd));
+          for (int d = 0; d < (node_only ? 1 : 3); ++d)
+            for (double s : {-1.0, 1.0}) column(R * (node_only ? axis : dirs[d]), sign * (s * R + rnd));
       }
     }
     out.columns = ThreeRowSimplex::Columns{x_.data(), y_.data(), cap_.data(), n + kCoverColumns, range, range};

@@ -11,24 +11,39 @@
 //
 // As rho varies at fixed omega the contact frame turns at unit rate, so a
 // support point at radius r = |x - contact| moves on a circle: x(t) =
-// r (cos t, sin t), |x'| = r, |x''| = r. With h(x) = x . e(x), D = |x - P|,
-// Q = I - e e^T (|Q| = 1):
+// r (cos t, sin t), x' = r u (u the unit tangent, u . x = 0), x'' = -x.
+// With h(x) = x . e(x), D = |x - P|, Q = I - e e^T and a = e . u:
 //
-//   grad h = e + Q x / D                          |grad h| <= 1 + r / D
-//   Hess h = 2 Q / D + x_k d2 e_k                 d2 e_k[u, u] = -(2 a u + (1 - 3 a^2) e)_k / D^2
-//                                                 (a = e . u, |u| = 1)
-// |2 a u + (1 - 3 a^2) e|^2 = 1 + 2 a^2 - 3 a^4 <= 4/3 (at a^2 = 1/3), so
-// |u^T Hess h u| <= 2 / D + (2 / sqrt 3) r / D^2, and
+//   grad h = e + Q x / D,   Hess h = 2 Q / D + x_k d2 e_k,
+//   d2 e_k[u, u] = -(2 a u + (1 - 3 a^2) e)_k / D^2.
 //
-//   |d2 g / drho2| = |x'^T Hess h x' + grad h . x''|
-//                  <= r + 3 r^2 / D + (2 / sqrt 3) r^3 / D^2     (*)
+// Along the circle u . x = 0 and x . e = h, and since u is x turned by a
+// quarter, a^2 = (e . u)^2 = 1 - (e . x / r)^2 = 1 - q^2 with q = h / r in
+// [-1, 1]. So
+//
+//   d2h/dt2 = x'^T Hess h x' + grad h . x''
+//           = r^2 (2 (1 - a^2) / D - (1 - 3 a^2) h / D^2) - h - (r^2 - h^2) / D
+//           = r (-q + (3 q^2 - 1) U + (2 - 3 q^2) q U^2),      U = r / D,
+//
+// exactly (also checked against central differences in
+// tests/derived_constants_test.cpp). Each term is largest at q = -1 (|q| <= 1,
+// |3 q^2 - 1| <= 2, |(2 - 3 q^2) q| <= 1, all three attained there), so
+//
+//   |d2 g / drho2| = |d2h/dt2| <= r (1 + U)^2 = r + 2 r^2 / D + r^3 / D^2     (*)
 //
 // for every rho and omega at which the point keeps a distance >= D from the
-// COR (omega = 0, D = inf: g = -x1 and (*) gives r, exact). (*) is
-// homogeneous of degree 1 in lengths, so it holds in scaled units too.
-// Linear interpolation of a C2 function on a cell of width w errs by at most
-// M2 w^2 / 8, which is the lift E_i of docs/theory.md §9. Where D can reach 0 the
-// bound fails and the cell uses |g| <= r instead (|x . e| <= |x|).
+// COR, with equality for the point between the contact and the COR on the
+// frame's axis (q = -1), so no bound in r and D alone is tighter. At omega = 0
+// (D = inf) g = -x1 and (*) gives r, exact. (*) is homogeneous of degree 1 in
+// lengths, so it holds in scaled units too. Linear interpolation of a C2
+// function on a cell of width w errs by at most M2 w^2 / 8, which is the lift
+// E_i of docs/theory.md §9. Where D can reach 0 the bound fails and the cell
+// uses |g| <= r instead (|x . e| <= |x|).
+//
+// Rounding: (1 + U)^2 takes an add and two products, and U a division, each
+// within half an ulp, so the computed r (1 + U)^2 is within 4 eps of the
+// exact one; kCurvatureRoundUp covers that, and the callers' round-off
+// allowance covers the rest of the lift's arithmetic.
 
 #include <algorithm>
 #include <cmath>
@@ -37,21 +52,27 @@
 namespace pullbounds::mechanics {
 
 inline constexpr double kTwoOverSqrt3 = 1.1547005383792517;  // 2 / sqrt(3), rounded up
+inline constexpr double kCurvatureRoundUp = 1.0 + 8.0 * std::numeric_limits<double>::epsilon();
+
+// (*) above, given U = r / D (U = 0 at D = inf): sup |d2 g / drho2| / r.
+// The one formula of the lifts (NodeProblem's lift_pass inlines it).
+inline double moment_curvature_factor(double U) { return (1.0 + U) * (1.0 + U) * kCurvatureRoundUp; }
 
 // (*) above: sup |d2 g / drho2| for a point at radius r kept >= distance D from the COR.
 inline double moment_curvature_bound(double r, double D) {
   if (!(D > 0.0)) return std::numeric_limits<double>::infinity();
-  if (std::isinf(D)) return r;
-  const double u = r / D;
-  return r * (1.0 + 3.0 * u + kTwoOverSqrt3 * u * u);
+  if (std::isinf(D)) return r * kCurvatureRoundUp;
+  return r * moment_curvature_factor(r / D);
 }
 
 // The distance D at which the second-order lift (*) w^2 / 8 equals r: closer
 // to the COR than this, |g| <= r is the better bound. Solves
-// (2/sqrt 3) u^2 + 3 u + 1 = 8 / w^2 for u = r / D.
+// (1 + U)^2 = 8 / w^2 for U = r / D (no such D when w >= sqrt 8: the lift
+// exceeds r at every distance, infinity returned). Which of the two valid
+// bounds a point takes is a choice, not a proof step: rounding here can only
+// pick the looser one near the switch.
 inline double zeroth_order_distance(double r, double w) {
-  const double c = 8.0 / (w * w) - 1.0;
-  const double u = (-3.0 + std::sqrt(9.0 + 4.0 * kTwoOverSqrt3 * c)) / (2.0 * kTwoOverSqrt3);
+  const double u = std::sqrt(8.0) / w - 1.0;
   return u > 0.0 ? r / u : std::numeric_limits<double>::infinity();
 }
 
