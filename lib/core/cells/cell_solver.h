@@ -83,7 +83,8 @@
 //   uncapped classes with the COR columns in at both ends, each end keeps
 //   them at its own axis position only and both values are raised by the
 //   penalty of cells/cor_interpolation.h (the duals interpolated across the
-//   cell: second order in the width, where the arc's triangle is first). A level holds at t only where every level above it holds as well
+//   cell: second order in the width, where the arc's triangle is first).
+//   A level holds at t only where every level above it holds as well
 //   (a chain: W_k, W_k+1, ..., up to y_max, and beyond y_max the node
 //   relaxations), and then omega_hi(rho_t) <= y_k. C_t(y_k) < 0 is linear in
 //   t, so each level's set is an interval of t and the chain intersects
@@ -93,7 +94,10 @@
 //   ends: the node lifts must hold on the whole omega range up to the root,
 //   and somewhere in it the COR passes a support point, whose moment is then
 //   only |g| <= r), spike_levels + 1 more between the point values, whose
-//   narrow intervals W_k keep the lifts small. The stored bound is the
+//   narrow intervals W_k keep the lifts small, and a ladder of three levels
+//   8, 32 and 128 steps above the curve through which the chain reaches
+//   them (the wide interval above the top spike level may not hold by
+//   itself). The stored bound is the
 //   tightest line in sin(rho) above the staircase (sin is monotone on the
 //   cell: checked, else the cell stays constant). Lower mirrors it with
 //   m_min. Cost: 2 LP solves per level and side, no root search. Any doubt
