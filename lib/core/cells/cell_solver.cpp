@@ -528,12 +528,13 @@ class Certifier {
             ++out.evaluations;
             ok = relaxed_bound(ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
           }
-          const double r_max = 1.0 / std::min(std::abs(from), std::abs(to));  // metres (from, to one side of 0, nonzero)
-          const double axis_sign = from < 0.0 ? 1.0 : -1.0;  // omega < 0: x_r > 0
-          const double penalty =
-              cor_interpolation_penalty(ends[0].fp.frame, ends[1].fp.frame, pi[0].tail<2>(), pi[1].tail<2>(), r_max, w, axis_sign);
-          if (ok)
+          if (ok) {  // both ends' duals set
+            const double r_max = 1.0 / std::min(std::abs(from), std::abs(to));  // metres (from, to one side of 0, nonzero)
+            const double axis_sign = from < 0.0 ? 1.0 : -1.0;                   // omega < 0: x_r > 0
+            const double penalty = cor_interpolation_penalty(ends[0].fp.frame, ends[1].fp.frame, pi[0].tail<2>(),
+                                                             pi[1].tail<2>(), r_max, w, axis_sign);
             for (int e = 0; e < 2; ++e) value[e] = -v[e] * ends[e].fp.scale + penalty;
+          }
         }
         for (int e = 0; e < 2 && ok && one_piece && !interpolated; ++e) {
           const double L = ends[e].fp.scale;

@@ -238,10 +238,12 @@ class NodeProblem {
         const Vec2 dirs[3] = {Vec2(std::cos(theta0 - dplus_), std::sin(theta0 - dplus_)),
                               Vec2(std::cos(theta0 + dminus_), std::sin(theta0 + dminus_)),
                               Vec2(std::cos(mid), std::sin(mid)) / std::cos(half)};
-        const Vec2 axis(theta0 == 0.0 ? 1.0 : -1.0, 0.0);
+        const Vec2 axis[1] = {Vec2(theta0 == 0.0 ? 1.0 : -1.0, 0.0)};
+        const Vec2* const use = node_only ? axis : dirs;
+        const int count = node_only ? 1 : 3;
         for (double R : {Ra, Rb})
-          for (int d = 0; d < (node_only ? 1 : 3); ++d)
-            for (double s : {-1.0, 1.0}) column(R * (node_only ? axis : dirs[d]), sign * (s * R + rnd));
+          for (int d = 0; d < count; ++d)
+            for (double s : {-1.0, 1.0}) column(R * use[d], sign * (s * R + rnd));
       }
     }
     out.columns = ThreeRowSimplex::Columns{x_.data(), y_.data(), cap_.data(), n + kCoverColumns, range, range};
