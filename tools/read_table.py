@@ -425,10 +425,13 @@ _DIGEST_TAG = b"pullbounds-file-sha256 "
 
 
 def check_file_digest(path):
+    """Raises TableError when the file's bytes do not match the digest in its first 512 bytes.
+    A file with the HDF5 signature at byte 0 (written before the digest) passes unread."""
     with open(path, "rb") as f:
+        if f.read(8) == _HDF5_SIGNATURE:
+            return
+        f.seek(0)
         data = f.read()
-    if data[:8] == _HDF5_SIGNATURE:
-        return
     if not data.startswith(_DIGEST_TAG):
         if data[_USER_BLOCK:_USER_BLOCK + 8] == _HDF5_SIGNATURE:
             raise TableError(f"{path}: damaged: its first 512 bytes do not hold the file digest (a changed or corrupted file)")
@@ -446,9 +449,10 @@ def sign_file(path):
     """(Re)writes the file digest of a file that has the user block, e.g. after a deliberate edit.
     A file written before the digest (the HDF5 signature at byte 0) is left as it is."""
     with open(path, "rb") as f:
+        if f.read(8) == _HDF5_SIGNATURE:
+            return
+        f.seek(0)
         data = bytearray(f.read())
-    if data[:8] == _HDF5_SIGNATURE:
-        return
     if data[_USER_BLOCK:_USER_BLOCK + 8] != _HDF5_SIGNATURE:
         raise TableError(f"{path}: cannot sign: no 512-byte user block before the HDF5 data")
     line = _DIGEST_TAG + hashlib.sha256(bytes(data[_USER_BLOCK:])).hexdigest().encode() + b"\n"

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -251,12 +252,15 @@ void sign_image(std::vector<char>& image, const std::string& path) {
   std::copy(line.begin(), line.end(), image.begin());
 }
 
-std::vector<char> read_whole_file(const std::string& path) {
+// The first `limit` bytes of a file (all of it when it is shorter).
+std::vector<char> read_file(const std::string& path, size_t limit = SIZE_MAX) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path, "cannot read");
   const std::streamoff size = in.tellg();
-  std::vector<char> bytes(size > 0 ? static_cast<size_t>(size) : 0);
-  if (size < 0 || !in.seekg(0) || (size > 0 && !in.read(bytes.data(), size))) fail(path, "cannot read");
+  if (size < 0) fail(path, "cannot read");
+  const size_t n = std::min(static_cast<size_t>(size), limit);
+  std::vector<char> bytes(n);
+  if (!in.seekg(0) || (n > 0 && !in.read(bytes.data(), static_cast<std::streamsize>(n)))) fail(path, "cannot read");
   return bytes;
 }
 
@@ -265,8 +269,8 @@ std::vector<char> read_whole_file(const std::string& path) {
 // tables and sweeps written before the digest, or not by pullbounds) and
 // files that are not HDF5 at all go on to the checks that follow.
 void check_file_digest(const std::string& path) {
-  const std::vector<char> bytes = read_whole_file(path);
-  if (has_signature_at(bytes, 0)) return;
+  if (has_signature_at(read_file(path, sizeof kHdf5Signature), 0)) return;  // no need to read the rest
+  const std::vector<char> bytes = read_file(path);
   const bool tagged = bytes.size() >= kFileDigestTagSize + 65 &&
                       std::memcmp(bytes.data(), kFileDigestTag, kFileDigestTagSize) == 0;
   if (!tagged) {
@@ -283,8 +287,8 @@ void check_file_digest(const std::string& path) {
 
 // Declared and documented in h5io.h.
 void sign_file(const std::string& path) {
-  std::vector<char> bytes = read_whole_file(path);
-  if (has_signature_at(bytes, 0)) return;  // written before the digest: left as it is
+  if (has_signature_at(read_file(path, sizeof kHdf5Signature), 0)) return;  // written before the digest: left as it is
+  std::vector<char> bytes = read_file(path);
   sign_image(bytes, path);
   write_image(path, bytes);
 }
