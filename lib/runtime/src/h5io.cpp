@@ -19,9 +19,10 @@ namespace pullbounds::h5 {
 namespace {
 
 // Datasets smaller than this are stored compact (inside the object header):
-// a chunk index costs more than deflate saves on a few hundred numbers. A
-// table curve's cell grid, kinds and statuses (~3,000 each) are above it.
-constexpr hsize_t kMinElementsToCompress = 1024;
+// below it the chunk's index and filter messages cost about what deflate
+// saves. A table curve's cell grid, kinds and statuses (~1,300 each on the
+// MIT table, 800 at the least) are above it; its 201 samples are not.
+constexpr hsize_t kMinElementsToCompress = 256;
 constexpr size_t kMaxCompactBytes = 48 * 1024;
 // Largest dataset a reader accepts (the MIT table's largest holds ~3.7e6).
 constexpr hsize_t kMaxDatasetElements = 100000000;
@@ -47,6 +48,7 @@ std::string shape_string(const std::vector<hsize_t>& dims) {
 Handle dataset_create_plist(const std::vector<hsize_t>& dims) {
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::Kind::Plist);
   H5Pset_obj_track_times(plist.id(), false);
+  H5Pset_dset_no_attrs_hint(plist.id(), true);  // a minimal object header: no dataset carries attributes
   hsize_t total = 1;
   for (hsize_t d : dims) total *= d;
   if (total >= kMinElementsToCompress && !dims.empty()) {
@@ -300,6 +302,10 @@ File File::create(const std::string& path) {
   H5Pset_link_creation_order(fcpl.id(), 0);
   H5Pset_obj_track_times(fcpl.id(), false);  // the root group too: identical content, identical bytes
   H5Pset_userblock(fcpl.id(), kUserBlock);    // for the file digest, written by close()
+  // Chunk indexes with the smallest B-tree nodes: a dataset here is one
+  // chunk (up to 1 MiB), and the default nodes (room for 64 chunks) were a
+  // fifth of the MIT table.
+  H5Pset_istore_k(fcpl.id(), 1);
   // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
   // version-0 superblock has no checksum, which the file image below needs
   // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
