@@ -60,6 +60,7 @@ pullbounds_add_test(fast_vs_reference_test)
 pullbounds_add_test(solver_matrix_test)
 pullbounds_add_test(derived_constants_test)
 pullbounds_add_test(cor_interpolation_test)
+pullbounds_add_test(float_certificates_test)
 pullbounds_add_test(cli_test)
 target_link_libraries(cli_test PRIVATE pullbounds_cli)  # the JSON formatters
 foreach(pipeline_unit sweep_test fourier_fit_test table_writer_test)

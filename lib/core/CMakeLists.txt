@@ -20,6 +20,7 @@ add_library(pullbounds_core STATIC
   fit/fit_options.cpp
   cells/cell_union.cpp
   cells/certify_grid.cpp
+  cells/float_certificates.cpp
   fit/sweep_fits.cpp
   sweep/sweep_summary.cpp
   geometry/discretize.cpp

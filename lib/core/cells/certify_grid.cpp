@@ -1,5 +1,7 @@
 #include "cells/certify_grid.h"
 
+#include "cells/float_certificates.h"
+
 #include "solve/fast_solver.h"
 
 #include <algorithm>
@@ -9,7 +11,8 @@ namespace pullbounds::cells {
 
 namespace {
 
-// The cells of a certificate as stored (coefficients of non-Ok cells zero).
+// The cells of a certificate as stored (coefficients of non-Ok cells zero;
+// the others rounded outward to float32 values: float_certificates.h).
 CellSet to_cell_set(const solve::CellCertificate& cert) {
   CellSet s;
   s.rho = cert.rho;
@@ -28,6 +31,7 @@ CellSet to_cell_set(const solve::CellCertificate& cert) {
     s.lower[2 * c] = cell.lower.constant;
     s.lower[2 * c + 1] = cell.lower.sine;
   }
+  round_certificates_to_float(s);
   return s;
 }
 

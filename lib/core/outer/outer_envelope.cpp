@@ -2,6 +2,7 @@
 #include "pullbounds/angles.h"
 
 #include "cells/cell_solver.h"
+#include "cells/float_certificates.h"
 
 #include <algorithm>
 #include <cmath>
@@ -150,6 +151,7 @@ OuterCells outer_cells(const mechanics::OuterSet& set, const std::vector<double>
     if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= hi)) lo = hi = 0.0;
     b.cell(rho[c], rho[c + 1], lo, hi, 0);
   }
+  cells::round_certificates_to_float(out.cells);  // stored compressible (float_certificates.h)
   return out;
 }
 
