@@ -526,7 +526,7 @@ class Certifier {
             const double L = ends[e].fp.scale;
             ends[e].prob.set_range(from * L, to * L);
             ++out.evaluations;
-            ok = relaxed_bound(ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
+            ok = relaxed_bound(affine_lp_[e][side], ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
           }
           if (ok) {  // both ends' duals set
             const double r_max = 1.0 / std::min(std::abs(from), std::abs(to));  // metres (from, to one side of 0, nonzero)
@@ -546,11 +546,11 @@ class Certifier {
             // the interval relaxation's, from weak duality (min form V <=
             // sigma-oriented -value on the whole interval).
             double v = 0.0;
-            ok = relaxed_bound(ends[e].prob, ps, from * L, to * L, v);
+            ok = relaxed_bound(affine_lp_[e][side], ends[e].prob, ps, from * L, to * L, v);
             value[e] = -v * L;
             continue;
           }
-          const RootEval ev = ends[e].prob.evaluate(upper ? lp_hi_ : lp_lo_, ps, sigma * y0 * L, cor[e]);
+          const RootEval ev = ends[e].prob.evaluate(affine_lp_[e][side], ps, sigma * y0 * L, cor[e]);
           ok = ev.ok;
           value[e] = sigma * ev.value * L;  // scaled moments are metres / L
         }
@@ -588,14 +588,14 @@ class Certifier {
   // node_only: the COR columns at the node's own axis only, and `duals`
   // (when given) receives the duals the bound used (pi0 as lowered by
   // weak_dual_bound), for cells/cor_interpolation.h.
-  bool relaxed_bound(NodeProblem& prob, NodeProblem::Side side, double a, double b, double& v, bool node_only = false,
-                     Eigen::Vector3d* duals = nullptr) {
+  bool relaxed_bound(ThreeRowSimplex& lp, NodeProblem& prob, NodeProblem::Side side, double a, double b, double& v,
+                     bool node_only = false, Eigen::Vector3d* duals = nullptr) {
     CoverProblem::Relaxation r;
     if (!prob.relaxation(side, a, b, true, r, node_only)) return false;
-    if (affine_lp_.solve(r.columns, r.cost, r.rhs) != ThreeRowSimplex::Status::Optimal) return false;
-    const WeakDualBound bound = weak_dual_bound(r.columns, r.cost, r.rhs, affine_lp_.duals());
+    if (lp.solve(r.columns, r.cost, r.rhs) != ThreeRowSimplex::Status::Optimal) return false;
+    const WeakDualBound bound = weak_dual_bound(r.columns, r.cost, r.rhs, lp.duals());
     v = bound.value - bound.margin;
-    if (duals) *duals = Eigen::Vector3d(bound.pi0, affine_lp_.duals()[1], affine_lp_.duals()[2]);
+    if (duals) *duals = Eigen::Vector3d(bound.pi0, lp.duals()[1], lp.duals()[2]);
     return true;
   }
 
@@ -775,7 +775,10 @@ class Certifier {
   ThreeRowSimplex lp_hi_, lp_lo_;
   CoverProver prover_;  // the node coverings' relaxation LP (warm between nodes)
   double last_excess_[2] = {0.0, 0.0};  // the last node root's distance beyond its point value, per side, rad/m
-  ThreeRowSimplex affine_lp_;  // the affine levels' interval relaxations
+  // The affine levels' LPs, one per cell end and side: each starts warm from
+  // the same end's and side's previous level, the closest problem solved
+  // (one shared LP alternated between the ends' frames: ~10% more time).
+  ThreeRowSimplex affine_lp_[2][2];
   // Kept so that their arrays (a dozen per point) are allocated once per task,
   // not per node and cell: prepare() rewrites every element it reads.
   NodeProblem node_problem_, end_problem_[2];
