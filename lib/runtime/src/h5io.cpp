@@ -13,6 +13,7 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 namespace pullbounds::h5 {
@@ -23,6 +24,9 @@ namespace {
 // saves. A table curve's cell grid, kinds and statuses (~1,300 each on the
 // MIT table, 800 at the least) are above it; its 201 samples are not.
 constexpr hsize_t kMinElementsToCompress = 256;
+// Integer datasets (statuses, kinds) are runs of a few values and compress
+// from far fewer elements: a table curve's 201 sample statuses too.
+constexpr hsize_t kMinIntegersToCompress = 64;
 constexpr size_t kMaxCompactBytes = 48 * 1024;
 // Largest dataset a reader accepts (the MIT table's largest holds ~3.7e6).
 constexpr hsize_t kMaxDatasetElements = 100000000;
@@ -45,13 +49,13 @@ std::string shape_string(const std::vector<hsize_t>& dims) {
   return os.str();
 }
 
-Handle dataset_create_plist(const std::vector<hsize_t>& dims) {
+Handle dataset_create_plist(const std::vector<hsize_t>& dims, hsize_t min_to_compress) {
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::Kind::Plist);
   H5Pset_obj_track_times(plist.id(), false);
   H5Pset_dset_no_attrs_hint(plist.id(), true);  // a minimal object header: no dataset carries attributes
   hsize_t total = 1;
   for (hsize_t d : dims) total *= d;
-  if (total >= kMinElementsToCompress && !dims.empty()) {
+  if (total >= min_to_compress && !dims.empty()) {
     std::vector<hsize_t> chunk(dims);
     // Chunk = whole dataset up to ~1 MiB of doubles per chunk along the first axis.
     const hsize_t row = total / std::max<hsize_t>(dims[0], 1);
@@ -70,13 +74,14 @@ void write_array(const Node& parent, const std::string& name, const std::vector<
                  const std::vector<hsize_t>& dims, hid_t file_type, hid_t mem_type) {
   hsize_t total = 1;
   for (hsize_t d : dims) total *= d;
-  const bool compact = total < kMinElementsToCompress && total * sizeof(T) <= kMaxCompactBytes && total > 0;
+  const hsize_t min_to_compress = std::is_integral<T>::value ? kMinIntegersToCompress : kMinElementsToCompress;
+  const bool compact = total < min_to_compress && total * sizeof(T) <= kMaxCompactBytes && total > 0;
   if (total != data.size())
     fail(parent.where(name), "internal: data size " + std::to_string(data.size()) +
                                  " does not match shape " + shape_string(dims));
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                Handle::Kind::Dataspace);
-  Handle plist = dataset_create_plist(dims);
+  Handle plist = dataset_create_plist(dims, min_to_compress);
   if (compact) H5Pset_layout(plist.id(), H5D_COMPACT);
   Handle ds(H5Dcreate2(parent.id, name.c_str(), file_type, space.id(), H5P_DEFAULT, plist.id(),
                        H5P_DEFAULT),
@@ -306,6 +311,11 @@ File File::create(const std::string& path) {
   // chunk (up to 1 MiB), and the default nodes (room for 64 chunks) were a
   // fifth of the MIT table.
   H5Pset_istore_k(fcpl.id(), 1);
+  // Group B-trees and symbol-table nodes sized for the schema's groups (2 to
+  // 15 links): the defaults (a node for 32 children, leaves of 8 entries)
+  // were a twentieth of the MIT table. Measured there: (2, 2) is the
+  // smallest of the sizes tried, 0.64 MB below the default.
+  H5Pset_sym_k(fcpl.id(), 2, 2);
   // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
   // version-0 superblock has no checksum, which the file image below needs
   // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
