@@ -86,8 +86,12 @@ TEST(FloatCertificates, SafeOnTheWholeCellFloatValuedAndTight) {
         const long double ulp = std::ldexp(1.0L, -23) * (std::abs(o[0]) + std::abs(o[1])) + 1e-44L;
         ASSERT_LE(gain, 3.0L * ulp);
       }
-      if (o[0] == 0.0 && !(slo < 0 && shi > 0)) EXPECT_EQ(k[0], 0.0);  // sine cells stay sine cells
-      if (o[1] == 0.0) EXPECT_EQ(k[1], 0.0);                           // constant cells stay constant
+      if (o[0] == 0.0 && !(slo < 0 && shi > 0)) {
+        EXPECT_EQ(k[0], 0.0);  // sine cells stay sine cells
+      }
+      if (o[1] == 0.0) {
+        EXPECT_EQ(k[1], 0.0);  // constant cells stay constant
+      }
     }
   }
   EXPECT_GT(straddling, 1000);

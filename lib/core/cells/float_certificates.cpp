@@ -1,6 +1,6 @@
 #include "cells/float_certificates.h"
 
-#include "pullbounds/angles.h"
+#include "mechanics/sin_range.h"
 
 #include <cfloat>
 #include <cmath>
@@ -28,20 +28,19 @@ double float_down(double x) { return -float_up(-x); }
 // bound (the line may only rise), else a lower bound (it may only fall).
 void round_side(double* k, double a, double b, bool up) {
   if (!fits_float(k[0]) || !fits_float(k[1])) return;
-  const double pi = kPi;  // the double below pi: sin > 0 there
-  const bool sin_nonneg = a >= 0.0 && b <= pi;
-  const bool sin_nonpos = a >= -pi && b <= 0.0;
-  // Rounding k1 in direction `dir` moves k1 s outward when s has that sign.
+  double slo, shi;
+  mechanics::sin_range(a, b, slo, shi);
   double k0 = k[0], k1 = k[1];
-  if (sin_nonneg || sin_nonpos) {
-    const bool raise_k1 = up == sin_nonneg;  // upper & s >= 0, or lower & s <= 0
+  if (slo >= 0.0 || shi <= 0.0) {
+    // sin keeps one sign: k1 moves in the direction that moves k1 sin(rho) outward.
+    const bool raise_k1 = up == (slo >= 0.0);  // upper and sin >= 0, or lower and sin <= 0
     k1 = raise_k1 ? float_up(k1) : float_down(k1);
   } else {
-    const double nearest = static_cast<double>(static_cast<float>(k1));
-    const double moved = std::abs(k1 - nearest);  // exact (Sterbenz)
-    k1 = nearest;
-    k0 = up ? std::nextafter(k0 + moved, kInf) : std::nextafter(k0 - moved, -kInf);
-    if (moved == 0.0) k0 = k[0];
+    // sin changes sign: k1 to nearest, its error |k1 - k1'| (exact, Sterbenz)
+    // moved into k0, rounded outward by one double ulp before the float rounding.
+    k1 = static_cast<double>(static_cast<float>(k[1]));
+    const double moved = std::abs(k[1] - k1);
+    if (moved > 0.0) k0 = up ? std::nextafter(k0 + moved, kInf) : std::nextafter(k0 - moved, -kInf);
   }
   k[0] = up ? float_up(k0) : float_down(k0);
   k[1] = k1;

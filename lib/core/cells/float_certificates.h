@@ -13,10 +13,9 @@
 // Why the rounded certificate still holds (upper side; the lower is the
 // mirror image). Let s = sin(rho) on the cell and k1' be k1 rounded to a
 // float32 value.
-//  - If s >= 0 on the whole cell (0 <= rho_a, rho_b <= pi), k1' is rounded
-//    up (k1' >= k1) and k0' is k0 rounded up: k0' + k1' s >= k0 + k1 s.
-//  - If s <= 0 on the whole cell (-pi <= rho_a, rho_b <= 0), k1' is rounded
-//    down and k0' up: the same.
+//  - If s >= 0 on the whole cell (mechanics::sin_range), k1' is rounded up
+//    (k1' >= k1) and k0' is k0 rounded up: k0' + k1' s >= k0 + k1 s.
+//  - If s <= 0 on the whole cell, k1' is rounded down and k0' up: the same.
 //  - Otherwise k1' is the nearest float32 and k0' >= k0 + |k1 - k1'| (the
 //    difference is exact in double, by Sterbenz' lemma, as |k1'| and |k1| are
 //    within a factor 2; the sum is rounded up by one double ulp before it is
