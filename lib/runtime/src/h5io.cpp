@@ -10,7 +10,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -49,6 +51,23 @@ std::string shape_string(const std::vector<hsize_t>& dims) {
   return os.str();
 }
 
+// Groups in HDF5 1.8's format, their links kept in the group's object header
+// (no B-tree, no local heap; any HDF5 >= 1.8 reads them, and the superblock
+// stays version 0). Tracking the creation order is what selects that format
+// under the earliest library bounds (File::create); the order is only
+// recorded, never indexed, and readers list links by name. Up to 64 links stay
+// in the header (the schema's groups have 2 to 15). The first header chunk is
+// sized for 10 links of 12 characters, which also leaves room for the
+// attributes of most groups (HDF5 puts a message into any free space, and each
+// message that does not fit costs a continuation chunk): measured on the MIT
+// table, the smallest of the estimates tried (4 to 20 links of 8 to 16
+// characters spread over 0.16 MB).
+void compact_links(hid_t gcpl) {
+  H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED);
+  H5Pset_link_phase_change(gcpl, 64, 48);
+  H5Pset_est_link_info(gcpl, 10, 12);
+}
+
 Handle dataset_create_plist(const std::vector<hsize_t>& dims, hsize_t min_to_compress) {
   Handle plist(H5Pcreate(H5P_DATASET_CREATE), Handle::Kind::Plist);
   H5Pset_obj_track_times(plist.id(), false);
@@ -57,8 +76,12 @@ Handle dataset_create_plist(const std::vector<hsize_t>& dims, hsize_t min_to_com
   for (hsize_t d : dims) total *= d;
   if (total >= min_to_compress && !dims.empty()) {
     std::vector<hsize_t> chunk(dims);
-    // Chunk = whole dataset up to ~1 MiB of doubles per chunk along the first axis.
-    const hsize_t row = total / std::max<hsize_t>(dims[0], 1);
+    // Chunk = whole dataset up to ~1 MiB of doubles per chunk along the first
+    // axis; a matrix is chunked by column, so that shuffle and deflate see one
+    // column at a time (a certificate's k0 and k1 differ in magnitude and in
+    // how often they are zero: 27 kB less per certificate dataset on the MIT table).
+    if (dims.size() == 2) chunk[1] = 1;
+    const hsize_t row = std::accumulate(chunk.begin() + 1, chunk.end(), hsize_t{1}, std::multiplies<hsize_t>());
     const hsize_t max_rows = std::max<hsize_t>(1, (1u << 17) / std::max<hsize_t>(row, 1));
     chunk[0] = std::min(dims[0], max_rows);
     H5Pset_chunk(plist.id(), static_cast<int>(chunk.size()), chunk.data());
@@ -137,7 +160,12 @@ Handle open_attr(const Node& node, const std::string& name) {
 void write_scalar_attr(const Node& node, const std::string& name, hid_t type, const void* value) {
   if (has_attr(node, name)) H5Adelete(node.id, name.c_str());
   Handle space(H5Screate(H5S_SCALAR), Handle::Kind::Dataspace);
-  Handle a(H5Acreate2(node.id, name.c_str(), type, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+  // A UTF-8 name (the schema's names are ASCII, so the same name) selects
+  // HDF5 1.8's attribute message, which does not pad the name, datatype and
+  // dataspace to 8 bytes each: 52 kB less on the MIT table's 10,000 attributes.
+  Handle acpl(H5Pcreate(H5P_ATTRIBUTE_CREATE), Handle::Kind::Plist);
+  H5Pset_char_encoding(acpl.id(), H5T_CSET_UTF8);
+  Handle a(H5Acreate2(node.id, name.c_str(), type, space.id(), acpl.id(), H5P_DEFAULT),
            Handle::Kind::Attribute);
   if (!a.valid() || H5Awrite(a.id(), type, value) < 0)
     fail(node.where("@" + name), "cannot write attribute");
@@ -304,18 +332,13 @@ File File::create(const std::string& path) {
   File f;
   f.path_ = path;
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), Handle::Kind::Plist);
-  H5Pset_link_creation_order(fcpl.id(), 0);
+  compact_links(fcpl.id());
   H5Pset_obj_track_times(fcpl.id(), false);  // the root group too: identical content, identical bytes
   H5Pset_userblock(fcpl.id(), kUserBlock);    // for the file digest, written by close()
   // Chunk indexes with the smallest B-tree nodes: a dataset here is one
   // chunk (up to 1 MiB), and the default nodes (room for 64 chunks) were a
   // fifth of the MIT table.
   H5Pset_istore_k(fcpl.id(), 1);
-  // Group B-trees and symbol-table nodes sized for the schema's groups (2 to
-  // 15 links): the defaults (a node for 32 children, leaves of 8 entries)
-  // were a twentieth of the MIT table. Measured there: (2, 2) is the
-  // smallest of the sizes tried, 0.64 MB below the default.
-  H5Pset_sym_k(fcpl.id(), 2, 2);
   // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
   // version-0 superblock has no checksum, which the file image below needs
   // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
@@ -483,6 +506,7 @@ void check_plain_links(const Node& root) {
 Handle create_group(const Node& parent, const std::string& name) {
   Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), Handle::Kind::Plist);
   H5Pset_obj_track_times(gcpl.id(), false);
+  compact_links(gcpl.id());
   Handle g(H5Gcreate2(parent.id, name.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT),
            Handle::Kind::Group);
   if (!g.valid()) fail(parent.where(name), "cannot create group");
