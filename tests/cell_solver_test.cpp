@@ -232,6 +232,37 @@ TEST(CellSolver, SpikeLevelsHoldAndCutTheSpikes) {
   }
 }
 
+TEST(CellSolver, AbandoningSplitCellsKeepsEverySplitDecision) {
+  // Refinement judges a loose cell by its final (affine) form and stops
+  // those levels early where they already put the form beyond the excess of
+  // the most halvings this pass may make (CellOptions::abandon_split_cells).
+  // That must only save work: the same cells are split, as many times, so
+  // the refined grids are identical, and the cells still hold. The early
+  // stop must also happen, or this compares nothing.
+  std::mt19937_64 rng(57);
+  const std::vector<double> grid = uniform_grid(201);
+  long abandoned = 0;
+  for (uint64_t seed : {4u, 23u, 31u}) {
+    const pt::RandomCase c = pt::random_case(seed, 110);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5}}) {
+      const pm::SupportSet set = pt::support_set(c, bc);
+      const std::string what = "seed " + std::to_string(seed) + (bc.kind == ClassKind::Exact ? " exact" : " fraction");
+      ps::CellOptions finish;
+      finish.abandon_split_cells = false;
+      const ps::CellCertificate full = ps::certify_cells(set, grid, finish);
+      const ps::CellCertificate fast = ps::certify_cells(set, grid);
+      EXPECT_EQ(full.abandoned, 0) << what;
+      abandoned += fast.abandoned;
+      ASSERT_EQ(full.rho, fast.rho) << what;
+      std::printf("%s: %zu cells, %ld judged cells abandoned\n", what.c_str(), fast.cells.size(), fast.abandoned);
+      Tally tally;
+      check_cells(set, fast, rng, 2, tally, what);
+      EXPECT_EQ(tally.violations, 0) << what;
+    }
+  }
+  EXPECT_GT(abandoned, 0);
+}
+
 TEST(CellSolver, CellsAtTheTopsOfSinAreAsTightOnBothSides) {
   // rho = +-pi/2 round to doubles a few 1e-17 inside the true extrema of sin.
   // A cell starting at the double pi/2 is monotone in sin (up to that sliver)

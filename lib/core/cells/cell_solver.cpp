@@ -26,6 +26,12 @@ namespace pullbounds::solve {
 namespace {
 using namespace cells_detail;
 
+// Refinement stops a cell's final form early only when the levels put it
+// beyond the split threshold by more than this (relative, and absolute in
+// rad/m): far above the rounding of the line's evaluation (1e-12 relative),
+// so a cell near the threshold is always finished and judged as before.
+constexpr double kBeyondMargin = 1e-9;
+
 double region_reach(const geometry::Region& region, const Vec2& contact) {
   double r = 0.0;
   for (const auto& p : region)
@@ -61,7 +67,7 @@ class Certifier {
   // intermediate grid's nodes on the way.
   CellCertificate run_adaptive() {
     std::vector<int> depth(rho_.size() - 1, 0);
-    long evaluations = 0, covers = 0, cover_lps = 0, unproven = 0;
+    long evaluations = 0, covers = 0, cover_lps = 0, unproven = 0, abandoned = 0;
     for (;;) {
       CellCertificate out = run();
       evaluations += out.evaluations;
@@ -88,17 +94,24 @@ class Certifier {
         // follows the slope and, where the COR carries mass, interpolates it
         // (cells/cor_interpolation.h). Judge that form, at the ends and at
         // the midpoint (a point solve, kept for the split).
+        // The most halvings this pass may make, and the excess beyond which
+        // it makes them all: then the final form need not be finished.
+        const bool jumps = depth[c] < options_.max_refine_depth && tol > 0.0;
+        const int most = jumps ? options_.max_refine_depth - depth[c] : 1;
+        const double beyond = (jumps ? tol * std::pow(4.0, most - 1) : tol) * (1.0 + kBeyondMargin) + kBeyondMargin;
+        bool decided = false;
         if (options_.affine_levels > 0) {
-          affine_cell(c, out);
+          decided = affine_cell(c, out, options_.abandon_split_cells ? beyond : kInf);
+          abandoned += decided;
           final_form[c] = 1;
-          if (cell.kind != CellKind::Constant) {
+          if (!decided && cell.kind != CellKind::Constant) {
             excess = final_excess(c, cell);
             if (!(excess > tol)) continue;
           }
         }
         any = true;
-        split[c] = 1;
-        if (depth[c] < options_.max_refine_depth && tol > 0.0) {
+        split[c] = decided ? most : 1;
+        if (!decided && jumps) {
           const int jump = static_cast<int>(std::ceil(0.5 * std::log2(excess / tol)));
           split[c] = std::clamp(jump, 1, options_.max_refine_depth - depth[c]);
         }
@@ -113,6 +126,7 @@ class Certifier {
         out.covers = covers;
         out.cover_lps = cover_lps;
         out.unproven_covers = unproven;
+        out.abandoned = abandoned;
         return out;
       }
       std::vector<double> rho;
@@ -392,24 +406,30 @@ class Certifier {
   // ends, its node roots and its current form (the end problems carry the
   // cell's own arc), so a refinement pass that leaves them as they were
   // gets the same result without solving again.
-  void affine_cell(size_t c, CellCertificate& out) {
+  //
+  // `beyond` (rad/m; infinity: never): once the levels show that the final
+  // form will lie more than this above the point value at an end of the
+  // cell, the work stops and true is returned (the cell is left partly
+  // done: the caller splits it). See the staircase argument at the abort.
+  bool affine_cell(size_t c, CellCertificate& out, double beyond = kInf) {
     CellResult& r = out.cells[c];
-    if (r.status != BoundStatus::Ok || is_sine_cell(c)) return;  // cells at 0 and pi keep vanishing there
+    if (r.status != BoundStatus::Ok || is_sine_cell(c)) return false;  // cells at 0 and pi keep vanishing there
     const double ra = rho_[c], rb = rho_[c + 1];
-    if (!mechanics::sin_monotone(ra, rb)) return;
+    if (!mechanics::sin_monotone(ra, rb)) return false;
     const NodeRoot na = solve_node(c, out), nb = solve_node(c + 1, out);  // cached: the cell's own roots
-    if (na.status != BoundStatus::Ok || nb.status != BoundStatus::Ok) return;
+    if (na.status != BoundStatus::Ok || nb.status != BoundStatus::Ok) return false;
     const AffineKey key{ra, rb, na.lo, na.hi, nb.lo, nb.hi, r.upper.constant, r.upper.sine, r.lower.constant, r.lower.sine};
     const auto hit = affine_cache_.find(key);
     if (hit != affine_cache_.end()) {
       r = hit->second;
-      return;
+      return false;
     }
-    affine_cell_uncached(c, na, nb, out);
+    if (affine_cell_uncached(c, na, nb, out, beyond)) return true;
     affine_cache_.emplace(key, r);
+    return false;
   }
 
-  void affine_cell_uncached(size_t c, const NodeRoot& na, const NodeRoot& nb, CellCertificate& out) {
+  bool affine_cell_uncached(size_t c, const NodeRoot& na, const NodeRoot& nb, CellCertificate& out, double beyond) {
     CellResult& r = out.cells[c];
     const double ra = rho_[c], rb = rho_[c + 1], w = rb - ra;
     // Each end in its own scaled frame (the scales agree to round-off; every
@@ -498,7 +518,14 @@ class Certifier {
       std::vector<double> A(level.size(), 1.0), B(level.size(), 1.0);
       bool ok = true;
       LevelRange chain{0.0, 1.0};
-      for (int k = levels; k-- > 0 && ok;) {
+      // The staircase at the cell's ends so far (the lowest level whose chain
+      // holds there; ymax above every level). Once an end leaves the chain
+      // no lower level can hold there, so the staircase's value there is
+      // final, and whatever form this side ends with is at least that high
+      // there (the line lies above the staircase, the constant is ymax).
+      double stair_a = ymax, stair_b = ymax;
+      bool abandon = false;
+      for (int k = levels; k-- > 0 && ok && !abandon;) {
         const double y0 = level[static_cast<size_t>(k)];
         const double y1 = k + 1 < levels ? level[static_cast<size_t>(k) + 1] : ymax;
         const double from = std::min(sigma * y0, sigma * y1), to = std::max(sigma * y0, sigma * y1);  // rad/m
@@ -558,8 +585,15 @@ class Certifier {
         B[static_cast<size_t>(k)] = value[1];
         const LevelRange r = level_range(value[0], value[1]);
         chain = {std::max(chain.lo, r.lo), std::min(chain.hi, r.hi)};
+        if (!chain.empty()) {
+          if (chain.lo <= 0.0) stair_a = y0;
+          if (chain.hi >= 1.0) stair_b = y0;
+        }
+        const bool a_final = chain.empty() || chain.lo > 0.0, b_final = chain.empty() || chain.hi < 1.0;
+        abandon = (a_final && stair_a - pa > beyond) || (b_final && stair_b - pb > beyond);
         if (chain.empty()) break;
       }
+      if (abandon) return true;
       if (!ok) continue;
       const double stepsize = n > 0 ? spread / (n + 1) : step;
       // The line may end above the constant at the cell's high end (the top
@@ -576,10 +610,11 @@ class Certifier {
       current = CellBound{sigma * line.q0, sigma * line.q1};
       affine = true;
     }
-    if (!affine) return;
+    if (!affine) return false;
     // Kind: sine when a side still has the sine form (constant = 0), else affine.
     const bool sine_left = (r.upper.constant == 0.0 && r.upper.sine != 0.0) || (r.lower.constant == 0.0 && r.lower.sine != 0.0);
     r.kind = sine_left ? CellKind::Sine : CellKind::Affine;
+    return false;
   }
 
   // A proven lower bound v of the min-form interval relaxation of `prob` on

@@ -178,6 +178,14 @@ struct CellOptions {
   int max_gross_depth = 6;
   double gross_excess = 1.0;     // rad/m
   double gross_relative = 0.1;
+  // Judging a cell, stop its affine levels as soon as they show that its
+  // final form lies beyond the excess at which it is halved the most times
+  // this pass may halve it (at an end of the cell: the staircase is final
+  // there once the chain of levels has left that end, and every form the
+  // cell could end with lies above it). The split decisions are the same
+  // either way; only the work on cells that are split anyway is saved.
+  // false: every judged cell is finished (for tests of that equivalence).
+  bool abandon_split_cells = true;
   // Affine cells (see the header): up to affine_levels levels per side, spaced
   // so that a step is about affine_step + affine_relative |omega| (rad/m); 0
   // levels keeps every cell constant.
@@ -202,6 +210,7 @@ struct CellCertificate {
   long covers = 0;                // node roots covered (omega_cover.h)
   long cover_lps = 0;             // LP solves of the coverings (counted in evaluations too)
   long unproven_covers = 0;       // coverings that hit their work limit (their root is the range's end)
+  long abandoned = 0;             // judged cells whose affine levels stopped early (split anyway)
   std::string message;            // first failure, empty when every cell is Ok or infeasible
 };
 

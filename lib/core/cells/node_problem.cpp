@@ -20,12 +20,14 @@ void lifted_moment_pass(const double* __restrict x1, const double* __restrict x2
   }
 }
 
-// Declared and documented in cells/node_problem.h.
-__attribute__((target_clones("avx512f", "avx2", "default")))
-void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const double* __restrict ylo,
-               const double* __restrict yhi, const double* __restrict zeroth_distance,
-               const double* __restrict radius, int n, const LiftSegments& seg, double* __restrict lift,
-               double* __restrict floor_radius) {
+namespace {
+
+// lift_pass's loop; kFirst: the outputs are written, not raised.
+template <bool kFirst>
+inline __attribute__((always_inline)) void lift_pass_body(
+    const double* __restrict xlo, const double* __restrict xhi, const double* __restrict ylo,
+    const double* __restrict yhi, const double* __restrict zeroth_distance, const double* __restrict radius, int n,
+    const LiftSegments& seg, double* __restrict lift, double* __restrict floor_radius) {
   // A gap above 1e150 is clamped there (a lower bound still) so that its
   // square cannot overflow; the box coordinates are O(1) (scaled frame).
   constexpr double kGapCap = 1e150;
@@ -49,8 +51,23 @@ void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const
     const double u = r > 0.0 ? r / D : 0.0;
     const double M2 = r * mechanics::moment_curvature_factor(u);
     const double l = zeroth ? 0.0 : M2 * w2 / 8.0;
-    lift[i] = std::max(lift[i], l);
-    floor_radius[i] = zeroth ? r : floor_radius[i];
+    lift[i] = kFirst ? l : std::max(lift[i], l);
+    floor_radius[i] = zeroth ? r : (kFirst ? -kInf : floor_radius[i]);
+  }
+}
+
+}  // namespace
+
+// Declared and documented in cells/node_problem.h.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const double* __restrict ylo,
+               const double* __restrict yhi, const double* __restrict zeroth_distance,
+               const double* __restrict radius, int n, const LiftSegments& seg, bool first, double* __restrict lift,
+               double* __restrict floor_radius) {
+  if (first) {
+    lift_pass_body<true>(xlo, xhi, ylo, yhi, zeroth_distance, radius, n, seg, lift, floor_radius);
+  } else {
+    lift_pass_body<false>(xlo, xhi, ylo, yhi, zeroth_distance, radius, n, seg, lift, floor_radius);
   }
 }
 

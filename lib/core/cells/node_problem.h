@@ -42,11 +42,12 @@ struct LiftSegments {
 // its arc's box to the COR segments, rounded down (as
 // mechanics::box_to_axis_segment_below); where D < zeroth_distance the point
 // takes |g| <= r (floor_radius = r), else lift = max(lift, M2(r, D) w^2 / 8)
-// (mechanics::moment_curvature_bound). Branch-free, one clone per vector
-// width, the same IEEE operations in each.
+// (mechanics::moment_curvature_bound). `first`: lift and floor_radius are
+// written (as if they held 0 and -inf before), else raised. Branch-free, one
+// clone per vector width, the same IEEE operations in each.
 void lift_pass(const double* __restrict xlo, const double* __restrict xhi, const double* __restrict ylo,
                const double* __restrict yhi, const double* __restrict zeroth_distance,
-               const double* __restrict radius, int n, const LiftSegments& seg, double* __restrict lift,
+               const double* __restrict radius, int n, const LiftSegments& seg, bool first, double* __restrict lift,
                double* __restrict floor_radius);
 
 struct Piece {
@@ -105,15 +106,20 @@ class NodeProblem {
     const double pos1 = has_pos ? (range_hi < 0 ? 1.0 / -range_hi : kInf) : kInf;
     const double neg1 = has_neg ? -1.0 / range_hi : -kInf;
     const double neg0 = has_neg ? (range_lo > 0 ? -1.0 / range_lo : -kInf) : -kInf;
-    std::fill(lift_.begin(), lift_.end(), 0.0);
-    std::fill(floor_radius_.begin(), floor_radius_.end(), -kInf);
+    // The first side's pass writes the lifts, a second one raises them.
+    bool first = true;
     for (int side = 0; side < 2; ++side) {
       const double w = side == 0 ? dminus_ : dplus_;
       if (!(w > 0)) continue;
       const ArcSide& a = arcs_[side];
       const LiftSegments seg{has_pos, has_neg, pos0, pos1, neg0, neg1, w};
       lift_pass(a.xlo.data(), a.xhi.data(), a.ylo.data(), a.yhi.data(), a.zeroth_distance.data(), radius_.data(), n,
-                seg, lift_.data(), floor_radius_.data());
+                seg, first, lift_.data(), floor_radius_.data());
+      first = false;
+    }
+    if (first) {  // no cell next to the node: no lift
+      std::fill(lift_.begin(), lift_.end(), 0.0);
+      std::fill(floor_radius_.begin(), floor_radius_.end(), -kInf);
     }
   }
 
