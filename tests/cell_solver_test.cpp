@@ -2,7 +2,9 @@
 // cell's interval, wherever we try hardest to break it (dense random rho,
 // rho next to 0 and pi, around COR events, tiny and huge objects), and the
 // second-order excess falls ~4x per halving of the cell width.
+#include "config/config.h"
 #include "geometry/discretize.h"
+#include "model/object_model.h"
 #include "cells/cell_solver.h"
 #include "solve/fast_solver.h"
 #include "support/random_cases.h"
@@ -236,23 +238,47 @@ TEST(CellSolver, AbandoningSplitCellsKeepsEverySplitDecision) {
   // Refinement judges a loose cell by its final (affine) form and stops
   // those levels early where they already put the form beyond the excess of
   // the most halvings this pass may make (CellOptions::abandon_split_cells).
-  // That must only save work: the same cells are split, as many times, so
-  // the refined grids are identical, and the cells still hold. The early
-  // stop must also happen, or this compares nothing.
+  // That must only save work: with verify_abandoned every abandoned cell is
+  // also finished on the same inputs, and the split decision must be the
+  // same. On the MIT hex, contact 9, exact class, at the table's cell grid
+  // (where judging the constant form by the levels alone, forgetting that a
+  // cell no line improves is judged against the larger point value, gave
+  // two other decisions), and on random polygons of every class, whose
+  // refined grids must also equal those of a run that finishes every cell.
+  // The early stops must happen, or this compares nothing.
+  long abandoned = 0, mismatches = 0;
+  ps::CellOptions verify;
+  verify.verify_abandoned = true;
+  {
+    static const pullbounds::config::Config cfg =
+        pullbounds::config::load_config(std::string(PULLBOUNDS_SOURCE_DIR) + "/configs/mit.yaml");
+    const auto* spec = cfg.find_object("hex");
+    ASSERT_NE(spec, nullptr);
+    const auto model = pullbounds::model::build_model(*spec);
+    const pm::SupportSet set = model.support_set(9, BoundClass{ClassKind::Exact, 1.0});
+    const std::vector<double> grid = ps::refine_for_sine_cells(set, uniform_grid(801));
+    const ps::CellCertificate cert = ps::certify_cells(set, grid, verify);
+    std::printf("MIT hex contact 9 exact: %zu cells, %ld judged cells abandoned, %ld decided otherwise\n",
+                cert.cells.size(), cert.abandoned, cert.abandon_mismatches);
+    abandoned += cert.abandoned;
+    mismatches += cert.abandon_mismatches;
+  }
   std::mt19937_64 rng(57);
   const std::vector<double> grid = uniform_grid(201);
-  long abandoned = 0;
   for (uint64_t seed : {4u, 23u, 31u}) {
     const pt::RandomCase c = pt::random_case(seed, 110);
-    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5}}) {
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5},
+                                 BoundClass{ClassKind::Peshkin, 1.0}}) {
       const pm::SupportSet set = pt::support_set(c, bc);
-      const std::string what = "seed " + std::to_string(seed) + (bc.kind == ClassKind::Exact ? " exact" : " fraction");
+      const std::string what = "seed " + std::to_string(seed) + " class " + std::to_string(static_cast<int>(bc.kind));
       ps::CellOptions finish;
       finish.abandon_split_cells = false;
       const ps::CellCertificate full = ps::certify_cells(set, grid, finish);
       const ps::CellCertificate fast = ps::certify_cells(set, grid);
+      const ps::CellCertificate checked = ps::certify_cells(set, grid, verify);
       EXPECT_EQ(full.abandoned, 0) << what;
-      abandoned += fast.abandoned;
+      abandoned += checked.abandoned;
+      mismatches += checked.abandon_mismatches;
       ASSERT_EQ(full.rho, fast.rho) << what;
       std::printf("%s: %zu cells, %ld judged cells abandoned\n", what.c_str(), fast.cells.size(), fast.abandoned);
       Tally tally;
@@ -261,6 +287,7 @@ TEST(CellSolver, AbandoningSplitCellsKeepsEverySplitDecision) {
     }
   }
   EXPECT_GT(abandoned, 0);
+  EXPECT_EQ(mismatches, 0);
 }
 
 TEST(CellSolver, CellsAtTheTopsOfSinAreAsTightOnBothSides) {

@@ -67,7 +67,7 @@ class Certifier {
   // intermediate grid's nodes on the way.
   CellCertificate run_adaptive() {
     std::vector<int> depth(rho_.size() - 1, 0);
-    long evaluations = 0, covers = 0, cover_lps = 0, unproven = 0, abandoned = 0;
+    long evaluations = 0, covers = 0, cover_lps = 0, unproven = 0, abandoned = 0, abandon_mismatches = 0;
     for (;;) {
       CellCertificate out = run();
       evaluations += out.evaluations;
@@ -95,13 +95,18 @@ class Certifier {
         // (cells/cor_interpolation.h). Judge that form, at the ends and at
         // the midpoint (a point solve, kept for the split).
         // The most halvings this pass may make, and the excess beyond which
-        // it makes them all: then the final form need not be finished.
+        // it makes them all: then the final form need not be finished. The
+        // excess judged is the final form's where a line replaces a side,
+        // and the constant form's (`excess`, against the larger point value)
+        // where none does; the levels bound only the first from below, so
+        // the constant form's must be beyond too.
         const bool jumps = depth[c] < options_.max_refine_depth && tol > 0.0;
         const int most = jumps ? options_.max_refine_depth - depth[c] : 1;
         const double beyond = (jumps ? tol * std::pow(4.0, most - 1) : tol) * (1.0 + kBeyondMargin) + kBeyondMargin;
+        const bool may_abandon = options_.abandon_split_cells && excess > beyond;
         bool decided = false;
         if (options_.affine_levels > 0) {
-          decided = affine_cell(c, out, options_.abandon_split_cells ? beyond : kInf);
+          decided = affine_cell(c, out, may_abandon ? beyond : kInf);
           abandoned += decided;
           final_form[c] = 1;
           if (!decided && cell.kind != CellKind::Constant) {
@@ -115,6 +120,19 @@ class Certifier {
           const int jump = static_cast<int>(std::ceil(0.5 * std::log2(excess / tol)));
           split[c] = std::clamp(jump, 1, options_.max_refine_depth - depth[c]);
         }
+        if (decided && options_.verify_abandoned) {
+          // Finish the cell as if it had not been abandoned (on the same node
+          // roots and point values) and compare the decision; the cell is
+          // split either way, so its form is restored.
+          const CellResult saved = cell;
+          affine_cell_uncached(c, solve_node(c, out), solve_node(c + 1, out), out, kInf);
+          const double finished = cell.kind != CellKind::Constant ? final_excess(c, cell) : excess;
+          int halvings = finished > tol ? 1 : 0;
+          if (halvings > 0 && jumps)
+            halvings = std::clamp(static_cast<int>(std::ceil(0.5 * std::log2(finished / tol))), 1, most);
+          abandon_mismatches += halvings != split[c];
+          cell = saved;
+        }
       }
       if (!any) {
         if (options_.affine_levels > 0) {
@@ -127,6 +145,7 @@ class Certifier {
         out.cover_lps = cover_lps;
         out.unproven_covers = unproven;
         out.abandoned = abandoned;
+        out.abandon_mismatches = abandon_mismatches;
         return out;
       }
       std::vector<double> rho;

@@ -180,12 +180,18 @@ struct CellOptions {
   double gross_relative = 0.1;
   // Judging a cell, stop its affine levels as soon as they show that its
   // final form lies beyond the excess at which it is halved the most times
-  // this pass may halve it (at an end of the cell: the staircase is final
-  // there once the chain of levels has left that end, and every form the
-  // cell could end with lies above it). The split decisions are the same
-  // either way; only the work on cells that are split anyway is saved.
+  // this pass may halve it: at an end of the cell the staircase is final
+  // once the chain of levels has left that end, and a line that replaces a
+  // side lies above it; where no line does, the cell is judged by its
+  // constant form (against the larger end point value), so that excess must
+  // be beyond too. The split decisions are the same either way; only the
+  // work on cells that are split anyway is saved.
   // false: every judged cell is finished (for tests of that equivalence).
   bool abandon_split_cells = true;
+  // For tests: every abandoned cell is also finished, on the same inputs, and
+  // a different split decision counted (CellCertificate::abandon_mismatches).
+  // The extra work changes the point solves' order, so not the same cells.
+  bool verify_abandoned = false;
   // Affine cells (see the header): up to affine_levels levels per side, spaced
   // so that a step is about affine_step + affine_relative |omega| (rad/m); 0
   // levels keeps every cell constant.
@@ -211,6 +217,7 @@ struct CellCertificate {
   long cover_lps = 0;             // LP solves of the coverings (counted in evaluations too)
   long unproven_covers = 0;       // coverings that hit their work limit (their root is the range's end)
   long abandoned = 0;             // judged cells whose affine levels stopped early (split anyway)
+  long abandon_mismatches = 0;    // CellOptions::verify_abandoned: of those, decided otherwise when finished
   std::string message;            // first failure, empty when every cell is Ok or infeasible
 };
 
