@@ -15,6 +15,7 @@
 #include "table/sweep_file.h"
 #include "table/table_writer.h"
 
+#include "support/fresh_dir.h"
 #include "support/smoke_fixtures.h"
 
 #include <gtest/gtest.h>
@@ -71,6 +72,50 @@ void edit_doubles(const std::filesystem::path& path, const char* dataset, Edit e
 void fit_and_write(const config::Config& cfg, const std::vector<model::ObjectModel>& ms, const sweep::SweepResult& sw,
                    const std::string& path, int threads) {
   table::write_table(cfg, ms, sw, fit::fit_sweep(cfg, sw, threads), path);
+}
+
+// The storage choices of h5io (groups with their links in the header, more
+// than 64 links in HDF5 1.8's dense storage, matrices chunked by column,
+// UTF-8 attribute names): whatever HDF5 picks, every value reads back as
+// written, the links are plain and the file's digest holds.
+TEST(H5io, ManyLinksColumnChunkedMatricesAndAttributesReadBack) {
+  const fs::path dir = pullbounds::test::fresh_dir("h5io_storage");
+  const std::string path = (dir / "storage.h5").string();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1e3, 1e3);
+  std::vector<double> matrix(2 * 700);
+  for (double& v : matrix) v = u(rng);
+  for (size_t i = 0; i < matrix.size(); i += 7) matrix[i] = 0.0;  // zeros, as a certificate's k1
+  constexpr int kGroups = 150;  // beyond the 64 links kept in a group's header
+  {
+    h5::File f = h5::File::create(path);
+    h5::Handle many = h5::create_group(f.root(), "many");
+    const h5::Node mn{many.id(), path, "many"};
+    for (int i = 0; i < kGroups; ++i) {
+      h5::Handle g = h5::create_group(mn, "group_" + std::to_string(1000 + i));
+      const h5::Node gn{g.id(), path, "many/group"};
+      h5::write_attr(gn, "a_rather_long_attribute_name", 0.25 * i);
+      h5::write_doubles(gn, "values", std::vector<double>(300, 0.5 * i), {300});
+    }
+    h5::write_doubles(f.root(), "matrix", matrix, {700, 2});
+    f.close();
+  }
+  h5::File r = h5::File::open_read(path);
+  h5::check_plain_links(r.root());
+  h5::Handle many = h5::open_group(r.root(), "many");
+  const h5::Node mn{many.id(), path, "many"};
+  const std::vector<std::string> names = h5::children(mn);
+  ASSERT_EQ(names.size(), static_cast<size_t>(kGroups));
+  for (int i = 0; i < kGroups; ++i) {
+    ASSERT_EQ(names[static_cast<size_t>(i)], "group_" + std::to_string(1000 + i));
+    h5::Handle g = h5::open_group(mn, names[static_cast<size_t>(i)]);
+    const h5::Node gn{g.id(), path, "many/group"};
+    EXPECT_EQ(h5::read_attr_double(gn, "a_rather_long_attribute_name"), 0.25 * i);
+    EXPECT_EQ(h5::read_doubles(gn, "values"), std::vector<double>(300, 0.5 * i));
+  }
+  std::vector<hsize_t> dims;
+  EXPECT_EQ(h5::read_doubles(r.root(), "matrix", &dims), matrix);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{700, 2}));
 }
 
 TEST(Table, RoundTripThroughTheRuntimeReader) {

@@ -53,15 +53,17 @@ std::string shape_string(const std::vector<hsize_t>& dims) {
 
 // Groups in HDF5 1.8's format, their links kept in the group's object header
 // (no B-tree, no local heap; any HDF5 >= 1.8 reads them, and the superblock
-// stays version 0). Tracking the creation order is what selects that format
-// under the earliest library bounds (File::create); the order is only
-// recorded, never indexed, and readers list links by name. Up to 64 links stay
-// in the header (the schema's groups have 2 to 15). The first header chunk is
-// sized for 10 links of 12 characters, which also leaves room for the
-// attributes of most groups (HDF5 puts a message into any free space, and each
-// message that does not fit costs a continuation chunk): measured on the MIT
-// table, the smallest of the estimates tried (4 to 20 links of 8 to 16
-// characters spread over 0.16 MB).
+// keeps its version, 1, which has no checksum). Tracking the creation order is
+// what selects that format under the earliest library bounds (File::create);
+// the order is only recorded, never indexed, and readers list links by name.
+// Up to 64 links stay in the header (the schema's groups have 2 to 15; a
+// group with more, such as a config of 100 contacts, goes to HDF5 1.8's dense
+// link storage, which reads the same). The first header chunk is sized for 10
+// links of 12 characters, which also leaves room for the attributes of most
+// groups (HDF5 puts a message into any free space, and each message that does
+// not fit costs a continuation chunk): measured on the MIT table, the
+// smallest of the estimates tried (4 to 20 links of 8 to 16 characters
+// spread over 0.16 MB).
 void compact_links(hid_t gcpl) {
   H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED);
   H5Pset_link_phase_change(gcpl, 64, 48);
@@ -340,7 +342,7 @@ File File::create(const std::string& path) {
   // fifth of the MIT table.
   H5Pset_istore_k(fcpl.id(), 1);
   // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
-  // version-0 superblock has no checksum, which the file image below needs
+  // version-0 superblock (version 1 with the istore_k above) has no checksum, which the file image below needs
   // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
   // checksum, and the file would not open again).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::Kind::Plist);
