@@ -190,7 +190,8 @@ struct CellOptions {
   bool abandon_split_cells = true;
   // For tests: every abandoned cell is also finished, on the same inputs, and
   // a different split decision counted (CellCertificate::abandon_mismatches).
-  // The extra work changes the point solves' order, so not the same cells.
+  // The extra work changes the warm starts of later solves, so the cells are
+  // not bit-identical to a run without it.
   bool verify_abandoned = false;
   // Affine cells (see the header): up to affine_levels levels per side, spaced
   // so that a step is about affine_step + affine_relative |omega| (rad/m); 0
