@@ -102,6 +102,10 @@ class Certifier {
         // the constant form's must be beyond too.
         const bool jumps = depth[c] < options_.max_refine_depth && tol > 0.0;
         const int most = jumps ? options_.max_refine_depth - depth[c] : 1;
+        // Halvings of a cell whose excess e exceeds tol: ceil(log4(e / tol)), 1 to `most`.
+        const auto halvings = [&](double e) {
+          return jumps ? std::clamp(static_cast<int>(std::ceil(0.5 * std::log2(e / tol))), 1, most) : 1;
+        };
         const double beyond = (jumps ? tol * std::pow(4.0, most - 1) : tol) * (1.0 + kBeyondMargin) + kBeyondMargin;
         const bool may_abandon = options_.abandon_split_cells && excess > beyond;
         bool decided = false;
@@ -115,11 +119,7 @@ class Certifier {
           }
         }
         any = true;
-        split[c] = decided ? most : 1;
-        if (!decided && jumps) {
-          const int jump = static_cast<int>(std::ceil(0.5 * std::log2(excess / tol)));
-          split[c] = std::clamp(jump, 1, options_.max_refine_depth - depth[c]);
-        }
+        split[c] = decided ? most : halvings(excess);
         if (decided && options_.verify_abandoned) {
           // Finish the cell as if it had not been abandoned (on the same node
           // roots and point values) and compare the decision; the cell is
@@ -127,10 +127,7 @@ class Certifier {
           const CellResult saved = cell;
           affine_cell_uncached(c, solve_node(c, out), solve_node(c + 1, out), out, kInf);
           const double finished = cell.kind != CellKind::Constant ? final_excess(c, cell) : excess;
-          int halvings = finished > tol ? 1 : 0;
-          if (halvings > 0 && jumps)
-            halvings = std::clamp(static_cast<int>(std::ceil(0.5 * std::log2(finished / tol))), 1, most);
-          abandon_mismatches += halvings != split[c];
+          abandon_mismatches += (finished > tol ? halvings(finished) : 0) != split[c];
           cell = saved;
         }
       }
