@@ -337,14 +337,15 @@ File File::create(const std::string& path) {
   compact_links(fcpl.id());
   H5Pset_obj_track_times(fcpl.id(), false);  // the root group too: identical content, identical bytes
   H5Pset_userblock(fcpl.id(), kUserBlock);    // for the file digest, written by close()
-  // Chunk indexes with the smallest B-tree nodes: a dataset here is one
-  // chunk (up to 1 MiB), and the default nodes (room for 64 chunks) were a
-  // fifth of the MIT table.
+  // Chunk indexes with the smallest B-tree nodes (room for 2 chunks): a
+  // dataset here is one chunk (up to 1 MiB), or one per column of a matrix,
+  // and the default nodes (room for 64 chunks) were a fifth of the MIT table.
   H5Pset_istore_k(fcpl.id(), 1);
   // The earliest formats HDF5 can choose (readable by any HDF5 >= 1.8): the
-  // version-0 superblock (version 1 with the istore_k above) has no checksum, which the file image below needs
-  // (HDF5 1.10 rewrites an image's superblock without recomputing a v2 one's
-  // checksum, and the file would not open again).
+  // version-0 superblock (version 1 with the istore_k above) has no
+  // checksum, which the file image below needs (HDF5 1.10 rewrites an
+  // image's superblock without recomputing a v2 one's checksum, and the file
+  // would not open again).
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS), Handle::Kind::Plist);
   H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_EARLIEST, H5F_LIBVER_V18);
   // Built in memory (the core driver, no backing store): HDF5 never writes
