@@ -10,12 +10,14 @@
 // evals_per_bound (LP solves on all the points; a fresh solver's coarse
 // start, on every 8th point, is counted apart in
 // BoundResult::coarse_evaluations), mit_certified_sweep_seconds (what the table sweep pays:
-// points on the dense check grid plus every certified cell), fourier_eval_ns,
+// points on the dense check grid plus every certified cell, rho in [-pi, 0]
+// solved and the rest mirrored, sweep/half_turn.h; so is mit_sweep_seconds), fourier_eval_ns,
 // online_curve_ms_exact / _fraction (201 rho of ~600 points through
 // online::Object on all cores).
 // outer_over_inner_sweep: the outer cells of the continuous object (docs/theory.md
 // §10, solve::outer_cells as the sweep makes them for fit.dominate = outer: one
-// cell per step of the 201-rho grid, split next to the zeros of sin, root
+// cell per step of the 201-rho grid, split next to the zeros of sin (on the
+// whole grid: the sweep's half turn halves both terms alike), root
 // tolerance sweep::kTableOuterTolerance) against the inner sweep of the
 // same curves (point solves plus certified cells on that grid), acrylic plate
 // (75 x 50 mm, 2 mm grid), contact at the top edge's inset midpoint, exact and

@@ -63,7 +63,7 @@ pullbounds_add_test(cor_interpolation_test)
 pullbounds_add_test(float_certificates_test)
 pullbounds_add_test(cli_test)
 target_link_libraries(cli_test PRIVATE pullbounds_cli)  # the JSON formatters
-foreach(pipeline_unit sweep_test fourier_fit_test table_writer_test)
+foreach(pipeline_unit sweep_test fourier_fit_test table_writer_test half_turn_test)
   pullbounds_add_test(${pipeline_unit} FIXTURES_REQUIRED smoke_sweep ENVIRONMENT PULLBOUNDS_SMOKE_SWEEP=${PULLBOUNDS_SMOKE_SWEEP})
 endforeach()
 pullbounds_add_test(propagation_test)

@@ -160,6 +160,16 @@ TEST(Config, FitEquilibriumWeightIsReadAndRangeChecked) {
             "mem.yaml:3: solver.tolerance = 5: must be in [1e-14, 1] rad/m");
 }
 
+TEST(Config, SolverHalfTurnIsABooleanAndOnByDefault) {
+  const auto with = [](const std::string& solver) {
+    return good_with("rho: {count: 5}", "rho: {count: 5}\nsolver: " + solver);
+  };
+  EXPECT_TRUE(pc::parse_config(kGood, "mem.yaml").solver.half_turn);
+  EXPECT_FALSE(pc::parse_config(with("{half_turn: false}"), "mem.yaml").solver.half_turn);
+  EXPECT_TRUE(pc::parse_config(with("{half_turn: true}"), "mem.yaml").solver.half_turn);
+  EXPECT_EQ(error_of(with("{half_turn: 1}")), "mem.yaml:3: solver.half_turn = 1: must be true or false");
+}
+
 TEST(Config, RejectsDuplicateNamesAndBadContacts) {
   std::string twice = std::string(kGood) + "  - name: sq\n    outline: {type: rectangle, width: 0.05, height: 0.05}\n";
   EXPECT_NE(error_of(twice).find("is used twice"), std::string::npos);

@@ -23,6 +23,7 @@ add_library(pullbounds_core STATIC
   cells/float_certificates.cpp
   fit/sweep_fits.cpp
   sweep/sweep_summary.cpp
+  sweep/half_turn.cpp
   geometry/discretize.cpp
   geometry/npod.cpp
   geometry/polygon.cpp

@@ -336,11 +336,12 @@ auto parse_choice(const Ctx& c, const Node& node, const std::string& key_path, P
   }
 }
 
-// `solver:` (method, tolerance), validated as FastOptions validates them.
+// `solver:` (method, tolerance, half_turn), validated as FastOptions validates them.
 void read_solver(Ctx& c, const Node& s, SolverOptions& solver) {
-  c.r.check_keys(s, "solver", {"method", "tolerance"});
+  c.r.check_keys(s, "solver", {"method", "tolerance", "half_turn"});
   if (s["method"]) solver.method = parse_choice(c, s["method"], "solver.method", solve::parse_solver_method);
   if (s["tolerance"]) solver.tolerance = c.r.positive(s["tolerance"], "solver.tolerance");
+  if (s["half_turn"]) solver.half_turn = c.r.boolean(s["half_turn"], "solver.half_turn");
   solve::FastOptions fast;
   fast.tolerance = solver.tolerance;
   fail_on_first_rule(c, s, "solver", fast.validate());

@@ -60,6 +60,9 @@ using fit::to_string;
 struct SolverOptions {
   solve::SolverMethod method = solve::SolverMethod::Fast;
   double tolerance = 1e-10;  // rad/m, per bound end
+  // Solve and certify only rho in [-pi, 0] and mirror the rest by the half
+  // turn (sweep/half_turn.h) where the grid allows it; false solves every rho.
+  bool half_turn = true;
 };
 
 struct Config {

@@ -173,6 +173,13 @@ std::string YamlReader::string(const YAML::Node& node, const std::string& key_pa
   return node.Scalar();
 }
 
+bool YamlReader::boolean(const YAML::Node& node, const std::string& key_path) const {
+  const std::string v = string(node, key_path);
+  if (v == "true") return true;
+  if (v == "false") return false;
+  fail(node, key_path, "must be true or false");
+}
+
 Vec2 YamlReader::point(const YAML::Node& node, const std::string& key_path) const {
   if (!node.IsSequence() || node.size() != 2) fail(node, key_path, "must be a point [x, y] in metres");
   return {number(node[0], key_path + "[0]"), number(node[1], key_path + "[1]")};

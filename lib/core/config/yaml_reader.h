@@ -40,6 +40,7 @@ class YamlReader {
   double positive(const YAML::Node& node, const std::string& key_path) const;
   long integer(const YAML::Node& node, const std::string& key_path, long min, long max) const;
   std::string string(const YAML::Node& node, const std::string& key_path) const;
+  bool boolean(const YAML::Node& node, const std::string& key_path) const;  // true or false, nothing else
   Vec2 point(const YAML::Node& node, const std::string& key_path) const;
   std::vector<Vec2> points(const YAML::Node& node, const std::string& key_path) const;
 

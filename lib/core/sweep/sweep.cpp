@@ -5,10 +5,13 @@
 #include "outer/outer_envelope.h"
 #include "solve/fast_solver.h"
 #include "solve/solve_bound.h"
+#include "sweep/half_turn.h"
 
 #include <omp.h>
 
 #include <atomic>
+#include <cstddef>
+#include <type_traits>
 #include <exception>
 #include <stdexcept>
 #include <utility>
@@ -87,6 +90,16 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
     if (static_cast<int>(t % static_cast<size_t>(shard.count)) == shard.index) mine.push_back(t);
   std::atomic<size_t> done{0};
   const long n_mine = static_cast<long>(mine.size());
+  // The half turn (half_turn.h): with a symmetric grid, only rho in
+  // [-pi, 0] are solved and certified, the rest mirrored.
+  const size_t half = config.solver.half_turn ? half_turn_split(result.rho_dense) : 0;
+  const size_t half_samples = half ? half_turn_split(config.rho) : 0;
+  const bool mirror = half > 0 && half_samples > 0 && half == half_samples * static_cast<size_t>(config.fit.check_factor);
+  const auto head = [](const auto& v, size_t k) {  // the first k entries of v
+    return std::decay_t<decltype(v)>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k));
+  };
+  const std::vector<double> dense_first = head(result.rho_dense, mirror ? half + 1 : 0);
+  const std::vector<double> samples_first = head(config.rho, mirror ? half_samples + 1 : 0);
   auto run_task = [&](size_t t) {
     const TaskIndex& ti = tasks[t];
     const auto set = models[ti.object].support_set(ti.contact, config.classes[ti.bound_class]);
@@ -98,8 +111,10 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
     r.omega_lo.assign(n, 0.0);
     r.omega_hi.assign(n, 0.0);
     r.status.assign(n, BoundStatus::Ok);
+    const size_t solved = mirror ? half + 1 : n;
+    r.mirrored_rho = static_cast<long>(n - solved);
     solve::BoundSolver solver(config.solver.method, config.solver.tolerance);
-    for (size_t j = 0; j < n; ++j) {
+    for (size_t j = 0; j < solved; ++j) {
       const solve::BoundResult b = solver.solve(set, result.rho_dense[j]);
       r.status[j] = b.status;
       r.evaluations += b.evaluations;
@@ -110,10 +125,13 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
         r.omega_hi[j] = b.omega_hi;
       }
     }
+    if (mirror) mirror_point_values(half, r.omega_lo, r.omega_hi, r.status);
     if (certify) {
-      cells::GridCertificate cert =
-          cells::certify_grid(set, result.rho_dense, r.omega_lo, r.omega_hi, r.status, config.solver.tolerance);
-      r.cells = std::move(cert.cells);
+      const std::vector<double>& grid = mirror ? dense_first : result.rho_dense;
+      const size_t k = grid.size();
+      cells::GridCertificate cert = cells::certify_grid(set, grid, head(r.omega_lo, k), head(r.omega_hi, k),
+                                                        head(r.status, k), config.solver.tolerance);
+      r.cells = mirror ? mirror_cells(cert.cells, result.rho_dense, half) : std::move(cert.cells);
       r.cell_evaluations = cert.evaluations;
       r.cell_cover_lps = cert.cover_lps;
       r.cell_unproven = cert.unproven;
@@ -122,7 +140,12 @@ SweepResult run_sweep(const config::Config& config, const std::vector<model::Obj
       const model::ObjectModel& m = models[ti.object];
       const mechanics::OuterSet outer = mechanics::make_outer_set(m.spec.outline, m.spec.grid_spacing, set.contact,
                                                                   set.cop, config.classes[ti.bound_class], m.spec.peshkin);
-      outer_task(outer, config.rho, result.rho_dense, config.fit.check_factor, r);
+      if (mirror) {
+        outer_task(outer, samples_first, dense_first, config.fit.check_factor, r);
+        r.outer = mirror_cells(r.outer, config.rho, half_samples);
+      } else {
+        outer_task(outer, config.rho, result.rho_dense, config.fit.check_factor, r);
+      }
     }
   };
   parallel::for_each_index(n_mine, threads, [&](long i) {

@@ -4,7 +4,10 @@
 // each interval, so the samples are every check_factor-th dense point).
 //
 // Each task also certifies every interval of the dense grid (cells/cell_solver.h)
-// from its point solves.
+// from its point solves. Where the grid is symmetric under the half turn
+// (rho -> rho + pi, half_turn.h) and the config's solver.half_turn is on
+// (the default), only rho in [-pi, 0] are solved and certified and the
+// rest mirrored, which halves the work.
 //
 // Tasks are numbered object-major, then contact, then class; task t belongs
 // to shard k of n when t % n == k. Each task runs on one thread with its own
@@ -36,6 +39,10 @@ struct TaskResult {
   double mass_cap = 0.0;             // U (inf = none)
   std::vector<double> omega_lo, omega_hi;  // on the dense grid, rad/m (0 where not ok)
   std::vector<BoundStatus> status;   // per dense rho
+  // The last mirrored_rho dense rho were not solved but mirrored by the half
+  // turn (half_turn.h), and so were their cells (config solver.half_turn).
+  // Not stored in sweep files (0 when read back).
+  long mirrored_rho = 0;
   long evaluations = 0;
   // The covering proofs (solve/omega_cover.h) of the point solves and of the
   // cells' node roots: LP solves, and solves / node roots whose covering hit

@@ -16,7 +16,9 @@ SweepSummary summarize(const SweepResult& r) {
     s.point_unproven += t.unproven;
     s.unproven += t.unproven + t.cell_unproven;
     s.cell_cover_lps += t.cell_cover_lps;
-    for (BoundStatus st : t.status) s.bound_ends += st == BoundStatus::Ok ? 2 : 0;
+    s.mirrored_rho += t.mirrored_rho;
+    const size_t solved = t.status.size() - static_cast<size_t>(t.mirrored_rho);
+    for (size_t j = 0; j < solved; ++j) s.bound_ends += t.status[j] == BoundStatus::Ok ? 2 : 0;
   }
   return s;
 }
@@ -26,8 +28,9 @@ std::string SweepSummary::BriefReport() const {
     return std::to_string(bound_ends ? static_cast<double>(n) / static_cast<double>(bound_ends) : 0.0).substr(0, 4);
   };
   return std::to_string(tasks) + " tasks (" + std::to_string(empty_classes) + " infeasible classes) x " +
-         std::to_string(rho) + " rho, " + per_end(evaluations) + " LP evaluations and " + per_end(cover_lps) +
-         " covering LPs per bound end (cells: " + std::to_string(cell_cover_lps) + " covering LPs), " +
+         std::to_string(rho) + " rho (" + std::to_string(mirrored_rho) + " mirrored by the half turn), " +
+         per_end(evaluations) + " LP evaluations and " + per_end(cover_lps) +
+         " covering LPs per bound end solved (cells: " + std::to_string(cell_cover_lps) + " covering LPs), " +
          std::to_string(unproven) + " unproven";
 }
 

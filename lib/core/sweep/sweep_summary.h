@@ -19,8 +19,10 @@ struct SweepSummary {
   long cell_cover_lps = 0;   // covering LPs of the cells' node roots
   long unproven = 0;         // point solves and node roots whose covering hit its work limit
   long point_unproven = 0;   // of which point solves
-  // "12 tasks (0 infeasible classes) x 161 rho, 3.21 LP evaluations and 0.05
-  // covering LPs per bound end (cells: 120 covering LPs), 0 unproven".
+  long mirrored_rho = 0;     // (task, rho) pairs mirrored by the half turn, not solved
+  // "12 tasks (0 infeasible classes) x 161 rho (960 mirrored by the half
+  // turn), 3.21 LP evaluations and 0.05 covering LPs per bound end solved
+  // (cells: 120 covering LPs), 0 unproven".
   std::string BriefReport() const;
 };
 SweepSummary summarize(const SweepResult& result);
