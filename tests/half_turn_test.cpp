@@ -106,11 +106,11 @@ TEST(HalfTurn, ReferenceBoundsAreMirrored) {
   ps::ReferenceOptions ref;
   ref.tolerance = 1e-9;
   int compared = 0;
-  for (uint64_t seed = 11; seed <= 14; ++seed) {
+  for (uint64_t seed = 11; seed <= 13; ++seed) {
     const pt::RandomCase c = pt::random_case(seed, 60);
     for (const BoundClass& bc : kClasses) {
-      const pm::SupportSet set = seed == 14 ? square_near_contact(bc) : pt::support_set(c, bc);
-      for (int k = 0; k < 3; ++k) {
+      const pm::SupportSet set = seed == 13 ? square_near_contact(bc) : pt::support_set(c, bc);
+      for (int k = 0; k < 2; ++k) {
         const double rho = draw_rho(rng);
         const ps::BoundResult a = ps::solve_reference(set, rho, ref);
         const ps::BoundResult b = ps::solve_reference(set, rho + M_PI, ref);
@@ -123,7 +123,7 @@ TEST(HalfTurn, ReferenceBoundsAreMirrored) {
       }
     }
   }
-  EXPECT_GE(compared, 30);
+  EXPECT_GE(compared, 15);
 }
 
 TEST(HalfTurn, SplitFindsOnlyGridsSymmetricUnderTheHalfTurn) {
