@@ -11,9 +11,9 @@
 
 #include <atomic>
 #include <cstddef>
-#include <type_traits>
 #include <exception>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 namespace pullbounds::sweep {
