@@ -3,7 +3,9 @@
 // rho next to 0 and pi, around COR events, tiny and huge objects), and the
 // second-order excess falls ~4x per halving of the cell width.
 #include "config/config.h"
+#include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
+#include "geometry/shapes.h"
 #include "model/object_model.h"
 #include "cells/cell_solver.h"
 #include "solve/fast_solver.h"
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <stdexcept>
 
 #include "support/solver_test_names.h"
 
@@ -186,6 +189,75 @@ TEST(CellSolver, AffineCellsHoldAndRemoveMostOfTheStaircase) {
       EXPECT_LT(gs.upper, 0.6 * gf.upper) << what;
       EXPECT_LT(gs.lower, 0.6 * gf.lower) << what;
     }
+  }
+}
+
+// Affine levels that share one lift pass (CellOptions::levels_per_lift): the
+// lifts of a group of levels hold on the union of their omega intervals, so
+// every level is still proven on its own interval. Every probe stays inside
+// for groups of 4 and for one group per side (64), over random polygons of
+// every class at three scales, with all levels in use; the grouping must
+// change some certificates (else this tests nothing), and bad counts are refused.
+TEST(CellSolver, LevelsSharingALiftPassStillHold) {
+  std::mt19937_64 rng(4242);
+  const std::vector<double> grid = uniform_grid(65);
+  long changed = 0;
+  Tally tally;
+  for (uint64_t seed : {3u, 9u, 21u}) {
+    const pt::RandomCase c = pt::random_case(seed, 80);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Fraction, 0.5},
+                                 BoundClass{ClassKind::Peshkin, 1.0}}) {
+      const double scale = std::array<double, 3>{1e-3, 1.0, 1e3}[(seed + static_cast<int>(bc.kind)) % 3];
+      const pm::SupportSet set = scaled_set(c, bc, scale);
+      ps::CellOptions own;  // every level its own lifts; refinement off so that the grids agree
+      own.levels_per_lift = 1;
+      own.affine_step = 1e-6;
+      own.affine_relative = 0.0;
+      own.max_refine_depth = own.max_gross_depth = 0;
+      const ps::CellCertificate base = ps::certify_cells(set, grid, own);
+      for (int group : {4, 64}) {
+        ps::CellOptions shared = own;
+        shared.levels_per_lift = group;
+        const ps::CellCertificate cert = ps::certify_cells(set, grid, shared);
+        const std::string what = "seed " + std::to_string(seed) + " " + bc.to_string() + " group " +
+                                 std::to_string(group);
+        ASSERT_EQ(cert.rho, base.rho) << what;
+        for (size_t k = 0; k < cert.cells.size(); ++k)
+          changed += cert.cells[k].upper.constant != base.cells[k].upper.constant ||
+                     cert.cells[k].lower.constant != base.cells[k].lower.constant;
+        check_cells(set, cert, rng, 4, tally, what);
+        if (tally.violations > 5) return;
+      }
+    }
+  }
+  // Where the lifts depend most on their omega range: the COR inside the
+  // object and passing support points (the MIT square, CoP at 90% and 99% of
+  // the way to a contact near its edge: omega up to ~400 rad/m).
+  for (double weight : {0.9, 0.99}) {
+    const geometry::Region r{geometry::rectangle(0.09, 0.09)};
+    const geometry::Vec2 contact(-0.009, -0.045);
+    const geometry::Vec2 cop = geometry::press_pull_cop(geometry::area_centroid(r), contact, weight);
+    for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Peshkin, 1.0}}) {
+      const pm::SupportSet set = pm::make_support_set(geometry::discretize_support(r, 0.006), r, contact, cop, bc,
+                                                      pm::PeshkinDisc{24, 0.012});
+      ps::CellOptions shared;
+      shared.levels_per_lift = 64;
+      shared.affine_step = 1e-6;
+      shared.affine_relative = 0.0;
+      const ps::CellCertificate cert = ps::certify_cells(set, grid, shared);
+      check_cells(set, cert, rng, 4, tally, "square, CoP weight " + std::to_string(weight) + " " + bc.to_string());
+      if (tally.violations > 5) return;
+    }
+  }
+  EXPECT_EQ(tally.violations, 0);
+  EXPECT_GT(tally.checked, 6000);
+  EXPECT_GT(changed, 20);
+  const pt::RandomCase c = pt::random_case(3, 40);
+  const pm::SupportSet set = pt::support_set(c, BoundClass{ClassKind::Exact, 1.0});
+  for (int bad : {0, 65}) {
+    ps::CellOptions o;
+    o.levels_per_lift = bad;
+    EXPECT_THROW(ps::certify_cells(set, grid, o), std::invalid_argument) << bad;
   }
 }
 

@@ -541,6 +541,18 @@ class Certifier {
       // there (the line lies above the staircase, the constant is ymax).
       double stair_a = ymax, stair_b = ymax;
       bool abandon = false;
+      // Each end's lifts hold on [lift_lo, lift_hi] (rad/m): computed for
+      // levels_per_lift levels at once, from level k's interval down to the
+      // lowest level of its group (CellOptions::levels_per_lift).
+      double lift_lo[2] = {kInf, kInf}, lift_hi[2] = {-kInf, -kInf};
+      const auto lifts_for = [&](int e, double from, double to, int k) {
+        if (from >= lift_lo[e] && to <= lift_hi[e]) return;
+        const double y_low = sigma * level[static_cast<size_t>(std::max(0, k - options_.levels_per_lift + 1))];
+        lift_lo[e] = std::min(from, y_low);
+        lift_hi[e] = std::max(to, y_low);
+        const double L = ends[e].fp.scale;
+        ends[e].prob.set_range(lift_lo[e] * L, lift_hi[e] * L);
+      };
       for (int k = levels; k-- > 0 && ok && !abandon;) {
         const double y0 = level[static_cast<size_t>(k)];
         const double y1 = k + 1 < levels ? level[static_cast<size_t>(k) + 1] : ymax;
@@ -567,7 +579,7 @@ class Certifier {
           double v[2] = {0.0, 0.0};
           for (int e = 0; e < 2 && ok; ++e) {
             const double L = ends[e].fp.scale;
-            ends[e].prob.set_range(from * L, to * L);
+            lifts_for(e, from, to, k);
             ++out.evaluations;
             ok = relaxed_bound(affine_lp_[e][side], ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
           }
@@ -581,7 +593,7 @@ class Certifier {
         }
         for (int e = 0; e < 2 && ok && one_piece && !interpolated; ++e) {
           const double L = ends[e].fp.scale;
-          ends[e].prob.set_range(from * L, to * L);
+          lifts_for(e, from, to, k);
           ++out.evaluations;
           if (cor[e] && options_.cover) {
             // With the COR columns in, the end problem need not be monotone on
@@ -892,6 +904,9 @@ CellCertificate certify_cells(const mechanics::SupportSet& set, const std::vecto
   if (nodes && (nodes->omega_lo.size() != rho.size() || nodes->omega_hi.size() != rho.size() ||
                 nodes->status.size() != rho.size()))
     throw std::invalid_argument("certify_cells: node values do not match the grid");
+  if (options.levels_per_lift < 1 || options.levels_per_lift > 64)
+    throw std::invalid_argument("certify_cells: levels_per_lift = " + std::to_string(options.levels_per_lift) +
+                                ": must be in [1, 64]");
   Certifier cert(set, rho, options, nodes);
   return cert.run_adaptive();
 }

@@ -173,9 +173,11 @@ struct CellOptions {
   // COR on a support point, that point's moment is only |g| <= r over the
   // whole lift range and the cell can sit at the bracket end (omega = 0 at
   // the top of a diagonal-symmetric square, 7.9 rad/m beyond the curve);
-  // three more halvings (width ~1.2e-4 rad at a table's grid) let the spike
-  // levels prove the curve. Few cells are that loose, so this costs little.
-  int max_gross_depth = 6;
+  // two more halvings (width ~2.5e-4 rad at a table's grid) let the spike
+  // levels prove the curve in most of them. Few cells are that loose, so
+  // this costs little; a sixth halving tightened the MIT table's certified
+  // gaps by less than 1% (p95) for 0.8% more cells.
+  int max_gross_depth = 5;
   double gross_excess = 1.0;     // rad/m
   double gross_relative = 0.1;
   // Judging a cell, stop its affine levels as soon as they show that its
@@ -203,6 +205,19 @@ struct CellOptions {
   // value at the cell's ends): spike_levels + 1 more levels between the
   // point values (see the header); 0: none.
   int spike_levels = 16;
+  // Affine levels taken top down in groups of this many share one lift pass
+  // per end: the lifts are computed for the omega range of the whole group
+  // (the union of its levels' intervals W_k) and serve each of them. Sound
+  // because lifts computed for a wider omega range hold on all of it, so on
+  // W_k: its COR segment contains W_k's, so each point's distance D to it is
+  // at most the distance to W_k's, and both what a point then takes, the
+  // curvature lift M2(D) w^2 / 8 (M2 non-increasing in D) or |g| <= r below
+  // the zeroth-order distance, bound its moment for every omega of the range.
+  // 2 halves the lift passes (on the MIT sweep: 23% less CPU time, 0.9% more
+  // cells, the certified gaps the same to 3 digits); the wider ranges loosen
+  // only cells whose lifts change within two levels' intervals (next to a
+  // support point the COR passes). 1: each level its own lifts. In [1, 64].
+  int levels_per_lift = 2;
   // Prove every node root outermost by the omega covering (omega_cover.h):
   // the node relaxation is monotone on a piece only where its COR columns
   // carry no mass. false: the monotone scan alone (for tests of that gap).
