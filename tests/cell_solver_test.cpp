@@ -8,6 +8,7 @@
 #include "geometry/shapes.h"
 #include "model/object_model.h"
 #include "cells/cell_solver.h"
+#include "cells/level_lifts.h"
 #include "solve/fast_solver.h"
 #include "support/random_cases.h"
 
@@ -258,6 +259,42 @@ TEST(CellSolver, LevelsSharingALiftPassStillHold) {
     ps::CellOptions o;
     o.levels_per_lift = bad;
     EXPECT_THROW(ps::certify_cells(set, grid, o), std::invalid_argument) << bad;
+  }
+}
+
+// The grouping itself (cells/level_lifts.h), as the affine levels use it top
+// down: every level's interval lies in the lifts' range it is evaluated with,
+// that range is the union of the group's intervals (no wider), and a group of
+// g levels takes one lift pass: ceil(n / g) passes for n levels.
+TEST(CellSolver, LevelGroupsCoverEveryLevelWithOnePassPerGroup) {
+  namespace cd = ps::cells_detail;
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const size_t n = 1 + static_cast<size_t>(u(rng) * 40);
+    std::vector<double> level;
+    double y = -50.0 + 100.0 * u(rng);
+    for (size_t k = 0; k < n; ++k) level.push_back(y += 1e-4 + u(rng));
+    const double ymax = y + 1e-4 + u(rng);
+    const double sigma = trial % 2 ? 1.0 : -1.0;
+    for (int group : {1, 2, 3, 7, 64}) {
+      cd::LiftRange lifts;
+      int passes = 0;
+      for (size_t k = n; k-- > 0;) {
+        const double y1 = k + 1 < n ? level[k + 1] : ymax;
+        const double from = std::min(sigma * level[k], sigma * y1), to = std::max(sigma * level[k], sigma * y1);
+        if (!lifts.covers(from, to)) {
+          lifts = cd::group_lift_range(level, ymax, k, group, sigma);
+          ++passes;
+          const size_t low = k + 1 >= static_cast<size_t>(group) ? k + 1 - static_cast<size_t>(group) : 0;
+          EXPECT_EQ(lifts.lo, std::min(sigma * level[low], sigma * y1)) << trial << " " << group << " " << k;
+          EXPECT_EQ(lifts.hi, std::max(sigma * level[low], sigma * y1)) << trial << " " << group << " " << k;
+        }
+        ASSERT_TRUE(lifts.covers(from, to)) << trial << " " << group << " " << k;
+      }
+      EXPECT_EQ(passes, static_cast<int>((n + static_cast<size_t>(group) - 1) / static_cast<size_t>(group)))
+          << trial << " " << group;
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 #include "cells/cell_solver.h"
 #include "cells/cor_arc.h"
 #include "cells/cor_interpolation.h"
+#include "cells/level_lifts.h"
 #include "cells/node_problem.h"
 #include "cells/node_root.h"
 #include "pullbounds/angles.h"
@@ -541,17 +542,14 @@ class Certifier {
       // there (the line lies above the staircase, the constant is ymax).
       double stair_a = ymax, stair_b = ymax;
       bool abandon = false;
-      // Each end's lifts hold on [lift_lo, lift_hi] (rad/m): computed for
-      // levels_per_lift levels at once, from level k's interval down to the
-      // lowest level of its group (CellOptions::levels_per_lift).
-      double lift_lo[2] = {kInf, kInf}, lift_hi[2] = {-kInf, -kInf};
+      // Each end's lifts, computed for levels_per_lift levels at once
+      // (cells/level_lifts.h): a level reuses them where they cover its interval.
+      LiftRange lifts[2];
       const auto lifts_for = [&](int e, double from, double to, int k) {
-        if (from >= lift_lo[e] && to <= lift_hi[e]) return;
-        const double y_low = sigma * level[static_cast<size_t>(std::max(0, k - options_.levels_per_lift + 1))];
-        lift_lo[e] = std::min(from, y_low);
-        lift_hi[e] = std::max(to, y_low);
+        if (lifts[e].covers(from, to)) return;
+        lifts[e] = group_lift_range(level, ymax, static_cast<size_t>(k), options_.levels_per_lift, sigma);
         const double L = ends[e].fp.scale;
-        ends[e].prob.set_range(lift_lo[e] * L, lift_hi[e] * L);
+        ends[e].prob.set_range(lifts[e].lo * L, lifts[e].hi * L);
       };
       for (int k = levels; k-- > 0 && ok && !abandon;) {
         const double y0 = level[static_cast<size_t>(k)];
