@@ -517,8 +517,9 @@ class Certifier {
       std::sort(level.begin(), level.end());
       level.erase(std::unique(level.begin(), level.end()), level.end());
       if (!(level.back() < ymax)) continue;
-      // Level k carries the lifts of its own omega interval [y_k, y_k+1]
-      // (y_n = ymax), inside one COR piece at each end: on a COR-free piece
+      // Level k carries lifts valid on its omega interval [y_k, y_k+1]
+      // (y_n = ymax; shared with its group, cells/level_lifts.h), inside one
+      // COR piece at each end: on a COR-free piece
       // the relaxation is non-increasing (lifts constant, as for the node
       // problems), so C_t(y_k) < 0 proves m_max < 0 on [y_k, y_k+1] at
       // rho_t; on a piece with the COR columns the end value is the interval

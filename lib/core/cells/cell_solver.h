@@ -74,7 +74,9 @@
 //   same at both ends; COR columns carry constant moments, the same in both).
 //   On one COR-free piece both Mbar are non-increasing in omega, so C_t is too.
 //   Levels y_1 < ... < y_n below y_max (the constant bound): level k carries
-//   the lifts of its own omega interval W_k = [y_k, y_k+1] (y_n+1 = y_max),
+//   lifts valid on its omega interval W_k = [y_k, y_k+1] (y_n+1 = y_max;
+//   computed for W_k and the next lower level's interval together, see
+//   levels_per_lift),
 //   which must lie in one COR piece at each end (else the level holds
 //   nowhere); then C_t(y_k) < 0 proves m_max(omega; rho_t) < 0 on all of
 //   W_k, where an end's value is Mbar at y_k on a COR-free piece and, on a
