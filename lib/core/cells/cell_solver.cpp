@@ -552,6 +552,13 @@ class Certifier {
         const double L = ends[e].fp.scale;
         ends[e].prob.set_range(lifts[e].lo * L, lifts[e].hi * L);
       };
+      // The level's proof needs lifts valid on its whole interval: checked
+      // on every level (a mistake here would be silent in the cells).
+      const auto check_lifts = [&](int e, double from, double to) {
+        const double L = ends[e].fp.scale;
+        if (!ends[e].prob.lifts_cover(from * L, to * L))
+          throw std::logic_error("certify_cells: an affine level's lifts do not cover its omega interval");
+      };
       for (int k = levels; k-- > 0 && ok && !abandon;) {
         const double y0 = level[static_cast<size_t>(k)];
         const double y1 = k + 1 < levels ? level[static_cast<size_t>(k) + 1] : ymax;
@@ -579,6 +586,7 @@ class Certifier {
           for (int e = 0; e < 2 && ok; ++e) {
             const double L = ends[e].fp.scale;
             lifts_for(e, from, to, k);
+            check_lifts(e, from, to);
             ++out.evaluations;
             ok = relaxed_bound(affine_lp_[e][side], ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
           }
@@ -593,6 +601,7 @@ class Certifier {
         for (int e = 0; e < 2 && ok && one_piece && !interpolated; ++e) {
           const double L = ends[e].fp.scale;
           lifts_for(e, from, to, k);
+          check_lifts(e, from, to);
           ++out.evaluations;
           if (cor[e] && options_.cover) {
             // With the COR columns in, the end problem need not be monotone on

@@ -73,6 +73,8 @@ class NodeProblem {
     for (ArcSide& a : arcs_) a.resize(static_cast<size_t>(n));
     dminus_ = dminus;
     dplus_ = dplus;
+    range_lo_ = kInf;  // no lifts for this node yet
+    range_hi_ = -kInf;
     // The arcs over [theta - d-, theta] and [theta, theta + d+] by turning
     // each point (mechanics::turned_arc_box: no trigonometry per point).
     const double cm = std::cos(dminus), sm = std::sin(dminus), cp = std::cos(dplus), sp = std::sin(dplus);
@@ -97,6 +99,8 @@ class NodeProblem {
 
   // The lifts, valid for omega in [range_lo, range_hi] (scaled) and rho in the node's two cells.
   void set_range(double range_lo, double range_hi) {
+    range_lo_ = range_lo;
+    range_hi_ = range_hi;
     const int n = fp_->size();
     // COR segments on the frame's x-axis over the omega range (scaled):
     // omega in [lo, min(hi, 0)) puts x_r = -1/omega in [pos0, pos1], omega in
@@ -122,6 +126,9 @@ class NodeProblem {
       std::fill(floor_radius_.begin(), floor_radius_.end(), -kInf);
     }
   }
+
+  // Whether the current lifts were computed for a range containing [a, b] (scaled).
+  bool lifts_cover(double a, double b) const { return a >= range_lo_ && b <= range_hi_; }
 
   RootEval evaluate(ThreeRowSimplex& lp, Side side, double w, bool cor) {
     const FrameProblem& fp = *fp_;
@@ -279,6 +286,7 @@ class NodeProblem {
   std::vector<double> lift_, radius_, floor_radius_;
   ArcSide arcs_[2];
   double dminus_ = 0, dplus_ = 0, cop_range_ = 0;
+  double range_lo_ = kInf, range_hi_ = -kInf;  // set_range's last range (none yet: covers nothing)
   std::vector<double> x_, y_, cap_, cost_, dcost_;
 };
 
