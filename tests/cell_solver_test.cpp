@@ -3,9 +3,7 @@
 // rho next to 0 and pi, around COR events, tiny and huge objects), and the
 // second-order excess falls ~4x per halving of the cell width.
 #include "config/config.h"
-#include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
-#include "geometry/shapes.h"
 #include "model/object_model.h"
 #include "cells/cell_solver.h"
 #include "cells/level_lifts.h"
@@ -235,12 +233,8 @@ TEST(CellSolver, LevelsSharingALiftPassStillHold) {
   // object and passing support points (the MIT square, CoP at 90% and 99% of
   // the way to a contact near its edge: omega up to ~400 rad/m).
   for (double weight : {0.9, 0.99}) {
-    const geometry::Region r{geometry::rectangle(0.09, 0.09)};
-    const geometry::Vec2 contact(-0.009, -0.045);
-    const geometry::Vec2 cop = geometry::press_pull_cop(geometry::area_centroid(r), contact, weight);
     for (const BoundClass& bc : {BoundClass{ClassKind::Exact, 1.0}, BoundClass{ClassKind::Peshkin, 1.0}}) {
-      const pm::SupportSet set = pm::make_support_set(geometry::discretize_support(r, 0.006), r, contact, cop, bc,
-                                                      pm::PeshkinDisc{24, 0.012});
+      const pm::SupportSet set = pt::square_near_contact(weight, bc, 0.006, pm::PeshkinDisc{24, 0.012});
       ps::CellOptions shared;
       shared.levels_per_lift = 64;
       shared.affine_step = 1e-6;

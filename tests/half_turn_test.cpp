@@ -4,9 +4,6 @@
 // point values and cells, and the sweep's mirrored half checked against
 // direct solves at dense random rho of (0, pi).
 #include "config/config.h"
-#include "geometry/cop_rules.h"
-#include "geometry/discretize.h"
-#include "geometry/shapes.h"
 #include "model/object_model.h"
 #include "outer/outer_envelope.h"
 #include "solve/fast_solver.h"
@@ -53,12 +50,7 @@ double draw_rho(std::mt19937_64& rng) {
 
 // The MIT square with the CoP 1% of the way from the contact (docs/theory.md
 // §4.3): the COR carries mass and the feasible set has a far piece.
-pm::SupportSet square_near_contact(const BoundClass& bc) {
-  const geometry::Region r{geometry::rectangle(0.09, 0.09)};
-  const geometry::Vec2 contact(-0.009, -0.045);
-  const geometry::Vec2 cop = geometry::press_pull_cop(geometry::area_centroid(r), contact, 0.99);
-  return pm::make_support_set(geometry::discretize_support(r, 0.004), r, contact, cop, bc, {});
-}
+pm::SupportSet square_near_contact(const BoundClass& bc) { return pt::square_near_contact(0.99, bc); }
 
 }  // namespace
 

@@ -38,13 +38,9 @@ namespace {
 constexpr double kTol = 1e-10;
 using pt::beyond;  // support/cor_probe.h: 4 tolerances and 1e-9 relative
 
-// The public example of docs/theory.md §4.3: MIT rect1 (90 mm square), 4 mm
-// grid, press-pull CoP at `weight` toward the contact (-0.009, -0.045).
+// The public example of docs/theory.md §4.3 (support/random_cases.h).
 pm::SupportSet square_near_contact(double weight, const BoundClass& bc = {ClassKind::Exact, 1.0}) {
-  const geometry::Region r{geometry::rectangle(0.09, 0.09)};
-  const geometry::Vec2 contact(-0.009, -0.045);
-  const geometry::Vec2 cop = geometry::press_pull_cop(geometry::area_centroid(r), contact, weight);
-  return pm::make_support_set(geometry::discretize_support(r, 0.004), r, contact, cop, bc, {});
+  return pt::square_near_contact(weight, bc);
 }
 
 using pt::probe;

@@ -1,7 +1,9 @@
 #include "support/random_cases.h"
 
+#include "geometry/cop_rules.h"
 #include "geometry/discretize.h"
 #include "geometry/polygon_validity.h"
+#include "geometry/shapes.h"
 
 #include <algorithm>
 #include <cmath>
@@ -64,6 +66,14 @@ mechanics::SupportSet scaled(const mechanics::SupportSet& s0, double k) {
   s.contact *= k;
   s.cop *= k;
   return s;
+}
+
+mechanics::SupportSet square_near_contact(double weight, const mechanics::BoundClass& bc, double grid_spacing,
+                                          const mechanics::PeshkinDisc& disc) {
+  const geometry::Region r{geometry::rectangle(0.09, 0.09)};
+  const geometry::Vec2 contact(-0.009, -0.045);
+  const geometry::Vec2 cop = geometry::press_pull_cop(geometry::area_centroid(r), contact, weight);
+  return mechanics::make_support_set(geometry::discretize_support(r, grid_spacing), r, contact, cop, bc, disc);
 }
 
 }  // namespace pullbounds::testing

@@ -28,6 +28,11 @@ geometry::Polygon random_polygon(geometry::Random& rng, bool convex, double size
 RandomCase random_case(uint64_t seed, int target_points);
 
 mechanics::SupportSet support_set(const RandomCase& c, const mechanics::BoundClass& bc);
+// The public example of docs/theory.md §4.3: MIT rect1 (90 mm square), grid
+// `grid_spacing`, contact (-0.009, -0.045) near its edge, press-pull CoP at
+// `weight` of the way from the centroid to it; the COR carries mass there.
+mechanics::SupportSet square_near_contact(double weight, const mechanics::BoundClass& bc,
+                                          double grid_spacing = 0.004, const mechanics::PeshkinDisc& disc = {});
 // s with every length times k (points, COR region, contact, CoP): the same
 // problem in other units, its omegas divided by k.
 mechanics::SupportSet scaled(const mechanics::SupportSet& s, double k);
