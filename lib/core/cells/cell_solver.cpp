@@ -544,18 +544,17 @@ class Certifier {
       double stair_a = ymax, stair_b = ymax;
       bool abandon = false;
       // Each end's lifts, computed for levels_per_lift levels at once
-      // (cells/level_lifts.h): a level reuses them where they cover its interval.
+      // (cells/level_lifts.h): a level reuses them where they cover its
+      // interval. The level's proof needs lifts valid on all of it, so the
+      // end problem's own record of its lift range is checked as well (a
+      // mistake here would be silent in the cells).
       LiftRange lifts[2];
       const auto lifts_for = [&](int e, double from, double to, int k) {
-        if (lifts[e].covers(from, to)) return;
-        lifts[e] = group_lift_range(level, ymax, static_cast<size_t>(k), options_.levels_per_lift, sigma);
         const double L = ends[e].fp.scale;
-        ends[e].prob.set_range(lifts[e].lo * L, lifts[e].hi * L);
-      };
-      // The level's proof needs lifts valid on its whole interval: checked
-      // on every level (a mistake here would be silent in the cells).
-      const auto check_lifts = [&](int e, double from, double to) {
-        const double L = ends[e].fp.scale;
+        if (!lifts[e].covers(from, to)) {
+          lifts[e] = group_lift_range(level, ymax, static_cast<size_t>(k), options_.levels_per_lift, sigma);
+          ends[e].prob.set_range(lifts[e].lo * L, lifts[e].hi * L);
+        }
         if (!ends[e].prob.lifts_cover(from * L, to * L))
           throw std::logic_error("certify_cells: an affine level's lifts do not cover its omega interval");
       };
@@ -586,7 +585,6 @@ class Certifier {
           for (int e = 0; e < 2 && ok; ++e) {
             const double L = ends[e].fp.scale;
             lifts_for(e, from, to, k);
-            check_lifts(e, from, to);
             ++out.evaluations;
             ok = relaxed_bound(affine_lp_[e][side], ends[e].prob, ps, from * L, to * L, v[e], true, &pi[e]);
           }
@@ -601,7 +599,6 @@ class Certifier {
         for (int e = 0; e < 2 && ok && one_piece && !interpolated; ++e) {
           const double L = ends[e].fp.scale;
           lifts_for(e, from, to, k);
-          check_lifts(e, from, to);
           ++out.evaluations;
           if (cor[e] && options_.cover) {
             // With the COR columns in, the end problem need not be monotone on
