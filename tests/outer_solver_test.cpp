@@ -314,6 +314,52 @@ TEST(OuterSolver, FastRootsAgreeWithTheReferencePath) {
   EXPECT_GE(compared, 3);
 }
 
+// Guided refinement (outer_solver.h, 4) splits only the leaves at the
+// certificate's maximum; once none of them can be split, the certificate's
+// active leaves are those of the full refinement, so its roots are those of
+// the full refinement (or tighter, where a split made a bound worse), at a
+// fraction of the leaves. Both solvers search the same way from the same
+// starts; random objects, rho and widths, the uncapped classes (the fraction
+// class always refines in full).
+TEST(OuterSolver, GuidedRefinementIsAsTightAsTheFullOneWithFewerLeaves) {
+  std::mt19937_64 rng(123);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0, equal = 0;
+  long guided_leaves = 0, full_leaves = 0;
+  for (uint64_t seed = 61; seed <= 66; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 14);
+    const Object o = scaled(c, 1.0);
+    for (const BoundClass& bc : {kExact, kPeshkin}) {
+      const pm::OuterSet set = outer_set(o, bc);
+      const pm::SupportSet inner = inner_set(o, bc, 1);
+      ps::OuterOptions guided_options, full_options;
+      full_options.guided_refinement = false;
+      ps::OuterSolver guided(guided_options), full(full_options);
+      for (int k = 0; k < 3; ++k) {
+        const double rho = u(rng) * 2 * M_PI - M_PI, width = k == 0 ? 0.0 : 0.03;
+        const ps::BoundResult b = ps::FastSolver().solve(inner, rho);
+        if (!b.usable()) continue;
+        const ps::OuterResult g = guided.solve(set, rho, rho + width, b.omega_lo, b.omega_hi);
+        const ps::OuterResult f = full.solve(set, rho, rho + width, b.omega_lo, b.omega_hi);
+        ASSERT_EQ(g.status, f.status) << bc.to_string() << " seed " << seed << " rho " << rho;
+        if (!g.usable()) continue;
+        ++compared;
+        guided_leaves += g.leaves;
+        full_leaves += f.leaves;
+        // Each root is within the tolerance of its relaxation's sign change.
+        const double slack = 2.0 * guided_options.tolerance + 1e-9 * (1.0 + std::abs(f.outer_hi - f.outer_lo));
+        EXPECT_LE(g.outer_hi, f.outer_hi + slack) << bc.to_string() << " seed " << seed << " rho " << rho;
+        EXPECT_GE(g.outer_lo, f.outer_lo - slack) << bc.to_string() << " seed " << seed << " rho " << rho;
+        if (std::abs(g.outer_hi - f.outer_hi) <= slack && std::abs(g.outer_lo - f.outer_lo) <= slack) ++equal;
+      }
+    }
+  }
+  std::printf("guided refinement: %d intervals, %d equal to the full refinement's, leaves %ld (full: %ld)\n", compared,
+              equal, guided_leaves, full_leaves);
+  EXPECT_GE(compared, 30);
+  EXPECT_LT(guided_leaves, full_leaves);
+}
+
 // Every distribution on the points of a finer grid is a measure on the
 // region, so (exact, Peshkin) its interval lies inside the outer one of grid h
 // at the same rho, and over the rho cell. The fraction class is measured only

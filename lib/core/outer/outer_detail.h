@@ -35,6 +35,11 @@ inline constexpr double kFillGap = 1e-9;
 inline constexpr size_t kPieceSample = 16;
 inline constexpr double kBandLow = 0.8;
 inline constexpr double kBandHigh = 1.25;
+// Guided refinement (outer_solver.h, 4): a leaf is hot when one of its
+// columns is within this (relative) of the certificate's maximum; at most
+// this many rounds of splitting per evaluation (each one certificate).
+inline constexpr double kHotMargin = 1e-9;
+inline constexpr int kMaxGuidedRounds = 64;
 // Fills an end problem keeps for the next evaluation (capped_certificate).
 inline constexpr size_t kPoolFills = 16;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.
@@ -70,9 +75,14 @@ inline double search_value(const OuterSolver::Certificate& c) {
 
 // Illinois regula falsi between u (unproven) and p (proven) until they are
 // within tol or `budget` more evaluations are spent; returns the proven side.
+// Each trial is the interpolated root moved 0.45 tol towards the end that is
+// farther from it: once the interpolation is accurate, one trial replaces
+// each end and the bracket is below tol after two evaluations (plain regula
+// falsi keeps one end fixed and needs several more to close it).
 template <class F>
-inline double illinois(F& f, double u, double fu, double p, double fp, double tol, int budget) {
+inline double illinois(F& f, double u, double fu, double p, double fp, double tol, int budget, double* slope = nullptr) {
   int side = 0;
+  double raw_u = fu, raw_p = fp;  // fu, fp without the Illinois halvings
   for (int used = 0; std::abs(p - u) > tol && used < budget; ++used) {
     double m = 0.5 * (u + p);
     if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
@@ -80,19 +90,25 @@ inline double illinois(F& f, double u, double fu, double p, double fp, double to
       const double lo = 0.02, hi = 0.98;  // keep away from the ends: guaranteed shrinkage
       m = u + std::clamp(t, lo, hi) * (p - u);
     }
+    {
+      const double shift = 0.45 * tol * (std::abs(m - u) > std::abs(p - m) ? -1.0 : 1.0) * (p > u ? 1.0 : -1.0);
+      const double lo = std::min(u, p), hi = std::max(u, p), inset = 0.02 * (hi - lo);
+      m = std::clamp(m + shift, lo + inset, hi - inset);
+    }
     const double fm = f(m);
     if (fm < 0.0) {
       p = m;
-      fp = fm;
+      fp = raw_p = fm;
       if (side == 1) fu *= 0.5;
       side = 1;
     } else {
       u = m;
-      fu = std::isfinite(fm) ? fm : std::numeric_limits<double>::quiet_NaN();
+      fu = raw_u = std::isfinite(fm) ? fm : std::numeric_limits<double>::quiet_NaN();
       if (side == -1) fp *= 0.5;
       side = -1;
     }
   }
+  if (slope && std::isfinite(raw_u) && std::isfinite(raw_p) && raw_u > raw_p && p != u) *slope = (raw_p - raw_u) / (p - u);
   return p;
 }
 

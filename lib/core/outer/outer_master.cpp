@@ -33,8 +33,14 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
   // gives a certificate (an upper bound), and the rounds stop when they meet.
   if (rel_.set().capped()) return capped_certificate(v, end, pool, empty, primal);
   std::vector<std::pair<int, double>> kept;  // (column, weight) of the last solution
+  end.priced = true;
   for (int round = 0; round <= options_.max_rounds; ++round) {
-    best = std::min(best, price(v, end.lx, end.ly));
+    const double priced = price(v, end.lx, end.ly);
+    if (priced < best) {
+      best = priced;
+      end.best_lx = end.lx;
+      end.best_ly = end.ly;
+    }
     if (best - primal <= kOuterRoundoff * 16.0 || round == options_.max_rounds) break;
     if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
     rx_.clear();

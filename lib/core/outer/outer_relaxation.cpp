@@ -24,6 +24,7 @@ void OuterRelaxation::prepare(const mechanics::OuterSet& set, double rho_a, doub
   if (!(rho_b >= rho_a) || !(rho_b - rho_a < 0.5 * kPi))
     throw std::invalid_argument("OuterSolver: need rho_a <= rho_b < rho_a + pi/2");
   if (set.size() == 0) throw std::invalid_argument("OuterSolver: the outer set has no cells");
+  if (set_ != &set) paths_[0].clear(), paths_[1].clear();  // paths name cells of one set
   set_ = &set;
   max_refine_depth_ = max_refine_depth;
   width_ = rho_b - rho_a;
@@ -106,8 +107,10 @@ OuterRelaxation::LeafGeometry OuterRelaxation::leaf_geometry(const std::vector<m
   return g;
 }
 
-void OuterRelaxation::add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full) {
+void OuterRelaxation::add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full,
+                               int parent) {
   Node node;
+  node.parent = parent;
   if (poly.size() >= 3) node.g = leaf_geometry(poly, side, full);
   node.poly = std::move(poly);
   node.square = square;
@@ -116,7 +119,76 @@ void OuterRelaxation::add_node(std::vector<mechanics::Vec2> poly, const mechanic
   nodes_.push_back(std::move(node));
 }
 
-void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide bound) {
+void OuterRelaxation::split(int node) {
+  if (nodes_[static_cast<size_t>(node)].child >= 0) return;
+  const Node& nd = nodes_[static_cast<size_t>(node)];
+  const mechanics::Vec2 square = nd.square;
+  const double side = nd.side;
+  const bool full = nd.full;
+  const std::vector<mechanics::Vec2> poly = nd.poly;  // nodes_ grows below
+  nodes_[static_cast<size_t>(node)].child = static_cast<int>(nodes_.size());
+  const double q = 0.25 * side;
+  for (int k = 0; k < 4; ++k) {
+    const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));
+    if (full)
+      add_node({{child.x() - q, child.y() - q}, {child.x() + q, child.y() - q}, {child.x() + q, child.y() + q},
+                {child.x() - q, child.y() + q}},
+               child, 0.5 * side, true, node);
+    else
+      add_node(mechanics::square_clip(poly, child, 0.5 * side), child, 0.5 * side, false, node);
+  }
+}
+
+bool OuterRelaxation::open_leaf(int leaf, BoundSide bound) {
+  const size_t l = static_cast<size_t>(leaf);
+  Node& nd = nodes_[static_cast<size_t>(leaf_node_[l])];
+  char& open = nd.open[bound == BoundSide::Upper ? 1 : 0];
+  if (!leaf_splits_[l] || open) return false;
+  open = 1;
+  return true;
+}
+
+void OuterRelaxation::keep_paths_to(const std::vector<int>& leaves, BoundSide bound) {
+  std::vector<Path>& paths = paths_[bound == BoundSide::Upper ? 1 : 0];
+  paths.clear();
+  for (int leaf : leaves) {
+    int node = leaf_node_[static_cast<size_t>(leaf)];
+    Path path{0, 0, 0u};
+    while (nodes_[static_cast<size_t>(node)].parent >= 0) {
+      const int parent = nodes_[static_cast<size_t>(node)].parent;
+      path.code = (path.code << 2) | static_cast<unsigned>(node - nodes_[static_cast<size_t>(parent)].child);
+      ++path.depth;
+      node = parent;
+    }
+    path.cell = node;
+    if (path.depth > 0) paths.push_back(path);
+  }
+}
+
+void OuterRelaxation::build_roots() {
+  const double hs = set_->side / scale_;
+  const size_t n = set_->size();
+  nodes_.reserve(4 * n);
+  for (size_t i = 0; i < n; ++i)
+    add_node({hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
+              hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1])},
+             square_[i], hs, full_[i] != 0, -1);
+  // The nodes above the leaves that decided the last rho cell's
+  // certificates are opened again (the root digit is the last one in code).
+  for (int s = 0; s < 2; ++s)
+    for (const Path& path : paths_[s]) {
+      if (path.cell < 0 || static_cast<size_t>(path.cell) >= n) continue;
+      int node = path.cell;
+      for (int d = path.depth - 1; d >= 0; --d) {
+        nodes_[static_cast<size_t>(node)].open[s] = 1;
+        split(node);
+        node = nodes_[static_cast<size_t>(node)].child + static_cast<int>((path.code >> (2 * d)) & 3u);
+        if (nodes_[static_cast<size_t>(node)].poly.size() < 3) break;
+      }
+    }
+}
+
+void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide bound, bool guided) {
   const bool upper = bound == BoundSide::Upper;
   // The omega-independent part, kept per rho cell (nodes_).
   const Node& nd = nodes_[static_cast<size_t>(node)];
@@ -141,27 +213,16 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
   // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
   // nothing by splitting: both bounds are then set by the sweep.
   const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
-  if (depth < max_refine_depth_ && error * weight > tau_ && !swept_out) {
-    if (nd.child < 0) {
-      const mechanics::Vec2 square = nd.square;
-      const std::vector<mechanics::Vec2> poly = nd.poly;  // nodes_ grows below
-      nodes_[static_cast<size_t>(node)].child = static_cast<int>(nodes_.size());
-      const double q = 0.25 * side;
-      for (int k = 0; k < 4; ++k) {
-        const mechanics::Vec2 child(square.x() + ((k & 1) ? q : -q), square.y() + ((k & 2) ? q : -q));
-        if (full)
-          add_node({{child.x() - q, child.y() - q}, {child.x() + q, child.y() - q}, {child.x() + q, child.y() + q},
-                    {child.x() - q, child.y() + q}},
-                   child, 0.5 * side, true);
-        else
-          add_node(mechanics::square_clip(poly, child, 0.5 * side), child, 0.5 * side, false);
-      }
-    }
+  const bool splits = depth < max_refine_depth_ && error * weight > tau_ && !swept_out;
+  if (splits && (!guided || nd.open[upper ? 1 : 0])) {
+    split(node);
     const int first = nodes_[static_cast<size_t>(node)].child;
     for (int k = 0; k < 4; ++k)
-      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound);
+      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound, guided);
     return;
   }
+  leaf_node_.push_back(node);
+  leaf_splits_.push_back(splits);
   ++leaves_;
   // Column group: the cell (uncapped classes: groups only pick one column
   // each for the restricted LP) or, for the fraction class, the leaf itself
@@ -243,21 +304,16 @@ void OuterRelaxation::make_sites(const std::vector<mechanics::Vec2>& poly, doubl
   }
 }
 
-void OuterRelaxation::build_columns(double w, BoundSide bound) {
+void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   columns_.clear();
   group_caps_.clear();
   leaves_ = 0;
-  const double hs = set_->side / scale_;
+  leaf_node_.clear();
+  leaf_splits_.clear();
   const size_t n = set_->size();
-  if (nodes_.empty()) {
-    // The cells themselves (their children follow on demand, see Node).
-    nodes_.reserve(4 * n);
-    for (size_t i = 0; i < n; ++i)
-      add_node({hull_.begin() + static_cast<long>(set_->hull_offsets[i]),
-                hull_.begin() + static_cast<long>(set_->hull_offsets[i + 1])},
-               square_[i], hs, full_[i] != 0);
-  }
-  for (size_t i = 0; i < n; ++i) refine(static_cast<int>(i), static_cast<int>(i), 0, w, bound);
+  if (nodes_.empty()) build_roots();  // the cells; their children follow on demand (see Node)
+  for (size_t i = 0; i < n; ++i)
+    refine(static_cast<int>(i), static_cast<int>(i), 0, w, bound, guided);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);
 }
 

@@ -36,8 +36,18 @@ class OuterRelaxation {
   SineCell sine_cell(double rho_a, double rho_b);
   const SineCell& sine() const { return sine_; }  // the last sine_cell()
 
-  // Leaves and columns at scaled omega w, for the requested side.
-  void build_columns(double w, BoundSide bound);
+  // Leaves and columns at scaled omega w, for the requested side. Unguided,
+  // every node the rule of prepare() allows is split. Guided, only the nodes
+  // opened for that side (open_leaf) are: the others are leaves. Any
+  // partition gives a valid relaxation; opening only decides where it is tight.
+  void build_columns(double w, BoundSide bound, bool guided = false);
+  // Guided builds: opens leaf `leaf` of the last build for `bound` (its node
+  // splits in the next guided build); false when the rule would not split it
+  // there or it is open already.
+  bool open_leaf(int leaf, BoundSide bound);
+  // The leaves of the last build that decided its certificate: the next rho
+  // cell (prepare) opens the nodes above them again.
+  void keep_paths_to(const std::vector<int>& leaves, BoundSide bound);
   // Columns of 6 at scaled nu for one side (values include the -d / +d
   // shift), after sine_cell(); sine_valid() false when a leaf fails the
   // validity condition (no certificate at this nu).
@@ -77,6 +87,8 @@ class OuterRelaxation {
     double side = 0.0;
     bool full = false;
     int child = -1;  // the first of its four children in nodes_ (-1: not built yet)
+    int parent = -1;
+    char open[2] = {0, 0};  // guided builds split it (0 lower, 1 upper)
     int sites = -1;  // its first site in node_sites_ when a leaf (-1: not built yet)
     int site_count = 0;
   };
@@ -89,9 +101,13 @@ class OuterRelaxation {
   std::vector<NodeSite> node_sites_;
   // Appends the node of `poly` (polygons with fewer than 3 vertices are kept
   // as empty nodes: the cell's hull misses that quarter, no mass there).
-  void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full);
+  void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full, int parent);
+  // Builds node's four children if they are not built yet.
+  void split(int node);
+  // The cells as the first n nodes, and the kept paths opened again.
+  void build_roots();
   // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
-  void refine(int cell, int node, int depth, double w, BoundSide bound);
+  void refine(int cell, int node, int depth, double w, BoundSide bound, bool split);
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
 
@@ -114,6 +130,14 @@ class OuterRelaxation {
   };
   std::vector<Site> sites_;
   int leaves_ = 0;
+  std::vector<int> leaf_node_;     // per leaf of the last build: its node
+  std::vector<char> leaf_splits_;  // per leaf: the rule would split it (guided builds did not)
+  // Paths kept for the next rho cell, per side: (cell, depth, child digits, 2 bits per level).
+  struct Path {
+    int cell, depth;
+    unsigned code;
+  };
+  std::vector<Path> paths_[2];
   bool sine_valid_ = true;
 };
 

@@ -64,15 +64,55 @@ void OuterSolver::prepare(const mechanics::OuterSet& set, double rho_a, double r
     for (EndState* e : {&upper_[0], &upper_[1], &lower_[0], &lower_[1]}) *e = EndState{};
     pools_[0].clear();
     pools_[1].clear();
+    slope_[0] = slope_[1] = 0.0;
+    sine_memory_[0] = sine_memory_[1] = SineMemory{};
   }
   rel_.prepare(set, rho_a, rho_b, options_.refine_share, options_.max_refine_depth);
   warm_set_ = &set;
 }
 
+void OuterSolver::collect_hot_leaves(BoundSide side) {
+  const EndState* ends = side == BoundSide::Upper ? upper_ : lower_;
+  const std::vector<Column>& columns = rel_.columns();
+  hot_.clear();
+  for (int e = 0; e < 2; ++e) {
+    if (!ends[e].priced) continue;
+    // The leaves with a column at the maximum of v - lambda . y
+    // (the primal's support and its ties; the others are below it).
+    const double lx = ends[e].best_lx, ly = ends[e].best_ly;
+    double top = -kInf;
+    for (const Column& col : columns) top = std::max(top, (e ? col.vb : col.va) - lx * col.x - ly * col.y);
+    const double floor = top - kHotMargin * (1.0 + std::abs(top));
+    for (const Column& col : columns)
+      if ((e ? col.vb : col.va) - lx * col.x - ly * col.y >= floor && (hot_.empty() || hot_.back() != col.leaf))
+        hot_.push_back(col.leaf);
+  }
+}
+
 OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) {
-  rel_.build_columns(w, side);
-  pricer_.set_columns(rel_.columns(), rel_.set().capped());
-  return certify_columns(side);
+  EndState* ends = side == BoundSide::Upper ? upper_ : lower_;
+  if (!guided_) {  // every leaf the rule allows
+    rel_.build_columns(w, side);
+    pricer_.set_columns(rel_.columns(), rel_.set().capped());
+    return certify_columns(side);
+  }
+  // Guided (4 in the header): split the leaves that decide the certificate,
+  // where the rule allows, until none is left to split.
+  Certificate c;
+  for (int round = 0;; ++round) {
+    ends[0].priced = ends[1].priced = false;
+    rel_.build_columns(w, side, true);
+    pricer_.set_columns(rel_.columns(), rel_.set().capped());
+    c = certify_columns(side);
+    hot_.clear();
+    if (!c.ok) break;
+    collect_hot_leaves(side);
+    bool opened = false;
+    for (const int leaf : hot_) opened = rel_.open_leaf(leaf, side) || opened;
+    if (!opened || round == kMaxGuidedRounds) break;
+  }
+  rel_.keep_paths_to(hot_, side);
+  return c;
 }
 
 OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, BoundSide side) {
@@ -113,6 +153,7 @@ OuterSolver::Certificate OuterSolver::certificate(const mechanics::OuterSet& set
   const bool upper = side == BoundSide::Upper;
   prepare(set, rho_a, rho_b);
   sign_only_ = false;  // the full certificate (tests compare it with the LP optimum)
+  guided_ = false;     // of the relaxation with every leaf the rule allows, as relaxation() builds it
   const double scale = rel_.scale();
   Certificate c = evaluate_scaled(omega * scale, side);
   c.value *= upper ? scale : -scale;
@@ -156,6 +197,7 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
     empty = empty || c.empty;
     return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
   };
+  double& slope = slope_[upper ? 1 : 0];  // df/dw at the last root of this side (0: none yet)
   double step = std::max({4.0 * tol, 1e-3 * std::abs(start), 1e-4});
   double u = start, fu = f(u);  // unproven side
   double p = start, fp = fu;    // proven side
@@ -163,6 +205,15 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
     status = BoundStatus::InfeasibleClass;
     message = "the continuum class is empty (relaxed LP infeasible)";
     return 0.0;
+  }
+  // A Newton step with the slope of the previous root of this side (the
+  // relaxation changes little from one rho cell to the next), aimed just
+  // past the predicted root: when it lands, two more evaluations close the
+  // bracket. Only the first expansion step changes: any step is valid.
+  if (std::isfinite(fu) && slope * dir < 0.0) {
+    const double predicted = start - fu / slope + (fu < 0.0 ? -dir : dir) * 0.45 * tol;
+    const double jump = std::abs(predicted - start);
+    if (jump > 0.0 && jump < 0.25 * std::abs(start) + 1.0) step = std::max(0.9 * tol, jump);
   }
   bool found = fp < 0.0;
   if (found) {  // proven at the start: walk inwards to an unproven point
@@ -191,7 +242,7 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
       return 0.0;
     }
   }
-  return illinois(f, u, fu, p, fp, tol, options_.max_evaluations - (evaluations - first_evaluation));
+  return illinois(f, u, fu, p, fp, tol, options_.max_evaluations - (evaluations - first_evaluation), &slope);
 }
 
 OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, double rho_b, double lo_start,
@@ -201,6 +252,10 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
     throw std::invalid_argument("OuterSolver: need finite lo_start <= hi_start");
   prepare(set, rho_a, rho_b);
   sign_only_ = set.capped();  // measured: halves the fraction class's time, costs the others 10%
+  // Uncapped classes only: the fraction class's cost is its knapsacks, not
+  // its leaves, and its sign-only masters stop before their support shows
+  // which leaves decide (measured: no faster, and some roots looser).
+  guided_ = options_.guided_refinement && !set.capped();
   double lo = 0.0, hi = 0.0;
   const auto end = [&](BoundSide side) {
     return search(side, (side == BoundSide::Upper ? hi_start : lo_start) * rel_.scale(), r.evaluations, r.status,
@@ -228,36 +283,85 @@ double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, 
     empty = empty || c.empty;
     return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
   };
-  double u = 0.0, fu = 0.0, p = 0.0, fp = 0.0;  // unproven and proven sides
-  if (upper) {
-    p = 0.0;
-    fp = f(p);
-    if (!empty && !(fp < 0.0)) {
-      status = BoundStatus::Failed;
-      message = "outer sine cell: the upper side is not proven at nu = 0";
-      return 0.0;
-    }
-    if (!empty) {
-      u = -numax;
-      fu = f(u);
-      if (fu < 0.0) return u;  // proven on the whole bracket
-    }
-  } else {
-    u = 0.0;
-    fu = f(u);
-    if (!empty) {
-      // The most negative nu where every evaluation is valid (or the bracket).
-      p = -std::min(numax, kSineSafeSpeed / std::max(rel_.sine().S * rel_.sine().r_max, 1e-300));
-      fp = f(p);
-      if (!(fp < 0.0)) return -numax;  // not provable: the bisector bracket bounds it
-    }
-  }
-  if (empty) {
+  auto report_empty = [&] {
     status = BoundStatus::InfeasibleClass;
     message = "the continuum class is empty (relaxed LP infeasible)";
     return 0.0;
+  };
+  // The bracket of 6: the proven end `a` (upper: nu = 0, where H = -d; lower:
+  // the most negative nu that is valid for sure) and the unproven end `b`
+  // (upper: -numax; lower: 0). Proven at b: the whole bracket is; unproven
+  // at a (lower): the bisector bracket -numax bounds it.
+  const double a = upper ? 0.0 : -std::min(numax, kSineSafeSpeed / std::max(rel_.sine().S * rel_.sine().r_max, 1e-300));
+  const double b = upper ? -numax : 0.0;
+  const double toward_b = b < a ? -1.0 : 1.0;
+  auto proven_at_a = [&](double fa) {
+    if (fa < 0.0) return true;
+    if (upper && !empty) {
+      status = BoundStatus::Failed;
+      message = "outer sine cell: the upper side is not proven at nu = 0";
+    }
+    return false;
+  };
+  SineMemory& memory = sine_memory_[upper ? 1 : 0];
+  double u = 0.0, fu = 0.0, p = 0.0, fp = 0.0;
+  if (memory.root != 0.0 && memory.root * toward_b >= a * toward_b && memory.root * toward_b <= b * toward_b) {
+    // Start at the last sine cell's root (neighbouring cells' roots are
+    // close) and expand towards the bracket's ends: any start is valid.
+    const double x0 = memory.root;
+    const double f0 = f(x0);
+    if (empty) return report_empty();
+    double step = std::max(4.0 * tol, memory.step);
+    if (f0 < 0.0) {
+      p = x0;
+      fp = f0;
+      for (;;) {
+        const double x = std::abs(b - p) <= step ? b : p + toward_b * step;
+        const double fx = f(x);
+        if (empty) return report_empty();
+        if (!(fx < 0.0)) {
+          u = x;
+          fu = fx;
+          break;
+        }
+        p = x;
+        fp = fx;
+        if (x == b) return b;  // proven on the whole bracket
+        step *= 4.0;
+      }
+    } else {
+      u = x0;
+      fu = f0;
+      for (;;) {
+        const double x = std::abs(a - u) <= step ? a : u - toward_b * step;
+        const double fx = f(x);
+        if (empty) return report_empty();
+        if (fx < 0.0) {
+          p = x;
+          fp = fx;
+          break;
+        }
+        if (x == a) return upper ? (proven_at_a(fx), 0.0) : -numax;
+        u = x;
+        fu = fx;
+        step *= 4.0;
+      }
+    }
+  } else {
+    p = a;
+    fp = f(p);
+    if (empty) return report_empty();
+    if (!proven_at_a(fp)) return upper ? 0.0 : -numax;
+    u = b;
+    fu = f(u);
+    if (empty) return report_empty();
+    if (fu < 0.0) return b;  // proven on the whole bracket
   }
-  return illinois(f, u, fu, p, fp, tol, options_.max_evaluations - (evaluations - first_evaluation));
+  const double root = illinois(f, u, fu, p, fp, tol, options_.max_evaluations - (evaluations - first_evaluation));
+  if (empty) return report_empty();
+  memory.step = 2.0 * std::abs(root - memory.root);
+  memory.root = root;
+  return root;
 }
 
 OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b,

@@ -90,12 +90,29 @@
 //    The smallest certificate wins.
 //
 // 4. Refinement near the COR. Far from the COR, E = O(h^2) and the bound is
-//    second-order tight; next to it H ~ r / D^2 explodes. A leaf is quartered
-//    while its error estimate min(E, S_hi - S_lo) exceeds refine_share times
-//    that of a cell at unit distance (0.79 h^2 + 0.64 w^2 in units of the
-//    object's reach), down to max_refine_depth levels; below that the
-//    zeroth-order bound, whose excess is at most the leaf's diameter, closes
-//    the gap.
+//    second-order tight; next to it H ~ r / D^2 explodes. A leaf may be
+//    quartered while its error estimate min(E, S_hi - S_lo) exceeds
+//    refine_share times that of a cell at unit distance (0.79 h^2 + 0.64 w^2
+//    in units of the object's reach), down to max_refine_depth levels; below
+//    that the zeroth-order bound, whose excess is at most the leaf's
+//    diameter, closes the gap. Applied everywhere, the rule quarters every
+//    leaf in rings around the COR, where most leaves then are.
+//    Guided refinement (solve() on uncapped classes, the default) splits only
+//    the leaves that decide the certificate: after each certificate, the
+//    leaves with a column at its maximum of a_k(lambda) (the primal's support
+//    and its ties, kHotMargin) are opened where the rule allows a split, and
+//    the certificate is taken again, until none opens. Any partition is a
+//    valid relaxation, so every certificate on the way is valid; the last
+//    one's active leaves are leaves of the full rule too (a leaf below the
+//    maximum stays below it when split, up to its children's remainders), so
+//    it meets the full refinement's certificate at the same lambda. The
+//    opened nodes persist through the rho cell's evaluations, and the paths
+//    to the last hot leaves are opened again at the next rho cell. (Acrylic
+//    bench, exact: ~1,040 leaves per evaluation instead of ~11,000, same
+//    cells to 1e-4 rad/m.) The fraction class refines in full: its knapsacks,
+//    not its leaves, are its cost, and its sign-only masters stop before
+//    their support shows which leaves decide. certificate() and relaxation()
+//    always use the full rule.
 //
 // 5. Root search (scaled units of FrameProblem: lengths / L, omega * L, with
 //    L the reach of the cell corners from the contact). Upwards from a start
@@ -103,7 +120,14 @@
 //    exact and Peshkin classes): steps growing 4x until the certificate is
 //    negative, then Illinois regula falsi between the last unproven and the
 //    proven point until they are within `tolerance`; the proven point is
-//    returned. Mirrored downwards for the lower end.
+//    returned. Mirrored downwards for the lower end. The first step is a
+//    Newton step with the certificate's slope at the side's previous root
+//    (neighbouring rho cells have similar relaxations), aimed 0.45 tolerance
+//    past the predicted root, and each regula falsi trial is moved 0.45
+//    tolerance towards the end farther from it, so that an accurate
+//    interpolation closes the bracket in two evaluations. Starts and steps
+//    change only the work: the result rests on the certificate at the point
+//    returned.
 //
 // 6. Sine cells (next to rho = 0 and pi, where omega vanishes and a constant
 //    bound over a cell could not be dominated by fits with f(0) = 0). The
@@ -149,9 +173,11 @@
 //      valid because q >= u fmin x2^2 pointwise (x2^2 >= 0).
 //    Search: bracketed Illinois regula falsi on [-2/d, 0] between a proven
 //    and an unproven nu; the upper side is proven at nu = 0 (H = -d); the
-//    lower side starts at the most negative nu that is valid for sure
+//    lower side's proven end is the most negative nu that is valid for sure
 //    (|nu| S r_max <= 0.45) and, if not proven there, is clamped at -2/d
-//    (the bracket).
+//    (the bracket). After the first sine cell of a set, the search starts at
+//    the side's previous root and expands (4x) towards the bracket's ends
+//    until the sign changes, instead of evaluating both ends.
 //
 // Empty classes: the LP with every column capped by its own u_k decides
 // emptiness when it is infeasible; otherwise, when the class is empty, both
@@ -189,6 +215,7 @@ struct OuterOptions {
   int max_refine_depth = 8;   // leaves down to h / 256
   double refine_share = 1.0;  // see 4 above
   int max_rounds = 30;        // column-generation rounds per end problem (3 above)
+  bool guided_refinement = true;  // solve(): split only the leaves that decide the certificate (4 above)
   std::vector<std::string> validate() const;  // "OuterOptions::field = value: rule" each
 };
 
@@ -270,6 +297,8 @@ class OuterSolver {
   struct EndState {
     ThreeRowSimplex lp;
     double lx = 0.0, ly = 0.0;
+    double best_lx = 0.0, best_ly = 0.0;  // the multipliers of the last certificate (uncapped)
+    bool priced = false;                  // the last certificate priced this end
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
   double end_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool, bool& empty,
@@ -326,6 +355,20 @@ class OuterSolver {
   const mechanics::OuterSet* warm_set_ = nullptr;
   EndState upper_[2], lower_[2];  // ends a and b of each side
   FillPool pools_[2];             // the fills of each side (0 lower, 1 upper)
+  // Uncapped classes: the leaves of the last build whose columns attain the
+  // certificate's maximum (within kHotMargin) at either end's multipliers.
+  std::vector<int> hot_;
+  void collect_hot_leaves(BoundSide side);
+  // solve() refines guided (options_.guided_refinement); certificate() and
+  // relaxation() take every leaf the rule allows.
+  bool guided_ = false;
+  double slope_[2] = {0.0, 0.0};
+  // Sine searches (6): each side's last root (scaled nu; 0: none) and how far
+  // it moved from the one before (the next search's first step).
+  struct SineMemory {
+    double root = 0.0, step = 0.0;
+  };
+  SineMemory sine_memory_[2];  // d certificate / d omega (scaled) at each side's last root; 0: none
 };
 
 }  // namespace pullbounds::solve
