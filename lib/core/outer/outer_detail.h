@@ -62,17 +62,6 @@ inline double sine_integral(double e) {
 using mechanics::arc_box_ends;  // mechanics/moment_curvature.h
 using mechanics::norm_up;
 
-// What the searches interpolate: the relaxation's optimum lies between the
-// attained value (primal) and the certificate (value); with the rounds cut
-// short (sign_only_) the midpoint is the better estimate, taken only where it
-// keeps the sign (negative exactly when the certificate is: the proof).
-inline double search_value(const OuterSolver::Certificate& c) {
-  if (!std::isfinite(c.primal)) return c.value;
-  const double mid = 0.5 * (c.primal + c.value);
-  if (c.value < 0.0) return mid;  // primal <= value < 0
-  return c.primal >= 0.0 ? mid : c.value;
-}
-
 // Illinois regula falsi between u (unproven) and p (proven) until they are
 // within tol or `budget` more evaluations are spent; returns the proven side.
 // Each trial is the interpolated root moved 0.45 tol towards the end that is
@@ -87,12 +76,13 @@ inline double illinois(F& f, double u, double fu, double p, double fp, double to
     double m = 0.5 * (u + p);
     if (std::isfinite(fu) && std::isfinite(fp) && fu > fp) {
       const double t = fu / (fu - fp);
-      const double lo = 0.02, hi = 0.98;  // keep away from the ends: guaranteed shrinkage
-      m = u + std::clamp(t, lo, hi) * (p - u);
+      m = u + std::clamp(t, 0.0, 1.0) * (p - u);
     }
     {
       const double shift = 0.45 * tol * (std::abs(m - u) > std::abs(p - m) ? -1.0 : 1.0) * (p > u ? 1.0 : -1.0);
-      const double lo = std::min(u, p), hi = std::max(u, p), inset = 0.02 * (hi - lo);
+      // Inside the bracket by 2% of it (guaranteed shrinkage) or, when the
+      // bracket is small, a quarter tolerance.
+      const double lo = std::min(u, p), hi = std::max(u, p), inset = std::min(0.02 * (hi - lo), 0.25 * tol);
       m = std::clamp(m + shift, lo + inset, hi - inset);
     }
     const double fm = f(m);

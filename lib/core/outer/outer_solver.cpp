@@ -195,7 +195,7 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
     ++evaluations;
     const Certificate c = evaluate_scaled(w, side);
     empty = empty || c.empty;
-    return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
+    return c.ok ? c.value : std::numeric_limits<double>::quiet_NaN();
   };
   double& slope = slope_[upper ? 1 : 0];  // df/dw at the last root of this side (0: none yet)
   double step = std::max({4.0 * tol, 1e-3 * std::abs(start), 1e-4});
@@ -215,22 +215,32 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
     const double jump = std::abs(predicted - start);
     if (jump > 0.0 && jump < 0.25 * std::abs(start) + 1.0) step = std::max(0.9 * tol, jump);
   }
+  // After a step of length `taken` from value f0 to f1 (same sign): 4x, or,
+  // where the values approach zero, the secant's distance to it plus 0.45
+  // tolerance (at most 4x): just past the predicted root.
+  auto next_step = [&](double taken, double f0, double f1) {
+    const double a0 = std::abs(f0), a1 = std::abs(f1);
+    if (!(std::isfinite(a0) && std::isfinite(a1) && a1 < a0)) return 4.0 * taken;
+    return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, 4.0 * taken);
+  };
   bool found = fp < 0.0;
   if (found) {  // proven at the start: walk inwards to an unproven point
-    for (int k = 0; k < options_.max_expansions; ++k, step *= 4.0) {
+    for (int k = 0; k < options_.max_expansions; ++k) {
       u = p - dir * step;
       fu = f(u);
       if (!(fu < 0.0)) break;
+      step = next_step(step, fp, fu);
       p = u;
       fp = fu;
     }
     if (fu < 0.0) return p;
   } else {
-    for (int k = 0; k < options_.max_expansions && !found; ++k, step *= 4.0) {
+    for (int k = 0; k < options_.max_expansions && !found; ++k) {
       p = u + dir * step;
       fp = f(p);
       if (fp < 0.0) found = true;
       else {
+        step = next_step(step, fu, fp);
         u = p;
         fu = fp;
       }
@@ -281,7 +291,7 @@ double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, 
     ++evaluations;
     const Certificate c = evaluate_sine(nu, side);
     empty = empty || c.empty;
-    return c.ok ? search_value(c) : std::numeric_limits<double>::quiet_NaN();
+    return c.ok ? c.value : std::numeric_limits<double>::quiet_NaN();
   };
   auto report_empty = [&] {
     status = BoundStatus::InfeasibleClass;

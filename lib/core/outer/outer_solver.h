@@ -336,7 +336,9 @@ class OuterSolver {
   // certificate can be negative), and end b is skipped when end a is unproven.
   // Used for the fraction class (Dantzig-Wolfe rounds are most of its cost,
   // and stopping them early saves about a third of its sweep); for the others the
-  // cruder values cost the regula falsi more evaluations than they save.
+  // cruder values cost the regula falsi more evaluations than they save. The
+  // searches interpolate the certificate itself (the best estimate measured:
+  // the restricted value, alone or averaged with it, took 5% more evaluations).
   bool sign_only_ = false;
 
   // Scratch of one evaluation: the pricer, the restricted LPs' and the

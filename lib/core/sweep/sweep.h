@@ -71,7 +71,11 @@ struct SweepResult {
 // Fills r's outer fields (thread-safe): outer cells on the sample grid
 // `samples` (every factor-th dense node), searches started from the dense
 // point solves inside each cell.
-inline constexpr double kTableOuterTolerance = 1e-4;  // rad/m: root tolerance of the outer cells
+// Root tolerance of the outer cells, rad/m: a cell's bound is at most this
+// above its relaxation's root, twenty times below the shipped configs' fit
+// tolerance (0.02 rad/m; acrylic bench: the outer gaps grow 0.05-0.08% from
+// 1e-4, with a fifth fewer evaluations).
+inline constexpr double kTableOuterTolerance = 1e-3;
 void outer_task(const mechanics::OuterSet& set, const std::vector<double>& samples, const std::vector<double>& rho_dense,
                 int factor, TaskResult& r);
 
