@@ -34,6 +34,7 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
   if (rel_.set().capped()) return capped_certificate(v, end, pool, empty, primal);
   std::vector<std::pair<int, double>> kept;  // (column, weight) of the last solution
   end.priced = true;
+  end.support_leaves.clear();
   for (int round = 0; round <= options_.max_rounds; ++round) {
     const double priced = price(v, end.lx, end.ly);
     if (priced < best) {
@@ -71,6 +72,9 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       end.ly = -pi[2];
       kept.clear();
       for (const auto& e : end.lp.support()) kept.emplace_back(rmap_[static_cast<size_t>(e.column)], e.value);
+      end.support_leaves.clear();
+      for (const auto& [k, w] : kept)
+        if (w > 0.0) end.support_leaves.push_back(columns[static_cast<size_t>(k)].leaf);
       continue;
     }
     // One column per cell is too few (a CoP near the class's limit).

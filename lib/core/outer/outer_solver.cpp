@@ -79,6 +79,7 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
     if (!ends[e].priced) continue;
     // The leaves with a column at the maximum of v - lambda . y
     // (the primal's support and its ties; the others are below it).
+    hot_.insert(hot_.end(), ends[e].support_leaves.begin(), ends[e].support_leaves.end());
     const double lx = ends[e].best_lx, ly = ends[e].best_ly;
     double top = -kInf;
     for (const Column& col : columns) top = std::max(top, (e ? col.vb : col.va) - lx * col.x - ly * col.y);

@@ -99,17 +99,19 @@
 //    leaf in rings around the COR, where most leaves then are.
 //    Guided refinement (solve() on uncapped classes, the default) splits only
 //    the leaves that decide the certificate: after each certificate, the
-//    leaves with a column at its maximum of a_k(lambda) (the primal's support
-//    and its ties, kHotMargin) are opened where the rule allows a split, and
-//    the certificate is taken again, until none opens. Any partition is a
-//    valid relaxation, so every certificate on the way is valid; the last
-//    one's active leaves are leaves of the full rule too (a leaf below the
-//    maximum stays below it when split, up to its children's remainders), so
-//    it meets the full refinement's certificate at the same lambda. The
-//    opened nodes persist through the rho cell's evaluations, and the paths
-//    to the last hot leaves are opened again at the next rho cell. (Acrylic
-//    bench, exact: ~1,040 leaves per evaluation instead of ~11,000, same
-//    cells to 1e-4 rad/m.) The fraction class refines in full: its knapsacks,
+//    leaves of the restricted LP's solution (the primal) and those with a
+//    column at the certificate's maximum of a_k(lambda) (kHotMargin) are
+//    opened where the rule allows a split, and the certificate is taken
+//    again, until none opens. Any partition is a valid relaxation, so every
+//    certificate on the way is valid. At the end the primal uses only
+//    leaves that the full rule keeps too, with the same columns, so it is
+//    feasible for the fully refined LP: where the rounds of 3 have met
+//    (certificate = primal), the certificate is at most the full
+//    refinement's optimum, i.e. at least as tight. The opened nodes persist
+//    through the rho cell's evaluations, and the paths to the last hot
+//    leaves are opened again at the next rho cell. (Acrylic bench, exact:
+//    ~1,040 leaves per evaluation instead of ~11,000, the same cells to the
+//    root tolerance 1e-4.) The fraction class refines in full: its knapsacks,
 //    not its leaves, are its cost, and its sign-only masters stop before
 //    their support shows which leaves decide. certificate() and relaxation()
 //    always use the full rule.
@@ -298,6 +300,7 @@ class OuterSolver {
     ThreeRowSimplex lp;
     double lx = 0.0, ly = 0.0;
     double best_lx = 0.0, best_ly = 0.0;  // the multipliers of the last certificate (uncapped)
+    std::vector<int> support_leaves;      // the leaves of the last restricted LP's solution (uncapped)
     bool priced = false;                  // the last certificate priced this end
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
