@@ -360,6 +360,63 @@ TEST(OuterSolver, GuidedRefinementIsAsTightAsTheFullOneWithFewerLeaves) {
   EXPECT_LT(guided_leaves, full_leaves);
 }
 
+// Sine cells with targets (OuterSineTargets): a side that beats a looser
+// target ends where the untargeted search ends; a side given a target
+// beyond its root is either skipped, returning its trivial end (nu_hi = 0,
+// nu_lo = -2/d), or beats it. Every end stays valid: the inner bounds of the
+// support points (a subset of the continuum class for exact and Peshkin)
+// lie inside nu_lo sin(rho) .. nu_hi sin(rho) at random rho of the cell.
+TEST(OuterSolver, SineTargetsSkipOnlySidesThatCannotBeatThem) {
+  std::mt19937_64 rng(321);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int compared = 0, skipped = 0;
+  for (uint64_t seed = 71; seed <= 74; ++seed) {
+    const pt::RandomCase c = pt::random_case(seed, 14);
+    const Object o = scaled(c, 1.0);
+    for (const BoundClass& bc : {kExact, kPeshkin}) {
+      const pm::OuterSet set = outer_set(o, bc);
+      const pm::SupportSet inner = inner_set(o, bc, 1);
+      for (double sign : {1.0, -1.0}) {
+        const double a = sign > 0 ? 0.05 + 0.2 * u(rng) : -M_PI + 0.05 + 0.2 * u(rng), b = a + 0.03;
+        ps::OuterSolver solver;
+        const auto plain = solver.solve_sine(set, a, b);
+        if (!plain.applicable || plain.status != ps::BoundStatus::Ok) continue;
+        const double slack = 1e-4 * (1.0 + std::abs(plain.nu_hi) + std::abs(plain.nu_lo));
+        ps::OuterSineTargets loose;
+        loose.nu_hi = plain.nu_hi + 0.1 * std::abs(plain.nu_hi) + 1.0;
+        loose.nu_lo = plain.nu_lo - 0.1 * std::abs(plain.nu_lo) - 1.0;
+        const auto beaten = ps::OuterSolver().solve_sine(set, a, b, INFINITY, loose);
+        ASSERT_EQ(beaten.status, ps::BoundStatus::Ok) << beaten.message;
+        EXPECT_NEAR(beaten.nu_hi, plain.nu_hi, slack) << bc.to_string() << " seed " << seed << " rho " << a;
+        EXPECT_NEAR(beaten.nu_lo, plain.nu_lo, slack) << bc.to_string() << " seed " << seed << " rho " << a;
+        ps::OuterSineTargets tight;
+        tight.nu_hi = plain.nu_hi - 0.2 * std::abs(plain.nu_hi) - 1.0;
+        tight.nu_lo = std::min(plain.nu_lo + 0.2 * std::abs(plain.nu_lo) + 1.0, 0.5 * plain.nu_lo);
+        const auto missed = ps::OuterSolver().solve_sine(set, a, b, INFINITY, tight);
+        ASSERT_EQ(missed.status, ps::BoundStatus::Ok) << missed.message;
+        EXPECT_TRUE(missed.nu_hi == 0.0 || missed.nu_hi < tight.nu_hi) << "nu_hi " << missed.nu_hi;
+        skipped += (missed.nu_hi == 0.0) + (missed.nu_lo < plain.nu_lo - slack);
+        EXPECT_LE(missed.evaluations, plain.evaluations);
+        for (int k = 0; k < 8; ++k) {
+          const double rho = a + (b - a) * u(rng), s = std::sin(rho);
+          const ps::BoundResult in = ps::FastSolver().solve(inner, rho);
+          if (!in.usable()) continue;
+          const double tol = 1e-6 * (1.0 + std::abs(in.omega_hi));
+          for (const auto* r : {&plain, &beaten, &missed}) {
+            const double hi = s > 0 ? r->nu_hi * s : r->nu_lo * s, lo = s > 0 ? r->nu_lo * s : r->nu_hi * s;
+            EXPECT_LE(in.omega_hi, hi + tol) << bc.to_string() << " seed " << seed << " rho " << rho;
+            EXPECT_GE(in.omega_lo, lo - tol) << bc.to_string() << " seed " << seed << " rho " << rho;
+          }
+        }
+        ++compared;
+      }
+    }
+  }
+  std::printf("sine targets: %d cells, %d sides skipped\n", compared, skipped);
+  EXPECT_GE(compared, 8);
+  EXPECT_GE(skipped, compared);
+}
+
 // Every distribution on the points of a finer grid is a measure on the
 // region, so (exact, Peshkin) its interval lies inside the outer one of grid h
 // at the same rho, and over the rho cell. The fraction class is measured only

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace pullbounds::solve {
@@ -73,14 +74,12 @@ struct OuterCellBuilder {
     // Sine forms are tried where sin is small (|sin| <= kOuterSineMaxSin on the
     // cell); elsewhere the constant form is the tighter anyway.
     const double smax = std::max(std::abs(std::sin(a)), std::abs(std::sin(b)));
-    OuterSolver::SineResult sr;
-    if (za || zb) sr = solver.solve_sine(set, a, b, kOuterSineTouchSpeed);
-    else if (smax <= kOuterSineMaxSin) sr = solver.solve_sine(set, a, b);
-    out.evaluations += sr.evaluations;
     const bool positive = std::sin(0.5 * (a + b)) > 0.0;
-    const double sine_up[2] = {0.0, positive ? sr.nu_hi : sr.nu_lo};
-    const double sine_lo[2] = {0.0, positive ? sr.nu_lo : sr.nu_hi};
     if (za || zb) {
+      const OuterSolver::SineResult sr = solver.solve_sine(set, a, b, kOuterSineTouchSpeed);
+      out.evaluations += sr.evaluations;
+      const double sine_up[2] = {0.0, positive ? sr.nu_hi : sr.nu_lo};
+      const double sine_lo[2] = {0.0, positive ? sr.nu_lo : sr.nu_hi};
       if (sr.applicable && sr.status != BoundStatus::Failed) {
         ++out.sine_cells;
         emit(b, sine_up, sine_lo, CellKind::Sine, sr.status);
@@ -114,19 +113,32 @@ struct OuterCellBuilder {
     }
     double up[2] = {r.outer_hi, 0.0}, lo[2] = {r.outer_lo, 0.0};
     CellKind kind = CellKind::Constant;
-    if (sr.applicable && sr.status == BoundStatus::Ok) {
+    if (smax <= kOuterSineMaxSin) {
+      // The sine form beats the constant one on a side where k1 (sin(a) +
+      // sin(b)) / 2 beats the constant (the comparison below): its break-even
+      // nu is each side's target, so a side that cannot beat it costs one
+      // certificate instead of a search.
       const double ss = std::sin(a) + std::sin(b);
-      if (sine_up[1] * ss < 2.0 * r.outer_hi) {
-        up[0] = 0.0;
-        up[1] = sine_up[1];
-        kind = CellKind::Sine;
+      OuterSineTargets targets;
+      const double up_even = 2.0 * r.outer_hi / ss, lo_even = 2.0 * r.outer_lo / ss;
+      targets.nu_hi = positive ? up_even : lo_even;
+      targets.nu_lo = positive ? lo_even : up_even;
+      const OuterSolver::SineResult sr = solver.solve_sine(set, a, b, std::numeric_limits<double>::infinity(), targets);
+      out.evaluations += sr.evaluations;
+      if (sr.applicable && sr.status == BoundStatus::Ok) {
+        const double sine_up = positive ? sr.nu_hi : sr.nu_lo, sine_lo = positive ? sr.nu_lo : sr.nu_hi;
+        if (sine_up * ss < 2.0 * r.outer_hi) {
+          up[0] = 0.0;
+          up[1] = sine_up;
+          kind = CellKind::Sine;
+        }
+        if (sine_lo * ss > 2.0 * r.outer_lo) {
+          lo[0] = 0.0;
+          lo[1] = sine_lo;
+          kind = CellKind::Sine;
+        }
+        if (kind != CellKind::Constant) ++out.sine_cells;
       }
-      if (sine_lo[1] * ss > 2.0 * r.outer_lo) {
-        lo[0] = 0.0;
-        lo[1] = sine_lo[1];
-        kind = CellKind::Sine;
-      }
-      if (kind != CellKind::Constant) ++out.sine_cells;
     }
     emit(b, up, lo, kind, BoundStatus::Ok);
   }

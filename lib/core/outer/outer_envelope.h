@@ -40,6 +40,8 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
 // - Any other cell: the constant form (OuterSolver::solve over the cell); where
 //   |sin| <= 0.5 on the cell the sine form is tried too and each side keeps
 //   the tighter form (judged by the sum of its values at the cell's ends).
+//   The sine searches target the constant form's break-even nu
+//   (OuterSineTargets): a side that cannot beat it costs one certificate.
 // Searches start from `start_lo` / `start_hi` (rad/m, one per cell of `rho`,
 // e.g. the inner cells' extremes; any finite values are valid).
 inline constexpr int kMaxOuterSineSplits = 30;

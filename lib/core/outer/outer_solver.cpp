@@ -282,7 +282,7 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   return r;
 }
 
-double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, BoundStatus& status,
+double OuterSolver::search_sine(BoundSide side, double numax, double target, int& evaluations, BoundStatus& status,
                                 std::string& message) {
   const bool upper = side == BoundSide::Upper;
   const double tol = options_.tolerance * rel_.scale();
@@ -316,12 +316,17 @@ double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, 
   };
   SineMemory& memory = sine_memory_[upper ? 1 : 0];
   double u = 0.0, fu = 0.0, p = 0.0, fp = 0.0;
-  if (memory.root != 0.0 && memory.root * toward_b >= a * toward_b && memory.root * toward_b <= b * toward_b) {
-    // Start at the last sine cell's root (neighbouring cells' roots are
-    // close) and expand towards the bracket's ends: any start is valid.
-    const double x0 = memory.root;
+  const bool targeted = std::isfinite(target) && target * toward_b > a * toward_b && target * toward_b < b * toward_b;
+  if (targeted || (memory.root != 0.0 && memory.root * toward_b >= a * toward_b && memory.root * toward_b <= b * toward_b)) {
+    // Start at the target or else at the last sine cell's root (neighbouring
+    // cells' roots are close) and expand towards the bracket's ends: any
+    // start is valid.
+    const double x0 = targeted ? target : memory.root;
     const double f0 = f(x0);
     if (empty) return report_empty();
+    // Not proven at the target: the root is beyond it, and the trivial end
+    // (upper: nu = 0, where H = -d; lower: the bisector bracket) is returned.
+    if (targeted && !(f0 < 0.0)) return upper ? 0.0 : -numax;
     double step = std::max(4.0 * tol, memory.step);
     if (f0 < 0.0) {
       p = x0;
@@ -376,9 +381,11 @@ double OuterSolver::search_sine(BoundSide side, double numax, int& evaluations, 
 }
 
 OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b,
-                                                double max_speed) {
+                                                double max_speed, const OuterSineTargets& targets) {
   if (!(rho_b > rho_a) || !(rho_b - rho_a < 0.5 * kPi))
     throw std::invalid_argument("OuterSolver::solve_sine: need rho_a < rho_b < rho_a + pi/2");
+  if (!(std::isnan(targets.nu_lo) || std::isfinite(targets.nu_lo)) || !(std::isnan(targets.nu_hi) || std::isfinite(targets.nu_hi)))
+    throw std::invalid_argument("OuterSolver::solve_sine: targets must be finite or NaN");
   SineResult r;
   const double s_a = std::sin(rho_a), s_b = std::sin(rho_b);
   if (s_a * s_b < 0.0) return r;  // a zero of sin inside the cell
@@ -393,7 +400,11 @@ OuterSolver::SineResult OuterSolver::solve_sine(const mechanics::OuterSet& set, 
   r.applicable = true;
   sign_only_ = set.capped();
   double lo = 0.0, hi = 0.0;
-  const auto end = [&](BoundSide side) { return search_sine(side, numax, r.evaluations, r.status, r.message); };
+  const double scale = rel_.scale();
+  const auto end = [&](BoundSide side) {
+    const double target = side == BoundSide::Upper ? targets.nu_hi : targets.nu_lo;
+    return search_sine(side, numax, target * scale, r.evaluations, r.status, r.message);
+  };
   if (!both_ends(end, r.status, lo, hi) || excludes_everything(lo, hi, "nu", r.status, r.message)) return r;
   r.nu_hi = hi / rel_.scale();
   r.nu_lo = lo / rel_.scale();

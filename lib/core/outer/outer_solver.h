@@ -231,6 +231,14 @@ struct OuterResult {
   bool usable() const { return status == BoundStatus::Ok; }
 };
 
+// Sine cells (6): per side, the nu (rad/m per unit sin; NaN: none) that the
+// side's result must beat to be of use (nu_hi < nu_hi target, nu_lo > nu_lo
+// target; e.g. where the sine form would beat a constant bound).
+struct OuterSineTargets {
+  double nu_lo = std::numeric_limits<double>::quiet_NaN();
+  double nu_hi = std::numeric_limits<double>::quiet_NaN();
+};
+
 class OuterSolver {
  public:
   explicit OuterSolver(const OuterOptions& options = {});  // throws std::invalid_argument on bad options
@@ -269,8 +277,12 @@ class OuterSolver {
   // The bound of I is first order in the speed: a smaller max_speed (narrower
   // cells) gives tighter cells. Any speed is valid: each evaluation checks
   // its own leaves (6), an invalid one counts as unproven.
+  // Targets (OuterSineTargets): a side is first certified at its target;
+  // unproven there, its search is skipped and it returns its trivial end
+  // (nu_hi = 0, where H = -d; nu_lo = -2/d, the bisector bracket), both
+  // valid; proven, the search starts there.
   SineResult solve_sine(const mechanics::OuterSet& set, double rho_a, double rho_b,
-                        double max_speed = std::numeric_limits<double>::infinity());
+                        double max_speed = std::numeric_limits<double>::infinity(), const OuterSineTargets& targets = OuterSineTargets());
 
   // The relaxation of 2 itself at one omega (rad/m), for independent checks
   // (tests, the reference path): the columns of every leaf, body frame.
@@ -322,7 +334,9 @@ class OuterSolver {
   // The certificate of 6 at scaled nu: upper bound on max H (upper) or on max -H.
   Certificate evaluate_sine(double nu, BoundSide side);
   // Bracketed search of 6 for one side on [-numax, 0] (scaled).
-  double search_sine(BoundSide side, double numax, int& evaluations, BoundStatus& status, std::string& message);
+  // target: scaled, NaN for none (solve_sine's targets).
+  double search_sine(BoundSide side, double numax, double target, int& evaluations, BoundStatus& status,
+                     std::string& message);
   double search(BoundSide side, double start_scaled, int& evaluations, BoundStatus& status, std::string& message);
 
   // The solver's state in three parts (as Pinocchio keeps a Model apart
