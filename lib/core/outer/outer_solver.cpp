@@ -77,8 +77,9 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
   hot_.clear();
   for (int e = 0; e < 2; ++e) {
     if (!ends[e].priced) continue;
-    // The leaves with a column at the maximum of v - lambda . y
-    // (the primal's support and its ties; the others are below it).
+    // The leaves of the restricted LP's solution, and those with a column at
+    // the certificate's maximum of v - lambda . y (outer_solver.h, 4).
+    // Repeats are harmless: open_leaf() opens a node once.
     hot_.insert(hot_.end(), ends[e].support_leaves.begin(), ends[e].support_leaves.end());
     const double lx = ends[e].best_lx, ly = ends[e].best_ly;
     double top = -kInf;
@@ -264,8 +265,9 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
   prepare(set, rho_a, rho_b);
   sign_only_ = set.capped();  // measured: halves the fraction class's time, costs the others 10%
   // Uncapped classes only: the fraction class's cost is its knapsacks, not
-  // its leaves, and its sign-only masters stop before their support shows
-  // which leaves decide (measured: no faster, and some roots looser).
+  // its leaves (measured guided, with the leaves of the fills of its best
+  // certificate and its master's mix: 1,528 instead of 2,258 leaves per
+  // evaluation, the same cells, and no faster for the extra rounds).
   guided_ = options_.guided_refinement && !set.capped();
   double lo = 0.0, hi = 0.0;
   const auto end = [&](BoundSide side) {

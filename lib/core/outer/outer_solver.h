@@ -112,9 +112,9 @@
 //    leaves are opened again at the next rho cell. (Acrylic bench, exact:
 //    ~1,040 leaves per evaluation instead of ~11,000, the same cells to the
 //    root tolerance 1e-4.) The fraction class refines in full: its knapsacks,
-//    not its leaves, are its cost, and its sign-only masters stop before
-//    their support shows which leaves decide. certificate() and relaxation()
-//    always use the full rule.
+//    not its leaves, are its cost (guided, with the leaves of its fills, it
+//    kept the same cells on 2/3 of the leaves and was no faster for the
+//    extra rounds). certificate() and relaxation() always use the full rule.
 //
 // 5. Root search (scaled units of FrameProblem: lengths / L, omega * L, with
 //    L the reach of the cell corners from the contact). Upwards from a start
