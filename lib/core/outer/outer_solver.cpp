@@ -287,7 +287,8 @@ OuterResult OuterSolver::solve(const mechanics::OuterSet& set, double rho_a, dou
 double OuterSolver::search_sine(BoundSide side, double numax, double target, int& evaluations, BoundStatus& status,
                                 std::string& message) {
   const bool upper = side == BoundSide::Upper;
-  const double tol = options_.tolerance * rel_.scale();
+  // The tolerance is on the bound nu sin(rho), rad/m: |sin| <= S on the cell.
+  const double tol = options_.tolerance * rel_.scale() / std::max(rel_.sine().S, 1e-3);
   const int first_evaluation = evaluations;
   bool empty = false;
   auto f = [&](double nu) {

@@ -179,7 +179,9 @@
 //    (|nu| S r_max <= 0.45) and, if not proven there, is clamped at -2/d
 //    (the bracket). After the first sine cell of a set, the search starts at
 //    the side's previous root and expands (4x) towards the bracket's ends
-//    until the sign changes, instead of evaluating both ends.
+//    until the sign changes, instead of evaluating both ends. The root
+//    tolerance on nu is `tolerance` / S: the bound nu sin(rho) is then within
+//    `tolerance` of the relaxation's, as for the constant form.
 //
 // Empty classes: the LP with every column capped by its own u_k decides
 // emptiness when it is infeasible; otherwise, when the class is empty, both
@@ -212,6 +214,7 @@ namespace pullbounds::solve {
 
 struct OuterOptions {
   double tolerance = 1e-6;    // rad/m: the returned end is within this of the relaxation's root
+                              // (sine cells, 6: nu within tolerance / S, so the bound nu sin(rho) is)
   int max_evaluations = 120;  // per end
   int max_expansions = 40;    // 4x steps looking for a proven point
   int max_refine_depth = 8;   // leaves down to h / 256
