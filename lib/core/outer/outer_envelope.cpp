@@ -56,7 +56,7 @@ struct OuterCellBuilder {
   const mechanics::OuterSet& set;
   OuterSolver solver;
   OuterCells& out;
-  double lo_offset = 0.0, hi_offset = 0.0;  // last constant cell: outer bound beyond its start, rad/m
+  double lo_offset = 0.0, hi_offset = 0.0;  // last constant cell: outer bound beyond its start (signed), rad/m
 
   void emit(double b, const double up[2], const double lo[2], CellKind kind, BoundStatus st) {
     out.cells.rho.push_back(b);
@@ -103,8 +103,11 @@ struct OuterCellBuilder {
     const OuterResult r = solver.solve(set, a, b, std::min(lo_guess, hi_guess), std::max(lo_guess, hi_guess));
     out.evaluations += r.evaluations;
     if (r.status == BoundStatus::Ok) {
-      hi_offset = std::max(0.0, r.outer_hi - hi_start);
-      lo_offset = std::max(0.0, lo_start - r.outer_lo);
+      // Signed: in the fraction class the continuum's bound can lie inside
+      // the discrete one (outer_solver.h), and a start clamped to the inner
+      // value then missed by the whole difference.
+      hi_offset = r.outer_hi - hi_start;
+      lo_offset = lo_start - r.outer_lo;
     }
     if (r.status != BoundStatus::Ok) {
       if (r.status == BoundStatus::Failed && out.message.empty()) out.message = r.message;
