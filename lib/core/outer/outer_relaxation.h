@@ -106,8 +106,9 @@ class OuterRelaxation {
   void split(int node);
   // The cells as the first n nodes, and the kept paths opened again.
   void build_roots();
-  // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled omega w.
-  void refine(int cell, int node, int depth, double w, BoundSide bound, bool split);
+  // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled
+  // omega w (guided: as build_columns).
+  void refine(int cell, int node, int depth, double w, BoundSide bound, bool guided);
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
 

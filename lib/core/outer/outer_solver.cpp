@@ -92,7 +92,6 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
 }
 
 OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) {
-  EndState* ends = side == BoundSide::Upper ? upper_ : lower_;
   if (!guided_) {  // every leaf the rule allows
     rel_.build_columns(w, side);
     pricer_.set_columns(rel_.columns(), rel_.set().capped());
@@ -100,6 +99,7 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) 
   }
   // Guided (4 in the header): split the leaves that decide the certificate,
   // where the rule allows, until none is left to split.
+  EndState* ends = side == BoundSide::Upper ? upper_ : lower_;
   Certificate c;
   for (int round = 0;; ++round) {
     ends[0].priced = ends[1].priced = false;
@@ -360,7 +360,10 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
           fp = fx;
           break;
         }
-        if (x == a) return upper ? (proven_at_a(fx), 0.0) : -numax;
+        if (x == a) {  // unproven at the proven end: upper, a failure; lower, the bracket
+          proven_at_a(fx);
+          return upper ? 0.0 : -numax;
+        }
         u = x;
         fu = fx;
         step *= 4.0;
