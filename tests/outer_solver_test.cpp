@@ -2,6 +2,7 @@
 // the certificates, and the continuum class against discrete and density members.
 #include "config/config.h"
 #include "geometry/discretize.h"
+#include "outer/knapsack_pricer.h"
 #include "outer/cell_moment.h"
 #include "mechanics/moment.h"
 #include "outer/outer_cells.h"
@@ -195,6 +196,103 @@ TEST(OuterSolver, CertificateBoundsAndMeetsTheExactLpOptimum) {
   std::printf("certificate vs exact LP: %d cases, %d within 1e-10 m\n", cases, tight);
   EXPECT_GT(cases, 40);
   EXPECT_GE(tight, cases * 9 / 10);
+}
+
+// The pricer's knapsack K(lambda) = max { sum w_k a_k : w >= 0, sum w = 1,
+// sum_{k in G} w_k / cap_k <= 1 per group G }, a_k = v_k - lambda . y_k,
+// against its LP dual, computed independently here: K = min over sigma of
+// sigma + sum_G max(0, max_{k in G} cap_k (a_k - sigma)), a convex
+// piecewise-linear function whose minimum lies at some sigma = a_k.
+// Pinned squares with values affine in the site take the pricer's closed
+// form (knapsack_pricer.h), the others its hull; both must give K, with
+// polygons, constant (zeroth-order) squares, flat ones (t = 0) and
+// squares whose two ends' frames differ mixed in.
+TEST(KnapsackPricer, ClosedFormAndHullPricesMeetTheKnapsackDual) {
+  namespace ps = pullbounds::solve;
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double worst = 0.0;
+  int cases = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    std::vector<ps::OuterColumn> columns;
+    std::vector<char> affine;
+    const int groups = 3 + trial % 40;
+    const double total = 1.0 + 3.0 * (0.5 + 0.5 * u(rng));  // the caps sum to about 1 / f
+    for (int g = 0; g < groups; ++g) {
+      const double cap = total / groups;
+      const int kind = (trial + g) % 4;  // 0, 1: affine pinned; 2: constant pinned; 3: polygon
+      if (kind <= 2) {
+        const double s = 0.02 + 0.1 * (0.5 + 0.5 * u(rng)), cx = u(rng), cy = u(rng);
+        const double ta = u(rng) * M_PI, tb = ta + 0.3 * u(rng);  // frame a, frame b
+        const double vc = u(rng), bx = kind == 2 || trial % 7 == 0 ? 0.0 : u(rng), by = kind == 2 ? 0.0 : u(rng);
+        const double v_end = trial % 2 ? 1.0 : 0.0;  // end a or end b values
+        const double h = 0.5 * s;
+        const double off[9][2] = {{-h, -h}, {h, -h}, {-h, h}, {h, h}, {-h / 3, -h / 3}, {h / 3, -h / 3},
+                                  {-h / 3, h / 3}, {h / 3, h / 3}, {0, 0}};
+        const double caps[9] = {0.25, 0.25, 0.25, 0.25, 0.75, 0.75, 0.75, 0.75, 1.0};
+        for (int k = 0; k < 9; ++k) {
+          const double x = cx + std::cos(ta) * off[k][0] - std::sin(ta) * off[k][1];
+          const double y = cy + std::sin(ta) * off[k][0] + std::cos(ta) * off[k][1];
+          const double t = v_end ? tb : ta;  // values are affine in the frame of their end
+          const double ox = std::cos(t) * off[k][0] - std::sin(t) * off[k][1];
+          const double oy = std::sin(t) * off[k][0] + std::cos(t) * off[k][1];
+          const double v = vc + bx * ox + by * oy;
+          columns.push_back(ps::OuterColumn{x, y, v, v, caps[k] * cap, g, g, g});
+        }
+        affine.push_back(1);
+      } else {
+        for (int k = 0; k < 3 + trial % 4; ++k)
+          columns.push_back(ps::OuterColumn{u(rng), u(rng), u(rng), u(rng), cap, g, g, g});
+        affine.push_back(0);
+      }
+    }
+    std::vector<double> v;
+    for (const auto& c : columns) v.push_back(c.va);
+    const double lx = trial % 5 == 0 ? 0.0 : 2.0 * u(rng), ly = trial % 5 == 0 ? 0.0 : 2.0 * u(rng);
+    // The dual, by brute force over the breakpoints.
+    std::vector<double> a(columns.size());
+    for (size_t k = 0; k < columns.size(); ++k) a[k] = v[k] - lx * columns[k].x - ly * columns[k].y;
+    double dual = INFINITY;
+    for (const double sigma : a) {
+      std::vector<double> pi(static_cast<size_t>(groups), 0.0);
+      for (size_t k = 0; k < columns.size(); ++k)
+        pi[static_cast<size_t>(columns[k].cell)] =
+            std::max(pi[static_cast<size_t>(columns[k].cell)], columns[k].cap * (a[k] - sigma));
+      double value = sigma;
+      for (double x : pi) value += x;
+      dual = std::min(dual, value);
+    }
+    for (const bool closed_form : {true, false}) {
+      ps::KnapsackPricer pricer;
+      pricer.set_columns(columns, true, closed_form ? affine : std::vector<char>{});
+      pricer.set_values(v);
+      std::vector<std::pair<int, double>> fill;
+      pricer.record_into(&fill);
+      // With the CoP at the origin the price is K plus its allowance.
+      const double price = pricer.price(columns, v, lx, ly, 0.0, 0.0);
+      const double allowance = 4e-12 * (1.0 + std::abs(lx) + std::abs(ly));
+      EXPECT_NEAR(price - allowance, dual, 1e-12) << "trial " << trial << (closed_form ? " closed form" : " hull");
+      worst = std::max(worst, std::abs(price - allowance - dual));
+      // The fill is a point of the knapsack's set that attains K.
+      std::vector<double> w(columns.size(), 0.0);
+      for (const auto& [k, x] : fill) w[static_cast<size_t>(k)] += x;
+      double mass = 0.0, value = 0.0, cop_x = 0.0;
+      std::vector<double> use(static_cast<size_t>(groups), 0.0);
+      for (size_t k = 0; k < columns.size(); ++k) {
+        EXPECT_GE(w[k], -1e-12);
+        mass += w[k];
+        value += w[k] * a[k];
+        cop_x += w[k] * columns[k].x;
+        use[static_cast<size_t>(columns[k].cell)] += w[k] / columns[k].cap;
+      }
+      for (double x : use) EXPECT_LE(x, 1.0 + 1e-12);
+      EXPECT_NEAR(mass, 1.0, 1e-12);
+      EXPECT_NEAR(value, dual, 1e-12);
+      EXPECT_NEAR(pricer.solution_x(), cop_x, 1e-12);
+      ++cases;
+    }
+  }
+  std::printf("knapsack pricer against its dual: %d cases, worst |K - dual| %.2e\n", cases, worst);
 }
 
 // A solver that walks omega and rho carries its Dantzig-Wolfe fills from one

@@ -10,7 +10,8 @@
 namespace pullbounds::solve {
 using namespace outer_detail;
 
-void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool capped) {
+void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool capped,
+                                 const std::vector<char>& affine_pinned) {
   // Within each group (contiguous), column indices by increasing mass cap,
   // then index: price() walks them instead of sorting on every call
   // (uncapped classes: every cap is +inf, the order is the columns' own).
@@ -19,36 +20,63 @@ void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool c
   mass_order_.resize(m);
   for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
   group_end_.clear();
+  pinned_of_group_.clear();
+  pinned_.clear();
+  // The columns' positions and caps in that order, contiguous for price()
+  // (pinned squares: their own record instead; their entries are unused).
+  mo_x_.resize(m);
+  mo_y_.resize(m);
+  mo_cap_.resize(m);
   for (size_t k0 = 0; k0 < m;) {
     size_t k1 = k0;
     const int group = columns[k0].cell;
     while (k1 < m && columns[k1].cell == group) ++k1;
-    // make_sites() emits the sites by increasing cap already (pinned squares:
-    // Q/4, 3Q/4, Q; polygons: one cap), so the sort is normally skipped.
+    group_end_.push_back(static_cast<int>(k1));
+    const bool pinned = capped && k1 - k0 == 9 && group >= 0 && static_cast<size_t>(group) < affine_pinned.size() &&
+                        affine_pinned[static_cast<size_t>(group)] != 0;
+    if (pinned) {  // the sites in make_sites' order (by increasing cap already)
+      const OuterColumn* c = columns.data() + k0;
+      pinned_of_group_.push_back(static_cast<int>(pinned_.size()));
+      pinned_.push_back({c[8].x, c[8].y, 0.5 * (c[1].x - c[0].x), 0.5 * (c[1].y - c[0].y), 0.5 * (c[2].x - c[0].x),
+                         0.5 * (c[2].y - c[0].y), 0.0, 0.0, 0.0, c[8].cap, group, static_cast<int>(k0)});
+      k0 = k1;
+      continue;
+    }
+    pinned_of_group_.push_back(-1);
+    // make_sites() emits the sites by increasing cap already (polygons: one
+    // cap), so the sort is normally skipped.
     auto by_mass = [&columns](int a, int b) {
       const double ma = columns[static_cast<size_t>(a)].cap, mb = columns[static_cast<size_t>(b)].cap;
       return ma != mb ? ma < mb : a < b;
     };
     const auto first = mass_order_.begin() + static_cast<long>(k0), last = mass_order_.begin() + static_cast<long>(k1);
     if (capped && !std::is_sorted(first, last, by_mass)) std::sort(first, last, by_mass);
+    for (size_t i = k0; i < k1; ++i) {
+      const OuterColumn& c = columns[static_cast<size_t>(mass_order_[i])];
+      mo_x_[i] = c.x;
+      mo_y_[i] = c.y;
+      mo_cap_[i] = c.cap;
+    }
     k0 = k1;
-    group_end_.push_back(static_cast<int>(k1));
-  }
-  // The columns' positions and caps in that order, contiguous for price().
-  mo_x_.resize(m);
-  mo_y_.resize(m);
-  mo_cap_.resize(m);
-  for (size_t i = 0; i < m; ++i) {
-    const OuterColumn& c = columns[static_cast<size_t>(mass_order_[i])];
-    mo_x_[i] = c.x;
-    mo_y_[i] = c.y;
-    mo_cap_[i] = c.cap;
   }
 }
 
 void KnapsackPricer::set_values(const std::vector<double>& v) {
   mo_v_.resize(v.size());
-  for (size_t i = 0; i < v.size(); ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];
+  size_t k0 = 0;
+  for (size_t g = 0; g < group_end_.size(); ++g) {
+    const size_t k1 = static_cast<size_t>(group_end_[g]);
+    if (const int i = pinned_of_group_[g]; i >= 0) {  // its columns are in their own order
+      const double* w = v.data() + k0;
+      PinnedSquare& sq = pinned_[static_cast<size_t>(i)];
+      sq.vc = w[8];
+      sq.d1 = 0.5 * (w[1] - w[0]);
+      sq.d2 = 0.5 * (w[2] - w[0]);
+    } else {
+      for (size_t i = k0; i < k1; ++i) mo_v_[i] = v[static_cast<size_t>(mass_order_[i])];
+    }
+    k0 = k1;
+  }
 }
 
 // Uncapped: a_i = max over the cell's columns of v - lambda . y (a cell's
@@ -88,8 +116,25 @@ void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, doubl
   const double* my = mo_y_.data();
   const double* mcap = mo_cap_.data();
   size_t k0 = 0;
-  for (const int group_end : group_end_) {
-    const size_t k1 = static_cast<size_t>(group_end);
+  for (size_t gi = 0; gi < group_end_.size(); ++gi) {
+    const size_t k1 = static_cast<size_t>(group_end_[gi]);
+    if (const int pi = pinned_of_group_[gi]; pi >= 0) {  // closed form (knapsack_pricer.h)
+      const PinnedSquare& sq = pinned_[static_cast<size_t>(pi)];
+      const double q = sq.cap;
+      const double a = sq.vc - lx * sq.cx - ly * sq.cy;
+      const double p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y), p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
+      const double t = std::abs(p1) + std::abs(p2);
+      const int corner = sq.first + (p1 >= 0.0 ? 1 : 0) + (p2 >= 0.0 ? 2 : 0);
+      if (t > 0.0) {
+        pieces_.push_back({a + t, 0.25 * q, sq.group, 1, -1, corner});
+        pieces_.push_back({a, 0.5 * q, sq.group, 2, corner, corner + 4});
+        pieces_.push_back({a - t, 0.25 * q, sq.group, 3, corner + 4, sq.first + 8});
+      } else {
+        pieces_.push_back({a, q, sq.group, 1, -1, sq.first + 8});
+      }
+      k0 = k1;
+      continue;
+    }
     // Per distinct mass (in increasing order: mass_order_, fixed per build)
     // the best point, the lowest column among equal values: what sorting
     // by (mass, -value, column) and keeping the first of each mass gave.

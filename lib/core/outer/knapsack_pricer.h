@@ -10,6 +10,22 @@
 // estimated from a sample: expected O(n)); the fill's CoP and value are
 // kept, and its weights are recorded when asked.
 //
+// Pinned squares in closed form. A pinned square (outer_solver.h, 2) of
+// side s, cap Q, has its sites at the body offsets (+-s/2, +-s/2) (cap Q/4),
+// (+-s/6, +-s/6) (cap 3Q/4) and 0 (cap Q). Where its values are affine in
+// the site, v(y) = v_c + b . (y - c) (first-order leaves; zeroth-order:
+// b = 0), a_k = A + p . delta_k with A = v_c - lambda . c and p the body-axis
+// slope of v - lambda . y times s/2, delta_k in {+-1, +-1/3, 0}^2. The best
+// site of each cap then lies in the quadrant of sign(p), with a = A + t,
+// A + t/3 and A, t = |p_1| + |p_2|, and the envelope of (0, 0), (Q/4,
+// Q/4 (A + t)), (3Q/4, 3Q/4 (A + t/3)), (Q, Q A) is three pieces of slopes
+// A + t, A, A - t and lengths Q/4, Q/2, Q/4 (one piece of slope A over Q
+// when t = 0): no hull to build. v_c, p's value part (half the difference of
+// two corners' values) and the positions' part (half the difference of two
+// corners' positions) are read off the columns, so the closed form prices
+// the columns it is given, up to rounding (~1e-16 of the values, inside the
+// certificate's allowance).
+//
 // set_columns() once per build of the columns, set_values() once per value
 // vector (capped), then price() per multiplier. Not thread-safe; owned by
 // one OuterSolver. Deterministic.
@@ -26,7 +42,11 @@ class KnapsackPricer {
  public:
   // Orders the columns (groups contiguous) for pricing: by increasing cap,
   // then index, within each group (capped: the envelope's order).
-  void set_columns(const std::vector<OuterColumn>& columns, bool capped);
+  // affine_pinned (capped; per group, may be empty): the group is a pinned
+  // square whose values are affine in the site (OuterRelaxation::affine_pinned),
+  // priced in closed form (below).
+  void set_columns(const std::vector<OuterColumn>& columns, bool capped,
+                   const std::vector<char>& affine_pinned = {});
   // The values v (one per column) in pricing order; capped classes, before price().
   void set_values(const std::vector<double>& v);
   // lambda . c + K(lambda) plus its round-off allowance (scaled units), for
@@ -51,6 +71,18 @@ class KnapsackPricer {
   double fill_pieces(const std::vector<OuterColumn>& columns, const std::vector<double>& v);
 
   bool capped_ = false;
+  // Per group: its index in pinned_ (-1: priced as a hull). Per pinned
+  // square: its centre c, half the corner differences e1 = (y_1 - y_0) / 2,
+  // e2 = (y_2 - y_0) / 2 (frame a), and from set_values() v_c, d1 = (v_1 -
+  // v_0) / 2, d2 = (v_2 - v_0) / 2 (sites in make_sites' order: corners 0-3
+  // with bit 0 the sign of the first body offset, bit 1 of the second), its
+  // cap Q, group and first column (price() reads only these).
+  std::vector<int> pinned_of_group_;
+  struct PinnedSquare {
+    double cx, cy, e1x, e1y, e2x, e2y, vc, d1, d2, cap;
+    int group, first;  // its group and first column
+  };
+  std::vector<PinnedSquare> pinned_;
   // Each group's end in mass_order_, and the columns' x, y, cap and value in
   // that order (price() reads them contiguously).
   std::vector<int> mass_order_, group_end_;

@@ -57,6 +57,45 @@ struct OuterCellBuilder {
   OuterSolver solver;
   OuterCells& out;
   double lo_offset = 0.0, hi_offset = 0.0;  // last constant cell: outer bound beyond its start (signed), rad/m
+  // The last constant cells' ends and bounds (rad, rad/m), oldest first: where
+  // three of the current cell's width precede it without a gap, the
+  // quadratic through their bounds (at the cells' midpoints) predicts its
+  // own. Each side starts from whichever of the two predictions (this one,
+  // or the inner value plus the last offset) missed by less lately (a
+  // running mean of the misses): on the acrylic bench contact the quadratic
+  // is the better one for fraction 0.25 (median miss 3.7 tolerances against
+  // 24), the offset for the exact class (7.6 against 17).
+  double miss_offset[2] = {0.0, 0.0}, miss_quadratic[2] = {0.0, 0.0};  // lower, upper
+  struct Done {
+    double a, b, lo, hi;
+  };
+  Done history[3] = {};
+  int history_size = 0;
+
+  // The quadratic prediction of the cell [a, b]'s bounds; false when the
+  // three cells before it are not of its width or not contiguous with it.
+  bool predict(double a, double b, double& lo, double& hi) const {
+    if (history_size < 3) return false;
+    const double w = b - a;
+    double next = a;
+    for (int k = 2; k >= 0; --k) {
+      const Done& d = history[k];
+      if (d.b != next || std::abs((d.b - d.a) - w) > 1e-9 * w) return false;
+      next = d.a;
+    }
+    // Equal steps: the quadratic through three values extrapolates to 3 y2 - 3 y1 + y0.
+    lo = 3.0 * history[2].lo - 3.0 * history[1].lo + history[0].lo;
+    hi = 3.0 * history[2].hi - 3.0 * history[1].hi + history[0].hi;
+    return std::isfinite(lo) && std::isfinite(hi);
+  }
+  void remember(double a, double b, double lo, double hi) {
+    if (history_size == 3) {
+      history[0] = history[1];
+      history[1] = history[2];
+      history_size = 2;
+    }
+    history[history_size++] = Done{a, b, lo, hi};
+  }
 
   void emit(double b, const double up[2], const double lo[2], CellKind kind, BoundStatus st) {
     out.cells.rho.push_back(b);
@@ -99,15 +138,28 @@ struct OuterCellBuilder {
     // Start where the neighbouring cell put the outer bound relative to its
     // start (the discretisation offset varies slowly with rho): fewer
     // expansions. Any start is valid; this only changes the work.
-    const double lo_guess = lo_start - lo_offset, hi_guess = hi_start + hi_offset;
+    const double lo_by_offset = lo_start - lo_offset, hi_by_offset = hi_start + hi_offset;
+    double lo_by_quadratic = lo_by_offset, hi_by_quadratic = hi_by_offset;
+    const bool quadratic = predict(a, b, lo_by_quadratic, hi_by_quadratic);
+    const double lo_guess = quadratic && miss_quadratic[0] < miss_offset[0] ? lo_by_quadratic : lo_by_offset;
+    const double hi_guess = quadratic && miss_quadratic[1] < miss_offset[1] ? hi_by_quadratic : hi_by_offset;
     const OuterResult r = solver.solve(set, a, b, std::min(lo_guess, hi_guess), std::max(lo_guess, hi_guess));
     out.evaluations += r.evaluations;
+    if (r.status == BoundStatus::Ok && quadratic) {
+      miss_offset[0] = 0.5 * (miss_offset[0] + std::abs(r.outer_lo - lo_by_offset));
+      miss_offset[1] = 0.5 * (miss_offset[1] + std::abs(r.outer_hi - hi_by_offset));
+      miss_quadratic[0] = 0.5 * (miss_quadratic[0] + std::abs(r.outer_lo - lo_by_quadratic));
+      miss_quadratic[1] = 0.5 * (miss_quadratic[1] + std::abs(r.outer_hi - hi_by_quadratic));
+    }
     if (r.status == BoundStatus::Ok) {
       // Signed: in the fraction class the continuum's bound can lie inside
       // the discrete one (outer_solver.h), and a start clamped to the inner
       // value then missed by the whole difference.
       hi_offset = r.outer_hi - hi_start;
       lo_offset = lo_start - r.outer_lo;
+      remember(a, b, r.outer_lo, r.outer_hi);
+    } else {
+      history_size = 0;
     }
     if (r.status != BoundStatus::Ok) {
       if (r.status == BoundStatus::Failed && out.message.empty()) out.message = r.message;

@@ -43,7 +43,11 @@ OuterEnvelope outer_envelope(const mechanics::OuterSet& set, const std::vector<d
 //   The sine searches target the constant form's break-even nu
 //   (OuterSineTargets): a side that cannot beat it costs one certificate.
 // Searches start from `start_lo` / `start_hi` (rad/m, one per cell of `rho`,
-// e.g. the inner cells' extremes; any finite values are valid).
+// e.g. the inner cells' extremes; any finite values are valid), moved by the
+// last constant cell's outer-minus-start offset, or, where three constant
+// cells of the same width precede a cell without a gap and that predicted
+// better lately, at the quadratic extrapolation of their bounds. Starts
+// change only the work.
 inline constexpr int kMaxOuterSineSplits = 30;
 
 struct OuterCells {

@@ -234,6 +234,7 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     group = static_cast<int>(group_caps_.size());
     cap = g.area * leaf_cap_per_area_;
     group_caps_.push_back(cap);
+    affine_pinned_.push_back(full ? 1 : 0);  // both forms below are affine in the site
   }
   // Sites (body offsets from the linearisation point) and their mass caps.
   // Capped class, whole square (side s, so density <= Q / s^2 on it): a mass
@@ -307,6 +308,7 @@ void OuterRelaxation::make_sites(const std::vector<mechanics::Vec2>& poly, doubl
 void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   columns_.clear();
   group_caps_.clear();
+  affine_pinned_.clear();
   leaves_ = 0;
   leaf_node_.clear();
   leaf_splits_.clear();
@@ -323,6 +325,7 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
   // is beyond the region on the whole cell).
   columns_.clear();
   group_caps_.clear();
+  affine_pinned_.clear();  // x2^2 is not affine in the site: every group is priced as a hull
   leaves_ = 0;
   sine_valid_ = true;
   const double u = std::max(0.0, -nu);

@@ -57,6 +57,11 @@ class OuterRelaxation {
   const mechanics::OuterSet& set() const { return *set_; }
   const std::vector<OuterColumn>& columns() const { return columns_; }
   const std::vector<double>& group_caps() const { return group_caps_; }  // per column group
+  // Capped classes, per column group: 1 when the group is a pinned square
+  // (its 9 sites in make_sites' order) whose values are affine in the site
+  // (first- and zeroth-order leaves; not the sine columns, quadratic in x2),
+  // which the pricer takes in closed form (knapsack_pricer.h).
+  const std::vector<char>& affine_pinned() const { return affine_pinned_; }
   int leaves() const { return leaves_; }
   double scale() const { return scale_; }  // L, metres
   double width() const { return width_; }  // rho_b - rho_a
@@ -126,6 +131,7 @@ class OuterRelaxation {
   // The last build.
   std::vector<OuterColumn> columns_;
   std::vector<double> group_caps_;
+  std::vector<char> affine_pinned_;
   struct Site {
     double dx, dy, cap;
   };

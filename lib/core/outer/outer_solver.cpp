@@ -94,7 +94,7 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
 OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) {
   if (!guided_) {  // every leaf the rule allows
     rel_.build_columns(w, side);
-    pricer_.set_columns(rel_.columns(), rel_.set().capped());
+    pricer_.set_columns(rel_.columns(), rel_.set().capped(), rel_.affine_pinned());
     return certify_columns(side);
   }
   // Guided (4 in the header): split the leaves that decide the certificate,
@@ -104,7 +104,7 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) 
   for (int round = 0;; ++round) {
     ends[0].priced = ends[1].priced = false;
     rel_.build_columns(w, side, true);
-    pricer_.set_columns(rel_.columns(), rel_.set().capped());
+    pricer_.set_columns(rel_.columns(), rel_.set().capped(), rel_.affine_pinned());
     c = certify_columns(side);
     hot_.clear();
     if (!c.ok) break;
@@ -119,7 +119,7 @@ OuterSolver::Certificate OuterSolver::evaluate_scaled(double w, BoundSide side) 
 
 OuterSolver::Certificate OuterSolver::evaluate_sine(double nu, BoundSide side) {
   rel_.build_sine_columns(nu, side);
-  pricer_.set_columns(rel_.columns(), rel_.set().capped());
+  pricer_.set_columns(rel_.columns(), rel_.set().capped(), rel_.affine_pinned());
   if (!rel_.sine_valid()) return Certificate{};  // ok = false: the search treats nu as unproven
   return certify_columns(side);
 }

@@ -60,9 +60,11 @@
 //      a_k(lambda) = V_ek - lambda . y_k,
 //    a fractional knapsack (uncapped: K = max_k a_k; capped: per group the
 //    upper concave envelope of (0, 0) and (u_k, u_k a_k), whose pieces are
-//    taken by decreasing slope until the mass is 1), evaluated by a weighted
-//    selection (expected O(n): a band of slopes estimated from a sample, see
-//    price() in the .cpp) with a round-off allowance. lambda comes from ThreeRowSimplex solves of
+//    taken by decreasing slope until the mass is 1; a pinned square whose
+//    values are affine in the site has three pieces in closed form, slopes
+//    A + t, A, A - t over masses Q/4, Q/2, Q/4, knapsack_pricer.h), evaluated
+//    by a weighted selection (expected O(n): a band of slopes estimated from
+//    a sample, see price() in the .cpp) with a round-off allowance. lambda comes from ThreeRowSimplex solves of
 //    restricted LPs (their values are attained, i.e. lower bounds; the rounds
 //    stop when the two bounds meet):
 //    - uncapped classes: column generation, per group the best column under
