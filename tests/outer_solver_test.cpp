@@ -206,7 +206,8 @@ TEST(OuterSolver, CertificateBoundsAndMeetsTheExactLpOptimum) {
 // Pinned squares with values affine in the site take the pricer's closed
 // form (knapsack_pricer.h), the others its hull; both must give K, with
 // polygons, constant (zeroth-order) squares, flat ones (t = 0) and
-// squares whose two ends' frames differ mixed in.
+// squares whose two ends' frames differ mixed in, from scratch and from
+// the threshold memory of an earlier price (near it and far from it).
 TEST(KnapsackPricer, ClosedFormAndHullPricesMeetTheKnapsackDual) {
   namespace ps = pullbounds::solve;
   std::mt19937_64 rng(41);
@@ -248,48 +249,63 @@ TEST(KnapsackPricer, ClosedFormAndHullPricesMeetTheKnapsackDual) {
     }
     std::vector<double> v;
     for (const auto& c : columns) v.push_back(c.va);
-    const double lx = trial % 5 == 0 ? 0.0 : 2.0 * u(rng), ly = trial % 5 == 0 ? 0.0 : 2.0 * u(rng);
-    // The dual, by brute force over the breakpoints.
-    std::vector<double> a(columns.size());
-    for (size_t k = 0; k < columns.size(); ++k) a[k] = v[k] - lx * columns[k].x - ly * columns[k].y;
-    double dual = INFINITY;
-    for (const double sigma : a) {
-      std::vector<double> pi(static_cast<size_t>(groups), 0.0);
-      for (size_t k = 0; k < columns.size(); ++k)
-        pi[static_cast<size_t>(columns[k].cell)] =
-            std::max(pi[static_cast<size_t>(columns[k].cell)], columns[k].cap * (a[k] - sigma));
-      double value = sigma;
-      for (double x : pi) value += x;
-      dual = std::min(dual, value);
-    }
+    // The dual at lambda, by brute force over the breakpoints.
+    auto dual_at = [&](double lx, double ly, std::vector<double>& a) {
+      a.resize(columns.size());
+      for (size_t k = 0; k < columns.size(); ++k) a[k] = v[k] - lx * columns[k].x - ly * columns[k].y;
+      double dual = INFINITY;
+      for (const double sigma : a) {
+        std::vector<double> pi(static_cast<size_t>(groups), 0.0);
+        for (size_t k = 0; k < columns.size(); ++k)
+          pi[static_cast<size_t>(columns[k].cell)] =
+              std::max(pi[static_cast<size_t>(columns[k].cell)], columns[k].cap * (a[k] - sigma));
+        double value = sigma;
+        for (double x : pi) value += x;
+        dual = std::min(dual, value);
+      }
+      return dual;
+    };
+    // A walk of multipliers: the first price starts from scratch, the next
+    // ones from the threshold memory (a small step: the band holds the
+    // split; a large one: it misses and the fill starts again).
+    const double lx0 = trial % 5 == 0 ? 0.0 : 2.0 * u(rng), ly0 = trial % 5 == 0 ? 0.0 : 2.0 * u(rng);
+    const double walk[4][2] = {{0, 0}, {1e-6, -1e-6}, {1e-3, 2e-3}, {1.5, -0.7}};
     for (const bool closed_form : {true, false}) {
       ps::KnapsackPricer pricer;
       pricer.set_columns(columns, true, closed_form ? affine : std::vector<char>{});
       pricer.set_values(v);
-      std::vector<std::pair<int, double>> fill;
-      pricer.record_into(&fill);
-      // With the CoP at the origin the price is K plus its allowance.
-      const double price = pricer.price(columns, v, lx, ly, 0.0, 0.0);
-      const double allowance = 4e-12 * (1.0 + std::abs(lx) + std::abs(ly));
-      EXPECT_NEAR(price - allowance, dual, 1e-12) << "trial " << trial << (closed_form ? " closed form" : " hull");
-      worst = std::max(worst, std::abs(price - allowance - dual));
-      // The fill is a point of the knapsack's set that attains K.
-      std::vector<double> w(columns.size(), 0.0);
-      for (const auto& [k, x] : fill) w[static_cast<size_t>(k)] += x;
-      double mass = 0.0, value = 0.0, cop_x = 0.0;
-      std::vector<double> use(static_cast<size_t>(groups), 0.0);
-      for (size_t k = 0; k < columns.size(); ++k) {
-        EXPECT_GE(w[k], -1e-12);
-        mass += w[k];
-        value += w[k] * a[k];
-        cop_x += w[k] * columns[k].x;
-        use[static_cast<size_t>(columns[k].cell)] += w[k] / columns[k].cap;
+      ps::KnapsackPricer::Threshold memory;
+      pricer.remember_threshold_in(&memory);
+      for (const auto& step : walk) {
+        const double lx = lx0 + step[0], ly = ly0 + step[1];
+        std::vector<double> a;
+        const double dual = dual_at(lx, ly, a);
+        std::vector<std::pair<int, double>> fill;
+        pricer.record_into(&fill);
+        // With the CoP at the origin the price is K plus its allowance.
+        const double price = pricer.price(columns, v, lx, ly, 0.0, 0.0);
+        const double allowance = 4e-12 * (1.0 + std::abs(lx) + std::abs(ly));
+        EXPECT_NEAR(price - allowance, dual, 1e-12) << "trial " << trial << (closed_form ? " closed form" : " hull");
+        worst = std::max(worst, std::abs(price - allowance - dual));
+        // The fill is a point of the knapsack's set that attains K.
+        std::vector<double> w(columns.size(), 0.0);
+        for (const auto& [k, x] : fill) w[static_cast<size_t>(k)] += x;
+        double mass = 0.0, value = 0.0, cop_x = 0.0;
+        std::vector<double> use(static_cast<size_t>(groups), 0.0);
+        for (size_t k = 0; k < columns.size(); ++k) {
+          EXPECT_GE(w[k], -1e-12);
+          mass += w[k];
+          value += w[k] * a[k];
+          cop_x += w[k] * columns[k].x;
+          use[static_cast<size_t>(columns[k].cell)] += w[k] / columns[k].cap;
+        }
+        for (double x : use) EXPECT_LE(x, 1.0 + 1e-12);
+        EXPECT_NEAR(mass, 1.0, 1e-12);
+        EXPECT_NEAR(value, dual, 1e-12);
+        EXPECT_NEAR(pricer.solution_x(), cop_x, 1e-12);
+        EXPECT_TRUE(std::isfinite(memory.sigma));
+        ++cases;
       }
-      for (double x : use) EXPECT_LE(x, 1.0 + 1e-12);
-      EXPECT_NEAR(mass, 1.0, 1e-12);
-      EXPECT_NEAR(value, dual, 1e-12);
-      EXPECT_NEAR(pricer.solution_x(), cop_x, 1e-12);
-      ++cases;
     }
   }
   std::printf("knapsack pricer against its dual: %d cases, worst |K - dual| %.2e\n", cases, worst);

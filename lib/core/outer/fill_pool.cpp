@@ -88,6 +88,7 @@ void FillPool::carry(const std::vector<OuterColumn>& columns, const std::vector<
       std::vector<Fill> carried;
       for (Fill& f : pool) {
         Fill g;
+        g.weights.reserve(f.weights.size() + 16);
         touched.clear();
         for (const auto& [k, w] : f.weights) {
           const int to = carry_map_[static_cast<size_t>(k)];

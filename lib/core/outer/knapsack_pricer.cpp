@@ -17,8 +17,7 @@ void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool c
   // (uncapped classes: every cap is +inf, the order is the columns' own).
   capped_ = capped;
   const size_t m = columns.size();
-  mass_order_.resize(m);
-  for (size_t k = 0; k < m; ++k) mass_order_[k] = static_cast<int>(k);
+  mass_order_.resize(m);  // filled per group below (pinned squares do not use it)
   group_end_.clear();
   pinned_of_group_.clear();
   pinned_.clear();
@@ -28,12 +27,14 @@ void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool c
   mo_y_.resize(m);
   mo_cap_.resize(m);
   for (size_t k0 = 0; k0 < m;) {
-    size_t k1 = k0;
     const int group = columns[k0].cell;
+    // A pinned square is exactly nine columns of its group.
+    const bool pinned = capped && group >= 0 && static_cast<size_t>(group) < affine_pinned.size() &&
+                        affine_pinned[static_cast<size_t>(group)] != 0 && k0 + 9 <= m &&
+                        columns[k0 + 8].cell == group && (k0 + 9 == m || columns[k0 + 9].cell != group);
+    size_t k1 = pinned ? k0 + 9 : k0;
     while (k1 < m && columns[k1].cell == group) ++k1;
     group_end_.push_back(static_cast<int>(k1));
-    const bool pinned = capped && k1 - k0 == 9 && group >= 0 && static_cast<size_t>(group) < affine_pinned.size() &&
-                        affine_pinned[static_cast<size_t>(group)] != 0;
     if (pinned) {  // the sites in make_sites' order (by increasing cap already)
       const OuterColumn* c = columns.data() + k0;
       pinned_of_group_.push_back(static_cast<int>(pinned_.size()));
@@ -43,6 +44,7 @@ void KnapsackPricer::set_columns(const std::vector<OuterColumn>& columns, bool c
       continue;
     }
     pinned_of_group_.push_back(-1);
+    for (size_t k = k0; k < k1; ++k) mass_order_[k] = static_cast<int>(k);
     // make_sites() emits the sites by increasing cap already (polygons: one
     // cap), so the sort is normally skipped.
     auto by_mass = [&columns](int a, int b) {
@@ -109,7 +111,20 @@ double KnapsackPricer::price_uncapped(const std::vector<double>& v, double lx, d
 // points (cap_k, cap_k a_k) (the best value of a group mass m: sum_k
 // u_k/cap_k <= 1 mixes its sites with the origin), as pieces_ of decreasing
 // slope within each group.
-void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, double lx, double ly) {
+int KnapsackPricer::square_pieces(const PinnedSquare& sq, double a, double p1, double p2, double t, Piece* out) {
+  const int corner = sq.first + (p1 >= 0.0 ? 1 : 0) + (p2 >= 0.0 ? 2 : 0);
+  const double q = sq.cap;
+  if (!(t > 0.0)) {
+    out[0] = {a, q, sq.group, 1, -1, sq.first + 8};
+    return 1;
+  }
+  out[0] = {a + t, 0.25 * q, sq.group, 1, -1, corner};
+  out[1] = {a, 0.5 * q, sq.group, 2, corner, corner + 4};
+  out[2] = {a - t, 0.25 * q, sq.group, 3, corner + 4, sq.first + 8};
+  return 3;
+}
+
+void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, double lx, double ly, bool pinned_too) {
   pieces_.clear();
   const double* mv = mo_v_.data();
   const double* mx = mo_x_.data();
@@ -119,18 +134,13 @@ void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, doubl
   for (size_t gi = 0; gi < group_end_.size(); ++gi) {
     const size_t k1 = static_cast<size_t>(group_end_[gi]);
     if (const int pi = pinned_of_group_[gi]; pi >= 0) {  // closed form (knapsack_pricer.h)
-      const PinnedSquare& sq = pinned_[static_cast<size_t>(pi)];
-      const double q = sq.cap;
-      const double a = sq.vc - lx * sq.cx - ly * sq.cy;
-      const double p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y), p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
-      const double t = std::abs(p1) + std::abs(p2);
-      const int corner = sq.first + (p1 >= 0.0 ? 1 : 0) + (p2 >= 0.0 ? 2 : 0);
-      if (t > 0.0) {
-        pieces_.push_back({a + t, 0.25 * q, sq.group, 1, -1, corner});
-        pieces_.push_back({a, 0.5 * q, sq.group, 2, corner, corner + 4});
-        pieces_.push_back({a - t, 0.25 * q, sq.group, 3, corner + 4, sq.first + 8});
-      } else {
-        pieces_.push_back({a, q, sq.group, 1, -1, sq.first + 8});
+      if (pinned_too) {
+        const PinnedSquare& sq = pinned_[static_cast<size_t>(pi)];
+        const double a = sq.vc - lx * sq.cx - ly * sq.cy;
+        const double p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y), p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
+        Piece pieces[3];
+        const int n = square_pieces(sq, a, p1, p2, std::abs(p1) + std::abs(p2), pieces);
+        pieces_.insert(pieces_.end(), pieces, pieces + n);
       }
       k0 = k1;
       continue;
@@ -180,78 +190,131 @@ void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, doubl
 }
 
 // Capped, the fill: the knapsack takes the envelopes' pieces by decreasing
-// slope until the mass is 1; their sum K is returned (inf if the caps cannot
-// reach mass 1, which they always can: they sum to 1 / f >= 1), the
-// solution's moments in solution_x_, solution_y_, solution_value_.
-double KnapsackPricer::fill_pieces(const std::vector<OuterColumn>& columns, const std::vector<double>& v) {
-  auto by_slope = [](const Piece& p, const Piece& q) {
-    if (p.slope != q.slope) return p.slope > q.slope;
-    return p.group != q.group ? p.group < q.group : p.order < q.order;
-  };
-  double mass = 0.0, sum = 0.0;
+// slope until the mass is 1; their sum K is kept in fill_sum_ (the mass in
+// fill_mass_, short of 1 only if the caps cannot reach it, which they always
+// can: they sum to 1 / f >= 1), the solution's moments in solution_x_,
+// solution_y_, solution_value_.
+bool KnapsackPricer::by_slope(const Piece& p, const Piece& q) {
+  if (p.slope != q.slope) return p.slope > q.slope;
+  return p.group != q.group ? p.group < q.group : p.order < q.order;
+}
+
+void KnapsackPricer::reset_fill() {
+  fill_mass_ = fill_sum_ = 0.0;
   solution_x_ = solution_y_ = solution_value_ = 0.0;
-  // A point of a piece: (cap, cap * y, cap * v) of its column (origin: 0).
-  auto moment_of = [&](int k, double& mx, double& my, double& mv) {
-    if (k < 0) {
-      mx = my = mv = 0.0;
-      return;
+  if (record_) record_->clear();
+}
+
+// Takes `take` of piece p: it moves weight t cap from its `from` column to
+// its `to` column (t = take / length; `from` -1: the origin).
+void KnapsackPricer::take_piece(const Piece& p, double take) {
+  const std::vector<OuterColumn>& columns = *fill_columns_;
+  const std::vector<double>& v = *fill_values_;
+  const double t = take / p.length;
+  double ax = 0.0, ay = 0.0, av = 0.0;
+  if (p.from >= 0) {
+    const OuterColumn& c = columns[static_cast<size_t>(p.from)];
+    ax = c.cap * c.x;
+    ay = c.cap * c.y;
+    av = c.cap * v[static_cast<size_t>(p.from)];
+  }
+  const OuterColumn& c = columns[static_cast<size_t>(p.to)];
+  if (record_) {
+    if (p.from >= 0) record_->emplace_back(p.from, -t * columns[static_cast<size_t>(p.from)].cap);
+    record_->emplace_back(p.to, t * c.cap);
+  }
+  fill_sum_ += take * p.slope;
+  fill_mass_ += take;
+  solution_x_ += t * (c.cap * c.x - ax);
+  solution_y_ += t * (c.cap * c.y - ay);
+  solution_value_ += t * (c.cap * v[static_cast<size_t>(p.to)] - av);
+  last_slope_ = p.slope;
+}
+
+// Takes a pinned square whole: its three pieces sum to the centre at its cap.
+void KnapsackPricer::take_square(const PinnedSquare& sq, double a) {
+  if (record_) record_->emplace_back(sq.first + 8, sq.cap);
+  fill_sum_ += sq.cap * a;
+  fill_mass_ += sq.cap;
+  solution_x_ += sq.cap * sq.cx;
+  solution_y_ += sq.cap * sq.cy;
+  solution_value_ += sq.cap * sq.vc;
+}
+
+// Weighted quickselect over list[lo, hi) instead of a full sort (the sort
+// was most of the time): a range is split at its median; the steeper half
+// is taken whole if the mass stays below 1, else the search goes into it,
+// until the piece where the mass reaches 1 is in a short range. Within a
+// group slopes strictly decrease, so its pieces are taken in order.
+void KnapsackPricer::select_and_take(std::vector<Piece>& list, size_t lo, size_t hi) {
+  const size_t end = hi;
+  while (hi - lo > 32) {
+    const size_t mid = lo + (hi - lo) / 2;
+    std::nth_element(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(mid),
+                     list.begin() + static_cast<long>(hi), by_slope);
+    double m_top = 0.0;
+    for (size_t i = lo; i < mid; ++i) m_top += list[i].length;
+    if (fill_mass_ + m_top >= 1.0) {
+      hi = mid;
+    } else {
+      for (size_t i = lo; i < mid; ++i) take_piece(list[i], list[i].length);
+      lo = mid;
     }
-    const OuterColumn& c = columns[static_cast<size_t>(k)];
-    mx = c.cap * c.x;
-    my = c.cap * c.y;
-    mv = c.cap * v[static_cast<size_t>(k)];
-  };
-  auto take_piece = [&](const Piece& p, double take) {
-    const double t = take / p.length;
-    double ax, ay, av, bx, by, bv;
-    moment_of(p.from, ax, ay, av);
-    moment_of(p.to, bx, by, bv);
-    if (record_) {  // the piece moves weight t cap from its `from` column to its `to` column
-      if (p.from >= 0) record_->emplace_back(p.from, -t * columns[static_cast<size_t>(p.from)].cap);
-      record_->emplace_back(p.to, t * columns[static_cast<size_t>(p.to)].cap);
+  }
+  std::sort(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(hi), by_slope);
+  for (size_t i = lo; i < hi && fill_mass_ < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - fill_mass_));
+  if (fill_mass_ < 1.0 && hi < end) {
+    // Round-off at the split: continue into the rest in order.
+    std::sort(list.begin() + static_cast<long>(hi), list.begin() + static_cast<long>(end), by_slope);
+    for (size_t i = hi; i < end && fill_mass_ < 1.0; ++i)
+      take_piece(list[i], std::min(list[i].length, 1.0 - fill_mass_));
+  }
+}
+
+// Takes every piece steeper than `top` whole, in any order, and selects the
+// band [bottom, top] as above. The fill is the knapsack's (up to summation
+// order) when the steeper pieces' mass stays below 1 and the band's brings
+// it to 1 (then the band holds the split, and every tie with it); false
+// otherwise (the accumulators then hold nothing of use).
+bool KnapsackPricer::fill_band(double lx, double ly, double top, double bottom, bool pinned_implicit) {
+  reset_fill();
+  band_.clear();
+  double band_mass = 0.0;
+  auto classify = [&](const Piece& p) {
+    if (p.slope > top) {
+      take_piece(p, p.length);
+    } else if (p.slope >= bottom) {
+      band_.push_back(p);
+      band_mass += p.length;
     }
-    sum += take * p.slope;
-    mass += take;
-    solution_x_ += t * (bx - ax);
-    solution_y_ += t * (by - ay);
-    solution_value_ += t * (bv - av);
   };
-  // Weighted quickselect over list[lo, hi) instead of a full sort (the sort
-  // was most of the time): a range is split at its median; the steeper half
-  // is taken whole if the mass stays below 1, else the search goes into it,
-  // until the piece where the mass reaches 1 is in a short range. Within a
-  // group slopes strictly decrease, so its pieces are taken in order.
-  auto select_and_take = [&](std::vector<Piece>& list, size_t lo, size_t hi) {
-    const size_t end = hi;
-    while (hi - lo > 32) {
-      const size_t mid = lo + (hi - lo) / 2;
-      std::nth_element(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(mid),
-                       list.begin() + static_cast<long>(hi), by_slope);
-      double m_top = 0.0;
-      for (size_t i = lo; i < mid; ++i) m_top += list[i].length;
-      if (mass + m_top >= 1.0) {
-        hi = mid;
-      } else {
-        for (size_t i = lo; i < mid; ++i) take_piece(list[i], list[i].length);
-        lo = mid;
+  if (pinned_implicit) {  // the pinned squares' pieces, from their closed form (not in pieces_)
+    for (const PinnedSquare& sq : pinned_) {
+      const double a = sq.vc - lx * sq.cx - ly * sq.cy;
+      const double p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y), p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
+      const double t = std::abs(p1) + std::abs(p2);
+      if (a - t > top) {
+        take_square(sq, a);
+        continue;
       }
+      if (a + t < bottom) continue;
+      Piece pieces[3];
+      const int n = square_pieces(sq, a, p1, p2, t, pieces);
+      for (int i = 0; i < n; ++i) classify(pieces[i]);
     }
-    std::sort(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(hi), by_slope);
-    for (size_t i = lo; i < hi && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
-    if (mass < 1.0 && hi < end) {
-      // Round-off at the split: continue into the rest in order.
-      std::sort(list.begin() + static_cast<long>(hi), list.begin() + static_cast<long>(end), by_slope);
-      for (size_t i = hi; i < end && mass < 1.0; ++i) take_piece(list[i], std::min(list[i].length, 1.0 - mass));
-    }
-  };
-  // Many pieces: first a band of slopes around the one where the mass
-  // reaches 1, estimated from every kPieceSample-th piece. Every piece
-  // steeper than the band is taken whole, in any order; the band is
-  // selected as above. Valid when the steeper pieces' mass stays below 1
-  // and the band's brings it to 1 (then the band holds the split, and every
-  // tie with it); otherwise the accumulators are reset and the whole list
-  // is selected. Either way the fill is the same up to summation order.
-  bool done = false;
+  }
+  for (const Piece& p : pieces_) classify(p);
+  if (!(fill_mass_ < 1.0 && fill_mass_ + band_mass >= 1.0)) return false;
+  select_and_take(band_, 0, band_.size());
+  return fill_mass_ >= 1.0;
+}
+
+// The fill from scratch: every piece in pieces_ (pinned squares included).
+// Many pieces: first a band of slopes around the one where the mass reaches
+// 1, estimated from every kPieceSample-th piece; where the estimate misses,
+// the whole list is selected. Either way the fill is the same up to
+// summation order.
+void KnapsackPricer::fill_pieces() {
   if (pieces_.size() >= 8 * kPieceSample) {
     sample_.clear();
     for (size_t i = 0; i < pieces_.size(); i += kPieceSample) sample_.push_back({pieces_[i].slope, pieces_[i].length});
@@ -265,29 +328,10 @@ double KnapsackPricer::fill_pieces(const std::vector<OuterColumn>& columns, cons
         break;
       }
     }
-    band_.clear();
-    double band_mass = 0.0;
-    for (const Piece& p : pieces_) {
-      if (p.slope > top) {
-        take_piece(p, p.length);
-      } else if (p.slope >= bottom) {
-        band_.push_back(p);
-        band_mass += p.length;
-      }
-    }
-    if (mass < 1.0 && mass + band_mass >= 1.0) {
-      select_and_take(band_, 0, band_.size());
-      done = mass >= 1.0;
-    }
-    if (!done) {  // the estimate missed: start again over the whole list
-      mass = sum = 0.0;
-      solution_x_ = solution_y_ = solution_value_ = 0.0;
-      if (record_) record_->clear();
-    }
+    if (fill_band(0.0, 0.0, top, bottom, false)) return;
   }
-  if (!done) select_and_take(pieces_, 0, pieces_.size());
-  if (mass < 1.0) return kInf;  // caps sum to 1 / f >= 1: unreachable
-  return sum;
+  reset_fill();
+  select_and_take(pieces_, 0, pieces_.size());
 }
 
 double KnapsackPricer::price(const std::vector<OuterColumn>& columns, const std::vector<double>& v, double lx, double ly,
@@ -296,9 +340,34 @@ double KnapsackPricer::price(const std::vector<OuterColumn>& columns, const std:
   chosen_.clear();
   double k_value;
   if (capped_) {
-    build_pieces(columns, lx, ly);
-    k_value = fill_pieces(columns, v);
-    if (k_value == kInf) return kInf;
+    fill_columns_ = &columns;
+    fill_values_ = &v;
+    // Near the last split of the same problem first (threshold memory):
+    // the pinned squares' pieces are then never stored, and most squares
+    // are taken or dropped whole. The band widens 8x where it missed, then
+    // the fill starts from scratch.
+    bool done = false;
+    Threshold* memory = threshold_;
+    if (memory && std::isfinite(memory->sigma) && memory->band > 0.0) {
+      build_pieces(columns, lx, ly, false);
+      for (int attempt = 0; attempt < 2 && !done; ++attempt) {
+        const double band = memory->band * (attempt ? 8.0 : 1.0);
+        done = fill_band(lx, ly, memory->sigma + band, memory->sigma - band, true);
+      }
+    }
+    if (!done) {
+      build_pieces(columns, lx, ly, true);
+      fill_pieces();
+    }
+    if (!(fill_mass_ >= 1.0)) return kInf;  // caps sum to 1 / f >= 1: unreachable
+    if (memory) {
+      // The next band: four times the split's last move, at least
+      // kBandFloor (1 + |sigma|).
+      const double floor = kBandFloor * (1.0 + std::abs(last_slope_));
+      memory->band = std::isfinite(memory->sigma) ? std::max(4.0 * std::abs(last_slope_ - memory->sigma), floor) : floor;
+      memory->sigma = last_slope_;
+    }
+    k_value = fill_sum_;
   } else {
     k_value = price_uncapped(v, lx, ly);
   }

@@ -26,6 +26,18 @@
 // the columns it is given, up to rounding (~1e-16 of the values, inside the
 // certificate's allowance).
 //
+// Threshold memory (capped). The fill splits at the slope sigma* where the
+// taken mass reaches 1; successive prices of one end problem (new
+// multipliers, a nearby omega) split close to each other. With a memory,
+// price() first takes every piece steeper than sigma + band whole and
+// selects only the pieces within [sigma - band, sigma + band]; the pinned
+// squares' pieces are then never stored, and a square wholly above the band
+// is taken as its centre at its cap (its three pieces' sum). Where the band
+// does not hold the split (the steeper mass reaches 1, or the band's does
+// not), it is widened 8x once, then the fill starts from scratch: the fill
+// is the knapsack's either way, up to summation order. The next band is four
+// times the split's last move, at least kBandFloor (1 + |sigma|).
+//
 // set_columns() once per build of the columns, set_values() once per value
 // vector (capped), then price() per multiplier. Not thread-safe; owned by
 // one OuterSolver. Deterministic.
@@ -33,6 +45,7 @@
 #include "outer/outer_column.h"
 
 #include <cstddef>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -64,11 +77,37 @@ class KnapsackPricer {
   // may repeat: readers sum) to *out.
   void record_into(std::vector<std::pair<int, double>>* out) { record_ = out; }
   int prices() const { return prices_; }  // price() calls so far
+  // Capped: where one problem's last fill split (the slope sigma of its
+  // last piece taken) and the band around it that the next price of that
+  // problem tries first. The caller owns it, one per problem (e.g. end and
+  // form); NaN: none yet. It changes only the work, never the fill.
+  struct Threshold {
+    double sigma = std::numeric_limits<double>::quiet_NaN();
+    double band = 0.0;
+  };
+  // While set, price() starts from *memory and updates it.
+  void remember_threshold_in(Threshold* memory) { threshold_ = memory; }
 
  private:
+  struct Piece {
+    double slope, length;
+    int group, order, from, to;  // from/to: columns (-1: the origin)
+  };
+  struct PinnedSquare;
   double price_uncapped(const std::vector<double>& v, double lx, double ly);
-  void build_pieces(const std::vector<OuterColumn>& columns, double lx, double ly);
-  double fill_pieces(const std::vector<OuterColumn>& columns, const std::vector<double>& v);
+  // The hull pieces of every group that is not a pinned square, and with
+  // pinned_too those of the pinned squares too (closed form).
+  void build_pieces(const std::vector<OuterColumn>& columns, double lx, double ly, bool pinned_too);
+  // A pinned square's pieces (3, or 1 when t = 0) into out; their count.
+  static int square_pieces(const PinnedSquare& sq, double a, double p1, double p2, double t, Piece* out);
+  static bool by_slope(const Piece& p, const Piece& q);  // decreasing slope, then group, then order
+  // The fill (.cpp): from scratch over pieces_, or over a band of slopes.
+  void fill_pieces();
+  bool fill_band(double lx, double ly, double top, double bottom, bool pinned_implicit);
+  void select_and_take(std::vector<Piece>& list, size_t lo, size_t hi);
+  void take_piece(const Piece& p, double take);
+  void take_square(const PinnedSquare& sq, double a);
+  void reset_fill();
 
   bool capped_ = false;
   // Per group: its index in pinned_ (-1: priced as a hull). Per pinned
@@ -92,10 +131,6 @@ class KnapsackPricer {
     double mass, value;
     int column;  // -1: the origin
   };
-  struct Piece {
-    double slope, length;
-    int group, order, from, to;  // from/to: columns (-1: the origin)
-  };
   struct SlopeLength {
     double slope, length;
   };
@@ -103,7 +138,13 @@ class KnapsackPricer {
   std::vector<Piece> pieces_, band_;
   std::vector<SlopeLength> sample_;
   double solution_x_ = 0, solution_y_ = 0, solution_value_ = 0;
+  // The fill in progress: its mass, its sum K, the last piece's slope, and
+  // the columns and values it is taken over.
+  double fill_mass_ = 0, fill_sum_ = 0, last_slope_ = 0;
+  const std::vector<OuterColumn>* fill_columns_ = nullptr;
+  const std::vector<double>* fill_values_ = nullptr;
   std::vector<std::pair<int, double>>* record_ = nullptr;
+  Threshold* threshold_ = nullptr;
   int prices_ = 0;
 };
 

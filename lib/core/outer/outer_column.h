@@ -7,6 +7,13 @@
 namespace pullbounds::solve {
 
 struct OuterColumn {
+  // Default construction leaves the fields unset: the relaxation sizes its
+  // column array and then writes every entry, and std::vector::resize
+  // would otherwise zero tens of thousands of columns per evaluation first.
+  OuterColumn() {}  // NOLINT(modernize-use-equals-default): = default would zero them in resize()
+  OuterColumn(double x_, double y_, double va_, double vb_, double cap_, int leaf_, int cell_, int region_cell_)
+      : x(x_), y(y_), va(va_), vb(vb_), cap(cap_), leaf(leaf_), cell(cell_), region_cell(region_cell_) {}
+
   double x, y;    // scaled frame-a position of a site
   double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
   double cap;     // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1

@@ -35,6 +35,10 @@ inline constexpr double kFillGap = 1e-9;
 inline constexpr size_t kPieceSample = 16;
 inline constexpr double kBandLow = 0.8;
 inline constexpr double kBandHigh = 1.25;
+// The threshold memory's smallest band (KnapsackPricer::Threshold), relative
+// to 1 + |sigma| (scaled moments are O(1); acrylic bench contact, fraction
+// 0.25: 96% of the prices' splits fall inside it).
+inline constexpr double kBandFloor = 3e-3;
 // Guided refinement (outer_solver.h, 4): a leaf is hot when one of its
 // columns is within this (relative) of the certificate's maximum; at most
 // this many rounds of splitting per evaluation (each one certificate).

@@ -134,6 +134,13 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   my_.clear();
   mcost_.clear();
   pricer_.set_values(v);
+  // The pricer starts near this problem's last split (sine builds, with no
+  // affine pinned squares, split elsewhere: their own memory).
+  pricer_.remember_threshold_in(&end.threshold[rel_.affine_pinned().empty() ? 1 : 0]);
+  struct Forget {
+    KnapsackPricer& pricer;
+    ~Forget() { pricer.remember_threshold_in(nullptr); }
+  } forget{pricer_};
   std::vector<Fill> fills;  // the master's columns, in the order of mx_, my_, mcost_
   // A fill equal to a column the master has already adds nothing but a
   // degenerate tie (many equal and clustered columns can make the master's

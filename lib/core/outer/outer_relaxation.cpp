@@ -63,6 +63,7 @@ void OuterRelaxation::prepare(const mechanics::OuterSet& set, double rho_a, doub
   tau_ = refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
   nodes_.clear();  // build_columns() builds them for this rho cell (sine cells never need them)
   node_sites_.clear();
+  pinned_offsets_.clear();
 }
 
 OuterRelaxation::SineCell OuterRelaxation::sine_cell(double rho_a, double rho_b) {
@@ -247,8 +248,27 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
   // sum_k u_k / cap_k <= 1. A full cell is thus pinned to its centre, where
   // vertex columns would let it shift by s/2 (an O(h) error). Otherwise: the
   // polygon's vertices, each with the group's cap.
-  if (nd.sites < 0) {  // the sites in both frames, once per rho cell
-    make_sites(nd.poly, ux, uy, side, set_->capped() && full, 1.0);
+  const bool pinned = set_->capped() && full;
+  NodeSite pinned_sites[9];
+  if (pinned) {  // the same offsets for every square of this depth (pinned_offsets_)
+    if (pinned_offsets_.size() <= static_cast<size_t>(depth)) pinned_offsets_.resize(static_cast<size_t>(depth) + 1);
+    PinnedOffsets& t = pinned_offsets_[static_cast<size_t>(depth)];
+    if (!t.ready) {
+      make_sites(nd.poly, ux, uy, side, true, 1.0);
+      for (size_t k = 0; k < 9; ++k) {
+        const Site& st = sites_[k];
+        t.oxa[k] = ca_ * st.dx - sa_ * st.dy;
+        t.oya[k] = sa_ * st.dx + ca_ * st.dy;
+        t.oxb[k] = cb_ * st.dx - sb_ * st.dy;
+        t.oyb[k] = sb_ * st.dx + cb_ * st.dy;
+        t.cap[k] = st.cap;
+      }
+      t.ready = true;
+    }
+    for (size_t k = 0; k < 9; ++k)
+      pinned_sites[k] = {cxa + t.oxa[k], cya + t.oya[k], t.oxa[k], t.oya[k], t.oxb[k], t.oyb[k], t.cap[k]};
+  } else if (nd.sites < 0) {  // the sites in both frames, once per rho cell
+    make_sites(nd.poly, ux, uy, side, false, 1.0);
     Node& leaf = nodes_[static_cast<size_t>(node)];
     leaf.sites = static_cast<int>(node_sites_.size());
     leaf.site_count = static_cast<int>(sites_.size());
@@ -258,8 +278,8 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
       node_sites_.push_back({cxa + oxa, cya + oya, oxa, oya, oxb, oyb, st.cap});
     }
   }
-  const NodeSite* sites = node_sites_.data() + nd.sites;
-  const size_t count = static_cast<size_t>(nd.site_count);
+  const NodeSite* sites = pinned ? pinned_sites : node_sites_.data() + nd.sites;
+  const size_t count = pinned ? 9 : static_cast<size_t>(nd.site_count);
   bool first = std::isfinite(e_first);
   const double sign = upper ? 1.0 : -1.0;
   const size_t begin = columns_.size();

@@ -103,7 +103,15 @@ class OuterRelaxation {
   struct NodeSite {
     double x, y, oxa, oya, oxb, oyb, cap;
   };
-  std::vector<NodeSite> node_sites_;
+  std::vector<NodeSite> node_sites_;  // polygons (and uncapped squares)
+  // A pinned square's sites (make_sites) are its centre plus offsets that
+  // depend only on its side, i.e. its depth: per depth, in frames a and b,
+  // with the caps' fractions; built on first use per rho cell.
+  struct PinnedOffsets {
+    double oxa[9], oya[9], oxb[9], oyb[9], cap[9];
+    bool ready = false;
+  };
+  std::vector<PinnedOffsets> pinned_offsets_;
   // Appends the node of `poly` (polygons with fewer than 3 vertices are kept
   // as empty nodes: the cell's hull misses that quarter, no mass there).
   void add_node(std::vector<mechanics::Vec2> poly, const mechanics::Vec2& square, double side, bool full, int parent);

@@ -63,8 +63,9 @@
 //    taken by decreasing slope until the mass is 1; a pinned square whose
 //    values are affine in the site has three pieces in closed form, slopes
 //    A + t, A, A - t over masses Q/4, Q/2, Q/4, knapsack_pricer.h), evaluated
-//    by a weighted selection (expected O(n): a band of slopes estimated from
-//    a sample, see price() in the .cpp) with a round-off allowance. lambda comes from ThreeRowSimplex solves of
+//    by a weighted selection (expected O(n): a band of slopes around the
+//    end problem's last split, or estimated from a sample, see
+//    knapsack_pricer.h) with a round-off allowance. lambda comes from ThreeRowSimplex solves of
 //    restricted LPs (their values are attained, i.e. lower bounds; the rounds
 //    stop when the two bounds meet):
 //    - uncapped classes: column generation, per group the best column under
@@ -319,6 +320,7 @@ class OuterSolver {
     double best_lx = 0.0, best_ly = 0.0;  // the multipliers of the last certificate (uncapped)
     std::vector<int> support_leaves;      // the leaves of the last restricted LP's solution (uncapped)
     bool priced = false;                  // the last certificate priced this end
+    KnapsackPricer::Threshold threshold[2];  // capped: where its fills split (constant, sine builds)
   };
   // Upper bound on the end problem's max (scaled), from columns' values `v`.
   double end_certificate(const std::vector<double>& v, EndState& end, std::vector<Fill>& pool, bool& empty,
