@@ -242,16 +242,25 @@ void KnapsackPricer::take_square(const PinnedSquare& sq, double a) {
 }
 
 // Weighted quickselect over list[lo, hi) instead of a full sort (the sort
-// was most of the time): a range is split at its median; the steeper half
+// was most of the time): a range is split at a pivot slope (the median of
+// three of its slopes; the pieces strictly steeper first); the steeper part
 // is taken whole if the mass stays below 1, else the search goes into it,
-// until the piece where the mass reaches 1 is in a short range. Within a
-// group slopes strictly decrease, so its pieces are taken in order.
+// until the piece where the mass reaches 1 is in a short range. Where the
+// pivot splits nothing off (equal slopes), the range is split at its median
+// by the full order instead. Within a group slopes strictly decrease, so its
+// pieces are taken in order.
 void KnapsackPricer::select_and_take(std::vector<Piece>& list, size_t lo, size_t hi) {
   const size_t end = hi;
   while (hi - lo > 32) {
-    const size_t mid = lo + (hi - lo) / 2;
-    std::nth_element(list.begin() + static_cast<long>(lo), list.begin() + static_cast<long>(mid),
-                     list.begin() + static_cast<long>(hi), by_slope);
+    const double s0 = list[lo].slope, s1 = list[lo + (hi - lo) / 2].slope, s2 = list[hi - 1].slope;
+    const double pivot = std::max(std::min(s0, s1), std::min(std::max(s0, s1), s2));
+    auto first = list.begin() + static_cast<long>(lo), last = list.begin() + static_cast<long>(hi);
+    size_t mid = static_cast<size_t>(std::partition(first, last, [pivot](const Piece& p) { return p.slope > pivot; }) -
+                                     list.begin());
+    if (mid == lo || mid == hi) {
+      mid = lo + (hi - lo) / 2;
+      std::nth_element(first, list.begin() + static_cast<long>(mid), last, by_slope);
+    }
     double m_top = 0.0;
     for (size_t i = lo; i < mid; ++i) m_top += list[i].length;
     if (fill_mass_ + m_top >= 1.0) {

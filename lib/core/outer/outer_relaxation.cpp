@@ -62,6 +62,7 @@ void OuterRelaxation::prepare(const mechanics::OuterSet& set, double rho_a, doub
   leaf_cap_per_area_ = set.capped() ? scale_ * scale_ / (set.bound_class.fraction * set.region_area) : kInf;
   tau_ = refine_share * (kFarSpatial * hs * hs + kFarRho * width_ * width_);
   nodes_.clear();  // build_columns() builds them for this rho cell (sine cells never need them)
+  cache_w_ = std::numeric_limits<double>::quiet_NaN();  // the column cache names these nodes
   node_sites_.clear();
   pinned_offsets_.clear();
 }
@@ -191,6 +192,29 @@ void OuterRelaxation::build_roots() {
 
 void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide bound, bool guided) {
   const bool upper = bound == BoundSide::Upper;
+  // A guided build at the omega and side of the last one: what this node
+  // decided then (split or not; a leaf's columns) holds again.
+  if (caching_ && nodes_[static_cast<size_t>(node)].cache_epoch == cache_epoch_) {
+    const Node& cached = nodes_[static_cast<size_t>(node)];
+    if (cached.cache_splits && cached.open[upper ? 1 : 0]) {
+      split(node);
+      const int first = nodes_[static_cast<size_t>(node)].child;
+      for (int k = 0; k < 4; ++k)
+        if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound, guided);
+      return;
+    }
+    if (cached.cache_begin >= 0) {
+      leaf_node_.push_back(node);
+      leaf_splits_.push_back(cached.cache_splits);
+      ++leaves_;
+      const size_t b = static_cast<size_t>(cached.cache_begin), n = static_cast<size_t>(cached.cache_count);
+      const size_t at = columns_.size();
+      columns_.insert(columns_.end(), cache_columns_.begin() + static_cast<long>(b),
+                      cache_columns_.begin() + static_cast<long>(b + n));
+      for (size_t k = at; k < at + n; ++k) columns_[k].leaf = leaves_ - 1;
+      return;
+    }
+  }
   // The omega-independent part, kept per rho cell (nodes_).
   const Node& nd = nodes_[static_cast<size_t>(node)];
   const LeafGeometry g = nd.g;
@@ -215,6 +239,12 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
   // nothing by splitting: both bounds are then set by the sweep.
   const bool swept_out = width_ > 0.0 && 8.0 * hd < rc * width_;
   const bool splits = depth < max_refine_depth_ && error * weight > tau_ && !swept_out;
+  if (caching_) {
+    Node& mark = nodes_[static_cast<size_t>(node)];
+    mark.cache_epoch = cache_epoch_;
+    mark.cache_splits = splits;
+    mark.cache_begin = -1;
+  }
   if (splits && (!guided || nd.open[upper ? 1 : 0])) {
     split(node);
     const int first = nodes_[static_cast<size_t>(node)].child;
@@ -309,6 +339,12 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     for (size_t k = 0; k < count; ++k)
       *out++ = OuterColumn{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
   }
+  if (caching_) {
+    Node& mark = nodes_[static_cast<size_t>(node)];
+    mark.cache_begin = static_cast<int>(cache_columns_.size());
+    mark.cache_count = static_cast<int>(count);
+    cache_columns_.insert(cache_columns_.end(), columns_.begin() + static_cast<long>(begin), columns_.end());
+  }
 }
 
 void OuterRelaxation::make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned,
@@ -334,6 +370,16 @@ void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   leaf_splits_.clear();
   const size_t n = set_->size();
   if (nodes_.empty()) build_roots();  // the cells; their children follow on demand (see Node)
+  // Uncapped guided builds keep what each node decided at this omega and
+  // side (groups are the region cells, so a leaf's columns are the same in
+  // any build); a new omega or side, or a new rho cell, starts afresh.
+  caching_ = guided && !set_->capped();
+  if (caching_ && !(w == cache_w_ && bound == cache_side_)) {
+    ++cache_epoch_;
+    cache_columns_.clear();
+    cache_w_ = w;
+    cache_side_ = bound;
+  }
   for (size_t i = 0; i < n; ++i)
     refine(static_cast<int>(i), static_cast<int>(i), 0, w, bound, guided);
   if (!set_->capped()) group_caps_.assign(set_->size(), kInf);

@@ -16,6 +16,7 @@
 #include "outer/outer_column.h"
 #include "pullbounds/bound_side.h"
 
+#include <limits>
 #include <vector>
 
 namespace pullbounds::solve {
@@ -96,8 +97,20 @@ class OuterRelaxation {
     char open[2] = {0, 0};  // guided builds split it (0 lower, 1 upper)
     int sites = -1;  // its first site in node_sites_ when a leaf (-1: not built yet)
     int site_count = 0;
+    // Guided builds (build_columns): what it decided at cache_epoch (the
+    // last build's omega and side): whether the rule splits it and, as a
+    // leaf, its columns in cache_columns_ (-1: none).
+    int cache_epoch = -1;
+    bool cache_splits = false;
+    int cache_begin = -1, cache_count = 0;
   };
   std::vector<Node> nodes_;  // 0 .. n-1: the cells; then children, four at a time
+  // The guided builds' cache (Node::cache_*): valid for one omega and side.
+  bool caching_ = false;
+  int cache_epoch_ = 0;
+  double cache_w_ = std::numeric_limits<double>::quiet_NaN();
+  BoundSide cache_side_ = BoundSide::Upper;
+  std::vector<OuterColumn> cache_columns_;
   // A leaf's site (3 of the .cpp's refine) in frame a: position x, y; offset
   // from the linearisation point in frames a and b; mass cap.
   struct NodeSite {
