@@ -44,6 +44,11 @@ inline constexpr double kBandFloor = 3e-3;
 // this many rounds of splitting per evaluation (each one certificate).
 inline constexpr double kHotMargin = 1e-9;
 inline constexpr int kMaxGuidedRounds = 64;
+// Root searches (outer_solver.h, 5): an expansion step follows the secant of
+// its last two values for at most this many times the step before (4x, as
+// the plain expansion, made the searches that started 100+ tolerances from
+// a root creep; acrylic bench contact, exact: 2,389 -> 2,314 evaluations).
+inline constexpr double kSecantGrowth = 16.0;
 // Fills an end problem keeps for the next evaluation (capped_certificate).
 inline constexpr size_t kPoolFills = 16;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.

@@ -219,11 +219,12 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
   }
   // After a step of length `taken` from value f0 to f1 (same sign): 4x, or,
   // where the values approach zero, the secant's distance to it plus 0.45
-  // tolerance (at most 4x): just past the predicted root.
+  // tolerance (at most kSecantGrowth times the step): just past the
+  // predicted root.
   auto next_step = [&](double taken, double f0, double f1) {
     const double a0 = std::abs(f0), a1 = std::abs(f1);
     if (!(std::isfinite(a0) && std::isfinite(a1) && a1 < a0)) return 4.0 * taken;
-    return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, 4.0 * taken);
+    return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, kSecantGrowth * taken);
   };
   bool found = fp < 0.0;
   if (found) {  // proven at the start: walk inwards to an unproven point

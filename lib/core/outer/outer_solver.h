@@ -122,7 +122,9 @@
 // 5. Root search (scaled units of FrameProblem: lengths / L, omega * L, with
 //    L the reach of the cell corners from the contact). Upwards from a start
 //    (the inner bound, which lies inside the continuous interval for the
-//    exact and Peshkin classes): steps growing 4x until the certificate is
+//    exact and Peshkin classes; outer_envelope.h moves it by a prediction):
+//    steps growing 4x, or to the secant's root when the values approach
+//    zero (at most kSecantGrowth x), until the certificate is
 //    negative, then Illinois regula falsi between the last unproven and the
 //    proven point until they are within `tolerance`; the proven point is
 //    returned. Mirrored downwards for the lower end. The first step is a
