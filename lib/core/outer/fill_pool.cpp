@@ -24,61 +24,57 @@ void compact(Fill& f, size_t columns, std::vector<double>& dense) {
   f.weights.swap(out);
 }
 
-void FillPool::carry(const std::vector<OuterColumn>& columns, const std::vector<double>& group_caps, size_t cells) {
+void FillPool::carry(const std::vector<LeafLayout>& leaves, size_t columns, size_t cells) {
   // A fill is a point w of {w >= 0, sum w = 1, sum_{k in G} w_k / u_k <= 1}:
   // only the columns' caps and groups decide whether it is one (the CoP and
-  // the value are recomputed from the weights by capped_certificate()). A
-  // cell whose columns have the same caps and group layout as before keeps
-  // its weights; in a cell refined otherwise the fill's mass q_i of the cell
-  // is spread over the new leaves in proportion to their caps (the caps sum
-  // to the cell's area / (f area(R)) >= q_i either way), each share on the
+  // the value are recomputed from the weights by capped_certificate()), and
+  // a leaf's caps follow from its LeafLayout (outer_column.h; its group is
+  // the leaf). A cell whose leaves have the same shapes as before keeps its
+  // weights; in a cell refined otherwise the fill's mass q_i of the cell is
+  // spread over the new leaves in proportion to their caps (the caps sum to
+  // the cell's area / (f area(R)) >= q_i either way), each share on the
   // leaf's column with the group's whole cap (a pinned square's centre, a
   // polygon's first vertex). Any feasible points serve (they only start the
   // master; its value is attained by them, the certificates come from price()).
-  std::vector<ColumnLayout>& known = layout_;
-  auto same = [](const OuterColumn& p, const ColumnLayout& q) { return p.cap == q.cap && p.cell == q.group; };
-  if (std::equal(columns.begin(), columns.end(), known.begin(), known.end(), same)) return;
+  std::vector<LeafLayout>& known = layout_;
+  auto same = [](const LeafLayout& p, const LeafLayout& q) { return p.same_shape(q); };
+  if (std::equal(leaves.begin(), leaves.end(), known.begin(), known.end(), same)) return;
   const size_t n = cells;
-  auto cell_begins = [n](const auto& cols, std::vector<int>& begin) {
-    begin.assign(n + 1, static_cast<int>(cols.size()));
-    for (size_t k = cols.size(); k-- > 0;) begin[static_cast<size_t>(cols[k].region_cell)] = static_cast<int>(k);
+  // Per region cell, its first leaf (leaves come in cell order).
+  auto cell_begins = [n](const std::vector<LeafLayout>& ls, std::vector<int>& begin) {
+    begin.assign(n + 1, static_cast<int>(ls.size()));
+    for (size_t l = ls.size(); l-- > 0;) begin[static_cast<size_t>(ls[l].region_cell)] = static_cast<int>(l);
     for (size_t i = n; i-- > 0;) begin[i] = std::min(begin[i], begin[i + 1]);
   };
   const bool carry = !known.empty() && (!fills_[0].empty() || !fills_[1].empty());
   if (carry) {
     cell_begins(known, old_begin_);
-    cell_begins(columns, new_begin_);
+    cell_begins(leaves, new_begin_);
+    auto column_of = [](const std::vector<LeafLayout>& ls, int leaf, size_t total) {
+      return leaf < static_cast<int>(ls.size()) ? ls[static_cast<size_t>(leaf)].begin : static_cast<int>(total);
+    };
     // carry_map_[old column]: its new column, or -1 - cell when the cell changed.
-    carry_map_.assign(known.size(), 0);
+    carry_map_.assign(known_columns_, 0);
     spread_.clear();
     spread_begin_.assign(n + 1, 0);
     for (size_t i = 0; i < n; ++i) {
       const int ob = old_begin_[i], oe = old_begin_[i + 1], nb = new_begin_[i], ne = new_begin_[i + 1];
       bool kept = oe - ob == ne - nb;
-      for (int j = 0; kept && j < oe - ob; ++j) {
-        const ColumnLayout& p = known[static_cast<size_t>(ob + j)];
-        const OuterColumn& q = columns[static_cast<size_t>(nb + j)];
-        kept = p.cap == q.cap &&
-               p.group - known[static_cast<size_t>(ob)].group == q.cell - columns[static_cast<size_t>(nb)].cell;
-      }
-      for (int j = ob; j < oe; ++j) carry_map_[static_cast<size_t>(j)] = kept ? nb + (j - ob) : -1 - static_cast<int>(i);
-      // A changed cell's shares, once for every fill: per new group, its
-      // first column with the group's whole cap and cap / (the cell's caps).
+      for (int j = 0; kept && j < oe - ob; ++j)
+        kept = known[static_cast<size_t>(ob + j)].same_shape(leaves[static_cast<size_t>(nb + j)]);
+      const int ocb = column_of(known, ob, known_columns_), oce = column_of(known, oe, known_columns_);
+      const int ncb = column_of(leaves, nb, columns);
+      for (int j = ocb; j < oce; ++j) carry_map_[static_cast<size_t>(j)] = kept ? ncb + (j - ocb) : -1 - static_cast<int>(i);
+      // A changed cell's shares, once for every fill: per new leaf, its
+      // column with the group's whole cap, and cap / (the cell's caps).
       spread_begin_[i] = static_cast<int>(spread_.size());
       if (kept || ob == oe) continue;
       double caps = 0.0;
-      for (int k = nb; k < ne; ++k)
-        if (k == nb || columns[static_cast<size_t>(k)].cell != columns[static_cast<size_t>(k - 1)].cell)
-          caps += group_caps[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)];
+      for (int l = nb; l < ne; ++l) caps += leaves[static_cast<size_t>(l)].group_cap;
       if (!(caps > 0.0)) continue;  // no leaves now: a fill with mass here is dropped below
-      int group = -1;  // the last group given its share
-      for (int k = nb; k < ne; ++k) {
-        const OuterColumn& c = columns[static_cast<size_t>(k)];
-        const double cap = group_caps[static_cast<size_t>(c.cell)];
-        if (c.cell != group && c.cap == cap) {
-          spread_.push_back({k, cap / caps});
-          group = c.cell;
-        }
+      for (int l = nb; l < ne; ++l) {
+        const LeafLayout& leaf = leaves[static_cast<size_t>(l)];
+        spread_.push_back({leaf.whole_cap_column(), leaf.group_cap / caps});
       }
     }
     spread_begin_[n] = static_cast<int>(spread_.size());
@@ -118,8 +114,8 @@ void FillPool::carry(const std::vector<OuterColumn>& columns, const std::vector<
     fills_[0].clear();
     fills_[1].clear();
   }
-  known.resize(columns.size());
-  for (size_t k = 0; k < columns.size(); ++k) known[k] = {columns[k].cap, columns[k].cell, columns[k].region_cell};
+  known = leaves;
+  known_columns_ = columns;
 }
 
 }  // namespace pullbounds::solve

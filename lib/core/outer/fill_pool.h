@@ -37,21 +37,18 @@ class FillPool {
     fills_[0].clear();
     fills_[1].clear();
   }
-  // The pools onto a new build's columns (grouped per region cell, `cells`
-  // region cells, group caps `group_caps`): a cell whose columns have the
-  // same caps and group layout as before keeps its weights; in a cell
+  // The pools onto a new build (its leaves, in column order and grouped per
+  // region cell, `columns` columns, `cells` region cells): a cell whose
+  // leaves have the same shapes as before keeps its weights; in a cell
   // refined otherwise a fill's mass there is spread over the new leaves in
   // proportion to their caps (a fill with mass in a cell that has no leaves
   // now is dropped). Then the layout is the new one's.
-  void carry(const std::vector<OuterColumn>& columns, const std::vector<double>& group_caps, size_t cells);
+  void carry(const std::vector<LeafLayout>& leaves, size_t columns, size_t cells);
 
  private:
   std::vector<Fill> fills_[2];
-  struct ColumnLayout {
-    double cap;
-    int group, region_cell;
-  };
-  std::vector<ColumnLayout> layout_;  // the columns the fills refer to
+  std::vector<LeafLayout> layout_;  // the leaves of the columns the fills refer to
+  size_t known_columns_ = 0;
   std::vector<int> carry_map_, old_begin_, new_begin_;
   std::vector<double> carry_mass_;
   struct Share {

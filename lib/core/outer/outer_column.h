@@ -22,4 +22,19 @@ struct OuterColumn {
   int region_cell;  // the OuterSet cell whose leaf this is
 };
 
+// One leaf of a capped build as the fill pools see it (fill_pool.h): its
+// columns [begin, begin + count), its region cell, its group's cap and its
+// first column's cap. Its columns' caps follow: a pinned square's are
+// first_cap = cap / 4 (four corners), 3 cap / 4 (four) and cap (the centre,
+// its last column); any other leaf's are all the group's cap.
+struct LeafLayout {
+  int begin, count, region_cell;
+  double group_cap, first_cap;
+  bool same_shape(const LeafLayout& o) const {
+    return count == o.count && region_cell == o.region_cell && group_cap == o.group_cap && first_cap == o.first_cap;
+  }
+  // The column that carries the leaf's whole cap alone.
+  int whole_cap_column() const { return first_cap == group_cap ? begin : begin + count - 1; }
+};
+
 }  // namespace pullbounds::solve

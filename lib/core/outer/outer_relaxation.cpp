@@ -339,6 +339,8 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     for (size_t k = 0; k < count; ++k)
       *out++ = OuterColumn{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
   }
+  if (set_->capped())
+    leaf_layout_.push_back({static_cast<int>(begin), static_cast<int>(count), cell, cap, columns_[begin].cap});
   if (caching_) {
     Node& mark = nodes_[static_cast<size_t>(node)];
     mark.cache_begin = static_cast<int>(cache_columns_.size());
@@ -365,6 +367,7 @@ void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   columns_.clear();
   group_caps_.clear();
   affine_pinned_.clear();
+  leaf_layout_.clear();
   leaves_ = 0;
   leaf_node_.clear();
   leaf_splits_.clear();
@@ -392,6 +395,7 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
   columns_.clear();
   group_caps_.clear();
   affine_pinned_.clear();  // x2^2 is not affine in the site: every group is priced as a hull
+  leaf_layout_.clear();
   leaves_ = 0;
   sine_valid_ = true;
   const double u = std::max(0.0, -nu);
@@ -453,6 +457,11 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
         vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_.d;
       }
       columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
+    }
+    if (capped) {
+      const size_t begin = columns_.size() - sites_.size();
+      leaf_layout_.push_back({static_cast<int>(begin), static_cast<int>(sites_.size()), static_cast<int>(i), cap,
+                              columns_[begin].cap});
     }
   }
   if (!capped) group_caps_.assign(set_->size(), kInf);

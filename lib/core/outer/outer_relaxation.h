@@ -63,6 +63,8 @@ class OuterRelaxation {
   // (first- and zeroth-order leaves; not the sine columns, quadratic in x2),
   // which the pricer takes in closed form (knapsack_pricer.h).
   const std::vector<char>& affine_pinned() const { return affine_pinned_; }
+  // Capped classes: the last build's leaves, in column order (fill_pool.h).
+  const std::vector<LeafLayout>& leaf_layout() const { return leaf_layout_; }
   int leaves() const { return leaves_; }
   double scale() const { return scale_; }  // L, metres
   double width() const { return width_; }  // rho_b - rho_a
@@ -153,6 +155,7 @@ class OuterRelaxation {
   std::vector<OuterColumn> columns_;
   std::vector<double> group_caps_;
   std::vector<char> affine_pinned_;
+  std::vector<LeafLayout> leaf_layout_;
   struct Site {
     double dx, dy, cap;
   };

@@ -139,7 +139,7 @@ OuterSolver::Certificate OuterSolver::certify_columns(BoundSide side) {
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
   FillPool& pool = pools_[upper ? 1 : 0];
-  if (rel_.set().capped()) pool.carry(rel_.columns(), rel_.group_caps(), rel_.set().size());
+  if (rel_.set().capped()) pool.carry(rel_.leaf_layout(), rel_.columns().size(), rel_.set().size());
   double value = end_certificate(va_, ends[0], pool.fills(0), c.empty, primal_a);
   if (rel_.width() > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
     value = std::max(value, end_certificate(vb_, ends[1], pool.fills(1), c.empty, primal_b));
