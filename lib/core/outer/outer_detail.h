@@ -44,6 +44,13 @@ inline constexpr double kBandFloor = 3e-3;
 // this many rounds of splitting per evaluation (each one certificate).
 inline constexpr double kHotMargin = 1e-9;
 inline constexpr int kMaxGuidedRounds = 64;
+// Leaves with d_min > kFarLeaf (hd + r w) (distance to the COR over the rho
+// cell against the leaf's circumradius plus its sweep) take the first-order
+// form without computing the zeroth-order bound (outer_solver.h, 2). Acrylic
+// bench contact: every cell as tight or tighter (by 0.009 rad/m in the mean,
+// exact; 0.013, fraction 0.25); at 2 instead of 8 exact cells were up to 1.9
+// rad/m looser, at 16 nothing changed.
+inline constexpr double kFarLeaf = 8.0;
 // Root searches (outer_solver.h, 5): an expansion step follows the secant of
 // its last two values for at most this many times the step before (4x, as
 // the plain expansion, made the searches that started 100+ tolerances from

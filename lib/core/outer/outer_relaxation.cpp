@@ -233,7 +233,11 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
   // error counts in proportion to its area (relative to a whole cell's).
   const double hs = set_->side / scale_;
   const double weight = set_->capped() ? std::min(1.0, g.area / (hs * hs)) : 1.0;
-  const mechanics::MomentRange range = mechanics::box_moment_range(box, w, g.box_reach, d_min);
+  // A leaf far from the COR (relative to its size and sweep) takes the first
+  // order without its zeroth-order bound (outer_solver.h, 2).
+  const bool far = std::isfinite(e_first) && d_min > kFarLeaf * (hd + rc * width_);
+  const mechanics::MomentRange range =
+      far ? mechanics::MomentRange{-kInf, kInf} : mechanics::box_moment_range(box, w, g.box_reach, d_min);
   const double error = std::min(std::isfinite(e_first) ? e_first : kInf, range.hi - range.lo);
   // Over a rho cell a leaf smaller than a quarter of its own sweep (r w) gains
   // nothing by splitting: both bounds are then set by the sweep.

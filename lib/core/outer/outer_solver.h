@@ -31,6 +31,11 @@
 //      column per vertex with value g_e + grad g_e . (vertex - x_L) + E;
 //    - zeroth order: int_L g dmu <= q S, S the box bound of cell_moment.h on
 //      a box containing P_L at every rho of J: the same columns, value S.
+//    The leaf takes the form whose least favourable column is the tighter
+//    bound; a leaf far from the COR (d_min > kFarLeaf (r_L +
+//    r w), outer_detail.h) takes the first order without evaluating the
+//    zeroth: either form is valid, and there the first order is the tighter
+//    in the LP (its columns follow g across the leaf).
 //    Columns at the vertices of conv(C_i & R), not at the square's corners:
 //    a square can overhang the outline by h/2, which would cost O(h).
 //    The CoP rows stay equalities (sum of weight * vertex = sum of q y = c).
