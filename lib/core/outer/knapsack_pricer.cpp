@@ -102,6 +102,7 @@ double KnapsackPricer::price_uncapped(const std::vector<double>& v, double lx, d
       }
     }
     chosen_.push_back(static_cast<int>(arg));
+    group_best_.push_back(a);
     best_any = std::max(best_any, a);
   }
   return best_any;
@@ -347,6 +348,7 @@ double KnapsackPricer::price(const std::vector<OuterColumn>& columns, const std:
                              double copx, double copy) {
   ++prices_;
   chosen_.clear();
+  group_best_.clear();
   double k_value;
   if (capped_) {
     fill_columns_ = &columns;

@@ -67,8 +67,11 @@ class KnapsackPricer {
   // (they always can: they sum to 1 / f >= 1). `v`: the values (uncapped).
   double price(const std::vector<OuterColumn>& columns, const std::vector<double>& v, double lx, double ly,
                double copx, double copy);
-  // Uncapped: each group's best column at the last price().
+  // Uncapped: each group's best column at the last price(), its a_k, and
+  // where each group's columns end.
   const std::vector<int>& chosen() const { return chosen_; }
+  const std::vector<double>& group_best() const { return group_best_; }
+  const std::vector<int>& group_ends() const { return group_end_; }
   // Capped: the last fill's CoP and value (scaled).
   double solution_x() const { return solution_x_; }
   double solution_y() const { return solution_y_; }
@@ -127,6 +130,7 @@ class KnapsackPricer {
   std::vector<int> mass_order_, group_end_;
   std::vector<double> mo_x_, mo_y_, mo_cap_, mo_v_;
   std::vector<int> chosen_;
+  std::vector<double> group_best_;
   struct HullPoint {
     double mass, value;
     int column;  // -1: the origin

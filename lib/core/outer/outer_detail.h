@@ -56,6 +56,10 @@ inline constexpr double kFarLeaf = 8.0;
 // the plain expansion, made the searches that started 100+ tolerances from
 // a root creep; acrylic bench contact, exact: 2,389 -> 2,314 evaluations).
 inline constexpr double kSecantGrowth = 16.0;
+// Column generation (uncapped): after the first round the restricted LP
+// holds the best column of this many groups under the current multipliers,
+// plus the groups of the last solution (end_certificate).
+inline constexpr size_t kRestrictedGroups = 48;
 // Fills an end problem keeps for the next evaluation (capped_certificate).
 inline constexpr size_t kPoolFills = 16;
 // Far-field error of a unit-distance cell (4 above): H(1, 1) / 4 and M2(1, 1) / 8.

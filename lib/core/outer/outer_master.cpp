@@ -41,6 +41,7 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       best = priced;
       end.best_lx = end.lx;
       end.best_ly = end.ly;
+      end.best_group_max = pricer_.group_best();
     }
     if (best - primal <= kOuterRoundoff * 16.0 || round == options_.max_rounds) break;
     if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
@@ -60,11 +61,49 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       rcost_.push_back(-v[static_cast<size_t>(k)]);
       rmap_.push_back(k);
     };
-    for (size_t g = 0; g < groups; ++g) add(pricer_.chosen()[g], std::max(0.0, group_caps[g] - used_[g]));
+    // The groups: every one, or (after the first round, kRestrictedGroups
+    // and more groups) those whose best column is among the kRestrictedGroups
+    // best under lambda and those of the last solution: the certificate
+    // prices every column, so the rounds still end where they meet. The last
+    // optimal basis, carried by column, seeds the solve.
+    int seed[3] = {-1, -1, -1};
+    const bool restrict = !kept.empty() && groups > 2 * kRestrictedGroups && end.lp.basis_columns(seed);
+    std::vector<int> seed_columns;
+    if (restrict)
+      for (const int j : seed) seed_columns.push_back(rmap_old_[static_cast<size_t>(j)]);
+    if (restrict) {
+      const std::vector<double>& gb = pricer_.group_best();
+      order_.resize(groups);
+      for (size_t g = 0; g < groups; ++g) order_[g] = static_cast<int>(g);
+      const auto top = order_.begin() + kRestrictedGroups;
+      std::nth_element(order_.begin(), top, order_.end(), [&gb](int a, int c) {
+        const double x = gb[static_cast<size_t>(a)], y = gb[static_cast<size_t>(c)];
+        return x != y ? x > y : a < c;
+      });
+      order_.resize(kRestrictedGroups);
+      for (const auto& [k, w] : kept) order_.push_back(columns[static_cast<size_t>(k)].cell);
+      std::sort(order_.begin(), order_.end());
+      order_.erase(std::unique(order_.begin(), order_.end()), order_.end());
+      for (const int g : order_)
+        add(pricer_.chosen()[static_cast<size_t>(g)], std::max(0.0, group_caps[static_cast<size_t>(g)] - used_[static_cast<size_t>(g)]));
+    } else {
+      for (size_t g = 0; g < groups; ++g) add(pricer_.chosen()[g], std::max(0.0, group_caps[g] - used_[g]));
+    }
     for (const auto& [k, w] : kept)
       if (pricer_.chosen()[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)] != k)
         add(k, std::isfinite(group_caps[static_cast<size_t>(columns[static_cast<size_t>(k)].cell)]) ? w : kInf);
+    if (restrict) {
+      int basis[3];
+      bool found = true;
+      for (int i = 0; i < 3 && found; ++i) {
+        const auto at = std::find(rmap_.begin(), rmap_.end(), seed_columns[static_cast<size_t>(i)]);
+        found = at != rmap_.end();
+        basis[i] = static_cast<int>(at - rmap_.begin());
+      }
+      if (found) end.lp.seed_basis(static_cast<int>(rx_.size()), basis);
+    }
     const auto s = end.lp.solve({rx_.data(), ry_.data(), rcap_.data(), static_cast<int>(rx_.size())}, rcost_.data(), b);
+    rmap_old_ = rmap_;
     if (s == ThreeRowSimplex::Status::Optimal) {
       primal = std::max(primal, -end.lp.objective());
       const Eigen::Vector3d pi = end.lp.duals();
@@ -134,9 +173,9 @@ double OuterSolver::capped_certificate(const std::vector<double>& v, EndState& e
   my_.clear();
   mcost_.clear();
   pricer_.set_values(v);
-  // The pricer starts near this problem's last split (sine builds, with no
-  // affine pinned squares, split elsewhere: their own memory).
-  pricer_.remember_threshold_in(&end.threshold[rel_.affine_pinned().empty() ? 1 : 0]);
+  // The pricer starts near this problem's last split (sine builds split
+  // elsewhere: their own memory).
+  pricer_.remember_threshold_in(&end.threshold[rel_.sine_build() ? 1 : 0]);
   struct Forget {
     KnapsackPricer& pricer;
     ~Forget() { pricer.remember_threshold_in(nullptr); }

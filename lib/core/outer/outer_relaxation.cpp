@@ -372,6 +372,7 @@ void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   group_caps_.clear();
   affine_pinned_.clear();
   leaf_layout_.clear();
+  sine_build_ = false;
   leaves_ = 0;
   leaf_node_.clear();
   leaf_splits_.clear();
@@ -398,8 +399,9 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
   // is beyond the region on the whole cell).
   columns_.clear();
   group_caps_.clear();
-  affine_pinned_.clear();  // x2^2 is not affine in the site: every group is priced as a hull
+  affine_pinned_.clear();  // below: the lower side's pinned squares (the upper's x2^2 is not affine)
   leaf_layout_.clear();
+  sine_build_ = true;
   leaves_ = 0;
   sine_valid_ = true;
   const double u = std::max(0.0, -nu);
@@ -444,6 +446,11 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
     make_sites(poly, ux, uy, hs, pinned, cap);
     const double lift = r_leaf * r_leaf * rho_lift + (upper && pinned ? 0.5 * hs * hs : 0.0);
     const double aa = sa_ * ux + ca_ * uy, ab = sb_ * ux + cb_ * uy;  // x2 of the centre at the ends
+    // Lower side: one round-off allowance per leaf, at a bound on |la| over
+    // its sites (|x2| <= r_leaf), so that the values stay affine in the site.
+    const double la_max = u * f3 * (2.0 * std::abs(aa) * r_leaf + aa * aa + lift);
+    const double lb_max = u * f3 * (2.0 * std::abs(ab) * r_leaf + ab * ab + lift);
+    if (capped) affine_pinned_.push_back(pinned && !upper ? 1 : 0);
     ++leaves_;
     for (const Site& st : sites_) {
       const double px = ux + st.dx, py = uy + st.dy;
@@ -457,8 +464,8 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
       } else {
         const double la = u * f3 * (2.0 * aa * x2a - aa * aa - lift);
         const double lb = u * f3 * (2.0 * ab * x2b - ab * ab - lift);
-        va = -la + kOuterRoundoff * (1.0 + std::abs(la)) + sine_.d;
-        vb = -lb + kOuterRoundoff * (1.0 + std::abs(lb)) + sine_.d;
+        va = -la + kOuterRoundoff * (1.0 + la_max) + sine_.d;
+        vb = -lb + kOuterRoundoff * (1.0 + lb_max) + sine_.d;
       }
       columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
     }

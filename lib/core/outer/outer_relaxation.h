@@ -60,9 +60,11 @@ class OuterRelaxation {
   const std::vector<double>& group_caps() const { return group_caps_; }  // per column group
   // Capped classes, per column group: 1 when the group is a pinned square
   // (its 9 sites in make_sites' order) whose values are affine in the site
-  // (first- and zeroth-order leaves; not the sine columns, quadratic in x2),
-  // which the pricer takes in closed form (knapsack_pricer.h).
+  // (first- and zeroth-order leaves, the lower sine columns; not the upper
+  // sine columns, quadratic in x2), which the pricer takes in closed form
+  // (knapsack_pricer.h).
   const std::vector<char>& affine_pinned() const { return affine_pinned_; }
+  bool sine_build() const { return sine_build_; }  // the last build was build_sine_columns()
   // Capped classes: the last build's leaves, in column order (fill_pool.h).
   const std::vector<LeafLayout>& leaf_layout() const { return leaf_layout_; }
   int leaves() const { return leaves_; }
@@ -156,6 +158,7 @@ class OuterRelaxation {
   std::vector<double> group_caps_;
   std::vector<char> affine_pinned_;
   std::vector<LeafLayout> leaf_layout_;
+  bool sine_build_ = false;
   struct Site {
     double dx, dy, cap;
   };

@@ -81,13 +81,23 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
     // the certificate's maximum of v - lambda . y (outer_solver.h, 4).
     // Repeats are harmless: open_leaf() opens a node once.
     hot_.insert(hot_.end(), ends[e].support_leaves.begin(), ends[e].support_leaves.end());
+    // Only the groups whose best column reaches the floor can hold one
+    // (the pricer's per-group maxima at these multipliers, the same sums).
     const double lx = ends[e].best_lx, ly = ends[e].best_ly;
+    const std::vector<double>& group_max = ends[e].best_group_max;
+    const std::vector<int>& group_ends = pricer_.group_ends();
+    if (group_max.size() != group_ends.size()) continue;  // not priced on this build
     double top = -kInf;
-    for (const Column& col : columns) top = std::max(top, (e ? col.vb : col.va) - lx * col.x - ly * col.y);
+    for (const double a : group_max) top = std::max(top, a);
     const double floor = top - kHotMargin * (1.0 + std::abs(top));
-    for (const Column& col : columns)
-      if ((e ? col.vb : col.va) - lx * col.x - ly * col.y >= floor && (hot_.empty() || hot_.back() != col.leaf))
-        hot_.push_back(col.leaf);
+    for (size_t g = 0; g < group_max.size(); ++g) {
+      if (!(group_max[g] >= floor)) continue;
+      for (int k = g ? group_ends[g - 1] : 0; k < group_ends[g]; ++k) {
+        const Column& col = columns[static_cast<size_t>(k)];
+        if ((e ? col.vb : col.va) - lx * col.x - ly * col.y >= floor && (hot_.empty() || hot_.back() != col.leaf))
+          hot_.push_back(col.leaf);
+      }
+    }
   }
 }
 

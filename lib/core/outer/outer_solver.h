@@ -182,7 +182,10 @@
 //      z = x2(x_L), the tangent at the leaf's centre, which is affine in
 //      ybar, so every column takes its own site's value: column value
 //      -(u fmin_L (2 z x2(site) - z^2 - r_L^2 w^2 / 4)) + d (max form of -H),
-//      valid because q >= u fmin x2^2 pointwise (x2^2 >= 0).
+//      valid because q >= u fmin x2^2 pointwise (x2^2 >= 0); its round-off
+//      allowance is one per leaf (at a bound on the term over the leaf), so
+//      the values stay affine in the site and pinned squares take the
+//      pricer's closed form.
 //    Search: bracketed Illinois regula falsi on [-2/d, 0] between a proven
 //    and an unproven nu; the upper side is proven at nu = 0 (H = -d); the
 //    lower side's proven end is the most negative nu that is valid for sure
@@ -325,6 +328,7 @@ class OuterSolver {
     ThreeRowSimplex lp;
     double lx = 0.0, ly = 0.0;
     double best_lx = 0.0, best_ly = 0.0;  // the multipliers of the last certificate (uncapped)
+    std::vector<double> best_group_max;   // there, each group's largest v - lambda . y (uncapped)
     std::vector<int> support_leaves;      // the leaves of the last restricted LP's solution (uncapped)
     bool priced = false;                  // the last certificate priced this end
     KnapsackPricer::Threshold threshold[2];  // capped: where its fills split (constant, sine builds)
@@ -376,7 +380,7 @@ class OuterSolver {
   // master's arrays.
   KnapsackPricer pricer_;
   std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
-  std::vector<int> rmap_;
+  std::vector<int> rmap_, rmap_old_, order_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   std::vector<double> dense_;   // compact()'s scratch, all zero between calls
   size_t record_capacity_ = 0;  // the largest fill recorded so far (entries): a reserve hint
