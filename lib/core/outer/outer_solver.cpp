@@ -342,6 +342,14 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
     // (upper: nu = 0, where H = -d; lower: the bisector bracket) is returned.
     if (targeted && !(f0 < 0.0)) return upper ? 0.0 : -numax;
     double step = std::max(4.0 * tol, memory.step);
+    // After a step from value f0 to f1 (same sign): 4x, or where the values
+    // approach zero the secant's distance to it plus 0.45 tol (at most
+    // kSecantGrowth x), as the constant searches' expansion.
+    auto sine_step = [tol](double taken, double f0, double f1) {
+      const double a0 = std::abs(f0), a1 = std::abs(f1);
+      if (!(std::isfinite(a0) && std::isfinite(a1) && a1 < a0)) return 4.0 * taken;
+      return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, kSecantGrowth * taken);
+    };
     if (f0 < 0.0) {
       p = x0;
       fp = f0;
@@ -354,10 +362,10 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
           fu = fx;
           break;
         }
+        if (x == b) return b;  // proven on the whole bracket
+        step = sine_step(step, fp, fx);
         p = x;
         fp = fx;
-        if (x == b) return b;  // proven on the whole bracket
-        step *= 4.0;
       }
     } else {
       u = x0;
@@ -375,9 +383,9 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
           proven_at_a(fx);
           return upper ? 0.0 : -numax;
         }
+        step = sine_step(step, fu, fx);
         u = x;
         fu = fx;
-        step *= 4.0;
       }
     }
   } else {
