@@ -191,8 +191,9 @@
 //    lower side's proven end is the most negative nu that is valid for sure
 //    (|nu| S r_max <= 0.45) and, if not proven there, is clamped at -2/d
 //    (the bracket). After the first sine cell of a set, the search starts at
-//    the side's previous root and expands (4x, or to the secant's root as in 5) towards the bracket's ends
-//    until the sign changes, instead of evaluating both ends. The root
+//    the side's previous root and expands (4x, or to the secant's root as
+//    in 5) towards the bracket's ends until the sign changes, instead of
+//    evaluating both ends. The root
 //    tolerance on nu is `tolerance` / S: the bound nu sin(rho) is then within
 //    `tolerance` of the relaxation's, as for the constant form.
 //
