@@ -238,12 +238,12 @@ TEST(KnapsackPricer, ClosedFormAndHullPricesMeetTheKnapsackDual) {
           const double ox = std::cos(t) * off[k][0] - std::sin(t) * off[k][1];
           const double oy = std::sin(t) * off[k][0] + std::cos(t) * off[k][1];
           const double v = vc + bx * ox + by * oy;
-          columns.push_back(ps::OuterColumn{x, y, v, v, caps[k] * cap, g, g, g});
+          columns.push_back(ps::OuterColumn{x, y, v, v, caps[k] * cap, g, g});
         }
         affine.push_back(1);
       } else {
         for (int k = 0; k < 3 + trial % 4; ++k)
-          columns.push_back(ps::OuterColumn{u(rng), u(rng), u(rng), u(rng), cap, g, g, g});
+          columns.push_back(ps::OuterColumn{u(rng), u(rng), u(rng), u(rng), cap, g, g});
         affine.push_back(0);
       }
     }

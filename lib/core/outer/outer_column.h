@@ -11,15 +11,15 @@ struct OuterColumn {
   // column array and then writes every entry, and std::vector::resize
   // would otherwise zero tens of thousands of columns per evaluation first.
   OuterColumn() {}  // NOLINT(modernize-use-equals-default): = default would zero them in resize()
-  OuterColumn(double x_, double y_, double va_, double vb_, double cap_, int leaf_, int cell_, int region_cell_)
-      : x(x_), y(y_), va(va_), vb(vb_), cap(cap_), leaf(leaf_), cell(cell_), region_cell(region_cell_) {}
+  OuterColumn(double x_, double y_, double va_, double vb_, double cap_, int leaf_, int cell_)
+      : x(x_), y(y_), va(va_), vb(vb_), cap(cap_), leaf(leaf_), cell(cell_) {}
 
   double x, y;    // scaled frame-a position of a site
   double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
   double cap;     // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
   int leaf;
-  int cell;         // column group: its members share the group's cap
-  int region_cell;  // the OuterSet cell whose leaf this is
+  int cell;  // column group: its members share the group's cap
+  // (48 bytes: the region cell of a leaf is in LeafLayout, not repeated here)
 };
 
 // One leaf of a capped build as the fill pools see it (fill_pool.h): its

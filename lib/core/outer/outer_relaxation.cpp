@@ -328,7 +328,7 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
       const double va = ga.g + ga.gx * st.oxa + ga.gy * st.oya + sign * e_first;
       const double vb = gb.g + gb.gx * st.oxb + gb.gy * st.oyb + sign * e_first;
       worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
-      *out++ = OuterColumn{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group, cell};
+      *out++ = OuterColumn{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group};
     }
     // Keep the tighter of the two valid forms (one form for both ends).
     if (upper ? worst > range.hi : worst < range.lo) {
@@ -341,7 +341,7 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     columns_.resize(begin + count);
     OuterColumn* out = columns_.data() + begin;
     for (size_t k = 0; k < count; ++k)
-      *out++ = OuterColumn{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group, cell};
+      *out++ = OuterColumn{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group};
   }
   if (set_->capped())
     leaf_layout_.push_back({static_cast<int>(begin), static_cast<int>(count), cell, cap, columns_[begin].cap});
@@ -467,7 +467,7 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
         va = -la + kOuterRoundoff * (1.0 + la_max) + sine_.d;
         vb = -lb + kOuterRoundoff * (1.0 + lb_max) + sine_.d;
       }
-      columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group, static_cast<int>(i)});
+      columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group});
     }
     if (capped) {
       const size_t begin = columns_.size() - sites_.size();
