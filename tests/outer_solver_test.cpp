@@ -216,6 +216,7 @@ TEST(KnapsackPricer, ClosedFormAndHullPricesMeetTheKnapsackDual) {
   int cases = 0;
   for (int trial = 0; trial < 60; ++trial) {
     std::vector<ps::OuterColumn> columns;
+    std::vector<double> v;  // the columns' values
     std::vector<char> affine;
     const int groups = 3 + trial % 40;
     const double total = 1.0 + 3.0 * (0.5 + 0.5 * u(rng));  // the caps sum to about 1 / f
@@ -237,18 +238,21 @@ TEST(KnapsackPricer, ClosedFormAndHullPricesMeetTheKnapsackDual) {
           const double t = v_end ? tb : ta;  // values are affine in the frame of their end
           const double ox = std::cos(t) * off[k][0] - std::sin(t) * off[k][1];
           const double oy = std::sin(t) * off[k][0] + std::cos(t) * off[k][1];
-          const double v = vc + bx * ox + by * oy;
-          columns.push_back(ps::OuterColumn{x, y, v, v, caps[k] * cap, g, g});
+          const double value = vc + bx * ox + by * oy;
+          columns.push_back(ps::OuterColumn{x, y, caps[k] * cap, g, g});
+          v.push_back(value);
         }
         affine.push_back(1);
       } else {
-        for (int k = 0; k < 3 + trial % 4; ++k)
-          columns.push_back(ps::OuterColumn{u(rng), u(rng), u(rng), u(rng), cap, g, g});
+        for (int k = 0; k < 3 + trial % 4; ++k) {
+          const double x = u(rng), y = u(rng), value = u(rng);
+          u(rng);  // (the other end's value, unused here)
+          columns.push_back(ps::OuterColumn{x, y, cap, g, g});
+          v.push_back(value);
+        }
         affine.push_back(0);
       }
     }
-    std::vector<double> v;
-    for (const auto& c : columns) v.push_back(c.va);
     // The dual at lambda, by brute force over the breakpoints.
     auto dual_at = [&](double lx, double ly, std::vector<double>& a) {
       a.resize(columns.size());

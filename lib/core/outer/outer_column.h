@@ -1,8 +1,8 @@
 #pragma once
 // One column of the outer relaxation (outer_solver.h, 2): a site of a leaf
-// in the scaled frame-a coordinates, its values at the two ends of the rho
-// cell and its mass cap, and where it belongs. Columns are contiguous per
-// group and per region cell.
+// in the scaled frame-a coordinates, its mass cap, and where it belongs (its
+// values at the two ends of the rho cell are kept beside it, in arrays).
+// Columns are contiguous per group and per region cell.
 
 namespace pullbounds::solve {
 
@@ -11,15 +11,14 @@ struct OuterColumn {
   // column array and then writes every entry, and std::vector::resize
   // would otherwise zero tens of thousands of columns per evaluation first.
   OuterColumn() {}  // NOLINT(modernize-use-equals-default): = default would zero them in resize()
-  OuterColumn(double x_, double y_, double va_, double vb_, double cap_, int leaf_, int cell_)
-      : x(x_), y(y_), va(va_), vb(vb_), cap(cap_), leaf(leaf_), cell(cell_) {}
+  OuterColumn(double x_, double y_, double cap_, int leaf_, int cell_) : x(x_), y(y_), cap(cap_), leaf(leaf_), cell(cell_) {}
 
-  double x, y;    // scaled frame-a position of a site
-  double va, vb;  // value at the ends (upper: bound on g; lower: minus a lower bound)
-  double cap;     // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
+  double x, y;  // scaled frame-a position of a site
+  double cap;   // mass this column may carry alone (+inf: none); a group's columns share: sum u / cap <= 1
   int leaf;
   int cell;  // column group: its members share the group's cap
-  // (48 bytes: the region cell of a leaf is in LeafLayout, not repeated here)
+  // (32 bytes: the values at the ends are OuterRelaxation::values_a/_b, the
+  // arrays the certificates read; the region cell of a leaf is in LeafLayout)
 };
 
 // One leaf of a capped build as the fill pools see it (fill_pool.h): its

@@ -209,8 +209,10 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
       ++leaves_;
       const size_t b = static_cast<size_t>(cached.cache_begin), n = static_cast<size_t>(cached.cache_count);
       const size_t at = columns_.size();
-      columns_.insert(columns_.end(), cache_columns_.begin() + static_cast<long>(b),
-                      cache_columns_.begin() + static_cast<long>(b + n));
+      const long lb = static_cast<long>(b), le = static_cast<long>(b + n);
+      columns_.insert(columns_.end(), cache_columns_.begin() + lb, cache_columns_.begin() + le);
+      values_a_.insert(values_a_.end(), cache_values_a_.begin() + lb, cache_values_a_.begin() + le);
+      values_b_.insert(values_b_.end(), cache_values_b_.begin() + lb, cache_values_b_.begin() + le);
       for (size_t k = at; k < at + n; ++k) columns_[k].leaf = leaves_ - 1;
       return;
     }
@@ -322,26 +324,33 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     const mechanics::MomentGradient gb = mechanics::moment_gradient(cxb, cyb, w);
     double worst = upper ? -kInf : kInf;
     columns_.resize(begin + count);  // written in place (push_back was not inlined here)
+    values_a_.resize(begin + count);
+    values_b_.resize(begin + count);
     OuterColumn* out = columns_.data() + begin;
+    double* out_a = values_a_.data() + begin;
+    double* out_b = values_b_.data() + begin;
     for (size_t k = 0; k < count; ++k) {
       const NodeSite& st = sites[k];
       const double va = ga.g + ga.gx * st.oxa + ga.gy * st.oya + sign * e_first;
       const double vb = gb.g + gb.gx * st.oxb + gb.gy * st.oyb + sign * e_first;
       worst = upper ? std::max({worst, va, vb}) : std::min({worst, va, vb});
-      *out++ = OuterColumn{st.x, st.y, sign * va, sign * vb, st.cap * cap, leaves_ - 1, group};
+      *out++ = OuterColumn{st.x, st.y, st.cap * cap, leaves_ - 1, group};
+      *out_a++ = sign * va;
+      *out_b++ = sign * vb;
     }
     // Keep the tighter of the two valid forms (one form for both ends).
-    if (upper ? worst > range.hi : worst < range.lo) {
-      first = false;
-      columns_.resize(begin);
-    }
+    if (upper ? worst > range.hi : worst < range.lo) first = false;
   }
   if (!first) {
     const double v = upper ? range.hi : range.lo;
     columns_.resize(begin + count);
+    values_a_.resize(begin + count);
+    values_b_.resize(begin + count);
     OuterColumn* out = columns_.data() + begin;
-    for (size_t k = 0; k < count; ++k)
-      *out++ = OuterColumn{sites[k].x, sites[k].y, sign * v, sign * v, sites[k].cap * cap, leaves_ - 1, group};
+    for (size_t k = 0; k < count; ++k) {
+      *out++ = OuterColumn{sites[k].x, sites[k].y, sites[k].cap * cap, leaves_ - 1, group};
+      values_a_[begin + k] = values_b_[begin + k] = sign * v;
+    }
   }
   if (set_->capped())
     leaf_layout_.push_back({static_cast<int>(begin), static_cast<int>(count), cell, cap, columns_[begin].cap});
@@ -350,6 +359,8 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     mark.cache_begin = static_cast<int>(cache_columns_.size());
     mark.cache_count = static_cast<int>(count);
     cache_columns_.insert(cache_columns_.end(), columns_.begin() + static_cast<long>(begin), columns_.end());
+    cache_values_a_.insert(cache_values_a_.end(), values_a_.begin() + static_cast<long>(begin), values_a_.end());
+    cache_values_b_.insert(cache_values_b_.end(), values_b_.begin() + static_cast<long>(begin), values_b_.end());
   }
 }
 
@@ -369,6 +380,8 @@ void OuterRelaxation::make_sites(const std::vector<mechanics::Vec2>& poly, doubl
 
 void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   columns_.clear();
+  values_a_.clear();
+  values_b_.clear();
   group_caps_.clear();
   affine_pinned_.clear();
   leaf_layout_.clear();
@@ -385,6 +398,8 @@ void OuterRelaxation::build_columns(double w, BoundSide bound, bool guided) {
   if (caching_ && !(w == cache_w_ && bound == cache_side_)) {
     ++cache_epoch_;
     cache_columns_.clear();
+    cache_values_a_.clear();
+    cache_values_b_.clear();
     cache_w_ = w;
     cache_side_ = bound;
   }
@@ -399,6 +414,8 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
   // is beyond the region on the whole cell).
   columns_.clear();
   group_caps_.clear();
+  values_a_.clear();
+  values_b_.clear();
   affine_pinned_.clear();  // below: the lower side's pinned squares (the upper's x2^2 is not affine)
   leaf_layout_.clear();
   sine_build_ = true;
@@ -467,7 +484,9 @@ void OuterRelaxation::build_sine_columns(double nu, BoundSide bound) {
         va = -la + kOuterRoundoff * (1.0 + la_max) + sine_.d;
         vb = -lb + kOuterRoundoff * (1.0 + lb_max) + sine_.d;
       }
-      columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, va, vb, st.cap, leaves_ - 1, group});
+      columns_.push_back(OuterColumn{ca_ * px - sa_ * py, x2a, st.cap, leaves_ - 1, group});
+      values_a_.push_back(va);
+      values_b_.push_back(vb);
     }
     if (capped) {
       const size_t begin = columns_.size() - sites_.size();

@@ -57,6 +57,10 @@ class OuterRelaxation {
 
   const mechanics::OuterSet& set() const { return *set_; }
   const std::vector<OuterColumn>& columns() const { return columns_; }
+  // The columns' values at the rho cell's ends a and b (upper: bounds on g;
+  // lower: minus lower bounds), one per column.
+  const std::vector<double>& values_a() const { return values_a_; }
+  const std::vector<double>& values_b() const { return values_b_; }
   const std::vector<double>& group_caps() const { return group_caps_; }  // per column group
   // Capped classes, per column group: 1 when the group is a pinned square
   // (its 9 sites in make_sites' order) whose values are affine in the site
@@ -115,6 +119,7 @@ class OuterRelaxation {
   double cache_w_ = std::numeric_limits<double>::quiet_NaN();
   BoundSide cache_side_ = BoundSide::Upper;
   std::vector<OuterColumn> cache_columns_;
+  std::vector<double> cache_values_a_, cache_values_b_;
   // A leaf's site (3 of the .cpp's refine) in frame a: position x, y; offset
   // from the linearisation point in frames a and b; mass cap.
   struct NodeSite {
@@ -155,6 +160,7 @@ class OuterRelaxation {
   SineCell sine_;  // the last sine_cell()
   // The last build.
   std::vector<OuterColumn> columns_;
+  std::vector<double> values_a_, values_b_;
   std::vector<double> group_caps_;
   std::vector<char> affine_pinned_;
   std::vector<LeafLayout> leaf_layout_;

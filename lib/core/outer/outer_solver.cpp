@@ -85,6 +85,7 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
     // (the pricer's per-group maxima at these multipliers, the same sums).
     const double lx = ends[e].best_lx, ly = ends[e].best_ly;
     const std::vector<double>& group_max = ends[e].best_group_max;
+    const std::vector<double>& values = e ? rel_.values_b() : rel_.values_a();
     const std::vector<int>& group_ends = pricer_.group_ends();
     if (group_max.size() != group_ends.size()) continue;  // not priced on this build
     double top = -kInf;
@@ -94,7 +95,7 @@ void OuterSolver::collect_hot_leaves(BoundSide side) {
       if (!(group_max[g] >= floor)) continue;
       for (int k = g ? group_ends[g - 1] : 0; k < group_ends[g]; ++k) {
         const Column& col = columns[static_cast<size_t>(k)];
-        if ((e ? col.vb : col.va) - lx * col.x - ly * col.y >= floor && (hot_.empty() || hot_.back() != col.leaf))
+        if (values[static_cast<size_t>(k)] - lx * col.x - ly * col.y >= floor && (hot_.empty() || hot_.back() != col.leaf))
           hot_.push_back(col.leaf);
       }
     }
@@ -138,21 +139,13 @@ OuterSolver::Certificate OuterSolver::certify_columns(BoundSide side) {
   const bool upper = side == BoundSide::Upper;
   Certificate c;
   const int prices_before = pricer_.prices();
-  const std::vector<Column>& columns = rel_.columns();
-  const size_t m = columns.size();
-  va_.resize(m);
-  vb_.resize(m);
-  for (size_t k = 0; k < m; ++k) {
-    va_[k] = columns[k].va;
-    vb_[k] = columns[k].vb;
-  }
   double primal_a = -kInf, primal_b = -kInf;
   EndState* ends = upper ? upper_ : lower_;
   FillPool& pool = pools_[upper ? 1 : 0];
   if (rel_.set().capped()) pool.carry(rel_.leaf_layout(), rel_.columns().size(), rel_.set().size());
-  double value = end_certificate(va_, ends[0], pool.fills(0), c.empty, primal_a);
+  double value = end_certificate(rel_.values_a(), ends[0], pool.fills(0), c.empty, primal_a);
   if (rel_.width() > 0.0 && !c.empty && !(sign_only_ && !(value < 0.0)))  // end a unproven: so is the max
-    value = std::max(value, end_certificate(vb_, ends[1], pool.fills(1), c.empty, primal_b));
+    value = std::max(value, end_certificate(rel_.values_b(), ends[1], pool.fills(1), c.empty, primal_b));
   c.ok = std::isfinite(value) && !c.empty;
   c.value = value;  // max form: an upper bound on max of the (negated, for lower) moment
   c.primal = std::max(primal_a, primal_b);
@@ -185,8 +178,9 @@ OuterSolver::Relaxation OuterSolver::relaxation(const mechanics::OuterSet& set, 
     // Frame a back to the body: u = R_a^T x.
     const double ux = ca * c.x + sa * c.y, uy = -sa * c.x + ca * c.y;
     r.position.push_back(set.contact + mechanics::Vec2(ux, uy) * scale);
-    r.value_a.push_back(sign * c.va * scale);
-    r.value_b.push_back(sign * c.vb * scale);
+    const size_t k = r.leaf.size();
+    r.value_a.push_back(sign * rel_.values_a()[k] * scale);
+    r.value_b.push_back(sign * rel_.values_b()[k] * scale);
     r.leaf.push_back(c.leaf);
     r.group.push_back(c.cell);
     r.column_cap.push_back(c.cap);

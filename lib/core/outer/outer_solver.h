@@ -380,7 +380,7 @@ class OuterSolver {
   // Scratch of one evaluation: the pricer, the restricted LPs' and the
   // master's arrays.
   KnapsackPricer pricer_;
-  std::vector<double> px_, py_, cap_, cost_, va_, vb_, rx_, ry_, rcap_, rcost_;
+  std::vector<double> px_, py_, cap_, cost_, rx_, ry_, rcap_, rcost_;
   std::vector<int> rmap_, rmap_old_, order_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   std::vector<double> dense_;   // compact()'s scratch, all zero between calls
