@@ -112,8 +112,18 @@ double KnapsackPricer::price_uncapped(const std::vector<double>& v, double lx, d
 // points (cap_k, cap_k a_k) (the best value of a group mass m: sum_k
 // u_k/cap_k <= 1 mixes its sites with the origin), as pieces_ of decreasing
 // slope within each group.
-int KnapsackPricer::square_pieces(const PinnedSquare& sq, double a, double p1, double p2, double t, Piece* out) {
-  const int corner = sq.first + (p1 >= 0.0 ? 1 : 0) + (p2 >= 0.0 ? 2 : 0);
+KnapsackPricer::SquareSlopes KnapsackPricer::square_slopes(const PinnedSquare& sq, double lx, double ly) {
+  SquareSlopes s;
+  s.a = sq.vc - lx * sq.cx - ly * sq.cy;
+  s.p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y);
+  s.p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
+  s.t = std::abs(s.p1) + std::abs(s.p2);
+  return s;
+}
+
+int KnapsackPricer::square_pieces(const PinnedSquare& sq, const SquareSlopes& s, Piece* out) {
+  const double a = s.a, t = s.t;
+  const int corner = sq.first + (s.p1 >= 0.0 ? 1 : 0) + (s.p2 >= 0.0 ? 2 : 0);
   const double q = sq.cap;
   if (!(t > 0.0)) {
     out[0] = {a, q, sq.group, 1, -1, sq.first + 8};
@@ -137,10 +147,8 @@ void KnapsackPricer::build_pieces(const std::vector<OuterColumn>& columns, doubl
     if (const int pi = pinned_of_group_[gi]; pi >= 0) {  // closed form (knapsack_pricer.h)
       if (pinned_too) {
         const PinnedSquare& sq = pinned_[static_cast<size_t>(pi)];
-        const double a = sq.vc - lx * sq.cx - ly * sq.cy;
-        const double p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y), p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
         Piece pieces[3];
-        const int n = square_pieces(sq, a, p1, p2, std::abs(p1) + std::abs(p2), pieces);
+        const int n = square_pieces(sq, square_slopes(sq, lx, ly), pieces);
         pieces_.insert(pieces_.end(), pieces, pieces + n);
       }
       k0 = k1;
@@ -300,16 +308,14 @@ bool KnapsackPricer::fill_band(double lx, double ly, double top, double bottom, 
   };
   if (pinned_implicit) {  // the pinned squares' pieces, from their closed form (not in pieces_)
     for (const PinnedSquare& sq : pinned_) {
-      const double a = sq.vc - lx * sq.cx - ly * sq.cy;
-      const double p1 = sq.d1 - (lx * sq.e1x + ly * sq.e1y), p2 = sq.d2 - (lx * sq.e2x + ly * sq.e2y);
-      const double t = std::abs(p1) + std::abs(p2);
-      if (a - t > top) {
-        take_square(sq, a);
+      const SquareSlopes sl = square_slopes(sq, lx, ly);
+      if (sl.a - sl.t > top) {
+        take_square(sq, sl.a);
         continue;
       }
-      if (a + t < bottom) continue;
+      if (sl.a + sl.t < bottom) continue;
       Piece pieces[3];
-      const int n = square_pieces(sq, a, p1, p2, t, pieces);
+      const int n = square_pieces(sq, sl, pieces);
       for (int i = 0; i < n; ++i) classify(pieces[i]);
     }
   }

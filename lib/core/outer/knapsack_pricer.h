@@ -101,8 +101,14 @@ class KnapsackPricer {
   // The hull pieces of every group that is not a pinned square, and with
   // pinned_too those of the pinned squares too (closed form).
   void build_pieces(const std::vector<OuterColumn>& columns, double lx, double ly, bool pinned_too);
-  // A pinned square's pieces (3, or 1 when t = 0) into out; their count.
-  static int square_pieces(const PinnedSquare& sq, double a, double p1, double p2, double t, Piece* out);
+  // A pinned square at multipliers lambda: A, the slope's two body-axis
+  // parts p1, p2 (times s/2) and t = |p1| + |p2| (the closed form above).
+  struct SquareSlopes {
+    double a, p1, p2, t;
+  };
+  static SquareSlopes square_slopes(const PinnedSquare& sq, double lx, double ly);
+  // Its pieces (3, or 1 when t = 0) into out; their count.
+  static int square_pieces(const PinnedSquare& sq, const SquareSlopes& s, Piece* out);
   static bool by_slope(const Piece& p, const Piece& q);  // decreasing slope, then group, then order
   // The fill (.cpp): from scratch over pieces_, or over a band of slopes.
   void fill_pieces();

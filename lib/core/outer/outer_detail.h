@@ -9,6 +9,7 @@
 #include "outer/cell_moment.h"
 #include "mechanics/moment_curvature.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -56,6 +57,15 @@ inline constexpr double kFarLeaf = 8.0;
 // the plain expansion, made the searches that started 100+ tolerances from
 // a root creep; acrylic bench contact, exact: 2,389 -> 2,314 evaluations).
 inline constexpr double kSecantGrowth = 16.0;
+// The next expansion step after a step of length `taken` moved the
+// certificate from f0 to f1 (same sign): 4x, or, where the values approach
+// zero, the secant's distance to it plus 0.45 tol (at least 0.9 tol, at most
+// kSecantGrowth x): just past the predicted root.
+inline double expansion_step(double taken, double f0, double f1, double tol) {
+  const double a0 = std::abs(f0), a1 = std::abs(f1);
+  if (!(std::isfinite(a0) && std::isfinite(a1) && a1 < a0)) return 4.0 * taken;
+  return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, kSecantGrowth * taken);
+}
 // Column generation (uncapped): after the first round the restricted LP
 // holds the best column of this many groups under the current multipliers,
 // plus the groups of the last solution (end_certificate).

@@ -45,6 +45,16 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
     }
     if (best - primal <= kOuterRoundoff * 16.0 || round == options_.max_rounds) break;
     if (sign_only_ && (best < 0.0 || primal >= 0.0)) break;  // the sign is decided
+    // The groups: every one, or (after the first round, kRestrictedGroups
+    // and more groups) those whose best column is among the kRestrictedGroups
+    // best under lambda and those of the last solution: the certificate
+    // prices every column, so the rounds still end where they meet. The last
+    // basis, carried by column (rmap_ still names the last solve's), seeds
+    // the solve.
+    int seed[3] = {-1, -1, -1};
+    const bool restrict = !kept.empty() && groups > 2 * kRestrictedGroups && end.lp.basis_columns(seed);
+    if (restrict)
+      for (int& j : seed) j = rmap_[static_cast<size_t>(j)];
     rx_.clear();
     ry_.clear();
     rcap_.clear();
@@ -61,16 +71,6 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       rcost_.push_back(-v[static_cast<size_t>(k)]);
       rmap_.push_back(k);
     };
-    // The groups: every one, or (after the first round, kRestrictedGroups
-    // and more groups) those whose best column is among the kRestrictedGroups
-    // best under lambda and those of the last solution: the certificate
-    // prices every column, so the rounds still end where they meet. The last
-    // optimal basis, carried by column, seeds the solve.
-    int seed[3] = {-1, -1, -1};
-    const bool restrict = !kept.empty() && groups > 2 * kRestrictedGroups && end.lp.basis_columns(seed);
-    std::vector<int> seed_columns;
-    if (restrict)
-      for (const int j : seed) seed_columns.push_back(rmap_old_[static_cast<size_t>(j)]);
     if (restrict) {
       const std::vector<double>& gb = pricer_.group_best();
       order_.resize(groups);
@@ -96,14 +96,13 @@ double OuterSolver::end_certificate(const std::vector<double>& v, EndState& end,
       int basis[3];
       bool found = true;
       for (int i = 0; i < 3 && found; ++i) {
-        const auto at = std::find(rmap_.begin(), rmap_.end(), seed_columns[static_cast<size_t>(i)]);
+        const auto at = std::find(rmap_.begin(), rmap_.end(), seed[i]);
         found = at != rmap_.end();
         basis[i] = static_cast<int>(at - rmap_.begin());
       }
       if (found) end.lp.seed_basis(static_cast<int>(rx_.size()), basis);
     }
     const auto s = end.lp.solve({rx_.data(), ry_.data(), rcap_.data(), static_cast<int>(rx_.size())}, rcost_.data(), b);
-    rmap_old_ = rmap_;
     if (s == ThreeRowSimplex::Status::Optimal) {
       primal = std::max(primal, -end.lp.objective());
       const Eigen::Vector3d pi = end.lp.duals();

@@ -190,6 +190,13 @@ void OuterRelaxation::build_roots() {
     }
 }
 
+void OuterRelaxation::refine_children(int cell, int node, int depth, double w, BoundSide bound, bool guided) {
+  split(node);
+  const int first = nodes_[static_cast<size_t>(node)].child;
+  for (int k = 0; k < 4; ++k)
+    if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound, guided);
+}
+
 void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide bound, bool guided) {
   const bool upper = bound == BoundSide::Upper;
   // A guided build at the omega and side of the last one: what this node
@@ -197,10 +204,7 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
   if (caching_ && nodes_[static_cast<size_t>(node)].cache_epoch == cache_epoch_) {
     const Node& cached = nodes_[static_cast<size_t>(node)];
     if (cached.cache_splits && cached.open[upper ? 1 : 0]) {
-      split(node);
-      const int first = nodes_[static_cast<size_t>(node)].child;
-      for (int k = 0; k < 4; ++k)
-        if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound, guided);
+      refine_children(cell, node, depth, w, bound, guided);
       return;
     }
     if (cached.cache_begin >= 0) {
@@ -252,10 +256,7 @@ void OuterRelaxation::refine(int cell, int node, int depth, double w, BoundSide 
     mark.cache_begin = -1;
   }
   if (splits && (!guided || nd.open[upper ? 1 : 0])) {
-    split(node);
-    const int first = nodes_[static_cast<size_t>(node)].child;
-    for (int k = 0; k < 4; ++k)
-      if (nodes_[static_cast<size_t>(first + k)].poly.size() >= 3) refine(cell, first + k, depth + 1, w, bound, guided);
+    refine_children(cell, node, depth, w, bound, guided);
     return;
   }
   leaf_node_.push_back(node);

@@ -144,6 +144,8 @@ class OuterRelaxation {
   // Node `node` of cell `cell` at depth `depth`: its leaves' columns at scaled
   // omega w (guided: as build_columns).
   void refine(int cell, int node, int depth, double w, BoundSide bound, bool guided);
+  // Splits `node` (children built on first use) and refines its non-empty children.
+  void refine_children(int cell, int node, int depth, double w, BoundSide bound, bool guided);
   // sites_ of a leaf (3 in the .cpp's refine): pinned square sites or the polygon's vertices.
   void make_sites(const std::vector<mechanics::Vec2>& poly, double ux, double uy, double side, bool pinned, double cap);
 

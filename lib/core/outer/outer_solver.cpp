@@ -221,22 +221,14 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
     const double jump = std::abs(predicted - start);
     if (jump > 0.0 && jump < 0.25 * std::abs(start) + 1.0) step = std::max(0.9 * tol, jump);
   }
-  // After a step of length `taken` from value f0 to f1 (same sign): 4x, or,
-  // where the values approach zero, the secant's distance to it plus 0.45
-  // tolerance (at most kSecantGrowth times the step): just past the
-  // predicted root.
-  auto next_step = [&](double taken, double f0, double f1) {
-    const double a0 = std::abs(f0), a1 = std::abs(f1);
-    if (!(std::isfinite(a0) && std::isfinite(a1) && a1 < a0)) return 4.0 * taken;
-    return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, kSecantGrowth * taken);
-  };
+  // Expansion steps: expansion_step (outer_detail.h).
   bool found = fp < 0.0;
   if (found) {  // proven at the start: walk inwards to an unproven point
     for (int k = 0; k < options_.max_expansions; ++k) {
       u = p - dir * step;
       fu = f(u);
       if (!(fu < 0.0)) break;
-      step = next_step(step, fp, fu);
+      step = expansion_step(step, fp, fu, tol);
       p = u;
       fp = fu;
     }
@@ -247,7 +239,7 @@ double OuterSolver::search(BoundSide side, double start, int& evaluations, Bound
       fp = f(p);
       if (fp < 0.0) found = true;
       else {
-        step = next_step(step, fu, fp);
+        step = expansion_step(step, fu, fp, tol);
         u = p;
         fu = fp;
       }
@@ -336,14 +328,7 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
     // (upper: nu = 0, where H = -d; lower: the bisector bracket) is returned.
     if (targeted && !(f0 < 0.0)) return upper ? 0.0 : -numax;
     double step = std::max(4.0 * tol, memory.step);
-    // After a step from value f0 to f1 (same sign): 4x, or where the values
-    // approach zero the secant's distance to it plus 0.45 tol (at most
-    // kSecantGrowth x), as the constant searches' expansion.
-    auto sine_step = [tol](double taken, double f0, double f1) {
-      const double a0 = std::abs(f0), a1 = std::abs(f1);
-      if (!(std::isfinite(a0) && std::isfinite(a1) && a1 < a0)) return 4.0 * taken;
-      return std::clamp(a1 * taken / (a0 - a1) + 0.45 * tol, 0.9 * tol, kSecantGrowth * taken);
-    };
+
     if (f0 < 0.0) {
       p = x0;
       fp = f0;
@@ -357,7 +342,7 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
           break;
         }
         if (x == b) return b;  // proven on the whole bracket
-        step = sine_step(step, fp, fx);
+        step = expansion_step(step, fp, fx, tol);
         p = x;
         fp = fx;
       }
@@ -377,7 +362,7 @@ double OuterSolver::search_sine(BoundSide side, double numax, double target, int
           proven_at_a(fx);
           return upper ? 0.0 : -numax;
         }
-        step = sine_step(step, fu, fx);
+        step = expansion_step(step, fu, fx, tol);
         u = x;
         fu = fx;
       }

@@ -381,7 +381,7 @@ class OuterSolver {
   // master's arrays.
   KnapsackPricer pricer_;
   std::vector<double> px_, py_, cap_, cost_, rx_, ry_, rcap_, rcost_;
-  std::vector<int> rmap_, rmap_old_, order_;
+  std::vector<int> rmap_, order_;
   std::vector<double> used_, mx_, my_, mcost_, minf_;
   std::vector<double> dense_;   // compact()'s scratch, all zero between calls
   size_t record_capacity_ = 0;  // the largest fill recorded so far (entries): a reserve hint
